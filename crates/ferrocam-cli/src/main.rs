@@ -1,0 +1,33 @@
+//! `ferrocam`: the command line of the ferrocam toolkit.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+
+/// Energy-optimal and time-optimal motion for servo axes whose dynamics change with position.
+#[derive(Parser)]
+#[command(name = "ferrocam", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the main job on the built-in reference pick-and-place mechanism.
+    Demo(commands::demo::Args),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Demo(args) => commands::demo::run(&args),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

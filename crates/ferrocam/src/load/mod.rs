@@ -1,0 +1,237 @@
+//! What the axis drives: load inertia J_l(θ), its slope dJ_l/dθ and the load torque T_l(θ).
+//!
+//! One trait, [`Load`], carries the mechanism through the whole library: the optimizer, the
+//! simulator, the estimator's reference and the time-optimal generator all take it, whether
+//! the mechanism came from a formula ([`SliderCrank`]), a CAD export ([`TableLoad`]), the
+//! estimator ([`PolynomialLoad`]) or a constant ([`ConstantLoad`]).
+//!
+//! Angles are **motor angles in rad measured from position A** of the stroke; inertias are
+//! reflected to the motor (kg·m²); torques are N·m at the motor. T_l is the torque the motor
+//! must supply to hold the load (SPEC §6, the paper's eq. 9 convention).
+
+mod constant;
+mod polynomial;
+mod slider_crank;
+#[cfg(feature = "alloc")]
+mod table;
+
+pub use constant::ConstantLoad;
+pub use polynomial::{MAX_POLYNOMIAL_DEGREE, PolynomialLoad};
+pub use slider_crank::{SliderCrank, SliderCrankGeometry};
+#[cfg(feature = "alloc")]
+pub use table::{TableLoad, TablePoint};
+
+use crate::error::InvalidValue;
+
+/// A mechanism seen from the motor shaft.
+pub trait Load {
+    /// Load inertia J_l and its slope dJ_l/dθ at motor angle `theta` [rad]:
+    /// (kg·m², kg·m²/rad). The ½ dJ_l/dθ θ̇² term of eq. (9) of the on-line optimization
+    /// paper comes from the slope.
+    fn inertia(&self, theta: f64) -> (f64, f64);
+
+    /// Load torque T_l at `theta` [N·m] (gravity, process forces): the torque the motor must
+    /// supply to hold the load at rest there. Zero by default.
+    fn torque(&self, theta: f64) -> f64 {
+        let _ = theta;
+        0.0
+    }
+
+    /// The motor-angle interval [rad] on which the model is defined, `None` if everywhere.
+    fn domain(&self) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+impl<L: Load + ?Sized> Load for &L {
+    fn inertia(&self, theta: f64) -> (f64, f64) {
+        (**self).inertia(theta)
+    }
+    fn torque(&self, theta: f64) -> f64 {
+        (**self).torque(theta)
+    }
+    fn domain(&self) -> Option<(f64, f64)> {
+        (**self).domain()
+    }
+}
+
+#[cfg(feature = "alloc")]
+impl<L: Load + ?Sized> Load for alloc::boxed::Box<L> {
+    fn inertia(&self, theta: f64) -> (f64, f64) {
+        (**self).inertia(theta)
+    }
+    fn torque(&self, theta: f64) -> f64 {
+        (**self).torque(theta)
+    }
+    fn domain(&self) -> Option<(f64, f64)> {
+        (**self).domain()
+    }
+}
+
+/// Why a load model or a load on a motion was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// A parameter broke its rule.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
+    /// The motion leaves the interval on which the load is defined.
+    #[error(
+        "the motion from {from} rad to {to} rad leaves the load's domain [{domain_from}, {domain_to}] rad"
+    )]
+    OutsideDomain {
+        /// Start of the motion [rad].
+        from: f64,
+        /// End of the motion [rad].
+        to: f64,
+        /// Start of the load's domain [rad].
+        domain_from: f64,
+        /// End of the load's domain [rad].
+        domain_to: f64,
+    },
+    /// The total inertia is not positive, or the load inertia is negative, at `theta`.
+    #[error(
+        "inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {load_inertia} kg·m² (total {total_inertia} kg·m²)"
+    )]
+    NonPositiveInertia {
+        /// Where [rad].
+        theta: f64,
+        /// J_l there [kg·m²].
+        load_inertia: f64,
+        /// J_r + J_l there [kg·m²].
+        total_inertia: f64,
+    },
+    /// The model returns a non-finite value at `theta`.
+    #[error("the load model is not finite at theta = {theta} rad")]
+    NotFinite {
+        /// Where [rad].
+        theta: f64,
+    },
+    /// A table row is wrong.
+    #[error("table row {row}: {reason}")]
+    TableRow {
+        /// 1-based data row (the header is row 0).
+        row: usize,
+        /// What is wrong with it.
+        reason: TableRowProblem,
+    },
+    /// The table has too few rows for a cubic spline.
+    #[error("a load table needs at least 4 rows, got {rows}")]
+    TooFewRows {
+        /// Rows given.
+        rows: usize,
+    },
+}
+
+/// What is wrong with a table row.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TableRowProblem {
+    /// θ is not greater than the previous row's.
+    #[error(
+        "theta {theta} rad is not greater than the previous row's {previous} rad (rows must be sorted by theta)"
+    )]
+    Unsorted {
+        /// This row's θ [rad].
+        theta: f64,
+        /// The previous row's θ [rad].
+        previous: f64,
+    },
+    /// θ equals the previous row's.
+    #[error("duplicate theta {theta} rad")]
+    Duplicate {
+        /// The repeated θ [rad].
+        theta: f64,
+    },
+    /// A value is NaN or infinite.
+    #[error("{column} is not finite ({value})")]
+    NotFinite {
+        /// Column name.
+        column: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The inertia is not positive.
+    #[error("inertia must be > 0 kg·m², got {value}")]
+    NonPositiveInertia {
+        /// The value [kg·m²].
+        value: f64,
+    },
+}
+
+/// Number of samples [`check_motion`] evaluates between the ends of a motion.
+pub const CHECK_SAMPLES: usize = 2048;
+
+/// Checks that `load` can carry a motion over `[from, to]` (either order) with rotor inertia
+/// `rotor_inertia` [kg·m²]: the interval lies in the load's domain, and at
+/// [`CHECK_SAMPLES`]` + 1` evenly spaced points J_l is finite and ≥ 0, J_r + J_l > 0 and T_l
+/// is finite.
+///
+/// # Errors
+/// [`LoadError::OutsideDomain`], [`LoadError::NonPositiveInertia`] or
+/// [`LoadError::NotFinite`], naming the position.
+pub fn check_motion<L: Load + ?Sized>(
+    load: &L,
+    rotor_inertia: f64,
+    from: f64,
+    to: f64,
+) -> Result<(), LoadError> {
+    crate::error::check_finite("motion start", from)?;
+    crate::error::check_finite("motion end", to)?;
+    crate::error::check_non_negative("rotor_inertia", ">= 0 kg·m²", rotor_inertia)?;
+    let (lo, hi) = if from <= to { (from, to) } else { (to, from) };
+    if let Some((d0, d1)) = load.domain() {
+        let slack = 1e-9 * (1.0 + d1.abs().max(d0.abs()));
+        if lo < d0 - slack || hi > d1 + slack {
+            return Err(LoadError::OutsideDomain {
+                from,
+                to,
+                domain_from: d0,
+                domain_to: d1,
+            });
+        }
+    }
+    for i in 0..=CHECK_SAMPLES {
+        let theta = lo + (hi - lo) * (i as f64 / CHECK_SAMPLES as f64);
+        let (j, dj) = load.inertia(theta);
+        let t = load.torque(theta);
+        if !(j.is_finite() && dj.is_finite() && t.is_finite()) {
+            return Err(LoadError::NotFinite { theta });
+        }
+        let total = rotor_inertia + j;
+        if j < 0.0 || total <= 0.0 {
+            return Err(LoadError::NonPositiveInertia {
+                theta,
+                load_inertia: j,
+                total_inertia: total,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Dip;
+    impl Load for Dip {
+        fn inertia(&self, theta: f64) -> (f64, f64) {
+            (theta - 1.0, 1.0)
+        }
+        fn domain(&self) -> Option<(f64, f64)> {
+            Some((0.0, 3.0))
+        }
+    }
+
+    #[test]
+    fn check_motion_names_the_position() {
+        match check_motion(&Dip, 0.0, 0.0, 2.0) {
+            Err(LoadError::NonPositiveInertia { theta, .. }) => assert_eq!(theta, 0.0),
+            other => panic!("{other:?}"),
+        }
+        assert!(check_motion(&Dip, 0.0, 1.5, 2.5).is_ok());
+        assert!(matches!(
+            check_motion(&Dip, 0.0, 1.5, 3.5),
+            Err(LoadError::OutsideDomain { .. })
+        ));
+    }
+}

@@ -1,0 +1,91 @@
+//! The plain data of a machine axis and its point-to-point cycle, validated once.
+
+use crate::error::{InvalidValue, check_non_negative, check_positive};
+
+/// The servo axis: motor, coupling and drive (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// Rotor inertia J_r [kg·m²].
+    pub rotor_inertia: f64,
+    /// Peak motor torque [N·m]; the drive saturates there.
+    pub peak_torque: f64,
+    /// Controller sample time t_s [s].
+    pub sample_time: f64,
+    /// Coupling stiffness k between rotor and load [N·m/rad] (two-mass model, eq. 1).
+    pub stiffness: f64,
+    /// Coupling damping b [N·m·s/rad] (two-mass model, eq. 1).
+    pub damping: f64,
+}
+
+impl Axis {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`InvalidValue`] naming the first field that is not finite or out of range:
+    /// J_r, peak torque, t_s and k must be > 0, b ≥ 0.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        check_positive("rotor_inertia", "> 0 kg·m²", self.rotor_inertia)?;
+        check_positive("peak_torque", "> 0 N·m", self.peak_torque)?;
+        check_positive("sample_time", "> 0 s", self.sample_time)?;
+        check_positive("stiffness", "> 0 N·m/rad", self.stiffness)?;
+        check_non_negative("damping", ">= 0 N·m·s/rad", self.damping)?;
+        Ok(())
+    }
+}
+
+/// A point-to-point cycle: A→B in `t_ab`, rest in B for `t_b`, B→A in `t_ba`, rest in A
+/// for `t_a` (paper §4.2, Fig. 12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleTimes {
+    /// Stroke Δθ from A to B [rad], > 0.
+    pub stroke: f64,
+    /// Duration of the forward movement A→B [s].
+    pub t_ab: f64,
+    /// Rest in B [s].
+    pub t_b: f64,
+    /// Duration of the backward movement B→A [s].
+    pub t_ba: f64,
+    /// Rest in A [s].
+    pub t_a: f64,
+}
+
+impl CycleTimes {
+    /// Checks every field: stroke, t_ab and t_ba > 0; rests ≥ 0; all finite.
+    ///
+    /// # Errors
+    /// [`InvalidValue`] naming the first offending field.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        check_positive("stroke", "> 0 rad", self.stroke)?;
+        check_positive("t_ab", "> 0 s", self.t_ab)?;
+        check_non_negative("t_b", ">= 0 s", self.t_b)?;
+        check_positive("t_ba", "> 0 s", self.t_ba)?;
+        check_non_negative("t_a", ">= 0 s", self.t_a)?;
+        Ok(())
+    }
+
+    /// Length of the whole cycle t_AB + t_B + t_BA + t_A [s].
+    #[must_use]
+    pub fn period(&self) -> f64 {
+        self.t_ab + self.t_b + self.t_ba + self.t_a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn names_the_bad_field() {
+        let mut c = crate::reference::cycle();
+        assert!(c.validate().is_ok());
+        c.t_ab = -0.07;
+        assert_eq!(
+            c.validate().unwrap_err().to_string(),
+            "t_ab must be > 0 s, got -0.07"
+        );
+        c.t_ab = f64::NAN;
+        assert!(c.validate().is_err());
+        let mut a = crate::reference::axis();
+        assert!(a.validate().is_ok());
+        a.stiffness = -1.0;
+        assert_eq!(a.validate().unwrap_err().name, "stiffness");
+    }
+}

@@ -1,0 +1,98 @@
+//! The built-in reference pick-and-place unit (SPEC §4): an offset slider-crank, direct
+//! drive, that stands in for the on-line optimization paper's machine. With it, the cheb5
+//! forward movement needs 21.3 N·m RMS and 38.1 N·m peak, as the paper's unit did.
+
+use crate::load::{SliderCrank, SliderCrankGeometry};
+use crate::machine::{Axis, CycleTimes};
+
+/// Stroke Δθ from dead centre A to dead centre B: 173.8° [rad].
+pub const STROKE: f64 = 173.8 * core::f64::consts::PI / 180.0;
+/// Crank radius r [m].
+pub const CRANK_RADIUS: f64 = 0.050;
+/// Rod length l [m].
+pub const ROD_LENGTH: f64 = 0.220;
+
+/// Geometry of the reference slider-crank; the offset e (≈ 0.0482922 m) is derived from
+/// the 173.8° stroke.
+#[must_use]
+pub fn geometry() -> SliderCrankGeometry {
+    let offset = SliderCrankGeometry::offset_for_stroke(CRANK_RADIUS, ROD_LENGTH, STROKE)
+        .unwrap_or(f64::NAN);
+    SliderCrankGeometry {
+        crank_radius: CRANK_RADIUS,
+        rod_length: ROD_LENGTH,
+        rod_com: 0.110,
+        rod_mass: 0.300,
+        rod_inertia: 0.00121,
+        sledge_mass: 2.264,
+        crank_inertia: 0.001134,
+        offset,
+    }
+}
+
+/// The reference mechanism, mounted horizontally (no load torque).
+#[must_use]
+pub fn load() -> SliderCrank {
+    // The constants above are valid by construction; the test below proves it.
+    match SliderCrank::new(geometry(), [0.0, 0.0]) {
+        Ok(crank) => crank,
+        Err(_) => unreachable!("the reference geometry is valid"),
+    }
+}
+
+/// The reference axis: J_r = 3200 kg·mm², 42 N·m peak, t_s = 0.25 ms, k = 4220 N·m/rad,
+/// b = 0.4 N·m·s/rad.
+#[must_use]
+pub fn axis() -> Axis {
+    Axis {
+        rotor_inertia: 0.0032,
+        peak_torque: 42.0,
+        sample_time: 0.25e-3,
+        stiffness: 4220.0,
+        damping: 0.4,
+    }
+}
+
+/// The reference cycle: t_AB = 73.75 ms, t_B = 93.75 ms, t_BA = 57.5 ms, t_A = 75 ms
+/// (300 ms in all) over the 173.8° stroke.
+#[must_use]
+pub fn cycle() -> CycleTimes {
+    CycleTimes {
+        stroke: STROKE,
+        t_ab: 73.75e-3,
+        t_b: 93.75e-3,
+        t_ba: 57.5e-3,
+        t_a: 75e-3,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::load::Load;
+
+    /// SPEC §4 figures, given there to 4 significant digits (so ±1e-6 kg·m²).
+    #[test]
+    fn reproduces_the_spec_inertia_figures() {
+        let crank = load();
+        let deg = |d: f64| d * core::f64::consts::PI / 180.0;
+        assert!((crank.geometry().offset - 0.0482922).abs() < 5e-8);
+        assert!((crank.crank_angle_a() - deg(196.5034)).abs() < 1e-6);
+        assert!((crank.stroke() - STROKE).abs() < 1e-12);
+        for (theta_deg, expected) in [
+            (0.0, 0.001384),
+            (173.8, 0.001384),
+            (40.0, 0.003539),
+            (100.0, 0.008823),
+            (140.0, 0.004332),
+            (96.14, 0.008867),
+        ] {
+            let j = crank.inertia(deg(theta_deg)).0;
+            assert!((j - expected).abs() < 1e-6, "J_l({theta_deg}°) = {j}");
+        }
+        // The maximum sits at 96.14°: the slope changes sign there.
+        assert!(crank.inertia(deg(96.0)).1 > 0.0 && crank.inertia(deg(96.3)).1 < 0.0);
+        assert!(axis().validate().is_ok() && cycle().validate().is_ok());
+        assert!((cycle().period() - 0.3).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,21 @@
+//! A `#![no_std]` crate that links the ferrocam library with default features off.
+//!
+//! `cargo check -p nostd-check` fails with E0152 (duplicate lang item `panic_impl`) if
+//! anything in the library pulls in `std`, because this crate defines its own panic handler.
+#![no_std]
+
+use core::panic::PanicInfo;
+
+#[panic_handler]
+fn panic(_info: &PanicInfo) -> ! {
+    loop {}
+}
+
+/// Touches the real-time API so that it is type-checked in a `no_std` build.
+pub fn touch() -> f64 {
+    use ferrocam::load::{ConstantLoad, Load};
+    let load = ConstantLoad::new(0.001)
+        .map(|l| l.inertia(0.0).0)
+        .unwrap_or(0.0);
+    ferrocam::math::sqrt(load)
+}
