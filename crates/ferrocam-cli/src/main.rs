@@ -16,12 +16,15 @@ struct Cli {
 enum Command {
     /// Run the main job on the built-in reference pick-and-place mechanism.
     Demo(commands::demo::Args),
+    /// Validate a configuration file and print the mechanism it describes.
+    Check(commands::check::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
+        Command::Check(args) => commands::check::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

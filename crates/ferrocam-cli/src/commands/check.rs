@@ -1,0 +1,44 @@
+//! `ferrocam check [CONFIG]`: validates a configuration and prints what it describes.
+
+use std::path::PathBuf;
+
+use ferrocam_cli::config::Config;
+
+/// Arguments of `ferrocam check`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// TOML configuration; without it, the built-in reference mechanism.
+    pub config: Option<PathBuf>,
+}
+
+/// Loads and validates the config, then prints the axis, the cycle and the load inertia
+/// range over the stroke.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let config = Config::from_optional_file(args.config.as_deref())?;
+    let machine = config.machine()?;
+    let (axis, cycle) = (machine.axis, machine.cycle);
+    let samples = 1000;
+    let (mut j_min, mut j_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..=samples {
+        let theta = cycle.stroke * f64::from(i) / f64::from(samples);
+        let j = machine.load.inertia(theta).0;
+        j_min = j_min.min(j);
+        j_max = j_max.max(j);
+    }
+    println!("{}: valid", config.name());
+    println!(
+        "  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)",
+        cycle.stroke.to_degrees(),
+        cycle.t_ab,
+        cycle.t_b,
+        cycle.t_ba,
+        cycle.t_a,
+        cycle.period()
+    );
+    println!(
+        "  axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad",
+        axis.rotor_inertia, axis.peak_torque, axis.sample_time, axis.stiffness, axis.damping
+    );
+    println!("  load inertia J_l over the stroke: {j_min:.6} .. {j_max:.6} kg·m²");
+    Ok(())
+}

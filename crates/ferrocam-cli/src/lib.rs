@@ -1,0 +1,31 @@
+//! The infrastructure every `ferrocam` command shares: the TOML configuration
+//! ([`config`]), shared arguments ([`args`]), atomic output files and CSV ([`output`]),
+//! SVG/PNG plots ([`plot`]) and a progress bar ([`progress`]). The commands themselves live
+//! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
+//!
+//! A command typically reads:
+//!
+//! ```no_run
+//! # fn main() -> anyhow::Result<()> {
+//! use ferrocam_cli::{config::Config, output, plot};
+//! # let args = ferrocam_cli::args::CommonArgs { config: None, out: "out".into(), json: false };
+//! let config = Config::from_optional_file(args.config.as_deref())?;
+//! let machine = config.machine()?; // validated Axis, CycleTimes and Box<dyn Load>
+//! let out = output::OutDir::create(&args.out)?;
+//! let rows = [[0.0, machine.load.inertia(0.0).0]];
+//! output::write_csv(&out.file("inertia.csv"), &["theta_rad", "inertia_kgm2"], rows)?;
+//! plot::Figure::new("Load inertia", "motor angle θ [rad]")
+//!     .panel(plot::Panel::new("J_l [kg·m²]").line("J_l", rows.map(|r| (r[0], r[1]))))
+//!     .save(&out, "inertia")?;
+//! # Ok(())
+//! # }
+//! ```
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod args;
+pub mod config;
+pub mod output;
+pub mod plot;
+pub mod progress;

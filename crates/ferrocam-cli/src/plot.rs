@@ -1,0 +1,410 @@
+//! Line and scatter plots rendered to both SVG and PNG.
+//!
+//! A [`Figure`] is a stack of [`Panel`]s sharing one x axis (time, angle or frequency;
+//! linear or logarithmic); each panel has a y label with its unit and any number of named
+//! [`Series`], drawn as lines or points, with a legend. [`Figure::save`] writes
+//! `<stem>.svg` and `<stem>.png` atomically. Text is set in DejaVu Sans embedded in the
+//! binary, so PNG rendering needs no system fonts.
+//!
+//! ```no_run
+//! # fn main() -> anyhow::Result<()> {
+//! use ferrocam_cli::plot::{Figure, Panel};
+//! let t: Vec<f64> = (0..100).map(|i| f64::from(i) * 1e-3).collect();
+//! Figure::new("Torque", "time t [s]")
+//!     .panel(Panel::new("torque T [N·m]").line("cheb5", t.iter().map(|&t| (t, 10.0 * t))))
+//!     .save(&ferrocam_cli::output::OutDir::create("out".as_ref())?, "torque")?;
+//! # Ok(())
+//! # }
+//! ```
+
+use std::ops::Range;
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{Result, anyhow};
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::prelude::*;
+
+use crate::output::{OutDir, write_atomic, write_atomic_via};
+
+/// DejaVu Sans (Debian `fonts-dejavu-core`), registered as plotters' `sans-serif`.
+const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+/// Pixel size of one figure: width, and the height of each panel and of the title.
+const WIDTH: u32 = 1100;
+const PANEL_HEIGHT: u32 = 260;
+const TITLE_HEIGHT: u32 = 40;
+/// Distinguishable colours (the "tab10" set), cycled per panel.
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// Scale of the shared x axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// Linear.
+    Linear,
+    /// Base-10 logarithmic (Bode plots); points with x ≤ 0 are left out.
+    Log,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// A polyline through the points.
+    Line,
+    /// A dot at each point (measurements, estimates).
+    Points,
+}
+
+/// A named set of (x, y) points. Non-finite points are skipped.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
+    /// Line or points.
+    pub mark: Mark,
+}
+
+/// One plot area of a figure: a y label with unit and its series.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    y_label: String,
+    series: Vec<Series>,
+}
+
+impl Panel {
+    /// An empty panel with y axis label `y_label`, e.g. `"torque T [N·m]"`.
+    #[must_use]
+    pub fn new(y_label: impl Into<String>) -> Self {
+        Self {
+            y_label: y_label.into(),
+            series: Vec::new(),
+        }
+    }
+
+    /// Adds a series drawn as a line.
+    #[must_use]
+    pub fn line(
+        self,
+        name: impl Into<String>,
+        points: impl IntoIterator<Item = (f64, f64)>,
+    ) -> Self {
+        self.series(name, points, Mark::Line)
+    }
+
+    /// Adds a series drawn as points.
+    #[must_use]
+    pub fn points(
+        self,
+        name: impl Into<String>,
+        points: impl IntoIterator<Item = (f64, f64)>,
+    ) -> Self {
+        self.series(name, points, Mark::Points)
+    }
+
+    /// Adds a series drawn with `mark`.
+    #[must_use]
+    pub fn series(
+        mut self,
+        name: impl Into<String>,
+        points: impl IntoIterator<Item = (f64, f64)>,
+        mark: Mark,
+    ) -> Self {
+        self.series.push(Series {
+            name: name.into(),
+            points: points.into_iter().collect(),
+            mark,
+        });
+        self
+    }
+}
+
+/// Panels stacked vertically over one shared x axis, with a title.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    title: String,
+    x_label: String,
+    x_scale: Scale,
+    panels: Vec<Panel>,
+}
+
+impl Figure {
+    /// An empty figure titled `title` whose shared x axis is labelled `x_label`
+    /// (with its unit, e.g. `"time t [s]"`), linear.
+    #[must_use]
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            x_scale: Scale::Linear,
+            panels: Vec::new(),
+        }
+    }
+
+    /// Sets the scale of the x axis.
+    #[must_use]
+    pub fn x_scale(mut self, scale: Scale) -> Self {
+        self.x_scale = scale;
+        self
+    }
+
+    /// Adds a panel below the others.
+    #[must_use]
+    pub fn panel(mut self, panel: Panel) -> Self {
+        self.panels.push(panel);
+        self
+    }
+
+    /// Writes `<stem>.svg` and `<stem>.png` into `out`, each atomically.
+    ///
+    /// # Errors
+    /// If the figure has no panel or no finite point, or a file cannot be written.
+    pub fn save(&self, out: &OutDir, stem: &str) -> Result<()> {
+        self.save_svg(&out.file(&format!("{stem}.svg")))?;
+        self.save_png(&out.file(&format!("{stem}.png")))
+    }
+
+    /// Writes the figure as SVG to `path`, atomically.
+    ///
+    /// # Errors
+    /// As [`Figure::save`].
+    pub fn save_svg(&self, path: &Path) -> Result<()> {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
+            self.draw(&root)?;
+            root.present().map_err(plot_error)?;
+        }
+        write_atomic(path, |out| {
+            Ok(std::io::Write::write_all(out, svg.as_bytes())?)
+        })
+    }
+
+    /// Writes the figure as PNG to `path`, atomically.
+    ///
+    /// # Errors
+    /// As [`Figure::save`].
+    pub fn save_png(&self, path: &Path) -> Result<()> {
+        register_font();
+        write_atomic_via(path, |temp| {
+            let root = BitMapBackend::new(temp, self.size()).into_drawing_area();
+            self.draw(&root)?;
+            root.present().map_err(plot_error)
+        })
+    }
+
+    fn size(&self) -> (u32, u32) {
+        let panels = u32::try_from(self.panels.len()).unwrap_or(1).max(1);
+        (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT * panels)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        register_font();
+        anyhow::ensure!(
+            !self.panels.is_empty(),
+            "figure `{}` has no panel",
+            self.title
+        );
+        let keep = |&(x, y): &(f64, f64)| {
+            x.is_finite() && y.is_finite() && (self.x_scale == Scale::Linear || x > 0.0)
+        };
+        let x_range = padded_range(
+            self.panels
+                .iter()
+                .flat_map(|p| &p.series)
+                .flat_map(|s| s.points.iter().filter(|p| keep(p)).map(|p| p.0)),
+            0.0,
+        )
+        .ok_or_else(|| anyhow!("figure `{}` has no finite point", self.title))?;
+
+        root.fill(&WHITE).map_err(plot_error)?;
+        let body = root.titled(&self.title, (FAMILY, 24)).map_err(plot_error)?;
+        let areas = body.split_evenly((self.panels.len(), 1));
+        for (i, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
+            let y_range = padded_range(
+                panel
+                    .series
+                    .iter()
+                    .flat_map(|s| s.points.iter().filter(|p| keep(p)).map(|p| p.1)),
+                0.06,
+            )
+            .unwrap_or(-1.0..1.0);
+            let bottom = i + 1 == self.panels.len();
+            match self.x_scale {
+                Scale::Linear => {
+                    draw_panel(area, x_range.clone(), y_range, panel, self, bottom, keep)
+                }
+                Scale::Log => draw_panel(
+                    area,
+                    x_range.clone().log_scale(),
+                    y_range,
+                    panel,
+                    self,
+                    bottom,
+                    keep,
+                ),
+            }?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB, X>(
+    area: &DrawingArea<DB, Shift>,
+    x_range: X,
+    y_range: Range<f64>,
+    panel: &Panel,
+    figure: &Figure,
+    bottom: bool,
+    keep: impl Fn(&(f64, f64)) -> bool,
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin_left(10)
+        .margin_right(25)
+        .margin_top(8)
+        .margin_bottom(4)
+        .x_label_area_size(if bottom { 50 } else { 28 })
+        .y_label_area_size(90)
+        .build_cartesian_2d(x_range, y_range)
+        .map_err(plot_error)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.y_desc(panel.y_label.as_str())
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(205, 205, 205));
+    if bottom {
+        mesh.x_desc(figure.x_label.as_str());
+    }
+    if figure.x_scale == Scale::Log {
+        // plotters puts a tick at every 1..9 × 10^k; fewer labels keep them apart.
+        mesh.x_labels(8).x_label_formatter(&trimmed);
+    }
+    mesh.draw().map_err(plot_error)?;
+    for (k, series) in panel.series.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let points = series.points.iter().copied().filter(|p| keep(p));
+        match series.mark {
+            Mark::Line => chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(plot_error)?
+                .label(series.name.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+                }),
+            Mark::Points => chart
+                .draw_series(points.map(|p| Circle::new(p, 3, color.filled())))
+                .map_err(plot_error)?
+                .label(series.name.as_str())
+                .legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled())),
+        };
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((FAMILY, 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+/// A tick value without trailing zeros: `20`, `0.5`, `1e-5` stays readable.
+fn trimmed(value: &f64) -> String {
+    let text = format!("{value:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "0" || text == "-0" {
+        format!("{value:e}")
+    } else {
+        text.to_owned()
+    }
+}
+
+/// The [min, max] of `values` widened by `pad` of its span on each side; a flat set gets
+/// a span of its own. `None` if there is no value.
+fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> Option<Range<f64>> {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo > hi {
+        return None;
+    }
+    let span = hi - lo;
+    if span <= f64::EPSILON * hi.abs().max(lo.abs()) {
+        let half = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return Some(lo - half..hi + half);
+    }
+    Some(lo - pad * span..hi + pad * span)
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is embedded and known to parse (tested), so this cannot fail at run time.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+fn plot_error(err: impl std::fmt::Debug) -> anyhow::Error {
+    anyhow!("plotting failed: {err:?}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_font_parses() {
+        assert!(plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
+    }
+
+    #[test]
+    fn ranges_cover_the_data_and_survive_flat_sets() {
+        assert_eq!(padded_range([1.0, 3.0].into_iter(), 0.0), Some(1.0..3.0));
+        assert_eq!(padded_range([2.0, 2.0].into_iter(), 0.1), Some(1.8..2.2));
+        assert_eq!(padded_range([0.0].into_iter(), 0.1), Some(-1.0..1.0));
+        assert_eq!(padded_range(std::iter::empty(), 0.1), None);
+    }
+
+    #[test]
+    fn writes_svg_and_png_with_log_x_and_points() {
+        let dir = std::env::temp_dir().join(format!("ferrocam-plot-{}", std::process::id()));
+        let out = OutDir::create(&dir).unwrap();
+        let f: Vec<(f64, f64)> = (1..=50)
+            .map(|i| (f64::from(i), 20.0 / f64::from(i)))
+            .collect();
+        Figure::new("Bode", "frequency f [Hz]")
+            .x_scale(Scale::Log)
+            .panel(
+                Panel::new("gain [dB]")
+                    .line("model", f.clone())
+                    .points("measured", f),
+            )
+            .save(&out, "bode")
+            .unwrap();
+        let png = std::fs::read(dir.join("bode.png")).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        let svg = std::fs::read_to_string(dir.join("bode.svg")).unwrap();
+        assert!(svg.contains("frequency f [Hz]") && svg.contains("measured"));
+        assert!(Figure::new("empty", "x").save(&out, "empty").is_err());
+        assert!(!dir.join("empty.svg").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
