@@ -27,6 +27,9 @@ extern crate std;
 pub mod error;
 pub mod load;
 pub mod math;
+pub mod numerics;
+pub mod profile;
+pub mod torque;
 
 pub use error::InvalidValue;
 pub mod machine;
