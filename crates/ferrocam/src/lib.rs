@@ -28,6 +28,7 @@ pub mod error;
 pub mod load;
 pub mod math;
 pub mod numerics;
+pub mod optimize;
 pub mod profile;
 pub mod torque;
 

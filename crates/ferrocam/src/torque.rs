@@ -265,6 +265,59 @@ impl TorqueProblem {
         rms
     }
 
+    /// The Gauss–Newton approximation of the Hessian of T_RMS by the free coefficients,
+    /// G_mk = ½ ∫ ∂T/∂p_m ∂T/∂p_k dx / T_RMS (the curvature of the least-squares form of
+    /// eq. 11 without the residual terms), written into `out[..d][..d]`, d = n − 5.
+    /// Positive definite; the optimizer starts BFGS from its inverse, which takes the
+    /// m⁴ growth of ∂T/∂p_m out of the conditioning.
+    pub(crate) fn gauss_newton(
+        &self,
+        profile: &Chebyshev,
+        out: &mut [[f64; MAX_DEGREE - 5]; MAX_DEGREE - 5],
+    ) {
+        let n = profile.degree();
+        let d = n - 5;
+        let p = profile.coefficients();
+        let c = self.scale;
+        for row in out.iter_mut().take(d) {
+            row[..d].fill(0.0);
+        }
+        let mut sum_sq = 0.0;
+        for (&x, &w) in self.rule.nodes().iter().zip(self.rule.weights()) {
+            let [phi, d1, d2] = clenshaw::<3>(p, x);
+            let [j, j_phi] = clenshaw::<2>(self.inertia.coefficients(), phi);
+            let [dj, ddj] = clenshaw::<2>(self.slope.coefficients(), phi);
+            let [tl, dtl] = clenshaw::<2>(self.load_torque.coefficients(), phi);
+            let torque = tl + c * (dj * d1 * d1 + 2.0 * j * d2);
+            sum_sq += w * torque * torque;
+            let a = c * (ddj * d1 * d1 + 2.0 * j_phi * d2) + dtl;
+            let b = 2.0 * c * dj * d1;
+            let cc = 2.0 * c * j;
+            // ∂T/∂p_m = a h_m + b h_m' + c h_m'' with h_m = T_m + Σ_j c_j(m) T_j.
+            let mut basis = [0.0; MAX_DEGREE + 1];
+            let mut dt = [0.0; MAX_DEGREE - 5];
+            for (k, m) in (6..=n).enumerate() {
+                basis[..6].copy_from_slice(&self.corrections[m]);
+                basis[m] = 1.0;
+                let [h, h1, h2] = clenshaw::<3>(&basis[..=m], x);
+                basis[m] = 0.0;
+                dt[k] = a * h + b * h1 + cc * h2;
+            }
+            for r in 0..d {
+                for s in 0..d {
+                    out[r][s] += 0.5 * w * dt[r] * dt[s];
+                }
+            }
+        }
+        let rms = sqrt(0.5 * sum_sq);
+        let inv = if rms > 0.0 { 1.0 / rms } else { 0.0 };
+        for row in out.iter_mut().take(d) {
+            for v in &mut row[..d] {
+                *v *= inv;
+            }
+        }
+    }
+
     /// T_RMS with the quadrature refined until converged (≤ 1e-10 relative) and the true
     /// T_max (the largest |T| of a fine grid's local maxima, each refined by Brent's method)
     /// of any law, from the series model.

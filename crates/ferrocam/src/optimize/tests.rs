@@ -1,0 +1,215 @@
+//! Optimizer tests against SPEC §4 and the optimizer's own invariants.
+
+use super::*;
+use crate::profile::MotionLaw;
+use crate::reference;
+
+fn reference_problem(direction: Direction) -> TorqueProblem {
+    TorqueProblem::for_cycle(
+        &reference::load(),
+        reference::axis().rotor_inertia,
+        &reference::cycle(),
+        direction,
+        LoadTorque::Neglect,
+    )
+    .unwrap()
+}
+
+#[test]
+fn reproduces_the_spec_cheb7_forward_optimum() {
+    let best = optimize(
+        &reference_problem(Direction::Forward),
+        Direction::Forward,
+        7,
+        &OptimizeOptions::default(),
+    )
+    .unwrap();
+    let p = best.profile.free_coefficients();
+    eprintln!(
+        "cheb7 fwd: p = {p:?}, rms {} -> {} ({:.4}), peak {} -> {} ({:.4}), {} iterations, {} evaluations",
+        best.rms_before,
+        best.rms_after,
+        best.rms_change(),
+        best.peak_before,
+        best.peak_after,
+        best.peak_change(),
+        best.iterations,
+        best.evaluations
+    );
+    assert!(best.converged && best.is_monotonic());
+    // SPEC §4 gives p6, p7 to 8 decimals; the brief's tolerance is ±1e-6.
+    assert!((p[0] - -0.00136028).abs() < 1e-6, "p6 = {}", p[0]);
+    assert!((p[1] - 0.01042414).abs() < 1e-6, "p7 = {}", p[1]);
+    // SPEC §4: 13.398 and 21.113 N·m (printed to 3 decimals), −37.1 % and −44.6 % (to
+    // 0.1 %): tolerances are half the last printed digit.
+    assert!((best.rms_after - 13.398).abs() < 5e-4, "{}", best.rms_after);
+    assert!(
+        (best.peak_after - 21.113).abs() < 5e-4,
+        "{}",
+        best.peak_after
+    );
+    assert!((best.rms_change() - -0.371).abs() < 5e-4);
+    assert!((best.peak_change() - -0.446).abs() < 5e-4);
+    assert!((best.rms_before - 21.299).abs() < 5e-4 && (best.peak_before - 38.099).abs() < 5e-4);
+}
+
+#[test]
+fn the_backward_optimum_is_the_mirrored_forward_one() {
+    let options = OptimizeOptions::default();
+    let fwd = optimize(
+        &reference_problem(Direction::Forward),
+        Direction::Forward,
+        9,
+        &options,
+    )
+    .unwrap();
+    // Backward over the same time: SPEC §1, φ_bwd(x; p) = φ_fwd(−x; (−1)^m p_m).
+    let cycle = reference::cycle();
+    let same_time = TorqueProblem::new(
+        &reference::load(),
+        reference::axis().rotor_inertia,
+        cycle.stroke,
+        cycle.t_ab,
+        LoadTorque::Neglect,
+    )
+    .unwrap();
+    let bwd = optimize(&same_time, Direction::Backward, 9, &options).unwrap();
+    let mirrored = fwd.profile.reversed();
+    for (a, b) in mirrored
+        .coefficients()
+        .iter()
+        .zip(bwd.profile.coefficients())
+    {
+        // Both optima are converged to ~1e-10 in the coefficients.
+        assert!((a - b).abs() < 1e-8, "{a} vs {b}");
+    }
+    assert!((fwd.rms_change() - bwd.rms_change()).abs() < 1e-9);
+    assert!((fwd.peak_change() - bwd.peak_change()).abs() < 1e-7);
+    // In t_BA the cheb7 p6 is unchanged and p7 negated (SPEC §1 and §2).
+    let short = optimize(
+        &reference_problem(Direction::Backward),
+        Direction::Backward,
+        7,
+        &options,
+    )
+    .unwrap();
+    assert!(short.converged && short.is_monotonic());
+    eprintln!("cheb7 bwd in t_BA: {:?}", short.profile.free_coefficients());
+}
+
+#[test]
+fn a_higher_degree_is_never_worse() {
+    let problem = reference_problem(Direction::Forward);
+    let options = OptimizeOptions::default();
+    let mut last = f64::INFINITY;
+    for degree in (5..=17).step_by(2) {
+        let best = optimize(&problem, Direction::Forward, degree, &options).unwrap();
+        eprintln!(
+            "n = {degree}: rms {} ({:.4}), peak {} , {} it, {} ev, converged {}, monotonic {}",
+            best.rms_after,
+            best.rms_change(),
+            best.peak_after,
+            best.iterations,
+            best.evaluations,
+            best.converged,
+            best.is_monotonic()
+        );
+        assert!(best.converged);
+        // The degree-n optimum is a feasible degree-(n+2) profile: only rounding may
+        // make the larger one look worse.
+        assert!(best.rms_after <= last * (1.0 + 1e-12), "n = {degree}");
+        last = best.rms_after;
+    }
+}
+
+#[test]
+fn a_warm_start_at_the_optimum_stops_at_once() {
+    let problem = reference_problem(Direction::Forward);
+    let options = OptimizeOptions::default();
+    let first = optimize(&problem, Direction::Forward, 7, &options).unwrap();
+    let again = optimize_from(&problem, &first.profile, &options).unwrap();
+    assert!(again.converged && again.iterations <= 1);
+    assert!((again.rms_after - first.rms_after).abs() < 1e-12 * first.rms_after);
+}
+
+#[test]
+fn the_whole_cycle_uses_t_ab_and_t_ba() {
+    let both = optimize_cycle(
+        &reference::load(),
+        reference::axis().rotor_inertia,
+        &reference::cycle(),
+        7,
+        LoadTorque::Neglect,
+        &OptimizeOptions::default(),
+    )
+    .unwrap();
+    // Without load torque the backward optimum is the mirrored forward optimum for its own
+    // time; the reductions are the same in both directions (SPEC §2).
+    assert!((both.forward.rms_change() - both.backward.rms_change()).abs() < 1e-3);
+    // Shorter time: more torque (T ∝ 1/t² for the same shape).
+    let ratio = both.backward.rms_before / both.forward.rms_before;
+    let t = reference::cycle();
+    assert!((ratio - (t.t_ab / t.t_ba).powi(2)).abs() < 1e-9);
+}
+
+#[test]
+fn bad_settings_are_typed_errors() {
+    let problem = reference_problem(Direction::Forward);
+    for degree in [0, 4, 32] {
+        assert!(matches!(
+            optimize(
+                &problem,
+                Direction::Forward,
+                degree,
+                &OptimizeOptions::default()
+            ),
+            Err(OptimizeError::Profile(ProfileError::Degree { .. }))
+        ));
+    }
+    for tolerance in [0.0, -1.0, f64::NAN] {
+        let options = OptimizeOptions {
+            gradient_tolerance: tolerance,
+            ..OptimizeOptions::default()
+        };
+        assert!(matches!(
+            optimize(&problem, Direction::Forward, 7, &options),
+            Err(OptimizeError::Invalid(_))
+        ));
+    }
+    // Out of iterations: a result, honestly marked.
+    let options = OptimizeOptions {
+        max_iterations: 1,
+        ..OptimizeOptions::default()
+    };
+    let early = optimize(&problem, Direction::Forward, 7, &options).unwrap();
+    assert!(!early.converged && early.iterations == 1);
+}
+/// Constant inertia and a load torque 5 sin(2πθ/Δθ) N·m over a 3 rad stroke: in a slow
+/// movement the least RMS torque swings back against the load near the end.
+struct Wavy;
+impl crate::load::Load for Wavy {
+    fn inertia(&self, _theta: f64) -> (f64, f64) {
+        (0.01, 0.0)
+    }
+    fn torque(&self, theta: f64) -> f64 {
+        5.0 * crate::math::sin(2.0 * core::f64::consts::PI * theta / 3.0)
+    }
+}
+
+#[test]
+fn a_reversing_optimum_is_reported() {
+    let options = OptimizeOptions::default();
+    let slow = TorqueProblem::new(&Wavy, 0.0, 3.0, 1.0, LoadTorque::Include).unwrap();
+    let best = optimize(&slow, Direction::Forward, 7, &options).unwrap();
+    assert!(best.converged && !best.is_monotonic());
+    let r = best.reversal.unwrap();
+    // The profile really runs backwards there (velocity against the direction).
+    assert!(r.velocity < -0.1 && best.profile.evaluate(r.x).velocity == r.velocity);
+    // Faster, the same load is passed monotonically.
+    let fast = TorqueProblem::new(&Wavy, 0.0, 3.0, 0.3, LoadTorque::Include).unwrap();
+    assert!(
+        optimize(&fast, Direction::Forward, 7, &options)
+            .unwrap()
+            .is_monotonic()
+    );
+}
