@@ -1,5 +1,5 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
-//! ([`config`]), shared arguments ([`args`]), atomic output files and CSV ([`output`]),
+//! ([`config`]), shared arguments ([`args`]), all-or-nothing output files and CSV ([`output`]),
 //! SVG/PNG plots ([`plot`]) and a progress bar ([`progress`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
 //!
@@ -13,10 +13,11 @@
 //! let machine = config.machine()?; // validated Axis, CycleTimes and Box<dyn Load>
 //! let out = output::OutDir::create(&args.out)?;
 //! let rows = [[0.0, machine.load.inertia(0.0).0]];
-//! output::write_csv(&out.file("inertia.csv"), &["theta_rad", "inertia_kgm2"], rows)?;
+//! out.write_csv("inertia.csv", &["theta_rad", "inertia_kgm2"], rows)?;
 //! plot::Figure::new("Load inertia", "motor angle θ [rad]")
 //!     .panel(plot::Panel::new("J_l [kg·m²]").line("J_l", rows.map(|r| (r[0], r[1]))))
 //!     .save(&out, "inertia")?;
+//! out.commit()?; // all files appear together, or none if anything failed
 //! # Ok(())
 //! # }
 //! ```

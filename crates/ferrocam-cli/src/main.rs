@@ -16,6 +16,8 @@ struct Cli {
 enum Command {
     /// Run the main job on the built-in reference pick-and-place mechanism.
     Demo(commands::demo::Args),
+    /// Energy-optimal Chebyshev profiles: minimum RMS motor torque, cam tables and plots.
+    Optimize(commands::optimize::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
 }
@@ -25,6 +27,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

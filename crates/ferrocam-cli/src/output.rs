@@ -1,19 +1,38 @@
-//! Output files: an output directory and atomic writes.
+//! Output files, written all-or-nothing.
 //!
-//! Every file a command writes (CSV, SVG, PNG, JSON, HTML) goes through [`write_atomic`]:
-//! it is written to a temporary file in the same directory and renamed into place only
-//! when complete, so a failed run leaves neither a half-written file nor a temporary one.
+//! A command writes its files (CSV, SVG, PNG, JSON, HTML) through an [`OutDir`]: each file
+//! is first written completely to a hidden temporary file in the output directory, and only
+//! [`OutDir::commit`] renames them into place. A run that fails before committing — in a
+//! computation, in rendering, on a full disk — leaves no file behind, neither a
+//! half-written one nor a temporary one (dropping an uncommitted `OutDir` removes them).
+//!
+//! ```
+//! # fn main() -> anyhow::Result<()> {
+//! # let dir = std::env::temp_dir().join(format!("ferrocam-doc-out-{}", std::process::id()));
+//! use ferrocam_cli::output::OutDir;
+//! let out = OutDir::create(&dir)?;
+//! out.write_csv("trace.csv", &["t_s", "theta_rad"], [[0.0, 0.0], [0.001, 0.02]])?;
+//! assert!(!dir.join("trace.csv").exists()); // staged, not yet visible
+//! out.commit()?;
+//! assert!(dir.join("trace.csv").exists());
+//! # std::fs::remove_dir_all(&dir)?;
+//! # Ok(())
+//! # }
+//! ```
 
+use std::cell::RefCell;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-/// The directory a command writes into (`--out DIR`), created on demand.
-#[derive(Debug, Clone)]
+/// The directory a command writes into (`--out DIR`), with the files staged so far.
+#[derive(Debug)]
 pub struct OutDir {
     dir: PathBuf,
+    /// (temporary, final) paths of the files written but not yet committed.
+    staged: RefCell<Vec<(PathBuf, PathBuf)>>,
 }
 
 impl OutDir {
@@ -26,81 +45,130 @@ impl OutDir {
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;
         Ok(Self {
             dir: dir.to_path_buf(),
+            staged: RefCell::new(Vec::new()),
         })
     }
 
-    /// The path of the file `name` in this directory.
+    /// The directory.
+    #[must_use]
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The final path of the file `name` in this directory.
     #[must_use]
     pub fn file(&self, name: &str) -> PathBuf {
         self.dir.join(name)
     }
-}
 
-/// Creates `path` atomically: `produce` is handed a temporary path in the same directory
-/// (with the same extension, so encoders that choose the format by extension work) and
-/// must write the whole file there; on success the temporary file is renamed to `path`, on
-/// failure it is removed and `path` is left as it was.
-///
-/// # Errors
-/// The error of `produce`, or of the rename, naming `path`.
-pub fn write_atomic_via(path: &Path, produce: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let temp = temp_path(path);
-    let result = produce(&temp).and_then(|()| {
-        std::fs::rename(&temp, path)
-            .with_context(|| format!("cannot move {} into place", temp.display()))
-    });
-    if result.is_err() {
-        // Best effort: the temporary may not exist if `produce` failed before creating it.
-        let _ = std::fs::remove_file(&temp);
-    }
-    result.with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Creates `path` atomically with the bytes `write` produces into a buffered writer.
-///
-/// # Errors
-/// The error of `write` or of the file system, naming `path`.
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
-) -> Result<()> {
-    write_atomic_via(path, |temp| {
-        let mut out = BufWriter::new(File::create(temp)?);
-        write(&mut out)?;
-        let file = out
-            .into_inner()
-            .map_err(std::io::IntoInnerError::into_error)?;
-        file.sync_all()?;
-        Ok(())
-    })
-}
-
-/// Writes a CSV file atomically: a header line, then one line per row of numbers
-/// (shortest representation that reads back to the same `f64`).
-///
-/// # Errors
-/// If a row's length differs from the header's, or the file cannot be written.
-pub fn write_csv<R: AsRef<[f64]>>(
-    path: &Path,
-    header: &[&str],
-    rows: impl IntoIterator<Item = R>,
-) -> Result<()> {
-    write_atomic(path, |out| {
-        writeln!(out, "{}", header.join(","))?;
-        for (i, row) in rows.into_iter().enumerate() {
-            let row = row.as_ref();
-            anyhow::ensure!(
-                row.len() == header.len(),
-                "row {} has {} values for {} columns",
-                i + 1,
-                row.len(),
-                header.len()
-            );
-            let line: Vec<String> = row.iter().map(f64::to_string).collect();
-            writeln!(out, "{}", line.join(","))?;
+    /// Stages the file `name`: `produce` is handed a temporary path in the directory (with
+    /// the same extension, for encoders that choose the format by it) and must write the
+    /// whole file there. On failure the temporary file is removed.
+    ///
+    /// # Errors
+    /// The error of `produce`, naming the file.
+    pub fn write_via(&self, name: &str, produce: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+        let path = self.file(name);
+        let temp = temp_path(&path);
+        match produce(&temp) {
+            Ok(()) => {
+                self.staged.borrow_mut().push((temp, path));
+                Ok(())
+            }
+            Err(err) => {
+                // Best effort: `produce` may have failed before creating the file.
+                let _ = std::fs::remove_file(&temp);
+                Err(err.context(format!("cannot write {}", path.display())))
+            }
         }
-        Ok(())
-    })
+    }
+
+    /// Stages the file `name` with the bytes `write` produces into a buffered writer.
+    ///
+    /// # Errors
+    /// The error of `write` or of the file system, naming the file.
+    pub fn write_with(
+        &self,
+        name: &str,
+        write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
+    ) -> Result<()> {
+        self.write_via(name, |temp| {
+            let mut out = BufWriter::new(File::create(temp)?);
+            write(&mut out)?;
+            let file = out
+                .into_inner()
+                .map_err(std::io::IntoInnerError::into_error)?;
+            file.sync_all()?;
+            Ok(())
+        })
+    }
+
+    /// Stages a CSV file: a header line, then one line per row of numbers, each in the
+    /// shortest form that reads back to the same `f64` (`0.25`, `1.8e-14`).
+    ///
+    /// # Errors
+    /// If a row's length differs from the header's, or the file cannot be written.
+    pub fn write_csv<R: AsRef<[f64]>>(
+        &self,
+        name: &str,
+        header: &[&str],
+        rows: impl IntoIterator<Item = R>,
+    ) -> Result<()> {
+        self.write_with(name, |out| {
+            writeln!(out, "{}", header.join(","))?;
+            for (i, row) in rows.into_iter().enumerate() {
+                let row = row.as_ref();
+                anyhow::ensure!(
+                    row.len() == header.len(),
+                    "row {} has {} values for {} columns",
+                    i + 1,
+                    row.len(),
+                    header.len()
+                );
+                // Debug, unlike Display, switches to an exponent for tiny and huge values.
+                let line: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+                writeln!(out, "{}", line.join(","))?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Moves every staged file into place and returns their paths. Targets are checked
+    /// first, so that a directory in the way fails the commit before any file moves.
+    ///
+    /// # Errors
+    /// If a target is a directory or a rename fails; the message names the file.
+    pub fn commit(self) -> Result<Vec<PathBuf>> {
+        let staged = self.staged.take();
+        let result = (|| {
+            for (_, path) in &staged {
+                anyhow::ensure!(
+                    !path.is_dir(),
+                    "cannot write {}: a directory of that name is in the way",
+                    path.display()
+                );
+            }
+            for (temp, path) in &staged {
+                std::fs::rename(temp, path)
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+            }
+            Ok(staged.iter().map(|(_, path)| path.clone()).collect())
+        })();
+        if result.is_err() {
+            // Put them back, so that `drop` removes the temporaries left.
+            *self.staged.borrow_mut() = staged;
+        }
+        result
+    }
+}
+
+impl Drop for OutDir {
+    fn drop(&mut self) {
+        for (temp, _) in self.staged.get_mut().drain(..) {
+            // Best effort; a file already moved into place is no longer at `temp`.
+            let _ = std::fs::remove_file(temp);
+        }
+    }
 }
 
 /// `dir/.name.tmp-PID.ext`: hidden, unique per process, same extension as `path`.
@@ -122,51 +190,78 @@ mod tests {
         let dir =
             std::env::temp_dir().join(format!("ferrocam-output-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
         dir
     }
 
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
     #[test]
-    fn a_failed_write_leaves_nothing_behind() {
-        let dir = scratch("fail");
-        let path = dir.join("t.csv");
-        let err = write_csv(
-            &path,
-            &["a", "b"],
-            [[1.0, 2.0].as_slice(), [3.0].as_slice()],
-        )
-        .unwrap_err();
-        assert!(format!("{err:#}").contains("row 2 has 1 values"));
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    fn nothing_appears_without_commit() {
+        let dir = scratch("drop");
+        {
+            let out = OutDir::create(&dir).unwrap();
+            out.write_csv("a.csv", &["x"], [[1.0]]).unwrap();
+            assert_eq!(names(&dir).len(), 1); // the temporary
+        }
+        assert!(names(&dir).is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
-    fn a_failed_write_keeps_the_old_file() {
-        let dir = scratch("keep");
-        let path = dir.join("t.csv");
-        write_csv(&path, &["a"], [[0.5]]).unwrap();
-        assert!(write_atomic(&path, |_| anyhow::bail!("boom")).is_err());
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), "a\n0.5\n");
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    fn a_failed_file_leaves_nothing_and_commit_moves_the_rest() {
+        let dir = scratch("fail");
+        let out = OutDir::create(&dir).unwrap();
+        out.write_csv("good.csv", &["a"], [[0.5]]).unwrap();
+        let err = out
+            .write_csv(
+                "bad.csv",
+                &["a", "b"],
+                [[1.0, 2.0].as_slice(), [3.0].as_slice()],
+            )
+            .unwrap_err();
+        assert!(
+            format!("{err:#}").contains("bad.csv: row 2 has 1 values"),
+            "{err:#}"
+        );
+        assert_eq!(out.commit().unwrap(), [dir.join("good.csv")]);
+        assert_eq!(names(&dir), ["good.csv"]);
+        assert_eq!(
+            std::fs::read_to_string(dir.join("good.csv")).unwrap(),
+            "a\n0.5\n"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_directory_in_the_way_fails_the_commit_before_any_move() {
+        let dir = scratch("blocked");
+        let out = OutDir::create(&dir).unwrap();
+        std::fs::create_dir(dir.join("b.csv")).unwrap();
+        out.write_csv("a.csv", &["x"], [[1.0]]).unwrap();
+        out.write_csv("b.csv", &["x"], [[2.0]]).unwrap();
+        let err = out.commit().unwrap_err();
+        assert!(err.to_string().contains("b.csv"), "{err}");
+        assert_eq!(names(&dir), ["b.csv"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn csv_numbers_read_back_exactly() {
         let dir = scratch("exact");
-        let path = dir.join("t.csv");
+        let out = OutDir::create(&dir).unwrap();
         let x = 0.1 + 0.2;
-        write_csv(&path, &["x", "y"], [[x, -1e-300]]).unwrap();
-        let text = std::fs::read_to_string(&path).unwrap();
-        let values: Vec<f64> = text
-            .lines()
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .map(|v| v.parse().unwrap())
-            .collect();
-        assert_eq!(values, [x, -1e-300]);
+        out.write_csv("t.csv", &["x", "y", "z"], [[x, -1e-300, 2.0]])
+            .unwrap();
+        out.commit().unwrap();
+        let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+        assert_eq!(text.lines().nth(1), Some("0.30000000000000004,-1e-300,2.0"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -2,23 +2,25 @@
 //!
 //! A [`Figure`] is a stack of [`Panel`]s sharing one x axis (time, angle or frequency;
 //! linear or logarithmic); each panel has a y label with its unit and any number of named
-//! [`Series`], drawn as lines or points, with a legend. [`Figure::save`] writes
-//! `<stem>.svg` and `<stem>.png` atomically. Text is set in DejaVu Sans embedded in the
+//! [`Series`], drawn as lines or points, with a legend placed in the emptiest corner.
+//! [`Figure::save`] stages `<stem>.svg` and `<stem>.png` in an [`OutDir`]. Text is set in DejaVu Sans embedded in the
 //! binary, so PNG rendering needs no system fonts.
 //!
 //! ```no_run
 //! # fn main() -> anyhow::Result<()> {
 //! use ferrocam_cli::plot::{Figure, Panel};
 //! let t: Vec<f64> = (0..100).map(|i| f64::from(i) * 1e-3).collect();
+//! let out = ferrocam_cli::output::OutDir::create("out".as_ref())?;
 //! Figure::new("Torque", "time t [s]")
 //!     .panel(Panel::new("torque T [N·m]").line("cheb5", t.iter().map(|&t| (t, 10.0 * t))))
-//!     .save(&ferrocam_cli::output::OutDir::create("out".as_ref())?, "torque")?;
+//!     .save(&out, "torque")?;
+//! out.commit()?;
 //! # Ok(())
 //! # }
 //! ```
 
+use std::io::Write as _;
 use std::ops::Range;
-use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{Result, anyhow};
@@ -26,7 +28,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-use crate::output::{OutDir, write_atomic, write_atomic_via};
+use crate::output::OutDir;
 
 /// DejaVu Sans (Debian `fonts-dejavu-core`), registered as plotters' `sans-serif`.
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
@@ -166,38 +168,19 @@ impl Figure {
         self
     }
 
-    /// Writes `<stem>.svg` and `<stem>.png` into `out`, each atomically.
+    /// Stages `<stem>.svg` and `<stem>.png` in `out` (they appear on [`OutDir::commit`]).
     ///
     /// # Errors
     /// If the figure has no panel or no finite point, or a file cannot be written.
     pub fn save(&self, out: &OutDir, stem: &str) -> Result<()> {
-        self.save_svg(&out.file(&format!("{stem}.svg")))?;
-        self.save_png(&out.file(&format!("{stem}.png")))
-    }
-
-    /// Writes the figure as SVG to `path`, atomically.
-    ///
-    /// # Errors
-    /// As [`Figure::save`].
-    pub fn save_svg(&self, path: &Path) -> Result<()> {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
             self.draw(&root)?;
             root.present().map_err(plot_error)?;
         }
-        write_atomic(path, |out| {
-            Ok(std::io::Write::write_all(out, svg.as_bytes())?)
-        })
-    }
-
-    /// Writes the figure as PNG to `path`, atomically.
-    ///
-    /// # Errors
-    /// As [`Figure::save`].
-    pub fn save_png(&self, path: &Path) -> Result<()> {
-        register_font();
-        write_atomic_via(path, |temp| {
+        out.write_with(&format!("{stem}.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
+        out.write_via(&format!("{stem}.png"), |temp| {
             let root = BitMapBackend::new(temp, self.size()).into_drawing_area();
             self.draw(&root)?;
             root.present().map_err(plot_error)
@@ -240,10 +223,13 @@ impl Figure {
                 0.06,
             )
             .unwrap_or(-1.0..1.0);
-            let bottom = i + 1 == self.panels.len();
+            let layout = PanelLayout {
+                bottom: i + 1 == self.panels.len(),
+                legend: self.emptiest_corner(panel, &keep, &x_range, &y_range),
+            };
             match self.x_scale {
                 Scale::Linear => {
-                    draw_panel(area, x_range.clone(), y_range, panel, self, bottom, keep)
+                    draw_panel(area, x_range.clone(), y_range, panel, self, &layout, keep)
                 }
                 Scale::Log => draw_panel(
                     area,
@@ -251,13 +237,58 @@ impl Figure {
                     y_range,
                     panel,
                     self,
-                    bottom,
+                    &layout,
                     keep,
                 ),
             }?;
         }
         Ok(())
     }
+
+    /// The legend corner that covers the fewest points of `panel`: each corner's box is
+    /// the outer 35 % of the plot's width and 30 % of its height.
+    fn emptiest_corner(
+        &self,
+        panel: &Panel,
+        keep: &impl Fn(&(f64, f64)) -> bool,
+        x: &Range<f64>,
+        y: &Range<f64>,
+    ) -> SeriesLabelPosition {
+        let to_axis = |v: f64| match self.x_scale {
+            Scale::Linear => v,
+            Scale::Log => v.log10(),
+        };
+        let fx = |v: f64| (to_axis(v) - to_axis(x.start)) / (to_axis(x.end) - to_axis(x.start));
+        let fy = |v: f64| (v - y.start) / (y.end - y.start);
+        // Upper right, upper left, lower right, lower left.
+        let mut counts = [0_usize; 4];
+        for &(px, py) in panel
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|p| keep(p))
+        {
+            let (right, left) = (fx(px) >= 0.65, fx(px) <= 0.35);
+            let (upper, lower) = (fy(py) >= 0.70, fy(py) <= 0.30);
+            counts[0] += usize::from(upper && right);
+            counts[1] += usize::from(upper && left);
+            counts[2] += usize::from(lower && right);
+            counts[3] += usize::from(lower && left);
+        }
+        match (0..4).min_by_key(|&i| counts[i]) {
+            Some(1) => SeriesLabelPosition::UpperLeft,
+            Some(2) => SeriesLabelPosition::LowerRight,
+            Some(3) => SeriesLabelPosition::LowerLeft,
+            _ => SeriesLabelPosition::UpperRight,
+        }
+    }
+}
+
+/// Where a panel sits in its figure and where its legend goes.
+struct PanelLayout {
+    /// The bottom panel carries the x axis label.
+    bottom: bool,
+    legend: SeriesLabelPosition,
 }
 
 fn draw_panel<DB, X>(
@@ -266,7 +297,7 @@ fn draw_panel<DB, X>(
     y_range: Range<f64>,
     panel: &Panel,
     figure: &Figure,
-    bottom: bool,
+    layout: &PanelLayout,
     keep: impl Fn(&(f64, f64)) -> bool,
 ) -> Result<()>
 where
@@ -279,7 +310,7 @@ where
         .margin_right(25)
         .margin_top(8)
         .margin_bottom(4)
-        .x_label_area_size(if bottom { 50 } else { 28 })
+        .x_label_area_size(if layout.bottom { 50 } else { 28 })
         .y_label_area_size(90)
         .build_cartesian_2d(x_range, y_range)
         .map_err(plot_error)?;
@@ -289,13 +320,15 @@ where
         .axis_desc_style((FAMILY, 17))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(205, 205, 205));
-    if bottom {
+    if layout.bottom {
         mesh.x_desc(figure.x_label.as_str());
     }
+    mesh.y_label_formatter(&tick_label);
     if figure.x_scale == Scale::Log {
         // plotters puts a tick at every 1..9 × 10^k; fewer labels keep them apart.
-        mesh.x_labels(8).x_label_formatter(&trimmed);
+        mesh.x_labels(8);
     }
+    mesh.x_label_formatter(&tick_label);
     mesh.draw().map_err(plot_error)?;
     for (k, series) in panel.series.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
@@ -317,7 +350,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(layout.legend.clone())
         .label_font((FAMILY, 15))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
@@ -326,14 +359,20 @@ where
     Ok(())
 }
 
-/// A tick value without trailing zeros: `20`, `0.5`, `1e-5` stays readable.
-fn trimmed(value: &f64) -> String {
-    let text = format!("{value:.6}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "0" || text == "-0" {
-        format!("{value:e}")
+/// A tick value as short as it reads: `20`, `0.5`, `-4000`, `1.5e-6`.
+fn tick_label(value: &f64) -> String {
+    let v = *value;
+    let magnitude = v.abs();
+    if magnitude == 0.0 {
+        return "0".to_owned();
+    }
+    let trim = |text: &str| text.trim_end_matches('0').trim_end_matches('.').to_owned();
+    if (1e-3..1e6).contains(&magnitude) {
+        trim(&format!("{v:.6}"))
     } else {
-        text.to_owned()
+        let text = format!("{v:.3e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        format!("{}e{exponent}", trim(mantissa))
     }
 }
 
@@ -399,11 +438,12 @@ mod tests {
             )
             .save(&out, "bode")
             .unwrap();
+        assert!(Figure::new("empty", "x").save(&out, "empty").is_err());
+        out.commit().unwrap();
         let png = std::fs::read(dir.join("bode.png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
         let svg = std::fs::read_to_string(dir.join("bode.svg")).unwrap();
         assert!(svg.contains("frequency f [Hz]") && svg.contains("measured"));
-        assert!(Figure::new("empty", "x").save(&out, "empty").is_err());
         assert!(!dir.join("empty.svg").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }

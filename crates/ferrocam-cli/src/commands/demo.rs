@@ -1,18 +1,19 @@
-//! `ferrocam demo`: the main job on the built-in reference mechanism.
+//! `ferrocam demo`: the main job on the built-in reference mechanism. For now, the
+//! off-line optimization of both movements (the same code path as `ferrocam optimize`).
 
-use ferrocam::load::Load;
+use ferrocam_cli::config::Config;
+
+use super::optimize;
 
 /// `ferrocam demo` takes no arguments.
 #[derive(clap::Args)]
 pub struct Args {}
 
-/// Prints the reference mechanism's inertia along the stroke.
+/// Optimizes the reference mechanism's cheb7 profiles and prints the table.
 pub fn run(_args: &Args) -> anyhow::Result<()> {
-    let load = ferrocam::reference::load();
-    println!("theta_deg  J_l [kg·m²]");
-    for i in 0..=10 {
-        let theta = load.stroke() * f64::from(i) / 10.0;
-        println!("{:9.2}  {:.6}", theta.to_degrees(), load.inertia(theta).0);
-    }
+    let job = optimize::Job::new(&Config::reference(), None, None)?;
+    let results = optimize::solve(&job)?;
+    print!("{}", optimize::table(&job, &results));
+    println!("Write cam tables and plots with: ferrocam optimize --out DIR");
     Ok(())
 }

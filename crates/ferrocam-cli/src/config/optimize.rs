@@ -1,11 +1,12 @@
 //! `[optimize]`: the energy-optimal profile search (paper §2.3).
 
+use ferrocam::profile::Direction;
 use serde::Deserialize;
 
 /// Which movements to optimize.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
-pub enum Direction {
+pub enum Directions {
     /// A → B only.
     Forward,
     /// B → A only.
@@ -21,14 +22,30 @@ pub struct OptimizeSection {
     /// Degree n of the Chebyshev profile, ≥ 5 (5 = cheb5, nothing free). Default 7.
     pub degree: usize,
     /// `"forward"`, `"backward"` or `"both"`. Default `"both"`.
-    pub direction: Direction,
+    pub direction: Directions,
+    /// Whether the objective includes the load torque T_l(θ) of eq. (9). Default `true`;
+    /// `false` is the paper's eq. (10), which neglects it (no difference without T_l).
+    pub include_load_torque: bool,
+}
+
+impl Directions {
+    /// The library directions selected, forward first.
+    #[must_use]
+    pub fn selected(self) -> &'static [Direction] {
+        match self {
+            Self::Forward => &[Direction::Forward],
+            Self::Backward => &[Direction::Backward],
+            Self::Both => &[Direction::Forward, Direction::Backward],
+        }
+    }
 }
 
 impl Default for OptimizeSection {
     fn default() -> Self {
         Self {
             degree: 7,
-            direction: Direction::Both,
+            direction: Directions::Both,
+            include_load_torque: true,
         }
     }
 }
