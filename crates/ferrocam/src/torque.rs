@@ -22,7 +22,9 @@ use crate::error::{InvalidValue, check_positive};
 use crate::load::{Load, LoadError, check_motion};
 use crate::machine::CycleTimes;
 use crate::math::sqrt;
-use crate::numerics::{ChebyshevFit, GaussLegendre, MAX_GAUSS_POINTS, clenshaw, maximize};
+use crate::numerics::{
+    ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, maximize,
+};
 use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Movement, ProfileError};
 
 /// Whether the load torque T_l(θ) enters the torque.
@@ -74,11 +76,12 @@ const FIT_TOLERANCE: f64 = 1e-13;
 const QUADRATURE_TOLERANCE: f64 = 1e-10;
 /// Gauss–Legendre point counts tried in turn for one interval.
 const LADDER: [usize; 7] = [16, 24, 32, 48, 64, 96, 128];
-/// Beyond the ladder, each interval is split into up to this many pieces of 128 points.
-const MAX_PIECES: usize = 16;
-/// Abscissa tolerance of the peak refinement (scaled time): the peak value is then exact to
-/// ~|T''|·1e-22, i.e. to rounding.
-const PEAK_X_TOLERANCE: f64 = 1e-11;
+/// Beyond the ladder, each interval is split into up to this many pieces of 128 points (a
+/// spline-table load needs them: its knots leave the torque only C¹ in time).
+const MAX_PIECES: usize = 64;
+/// Abscissa tolerance of the peak refinement (scaled time): the peak value is then off by
+/// ~½|T''|·(1e-9)² ≈ 1e-16 of it, i.e. exact to rounding.
+const PEAK_X_TOLERANCE: f64 = 1e-9;
 
 /// The torque objective of one movement (stroke, time, load) for Chebyshev profiles.
 ///
@@ -108,9 +111,14 @@ pub struct TorqueProblem {
     load_torque: ChebyshevFit,
     /// p_0..p_5 per unit of each free coefficient p_m (index m).
     corrections: [[f64; 6]; MAX_DEGREE + 1],
+    /// The working rule of [`TorqueProblem::rms_and_gradient`].
     rule: GaussLegendre,
+    /// The next larger rule of the ladder, to confirm the working rule's figures.
+    check_rule: GaussLegendre,
 }
 
+// The lane loops index several parallel fixed-size arrays at once; indices read best.
+#[allow(clippy::needless_range_loop)]
 impl TorqueProblem {
     /// The objective for a movement over `stroke` Δθ [rad] (θ from A) in `duration` T_m
     /// [s] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
@@ -158,7 +166,7 @@ impl TorqueProblem {
         for (m, c) in corrections.iter_mut().enumerate().skip(6) {
             *c = crate::profile::constraint_correction(m);
         }
-        let mut problem = Self {
+        let problem = Self {
             stroke,
             duration,
             scale: stroke / (duration * duration),
@@ -167,11 +175,15 @@ impl TorqueProblem {
             load_torque,
             corrections,
             rule: GaussLegendre::new(LADDER[0])?,
+            check_rule: GaussLegendre::new(LADDER[1])?,
         };
         let cheb5 = Chebyshev::cheb5(Direction::Forward);
-        let points = converged_mean_square(|x| problem.torque_at(&cheb5, x), &[])?.1;
-        problem.rule = GaussLegendre::new(points.min(MAX_GAUSS_POINTS))?;
-        Ok(problem)
+        let curve = SeriesCurve {
+            problem: &problem,
+            law: &cheb5,
+        };
+        let points = converged_mean_square(&curve, &[], LADDER[0])?.1;
+        problem.with_quadrature_points(points.min(MAX_GAUSS_POINTS))
     }
 
     /// The objective for the forward (t_AB, eq. 11) or backward (t_BA, eq. 38) movement of
@@ -204,6 +216,75 @@ impl TorqueProblem {
         tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration)
     }
 
+    /// [`TorqueProblem::torque_at`] at [`LANES`] points at once.
+    fn torque_lanes(&self, law: &impl MotionLaw, x: &[f64; LANES]) -> [f64; LANES] {
+        let (mut phi, mut d1, mut d2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for (l, k) in law.evaluate_lanes(x).iter().enumerate() {
+            (phi[l], d1[l], d2[l]) = (k.position, k.velocity, k.acceleration);
+        }
+        let [j] = clenshaw_lanes::<1>(self.inertia.coefficients(), &phi);
+        let [dj] = clenshaw_lanes::<1>(self.slope.coefficients(), &phi);
+        let [tl] = clenshaw_lanes::<1>(self.load_torque.coefficients(), &phi);
+        let mut out = [0.0; LANES];
+        for l in 0..LANES {
+            out[l] = tl[l] + self.scale * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
+        }
+        out
+    }
+
+    /// T and the factors of ∂T/∂p_m = a h_m + b h_m' + c h_m'' at [`LANES`] nodes of the
+    /// working rule from `first` (padding lanes get weight 0), with T_i, T_i', T_i'' there
+    /// left in `basis` for i ≤ n.
+    fn node_terms(&self, profile: &Chebyshev, first: usize, basis: &mut Basis) -> NodeTerms {
+        let n = profile.degree();
+        let p = profile.coefficients();
+        let c = self.scale;
+        let (nodes, weights) = (self.rule.nodes(), self.rule.weights());
+        let mut terms = NodeTerms::default();
+        for l in 0..LANES {
+            if let (Some(&x), Some(&w)) = (nodes.get(first + l), weights.get(first + l)) {
+                terms.x[l] = x;
+                terms.weight[l] = w;
+            }
+        }
+        let x = terms.x;
+        let Basis { t, t1, t2 } = basis;
+        t[0] = [1.0; LANES];
+        t1[0] = [0.0; LANES];
+        t2[0] = [0.0; LANES];
+        t[1] = x;
+        t1[1] = [1.0; LANES];
+        t2[1] = [0.0; LANES];
+        for i in 1..n {
+            for l in 0..LANES {
+                t[i + 1][l] = 2.0 * x[l] * t[i][l] - t[i - 1][l];
+                t1[i + 1][l] = 2.0 * t[i][l] + 2.0 * x[l] * t1[i][l] - t1[i - 1][l];
+                t2[i + 1][l] = 4.0 * t1[i][l] + 2.0 * x[l] * t2[i][l] - t2[i - 1][l];
+            }
+        }
+        let (mut phi, mut d1, mut d2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for i in 0..=n {
+            for l in 0..LANES {
+                phi[l] += p[i] * t[i][l];
+                d1[l] += p[i] * t1[i][l];
+                d2[l] += p[i] * t2[i][l];
+            }
+        }
+        // ∂T/∂φ needs the derivative of the series of J itself (the dJ/dφ series equals
+        // it only on the stroke): then the gradient is exact for the computed objective
+        // even where a trial profile leaves the stroke.
+        let [j, j_phi] = clenshaw_lanes::<2>(self.inertia.coefficients(), &phi);
+        let [dj, ddj] = clenshaw_lanes::<2>(self.slope.coefficients(), &phi);
+        let [tl, dtl] = clenshaw_lanes::<2>(self.load_torque.coefficients(), &phi);
+        for l in 0..LANES {
+            terms.torque[l] = tl[l] + c * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
+            terms.a[l] = c * (ddj[l] * d1[l] * d1[l] + 2.0 * j_phi[l] * d2[l]) + dtl[l];
+            terms.b[l] = 2.0 * c * dj[l] * d1[l];
+            terms.c[l] = 2.0 * c * j[l];
+        }
+        terms
+    }
+
     /// T_RMS [N·m] of `profile` with the working Gauss–Legendre rule, and its gradient
     /// ∂T_RMS/∂p_m for the free coefficients p_6..p_n written into `gradient` (as many as
     /// both have; extra entries are left alone).
@@ -214,52 +295,36 @@ impl TorqueProblem {
     /// per Chebyshev index first, so the cost is one pass over the nodes whatever n is.
     pub fn rms_and_gradient(&self, profile: &Chebyshev, gradient: &mut [f64]) -> f64 {
         let n = profile.degree();
-        let p = profile.coefficients();
-        let c = self.scale;
-        // u_i = Σ_k w_k T_k (A_k T_i + B_k T_i' + C_k T_i''), with ∂T/∂p_m = A h + B h' + C h''.
+        // u_i = Σ_k w_k T_k (a_k T_i + b_k T_i' + c_k T_i'').
         let mut u = [0.0; MAX_DEGREE + 1];
         let mut sum_sq = 0.0;
-        for (&x, &w) in self.rule.nodes().iter().zip(self.rule.weights()) {
-            let (mut t, mut t1, mut t2) = (
-                [0.0; MAX_DEGREE + 1],
-                [0.0; MAX_DEGREE + 1],
-                [0.0; MAX_DEGREE + 1],
-            );
-            t[0] = 1.0;
-            t[1] = x;
-            t1[1] = 1.0;
-            for i in 1..n {
-                t[i + 1] = 2.0 * x * t[i] - t[i - 1];
-                t1[i + 1] = 2.0 * t[i] + 2.0 * x * t1[i] - t1[i - 1];
-                t2[i + 1] = 4.0 * t1[i] + 2.0 * x * t2[i] - t2[i - 1];
+        let mut basis = Basis::default();
+        for first in (0..self.rule.len()).step_by(LANES) {
+            let terms = self.node_terms(profile, first, &mut basis);
+            let mut wt = [0.0; LANES];
+            for l in 0..LANES {
+                sum_sq += terms.weight[l] * terms.torque[l] * terms.torque[l];
+                wt[l] = terms.weight[l] * terms.torque[l];
             }
-            let (mut phi, mut d1, mut d2) = (0.0, 0.0, 0.0);
-            for i in 0..=n {
-                phi += p[i] * t[i];
-                d1 += p[i] * t1[i];
-                d2 += p[i] * t2[i];
-            }
-            // ∂T/∂φ needs the derivative of the series of J itself (the dJ/dφ series equals
-            // it only on the stroke): then the gradient is exact for the computed objective
-            // even where a trial profile leaves the stroke.
-            let [j, j_phi] = clenshaw::<2>(self.inertia.coefficients(), phi);
-            let [dj, ddj] = clenshaw::<2>(self.slope.coefficients(), phi);
-            let [tl, dtl] = clenshaw::<2>(self.load_torque.coefficients(), phi);
-            let torque = tl + c * (dj * d1 * d1 + 2.0 * j * d2);
-            sum_sq += w * torque * torque;
-            let wt = w * torque;
-            let a = wt * (c * (ddj * d1 * d1 + 2.0 * j_phi * d2) + dtl);
-            let b = wt * 2.0 * c * dj * d1;
-            let cc = wt * 2.0 * c * j;
-            for i in 0..=n {
-                u[i] += a * t[i] + b * t1[i] + cc * t2[i];
+            for (i, ui) in u.iter_mut().enumerate().take(n + 1) {
+                let mut acc = 0.0;
+                for l in 0..LANES {
+                    acc += wt[l]
+                        * (terms.a[l] * basis.t[i][l]
+                            + terms.b[l] * basis.t1[i][l]
+                            + terms.c[l] * basis.t2[i][l]);
+                }
+                *ui += acc;
             }
         }
         let rms = sqrt(0.5 * sum_sq);
         let inv = if rms > 0.0 { 0.5 / rms } else { 0.0 };
         for (g, m) in gradient.iter_mut().zip(6..=n) {
-            let corr = &self.corrections[m];
-            let low: f64 = corr.iter().zip(&u[..6]).map(|(c, u)| c * u).sum();
+            let low: f64 = self.corrections[m]
+                .iter()
+                .zip(&u[..6])
+                .map(|(c, u)| c * u)
+                .sum();
             *g = (u[m] + low) * inv;
         }
         rms
@@ -277,35 +342,33 @@ impl TorqueProblem {
     ) {
         let n = profile.degree();
         let d = n - 5;
-        let p = profile.coefficients();
-        let c = self.scale;
         for row in out.iter_mut().take(d) {
             row[..d].fill(0.0);
         }
         let mut sum_sq = 0.0;
-        for (&x, &w) in self.rule.nodes().iter().zip(self.rule.weights()) {
-            let [phi, d1, d2] = clenshaw::<3>(p, x);
-            let [j, j_phi] = clenshaw::<2>(self.inertia.coefficients(), phi);
-            let [dj, ddj] = clenshaw::<2>(self.slope.coefficients(), phi);
-            let [tl, dtl] = clenshaw::<2>(self.load_torque.coefficients(), phi);
-            let torque = tl + c * (dj * d1 * d1 + 2.0 * j * d2);
-            sum_sq += w * torque * torque;
-            let a = c * (ddj * d1 * d1 + 2.0 * j_phi * d2) + dtl;
-            let b = 2.0 * c * dj * d1;
-            let cc = 2.0 * c * j;
-            // ∂T/∂p_m = a h_m + b h_m' + c h_m'' with h_m = T_m + Σ_j c_j(m) T_j.
-            let mut basis = [0.0; MAX_DEGREE + 1];
-            let mut dt = [0.0; MAX_DEGREE - 5];
+        let mut basis = Basis::default();
+        for first in (0..self.rule.len()).step_by(LANES) {
+            let terms = self.node_terms(profile, first, &mut basis);
+            let mut dt = [[0.0; LANES]; MAX_DEGREE - 5];
             for (k, m) in (6..=n).enumerate() {
-                basis[..6].copy_from_slice(&self.corrections[m]);
-                basis[m] = 1.0;
-                let [h, h1, h2] = clenshaw::<3>(&basis[..=m], x);
-                basis[m] = 0.0;
-                dt[k] = a * h + b * h1 + cc * h2;
+                let corr = &self.corrections[m];
+                for l in 0..LANES {
+                    let (mut h, mut h1, mut h2) = (basis.t[m][l], basis.t1[m][l], basis.t2[m][l]);
+                    for (j, cj) in corr.iter().enumerate() {
+                        h += cj * basis.t[j][l];
+                        h1 += cj * basis.t1[j][l];
+                        h2 += cj * basis.t2[j][l];
+                    }
+                    dt[k][l] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
+                }
             }
-            for r in 0..d {
-                for s in 0..d {
-                    out[r][s] += 0.5 * w * dt[r] * dt[s];
+            for l in 0..LANES {
+                let w = terms.weight[l];
+                sum_sq += w * terms.torque[l] * terms.torque[l];
+                for r in 0..d {
+                    for s in 0..d {
+                        out[r][s] += 0.5 * w * dt[r][l] * dt[s][l];
+                    }
                 }
             }
         }
@@ -325,9 +388,22 @@ impl TorqueProblem {
     /// # Errors
     /// [`TorqueError::NotConverged`] if the quadrature does not settle.
     pub fn figures(&self, law: &impl MotionLaw) -> Result<TorqueFigures, TorqueError> {
-        let torque = |x: f64| self.torque_at(law, x);
-        let (mean_square, _) = converged_mean_square(torque, law.breakpoints())?;
-        let (peak, x) = true_peak(torque, law.breakpoints());
+        let curve = SeriesCurve { problem: self, law };
+        // Usually the working rule and the next larger one agree at once; otherwise (or
+        // with segment joins) climb the ladder.
+        let quick = |rule: &GaussLegendre| 0.5 * integrate_square(&curve, rule, -1.0, 1.0);
+        let mut mean_square = f64::NAN;
+        if law.breakpoints().is_empty() && self.check_rule.len() > self.rule.len() {
+            let (coarse, fine) = (quick(&self.rule), quick(&self.check_rule));
+            if (fine - coarse).abs() <= QUADRATURE_TOLERANCE * fine.abs() {
+                mean_square = fine;
+            }
+        }
+        if mean_square.is_nan() {
+            mean_square =
+                converged_mean_square(&curve, law.breakpoints(), self.check_rule.len())?.0;
+        }
+        let (peak, x) = true_peak(&curve, law.breakpoints());
         Ok(TorqueFigures {
             rms: sqrt(mean_square),
             peak,
@@ -347,6 +423,8 @@ impl TorqueProblem {
     /// [`TorqueError::Invalid`] if `points` is out of range.
     pub fn with_quadrature_points(mut self, points: usize) -> Result<Self, TorqueError> {
         self.rule = GaussLegendre::new(points)?;
+        let next = LADDER.iter().find(|&&k| k > points).copied();
+        self.check_rule = GaussLegendre::new(next.unwrap_or(MAX_GAUSS_POINTS))?;
         Ok(self)
     }
 
@@ -401,7 +479,7 @@ pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
 ) -> Result<TorqueFigures, TorqueError> {
     check_motion(load, rotor_inertia, 0.0, movement.stroke())?;
     let duration = movement.duration();
-    let torque = |x: f64| {
+    let curve = PointwiseCurve(|x: f64| {
         let k = movement.at(0.5 * duration * (x + 1.0));
         let (j, dj) = load.inertia(k.position);
         let tl = match load_torque {
@@ -409,15 +487,81 @@ pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
             LoadTorque::Neglect => 0.0,
         };
         tl + 0.5 * dj * k.velocity * k.velocity + (rotor_inertia + j) * k.acceleration
-    };
+    });
     let breaks = movement.law().breakpoints();
-    let (mean_square, _) = converged_mean_square(torque, breaks)?;
-    let (peak, x) = true_peak(torque, breaks);
+    let (mean_square, _) = converged_mean_square(&curve, breaks, LADDER[0])?;
+    let (peak, x) = true_peak(&curve, breaks);
     Ok(TorqueFigures {
         rms: sqrt(mean_square),
         peak,
         peak_time: 0.5 * duration * (x + 1.0),
     })
+}
+
+/// T_i, T_i', T_i'' (i ≤ [`MAX_DEGREE`]) at [`LANES`] nodes.
+struct Basis {
+    t: [[f64; LANES]; MAX_DEGREE + 1],
+    t1: [[f64; LANES]; MAX_DEGREE + 1],
+    t2: [[f64; LANES]; MAX_DEGREE + 1],
+}
+
+impl Default for Basis {
+    fn default() -> Self {
+        Self {
+            t: [[0.0; LANES]; MAX_DEGREE + 1],
+            t1: [[0.0; LANES]; MAX_DEGREE + 1],
+            t2: [[0.0; LANES]; MAX_DEGREE + 1],
+        }
+    }
+}
+
+/// Per node: abscissa, weight, T and the factors of ∂T/∂p_m = a h + b h' + c h''.
+#[derive(Default)]
+struct NodeTerms {
+    x: [f64; LANES],
+    weight: [f64; LANES],
+    torque: [f64; LANES],
+    a: [f64; LANES],
+    b: [f64; LANES],
+    c: [f64; LANES],
+}
+
+/// A torque curve T(x) on [−1, 1] to integrate and search for its peak.
+trait TorqueCurve {
+    /// T at one point.
+    fn at(&self, x: f64) -> f64;
+    /// T at [`LANES`] points.
+    fn at_lanes(&self, x: &[f64; LANES]) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        for (o, &xl) in out.iter_mut().zip(x) {
+            *o = self.at(xl);
+        }
+        out
+    }
+}
+
+/// The series model's torque along a law.
+struct SeriesCurve<'a, M> {
+    problem: &'a TorqueProblem,
+    law: &'a M,
+}
+
+impl<M: MotionLaw> TorqueCurve for SeriesCurve<'_, M> {
+    fn at(&self, x: f64) -> f64 {
+        self.problem.torque_at(self.law, x)
+    }
+    fn at_lanes(&self, x: &[f64; LANES]) -> [f64; LANES] {
+        self.problem.torque_lanes(self.law, x)
+    }
+}
+
+/// A torque given point by point.
+struct PointwiseCurve<F>(F);
+
+impl<F: Fn(f64) -> f64> TorqueCurve for PointwiseCurve<F> {
+    fn at(&self, x: f64) -> f64 {
+        (self.0)(x)
+    }
 }
 
 /// Intervals of [−1, 1] split at `breaks`, as (start, end) pairs; at most 8 joins are used.
@@ -434,13 +578,34 @@ fn segments(breaks: &[f64]) -> ([(f64, f64); 9], usize) {
     (out, count + 1)
 }
 
-/// ½ ∫₋₁¹ f² dx, the mean square over the movement, with Gauss–Legendre rules of growing
-/// size on each segment (then composite rules) until two refinements agree to
-/// [`QUADRATURE_TOLERANCE`]; also returns the point count per segment piece at which the
-/// coarser of the two already agreed.
+/// ∫_a^b T² dx with `rule`, the nodes taken [`LANES`] at a time.
+fn integrate_square(curve: &impl TorqueCurve, rule: &GaussLegendre, a: f64, b: f64) -> f64 {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    let (nodes, weights) = (rule.nodes(), rule.weights());
+    let mut total = 0.0;
+    for first in (0..nodes.len()).step_by(LANES) {
+        let mut x = [mid; LANES];
+        let mut w = [0.0; LANES];
+        for l in 0..LANES.min(nodes.len() - first) {
+            x[l] = mid + half * nodes[first + l];
+            w[l] = weights[first + l];
+        }
+        let t = curve.at_lanes(&x);
+        for l in 0..LANES {
+            total += w[l] * t[l] * t[l];
+        }
+    }
+    total * half
+}
+
+/// ½ ∫₋₁¹ T² dx, the mean square over the movement, with Gauss–Legendre rules of growing
+/// size (from `min_points`) on each segment, then composite rules, until two refinements
+/// agree to [`QUADRATURE_TOLERANCE`]; also returns the point count per segment piece at
+/// which the coarser of the two already agreed.
 fn converged_mean_square(
-    f: impl Fn(f64) -> f64,
+    curve: &impl TorqueCurve,
     breaks: &[f64],
+    min_points: usize,
 ) -> Result<(f64, usize), TorqueError> {
     let (segs, count) = segments(breaks);
     let estimate = |rule: &GaussLegendre, pieces: usize| -> f64 {
@@ -449,10 +614,7 @@ fn converged_mean_square(
             let h = (b - a) / pieces as f64;
             for k in 0..pieces {
                 let lo = a + h * k as f64;
-                total += rule.integrate(lo, lo + h, |x| {
-                    let v = f(x);
-                    v * v
-                });
+                total += integrate_square(curve, rule, lo, lo + h);
             }
         }
         0.5 * total
@@ -461,6 +623,7 @@ fn converged_mean_square(
     let mut change = f64::INFINITY;
     let steps = LADDER
         .iter()
+        .filter(|&&k| k >= min_points.min(MAX_GAUSS_POINTS))
         .map(|&k| (k, 1))
         .chain((1..=MAX_PIECES.ilog2()).map(|e| (MAX_GAUSS_POINTS, 1 << e)));
     for (points, pieces) in steps {
@@ -478,36 +641,60 @@ fn converged_mean_square(
     })
 }
 
-/// max |f| on [−1, 1] and where: every local maximum of |f| on a grid of 64 Chebyshev-spaced
-/// intervals per segment (ends and joins included) refined by Brent's method. The torque of
-/// a rest-to-rest profile has a handful of lobes, each spanning many grid intervals, so
-/// every lobe's maximum is bracketed (tested against a 10⁶-point grid).
-fn true_peak(f: impl Fn(f64) -> f64, breaks: &[f64]) -> (f64, f64) {
-    const GRID: usize = 64;
+/// Grid intervals per segment for the peak search (64 Chebyshev-spaced points).
+const PEAK_GRID: usize = 63;
+/// Local maxima of the grid below this fraction of its best sample are not refined: between
+/// grid points a lobe of the torque rises by far less (~(π/64)²/8 of its curvature scale).
+const PEAK_CANDIDATE: f64 = 0.8;
+
+/// max |T| on [−1, 1] and where: the local maxima of |T| on a grid of 64 Chebyshev-spaced
+/// points per segment (ends and joins included) that come within [`PEAK_CANDIDATE`] of the
+/// best sample, each refined by Brent's method. The torque of a rest-to-rest profile has a
+/// handful of lobes, each spanning many grid intervals, so every lobe's maximum is
+/// bracketed (tested against a 10⁶-point grid).
+fn true_peak(curve: &impl TorqueCurve, breaks: &[f64]) -> (f64, f64) {
     let (segs, count) = segments(breaks);
     let mut best = (0.0, -1.0);
     for &(a, b) in &segs[..count] {
         let node = |j: usize| {
-            let c = crate::math::cos(core::f64::consts::PI * j as f64 / GRID as f64);
+            let c = crate::math::cos(core::f64::consts::PI * j as f64 / PEAK_GRID as f64);
             0.5 * (a + b) - 0.5 * (b - a) * c
         };
-        let mag = |x: f64| f(x).abs();
-        let (mut prev, mut here) = (f64::NEG_INFINITY, mag(node(0)));
-        for j in 0..=GRID {
-            let next = if j < GRID {
-                mag(node(j + 1))
+        let mut xs = [0.0; PEAK_GRID + 1];
+        let mut mags = [0.0; PEAK_GRID + 1];
+        for (j, x) in xs.iter_mut().enumerate() {
+            *x = node(j);
+        }
+        for (x, m) in xs.chunks(LANES).zip(mags.chunks_mut(LANES)) {
+            let mut lane = [x[0]; LANES];
+            lane[..x.len()].copy_from_slice(x);
+            let t = curve.at_lanes(&lane);
+            for (mj, tj) in m.iter_mut().zip(t) {
+                *mj = tj.abs();
+            }
+        }
+        let top = mags.iter().fold(0.0_f64, |m, v| m.max(*v));
+        for j in 0..=PEAK_GRID {
+            let here = mags[j];
+            let prev = if j > 0 {
+                mags[j - 1]
             } else {
                 f64::NEG_INFINITY
             };
-            if here >= prev && here >= next {
-                let (lo, hi) = (node(j.saturating_sub(1)), node((j + 1).min(GRID)));
-                let (x, v) = maximize(mag, lo, hi, PEAK_X_TOLERANCE);
-                let (x, v) = if v >= here { (x, v) } else { (node(j), here) };
-                if v > best.0 {
-                    best = (v, x);
-                }
+            let next = if j < PEAK_GRID {
+                mags[j + 1]
+            } else {
+                f64::NEG_INFINITY
+            };
+            if here < prev || here < next || here < PEAK_CANDIDATE * top {
+                continue;
             }
-            (prev, here) = (here, next);
+            let (lo, hi) = (xs[j.saturating_sub(1)], xs[(j + 1).min(PEAK_GRID)]);
+            let (x, v) = maximize(|x| curve.at(x).abs(), lo, hi, PEAK_X_TOLERANCE);
+            let (x, v) = if v >= here { (x, v) } else { (xs[j], here) };
+            if v > best.0 {
+                best = (v, x);
+            }
         }
     }
     best

@@ -42,21 +42,27 @@ impl GaussLegendre {
             len: points,
         };
         let k = points as f64;
+        // Recurrence factors (2j − 1)/j and (j − 1)/j, so that Newton's steps multiply only.
+        let mut factors = [(0.0, 0.0); MAX_GAUSS_POINTS + 1];
+        for (j, f) in factors.iter_mut().enumerate().skip(2) {
+            let jf = j as f64;
+            *f = ((2.0 * jf - 1.0) / jf, (jf - 1.0) / jf);
+        }
+        let factors = &factors[..=points];
         // Roots in the upper half, mirrored into the lower half.
         for i in 0..points.div_ceil(2) {
             let mut x = cos(PI * (i as f64 + 0.75) / (k + 0.5));
-            let mut slope = 1.0;
+            // Newton converges quadratically from the asymptotic guess: once a step is below
+            // 1e-14 the remaining error is ~1e-28, i.e. x is exact to rounding.
             for _ in 0..100 {
-                let (p, dp) = legendre(points, x);
-                slope = dp;
+                let (p, dp) = legendre(factors, x);
                 let step = p / dp;
                 x -= step;
-                if step.abs() <= 1e-16 {
+                if step.abs() <= 1e-14 {
                     break;
                 }
             }
-            let (_, dp) = legendre(points, x);
-            slope = if dp.is_finite() { dp } else { slope };
+            let (_, slope) = legendre(factors, x);
             let w = 2.0 / ((1.0 - x * x) * slope * slope);
             rule.nodes[i] = x;
             rule.weights[i] = w;
@@ -106,20 +112,17 @@ impl GaussLegendre {
     }
 }
 
-/// P_K(x) and P_K'(x) by the three-term recurrence.
-fn legendre(k: usize, x: f64) -> (f64, f64) {
+/// P_K(x) and P_K'(x) by the three-term recurrence P_j = a_j x P_{j−1} − b_j P_{j−2}, with
+/// (a_j, b_j) = `factors[j]` and K = `factors.len()` − 1 ≥ 1.
+fn legendre(factors: &[(f64, f64)], x: f64) -> (f64, f64) {
     let (mut p0, mut p1) = (1.0, x);
-    for j in 2..=k {
-        let j = j as f64;
-        let p2 = ((2.0 * j - 1.0) * x * p1 - (j - 1.0) * p0) / j;
+    for &(a, b) in &factors[2..] {
+        let p2 = a * x * p1 - b * p0;
         p0 = p1;
         p1 = p2;
     }
-    if k == 0 {
-        return (1.0, 0.0);
-    }
-    let kf = k as f64;
-    (p1, kf * (x * p1 - p0) / (x * x - 1.0))
+    let k = (factors.len() - 1) as f64;
+    (p1, k * (x * p1 - p0) / (x * x - 1.0))
 }
 
 #[cfg(test)]

@@ -40,6 +40,65 @@ pub fn clenshaw<const N: usize>(c: &[f64], x: f64) -> [f64; N] {
     f
 }
 
+/// Points evaluated together by [`clenshaw_lanes`].
+pub const LANES: usize = 8;
+
+/// [`clenshaw`] at [`LANES`] points at once: `out[d][l]` is the d-th derivative at
+/// `x[l]`.
+///
+/// One series at one point is a chain of dependent multiply-adds, so the processor waits
+/// on each step; the recurrences of several points are independent and run side by side
+/// (and vectorise), which makes a batch of 8 cost little more than one point.
+///
+/// ```
+/// use ferrocam::numerics::{clenshaw, clenshaw_lanes, LANES};
+/// let c = [0.5, -0.25, 0.125, 1.0];
+/// let x = [-1.0, -0.7, -0.3, 0.0, 0.2, 0.5, 0.9, 1.0];
+/// let batch = clenshaw_lanes::<2>(&c, &x);
+/// for l in 0..LANES {
+///     let [f, d] = clenshaw::<2>(&c, x[l]);
+///     assert_eq!((batch[0][l], batch[1][l]), (f, d));
+/// }
+/// ```
+#[must_use]
+#[inline]
+pub fn clenshaw_lanes<const N: usize>(c: &[f64], x: &[f64; LANES]) -> [[f64; LANES]; N] {
+    let mut b1 = [[0.0; LANES]; N];
+    let mut b2 = [[0.0; LANES]; N];
+    let mut two_x = [0.0; LANES];
+    for (t, &xl) in two_x.iter_mut().zip(x) {
+        *t = 2.0 * xl;
+    }
+    for k in (1..c.len()).rev() {
+        let mut b0 = [[0.0; LANES]; N];
+        for l in 0..LANES {
+            b0[0][l] = c[k] + two_x[l] * b1[0][l] - b2[0][l];
+        }
+        for d in 1..N {
+            let twice_d = 2.0 * d as f64;
+            for l in 0..LANES {
+                b0[d][l] = two_x[l] * b1[d][l] + twice_d * b1[d - 1][l] - b2[d][l];
+            }
+        }
+        b2 = b1;
+        b1 = b0;
+    }
+    let mut f = [[0.0; LANES]; N];
+    if N == 0 {
+        return f;
+    }
+    let c0 = c.first().copied().unwrap_or(0.0);
+    for l in 0..LANES {
+        f[0][l] = c0 + x[l] * b1[0][l] - b2[0][l];
+    }
+    for d in 1..N {
+        for l in 0..LANES {
+            f[d][l] = x[l] * b1[d][l] + d as f64 * b1[d - 1][l] - b2[d][l];
+        }
+    }
+    f
+}
+
 /// Largest number of coefficients a [`ChebyshevFit`] holds (degree 256).
 pub const MAX_FIT_LEN: usize = 257;
 

@@ -1,6 +1,6 @@
 use super::{Direction, Kinematics, MotionLaw, ProfileError};
 use crate::error::check_finite;
-use crate::numerics::{clenshaw, maximize};
+use crate::numerics::{LANES, clenshaw, clenshaw_lanes, maximize};
 
 /// Highest Chebyshev degree a [`Chebyshev`] profile holds (fixed-size storage).
 pub const MAX_DEGREE: usize = 31;
@@ -152,20 +152,31 @@ impl Chebyshev {
         let along = |x: f64| sign * clenshaw::<2>(self.coefficients(), x)[1];
         let samples = 16 * self.degree;
         let node = |j: usize| -crate::math::cos(core::f64::consts::PI * j as f64 / samples as f64);
-        let mut peak = 0.0_f64;
+        let mut velocity = [0.0; 16 * MAX_DEGREE + 1];
+        for first in (0..=samples).step_by(LANES) {
+            let mut x = [1.0; LANES];
+            for (l, xl) in x.iter_mut().enumerate() {
+                if first + l <= samples {
+                    *xl = node(first + l);
+                }
+            }
+            let [_, v] = clenshaw_lanes::<2>(self.coefficients(), &x);
+            for l in 0..LANES.min(samples + 1 - first) {
+                velocity[first + l] = sign * v[l];
+            }
+        }
+        let velocity = &velocity[..=samples];
+        let peak = velocity.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let mut worst: Option<(f64, f64)> = None;
-        let (mut prev, mut here) = (along(node(0)), along(node(1)));
         for j in 1..samples {
-            let next = along(node(j + 1));
-            peak = peak.max(here.abs());
-            if here <= prev && here <= next {
+            let here = velocity[j];
+            if here <= velocity[j - 1] && here <= velocity[j + 1] {
                 let (x, v) = maximize(|x| -along(x), node(j - 1), node(j + 1), 1e-13);
                 let v = -v;
                 if worst.is_none_or(|(_, w)| v < w) {
                     worst = Some((x, v));
                 }
             }
-            (prev, here) = (here, next);
         }
         match worst {
             Some((x, v)) if v < -1e-10 * peak => Some(Reversal {
@@ -193,6 +204,24 @@ impl MotionLaw for Chebyshev {
             acceleration,
             jerk,
         }
+    }
+
+    fn evaluate_lanes(&self, x: &[f64; LANES]) -> [Kinematics; LANES] {
+        let [position, velocity, acceleration, jerk] = clenshaw_lanes::<4>(self.coefficients(), x);
+        let mut out = [Kinematics::default(); LANES];
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = if x[l].abs() > 1.0 {
+                self.evaluate(x[l])
+            } else {
+                Kinematics {
+                    position: position[l],
+                    velocity: velocity[l],
+                    acceleration: acceleration[l],
+                    jerk: jerk[l],
+                }
+            };
+        }
+        out
     }
 
     fn direction(&self) -> Direction {

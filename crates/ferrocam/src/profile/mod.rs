@@ -30,6 +30,7 @@ pub use classic::{CharacteristicValues, ClassicLaw, ClassicShape};
 pub use movement::{CycleSample, Movement, Phase, PtpCycle};
 
 use crate::error::InvalidValue;
+use crate::numerics::LANES;
 
 /// Which way a rest-to-rest law moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -107,6 +108,16 @@ pub trait MotionLaw {
     /// positions.
     fn evaluate(&self, x: f64) -> Kinematics;
 
+    /// [`MotionLaw::evaluate`] at [`LANES`] points at once (the quadrature and peak
+    /// searches take points in batches; a law may evaluate them side by side).
+    fn evaluate_lanes(&self, x: &[f64; LANES]) -> [Kinematics; LANES] {
+        let mut out = [Kinematics::default(); LANES];
+        for (o, &xl) in out.iter_mut().zip(x) {
+            *o = self.evaluate(xl);
+        }
+        out
+    }
+
     /// Which way the law moves.
     fn direction(&self) -> Direction;
 
@@ -120,6 +131,9 @@ pub trait MotionLaw {
 impl<L: MotionLaw + ?Sized> MotionLaw for &L {
     fn evaluate(&self, x: f64) -> Kinematics {
         (**self).evaluate(x)
+    }
+    fn evaluate_lanes(&self, x: &[f64; LANES]) -> [Kinematics; LANES] {
+        (**self).evaluate_lanes(x)
     }
     fn direction(&self) -> Direction {
         (**self).direction()

@@ -415,3 +415,16 @@ fn ptp_cycle_runs_forward_rest_backward_rest_and_repeats() {
     ));
     assert!(cycle.at(f64::NAN).kinematics.position.is_nan());
 }
+
+#[test]
+fn lane_evaluation_equals_point_evaluation() {
+    use crate::numerics::LANES;
+    let cheb = Chebyshev::new(Direction::Backward, &[0.01, -0.02, 0.003, 0.001]).unwrap();
+    let law = ClassicLaw::new(ClassicShape::Cycloidal, Direction::Forward);
+    let x: [f64; LANES] = [-1.5, -1.0, -0.6, -0.1, 0.0, 0.45, 1.0, 2.0];
+    let (a, b) = (cheb.evaluate_lanes(&x), law.evaluate_lanes(&x));
+    for l in 0..LANES {
+        assert_eq!(a[l], cheb.evaluate(x[l]), "x = {}", x[l]);
+        assert_eq!(b[l], law.evaluate(x[l]));
+    }
+}

@@ -268,3 +268,42 @@ fn constant_inertia_has_the_closed_form_rms() {
     let peak = 2.0 * c * j * 7.5 * 2.0 / (3.0 * sqrt(3.0));
     assert!((f.peak - peak).abs() < 1e-12 * peak);
 }
+
+#[test]
+fn a_spline_table_load_reports_its_model_error() {
+    use crate::load::{TableLoad, TablePoint};
+    // The reference mechanism exported as a 60-row table (C² splines: the series of
+    // dJ/dφ converge only algebraically).
+    let crank = reference::load();
+    let rows: Vec<TablePoint> = (0..60)
+        .map(|i| {
+            let theta = reference::STROKE * i as f64 / 59.0;
+            TablePoint {
+                theta,
+                inertia: crank.inertia(theta).0,
+                torque: None,
+            }
+        })
+        .collect();
+    let table = TableLoad::new(&rows).unwrap();
+    let jr = reference::axis().rotor_inertia;
+    let cycle = reference::cycle();
+    let problem =
+        TorqueProblem::for_cycle(&table, jr, &cycle, Direction::Forward, LoadTorque::Neglect)
+            .unwrap();
+    let cheb5 = Chebyshev::cheb5(Direction::Forward);
+    let series = problem.figures(&cheb5).unwrap();
+    let movement = Movement::new(cheb5, cycle.stroke, cycle.t_ab).unwrap();
+    let direct = rms_and_peak(&table, jr, &movement, LoadTorque::Neglect).unwrap();
+    let error = problem.model_error();
+    eprintln!(
+        "table: model error {error:e}, rms {} vs {}",
+        series.rms, direct.rms
+    );
+    // The series cannot reach 1e-13 on a spline, and says so; its T_RMS is then off by
+    // no more than the reported relative error of J and dJ/dφ (T is linear in them).
+    assert!(error > 1e-13);
+    assert!((series.rms - direct.rms).abs() <= error * direct.rms);
+    // The table is close to the mechanism it samples (SPEC §4 cheb5 figure to 0.1 %).
+    assert!((direct.rms - 21.299).abs() < 0.02);
+}

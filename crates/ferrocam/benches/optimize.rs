@@ -1,0 +1,82 @@
+//! Speed of the torque objective, the optimizer and profile evaluation on the reference
+//! mechanism (SPEC §4). Run: `cargo bench -p ferrocam --bench optimize`.
+
+use divan::{Bencher, black_box};
+use ferrocam::optimize::{OptimizeOptions, optimize};
+use ferrocam::profile::{Chebyshev, Direction, MotionLaw, PtpCycle};
+use ferrocam::reference;
+use ferrocam::torque::{LoadTorque, TorqueProblem};
+
+fn main() {
+    divan::main();
+}
+
+fn forward_problem() -> TorqueProblem {
+    TorqueProblem::for_cycle(
+        &reference::load(),
+        reference::axis().rotor_inertia,
+        &reference::cycle(),
+        Direction::Forward,
+        LoadTorque::Neglect,
+    )
+    .expect("reference problem")
+}
+
+/// One T_RMS + gradient evaluation of a cheb7 profile (the optimizer's inner step).
+#[divan::bench]
+fn objective_and_gradient_cheb7(bencher: Bencher) {
+    let problem = forward_problem();
+    let profile = Chebyshev::new(Direction::Forward, &[-0.0013, 0.0104]).expect("profile");
+    let mut gradient = [0.0; 2];
+    bencher
+        .bench_local(|| black_box(&problem).rms_and_gradient(black_box(&profile), &mut gradient));
+}
+
+/// Setting up the objective: series of J and dJ/dφ from the slider-crank, rule choice.
+#[divan::bench]
+fn torque_problem_setup() -> TorqueProblem {
+    forward_problem()
+}
+
+/// cheb7 forward optimization from cheb5, objective prepared (paper: 70 ms in MATLAB).
+#[divan::bench]
+fn cheb7_forward_optimization(bencher: Bencher) {
+    let problem = forward_problem();
+    let options = OptimizeOptions::default();
+    bencher.bench_local(|| optimize(black_box(&problem), Direction::Forward, 7, &options));
+}
+
+/// cheb7 forward optimization including the objective's set-up from the load model.
+#[divan::bench]
+fn cheb7_forward_with_setup() {
+    let problem = forward_problem();
+    black_box(optimize(&problem, Direction::Forward, 7, &OptimizeOptions::default()).ok());
+}
+
+/// cheb15 forward optimization from cheb5, objective prepared.
+#[divan::bench]
+fn cheb15_forward_optimization(bencher: Bencher) {
+    let problem = forward_problem();
+    let options = OptimizeOptions::default();
+    bencher.bench_local(|| optimize(black_box(&problem), Direction::Forward, 15, &options));
+}
+
+/// One sample of the PTP cycle with cheb7 profiles (the real-time set-point generator).
+#[divan::bench]
+fn ptp_cycle_sample(bencher: Bencher) {
+    let fwd = Chebyshev::new(Direction::Forward, &[-0.0013, 0.0104]).expect("profile");
+    let cycle = PtpCycle::new(fwd, fwd.reversed(), reference::cycle()).expect("cycle");
+    let mut t = 0.0;
+    bencher.bench_local(|| {
+        t += 0.25e-3;
+        black_box(cycle.at(black_box(t)))
+    });
+}
+
+/// φ..φ''' of a degree-31 profile at one point.
+#[divan::bench]
+fn chebyshev31_evaluate(bencher: Bencher) {
+    let free: Vec<f64> = (6..=31).map(|m| 1e-4 / m as f64).collect();
+    let profile = Chebyshev::new(Direction::Forward, &free).expect("profile");
+    bencher.bench_local(|| black_box(&profile).evaluate(black_box(0.3)));
+}

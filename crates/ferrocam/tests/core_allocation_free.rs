@@ -1,0 +1,74 @@
+//! The real-time profile evaluation and the optimizer allocate nothing: a counting global
+//! allocator sees no allocation while they run.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use ferrocam::optimize::{OptimizeOptions, optimize};
+use ferrocam::profile::{Chebyshev, ClassicLaw, ClassicShape, Direction, PtpCycle};
+use ferrocam::reference;
+use ferrocam::torque::{LoadTorque, TorqueProblem};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged; only counts the calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+// One test only: the counter is global, and parallel tests would add to it.
+#[test]
+fn profiles_torque_and_optimizer_do_not_allocate() {
+    let count = allocations_during(|| {
+        let cycle = reference::cycle();
+        let fwd = Chebyshev::new(Direction::Forward, &[-0.00136028, 0.01042414]).unwrap();
+        let ptp = PtpCycle::new(fwd, fwd.reversed(), cycle).unwrap();
+        let classic = PtpCycle::new(
+            ClassicLaw::new(ClassicShape::ModifiedSine, Direction::Forward),
+            ClassicLaw::new(ClassicShape::ModifiedSine, Direction::Backward),
+            cycle,
+        )
+        .unwrap();
+        let mut sum = 0.0;
+        for i in 0..1200 {
+            let t = i as f64 * 0.25e-3;
+            sum += ptp.at(t).kinematics.position + classic.at(t).kinematics.acceleration;
+        }
+        let problem = TorqueProblem::for_cycle(
+            &reference::load(),
+            reference::axis().rotor_inertia,
+            &cycle,
+            Direction::Forward,
+            LoadTorque::Neglect,
+        )
+        .unwrap();
+        let best = optimize(
+            &problem,
+            Direction::Forward,
+            15,
+            &OptimizeOptions::default(),
+        )
+        .unwrap();
+        assert!(best.converged && sum.is_finite());
+    });
+    assert_eq!(count, 0);
+}
