@@ -24,10 +24,13 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod control;
 pub mod error;
+pub mod freq;
 pub mod load;
 pub mod math;
 
 pub use error::InvalidValue;
 pub mod machine;
 pub mod reference;
+pub mod sim;

@@ -2,8 +2,10 @@
 //! drive, that stands in for the on-line optimization paper's machine. With it, the cheb5
 //! forward movement needs 21.3 N·m RMS and 38.1 N·m peak, as the paper's unit did.
 
+use crate::control::ControllerGains;
 use crate::load::{SliderCrank, SliderCrankGeometry};
 use crate::machine::{Axis, CycleTimes};
+use crate::sim::EstimationSettings;
 
 /// Stroke Δθ from dead centre A to dead centre B: 173.8° [rad].
 pub const STROKE: f64 = 173.8 * core::f64::consts::PI / 180.0;
@@ -63,6 +65,33 @@ pub fn cycle() -> CycleTimes {
         t_b: 93.75e-3,
         t_ba: 57.5e-3,
         t_a: 75e-3,
+    }
+}
+
+/// The reference controller (SPEC §4, paper §3.2): K_pp = 20 1/s, K_ps = 1.1 N·m·s/rad,
+/// K_is = 50 1/s.
+#[must_use]
+pub fn controller() -> ControllerGains {
+    ControllerGains {
+        position_gain: 20.0,
+        speed_gain: 1.1,
+        integral_gain: 50.0,
+    }
+}
+
+/// The reference estimation movement (SPEC §4, paper eq. 21): the backward movement of
+/// cycle 2 slowed down ×10 with A = 5 N·m injected at f = 80 Hz (N = 50 at 0.25 ms).
+/// x_est falls once |θ* − θ| has stayed within 3 mrad (0.1 % of the stroke, three times the
+/// 0.9 mrad position ripple the injection itself causes, A|G3|/ω) for one period 1/f.
+#[must_use]
+pub fn estimation() -> EstimationSettings {
+    EstimationSettings {
+        cycle: 2,
+        frequency: 80.0,
+        amplitude: 5.0,
+        slowdown: 10.0,
+        settle_tolerance: 3e-3,
+        settle_time: 1.0 / 80.0,
     }
 }
 

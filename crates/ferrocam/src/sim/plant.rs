@@ -1,0 +1,257 @@
+//! The plants: the two-mass model of eq. (1) and the one-mass model of eq. (9), both
+//! integrated with fixed-step RK4 at the controller rate.
+
+use super::SimError;
+use crate::error::check_positive;
+use crate::load::{Load, check_motion};
+use crate::machine::Axis;
+use crate::math::{ceil, sqrt};
+
+/// Largest phase advance ω_max·h [rad] of the fastest coupling mode per RK4 sub-step.
+///
+/// On an undamped oscillator RK4 loses (ωh)⁶/144 of the amplitude and (ωh)⁵/120 rad of
+/// phase per step; at ωh = 0.3 that is 5e-6 and 2e-5 rad, far below the coupling's own
+/// damping (b (1/J_r + 1/J_l) h ≈ 0.05 per step for the reference axis). The reference axis
+/// (ω_max = 2090 rad/s, t_s = 0.25 ms, ω_max t_s = 0.52) gets 2 sub-steps.
+pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.3;
+
+/// Number of positions at which [`TwoMass::new`] scans the load for its smallest inertia.
+const INERTIA_SCAN: usize = 256;
+
+/// The state of a plant: rotor and load angle and speed (equal for the one-mass model).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantState {
+    /// Motor (rotor) angle θ [rad] from A.
+    pub motor_angle: f64,
+    /// Motor speed θ̇ [rad/s].
+    pub motor_speed: f64,
+    /// Load angle θ_l [rad] (motor side of the coupling).
+    pub load_angle: f64,
+    /// Load speed θ̇_l [rad/s].
+    pub load_speed: f64,
+}
+
+/// A plant advanced one controller sample at a time (real-time block: no allocation).
+pub trait Plant {
+    /// The load model the plant drives.
+    type Load: Load;
+    /// Applies motor torque `torque` [N·m], clamped to the peak torque, for one sample
+    /// t_s and returns the torque actually applied.
+    fn step(&mut self, torque: f64) -> f64;
+    /// The current state.
+    fn state(&self) -> PlantState;
+    /// The load the plant drives, mutable so that a payload change can be applied
+    /// (see [`super::Payload`]).
+    fn load_mut(&mut self) -> &mut Self::Load;
+}
+
+/// The two-mass model of eq. (1) (SPEC §6 sign convention):
+///
+/// J_r θ̈ = T − b(θ̇ − θ̇_l) − k(θ − θ_l),
+/// J_l(θ_l) θ̈_l + ½ J_l'(θ_l) θ̇_l² + T_l(θ_l) = k(θ − θ_l) + b(θ̇ − θ̇_l).
+///
+/// Each sample t_s is split into n equal RK4 sub-steps with
+/// n = ⌈ω_max t_s / [`MAX_PHASE_PER_SUBSTEP`]⌉, where
+/// ω_max = √(k (1/J_r + 1/J_l,min)) is the coupling resonance at the smallest load inertia
+/// on the stroke (the fastest mode). The torque is held over the sample (zero-order hold,
+/// like a drive).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwoMass<L> {
+    load: L,
+    rotor_inertia: f64,
+    stiffness: f64,
+    damping: f64,
+    peak_torque: f64,
+    substep: f64,
+    substeps: u32,
+    x: [f64; 4],
+}
+
+impl<L: Load> TwoMass<L> {
+    /// The two-mass plant of `axis` driving `load`, at rest in A (θ = θ_l = 0), for motion
+    /// on `[0, stroke]` [rad] (where the load is checked and scanned for J_l,min).
+    ///
+    /// # Errors
+    /// [`SimError`] for a bad axis or stroke, or a load that is not defined or not
+    /// positive on the stroke.
+    pub fn new(axis: &Axis, load: L, stroke: f64) -> Result<Self, SimError> {
+        axis.validate()?;
+        check_positive("stroke", "> 0 rad", stroke)?;
+        check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
+        let min_inertia = (0..=INERTIA_SCAN)
+            .map(|i| load.inertia(stroke * i as f64 / INERTIA_SCAN as f64).0)
+            .fold(f64::INFINITY, f64::min);
+        let omega_max = if min_inertia > 0.0 {
+            sqrt(axis.stiffness * (1.0 / axis.rotor_inertia + 1.0 / min_inertia))
+        } else {
+            // A massless load node: the coupling acts on the rotor alone.
+            sqrt(axis.stiffness / axis.rotor_inertia)
+        };
+        let substeps = ceil(omega_max * axis.sample_time / MAX_PHASE_PER_SUBSTEP).max(1.0);
+        let mut plant = Self {
+            load,
+            rotor_inertia: axis.rotor_inertia,
+            stiffness: axis.stiffness,
+            damping: axis.damping,
+            peak_torque: axis.peak_torque,
+            substep: 0.0,
+            substeps: 1,
+            x: [0.0; 4],
+        };
+        plant.set_substeps(axis.sample_time, substeps as u32);
+        Ok(plant)
+    }
+
+    /// Overrides the number of RK4 sub-steps per sample of `sample_time` [s] (≥ 1), e.g.
+    /// for a convergence study.
+    pub fn set_substeps(&mut self, sample_time: f64, substeps: u32) {
+        self.substeps = substeps.max(1);
+        self.substep = sample_time / f64::from(self.substeps);
+    }
+
+    /// RK4 sub-steps per sample.
+    #[must_use]
+    pub fn substeps(&self) -> u32 {
+        self.substeps
+    }
+
+    /// Sets the state [θ, θ̇, θ_l, θ̇_l] (rad, rad/s).
+    pub fn set_state(&mut self, state: PlantState) {
+        self.x = [
+            state.motor_angle,
+            state.motor_speed,
+            state.load_angle,
+            state.load_speed,
+        ];
+    }
+
+    /// The total energy ½J_r θ̇² + ½J_l θ̇_l² + ½k(θ − θ_l)² [J] (kinetic plus spring; the
+    /// load torque's potential is not included).
+    #[must_use]
+    pub fn energy(&self) -> f64 {
+        let [th, w, thl, wl] = self.x;
+        let jl = self.load.inertia(thl).0;
+        0.5 * self.rotor_inertia * w * w
+            + 0.5 * jl * wl * wl
+            + 0.5 * self.stiffness * (th - thl) * (th - thl)
+    }
+
+    fn derivative(&self, x: &[f64; 4], torque: f64) -> [f64; 4] {
+        let [th, w, thl, wl] = *x;
+        let coupling = self.stiffness * (th - thl) + self.damping * (w - wl);
+        let (jl, djl) = self.load.inertia(thl);
+        let tl = self.load.torque(thl);
+        [
+            w,
+            (torque - coupling) / self.rotor_inertia,
+            wl,
+            (coupling - tl - 0.5 * djl * wl * wl) / jl,
+        ]
+    }
+}
+
+impl<L: Load> Plant for TwoMass<L> {
+    type Load = L;
+    fn step(&mut self, torque: f64) -> f64 {
+        let torque = torque.clamp(-self.peak_torque, self.peak_torque);
+        for _ in 0..self.substeps {
+            self.x = rk4(&self.x, self.substep, |x| self.derivative(x, torque));
+        }
+        torque
+    }
+
+    fn state(&self) -> PlantState {
+        PlantState {
+            motor_angle: self.x[0],
+            motor_speed: self.x[1],
+            load_angle: self.x[2],
+            load_speed: self.x[3],
+        }
+    }
+
+    fn load_mut(&mut self) -> &mut L {
+        &mut self.load
+    }
+}
+
+/// The one-mass model of eq. (9): (J_r + J_l(θ)) θ̈ + ½ J_l'(θ) θ̇² + T_l(θ) = T, one RK4
+/// step per sample (no coupling mode to resolve).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OneMass<L> {
+    load: L,
+    rotor_inertia: f64,
+    peak_torque: f64,
+    sample_time: f64,
+    x: [f64; 2],
+}
+
+impl<L: Load> OneMass<L> {
+    /// The one-mass plant of `axis` (k and b unused) driving `load` on `[0, stroke]`, at
+    /// rest in A.
+    ///
+    /// # Errors
+    /// As [`TwoMass::new`].
+    pub fn new(axis: &Axis, load: L, stroke: f64) -> Result<Self, SimError> {
+        axis.validate()?;
+        check_positive("stroke", "> 0 rad", stroke)?;
+        check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
+        Ok(Self {
+            load,
+            rotor_inertia: axis.rotor_inertia,
+            peak_torque: axis.peak_torque,
+            sample_time: axis.sample_time,
+            x: [0.0; 2],
+        })
+    }
+
+    fn derivative(&self, x: &[f64; 2], torque: f64) -> [f64; 2] {
+        let [th, w] = *x;
+        let (jl, djl) = self.load.inertia(th);
+        [
+            w,
+            (torque - self.load.torque(th) - 0.5 * djl * w * w) / (self.rotor_inertia + jl),
+        ]
+    }
+}
+
+impl<L: Load> Plant for OneMass<L> {
+    type Load = L;
+    fn step(&mut self, torque: f64) -> f64 {
+        let torque = torque.clamp(-self.peak_torque, self.peak_torque);
+        self.x = rk4(&self.x, self.sample_time, |x| self.derivative(x, torque));
+        torque
+    }
+
+    fn state(&self) -> PlantState {
+        PlantState {
+            motor_angle: self.x[0],
+            motor_speed: self.x[1],
+            load_angle: self.x[0],
+            load_speed: self.x[1],
+        }
+    }
+
+    fn load_mut(&mut self) -> &mut L {
+        &mut self.load
+    }
+}
+
+/// One classic RK4 step of dx/dt = f(x) with step `h`.
+fn rk4<const N: usize>(x: &[f64; N], h: f64, f: impl Fn(&[f64; N]) -> [f64; N]) -> [f64; N] {
+    let shifted = |base: &[f64; N], k: &[f64; N], a: f64| {
+        let mut out = *base;
+        for (o, ki) in out.iter_mut().zip(k) {
+            *o += a * ki;
+        }
+        out
+    };
+    let k1 = f(x);
+    let k2 = f(&shifted(x, &k1, 0.5 * h));
+    let k3 = f(&shifted(x, &k2, 0.5 * h));
+    let k4 = f(&shifted(x, &k3, h));
+    let mut out = *x;
+    for i in 0..N {
+        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    out
+}

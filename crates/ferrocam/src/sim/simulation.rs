@@ -1,0 +1,386 @@
+//! The closed loop: sequencer → controller (+ feedforward, + injection) → plant → sensors.
+
+use super::SimError;
+use super::payload::Payload;
+use super::plant::Plant;
+use super::sensor::{MeasurementConfig, Sensor};
+use super::sequencer::{EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer};
+use crate::control::{Controller, ControllerGains, Injection};
+use crate::error::check_non_negative;
+use crate::freq::ClosedLoop;
+use crate::load::{Load, check_motion};
+use crate::machine::{Axis, CycleTimes};
+
+/// The estimation movement: which cycle, how slow, and the injected torque.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimationSettings {
+    /// 1-based cycle whose backward movement is slowed down and carries the injection
+    /// (paper: 2).
+    pub cycle: u32,
+    /// Tracking frequency f [Hz]; N = 1/(f t_s) must be an integer.
+    pub frequency: f64,
+    /// Injection amplitude A [N·m].
+    pub amplitude: f64,
+    /// Slow-down factor of the estimation movement (≥ 1; paper: 10).
+    pub slowdown: f64,
+    /// Settling tolerance on |θ* − θ| [rad] that ends x_est after the movement.
+    pub settle_tolerance: f64,
+    /// How long [s] the error must stay within the tolerance (rounded up to samples).
+    pub settle_time: f64,
+}
+
+/// Everything a run needs besides the plant, the feedforward model and the profiles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationConfig {
+    /// The axis (t_s, peak torque, J_r; k, b for the two-mass plant).
+    pub axis: Axis,
+    /// The point-to-point cycle.
+    pub cycle: CycleTimes,
+    /// Controller gains.
+    pub gains: ControllerGains,
+    /// Speed and torque feedforward on (they are always off while x_est is true).
+    pub feedforward: bool,
+    /// The estimation movement, if any.
+    pub estimation: Option<EstimationSettings>,
+    /// Measurement realism.
+    pub measurement: MeasurementConfig,
+}
+
+impl SimulationConfig {
+    /// The reference machine of SPEC §4 with feedforward, ideal sensors, no estimation.
+    #[must_use]
+    pub fn reference() -> Self {
+        Self {
+            axis: crate::reference::axis(),
+            cycle: crate::reference::cycle(),
+            gains: crate::reference::controller(),
+            feedforward: true,
+            estimation: None,
+            measurement: MeasurementConfig::IDEAL,
+        }
+    }
+}
+
+/// One recorded controller sample (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Sample index n from the start of the run.
+    pub index: u64,
+    /// t = n t_s [s].
+    pub time: f64,
+    /// 1-based cycle.
+    pub cycle: u32,
+    /// Phase.
+    pub phase: Phase,
+    /// The booleans x_AB, x_B, x_BA, x_A, x_est.
+    pub flags: Flags,
+    /// Reference θ* [rad].
+    pub theta_ref: f64,
+    /// Reference speed θ̇* [rad/s].
+    pub speed_ref: f64,
+    /// True motor angle θ [rad].
+    pub theta: f64,
+    /// True load angle θ_l [rad].
+    pub theta_load: f64,
+    /// True motor speed θ̇ [rad/s].
+    pub speed: f64,
+    /// Measured motor angle [rad].
+    pub theta_measured: f64,
+    /// Measured motor speed [rad/s].
+    pub speed_measured: f64,
+    /// Motor torque applied over this sample (after saturation) [N·m].
+    pub torque: f64,
+    /// Measured motor torque [N·m].
+    pub torque_measured: f64,
+    /// Injected torque T_inj included in `torque` [N·m].
+    pub torque_injection: f64,
+    /// True if the controller's demand exceeded the peak torque.
+    pub saturated: bool,
+}
+
+/// The closed-loop simulation of one axis: plant `P`, feedforward model `L` (what the
+/// controller believes, e.g. the one-mass model of the nominal mechanism), profiles `M`.
+///
+/// Per sample n: the sensors measure the plant, the sequencer gives θ*(n) and the flags,
+/// the controller computes T(n) (feedforward off while x_est, injection on while x_est),
+/// and the plant integrates T(n) held over [n t_s, (n+1) t_s).
+#[derive(Debug, Clone)]
+pub struct Simulation<P, L, M> {
+    plant: P,
+    model: L,
+    forward: M,
+    backward: M,
+    pending: Option<(M, M)>,
+    controller: Controller,
+    sequencer: Sequencer,
+    sensor: Sensor,
+    injection: Option<Injection>,
+    feedforward: bool,
+    rotor_inertia: f64,
+    tracking_error: f64,
+    index: u64,
+    cycle: u32,
+}
+
+/// Positions at which [`Simulation::new`] checks loop stability along the stroke.
+const STABILITY_SCAN: usize = 64;
+
+impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
+    /// A simulation starting at rest in A, cycle 1, with profiles `forward` and `backward`.
+    ///
+    /// Checks before any step: the axis, cycle and gains; the model load on the stroke;
+    /// loop stability (Routh–Hurwitz, [`ClosedLoop::check_stable`]) at 65 model inertias
+    /// along the stroke; the injection window N = 1/(f t_s) is an integer; the lead 1/f fits
+    /// into the rest in B; settling settings are valid.
+    ///
+    /// # Errors
+    /// [`SimError`] naming the first problem.
+    pub fn new(
+        config: SimulationConfig,
+        plant: P,
+        model: L,
+        forward: M,
+        backward: M,
+    ) -> Result<Self, SimError> {
+        let axis = &config.axis;
+        axis.validate()?;
+        config.cycle.validate()?;
+        check_motion(&model, axis.rotor_inertia, 0.0, config.cycle.stroke)?;
+        for i in 0..=STABILITY_SCAN {
+            let theta = config.cycle.stroke * i as f64 / STABILITY_SCAN as f64;
+            let jl = model.inertia(theta).0.max(f64::MIN_POSITIVE);
+            ClosedLoop::new(axis, jl, config.gains)?.check_stable()?;
+        }
+        let (injection, timing) = match &config.estimation {
+            None => (None, None),
+            Some(est) => {
+                let injection = Injection::new(est.amplitude, est.frequency, axis.sample_time)?;
+                check_non_negative("settle_time", ">= 0 s", est.settle_time)?;
+                let settle_samples = crate::math::ceil(est.settle_time / axis.sample_time - 1e-9);
+                if est.settle_time > config.cycle.t_a {
+                    return Err(SimError::DoesNotFit {
+                        what: "the settle time",
+                        duration: est.settle_time,
+                        phase: "the rest in A (t_a)",
+                        available: config.cycle.t_a,
+                    });
+                }
+                let timing = EstimationTiming {
+                    cycle: est.cycle,
+                    slowdown: est.slowdown,
+                    window: injection.window(),
+                    settle_tolerance: est.settle_tolerance,
+                    settle_samples: settle_samples as u32,
+                };
+                (Some(injection), Some(timing))
+            }
+        };
+        let sequencer = Sequencer::new(config.cycle, axis.sample_time, timing)?;
+        let controller = Controller::new(
+            config.gains,
+            axis.rotor_inertia,
+            axis.peak_torque,
+            axis.sample_time,
+        )?;
+        let sensor = Sensor::new(config.measurement, axis.sample_time)?;
+        Ok(Self {
+            plant,
+            model,
+            forward,
+            backward,
+            pending: None,
+            controller,
+            sequencer,
+            sensor,
+            injection,
+            feedforward: config.feedforward,
+            rotor_inertia: axis.rotor_inertia,
+            tracking_error: 0.0,
+            index: 0,
+            cycle: 1,
+        })
+    }
+
+    /// Uses `forward` and `backward` from the next cycle on (the profile of a movement never
+    /// changes while it runs).
+    pub fn set_profiles(&mut self, forward: M, backward: M) {
+        self.pending = Some((forward, backward));
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The plant, mutable (e.g. to change its payload).
+    pub fn plant_mut(&mut self) -> &mut P {
+        &mut self.plant
+    }
+
+    /// The sequencer (phase durations, event times).
+    #[must_use]
+    pub fn sequencer(&self) -> &Sequencer {
+        &self.sequencer
+    }
+
+    /// The rotor inertia J_r [kg·m²] the controller's feedforward uses.
+    #[must_use]
+    pub fn rotor_inertia(&self) -> f64 {
+        self.rotor_inertia
+    }
+
+    /// Number of samples of the first `cycles` cycles.
+    #[must_use]
+    pub fn samples_in(&self, cycles: u32) -> u64 {
+        self.sequencer.cycle_start_sample(cycles + 1)
+    }
+
+    /// Advances one controller sample (real-time block: no allocation) and returns it.
+    pub fn step(&mut self) -> Sample {
+        if self.sequencer.upcoming_cycle() != self.cycle {
+            self.cycle = self.sequencer.upcoming_cycle();
+            if let Some((f, b)) = self.pending.take() {
+                self.forward = f;
+                self.backward = b;
+            }
+        }
+        let state = self.plant.state();
+        let (position, speed) = self.sensor.motion(&state);
+        let tick = self
+            .sequencer
+            .tick(&self.forward, &self.backward, self.tracking_error);
+        let setpoint = tick.setpoint;
+        let injection = match (tick.estimation_sample, &self.injection) {
+            (Some(k), Some(inj)) => inj.torque(k),
+            _ => 0.0,
+        };
+        let model = (self.feedforward && !tick.flags.estimation).then_some(&self.model);
+        let command = self
+            .controller
+            .update(&setpoint, position, speed, model, injection);
+        let torque = self.plant.step(command.torque);
+        self.tracking_error = setpoint.position - position;
+        let sample = Sample {
+            index: self.index,
+            time: self.index as f64 * self.sequencer.sample_time(),
+            cycle: tick.cycle,
+            phase: tick.phase,
+            flags: tick.flags,
+            theta_ref: setpoint.position,
+            speed_ref: setpoint.speed,
+            theta: state.motor_angle,
+            theta_load: state.load_angle,
+            speed: state.motor_speed,
+            theta_measured: position,
+            speed_measured: speed,
+            torque,
+            torque_measured: self.sensor.torque(torque),
+            torque_injection: injection,
+            saturated: command.saturated,
+        };
+        self.index += 1;
+        sample
+    }
+
+    /// Runs the first `cycles` cycles (from wherever the run stands) calling `each` after
+    /// every sample with the simulation and the sample, without allocating.
+    pub fn run_cycles_with(&mut self, cycles: u32, mut each: impl FnMut(&mut Self, &Sample)) {
+        let end = self.samples_in(cycles);
+        while self.index < end {
+            let sample = self.step();
+            each(self, &sample);
+        }
+    }
+
+    /// Runs the first `cycles` cycles and records every sample.
+    #[cfg(feature = "alloc")]
+    pub fn run_cycles(&mut self, cycles: u32) -> alloc::vec::Vec<Sample> {
+        let mut trace = alloc::vec::Vec::with_capacity(
+            self.samples_in(cycles).saturating_sub(self.index) as usize,
+        );
+        self.run_cycles_with(cycles, |_, s| trace.push(*s));
+        trace
+    }
+}
+
+impl<P, L, M, X> Simulation<P, L, M>
+where
+    P: Plant<Load = Payload<X>>,
+    L: Load,
+    M: Movement,
+    X: Load,
+{
+    /// As [`Simulation::run_cycles_with`], switching the plant's payload at `change`
+    /// (paper §5.2: the sledge mass +20 % after the forward movement of cycle 2).
+    ///
+    /// # Errors
+    /// [`SimError::DoesNotFit`] if the event lies outside its phase.
+    pub fn run_cycles_with_payload_change(
+        &mut self,
+        cycles: u32,
+        change: &EventTime,
+        mut each: impl FnMut(&mut Self, &Sample),
+    ) -> Result<(), SimError> {
+        let at = self.sequencer.event_sample(change)?;
+        self.run_cycles_with(cycles, |sim, sample| {
+            if sample.index + 1 == at {
+                sim.plant.load_mut().change();
+            }
+            each(sim, sample);
+        });
+        Ok(())
+    }
+}
+
+/// Torque and tracking figures of one movement of a trace.
+#[cfg(feature = "alloc")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovementSummary {
+    /// 1-based cycle.
+    pub cycle: u32,
+    /// [`Phase::Forward`] or [`Phase::Backward`].
+    pub phase: Phase,
+    /// Duration of the movement [s].
+    pub duration: f64,
+    /// RMS of the applied motor torque over the movement [N·m].
+    pub rms_torque: f64,
+    /// Largest |applied torque| [N·m].
+    pub max_torque: f64,
+    /// Largest |θ* − θ| during the movement [rad].
+    pub max_tracking_error: f64,
+    /// |θ* − θ| at the last sample of the movement [rad].
+    pub final_tracking_error: f64,
+    /// Samples at which the demand exceeded the peak torque.
+    pub saturated_samples: usize,
+}
+
+/// One [`MovementSummary`] per forward and backward movement in `trace`, in order.
+#[cfg(feature = "alloc")]
+#[must_use]
+pub fn summarize(trace: &[Sample], sample_time: f64) -> alloc::vec::Vec<MovementSummary> {
+    let mut out = alloc::vec::Vec::new();
+    let moving = |s: &Sample| matches!(s.phase, Phase::Forward | Phase::Backward);
+    let mut rest = trace;
+    while let Some(start) = rest.iter().position(moving) {
+        let first = &rest[start];
+        let len = rest[start..]
+            .iter()
+            .position(|s| s.phase != first.phase || s.cycle != first.cycle)
+            .unwrap_or(rest.len() - start);
+        let part = &rest[start..start + len];
+        let sum_sq: f64 = part.iter().map(|s| s.torque * s.torque).sum();
+        let error = |s: &Sample| (s.theta_ref - s.theta).abs();
+        out.push(MovementSummary {
+            cycle: first.cycle,
+            phase: first.phase,
+            duration: len as f64 * sample_time,
+            rms_torque: crate::math::sqrt(sum_sq / len as f64),
+            max_torque: part.iter().map(|s| s.torque.abs()).fold(0.0, f64::max),
+            max_tracking_error: part.iter().map(error).fold(0.0, f64::max),
+            final_tracking_error: part.last().map_or(0.0, error),
+            saturated_samples: part.iter().filter(|s| s.saturated).count(),
+        });
+        rest = &rest[start + len..];
+    }
+    out
+}
