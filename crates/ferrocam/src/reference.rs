@@ -81,8 +81,8 @@ pub fn controller() -> ControllerGains {
 
 /// The reference estimation movement (SPEC §4, paper eq. 21): the backward movement of
 /// cycle 2 slowed down ×10 with A = 5 N·m injected at f = 80 Hz (N = 50 at 0.25 ms).
-/// x_est falls once |θ* − θ| has stayed within 3 mrad (0.1 % of the stroke, three times the
-/// 0.9 mrad position ripple the injection itself causes, A|G3|/ω) for one period 1/f.
+/// x_est falls once the tracking error averaged over one injection period is within 3 mrad
+/// (0.1 % of the stroke), or 0.5 s after the movement at the latest.
 #[must_use]
 pub fn estimation() -> EstimationSettings {
     EstimationSettings {
@@ -91,7 +91,7 @@ pub fn estimation() -> EstimationSettings {
         amplitude: 5.0,
         slowdown: 10.0,
         settle_tolerance: 3e-3,
-        settle_time: 1.0 / 80.0,
+        max_settle_time: 0.5,
     }
 }
 

@@ -52,9 +52,13 @@ pub struct Flags {
 ///
 /// x_est rises `window` samples (one period 1/f of the injection, so that the SDFT window is
 /// full of relevant data) before the slowed backward movement starts, and falls after the
-/// settling time: at the first sample after the end of the backward reference at which the
-/// tracking error |θ* − θ| has stayed ≤ `settle_tolerance` for `settle_samples` consecutive
-/// samples — or, at the latest, at the end of the rest in A.
+/// settling time t_set. Settling criterion: after the end of the backward reference the
+/// tracking error θ* − θ is averaged over consecutive blocks of one injection period
+/// (N samples, which cancels the injected ripple exactly); x_est falls after the first block
+/// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
+/// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
+/// estimation cycle: the full t_A follows the fall of x_est, as the on-line optimizer runs
+/// there (paper §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
     /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
@@ -63,10 +67,10 @@ pub struct EstimationTiming {
     pub slowdown: f64,
     /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) [samples].
     pub window: u32,
-    /// Settling tolerance on |θ* − θ| [rad].
+    /// Settling tolerance on the period-averaged |θ* − θ| [rad].
     pub settle_tolerance: f64,
-    /// Samples the error must stay within the tolerance.
-    pub settle_samples: u32,
+    /// Longest settling time [samples].
+    pub max_settle_samples: u32,
 }
 
 /// A moment in the run: `offset` [s] after the start of `phase` in 1-based `cycle`.
@@ -87,14 +91,16 @@ pub struct Tick {
     pub cycle: u32,
     /// Phase.
     pub phase: Phase,
+    /// Samples since the start of the phase.
+    pub phase_sample: u64,
     /// The booleans.
     pub flags: Flags,
     /// Reference θ*, θ̇*, θ̈* (eq. 22).
     pub setpoint: Setpoint,
     /// Samples since x_est rose, while it is true (the injection's clock).
     pub estimation_sample: Option<u64>,
-    /// True at the sample where x_est fell because the rest in A ended before the axis
-    /// settled.
+    /// True at the first sample after x_est fell because the axis did not settle within
+    /// the longest settling time.
     pub settle_timed_out: bool,
 }
 
@@ -107,8 +113,11 @@ pub struct Sequencer {
     cycle: u32,
     sample: u64,
     estimation_start: Option<u64>,
-    estimation_done: bool,
-    settled_for: u32,
+    /// Sample of the estimation cycle at which x_est fell (the settling time ended).
+    settle_end: Option<u64>,
+    /// Sum and count of the tracking errors of the current settling block.
+    settle_sum: f64,
+    settle_count: u32,
 }
 
 /// Slack when comparing a sample time with a phase boundary, in samples: absorbs rounding
@@ -153,8 +162,9 @@ impl Sequencer {
             cycle: 1,
             sample: 0,
             estimation_start: None,
-            estimation_done: false,
-            settled_for: 0,
+            settle_end: None,
+            settle_sum: 0.0,
+            settle_count: 0,
         })
     }
 
@@ -170,41 +180,49 @@ impl Sequencer {
         [t.t_ab, t.t_b, slow * t.t_ba, t.t_a]
     }
 
-    /// Number of samples of 1-based `cycle`.
+    /// Number of samples of 1-based `cycle`, without the settling time of an estimation
+    /// cycle (which depends on the run).
     #[must_use]
-    pub fn cycle_samples(&self, cycle: u32) -> u64 {
+    pub fn nominal_cycle_samples(&self, cycle: u32) -> u64 {
         let total: f64 = self.phase_durations(cycle).iter().sum();
-        crate::math::ceil(total / self.sample_time - GRID_SLACK) as u64
+        to_samples(total, self.sample_time)
     }
 
-    /// Samples before the first sample of 1-based `cycle`.
-    #[must_use]
-    pub fn cycle_start_sample(&self, cycle: u32) -> u64 {
-        (1..cycle).map(|c| self.cycle_samples(c)).sum()
+    /// Length of the current cycle [samples]: nominal, plus the settling time once known;
+    /// `u64::MAX` while an estimation cycle is still settling.
+    fn current_cycle_samples(&self) -> u64 {
+        match &self.estimation {
+            Some(e) if e.cycle == self.cycle => {
+                let d = self.phase_durations(self.cycle);
+                match self.settle_end {
+                    Some(end) => end + to_samples(d[3], self.sample_time),
+                    None => u64::MAX,
+                }
+            }
+            _ => self.nominal_cycle_samples(self.cycle),
+        }
     }
 
-    /// The global sample index of `event`.
+    /// Checks that `event` lies within its phase (nominal durations) and returns its
+    /// offset from the start of the phase [samples].
     ///
     /// # Errors
     /// [`SimError::DoesNotFit`] if the offset is negative or beyond its phase;
     /// [`SimError::Invalid`] for cycle 0.
-    pub fn event_sample(&self, event: &EventTime) -> Result<u64, SimError> {
+    pub fn event_offset(&self, event: &EventTime) -> Result<u64, SimError> {
         if event.cycle == 0 {
             return Err(InvalidValue::new("event cycle", ">= 1", 0.0).into());
         }
-        let d = self.phase_durations(event.cycle);
-        let index = phase_index(event.phase);
-        if !(event.offset >= 0.0 && event.offset <= d[index]) {
+        let d = self.phase_durations(event.cycle)[phase_index(event.phase)];
+        if !(event.offset >= 0.0 && event.offset <= d) {
             return Err(SimError::DoesNotFit {
                 what: "the event offset",
                 duration: event.offset,
                 phase: phase_name(event.phase),
-                available: d[index],
+                available: d,
             });
         }
-        let start: f64 = d[..index].iter().sum::<f64>() + event.offset;
-        Ok(self.cycle_start_sample(event.cycle)
-            + crate::math::ceil(start / self.sample_time - GRID_SLACK) as u64)
+        Ok(to_samples(event.offset, self.sample_time))
     }
 
     /// The sample time t_s [s].
@@ -222,7 +240,7 @@ impl Sequencer {
     /// The 1-based cycle the next [`Sequencer::tick`] belongs to.
     #[must_use]
     pub fn upcoming_cycle(&self) -> u32 {
-        if self.sample >= self.cycle_samples(self.cycle) {
+        if self.sample >= self.current_cycle_samples() {
             self.cycle + 1
         } else {
             self.cycle
@@ -237,60 +255,72 @@ impl Sequencer {
         backward: &B,
         tracking_error: f64,
     ) -> Tick {
-        if self.sample >= self.cycle_samples(self.cycle) {
+        if self.sample >= self.current_cycle_samples() {
             self.cycle += 1;
             self.sample = 0;
             self.estimation_start = None;
-            self.estimation_done = false;
-            self.settled_for = 0;
+            self.settle_end = None;
+            self.settle_sum = 0.0;
+            self.settle_count = 0;
         }
-        let k = self.sample as f64;
         let ts = self.sample_time;
         let d = self.phase_durations(self.cycle);
-        let bounds = [d[0], d[0] + d[1], d[0] + d[1] + d[2]];
-        let before = |b: f64| k < b / ts - GRID_SLACK;
+        let starts = [
+            0,
+            to_samples(d[0], ts),
+            to_samples(d[0] + d[1], ts),
+            to_samples(d[0] + d[1] + d[2], ts),
+        ];
+        let k = self.sample;
         let stroke = self.times.stroke;
-        let (phase, setpoint) = if before(bounds[0]) {
-            (Phase::Forward, movement(forward, k * ts, d[0], stroke))
-        } else if before(bounds[1]) {
-            (Phase::RestB, rest(stroke))
-        } else if before(bounds[2]) {
+        let (phase, setpoint) = if k < starts[1] {
             (
-                Phase::Backward,
-                movement(backward, k * ts - bounds[1], d[2], stroke),
+                Phase::Forward,
+                movement(forward, k as f64 * ts, d[0], stroke),
             )
+        } else if k < starts[2] {
+            (Phase::RestB, rest(stroke))
+        } else if k < starts[3] {
+            let t = k as f64 * ts - (d[0] + d[1]);
+            (Phase::Backward, movement(backward, t, d[2], stroke))
         } else {
             (Phase::RestA, rest(0.0))
         };
+        let phase_sample = k - starts[phase_index(phase)];
 
         let mut settle_timed_out = false;
         if let Some(est) = self.estimation.filter(|e| e.cycle == self.cycle) {
-            let lead_start = bounds[1] / ts - f64::from(est.window);
-            if self.estimation_start.is_none()
-                && !self.estimation_done
-                && k >= lead_start - GRID_SLACK
-            {
-                self.estimation_start = Some(self.sample);
+            let lead_start = starts[2].saturating_sub(u64::from(est.window));
+            if k == lead_start {
+                self.estimation_start = Some(k);
             }
             if self.estimation_start.is_some() && phase == Phase::RestA {
-                if tracking_error.abs() <= est.settle_tolerance {
-                    self.settled_for += 1;
-                } else {
-                    self.settled_for = 0;
+                // `tracking_error` is that of the previous sample; from the second sample in
+                // A on it belongs to the settling time.
+                let mut settled = false;
+                if phase_sample > 0 {
+                    self.settle_sum += tracking_error;
+                    self.settle_count += 1;
+                    if self.settle_count == est.window {
+                        let mean = self.settle_sum / f64::from(est.window);
+                        settled = mean.abs() <= est.settle_tolerance;
+                        self.settle_sum = 0.0;
+                        self.settle_count = 0;
+                    }
                 }
-                let last = self.sample + 1 >= self.cycle_samples(self.cycle);
-                if self.settled_for >= est.settle_samples || last {
-                    settle_timed_out = self.settled_for < est.settle_samples;
+                if settled || phase_sample >= u64::from(est.max_settle_samples) {
+                    settle_timed_out = !settled;
                     self.estimation_start = None;
-                    self.estimation_done = true;
+                    self.settle_end = Some(k);
                 }
             }
         }
-        let estimation_sample = self.estimation_start.map(|s| self.sample - s);
+        let estimation_sample = self.estimation_start.map(|s| k - s);
         self.sample += 1;
         Tick {
             cycle: self.cycle,
             phase,
+            phase_sample,
             flags: Flags {
                 forward: phase == Phase::Forward,
                 rest_b: phase == Phase::RestB,
@@ -303,6 +333,12 @@ impl Sequencer {
             settle_timed_out,
         }
     }
+}
+
+/// Whole samples in `duration` [s] at `sample_time` [s], rounding up; a duration on the
+/// grid (within 1e-9 samples) is not rounded up further.
+fn to_samples(duration: f64, sample_time: f64) -> u64 {
+    crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
 }
 
 fn phase_index(phase: Phase) -> usize {

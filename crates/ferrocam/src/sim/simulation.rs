@@ -4,7 +4,7 @@ use super::SimError;
 use super::payload::Payload;
 use super::plant::Plant;
 use super::sensor::{MeasurementConfig, Sensor};
-use super::sequencer::{EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer};
+use super::sequencer::{EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer, Tick};
 use crate::control::{Controller, ControllerGains, Injection};
 use crate::error::check_non_negative;
 use crate::freq::ClosedLoop;
@@ -23,10 +23,13 @@ pub struct EstimationSettings {
     pub amplitude: f64,
     /// Slow-down factor of the estimation movement (≥ 1; paper: 10).
     pub slowdown: f64,
-    /// Settling tolerance on |θ* − θ| [rad] that ends x_est after the movement.
+    /// Settling tolerance [rad] on the tracking error θ* − θ averaged over one injection
+    /// period; x_est falls after the first such period within it (see
+    /// [`EstimationTiming`]).
     pub settle_tolerance: f64,
-    /// How long [s] the error must stay within the tolerance (rounded up to samples).
-    pub settle_time: f64,
+    /// The longest settling time [s] after the estimation movement; x_est falls then even
+    /// if the axis has not settled.
+    pub max_settle_time: f64,
 }
 
 /// Everything a run needs besides the plant, the feedforward model and the profiles.
@@ -72,6 +75,8 @@ pub struct Sample {
     pub cycle: u32,
     /// Phase.
     pub phase: Phase,
+    /// Samples since the start of the phase.
+    pub phase_sample: u64,
     /// The booleans x_AB, x_B, x_BA, x_A, x_est.
     pub flags: Flags,
     /// Reference θ* [rad].
@@ -155,22 +160,15 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
             None => (None, None),
             Some(est) => {
                 let injection = Injection::new(est.amplitude, est.frequency, axis.sample_time)?;
-                check_non_negative("settle_time", ">= 0 s", est.settle_time)?;
-                let settle_samples = crate::math::ceil(est.settle_time / axis.sample_time - 1e-9);
-                if est.settle_time > config.cycle.t_a {
-                    return Err(SimError::DoesNotFit {
-                        what: "the settle time",
-                        duration: est.settle_time,
-                        phase: "the rest in A (t_a)",
-                        available: config.cycle.t_a,
-                    });
-                }
+                check_non_negative("max_settle_time", ">= 0 s", est.max_settle_time)?;
                 let timing = EstimationTiming {
                     cycle: est.cycle,
                     slowdown: est.slowdown,
                     window: injection.window(),
                     settle_tolerance: est.settle_tolerance,
-                    settle_samples: settle_samples as u32,
+                    max_settle_samples: crate::math::ceil(
+                        est.max_settle_time / axis.sample_time - 1e-9,
+                    ) as u32,
                 };
                 (Some(injection), Some(timing))
             }
@@ -229,14 +227,14 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
         self.rotor_inertia
     }
 
-    /// Number of samples of the first `cycles` cycles.
-    #[must_use]
-    pub fn samples_in(&self, cycles: u32) -> u64 {
-        self.sequencer.cycle_start_sample(cycles + 1)
-    }
-
     /// Advances one controller sample (real-time block: no allocation) and returns it.
     pub fn step(&mut self) -> Sample {
+        self.step_with(|_, _| {})
+    }
+
+    /// As [`Simulation::step`], calling `before_plant` with the plant and the sequencer's
+    /// tick just before the plant integrates the sample (for events).
+    fn step_with(&mut self, before_plant: impl FnOnce(&mut P, &Tick)) -> Sample {
         if self.sequencer.upcoming_cycle() != self.cycle {
             self.cycle = self.sequencer.upcoming_cycle();
             if let Some((f, b)) = self.pending.take() {
@@ -258,6 +256,7 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
         let command = self
             .controller
             .update(&setpoint, position, speed, model, injection);
+        before_plant(&mut self.plant, &tick);
         let torque = self.plant.step(command.torque);
         self.tracking_error = setpoint.position - position;
         let sample = Sample {
@@ -265,6 +264,7 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
             time: self.index as f64 * self.sequencer.sample_time(),
             cycle: tick.cycle,
             phase: tick.phase,
+            phase_sample: tick.phase_sample,
             flags: tick.flags,
             theta_ref: setpoint.position,
             speed_ref: setpoint.speed,
@@ -282,22 +282,22 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
         sample
     }
 
-    /// Runs the first `cycles` cycles (from wherever the run stands) calling `each` after
-    /// every sample with the simulation and the sample, without allocating.
+    /// Runs up to the end of cycle `cycles` (from wherever the run stands), calling `each`
+    /// after every sample with the simulation and the sample, without allocating.
     pub fn run_cycles_with(&mut self, cycles: u32, mut each: impl FnMut(&mut Self, &Sample)) {
-        let end = self.samples_in(cycles);
-        while self.index < end {
+        while self.sequencer.upcoming_cycle() <= cycles {
             let sample = self.step();
             each(self, &sample);
         }
     }
 
-    /// Runs the first `cycles` cycles and records every sample.
+    /// Runs up to the end of cycle `cycles` and records every sample.
     #[cfg(feature = "alloc")]
     pub fn run_cycles(&mut self, cycles: u32) -> alloc::vec::Vec<Sample> {
-        let mut trace = alloc::vec::Vec::with_capacity(
-            self.samples_in(cycles).saturating_sub(self.index) as usize,
-        );
+        let nominal: u64 = (self.cycle..=cycles)
+            .map(|c| self.sequencer.nominal_cycle_samples(c))
+            .sum();
+        let mut trace = alloc::vec::Vec::with_capacity(nominal as usize);
         self.run_cycles_with(cycles, |_, s| trace.push(*s));
         trace
     }
@@ -311,7 +311,8 @@ where
     X: Load,
 {
     /// As [`Simulation::run_cycles_with`], switching the plant's payload at `change`
-    /// (paper §5.2: the sledge mass +20 % after the forward movement of cycle 2).
+    /// (paper §5.2: the sledge mass +20 % after the forward movement of cycle 2); the plant
+    /// carries the new load from the sample at `change` on.
     ///
     /// # Errors
     /// [`SimError::DoesNotFit`] if the event lies outside its phase.
@@ -321,13 +322,18 @@ where
         change: &EventTime,
         mut each: impl FnMut(&mut Self, &Sample),
     ) -> Result<(), SimError> {
-        let at = self.sequencer.event_sample(change)?;
-        self.run_cycles_with(cycles, |sim, sample| {
-            if sample.index + 1 == at {
-                sim.plant.load_mut().change();
-            }
-            each(sim, sample);
-        });
+        let offset = self.sequencer.event_offset(change)?;
+        while self.sequencer.upcoming_cycle() <= cycles {
+            let sample = self.step_with(|plant, tick| {
+                if tick.cycle == change.cycle
+                    && tick.phase == change.phase
+                    && tick.phase_sample == offset
+                {
+                    plant.load_mut().change();
+                }
+            });
+            each(self, &sample);
+        }
         Ok(())
     }
 }

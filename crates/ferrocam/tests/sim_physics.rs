@@ -1,0 +1,228 @@
+//! Physics checks of the plants and the closed loop against closed forms and SPEC §4.
+
+use ferrocam::control::Setpoint;
+use ferrocam::freq::ClosedLoop;
+use ferrocam::load::{ConstantLoad, Load};
+use ferrocam::reference;
+use ferrocam::sim::{
+    Movement, OneMass, Phase, Plant, PlantState, Simulation, SimulationConfig, TwoMass, summarize,
+};
+use std::f64::consts::PI;
+
+/// The quintic rest-to-rest law (cheb5, SPEC §1: φ5 = (15x − 10x³ + 3x⁵)/8), forward
+/// (`1.0`) or backward (`-1.0`).
+struct Cheb5(f64);
+
+impl Movement for Cheb5 {
+    fn scaled(&self, x: f64) -> [f64; 3] {
+        let x2 = x * x;
+        [
+            self.0 * (15.0 * x - 10.0 * x * x2 + 3.0 * x * x2 * x2) / 8.0,
+            self.0 * (15.0 - 30.0 * x2 + 15.0 * x2 * x2) / 8.0,
+            self.0 * (-60.0 * x + 60.0 * x * x2) / 8.0,
+        ]
+    }
+}
+
+/// With T = 0 and b = 0 the two-mass energy is conserved while J_l changes with θ_l; the
+/// ½ dJ_l/dθ_l θ̇_l² term is what makes this hold.
+#[test]
+fn two_mass_energy_is_conserved_with_varying_inertia() {
+    let mut axis = reference::axis();
+    axis.damping = 0.0;
+    let mut plant = TwoMass::new(&axis, reference::load(), reference::STROKE).unwrap();
+    // RK4's energy error per step is about (ωh)⁶/72 at the coupling mode; 1e-6 over the
+    // 4000 samples of 1 s at ω_max = 2090 rad/s needs ωh ≲ 0.03, i.e. 20 sub-steps.
+    plant.set_substeps(axis.sample_time, 20);
+    plant.set_state(PlantState {
+        motor_angle: 0.5,
+        motor_speed: 2.0,
+        load_angle: 0.499,
+        load_speed: 2.0,
+    });
+    let e0 = plant.energy();
+    let (j_start, _) = reference::load().inertia(0.499);
+    for _ in 0..4000 {
+        plant.step(0.0);
+    }
+    let s = plant.state();
+    let (j_end, _) = reference::load().inertia(s.load_angle);
+    // The load moved through the inertia peak: J_l changed a lot.
+    assert!(
+        s.load_angle > 2.0 && (j_end - j_start).abs() > 1e-3,
+        "{s:?}"
+    );
+    let drift = (plant.energy() - e0).abs() / e0;
+    assert!(drift < 1e-6, "relative energy drift {drift:e}");
+    // Without the ½ J_l' θ̇_l² term the same run would gain or lose kinetic energy of order
+    // ΔJ/J; the default sub-step rule is coarser but still conserves to 1e-3.
+    let mut coarse = TwoMass::new(&axis, reference::load(), reference::STROKE).unwrap();
+    assert_eq!(coarse.substeps(), 2);
+    coarse.set_state(PlantState {
+        motor_angle: 0.5,
+        motor_speed: 2.0,
+        load_angle: 0.499,
+        load_speed: 2.0,
+    });
+    for _ in 0..4000 {
+        coarse.step(0.0);
+    }
+    let drift = (coarse.energy() - e0).abs() / e0;
+    assert!(drift < 1e-3, "default sub-steps: relative drift {drift:e}");
+}
+
+/// Open-loop small-signal run at the maximum load inertia: the speed/torque ratio at 80 Hz
+/// reproduces |H(j2π·80)| of eq. (2).
+#[test]
+fn small_signal_run_reproduces_the_plant_gain() {
+    let axis = reference::axis();
+    let jl = 0.008867; // SPEC §4, J_l,max
+    let load = ConstantLoad::new(jl).unwrap();
+    let mut plant = TwoMass::new(&axis, load, reference::STROKE).unwrap();
+    let n = 50; // 80 Hz at 0.25 ms
+    let (mut xs, mut xt) = ((0.0, 0.0), (0.0, 0.0));
+    // 0.5 s for the coupling mode (decay rate b(1/J_r + 1/J_l)/2 = 85 1/s) to die out,
+    // then a DFT of the speed and the held torque over 20 whole periods.
+    let settle = 2000;
+    let periods = 20;
+    for i in 0..settle + periods * n {
+        let phase = 2.0 * PI * (i % n) as f64 / n as f64;
+        let torque = 0.1 * phase.sin();
+        let speed = plant.state().motor_speed;
+        plant.step(torque);
+        if i >= settle {
+            xs.0 += speed * phase.cos();
+            xs.1 += speed * phase.sin();
+            xt.0 += torque * phase.cos();
+            xt.1 += torque * phase.sin();
+        }
+    }
+    let measured = f64::hypot(xs.0, xs.1) / f64::hypot(xt.0, xt.1);
+    let h = ClosedLoop::new(&axis, jl, reference::controller())
+        .unwrap()
+        .plant(80.0)
+        .abs();
+    // The zero-order hold scales the fundamental by sinc(π f t_s) = 0.99934 (and delays it
+    // half a sample); the brief allows 1 %.
+    let rel = (measured - h).abs() / h;
+    assert!(rel < 0.01, "measured {measured}, |H| {h}, {rel:e}");
+}
+
+/// Closed-loop injection run at rest: the speed/injection ratio at 80 Hz against |G3|
+/// (eq. 18). The sampled controller acts on the measurement of the start of each sample,
+/// a delay of about t_s/2 (3.6° at 80 Hz) the continuous G3 does not have.
+#[test]
+fn closed_loop_injection_matches_g3() {
+    let axis = reference::axis();
+    let jl = 0.008867;
+    let load = ConstantLoad::new(jl).unwrap();
+    let mut plant = TwoMass::new(&axis, load, reference::STROKE).unwrap();
+    let mut controller = ferrocam::control::Controller::new(
+        reference::controller(),
+        axis.rotor_inertia,
+        axis.peak_torque,
+        axis.sample_time,
+    )
+    .unwrap();
+    let n = 50;
+    let (mut xs, mut xi) = ((0.0, 0.0), (0.0, 0.0));
+    let settle = 4000;
+    for i in 0..settle + 40 * n {
+        let phase = 2.0 * PI * (i % n) as f64 / n as f64;
+        let inj = 5.0 * phase.sin();
+        let s = plant.state();
+        let cmd = controller.update(
+            &Setpoint::default(),
+            s.motor_angle,
+            s.motor_speed,
+            None::<&ConstantLoad>,
+            inj,
+        );
+        plant.step(cmd.torque);
+        if i >= settle {
+            xs.0 += s.motor_speed * phase.cos();
+            xs.1 += s.motor_speed * phase.sin();
+            xi.0 += inj * phase.cos();
+            xi.1 += inj * phase.sin();
+        }
+    }
+    let measured = f64::hypot(xs.0, xs.1) / f64::hypot(xi.0, xi.1);
+    let g3 = ClosedLoop::new(&axis, jl, reference::controller())
+        .unwrap()
+        .responses(80.0)
+        .2
+        .abs();
+    let rel = (measured - g3).abs() / g3;
+    // |G3(80 Hz)| ≈ 0.091 is mostly the plant (|H| ≈ 0.089): the controller's delay changes
+    // it by well under 2 %.
+    assert!(rel < 0.02, "measured {measured}, |G3| {g3}, {rel:e}");
+}
+
+/// Runs one forward movement of cheb5 at full speed with feedforward and returns the applied
+/// torques.
+fn forward_torques<P: Plant>(plant: P) -> Vec<f64> {
+    let config = SimulationConfig::reference();
+    let mut sim =
+        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    sim.run_cycles(1)
+        .iter()
+        .filter(|s| s.phase == Phase::Forward)
+        .map(|s| s.torque)
+        .collect()
+}
+
+/// As the coupling stiffens the two-mass motor torque converges to the one-mass torque
+/// (the difference falls about as 1/k). Much stiffer still (4.22e6 N·m/rad, damping ratio
+/// 0.003) the sample-to-sample torque steps ring the nearly undamped coupling mode and the
+/// difference grows again to a few mN·m, so the sequence stops at 100×.
+#[test]
+fn stiff_coupling_converges_to_one_mass() {
+    let axis = reference::axis();
+    let one = forward_torques(OneMass::new(&axis, reference::load(), reference::STROKE).unwrap());
+    let rms = |v: &[f64]| (v.iter().map(|t| t * t).sum::<f64>() / v.len() as f64).sqrt();
+    let mut previous = f64::INFINITY;
+    for k in [4.22e3, 4.22e4, 4.22e5] {
+        let mut stiff = axis;
+        stiff.stiffness = k;
+        let two =
+            forward_torques(TwoMass::new(&stiff, reference::load(), reference::STROKE).unwrap());
+        let diff: Vec<f64> = one.iter().zip(&two).map(|(a, b)| a - b).collect();
+        let d = rms(&diff);
+        eprintln!("k = {k:e}: RMS torque difference {d:.4} N·m");
+        assert!(d < 0.2 * previous, "k = {k}: {d} not 5× below {previous}");
+        previous = d;
+    }
+    // At 100× the reference stiffness the difference is below 0.1 % of the 21.3 N·m RMS.
+    assert!(previous < 1e-3 * rms(&one), "{previous}");
+}
+
+/// SPEC §4 cheb5 at full speed on the two-mass plant, feedforward on: the forward torque RMS
+/// is within 3 % of the one-mass objective 21.299 N·m, the tracking error is small, and the
+/// backward movement saturates at the 42 N·m peak torque.
+#[test]
+fn reference_cycle_on_the_two_mass_plant() {
+    let config = SimulationConfig::reference();
+    let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
+    let mut sim =
+        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    let trace = sim.run_cycles(1);
+    let moves = summarize(&trace, config.axis.sample_time);
+    assert_eq!(moves.len(), 2);
+    let (fwd, bwd) = (moves[0], moves[1]);
+    eprintln!("{fwd:?}\n{bwd:?}");
+    assert_eq!(fwd.phase, Phase::Forward);
+    let one_mass_rms = 21.299; // SPEC §4, cheb5 forward, one-mass model
+    assert!(
+        (fwd.rms_torque - one_mass_rms).abs() <= 0.03 * one_mass_rms,
+        "forward T_RMS {}",
+        fwd.rms_torque
+    );
+    assert_eq!(fwd.saturated_samples, 0);
+    // Feedforward carries the movement: the error stays within 1 % of the stroke.
+    assert!(
+        fwd.max_tracking_error < 0.01 * reference::STROKE,
+        "{}",
+        fwd.max_tracking_error
+    );
+    assert!(bwd.saturated_samples > 0 && (bwd.max_torque - 42.0).abs() < 1e-12);
+}
