@@ -103,6 +103,18 @@ pub fn write_csv<R: AsRef<[f64]>>(
     })
 }
 
+/// Writes `text` to stdout, returning an error instead of panicking when stdout is closed
+/// (e.g. piped into `head`).
+///
+/// # Errors
+/// If stdout cannot be written.
+pub fn print(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .context("cannot write to stdout")
+}
+
 /// `dir/.name.tmp-PID.ext`: hidden, unique per process, same extension as `path`.
 fn temp_path(path: &Path) -> PathBuf {
     let stem = path

@@ -8,6 +8,7 @@
 
 use crate::control::ControllerGains;
 use crate::error::{InvalidValue, check_positive};
+use crate::load::Load;
 use crate::machine::Axis;
 use crate::math::{log10, powf, sqrt};
 use core::f64::consts::PI;
@@ -477,6 +478,18 @@ pub fn window(frequency: f64, sample_time: f64) -> Result<u32, FreqError> {
         });
     }
     Ok(rounded as u32)
+}
+
+/// Smallest and largest load inertia [kg·m²] of `load` at `samples` + 1 evenly spaced
+/// positions on [0, `stroke`] (`samples` ≥ 1).
+#[must_use]
+pub fn inertia_range<L: Load + ?Sized>(load: &L, stroke: f64, samples: usize) -> (f64, f64) {
+    let samples = samples.max(1);
+    (0..=samples)
+        .map(|i| load.inertia(stroke * i as f64 / samples as f64).0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), j| {
+            (lo.min(j), hi.max(j))
+        })
 }
 
 /// Gain in dB: 20 log10 |z|.

@@ -1,4 +1,5 @@
 //! One module per subcommand: its `Args` (clap) and its `run`.
 
+pub mod bode;
 pub mod check;
 pub mod demo;

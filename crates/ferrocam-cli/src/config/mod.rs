@@ -20,9 +20,12 @@
 //! ```
 
 pub mod axis;
+pub mod controller;
 pub mod cycle;
+pub mod estimation;
 pub mod load;
 pub mod optimize;
+pub mod simulation;
 mod table;
 
 use std::path::{Path, PathBuf};
@@ -44,6 +47,12 @@ pub struct Config {
     pub load: load::LoadSection,
     /// `[optimize]`: the energy-optimal profile search.
     pub optimize: optimize::OptimizeSection,
+    /// `[controller]`: the cascade controller gains.
+    pub controller: controller::ControllerSection,
+    /// `[estimation]`: the estimation movement and its torque injection.
+    pub estimation: estimation::EstimationSection,
+    /// `[simulation]`: plant model, run length, measurement realism.
+    pub simulation: simulation::SimulationSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]

@@ -39,7 +39,8 @@ pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};
 pub use sequencer::{
-    EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer, Tick, phase_name,
+    EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer, Tick, check_slowdown,
+    phase_name,
 };
 pub use simulation::{EstimationSettings, Sample, Simulation, SimulationConfig};
 #[cfg(feature = "alloc")]

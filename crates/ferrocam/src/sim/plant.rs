@@ -78,9 +78,7 @@ impl<L: Load> TwoMass<L> {
         axis.validate()?;
         check_positive("stroke", "> 0 rad", stroke)?;
         check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
-        let min_inertia = (0..=INERTIA_SCAN)
-            .map(|i| load.inertia(stroke * i as f64 / INERTIA_SCAN as f64).0)
-            .fold(f64::INFINITY, f64::min);
+        let (min_inertia, _) = crate::freq::inertia_range(&load, stroke, INERTIA_SCAN);
         let omega_max = if min_inertia > 0.0 {
             sqrt(axis.stiffness * (1.0 / axis.rotor_inertia + 1.0 / min_inertia))
         } else {

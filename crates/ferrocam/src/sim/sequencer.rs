@@ -141,9 +141,7 @@ impl Sequencer {
             if est.cycle == 0 {
                 return Err(InvalidValue::new("estimation cycle", ">= 1", 0.0).into());
             }
-            if !(est.slowdown.is_finite() && est.slowdown >= 1.0) {
-                return Err(InvalidValue::new("slowdown", ">= 1", est.slowdown).into());
-            }
+            check_slowdown(est.slowdown)?;
             check_non_negative("settle_tolerance", ">= 0 rad", est.settle_tolerance)?;
             let lead = f64::from(est.window) * sample_time;
             if lead > times.t_b + GRID_SLACK * sample_time {
@@ -339,6 +337,18 @@ impl Sequencer {
 /// grid (within 1e-9 samples) is not rounded up further.
 fn to_samples(duration: f64, sample_time: f64) -> u64 {
     crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
+}
+
+/// The slow-down factor of an estimation movement must be finite and ≥ 1.
+///
+/// # Errors
+/// [`InvalidValue`] naming `slowdown`.
+pub fn check_slowdown(slowdown: f64) -> Result<f64, InvalidValue> {
+    if slowdown.is_finite() && slowdown >= 1.0 {
+        Ok(slowdown)
+    } else {
+        Err(InvalidValue::new("slowdown", ">= 1", slowdown))
+    }
 }
 
 fn phase_index(phase: Phase) -> usize {
