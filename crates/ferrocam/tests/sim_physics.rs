@@ -1,28 +1,14 @@
 //! Physics checks of the plants and the closed loop against closed forms and SPEC §4.
 
-use ferrocam::control::Setpoint;
 use ferrocam::freq::ClosedLoop;
 use ferrocam::load::{ConstantLoad, Load};
+use ferrocam::profile::{Chebyshev, Direction, Kinematics, Movement};
 use ferrocam::reference;
 use ferrocam::sim::{
-    Movement, OneMass, Phase, Plant, PlantState, Simulation, SimulationConfig, TwoMass, summarize,
+    OneMass, Phase, Plant, PlantState, Simulation, SimulationConfig, TwoMass, summarize,
 };
+use ferrocam::torque::{LoadTorque, rms_and_peak};
 use std::f64::consts::PI;
-
-/// The quintic rest-to-rest law (cheb5, SPEC §1: φ5 = (15x − 10x³ + 3x⁵)/8), forward
-/// (`1.0`) or backward (`-1.0`).
-struct Cheb5(f64);
-
-impl Movement for Cheb5 {
-    fn scaled(&self, x: f64) -> [f64; 3] {
-        let x2 = x * x;
-        [
-            self.0 * (15.0 * x - 10.0 * x * x2 + 3.0 * x * x2 * x2) / 8.0,
-            self.0 * (15.0 - 30.0 * x2 + 15.0 * x2 * x2) / 8.0,
-            self.0 * (-60.0 * x + 60.0 * x * x2) / 8.0,
-        ]
-    }
-}
 
 /// With T = 0 and b = 0 the two-mass energy is conserved while J_l changes with θ_l; the
 /// ½ dJ_l/dθ_l θ̇_l² term is what makes this hold.
@@ -132,7 +118,7 @@ fn closed_loop_injection_matches_g3() {
         let inj = 5.0 * phase.sin();
         let s = plant.state();
         let cmd = controller.update(
-            &Setpoint::default(),
+            &Kinematics::rest(0.0),
             s.motor_angle,
             s.motor_speed,
             None::<&ConstantLoad>,
@@ -162,8 +148,14 @@ fn closed_loop_injection_matches_g3() {
 /// torques.
 fn forward_torques<P: Plant>(plant: P) -> Vec<f64> {
     let config = SimulationConfig::reference();
-    let mut sim =
-        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
     sim.run_cycles(1)
         .iter()
         .filter(|s| s.phase == Phase::Forward)
@@ -203,15 +195,37 @@ fn stiff_coupling_converges_to_one_mass() {
 fn reference_cycle_on_the_two_mass_plant() {
     let config = SimulationConfig::reference();
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
-    let mut sim =
-        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
     let trace = sim.run_cycles(1);
     let moves = summarize(&trace, config.axis.sample_time);
     assert_eq!(moves.len(), 2);
     let (fwd, bwd) = (moves[0], moves[1]);
     eprintln!("{fwd:?}\n{bwd:?}");
     assert_eq!(fwd.phase, Phase::Forward);
-    let one_mass_rms = 21.299; // SPEC §4, cheb5 forward, one-mass model
+    // The objective of the foundation issue (one-mass eq. 9–11), which SPEC §4 gives as
+    // 21.299 N·m.
+    let movement = Movement::new(
+        Chebyshev::cheb5(Direction::Forward),
+        reference::STROKE,
+        config.cycle.t_ab,
+    )
+    .unwrap();
+    let one_mass_rms = rms_and_peak(
+        &reference::load(),
+        config.axis.rotor_inertia,
+        &movement,
+        LoadTorque::Neglect,
+    )
+    .unwrap()
+    .rms;
+    assert!((one_mass_rms - 21.299).abs() < 5e-4);
     assert!(
         (fwd.rms_torque - one_mass_rms).abs() <= 0.03 * one_mass_rms,
         "forward T_RMS {}",

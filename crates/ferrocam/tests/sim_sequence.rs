@@ -1,25 +1,12 @@
 //! The cycle sequencer, the estimation movement, events and bad input.
 
 use ferrocam::load::Load;
+use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::reference;
 use ferrocam::sim::{
-    EventTime, MeasurementConfig, Movement, Payload, Phase, Plant, SimError, Simulation,
-    SimulationConfig, TwoMass, summarize,
+    EventTime, MeasurementConfig, Payload, Phase, Plant, SimError, Simulation, SimulationConfig,
+    TwoMass, summarize,
 };
-
-/// cheb5 (SPEC §1), forward `1.0` or backward `-1.0`.
-struct Cheb5(f64);
-
-impl Movement for Cheb5 {
-    fn scaled(&self, x: f64) -> [f64; 3] {
-        let x2 = x * x;
-        [
-            self.0 * (15.0 * x - 10.0 * x * x2 + 3.0 * x * x2 * x2) / 8.0,
-            self.0 * (15.0 - 30.0 * x2 + 15.0 * x2 * x2) / 8.0,
-            self.0 * (-60.0 * x + 60.0 * x * x2) / 8.0,
-        ]
-    }
-}
 
 fn estimating_config() -> SimulationConfig {
     SimulationConfig {
@@ -31,11 +18,17 @@ fn estimating_config() -> SimulationConfig {
 fn simulation(
     config: SimulationConfig,
 ) -> Result<
-    Simulation<TwoMass<ferrocam::load::SliderCrank>, ferrocam::load::SliderCrank, Cheb5>,
+    Simulation<TwoMass<ferrocam::load::SliderCrank>, ferrocam::load::SliderCrank, Chebyshev>,
     SimError,
 > {
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE)?;
-    Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0))
+    Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
 }
 
 /// Cycle 2 of the paper's sequence (Fig. 13–14): the backward movement slowed ×10, x_est
@@ -164,8 +157,14 @@ fn payload_change_takes_effect_at_the_event() {
         reference::STROKE,
     )
     .unwrap();
-    let mut sim =
-        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
     // After the forward movement of cycle 1, so that the unsaturated forward movement of
     // cycle 2 shows the heavier sledge.
     let change = EventTime {
@@ -200,7 +199,10 @@ fn payload_change_takes_effect_at_the_event() {
 fn profiles_switch_at_the_cycle_start() {
     let mut sim = simulation(SimulationConfig::reference()).unwrap();
     sim.run_cycles(1);
-    sim.set_profiles(Cheb5(1.0), Cheb5(-1.0));
+    sim.set_profiles(
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    );
     let trace = sim.run_cycles(2);
     assert_eq!(trace.len(), 1200);
     assert_eq!(trace[0].cycle, 2);

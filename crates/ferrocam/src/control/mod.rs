@@ -12,30 +12,20 @@ pub use gains::ControllerGains;
 
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 use crate::load::Load;
+use crate::profile::Kinematics;
 use core::f64::consts::PI;
 
-/// One sample of the reference trajectory θ*, θ̇*, θ̈* (motor angle from A).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Setpoint {
-    /// θ* [rad].
-    pub position: f64,
-    /// θ̇* [rad/s].
-    pub speed: f64,
-    /// θ̈* [rad/s²].
-    pub acceleration: f64,
-}
-
-/// The torque the one-mass model (eq. 9) needs to follow `setpoint`:
+/// The torque the one-mass model (eq. 9) needs to follow `setpoint` (θ*, θ̇*, θ̈*):
 /// T = T_l(θ*) + ½ dJ/dθ θ̇*² + J(θ*) θ̈* with J = J_r + J_l [N·m].
 #[must_use]
 pub fn one_mass_torque<L: Load + ?Sized>(
     model: &L,
     rotor_inertia: f64,
-    setpoint: &Setpoint,
+    setpoint: &Kinematics,
 ) -> f64 {
     let (jl, djl) = model.inertia(setpoint.position);
     model.torque(setpoint.position)
-        + 0.5 * djl * setpoint.speed * setpoint.speed
+        + 0.5 * djl * setpoint.velocity * setpoint.velocity
         + (rotor_inertia + jl) * setpoint.acceleration
 }
 
@@ -101,7 +91,7 @@ impl Controller {
     /// off. `injection` [N·m] is added after the controller (Fig. 10).
     pub fn update<L: Load + ?Sized>(
         &mut self,
-        setpoint: &Setpoint,
+        setpoint: &Kinematics,
         position: f64,
         speed: f64,
         model: Option<&L>,
@@ -110,7 +100,7 @@ impl Controller {
         let g = &self.gains;
         let (speed_ff, torque_ff) = match model {
             Some(load) => (
-                setpoint.speed,
+                setpoint.velocity,
                 one_mass_torque(load, self.rotor_inertia, setpoint),
             ),
             None => (0.0, 0.0),
@@ -188,10 +178,11 @@ mod tests {
     #[test]
     fn pi_law_and_feedforward() {
         let mut c = Controller::new(gains(), 0.003, 42.0, 1e-3).unwrap();
-        let sp = Setpoint {
+        let sp = Kinematics {
             position: 0.1,
-            speed: 2.0,
+            velocity: 2.0,
             acceleration: 100.0,
+            jerk: 0.0,
         };
         let load = ConstantLoad::new(0.002).unwrap();
         // First sample: integral is still 0, so T = K_ps (K_pp e_p + θ̇* − θ̇) + J θ̈*.
@@ -207,16 +198,13 @@ mod tests {
     #[test]
     fn saturates_and_does_not_wind_up() {
         let mut c = Controller::new(gains(), 0.003, 5.0, 1e-3).unwrap();
-        let sp = Setpoint {
-            position: 10.0,
-            ..Setpoint::default()
-        };
+        let sp = Kinematics::rest(10.0);
         for _ in 0..1000 {
             let cmd = c.update(&sp, 0.0, 0.0, None::<&ConstantLoad>, 0.0);
             assert!(cmd.saturated && cmd.torque == 5.0);
         }
         // The integral never grew, so the first unsaturated demand is the plain P part.
-        let cmd = c.update(&Setpoint::default(), 0.0, 0.1, None::<&ConstantLoad>, 0.0);
+        let cmd = c.update(&Kinematics::rest(0.0), 0.0, 0.1, None::<&ConstantLoad>, 0.0);
         assert!((cmd.torque - (-1.1 * 0.1)).abs() < 1e-12, "{cmd:?}");
     }
 

@@ -6,24 +6,17 @@
 //! allocating; [`Simulation::run_cycles`] (feature `alloc`) records a whole trace.
 //!
 //! ```
-//! use ferrocam::sim::{Movement, OneMass, Simulation, SimulationConfig};
+//! use ferrocam::profile::{Chebyshev, Direction};
 //! use ferrocam::reference;
-//!
-//! /// The quintic rest-to-rest law φ = (15x − 10x³ + 3x⁵)/8 and its mirror image.
-//! struct Quintic(f64);
-//! impl Movement for Quintic {
-//!     fn scaled(&self, x: f64) -> [f64; 3] {
-//!         let x2 = x * x;
-//!         let s = self.0;
-//!         [s * (15.0 * x - 10.0 * x * x2 + 3.0 * x * x2 * x2) / 8.0,
-//!          s * (15.0 - 30.0 * x2 + 15.0 * x2 * x2) / 8.0,
-//!          s * (-60.0 * x + 60.0 * x * x2) / 8.0]
-//!     }
-//! }
+//! use ferrocam::sim::{OneMass, Simulation, SimulationConfig};
 //!
 //! let config = SimulationConfig::reference();
 //! let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE)?;
-//! let mut sim = Simulation::new(config, plant, reference::load(), Quintic(1.0), Quintic(-1.0))?;
+//! let (forward, backward) = (
+//!     Chebyshev::cheb5(Direction::Forward),
+//!     Chebyshev::cheb5(Direction::Backward),
+//! );
+//! let mut sim = Simulation::new(config, plant, reference::load(), forward, backward)?;
 //! let trace = sim.run_cycles(1);
 //! assert_eq!(trace.len(), 1200); // 300 ms at 0.25 ms
 //! # Ok::<(), ferrocam::sim::SimError>(())
@@ -35,12 +28,12 @@ mod sensor;
 mod sequencer;
 mod simulation;
 
+pub use crate::profile::Phase;
 pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};
 pub use sequencer::{
-    EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer, Tick, check_slowdown,
-    phase_name,
+    EstimationTiming, EventTime, Flags, Sequencer, Tick, check_slowdown, phase_name,
 };
 pub use simulation::{EstimationSettings, Sample, Simulation, SimulationConfig};
 #[cfg(feature = "alloc")]

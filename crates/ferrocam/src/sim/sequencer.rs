@@ -3,35 +3,9 @@
 //! estimation movement (real-time block: no allocation).
 
 use super::SimError;
-use crate::control::Setpoint;
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 use crate::machine::CycleTimes;
-
-/// A rest-to-rest movement in scaled coordinates (paper §2.2, eq. 4–6): φ(x) for the scaled
-/// time x ∈ [−1, 1], with φ from −1 to 1 (forward) or from 1 to −1 (backward).
-pub trait Movement {
-    /// [φ, dφ/dx, d²φ/dx²] at scaled time `x` ∈ [−1, 1].
-    fn scaled(&self, x: f64) -> [f64; 3];
-}
-
-impl<M: Movement + ?Sized> Movement for &M {
-    fn scaled(&self, x: f64) -> [f64; 3] {
-        (**self).scaled(x)
-    }
-}
-
-/// The four phases of a point-to-point cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Phase {
-    /// Forward movement A → B (x_AB).
-    Forward,
-    /// Rest in B (x_B).
-    RestB,
-    /// Backward movement B → A (x_BA).
-    Backward,
-    /// Rest in A (x_A).
-    RestA,
-}
+use crate::profile::{Kinematics, MotionLaw, Movement, Phase};
 
 /// The booleans of §4.2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -95,8 +69,8 @@ pub struct Tick {
     pub phase_sample: u64,
     /// The booleans.
     pub flags: Flags,
-    /// Reference θ*, θ̇*, θ̈* (eq. 22).
-    pub setpoint: Setpoint,
+    /// Reference θ*, θ̇*, θ̈*, θ⃛* (eq. 22).
+    pub setpoint: Kinematics,
     /// Samples since x_est rose, while it is true (the injection's clock).
     pub estimation_sample: Option<u64>,
     /// True at the first sample after x_est fell because the axis did not settle within
@@ -247,7 +221,7 @@ impl Sequencer {
 
     /// Advances one sample: evaluates the reference from `forward` or `backward` and the
     /// booleans. `tracking_error` [rad] is the latest |θ* − θ| (for the settling criterion).
-    pub fn tick<F: Movement + ?Sized, B: Movement + ?Sized>(
+    pub fn tick<F: MotionLaw + ?Sized, B: MotionLaw + ?Sized>(
         &mut self,
         forward: &F,
         backward: &B,
@@ -274,15 +248,15 @@ impl Sequencer {
         let (phase, setpoint) = if k < starts[1] {
             (
                 Phase::Forward,
-                movement(forward, k as f64 * ts, d[0], stroke),
+                movement(forward, k as f64 * ts, d[0], stroke, stroke),
             )
         } else if k < starts[2] {
-            (Phase::RestB, rest(stroke))
+            (Phase::RestB, Kinematics::rest(stroke))
         } else if k < starts[3] {
             let t = k as f64 * ts - (d[0] + d[1]);
-            (Phase::Backward, movement(backward, t, d[2], stroke))
+            (Phase::Backward, movement(backward, t, d[2], stroke, 0.0))
         } else {
-            (Phase::RestA, rest(0.0))
+            (Phase::RestA, Kinematics::rest(0.0))
         };
         let phase_sample = k - starts[phase_index(phase)];
 
@@ -371,22 +345,15 @@ pub fn phase_name(phase: Phase) -> &'static str {
     }
 }
 
-fn rest(position: f64) -> Setpoint {
-    Setpoint {
-        position,
-        speed: 0.0,
-        acceleration: 0.0,
-    }
-}
-
-/// θ* = (Δθ/2)(φ + 1) at time `t` [s] into a movement of `duration` [s] (eq. 4–5):
-/// x = 2t/T − 1, θ̇* = (Δθ/T) φ', θ̈* = (2Δθ/T²) φ''.
-fn movement<M: Movement + ?Sized>(m: &M, t: f64, duration: f64, stroke: f64) -> Setpoint {
-    let x = (2.0 * t / duration - 1.0).clamp(-1.0, 1.0);
-    let [phi, d1, d2] = m.scaled(x);
-    Setpoint {
-        position: 0.5 * stroke * (phi + 1.0),
-        speed: stroke / duration * d1,
-        acceleration: 2.0 * stroke / (duration * duration) * d2,
-    }
+/// The reference `t` [s] into a movement of `law` over `duration` [s] (eq. 4–5, by
+/// [`Movement`]); at rest at `end` [rad] should the duration be invalid, which the checks
+/// of [`Sequencer::new`] exclude.
+fn movement<M: MotionLaw + ?Sized>(
+    law: &M,
+    t: f64,
+    duration: f64,
+    stroke: f64,
+    end: f64,
+) -> Kinematics {
+    Movement::new(law, stroke, duration).map_or(Kinematics::rest(end), |m| m.at(t))
 }

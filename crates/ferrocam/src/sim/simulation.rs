@@ -4,12 +4,13 @@ use super::SimError;
 use super::payload::Payload;
 use super::plant::Plant;
 use super::sensor::{MeasurementConfig, Sensor};
-use super::sequencer::{EstimationTiming, EventTime, Flags, Movement, Phase, Sequencer, Tick};
+use super::sequencer::{EstimationTiming, EventTime, Flags, Sequencer, Tick};
 use crate::control::{Controller, ControllerGains, Injection};
 use crate::error::check_non_negative;
 use crate::freq::ClosedLoop;
 use crate::load::{Load, check_motion};
 use crate::machine::{Axis, CycleTimes};
+use crate::profile::{MotionLaw, Phase};
 
 /// The estimation movement: which cycle, how slow, and the injected torque.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,7 +131,7 @@ pub struct Simulation<P, L, M> {
 /// Positions at which [`Simulation::new`] checks loop stability along the stroke.
 const STABILITY_SCAN: usize = 64;
 
-impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
+impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
     /// A simulation starting at rest in A, cycle 1, with profiles `forward` and `backward`.
     ///
     /// Checks before any step: the axis, cycle and gains; the model load on the stroke;
@@ -267,7 +268,7 @@ impl<P: Plant, L: Load, M: Movement> Simulation<P, L, M> {
             phase_sample: tick.phase_sample,
             flags: tick.flags,
             theta_ref: setpoint.position,
-            speed_ref: setpoint.speed,
+            speed_ref: setpoint.velocity,
             theta: state.motor_angle,
             theta_load: state.load_angle,
             speed: state.motor_speed,
@@ -307,7 +308,7 @@ impl<P, L, M, X> Simulation<P, L, M>
 where
     P: Plant<Load = Payload<X>>,
     L: Load,
-    M: Movement,
+    M: MotionLaw,
     X: Load,
 {
     /// As [`Simulation::run_cycles_with`], switching the plant's payload at `change`
