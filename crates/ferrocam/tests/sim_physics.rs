@@ -40,21 +40,27 @@ fn two_mass_energy_is_conserved_with_varying_inertia() {
     );
     let drift = (plant.energy() - e0).abs() / e0;
     assert!(drift < 1e-6, "relative energy drift {drift:e}");
-    // Without the ½ J_l' θ̇_l² term the same run would gain or lose kinetic energy of order
-    // ΔJ/J; the default sub-step rule is coarser but still conserves to 1e-3.
-    let mut coarse = TwoMass::new(&axis, reference::load(), reference::STROKE).unwrap();
-    assert_eq!(coarse.substeps(), 2);
-    coarse.set_state(PlantState {
-        motor_angle: 0.5,
-        motor_speed: 2.0,
-        load_angle: 0.499,
-        load_speed: 2.0,
-    });
-    for _ in 0..4000 {
-        coarse.step(0.0);
-    }
-    let drift = (coarse.energy() - e0).abs() / e0;
-    assert!(drift < 1e-3, "default sub-steps: relative drift {drift:e}");
+}
+
+/// The default sub-step rule (one RK4 step per sample on the reference axis) against a
+/// 16× finer integration of the same closed-loop cycle: the coupling's physical damping
+/// dominates RK4's numerical damping, so the two agree closely.
+#[test]
+fn default_substeps_match_a_fine_integration() {
+    let axis = reference::axis();
+    let coarse = TwoMass::new(&axis, reference::load(), reference::STROKE).unwrap();
+    assert_eq!(coarse.substeps(), 1);
+    let mut fine = coarse.clone();
+    fine.set_substeps(axis.sample_time, 16);
+    let (a, b) = (forward_torques(coarse), forward_torques(fine));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    eprintln!("largest torque difference, 1 vs 16 sub-steps: {worst:.2e} N·m");
+    // 0.1 % of the 39 N·m peak.
+    assert!(worst < 0.04, "largest torque difference {worst} N·m");
 }
 
 /// Open-loop small-signal run at the maximum load inertia: the speed/torque ratio at 80 Hz

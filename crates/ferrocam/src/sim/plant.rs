@@ -9,11 +9,14 @@ use crate::math::{ceil, sqrt};
 
 /// Largest phase advance ω_max·h [rad] of the fastest coupling mode per RK4 sub-step.
 ///
-/// On an undamped oscillator RK4 loses (ωh)⁶/144 of the amplitude and (ωh)⁵/120 rad of
-/// phase per step; at ωh = 0.3 that is 5e-6 and 2e-5 rad, far below the coupling's own
-/// damping (b (1/J_r + 1/J_l) h ≈ 0.05 per step for the reference axis). The reference axis
-/// (ω_max = 2090 rad/s, t_s = 0.25 ms, ω_max t_s = 0.52) gets 2 sub-steps.
-pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.3;
+/// On an undamped oscillator RK4 loses (ωh)⁶/144 of the amplitude and shifts the frequency
+/// by (ωh)⁴/120 per step; at ωh = 0.6 that is 3.2e-4 and 1.1e-3, while the coupling's own
+/// damping removes ζωh ≈ 0.05 of the amplitude per step on the reference axis (ζ ≈ 0.1 at
+/// the smallest load inertia), so the numerical damping stays below 1 % of the physical
+/// one. At the estimator's frequencies (≤ 200 Hz, ωh ≤ 0.31) the errors are 100× smaller.
+/// The reference axis (ω_max = 2090 rad/s, t_s = 0.25 ms, ω_max t_s = 0.52) gets one
+/// sub-step per sample; a stiffer coupling or a slower controller gets more.
+pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.6;
 
 /// Number of positions at which [`TwoMass::new`] scans the load for its smallest inertia.
 const INERTIA_SCAN: usize = 256;

@@ -92,6 +92,19 @@ pub struct Sequencer {
     /// Sum and count of the tracking errors of the current settling block.
     settle_sum: f64,
     settle_count: u32,
+    /// The current cycle's layout, computed once per cycle.
+    layout: Layout,
+}
+
+/// Phase durations [s] and phase starts [samples] of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Layout {
+    durations: [f64; 4],
+    starts: [u64; 4],
+    /// Samples of the whole cycle; `None` for an estimation cycle, whose length depends on
+    /// the settling time.
+    samples: Option<u64>,
+    rest_a_samples: u64,
 }
 
 /// Slack when comparing a sample time with a phase boundary, in samples: absorbs rounding
@@ -127,7 +140,7 @@ impl Sequencer {
                 });
             }
         }
-        Ok(Self {
+        let mut sequencer = Self {
             times,
             sample_time,
             estimation,
@@ -137,7 +150,32 @@ impl Sequencer {
             settle_end: None,
             settle_sum: 0.0,
             settle_count: 0,
-        })
+            layout: Layout {
+                durations: [0.0; 4],
+                starts: [0; 4],
+                samples: None,
+                rest_a_samples: 0,
+            },
+        };
+        sequencer.layout = sequencer.layout_of(1);
+        Ok(sequencer)
+    }
+
+    fn layout_of(&self, cycle: u32) -> Layout {
+        let ts = self.sample_time;
+        let d = self.phase_durations(cycle);
+        let estimating = self.estimation.is_some_and(|e| e.cycle == cycle);
+        Layout {
+            durations: d,
+            starts: [
+                0,
+                to_samples(d[0], ts),
+                to_samples(d[0] + d[1], ts),
+                to_samples(d[0] + d[1] + d[2], ts),
+            ],
+            samples: (!estimating).then(|| self.nominal_cycle_samples(cycle)),
+            rest_a_samples: to_samples(d[3], ts),
+        }
     }
 
     /// Durations [s] of the four phases of 1-based `cycle` (the backward movement slowed
@@ -163,15 +201,10 @@ impl Sequencer {
     /// Length of the current cycle [samples]: nominal, plus the settling time once known;
     /// `u64::MAX` while an estimation cycle is still settling.
     fn current_cycle_samples(&self) -> u64 {
-        match &self.estimation {
-            Some(e) if e.cycle == self.cycle => {
-                let d = self.phase_durations(self.cycle);
-                match self.settle_end {
-                    Some(end) => end + to_samples(d[3], self.sample_time),
-                    None => u64::MAX,
-                }
-            }
-            _ => self.nominal_cycle_samples(self.cycle),
+        match (self.layout.samples, self.settle_end) {
+            (Some(n), _) => n,
+            (None, Some(end)) => end + self.layout.rest_a_samples,
+            (None, None) => u64::MAX,
         }
     }
 
@@ -234,15 +267,10 @@ impl Sequencer {
             self.settle_end = None;
             self.settle_sum = 0.0;
             self.settle_count = 0;
+            self.layout = self.layout_of(self.cycle);
         }
         let ts = self.sample_time;
-        let d = self.phase_durations(self.cycle);
-        let starts = [
-            0,
-            to_samples(d[0], ts),
-            to_samples(d[0] + d[1], ts),
-            to_samples(d[0] + d[1] + d[2], ts),
-        ];
+        let (d, starts) = (self.layout.durations, self.layout.starts);
         let k = self.sample;
         let stroke = self.times.stroke;
         let (phase, setpoint) = if k < starts[1] {
