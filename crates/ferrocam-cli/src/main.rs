@@ -18,6 +18,8 @@ enum Command {
     Demo(commands::demo::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
+    /// Simulate the closed-loop axis over point-to-point cycles (two-mass or one-mass plant).
+    Simulate(commands::simulate::Args),
     /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
     Bode(commands::bode::Args),
 }
@@ -28,6 +30,7 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Bode(args) => commands::bode::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -3,3 +3,4 @@
 pub mod bode;
 pub mod check;
 pub mod demo;
+pub mod simulate;
