@@ -110,7 +110,7 @@ pub fn run(args: &Args) -> Result<()> {
         cycles >= 1,
         "{name}: the number of cycles must be >= 1, got {cycles}"
     );
-    let estimation = args.estimate.then(|| EstimationSettings {
+    let estimation = args.estimate.then_some(EstimationSettings {
         cycle: section.estimation_cycle,
         frequency: config.estimation.frequency,
         amplitude: config.estimation.amplitude,
