@@ -30,6 +30,7 @@ pub mod freq;
 pub mod load;
 pub mod math;
 pub mod numerics;
+pub mod optimize;
 pub mod profile;
 pub mod torque;
 
