@@ -91,6 +91,32 @@ fn simulate_writes_the_trace_and_reports_movements() {
     }
 }
 
+/// SPEC §4: the cheb7 forward optimum needs 13.398 N·m RMS on the one-mass model; on the
+/// two-mass plant under the controller it stays within 3 % and no longer saturates
+/// backward.
+#[test]
+fn simulate_with_optimized_profiles() {
+    let dir = scratch("simulate_optimized", &[]);
+    let stdout = succeeds(
+        &dir,
+        &[
+            "simulate",
+            "--profile",
+            "optimized",
+            "--cycles",
+            "1",
+            "--json",
+            "--out",
+            "out",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let moves = v["movements"].as_array().unwrap();
+    let rms = moves[0]["rms_torque"].as_f64().unwrap();
+    assert!((rms - 13.398).abs() < 0.03 * 13.398, "{rms}");
+    assert_eq!(moves[1]["saturated_samples"], 0);
+}
+
 #[test]
 fn bad_simulation_input_is_named() {
     let cases: &[(&str, &str, &[&str], &[&str])] = &[

@@ -1,18 +1,22 @@
-//! `ferrocam simulate [CONFIG] [--cycles N] [--profile cheb5] [--noise] [--estimate]
-//! [--out DIR] [--json]`: the closed-loop axis over whole point-to-point cycles.
+//! `ferrocam simulate [CONFIG] [--cycles N] [--profile cheb5|optimized] [--noise]
+//! [--estimate] [--out DIR] [--json]`: the closed-loop axis over whole point-to-point
+//! cycles.
 
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result};
 use ferrocam::load::Load;
+use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::sim::{
     EstimationSettings, MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig,
     TwoMass, phase_name, summarize,
 };
+use ferrocam::torque::LoadTorque;
 use ferrocam_cli::args::CommonArgs;
-use ferrocam_cli::config::Config;
+use ferrocam_cli::config::optimize::Direction as OptimizeDirection;
 use ferrocam_cli::config::simulation::PlantKind;
+use ferrocam_cli::config::{Config, Machine};
 use ferrocam_cli::output::{OutDir, print, write_csv};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::progress::Progress;
@@ -23,6 +27,9 @@ use serde::Serialize;
 pub enum ProfileChoice {
     /// The quintic cheb5 profile forward and backward (paper §2.2).
     Cheb5,
+    /// The energy-optimal profiles of `[optimize]` (degree, direction) for the configured
+    /// load, load torque included; a direction not optimized keeps cheb5.
+    Optimized,
 }
 
 /// Arguments of `ferrocam simulate`.
@@ -133,20 +140,22 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let load: &dyn Load = &*machine.load;
     let stroke = machine.cycle.stroke;
+    let (forward, backward) =
+        profiles(&config, &machine, args.profile).with_context(|| format!("{name}: [optimize]"))?;
     let context = || format!("{name}: [simulation], [controller], [estimation] and [cycle]");
     let trace = match section.plant {
         PlantKind::TwoMass => simulate(
             sim_config,
             TwoMass::new(&machine.axis, load, stroke).with_context(context)?,
             load,
-            args.profile,
+            (forward, backward),
             cycles,
         ),
         PlantKind::OneMass => simulate(
             sim_config,
             OneMass::new(&machine.axis, load, stroke).with_context(context)?,
             load,
-            args.profile,
+            (forward, backward),
             cycles,
         ),
     }
@@ -208,20 +217,49 @@ pub fn run(args: &Args) -> Result<()> {
     print(&text)
 }
 
+/// The forward and backward profiles for `choice`.
+fn profiles(
+    config: &Config,
+    machine: &Machine,
+    choice: ProfileChoice,
+) -> Result<(Chebyshev, Chebyshev)> {
+    let cheb5 = (
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    );
+    if choice == ProfileChoice::Cheb5 {
+        return Ok(cheb5);
+    }
+    let best = optimize_cycle(
+        &*machine.load,
+        machine.axis.rotor_inertia,
+        &machine.cycle,
+        config.optimize.degree,
+        LoadTorque::Include,
+        &OptimizeOptions::default(),
+    )?;
+    let direction = config.optimize.direction;
+    let forward = if direction == OptimizeDirection::Backward {
+        cheb5.0
+    } else {
+        best.forward.profile
+    };
+    let backward = if direction == OptimizeDirection::Forward {
+        cheb5.1
+    } else {
+        best.backward.profile
+    };
+    Ok((forward, backward))
+}
+
 /// Runs `cycles` cycles on `plant` with feedforward model `model`, with a progress bar.
 fn simulate<P: Plant>(
     config: SimulationConfig,
     plant: P,
     model: &dyn Load,
-    profile: ProfileChoice,
+    (forward, backward): (Chebyshev, Chebyshev),
     cycles: u32,
 ) -> Result<Vec<Sample>, ferrocam::sim::SimError> {
-    let (forward, backward) = match profile {
-        ProfileChoice::Cheb5 => (
-            Chebyshev::cheb5(Direction::Forward),
-            Chebyshev::cheb5(Direction::Backward),
-        ),
-    };
     let mut sim = Simulation::new(config, plant, model, forward, backward)?;
     let nominal: u64 = (1..=cycles)
         .map(|c| sim.sequencer().nominal_cycle_samples(c))
