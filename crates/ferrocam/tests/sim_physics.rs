@@ -39,6 +39,7 @@ fn two_mass_energy_is_conserved_with_varying_inertia() {
         "{s:?}"
     );
     let drift = (plant.energy() - e0).abs() / e0;
+    eprintln!("relative energy drift over 1 s: {drift:.2e}");
     assert!(drift < 1e-6, "relative energy drift {drift:e}");
 }
 
@@ -94,9 +95,12 @@ fn small_signal_run_reproduces_the_plant_gain() {
         .unwrap()
         .plant(80.0)
         .abs();
-    // The zero-order hold scales the fundamental by sinc(π f t_s) = 0.99934 (and delays it
-    // half a sample); the brief allows 1 %.
+    // The zero-order hold scales the fundamental by sinc(π f t_s) = 0.99934, and its images
+    // at (N ± 1) f = 3.92 and 4.08 kHz, where |H| ≈ 1/(J_r ω) and the hold passes 1/49 of
+    // the amplitude, alias back onto f with about 0.3 % each: 0.8 % measured. The brief
+    // allows 1 %.
     let rel = (measured - h).abs() / h;
+    eprintln!("small-signal |θ̇/T| {measured:.6} vs |H(80 Hz)| {h:.6}: {rel:.2e}");
     assert!(rel < 0.01, "measured {measured}, |H| {h}, {rel:e}");
 }
 
@@ -145,6 +149,7 @@ fn closed_loop_injection_matches_g3() {
         .2
         .abs();
     let rel = (measured - g3).abs() / g3;
+    eprintln!("closed-loop |θ̇/T_inj| {measured:.6} vs |G3(80 Hz)| {g3:.6}: {rel:.2e}");
     // |G3(80 Hz)| ≈ 0.091 is mostly the plant (|H| ≈ 0.089): the controller's delay changes
     // it by well under 2 %.
     assert!(rel < 0.02, "measured {measured}, |G3| {g3}, {rel:e}");
