@@ -5,6 +5,18 @@
 //! for the tracking frequency of the inertia estimator.
 //!
 //! Frequencies are in Hz at the API (`f`), angular frequencies ω = 2πf in rad/s inside.
+//!
+//! ```
+//! use ferrocam::freq::ClosedLoop;
+//! use ferrocam::reference;
+//! // The reference axis at its largest load inertia (SPEC §4).
+//! let cl = ClosedLoop::new(&reference::axis(), 0.008867, reference::controller())?;
+//! cl.check_stable()?;
+//! assert!((cl.bandwidth()? - 3.71).abs() < 0.05);
+//! let dpr = cl.dpr(5.0, 80.0, reference::STROKE, 10.0 * reference::cycle().t_ba);
+//! assert!(dpr > ferrocam::freq::MIN_DPR);
+//! # Ok::<(), ferrocam::freq::FreqError>(())
+//! ```
 
 use crate::control::ControllerGains;
 use crate::error::{InvalidValue, check_positive};

@@ -153,7 +153,13 @@ fn payload_change_takes_effect_at_the_event() {
     let heavy = ferrocam::load::SliderCrank::new(heavy_geometry, [0.0, 0.0]).unwrap();
     let plant = TwoMass::new(
         &config.axis,
-        Payload::new(reference::load(), heavy),
+        Payload::new(
+            reference::load(),
+            heavy,
+            config.axis.rotor_inertia,
+            reference::STROKE,
+        )
+        .unwrap(),
         reference::STROKE,
     )
     .unwrap();
@@ -184,6 +190,13 @@ fn payload_change_takes_effect_at_the_event() {
     let moves = summarize(&trace, 0.25e-3);
     // +20 % sledge mass raises J_l by up to ~0.0015 kg·m² (most of J_l is the sledge).
     assert!(moves[2].rms_torque > moves[0].rms_torque + 1.0, "{moves:?}");
+    // The load after the change is checked up front: J_l = 0.002 − 0.003 φ² is negative
+    // near the ends of the stroke.
+    let stroke = reference::STROKE;
+    let good = ferrocam::load::PolynomialLoad::new(&[0.004], stroke).unwrap();
+    let bad = ferrocam::load::PolynomialLoad::new(&[0.002, 0.0, -0.003], stroke).unwrap();
+    assert!(Payload::new(good.clone(), bad, 0.0032, stroke).is_err());
+    assert!(Payload::new(good.clone(), good, 0.0032, stroke).is_ok());
     let late = EventTime {
         offset: 0.2, // t_b = 93.75 ms
         ..change

@@ -177,9 +177,9 @@ pub fn run(args: &Args) -> Result<()> {
     let mut text = String::new();
     writeln!(
         text,
-        "{name}: {cycles} cycles, {} samples ({duration:.4} s), {:?} plant{}{}",
+        "{name}: {cycles} cycles, {} samples ({duration:.4} s), {} plant{}{}",
         trace.len(),
-        section.plant,
+        section.plant.name(),
         if args.estimate {
             ", estimation movement in cycle "
         } else {

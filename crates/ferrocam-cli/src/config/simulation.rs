@@ -14,6 +14,17 @@ pub enum PlantKind {
     OneMass,
 }
 
+impl PlantKind {
+    /// The name as written in the config.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TwoMass => "two-mass",
+            Self::OneMass => "one-mass",
+        }
+    }
+}
+
 /// `[simulation]` keys.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -1,4 +1,4 @@
-use crate::load::Load;
+use crate::load::{Load, LoadError, check_motion};
 
 /// A load that changes once during a run (a payload picked up, paper §5.2): `before` until
 /// [`Payload::change`] is called, `after` from then on.
@@ -10,13 +10,20 @@ pub struct Payload<L> {
 }
 
 impl<L: Load> Payload<L> {
-    /// `before` now, `after` once changed.
-    pub const fn new(before: L, after: L) -> Self {
-        Self {
+    /// `before` now, `after` once changed; both are checked for a motion over
+    /// [0, `stroke`] [rad] with rotor inertia `rotor_inertia` [kg·m²]
+    /// ([`check_motion`]), so the change cannot make the plant's inertia invalid.
+    ///
+    /// # Errors
+    /// [`LoadError`] of the first load that cannot carry the motion.
+    pub fn new(before: L, after: L, rotor_inertia: f64, stroke: f64) -> Result<Self, LoadError> {
+        check_motion(&before, rotor_inertia, 0.0, stroke)?;
+        check_motion(&after, rotor_inertia, 0.0, stroke)?;
+        Ok(Self {
             before,
             after,
             changed: false,
-        }
+        })
     }
 
     /// Switches to the second load.
