@@ -195,8 +195,8 @@ fn payload_change_takes_effect_at_the_event() {
     let stroke = reference::STROKE;
     let good = ferrocam::load::PolynomialLoad::new(&[0.004], stroke).unwrap();
     let bad = ferrocam::load::PolynomialLoad::new(&[0.002, 0.0, -0.003], stroke).unwrap();
-    assert!(Payload::new(good.clone(), bad, 0.0032, stroke).is_err());
-    assert!(Payload::new(good.clone(), good, 0.0032, stroke).is_ok());
+    assert!(Payload::new(good, bad, 0.0032, stroke).is_err());
+    assert!(Payload::new(good, good, 0.0032, stroke).is_ok());
     let late = EventTime {
         offset: 0.2, // t_b = 93.75 ms
         ..change
