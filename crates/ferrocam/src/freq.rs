@@ -48,7 +48,7 @@ impl Complex {
         crate::math::hypot(self.re, self.im)
     }
 
-    /// The argument of z [rad], in (−π, π].
+    /// The argument of z \[rad\], in (−π, π].
     #[must_use]
     pub fn arg(self) -> f64 {
         crate::math::atan2(self.im, self.re)
@@ -119,7 +119,7 @@ pub enum FreqError {
     /// |G1| does not fall below 1/√2 below the search limit.
     #[error("|G1| stays above -3 dB up to {limit_hz} Hz: no bandwidth found")]
     NoBandwidth {
-        /// Highest frequency searched [Hz].
+        /// Highest frequency searched \[Hz\].
         limit_hz: f64,
     },
     /// The tracking frequency does not give an integer SDFT window N = 1/(f t_s).
@@ -127,11 +127,11 @@ pub enum FreqError {
         "the tracking frequency {frequency} Hz gives N = 1/(f t_s) = {window} samples at t_s = {sample_time} s; it must be an integer"
     )]
     WindowNotInteger {
-        /// The frequency [Hz].
+        /// The frequency \[Hz\].
         frequency: f64,
         /// 1/(f t_s).
         window: f64,
-        /// t_s [s].
+        /// t_s \[s\].
         sample_time: f64,
     },
 }
@@ -170,7 +170,7 @@ impl ClosedLoop {
         })
     }
 
-    /// H(jω) = θ̇/T of the two-mass plant at `f` [Hz] (eq. 2) [(rad/s)/(N·m)].
+    /// H(jω) = θ̇/T of the two-mass plant at `f` \[Hz\] (eq. 2) [(rad/s)/(N·m)].
     #[must_use]
     pub fn plant(&self, f: f64) -> Complex {
         let s = Complex::new(0.0, 2.0 * PI * f);
@@ -188,7 +188,7 @@ impl ClosedLoop {
         num / den
     }
 
-    /// The three closed-loop responses (G1, G2, G3) at `f` [Hz] (eq. 18):
+    /// The three closed-loop responses (G1, G2, G3) at `f` \[Hz\] (eq. 18):
     /// G1 = θ/θ* [-], G2 = θ̇/θ* [1/s], G3 = θ̇/T_inj [(rad/s)/(N·m)].
     #[must_use]
     pub fn responses(&self, f: f64) -> (Complex, Complex, Complex) {
@@ -202,7 +202,7 @@ impl ClosedLoop {
         (g1, g1 * s, h * s / den)
     }
 
-    /// The −3 dB bandwidth of G1 [Hz]: the lowest frequency at which |G1| falls to 1/√2,
+    /// The −3 dB bandwidth of G1 \[Hz\]: the lowest frequency at which |G1| falls to 1/√2,
     /// found on a logarithmic grid of 200 points per decade from 1 mHz and refined by
     /// bisection to 1e-9 Hz.
     ///
@@ -234,8 +234,8 @@ impl ClosedLoop {
     }
 
     /// The disturbance-to-position ratio of eq. (20): A |G3(f)| / ((Δθ/2) |G2(f_PTP)|) with
-    /// f_PTP = 1/(2 t_PTP) (eq. 19). `amplitude` A [N·m] and `frequency` f [Hz] of the
-    /// injected torque, `stroke` Δθ [rad], `movement_time` t_PTP [s] (already slowed down if
+    /// f_PTP = 1/(2 t_PTP) (eq. 19). `amplitude` A [N·m] and `frequency` f \[Hz\] of the
+    /// injected torque, `stroke` Δθ \[rad\], `movement_time` t_PTP \[s\] (already slowed down if
     /// the estimation movement is). The paper asks for DPR ≥ 0.05 ([`MIN_DPR`]).
     #[must_use]
     pub fn dpr(&self, amplitude: f64, frequency: f64, stroke: f64, movement_time: f64) -> f64 {
@@ -383,9 +383,9 @@ pub fn switching_inertia(
 /// One tracking frequency the advisor considered.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
-    /// f = 1/(N t_s) [Hz].
+    /// f = 1/(N t_s) \[Hz\].
     pub frequency_hz: f64,
-    /// The SDFT window N [samples].
+    /// The SDFT window N \[samples\].
     pub window: u32,
     /// |G3(f)| at the maximum load inertia [(rad/s)/(N·m)].
     pub g3_gain: f64,
@@ -409,9 +409,9 @@ pub struct AdvisorInput {
     pub min_load_inertia: f64,
     /// Largest load inertia on the stroke [kg·m²]; the gains are evaluated there.
     pub max_load_inertia: f64,
-    /// Stroke Δθ [rad].
+    /// Stroke Δθ \[rad\].
     pub stroke: f64,
-    /// Duration of the slowed estimation movement [s] (e.g. 10 × t_BA).
+    /// Duration of the slowed estimation movement \[s\] (e.g. 10 × t_BA).
     pub movement_time: f64,
 }
 
@@ -472,8 +472,8 @@ pub fn advise(
     Ok(())
 }
 
-/// The SDFT window N = 1/(f t_s) for tracking frequency `frequency` [Hz] at sample time
-/// `sample_time` [s] (eq. 13), which must be an integer (within 1e-9 relative).
+/// The SDFT window N = 1/(f t_s) for tracking frequency `frequency` \[Hz\] at sample time
+/// `sample_time` \[s\] (eq. 13), which must be an integer (within 1e-9 relative).
 ///
 /// # Errors
 /// [`FreqError::Invalid`] for a non-positive f or t_s; [`FreqError::WindowNotInteger`].

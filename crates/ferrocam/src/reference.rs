@@ -7,11 +7,11 @@ use crate::load::{SliderCrank, SliderCrankGeometry};
 use crate::machine::{Axis, CycleTimes};
 use crate::sim::EstimationSettings;
 
-/// Stroke Δθ from dead centre A to dead centre B: 173.8° [rad].
+/// Stroke Δθ from dead centre A to dead centre B: 173.8° \[rad\].
 pub const STROKE: f64 = 173.8 * core::f64::consts::PI / 180.0;
-/// Crank radius r [m].
+/// Crank radius r \[m\].
 pub const CRANK_RADIUS: f64 = 0.050;
-/// Rod length l [m].
+/// Rod length l \[m\].
 pub const ROD_LENGTH: f64 = 0.220;
 
 /// Geometry of the reference slider-crank; the offset e (≈ 0.0482922 m) is derived from

@@ -56,7 +56,7 @@ pub struct Controller {
 impl Controller {
     /// A controller with `gains` for an axis of rotor inertia `rotor_inertia` [kg·m²] (used
     /// by the torque feedforward), peak torque `peak_torque` [N·m] and sample time
-    /// `sample_time` [s].
+    /// `sample_time` \[s\].
     ///
     /// # Errors
     /// [`InvalidValue`] for a bad gain, inertia, peak torque or sample time.
@@ -85,7 +85,7 @@ impl Controller {
         &self.gains
     }
 
-    /// One sample: the torque for measured position `position` [rad] and speed `speed`
+    /// One sample: the torque for measured position `position` \[rad\] and speed `speed`
     /// [rad/s] against `setpoint`. With `model` = `Some(load)` the speed feedforward θ̇* and
     /// the one-mass torque feedforward ([`one_mass_torque`]) are on; `None` switches both
     /// off. `injection` [N·m] is added after the controller (Fig. 10).
@@ -131,7 +131,7 @@ pub struct Injection {
 }
 
 impl Injection {
-    /// Amplitude `amplitude` A [N·m] at frequency f [Hz] on sample time t_s [s].
+    /// Amplitude `amplitude` A [N·m] at frequency f \[Hz\] on sample time t_s \[s\].
     ///
     /// # Errors
     /// [`crate::freq::FreqError`] if A < 0, or N = 1/(f t_s) is not an integer ≥ 2.
@@ -145,7 +145,7 @@ impl Injection {
         Ok(Self { amplitude, window })
     }
 
-    /// The SDFT window N = 1/(f t_s) [samples].
+    /// The SDFT window N = 1/(f t_s) \[samples\].
     #[must_use]
     pub fn window(&self) -> u32 {
         self.window

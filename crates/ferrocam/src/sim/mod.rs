@@ -60,11 +60,11 @@ pub enum SimError {
     DoesNotFit {
         /// What does not fit.
         what: &'static str,
-        /// Its duration or offset [s].
+        /// Its duration or offset \[s\].
         duration: f64,
         /// The phase.
         phase: &'static str,
-        /// The phase's duration [s].
+        /// The phase's duration \[s\].
         available: f64,
     },
 }

@@ -11,7 +11,7 @@ pub struct Payload<L> {
 
 impl<L: Load> Payload<L> {
     /// `before` now, `after` once changed; both are checked for a motion over
-    /// [0, `stroke`] [rad] with rotor inertia `rotor_inertia` [kg·m²]
+    /// [0, `stroke`] \[rad\] with rotor inertia `rotor_inertia` [kg·m²]
     /// ([`check_motion`]), so the change cannot make the plant's inertia invalid.
     ///
     /// # Errors

@@ -7,7 +7,7 @@ use crate::load::{Load, check_motion};
 use crate::machine::Axis;
 use crate::math::{ceil, sqrt};
 
-/// Largest phase advance ω_max·h [rad] of the fastest coupling mode per RK4 sub-step.
+/// Largest phase advance ω_max·h \[rad\] of the fastest coupling mode per RK4 sub-step.
 ///
 /// On an undamped oscillator RK4 loses (ωh)⁶/144 of the amplitude and shifts the frequency
 /// by (ωh)⁴/120 per step; at ωh = 0.6 that is 3.2e-4 and 1.1e-3, while the coupling's own
@@ -24,11 +24,11 @@ const INERTIA_SCAN: usize = 256;
 /// The state of a plant: rotor and load angle and speed (equal for the one-mass model).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantState {
-    /// Motor (rotor) angle θ [rad] from A.
+    /// Motor (rotor) angle θ \[rad\] from A.
     pub motor_angle: f64,
     /// Motor speed θ̇ [rad/s].
     pub motor_speed: f64,
-    /// Load angle θ_l [rad] (motor side of the coupling).
+    /// Load angle θ_l \[rad\] (motor side of the coupling).
     pub load_angle: f64,
     /// Load speed θ̇_l [rad/s].
     pub load_speed: f64,
@@ -72,7 +72,7 @@ pub struct TwoMass<L> {
 
 impl<L: Load> TwoMass<L> {
     /// The two-mass plant of `axis` driving `load`, at rest in A (θ = θ_l = 0), for motion
-    /// on `[0, stroke]` [rad] (where the load is checked and scanned for J_l,min).
+    /// on `[0, stroke]` \[rad\] (where the load is checked and scanned for J_l,min).
     ///
     /// # Errors
     /// [`SimError`] for a bad axis or stroke, or a load that is not defined or not
@@ -103,7 +103,7 @@ impl<L: Load> TwoMass<L> {
         Ok(plant)
     }
 
-    /// Overrides the number of RK4 sub-steps per sample of `sample_time` [s] (≥ 1), e.g.
+    /// Overrides the number of RK4 sub-steps per sample of `sample_time` \[s\] (≥ 1), e.g.
     /// for a convergence study.
     pub fn set_substeps(&mut self, sample_time: f64, substeps: u32) {
         self.substeps = substeps.max(1);
@@ -126,7 +126,7 @@ impl<L: Load> TwoMass<L> {
         ];
     }
 
-    /// The total energy ½J_r θ̇² + ½J_l θ̇_l² + ½k(θ − θ_l)² [J] (kinetic plus spring; the
+    /// The total energy ½J_r θ̇² + ½J_l θ̇_l² + ½k(θ − θ_l)² \[J\] (kinetic plus spring; the
     /// load torque's potential is not included).
     #[must_use]
     pub fn energy(&self) -> f64 {

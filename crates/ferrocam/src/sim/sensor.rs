@@ -62,7 +62,7 @@ pub struct Sensor {
 }
 
 impl Sensor {
-    /// Sensors per `config` sampled every `sample_time` [s].
+    /// Sensors per `config` sampled every `sample_time` \[s\].
     ///
     /// # Errors
     /// [`InvalidValue`] for a bad config or sample time.
@@ -77,7 +77,7 @@ impl Sensor {
         })
     }
 
-    /// The measured motor angle [rad] and speed [rad/s] of `state` (quantized and
+    /// The measured motor angle \[rad\] and speed [rad/s] of `state` (quantized and
     /// differenced with an encoder).
     pub fn motion(&mut self, state: &PlantState) -> (f64, f64) {
         match self.config.encoder_counts {

@@ -39,22 +39,22 @@ pub struct EstimationTiming {
     pub cycle: u32,
     /// Slow-down factor of that movement (≥ 1; paper: 10).
     pub slowdown: f64,
-    /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) [samples].
+    /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) \[samples\].
     pub window: u32,
-    /// Settling tolerance on the period-averaged |θ* − θ| [rad].
+    /// Settling tolerance on the period-averaged |θ* − θ| \[rad\].
     pub settle_tolerance: f64,
-    /// Longest settling time [samples].
+    /// Longest settling time \[samples\].
     pub max_settle_samples: u32,
 }
 
-/// A moment in the run: `offset` [s] after the start of `phase` in 1-based `cycle`.
+/// A moment in the run: `offset` \[s\] after the start of `phase` in 1-based `cycle`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventTime {
     /// 1-based cycle.
     pub cycle: u32,
     /// Phase of that cycle.
     pub phase: Phase,
-    /// Time after the start of the phase [s], within the phase.
+    /// Time after the start of the phase \[s\], within the phase.
     pub offset: f64,
 }
 
@@ -112,7 +112,7 @@ struct Layout {
 const GRID_SLACK: f64 = 1e-9;
 
 impl Sequencer {
-    /// A sequencer for `times` sampled every `sample_time` [s], starting at cycle 1 in A.
+    /// A sequencer for `times` sampled every `sample_time` \[s\], starting at cycle 1 in A.
     ///
     /// # Errors
     /// [`SimError`] for bad times, a slow-down < 1, a negative tolerance, an estimation
@@ -178,7 +178,7 @@ impl Sequencer {
         }
     }
 
-    /// Durations [s] of the four phases of 1-based `cycle` (the backward movement slowed
+    /// Durations \[s\] of the four phases of 1-based `cycle` (the backward movement slowed
     /// down in the estimation cycle).
     #[must_use]
     pub fn phase_durations(&self, cycle: u32) -> [f64; 4] {
@@ -209,7 +209,7 @@ impl Sequencer {
     }
 
     /// Checks that `event` lies within its phase (nominal durations) and returns its
-    /// offset from the start of the phase [samples].
+    /// offset from the start of the phase \[samples\].
     ///
     /// # Errors
     /// [`SimError::DoesNotFit`] if the offset is negative or beyond its phase;
@@ -230,7 +230,7 @@ impl Sequencer {
         Ok(to_samples(event.offset, self.sample_time))
     }
 
-    /// The sample time t_s [s].
+    /// The sample time t_s \[s\].
     #[must_use]
     pub fn sample_time(&self) -> f64 {
         self.sample_time
@@ -253,7 +253,7 @@ impl Sequencer {
     }
 
     /// Advances one sample: evaluates the reference from `forward` or `backward` and the
-    /// booleans. `tracking_error` [rad] is the latest |θ* − θ| (for the settling criterion).
+    /// booleans. `tracking_error` \[rad\] is the latest |θ* − θ| (for the settling criterion).
     pub fn tick<F: MotionLaw + ?Sized, B: MotionLaw + ?Sized>(
         &mut self,
         forward: &F,

@@ -18,17 +18,17 @@ pub struct EstimationSettings {
     /// 1-based cycle whose backward movement is slowed down and carries the injection
     /// (paper: 2).
     pub cycle: u32,
-    /// Tracking frequency f [Hz]; N = 1/(f t_s) must be an integer.
+    /// Tracking frequency f \[Hz\]; N = 1/(f t_s) must be an integer.
     pub frequency: f64,
     /// Injection amplitude A [N·m].
     pub amplitude: f64,
     /// Slow-down factor of the estimation movement (≥ 1; paper: 10).
     pub slowdown: f64,
-    /// Settling tolerance [rad] on the tracking error θ* − θ averaged over one injection
+    /// Settling tolerance \[rad\] on the tracking error θ* − θ averaged over one injection
     /// period; x_est falls after the first such period within it (see
     /// [`EstimationTiming`]).
     pub settle_tolerance: f64,
-    /// The longest settling time [s] after the estimation movement; x_est falls then even
+    /// The longest settling time \[s\] after the estimation movement; x_est falls then even
     /// if the axis has not settled.
     pub max_settle_time: f64,
 }
@@ -70,7 +70,7 @@ impl SimulationConfig {
 pub struct Sample {
     /// Sample index n from the start of the run.
     pub index: u64,
-    /// t = n t_s [s].
+    /// t = n t_s \[s\].
     pub time: f64,
     /// 1-based cycle.
     pub cycle: u32,
@@ -80,17 +80,17 @@ pub struct Sample {
     pub phase_sample: u64,
     /// The booleans x_AB, x_B, x_BA, x_A, x_est.
     pub flags: Flags,
-    /// Reference θ* [rad].
+    /// Reference θ* \[rad\].
     pub theta_ref: f64,
     /// Reference speed θ̇* [rad/s].
     pub speed_ref: f64,
-    /// True motor angle θ [rad].
+    /// True motor angle θ \[rad\].
     pub theta: f64,
-    /// True load angle θ_l [rad].
+    /// True load angle θ_l \[rad\].
     pub theta_load: f64,
     /// True motor speed θ̇ [rad/s].
     pub speed: f64,
-    /// Measured motor angle [rad].
+    /// Measured motor angle \[rad\].
     pub theta_measured: f64,
     /// Measured motor speed [rad/s].
     pub speed_measured: f64,
@@ -347,15 +347,15 @@ pub struct MovementSummary {
     pub cycle: u32,
     /// [`Phase::Forward`] or [`Phase::Backward`].
     pub phase: Phase,
-    /// Duration of the movement [s].
+    /// Duration of the movement \[s\].
     pub duration: f64,
     /// RMS of the applied motor torque over the movement [N·m].
     pub rms_torque: f64,
     /// Largest |applied torque| [N·m].
     pub max_torque: f64,
-    /// Largest |θ* − θ| during the movement [rad].
+    /// Largest |θ* − θ| during the movement \[rad\].
     pub max_tracking_error: f64,
-    /// |θ* − θ| at the last sample of the movement [rad].
+    /// |θ* − θ| at the last sample of the movement \[rad\].
     pub final_tracking_error: f64,
     /// Samples at which the demand exceeded the peak torque.
     pub saturated_samples: usize,
