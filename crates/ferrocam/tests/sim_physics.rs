@@ -251,3 +251,75 @@ fn reference_cycle_on_the_two_mass_plant() {
     );
     assert!(bwd.saturated_samples > 0 && (bwd.max_torque - 42.0).abs() < 1e-12);
 }
+
+/// SPEC §6 sign convention: T_l is the torque the motor must supply to hold the load. With
+/// the spring pre-deflected by T_l/k and the motor supplying T = T_l, both masses stay at
+/// rest; the one-mass plant holds still with T = T_l too.
+#[test]
+fn load_torque_is_held_by_the_same_motor_torque() {
+    let axis = reference::axis();
+    let holding = 3.0;
+    let load = ConstantLoad::new(0.005)
+        .unwrap()
+        .with_torque(holding)
+        .unwrap();
+    let mut two = TwoMass::new(&axis, load, reference::STROKE).unwrap();
+    let deflection = holding / axis.stiffness;
+    two.set_state(PlantState {
+        motor_angle: 1.0 + deflection,
+        motor_speed: 0.0,
+        load_angle: 1.0,
+        load_speed: 0.0,
+    });
+    let mut one = OneMass::new(&axis, load, reference::STROKE).unwrap();
+    for _ in 0..4000 {
+        two.step(holding);
+        one.step(holding);
+    }
+    let s = two.state();
+    // Exact equilibrium: only rounding moves it.
+    assert!(
+        (s.load_angle - 1.0).abs() < 1e-12 && s.load_speed.abs() < 1e-9,
+        "{s:?}"
+    );
+    assert!((s.motor_angle - s.load_angle - deflection).abs() < 1e-12);
+    let o = one.state();
+    assert!(
+        o.motor_angle.abs() < 1e-12 && o.motor_speed.abs() < 1e-12,
+        "{o:?}"
+    );
+    // And with the opposite torque the load accelerates the other way (T_l adds up).
+    let mut drop = OneMass::new(&axis, load, reference::STROKE).unwrap();
+    drop.step(-holding);
+    assert!(drop.state().motor_speed < 0.0);
+}
+
+/// The torque feedforward carries the load torque with the plant's sign: on the vertically
+/// mounted mechanism, moved 10× slower than the reference cycle so that gravity (up to
+/// about 1 N·m) dominates the 0.4 N·m of inertial torque, the feedforward from the
+/// gravity-aware model tracks far better than the one from the horizontal model, which
+/// leaves gravity to the PI loop.
+#[test]
+fn feedforward_carries_gravity_with_the_right_sign() {
+    let vertical = ferrocam::load::SliderCrank::new(reference::geometry(), [0.0, -9.81]).unwrap();
+    let mut config = SimulationConfig::reference();
+    config.cycle.t_ab *= 10.0;
+    config.cycle.t_ba *= 10.0;
+    let error_with = |model: ferrocam::load::SliderCrank| {
+        let plant = TwoMass::new(&config.axis, vertical, reference::STROKE).unwrap();
+        let mut sim = Simulation::new(
+            config,
+            plant,
+            model,
+            Chebyshev::cheb5(Direction::Forward),
+            Chebyshev::cheb5(Direction::Backward),
+        )
+        .unwrap();
+        summarize(&sim.run_cycles(1), config.axis.sample_time)[0].max_tracking_error
+    };
+    let (aware, blind) = (error_with(vertical), error_with(reference::load()));
+    eprintln!(
+        "max forward tracking error: gravity-aware model {aware:.2e} rad, horizontal model {blind:.2e} rad"
+    );
+    assert!(aware < 0.2 * blind, "{aware} vs {blind}");
+}
