@@ -131,7 +131,7 @@ fn closed_loop_injection_matches_g3() {
             &Kinematics::rest(0.0),
             s.motor_angle,
             s.motor_speed,
-            None::<&ConstantLoad>,
+            None::<(&ConstantLoad, &Kinematics)>,
             inj,
         );
         plant.step(cmd.torque);
@@ -322,4 +322,31 @@ fn feedforward_carries_gravity_with_the_right_sign() {
         "max forward tracking error: gravity-aware model {aware:.2e} rad, horizontal model {blind:.2e} rad"
     );
     assert!(aware < 0.2 * blind, "{aware} vs {blind}");
+}
+
+/// With the exact model on the one-mass plant, the torque feedforward aimed at the middle of
+/// each held sample reproduces the one-mass objective (eq. 9–11: 21.299 N·m for cheb5
+/// forward, SPEC §4) and leaves almost no work to the feedback.
+#[test]
+fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
+    let config = SimulationConfig::reference();
+    let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
+    let forward = summarize(&sim.run_cycles(1), config.axis.sample_time)[0];
+    eprintln!("{forward:?}");
+    // The sampled RMS over 295 held samples against the integral: the midpoint rule's
+    // error, (t_s/T)²/24 relative of the curvature, is far below 1e-4.
+    assert!(
+        (forward.rms_torque - 21.299).abs() < 1e-3 * 21.299,
+        "{forward:?}"
+    );
+    // 0.1 mrad of 3 rad: RK4 and the hold, not the controller, set the error.
+    assert!(forward.max_tracking_error < 1e-4, "{forward:?}");
 }

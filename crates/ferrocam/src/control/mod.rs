@@ -86,22 +86,25 @@ impl Controller {
     }
 
     /// One sample: the torque for measured position `position` \[rad\] and speed `speed`
-    /// [rad/s] against `setpoint`. With `model` = `Some(load)` the speed feedforward θ̇* and
-    /// the one-mass torque feedforward ([`one_mass_torque`]) are on; `None` switches both
-    /// off. `injection` [N·m] is added after the controller (Fig. 10).
+    /// [rad/s] against `setpoint`. With `feedforward` = `Some((load, target))` the speed
+    /// feedforward θ̇* (of `setpoint`) and the one-mass torque feedforward
+    /// ([`one_mass_torque`] of `load` at `target`) are on; `None` switches both off.
+    /// `target` is normally the reference half a sample ahead, the middle of the interval
+    /// over which the drive holds the torque ([`crate::sim::Tick::midpoint`]); `setpoint`
+    /// itself lags by t_s/2. `injection` [N·m] is added after the controller (Fig. 10).
     pub fn update<L: Load + ?Sized>(
         &mut self,
         setpoint: &Kinematics,
         position: f64,
         speed: f64,
-        model: Option<&L>,
+        feedforward: Option<(&L, &Kinematics)>,
         injection: f64,
     ) -> Command {
         let g = &self.gains;
-        let (speed_ff, torque_ff) = match model {
-            Some(load) => (
+        let (speed_ff, torque_ff) = match feedforward {
+            Some((load, target)) => (
                 setpoint.velocity,
-                one_mass_torque(load, self.rotor_inertia, setpoint),
+                one_mass_torque(load, self.rotor_inertia, target),
             ),
             None => (0.0, 0.0),
         };
@@ -186,11 +189,11 @@ mod tests {
         };
         let load = ConstantLoad::new(0.002).unwrap();
         // First sample: integral is still 0, so T = K_ps (K_pp e_p + θ̇* − θ̇) + J θ̈*.
-        let cmd = c.update(&sp, 0.0, 1.0, Some(&load), 0.0);
+        let cmd = c.update(&sp, 0.0, 1.0, Some((&load, &sp)), 0.0);
         let expected = 1.1 * (20.0 * 0.1 + 2.0 - 1.0) + 0.005 * 100.0;
         assert!((cmd.torque - expected).abs() < 1e-12);
         // Second sample: the integral holds e·t_s = 3e-3 rad.
-        let cmd = c.update(&sp, 0.0, 1.0, None::<&ConstantLoad>, 0.5);
+        let cmd = c.update(&sp, 0.0, 1.0, None::<(&ConstantLoad, &Kinematics)>, 0.5);
         let expected = 1.1 * (20.0 * 0.1 - 1.0 + 50.0 * 3e-3) + 0.5;
         assert!((cmd.torque - expected).abs() < 1e-12);
     }
@@ -200,11 +203,17 @@ mod tests {
         let mut c = Controller::new(gains(), 0.003, 5.0, 1e-3).unwrap();
         let sp = Kinematics::rest(10.0);
         for _ in 0..1000 {
-            let cmd = c.update(&sp, 0.0, 0.0, None::<&ConstantLoad>, 0.0);
+            let cmd = c.update(&sp, 0.0, 0.0, None::<(&ConstantLoad, &Kinematics)>, 0.0);
             assert!(cmd.saturated && cmd.torque == 5.0);
         }
         // The integral never grew, so the first unsaturated demand is the plain P part.
-        let cmd = c.update(&Kinematics::rest(0.0), 0.0, 0.1, None::<&ConstantLoad>, 0.0);
+        let cmd = c.update(
+            &Kinematics::rest(0.0),
+            0.0,
+            0.1,
+            None::<(&ConstantLoad, &Kinematics)>,
+            0.0,
+        );
         assert!((cmd.torque - (-1.1 * 0.1)).abs() < 1e-12, "{cmd:?}");
     }
 

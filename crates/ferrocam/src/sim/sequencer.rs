@@ -69,8 +69,11 @@ pub struct Tick {
     pub phase_sample: u64,
     /// The booleans.
     pub flags: Flags,
-    /// Reference θ*, θ̇*, θ̈*, θ⃛* (eq. 22).
+    /// Reference θ*, θ̇*, θ̈*, θ⃛* at the sample (eq. 22).
     pub setpoint: Kinematics,
+    /// The reference half a sample later, in the middle of the interval over which the
+    /// sample's torque is held: what the torque feedforward should aim at.
+    pub midpoint: Kinematics,
     /// Samples since x_est rose, while it is true (the injection's clock).
     pub estimation_sample: Option<u64>,
     /// True at the first sample after x_est fell because the axis did not settle within
@@ -273,18 +276,22 @@ impl Sequencer {
         let (d, starts) = (self.layout.durations, self.layout.starts);
         let k = self.sample;
         let stroke = self.times.stroke;
-        let (phase, setpoint) = if k < starts[1] {
-            (
-                Phase::Forward,
-                movement(forward, k as f64 * ts, d[0], stroke, stroke),
-            )
+        // The reference at the sample and half a sample later (the middle of the interval
+        // over which the torque is held).
+        let (phase, setpoint, midpoint) = if k < starts[1] {
+            let t = k as f64 * ts;
+            let at = |t| movement(forward, t, d[0], stroke, stroke);
+            (Phase::Forward, at(t), at(t + 0.5 * ts))
         } else if k < starts[2] {
-            (Phase::RestB, Kinematics::rest(stroke))
+            let rest = Kinematics::rest(stroke);
+            (Phase::RestB, rest, rest)
         } else if k < starts[3] {
             let t = k as f64 * ts - (d[0] + d[1]);
-            (Phase::Backward, movement(backward, t, d[2], stroke, 0.0))
+            let at = |t| movement(backward, t, d[2], stroke, 0.0);
+            (Phase::Backward, at(t), at(t + 0.5 * ts))
         } else {
-            (Phase::RestA, Kinematics::rest(0.0))
+            let rest = Kinematics::rest(0.0);
+            (Phase::RestA, rest, rest)
         };
         let phase_sample = k - starts[phase_index(phase)];
 
@@ -329,6 +336,7 @@ impl Sequencer {
                 estimation: estimation_sample.is_some(),
             },
             setpoint,
+            midpoint,
             estimation_sample,
             settle_timed_out,
         }

@@ -253,7 +253,8 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
             (Some(k), Some(inj)) => inj.torque(k),
             _ => 0.0,
         };
-        let model = (self.feedforward && !tick.flags.estimation).then_some(&self.model);
+        let model =
+            (self.feedforward && !tick.flags.estimation).then_some((&self.model, &tick.midpoint));
         let command = self
             .controller
             .update(&setpoint, position, speed, model, injection);
