@@ -31,8 +31,8 @@ pub struct Flags {
 /// (N samples, which cancels the injected ripple exactly); x_est falls after the first block
 /// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
 /// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
-/// estimation cycle: the full t_A follows the fall of x_est, as the on-line optimizer runs
-/// there (paper §4.5).
+/// estimation cycle: the full t_A (at least the one sample at which x_est fell) follows the
+/// fall of x_est, as the on-line optimizer runs there (paper §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
     /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
