@@ -25,6 +25,7 @@ extern crate alloc;
 extern crate std;
 
 pub mod error;
+pub mod estimate;
 pub mod load;
 pub mod math;
 
