@@ -43,6 +43,19 @@ impl<T: Copy + Default, const W: usize> History<T, W> {
     pub(crate) fn phase(&self) -> usize {
         self.next
     }
+
+    /// The value pushed `age` pushes ago (0 = the latest), `age < len`.
+    #[inline]
+    pub(crate) fn get(&self, age: usize) -> T {
+        debug_assert!(age < self.len);
+        let back = age + 1;
+        let index = if back <= self.next {
+            self.next - back
+        } else {
+            self.next + self.len - back
+        };
+        self.values[index]
+    }
 }
 
 /// Sum of the last `len` terms pushed, updated recursively in O(1) per term and re-summed
@@ -135,6 +148,7 @@ mod tests {
         let mut h = History::<f64, 8>::new(3);
         let out: [f64; 6] = core::array::from_fn(|i| h.push(i as f64 + 1.0));
         assert_eq!(out, [0.0, 0.0, 0.0, 1.0, 2.0, 3.0]);
+        assert_eq!([h.get(0), h.get(1), h.get(2)], [6.0, 5.0, 4.0]);
         h.clear();
         assert_eq!(h.push(9.0), 0.0);
     }

@@ -1,0 +1,324 @@
+//! The per-sample inertia estimator: two sliding DFTs → modulus → both roots → selection →
+//! recursive polynomial fit (paper Fig. 8 and 12).
+
+use super::rls::{FitConfig, PolynomialFit};
+use super::sdft::{SlidingDft, WindowLengthError};
+use super::selection::{RootSelection, RootSelector};
+use super::two_mass::{InertiaRoots, ModulusToInertia, TwoMass};
+use super::window::History;
+use crate::error::{InvalidValue, check_positive};
+use crate::load::PolynomialLoad;
+use crate::math::{round, sqrt};
+
+/// Default capacity W of the estimator's buffers [samples]: the longest window N it takes.
+pub const DEFAULT_WINDOW_CAPACITY: usize = 256;
+
+/// Why an estimator could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EstimateError {
+    /// A setting broke its rule.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
+    /// N = 1/(f·t_s) is not a whole number.
+    #[error(
+        "tracking frequency {frequency} Hz gives a window of 1/(f·t_s) = {samples} samples at t_s = {sample_time} s; it must be a whole number: choose f = 1/(N·t_s), e.g. {below} Hz (N = {n_below}) or {above} Hz (N = {n_above})"
+    )]
+    WindowNotInteger {
+        /// f [Hz].
+        frequency: f64,
+        /// t_s [s].
+        sample_time: f64,
+        /// 1/(f·t_s).
+        samples: f64,
+        /// The next usable frequency below f [Hz].
+        below: f64,
+        /// Its window.
+        n_below: usize,
+        /// The next usable frequency above f [Hz].
+        above: f64,
+        /// Its window.
+        n_above: usize,
+    },
+    /// The window does not fit the buffers.
+    #[error(transparent)]
+    Window(#[from] WindowLengthError),
+}
+
+/// Everything the estimator needs to know.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorConfig {
+    /// The two-mass model used for the conversion (eq. 15–16).
+    pub model: TwoMass,
+    /// Sample time t_s [s].
+    pub sample_time: f64,
+    /// Tracking frequency f [Hz] of the injected torque; 1/(f·t_s) must be whole.
+    pub frequency: f64,
+    /// Stroke Δθ [rad]: positions are motor angles from A, φ = 2θ/Δθ − 1.
+    pub stroke: f64,
+    /// J_l1 only, or the switching scheme (eq. 27).
+    pub selection: RootSelection,
+    /// Degree, forgetting and initial covariance of the fit.
+    pub fit: FitConfig,
+}
+
+impl EstimatorConfig {
+    /// The window N = 1/(f·t_s) (eq. 13) [samples].
+    ///
+    /// # Errors
+    /// [`EstimateError`] if f, t_s are not > 0 or N is not whole (within 1e-9 relative:
+    /// f and t_s come from decimal settings such as 80 Hz and 0.25 ms, whose product is
+    /// not exact in binary).
+    pub fn window_samples(&self) -> Result<usize, EstimateError> {
+        let f = check_positive("frequency", "> 0 Hz", self.frequency)?;
+        let ts = check_positive("sample_time", "> 0 s", self.sample_time)?;
+        let samples = 1.0 / (f * ts);
+        let whole = round(samples);
+        if (samples - whole).abs() <= 1e-9 * samples && whole >= 1.0 {
+            return Ok(whole as usize);
+        }
+        let n_above = (samples as usize).max(1);
+        let n_below = n_above + 1;
+        Err(EstimateError::WindowNotInteger {
+            frequency: f,
+            sample_time: ts,
+            samples,
+            below: 1.0 / (n_below as f64 * ts),
+            n_below,
+            above: 1.0 / (n_above as f64 * ts),
+            n_above,
+        })
+    }
+
+    /// Angular tracking frequency ω = 2πf [rad/s].
+    #[must_use]
+    pub fn omega(&self) -> f64 {
+        2.0 * core::f64::consts::PI * self.frequency
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// The first problem found.
+    pub fn validate(&self) -> Result<(), EstimateError> {
+        self.model.validate()?;
+        self.window_samples()?;
+        check_positive("stroke", "> 0 rad", self.stroke)?;
+        self.selection.validate()?;
+        self.fit.validate()?;
+        Ok(())
+    }
+}
+
+/// One sample of the axis, as the controller sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Motor position θ from A [rad].
+    pub position: f64,
+    /// Motor speed θ̇ [rad/s].
+    pub speed: f64,
+    /// Motor torque T [N·m] (controller output plus injection).
+    pub torque: f64,
+    /// x_est: the estimation interval is on.
+    pub estimating: bool,
+}
+
+/// What the estimator produced for one sample. Every value is NaN outside the estimation
+/// interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// Position θ(n − (N−1)/2) [rad]: the centre of the DFT window, to which the modulus
+    /// belongs (the paper's N/2 delay; for even N the mean of the two middle samples).
+    pub position: f64,
+    /// M = |X₁[θ̇]|/|X₁[T]| (eq. 14) [(rad/s)/(N·m)], NaN until the first window is full.
+    pub modulus: f64,
+    /// M_avg over the last N moduli [(rad/s)/(N·m)].
+    pub modulus_average: f64,
+    /// Both roots of eq. (16).
+    pub roots: InertiaRoots,
+    /// Ĵ_l(n) [kg·m²]: the selected root; NaN for the first two windows, while x_th holds,
+    /// and where the selected root is not a positive number.
+    pub inertia: f64,
+    /// x_th.
+    pub threshold: bool,
+    /// x_sel (true: J_l2).
+    pub upper: bool,
+    /// Whether Ĵ_l(n) went into the fit.
+    pub fitted: bool,
+}
+
+impl Estimate {
+    const IDLE: Self = Self {
+        position: f64::NAN,
+        modulus: f64::NAN,
+        modulus_average: f64::NAN,
+        roots: InertiaRoots {
+            lower: f64::NAN,
+            upper: f64::NAN,
+        },
+        inertia: f64::NAN,
+        threshold: false,
+        upper: false,
+        fitted: false,
+    };
+}
+
+/// The on-line inertia estimator: one call of [`step`](Self::step) per controller sample,
+/// no allocation, fixed-size state (buffers of `W` samples), no `std`.
+///
+/// On the rising edge of x_est the DFTs, the selector and the position delay start
+/// afresh. While x_est holds, each sample updates both DFTs; from the first full window the
+/// modulus is converted to both roots; after two windows the selected root, at the
+/// delayed position, updates the fit. On the falling edge of x_est the fit is finished:
+/// it becomes [`last_fit`](Self::last_fit), its samples are forgotten and its parameters
+/// seed the next interval's fit (paper §4.4), so a payload change is captured from the first
+/// estimation movement after it.
+///
+/// ```
+/// use ferrocam::estimate::{EstimatorConfig, FitConfig, InertiaEstimator, Measurement,
+///     RootSelection, TwoMass};
+/// let axis = ferrocam::reference::axis();
+/// let config = EstimatorConfig {
+///     model: TwoMass::from_axis(&axis),
+///     sample_time: axis.sample_time,
+///     frequency: 80.0,
+///     stroke: ferrocam::reference::STROKE,
+///     selection: RootSelection::Lower,
+///     fit: FitConfig::for_movement(5, 2300.0),
+/// };
+/// let mut estimator: InertiaEstimator = InertiaEstimator::new(&config).unwrap();
+/// let e = estimator.step(Measurement { position: 0.0, speed: 0.0, torque: 0.0, estimating: true });
+/// assert!(e.inertia.is_nan()); // the first two windows give no estimate
+/// ```
+#[derive(Debug, Clone)]
+pub struct InertiaEstimator<const W: usize = DEFAULT_WINDOW_CAPACITY> {
+    config: EstimatorConfig,
+    window: usize,
+    conversion: ModulusToInertia,
+    torque: SlidingDft<W>,
+    speed: SlidingDft<W>,
+    selector: RootSelector<W>,
+    positions: History<f64, W>,
+    fit: PolynomialFit,
+    last_fit: Option<PolynomialFit>,
+    estimating: bool,
+}
+
+impl<const W: usize> InertiaEstimator<W> {
+    /// An idle estimator.
+    ///
+    /// # Errors
+    /// [`EstimateError`] if the configuration is invalid or N > W.
+    pub fn new(config: &EstimatorConfig) -> Result<Self, EstimateError> {
+        config.validate()?;
+        let window = config.window_samples()?;
+        let conversion = ModulusToInertia::new(config.model, config.omega());
+        Ok(Self {
+            config: *config,
+            window,
+            conversion,
+            torque: SlidingDft::new(window)?,
+            speed: SlidingDft::new(window)?,
+            selector: RootSelector::new(config.selection, &config.model, &conversion, window),
+            // Ages 0..=N/2 are read for the window centre.
+            positions: History::new(window / 2 + 1),
+            fit: PolynomialFit::new(config.fit)?,
+            last_fit: None,
+            estimating: false,
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn config(&self) -> &EstimatorConfig {
+        &self.config
+    }
+
+    /// The window N [samples].
+    #[must_use]
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// M_th = p·M_s [(rad/s)/(N·m)], NaN with [`RootSelection::Lower`].
+    #[must_use]
+    pub fn threshold(&self) -> f64 {
+        self.selector.threshold()
+    }
+
+    /// Processes one sample.
+    #[inline]
+    pub fn step(&mut self, m: Measurement) -> Estimate {
+        if !m.estimating {
+            if self.estimating {
+                self.finish_interval();
+            }
+            return Estimate::IDLE;
+        }
+        if !self.estimating {
+            self.estimating = true;
+            self.torque.clear();
+            self.speed.clear();
+            self.selector.clear();
+            self.positions.clear();
+        }
+        self.torque.push(m.torque);
+        self.speed.push(m.speed);
+        self.positions.push(m.position);
+        let n = self.window;
+        if !self.torque.is_full() {
+            return Estimate::IDLE;
+        }
+        let modulus_sqr = self.speed.magnitude_sqr() / self.torque.magnitude_sqr();
+        let modulus = sqrt(modulus_sqr);
+        let roots = self.conversion.roots_from_sqr(modulus_sqr);
+        let choice = self.selector.step(modulus, roots);
+        let half = n - 1;
+        let position = 0.5 * (self.positions.get(half / 2) + self.positions.get(half.div_ceil(2)));
+        // Two whole windows before the first estimate (paper §4.3).
+        let inertia = if self.torque.pushed() > 2 * n {
+            choice.inertia
+        } else {
+            f64::NAN
+        };
+        let phi = 2.0 * position / self.config.stroke - 1.0;
+        let fitted = self.fit.update(phi, inertia);
+        Estimate {
+            position,
+            modulus,
+            modulus_average: choice.modulus_average,
+            roots,
+            inertia,
+            threshold: choice.threshold,
+            upper: choice.upper,
+            fitted,
+        }
+    }
+
+    fn finish_interval(&mut self) {
+        self.estimating = false;
+        if self.fit.samples_used() > 0 {
+            self.last_fit = Some(self.fit.clone());
+        }
+        self.fit.restart();
+    }
+
+    /// The fit of the interval in progress (or, between intervals, the seed of the next).
+    #[must_use]
+    pub fn current_fit(&self) -> &PolynomialFit {
+        &self.fit
+    }
+
+    /// The fit finished at the last falling edge of x_est, if that interval used samples.
+    #[must_use]
+    pub fn last_fit(&self) -> Option<&PolynomialFit> {
+        self.last_fit.as_ref()
+    }
+
+    /// [`last_fit`](Self::last_fit) as a load model over the stroke.
+    #[must_use]
+    pub fn last_load(&self) -> Option<PolynomialLoad> {
+        self.last_fit
+            .as_ref()
+            .and_then(|f| f.polynomial(self.config.stroke).ok())
+    }
+}
