@@ -1,14 +1,16 @@
 //! The per-sample inertia estimator: two sliding DFTs → modulus → both roots → selection →
 //! recursive polynomial fit (paper Fig. 8 and 12).
 
+use super::conversion::{InertiaRoots, ModulusToInertia};
 use super::rls::{FitConfig, PolynomialFit};
 use super::sdft::{SlidingDft, WindowLengthError};
 use super::selection::{RootSelection, RootSelector};
-use super::two_mass::{InertiaRoots, ModulusToInertia, TwoMass};
 use super::window::History;
 use crate::error::{InvalidValue, check_positive};
+use crate::freq::FreqError;
 use crate::load::PolynomialLoad;
-use crate::math::{round, sqrt};
+use crate::machine::Axis;
+use crate::math::sqrt;
 
 /// Default capacity W of the estimator's buffers [samples]: the longest window N it takes.
 pub const DEFAULT_WINDOW_CAPACITY: usize = 256;
@@ -19,26 +21,9 @@ pub enum EstimateError {
     /// A setting broke its rule.
     #[error(transparent)]
     Invalid(#[from] InvalidValue),
-    /// N = 1/(f·t_s) is not a whole number.
-    #[error(
-        "tracking frequency {frequency} Hz gives a window of 1/(f·t_s) = {samples} samples at t_s = {sample_time} s; it must be a whole number: choose f = 1/(N·t_s), e.g. {below} Hz (N = {n_below}) or {above} Hz (N = {n_above})"
-    )]
-    WindowNotInteger {
-        /// f [Hz].
-        frequency: f64,
-        /// t_s [s].
-        sample_time: f64,
-        /// 1/(f·t_s).
-        samples: f64,
-        /// The next usable frequency below f [Hz].
-        below: f64,
-        /// Its window.
-        n_below: usize,
-        /// The next usable frequency above f [Hz].
-        above: f64,
-        /// Its window.
-        n_above: usize,
-    },
+    /// The tracking frequency is unusable (N = 1/(f·t_s) not a whole number ≥ 2).
+    #[error(transparent)]
+    Frequency(#[from] FreqError),
     /// The window does not fit the buffers.
     #[error(transparent)]
     Window(#[from] WindowLengthError),
@@ -47,10 +32,9 @@ pub enum EstimateError {
 /// Everything the estimator needs to know.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimatorConfig {
-    /// The two-mass model used for the conversion (eq. 15–16).
-    pub model: TwoMass,
-    /// Sample time t_s [s].
-    pub sample_time: f64,
+    /// The axis: J_r, k, b of the two-mass model used for the conversion (eq. 15–16) and
+    /// the sample time t_s.
+    pub axis: Axis,
     /// Tracking frequency f [Hz] of the injected torque; 1/(f·t_s) must be whole.
     pub frequency: f64,
     /// Stroke Δθ [rad]: positions are motor angles from A, φ = 2θ/Δθ − 1.
@@ -62,31 +46,12 @@ pub struct EstimatorConfig {
 }
 
 impl EstimatorConfig {
-    /// The window N = 1/(f·t_s) (eq. 13) [samples].
+    /// The window N = 1/(f·t_s) (eq. 13) [samples], from [`crate::freq::window`].
     ///
     /// # Errors
-    /// [`EstimateError`] if f, t_s are not > 0 or N is not whole (within 1e-9 relative:
-    /// f and t_s come from decimal settings such as 80 Hz and 0.25 ms, whose product is
-    /// not exact in binary).
+    /// [`EstimateError::Frequency`] if f or t_s is not > 0 or N is not whole.
     pub fn window_samples(&self) -> Result<usize, EstimateError> {
-        let f = check_positive("frequency", "> 0 Hz", self.frequency)?;
-        let ts = check_positive("sample_time", "> 0 s", self.sample_time)?;
-        let samples = 1.0 / (f * ts);
-        let whole = round(samples);
-        if (samples - whole).abs() <= 1e-9 * samples && whole >= 1.0 {
-            return Ok(whole as usize);
-        }
-        let n_above = (samples as usize).max(1);
-        let n_below = n_above + 1;
-        Err(EstimateError::WindowNotInteger {
-            frequency: f,
-            sample_time: ts,
-            samples,
-            below: 1.0 / (n_below as f64 * ts),
-            n_below,
-            above: 1.0 / (n_above as f64 * ts),
-            n_above,
-        })
+        Ok(crate::freq::window(self.frequency, self.axis.sample_time)? as usize)
     }
 
     /// Angular tracking frequency ω = 2πf [rad/s].
@@ -100,7 +65,7 @@ impl EstimatorConfig {
     /// # Errors
     /// The first problem found.
     pub fn validate(&self) -> Result<(), EstimateError> {
-        self.model.validate()?;
+        self.axis.validate()?;
         self.window_samples()?;
         check_positive("stroke", "> 0 rad", self.stroke)?;
         self.selection.validate()?;
@@ -175,11 +140,9 @@ impl Estimate {
 ///
 /// ```
 /// use ferrocam::estimate::{EstimatorConfig, FitConfig, InertiaEstimator, Measurement,
-///     RootSelection, TwoMass};
-/// let axis = ferrocam::reference::axis();
+///     RootSelection};
 /// let config = EstimatorConfig {
-///     model: TwoMass::from_axis(&axis),
-///     sample_time: axis.sample_time,
+///     axis: ferrocam::reference::axis(),
 ///     frequency: 80.0,
 ///     stroke: ferrocam::reference::STROKE,
 ///     selection: RootSelection::Lower,
@@ -211,16 +174,16 @@ impl<const W: usize> InertiaEstimator<W> {
     pub fn new(config: &EstimatorConfig) -> Result<Self, EstimateError> {
         config.validate()?;
         let window = config.window_samples()?;
-        let conversion = ModulusToInertia::new(config.model, config.omega());
+        let conversion = ModulusToInertia::new(&config.axis, config.omega());
         Ok(Self {
             config: *config,
             window,
             conversion,
             torque: SlidingDft::new(window)?,
             speed: SlidingDft::new(window)?,
-            selector: RootSelector::new(config.selection, &config.model, &conversion, window),
+            selector: RootSelector::new(config.selection, &config.axis, config.omega(), window),
             // Ages 0..=N/2 are read for the window centre.
-            positions: History::new(window / 2 + 1),
+            positions: History::new(window / 2 + 1, 0.0),
             fit: PolynomialFit::new(config.fit)?,
             last_fit: None,
             estimating: false,

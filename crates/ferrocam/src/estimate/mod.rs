@@ -17,15 +17,16 @@
 //!
 //! Units: kg·m², rad, rad/s, N·m, s, Hz; M in (rad/s)/(N·m).
 
+mod conversion;
 mod estimator;
 #[cfg(feature = "alloc")]
 mod offline;
 mod rls;
 mod sdft;
 mod selection;
-mod two_mass;
 mod window;
 
+pub use conversion::{InertiaRoots, ModulusToInertia};
 pub use estimator::{
     DEFAULT_WINDOW_CAPACITY, Estimate, EstimateError, EstimatorConfig, InertiaEstimator,
     Measurement,
@@ -35,6 +36,5 @@ pub use offline::{EstimationRun, IntervalFit, estimate_trace};
 pub use rls::{
     DEFAULT_FIT_DEGREE, DEFAULT_INITIAL_VARIANCE, FitConfig, MAX_FIT_DEGREE, PolynomialFit,
 };
-pub use sdft::{Complex, SlidingDft, WindowLengthError};
+pub use sdft::{SlidingDft, WindowLengthError};
 pub use selection::{Choice, DEFAULT_THRESHOLD_FACTOR, RootSelection, RootSelector};
-pub use two_mass::{InertiaRoots, ModulusToInertia, SwitchingPoint, TwoMass};

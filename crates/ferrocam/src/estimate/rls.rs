@@ -151,7 +151,7 @@ impl PolynomialFit {
             predicted += self.params[i] * r[i];
         }
         let alpha = lambda + dot(&r[..n], &g[..n]);
-        if !(alpha > 0.0) {
+        if alpha.is_nan() || alpha <= 0.0 {
             self.restart();
             return false;
         }
@@ -164,14 +164,14 @@ impl PolynomialFit {
                 self.covariance[i][j] = p;
                 self.covariance[j][i] = p;
             }
-            if !(self.covariance[i][i] > 0.0) {
+            if self.covariance[i][i].is_nan() || self.covariance[i][i] <= 0.0 {
                 self.restart();
                 return false;
             }
             trace += self.covariance[i][i];
         }
-        for i in 0..n {
-            self.params[i] += g[i] * inv * error;
+        for (p, gi) in self.params[..n].iter_mut().zip(&g[..n]) {
+            *p += gi * inv * error;
         }
         let cap = n as f64 * self.config.initial_variance;
         if trace > cap {
@@ -303,6 +303,7 @@ mod tests {
     /// Gaussian elimination) with the same exponential weights λ^(n−k): the two minimise the
     /// same cost, up to the tiny prior.
     #[test]
+    #[allow(clippy::needless_range_loop)] // textbook Gauss–Jordan, indices read best
     fn equals_weighted_batch_least_squares() {
         let lambda = 0.995;
         let degree = 3;
@@ -366,7 +367,10 @@ mod tests {
         // ~1e-6 relative: 5e-9 kg·m² here.
         assert!((fit.value(0.2) - 0.005).abs() < 2e-8, "{}", fit.value(0.2));
         let (lo, hi) = fit.covariance_diagonal_range();
-        assert_eq!((lo, hi), (DEFAULT_INITIAL_VARIANCE, DEFAULT_INITIAL_VARIANCE));
+        assert_eq!(
+            (lo, hi),
+            (DEFAULT_INITIAL_VARIANCE, DEFAULT_INITIAL_VARIANCE)
+        );
     }
 
     /// A long run that alternates exciting stretches with long rests at one position (the
@@ -384,7 +388,10 @@ mod tests {
                 fit.update(1.0, truth(1.0));
             }
             let (lo, hi) = fit.covariance_diagonal_range();
-            assert!(lo > 0.0 && hi <= 8.0 * DEFAULT_INITIAL_VARIANCE, "cycle {cycle}");
+            assert!(
+                lo > 0.0 && hi <= 8.0 * DEFAULT_INITIAL_VARIANCE,
+                "cycle {cycle}"
+            );
         }
         for phi in [-1.0, -0.3, 0.4, 1.0] {
             assert!((fit.value(phi) - truth(phi)).abs() < 1e-9);
@@ -402,7 +409,10 @@ mod tests {
             "fit degree"
         );
         let e = PolynomialFit::new(config(5, 1.2)).unwrap_err();
-        assert_eq!(e.to_string(), "forgetting_factor must be in (0, 1], got 1.2");
+        assert_eq!(
+            e.to_string(),
+            "forgetting_factor must be in (0, 1], got 1.2"
+        );
         assert!(PolynomialFit::new(FitConfig::for_movement(5, 2300.0)).is_ok());
     }
 }

@@ -1,78 +1,13 @@
 //! Sliding DFT of the first harmonic, modulated form with exact periodic re-summation.
 
 use super::window::WindowSum;
+use crate::freq::Complex;
 use crate::math::{cos, sin, sqrt};
-use core::ops::{Add, Sub};
 
-/// A complex number, only as much as the sliding DFT needs.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Complex {
-    /// Real part.
-    pub re: f64,
-    /// Imaginary part.
-    pub im: f64,
-}
+const ZERO: Complex = Complex::new(0.0, 0.0);
 
-impl Complex {
-    /// |z|².
-    #[inline]
-    #[must_use]
-    pub fn norm_sqr(self) -> f64 {
-        self.re * self.re + self.im * self.im
-    }
-
-    /// |z|.
-    #[inline]
-    #[must_use]
-    pub fn norm(self) -> f64 {
-        sqrt(self.norm_sqr())
-    }
-
-    #[inline]
-    fn scale(self, x: f64) -> Self {
-        Self {
-            re: self.re * x,
-            im: self.im * x,
-        }
-    }
-
-    #[inline]
-    fn mul(self, o: Self) -> Self {
-        Self {
-            re: self.re * o.re - self.im * o.im,
-            im: self.re * o.im + self.im * o.re,
-        }
-    }
-
-    #[inline]
-    fn conj(self) -> Self {
-        Self {
-            re: self.re,
-            im: -self.im,
-        }
-    }
-}
-
-impl Add for Complex {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: Self) -> Self {
-        Self {
-            re: self.re + o.re,
-            im: self.im + o.im,
-        }
-    }
-}
-
-impl Sub for Complex {
-    type Output = Self;
-    #[inline]
-    fn sub(self, o: Self) -> Self {
-        Self {
-            re: self.re - o.re,
-            im: self.im - o.im,
-        }
-    }
+fn norm_sqr(z: Complex) -> f64 {
+    z.re * z.re + z.im * z.im
 }
 
 /// Tracks the first DFT bin (h = 1) of the last `N` samples of a signal, one sample at a
@@ -135,17 +70,14 @@ impl<const W: usize> SlidingDft<W> {
                 capacity: W,
             });
         }
-        let mut twiddles = [Complex::default(); W];
+        let mut twiddles = [ZERO; W];
         for (i, t) in twiddles.iter_mut().take(samples).enumerate() {
             let angle = -2.0 * core::f64::consts::PI * i as f64 / samples as f64;
-            *t = Complex {
-                re: cos(angle),
-                im: sin(angle),
-            };
+            *t = Complex::new(cos(angle), sin(angle));
         }
         Ok(Self {
             twiddles,
-            window: WindowSum::new(samples),
+            window: WindowSum::new(samples, ZERO),
             len: samples,
         })
     }
@@ -171,7 +103,8 @@ impl<const W: usize> SlidingDft<W> {
     #[inline]
     pub fn push(&mut self, x: f64) {
         let twiddle = self.twiddles[self.window.phase()];
-        self.window.push(twiddle.scale(x));
+        self.window
+            .push(Complex::new(twiddle.re * x, twiddle.im * x));
     }
 
     /// Whether N samples have been pushed since the start or the last [`clear`](Self::clear).
@@ -192,16 +125,15 @@ impl<const W: usize> SlidingDft<W> {
     pub fn bin(&self) -> Complex {
         // The modulated sum is referred to sample index 0; rotate it to the window start.
         // The next push's phase is (n + 1) mod N.
-        self.window
-            .sum()
-            .mul(self.twiddles[self.window.phase()].conj())
+        let t = self.twiddles[self.window.phase()];
+        self.window.sum() * Complex::new(t.re, -t.im)
     }
 
     /// |X₁(n)|², without the rotation [`bin`](Self::bin) needs.
     #[inline]
     #[must_use]
     pub fn magnitude_sqr(&self) -> f64 {
-        self.window.sum().norm_sqr()
+        norm_sqr(self.window.sum())
     }
 
     /// Amplitude of the tone at the bin frequency: 2|X₁|/N (same unit as the signal).
@@ -219,15 +151,10 @@ mod tests {
     /// The direct N-point DFT bin 1 of `x`, oldest first.
     fn direct_bin(x: &[f64]) -> Complex {
         let n = x.len() as f64;
-        x.iter()
-            .enumerate()
-            .fold(Complex::default(), |acc, (m, &v)| {
-                let a = -2.0 * PI * m as f64 / n;
-                acc + Complex {
-                    re: v * a.cos(),
-                    im: v * a.sin(),
-                }
-            })
+        x.iter().enumerate().fold(ZERO, |acc, (m, &v)| {
+            let a = -2.0 * PI * m as f64 / n;
+            acc + Complex::new(v * a.cos(), v * a.sin())
+        })
     }
 
     #[test]
@@ -251,7 +178,7 @@ mod tests {
                     (got.im - expect.im).abs() < 1e-13,
                     "{i}: {got:?} vs {expect:?}"
                 );
-                assert!((dft.magnitude_sqr() - expect.norm_sqr()).abs() < 1e-12);
+                assert!((dft.magnitude_sqr() - norm_sqr(expect)).abs() < 1e-12);
             }
         }
     }

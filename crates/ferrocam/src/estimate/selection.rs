@@ -1,8 +1,10 @@
 //! Root selection: which solution of eq. (16) is the load inertia (paper §4.3, §5.1, eq. 27).
 
-use super::two_mass::{InertiaRoots, ModulusToInertia, TwoMass};
+use super::conversion::InertiaRoots;
 use super::window::WindowSum;
 use crate::error::InvalidValue;
+use crate::freq::switching_inertia;
+use crate::machine::Axis;
 
 /// Default threshold factor p of M_th = p·M_s (the paper found 2.2 by trial).
 pub const DEFAULT_THRESHOLD_FACTOR: f64 = 2.2;
@@ -39,12 +41,12 @@ pub enum RootSelection {
 }
 
 impl RootSelection {
-    /// The selection for a load whose inertia lies in `[0, max_load_inertia]` [kg·m²]:
-    /// [`Lower`](Self::Lower) if that stays below J_ls at `omega` [rad/s], else
-    /// [`Switching`](Self::Switching) with p = 2.2, starting on J_l1.
+    /// The selection for `axis` carrying a load whose inertia lies in
+    /// `[0, max_load_inertia]` [kg·m²]: [`Lower`](Self::Lower) if that stays below J_ls at
+    /// `omega` [rad/s], else [`Switching`](Self::Switching) with p = 2.2, starting on J_l1.
     #[must_use]
-    pub fn for_inertia_range(model: &TwoMass, omega: f64, max_load_inertia: f64) -> Self {
-        if max_load_inertia < model.switching_point(omega).inertia {
+    pub fn for_inertia_range(axis: &Axis, omega: f64, max_load_inertia: f64) -> Self {
+        if max_load_inertia < switching_modulus_point(axis, omega).0 {
             Self::Lower
         } else {
             Self::Switching {
@@ -68,6 +70,11 @@ impl RootSelection {
             _ => Ok(()),
         }
     }
+}
+
+/// (J_ls, M_s) of `axis` at `omega` (eq. 23).
+fn switching_modulus_point(axis: &Axis, omega: f64) -> (f64, f64) {
+    switching_inertia(axis.rotor_inertia, axis.stiffness, axis.damping, omega)
 }
 
 /// What the selector decided for one sample.
@@ -100,24 +107,19 @@ pub struct RootSelector<const W: usize> {
 }
 
 impl<const W: usize> RootSelector<W> {
-    /// A selector for `conversion`'s frequency averaging M over `window` values
+    /// A selector for `axis` at `omega` [rad/s] averaging M over `window` values
     /// (`1 ≤ window ≤ W`, checked by the caller).
-    pub(crate) fn new(
-        selection: RootSelection,
-        model: &TwoMass,
-        conversion: &ModulusToInertia,
-        window: usize,
-    ) -> Self {
+    pub(crate) fn new(selection: RootSelection, axis: &Axis, omega: f64, window: usize) -> Self {
         let threshold = match selection {
             RootSelection::Lower => f64::NAN,
             RootSelection::Switching {
                 threshold_factor, ..
-            } => threshold_factor * model.switching_point(conversion.omega()).modulus,
+            } => threshold_factor * switching_modulus_point(axis, omega).1,
         };
         let mut s = Self {
             selection,
             threshold,
-            average: WindowSum::new(window),
+            average: WindowSum::new(window, 0.0),
             len: window,
             in_band: false,
             upper: false,
@@ -199,10 +201,17 @@ impl<const W: usize> RootSelector<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::estimate::ModulusToInertia;
+    use crate::freq::modulus;
     use core::f64::consts::PI;
 
-    fn model() -> TwoMass {
-        TwoMass::from_axis(&crate::reference::axis())
+    fn model() -> Axis {
+        crate::reference::axis()
+    }
+
+    fn m_of(jl: f64, w: f64) -> f64 {
+        let a = model();
+        modulus(a.rotor_inertia, jl, a.stiffness, a.damping, w)
     }
 
     #[test]
@@ -236,8 +245,8 @@ mod tests {
     fn follows_a_stroke_that_crosses_the_switching_point_twice() {
         let m = model();
         let w = 2.0 * PI * 160.0;
-        let conv = ModulusToInertia::new(m, w);
-        let js = m.switching_point(w).inertia;
+        let conv = ModulusToInertia::new(&m, w);
+        let js = switching_modulus_point(&m, w).0;
         let window = 25;
         let mut sel = RootSelector::<32>::new(
             RootSelection::Switching {
@@ -245,7 +254,7 @@ mod tests {
                 start_on_upper: false,
             },
             &m,
-            &conv,
+            w,
             window,
         );
         let samples = 4000;
@@ -258,7 +267,7 @@ mod tests {
         let mut seen_literal_failure = false;
         for i in 0..samples {
             let j = truth(i);
-            let mm = m.modulus(j, w);
+            let mm = m_of(j, w);
             let c = sel.step(mm, conv.roots(mm));
             edges_in += usize::from(c.threshold && !was_in);
             edges_out += usize::from(!c.threshold && was_in);
@@ -279,7 +288,10 @@ mod tests {
             }
         }
         assert_eq!((edges_in, edges_out), (2, 2));
-        assert!(seen_literal_failure, "the second crossing was not exercised");
+        assert!(
+            seen_literal_failure,
+            "the second crossing was not exercised"
+        );
         assert!(valid > samples * 8 / 10, "only {valid} valid samples");
     }
 
@@ -287,11 +299,11 @@ mod tests {
     fn lower_never_thresholds() {
         let m = model();
         let w = 2.0 * PI * 80.0;
-        let conv = ModulusToInertia::new(m, w);
-        let mut sel = RootSelector::<64>::new(RootSelection::Lower, &m, &conv, 50);
+        let conv = ModulusToInertia::new(&m, w);
+        let mut sel = RootSelector::<64>::new(RootSelection::Lower, &m, w, 50);
         for i in 0..200 {
             let j = 0.0014 + 1e-5 * i as f64;
-            let mm = m.modulus(j, w);
+            let mm = m_of(j, w);
             let c = sel.step(mm, conv.roots(mm));
             assert!(!c.threshold);
             if i >= 49 {

@@ -8,26 +8,28 @@ pub(crate) struct History<T, const W: usize> {
     values: [T; W],
     len: usize,
     next: usize,
+    zero: T,
 }
 
-impl<T: Copy + Default, const W: usize> History<T, W> {
-    /// An empty history of `len` values; `1 ≤ len ≤ W` is checked by the caller.
-    pub(crate) fn new(len: usize) -> Self {
+impl<T: Copy, const W: usize> History<T, W> {
+    /// A history of `len` values, all `zero`; `1 ≤ len ≤ W` is checked by the caller.
+    pub(crate) fn new(len: usize, zero: T) -> Self {
         debug_assert!(len >= 1 && len <= W);
         Self {
-            values: [T::default(); W],
+            values: [zero; W],
             len,
             next: 0,
+            zero,
         }
     }
 
-    /// Forgets everything (all values back to `T::default()`).
+    /// Forgets everything (all values back to `zero`).
     pub(crate) fn clear(&mut self) {
-        self.values[..self.len].fill(T::default());
+        self.values[..self.len].fill(self.zero);
         self.next = 0;
     }
 
-    /// Stores `value` and returns the one pushed `len` calls ago (`T::default()` at first).
+    /// Stores `value` and returns the one pushed `len` calls ago (`zero` at first).
     #[inline]
     pub(crate) fn push(&mut self, value: T) -> T {
         let old = core::mem::replace(&mut self.values[self.next], value);
@@ -79,14 +81,15 @@ pub(crate) struct WindowSum<T, const W: usize> {
 
 impl<T, const W: usize> WindowSum<T, W>
 where
-    T: Copy + Default + Add<Output = T> + Sub<Output = T>,
+    T: Copy + Add<Output = T> + Sub<Output = T>,
 {
-    /// An empty window of `len` terms; `1 ≤ len ≤ W` is checked by the caller.
-    pub(crate) fn new(len: usize) -> Self {
+    /// An empty window of `len` terms whose additive identity is `zero`;
+    /// `1 ≤ len ≤ W` is checked by the caller.
+    pub(crate) fn new(len: usize, zero: T) -> Self {
         Self {
-            terms: History::new(len),
-            running: T::default(),
-            block: T::default(),
+            terms: History::new(len, zero),
+            running: zero,
+            block: zero,
             pushed: 0,
         }
     }
@@ -94,8 +97,8 @@ where
     /// Forgets all terms.
     pub(crate) fn clear(&mut self) {
         self.terms.clear();
-        self.running = T::default();
-        self.block = T::default();
+        self.running = self.terms.zero;
+        self.block = self.terms.zero;
         self.pushed = 0;
     }
 
@@ -108,7 +111,7 @@ where
         if self.terms.phase() == 0 {
             // The block of `len` terms just completed is exactly the window.
             self.running = self.block;
-            self.block = T::default();
+            self.block = self.terms.zero;
         }
         self.pushed = self.pushed.saturating_add(1);
         self.running
@@ -145,7 +148,7 @@ mod tests {
 
     #[test]
     fn history_returns_the_value_len_pushes_ago() {
-        let mut h = History::<f64, 8>::new(3);
+        let mut h = History::<f64, 8>::new(3, 0.0);
         let out: [f64; 6] = core::array::from_fn(|i| h.push(i as f64 + 1.0));
         assert_eq!(out, [0.0, 0.0, 0.0, 1.0, 2.0, 3.0]);
         assert_eq!([h.get(0), h.get(1), h.get(2)], [6.0, 5.0, 4.0]);
@@ -156,7 +159,7 @@ mod tests {
     #[test]
     fn window_sum_matches_a_direct_sum_and_heals_after_nan() {
         let len = 7;
-        let mut w = WindowSum::<f64, 16>::new(len);
+        let mut w = WindowSum::<f64, 16>::new(len, 0.0);
         let x = |i: usize| ((i * 37) % 11) as f64 - 5.0;
         for i in 0..100 {
             let s = w.push(x(i));
