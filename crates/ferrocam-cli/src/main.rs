@@ -18,6 +18,8 @@ enum Command {
     Demo(commands::demo::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
+    /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
+    Estimate(commands::estimate::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -25,6 +27,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Estimate(args) => commands::estimate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -276,9 +276,9 @@ fn payload_change_is_captured_by_the_next_movement() {
     let heavy = SliderCrank::new(heavy_geometry, [0.0, 0.0]).unwrap();
     let light = reference::load();
     let mut est = estimator(80.0, 5);
-    simulate(light.clone(), 80.0, 5.0, MeasurementConfig::IDEAL, &mut est);
+    simulate(light, 80.0, 5.0, MeasurementConfig::IDEAL, &mut est);
     let before = est.last_load().unwrap();
-    simulate(heavy.clone(), 80.0, 5.0, MeasurementConfig::IDEAL, &mut est);
+    simulate(heavy, 80.0, 5.0, MeasurementConfig::IDEAL, &mut est);
     let after = est.last_load().unwrap();
     let (e_before, e_after) = (epsilon(&before, &light), epsilon(&after, &heavy));
     let stale = epsilon(&before, &heavy);

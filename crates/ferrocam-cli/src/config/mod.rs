@@ -21,6 +21,7 @@
 
 pub mod axis;
 pub mod cycle;
+pub mod estimator;
 pub mod load;
 pub mod optimize;
 mod table;
@@ -44,6 +45,8 @@ pub struct Config {
     pub load: load::LoadSection,
     /// `[optimize]`: the energy-optimal profile search.
     pub optimize: optimize::OptimizeSection,
+    /// `[estimator]`: the on-line inertia estimator (fit degree, root selection).
+    pub estimator: estimator::EstimatorSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]
