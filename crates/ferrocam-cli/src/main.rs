@@ -20,6 +20,8 @@ enum Command {
     Check(commands::check::Args),
     /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
     Estimate(commands::estimate::Args),
+    /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
+    Bode(commands::bode::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -28,6 +30,7 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Estimate(args) => commands::estimate::run(&args),
+        Command::Bode(args) => commands::bode::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -30,6 +30,9 @@ pub mod estimate;
 pub mod freq;
 pub mod load;
 pub mod math;
+pub mod numerics;
+pub mod profile;
+pub mod torque;
 
 pub use error::InvalidValue;
 pub mod machine;

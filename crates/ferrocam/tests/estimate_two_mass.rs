@@ -11,25 +11,9 @@ use ferrocam::estimate::{
 };
 use ferrocam::freq::switching_inertia;
 use ferrocam::load::{Load, PolynomialLoad, SliderCrank};
+use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::reference;
-use ferrocam::sim::{
-    EstimationSettings, MeasurementConfig, Movement, Simulation, SimulationConfig, TwoMass,
-};
-
-/// The quintic rest-to-rest law (cheb5, SPEC §1): φ = s(15x − 10x³ + 3x⁵)/8.
-struct Cheb5(f64);
-
-impl Movement for Cheb5 {
-    fn scaled(&self, x: f64) -> [f64; 3] {
-        let x2 = x * x;
-        let s = self.0;
-        [
-            s * (15.0 * x - 10.0 * x * x2 + 3.0 * x * x2 * x2) / 8.0,
-            s * (15.0 - 30.0 * x2 + 15.0 * x2 * x2) / 8.0,
-            s * (-60.0 * x + 60.0 * x * x2) / 8.0,
-        ]
-    }
-}
+use ferrocam::sim::{EstimationSettings, MeasurementConfig, Simulation, SimulationConfig, TwoMass};
 
 const GRID: usize = 2000;
 
@@ -146,8 +130,14 @@ fn simulate<L: Load + Clone>(
     });
     config.measurement = measurement;
     let plant = TwoMass::new(&config.axis, plant_load.clone(), reference::STROKE).unwrap();
-    let mut sim =
-        Simulation::new(config, plant, reference::load(), Cheb5(1.0), Cheb5(-1.0)).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
     let a = reference::axis();
     let omega = 2.0 * std::f64::consts::PI * frequency;
     let (jls, _) = switching_inertia(a.rotor_inertia, a.stiffness, a.damping, omega);

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use ferrocam::estimate::{EstimationRun, Measurement, estimate_trace};
 use ferrocam::load::{Load, PolynomialLoad};
+use ferrocam::sim::check_slowdown;
 use ferrocam_cli::config::Config;
 use ferrocam_cli::output::{self, OutDir};
 use ferrocam_cli::plot::{Figure, Panel};
@@ -23,9 +24,10 @@ pub struct Args {
     /// estimate is compared with. Without it, the built-in reference mechanism.
     #[arg(long, value_name = "CONFIG")]
     pub config: Option<PathBuf>,
-    /// Tracking frequency f of the injected torque [Hz]; 1/(f·t_s) must be whole.
-    #[arg(long, value_name = "F", default_value_t = ferrocam::reference::estimation().frequency)]
-    pub frequency: f64,
+    /// Tracking frequency f of the injected torque [Hz]; 1/(f·t_s) must be whole. Default:
+    /// `[estimation] frequency` (80 Hz).
+    #[arg(long, value_name = "F")]
+    pub frequency: Option<f64>,
     /// Directory for the output files, created if needed.
     #[arg(long, value_name = "DIR", default_value = "ferrocam-out")]
     pub out: PathBuf,
@@ -50,26 +52,29 @@ pub struct Args {
     pub estimating_column: Option<String>,
 }
 
-/// The slow-down of the estimation movement, for the fit's memory N_BA (eq. 26).
-fn slowdown() -> f64 {
-    ferrocam::reference::estimation().slowdown
-}
-
 /// Runs the estimator over the trace and writes `estimates.csv`, `fit.csv` and the plots
 /// `estimate_time` and `estimate_theta` (SVG and PNG) into `--out`.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
+    let movement = &config.estimation;
+    // The slow-down sets the fit's memory N_BA (eq. 26).
+    check_slowdown(movement.slowdown)
+        .with_context(|| format!("{}: [estimation]", config.name()))?;
+    let (frequency, source) = match args.frequency {
+        Some(f) => (f, format!("--frequency {f}")),
+        None => (movement.frequency, "[estimation] frequency".to_owned()),
+    };
     let estimator = config
         .estimator
         .to_config(
             &machine.axis,
             &machine.cycle,
             machine.load.as_ref(),
-            args.frequency,
-            slowdown(),
+            frequency,
+            movement.slowdown,
         )
-        .with_context(|| format!("{}: --frequency {}", config.name(), args.frequency))?;
+        .with_context(|| format!("{}: {source}", config.name()))?;
     let trace = read_trace(&args.trace, args, machine.axis.sample_time)?;
     let run = estimate_trace(&estimator, &trace.measurements)?;
     let Some(last) = run.fits.last() else {
@@ -92,7 +97,7 @@ pub fn run(args: &Args) -> Result<()> {
         phi_domain: [-1.0, 1.0],
         samples_used: last.samples_used,
         rms_error_vs_reference: error,
-        frequency: args.frequency,
+        frequency,
         window: run.window,
         intervals: run.fits.len(),
         stroke_rad: stroke,

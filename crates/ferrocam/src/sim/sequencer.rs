@@ -3,35 +3,9 @@
 //! estimation movement (real-time block: no allocation).
 
 use super::SimError;
-use crate::control::Setpoint;
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 use crate::machine::CycleTimes;
-
-/// A rest-to-rest movement in scaled coordinates (paper §2.2, eq. 4–6): φ(x) for the scaled
-/// time x ∈ [−1, 1], with φ from −1 to 1 (forward) or from 1 to −1 (backward).
-pub trait Movement {
-    /// [φ, dφ/dx, d²φ/dx²] at scaled time `x` ∈ [−1, 1].
-    fn scaled(&self, x: f64) -> [f64; 3];
-}
-
-impl<M: Movement + ?Sized> Movement for &M {
-    fn scaled(&self, x: f64) -> [f64; 3] {
-        (**self).scaled(x)
-    }
-}
-
-/// The four phases of a point-to-point cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Phase {
-    /// Forward movement A → B (x_AB).
-    Forward,
-    /// Rest in B (x_B).
-    RestB,
-    /// Backward movement B → A (x_BA).
-    Backward,
-    /// Rest in A (x_A).
-    RestA,
-}
+use crate::profile::{Kinematics, MotionLaw, Movement, Phase};
 
 /// The booleans of §4.2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,9 +26,13 @@ pub struct Flags {
 ///
 /// x_est rises `window` samples (one period 1/f of the injection, so that the SDFT window is
 /// full of relevant data) before the slowed backward movement starts, and falls after the
-/// settling time: at the first sample after the end of the backward reference at which the
-/// tracking error |θ* − θ| has stayed ≤ `settle_tolerance` for `settle_samples` consecutive
-/// samples — or, at the latest, at the end of the rest in A.
+/// settling time t_set. Settling criterion: after the end of the backward reference the
+/// tracking error θ* − θ is averaged over consecutive blocks of one injection period
+/// (N samples, which cancels the injected ripple exactly); x_est falls after the first block
+/// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
+/// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
+/// estimation cycle: the full t_A follows the fall of x_est, as the on-line optimizer runs
+/// there (paper §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
     /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
@@ -63,10 +41,10 @@ pub struct EstimationTiming {
     pub slowdown: f64,
     /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) [samples].
     pub window: u32,
-    /// Settling tolerance on |θ* − θ| [rad].
+    /// Settling tolerance on the period-averaged |θ* − θ| [rad].
     pub settle_tolerance: f64,
-    /// Samples the error must stay within the tolerance.
-    pub settle_samples: u32,
+    /// Longest settling time [samples].
+    pub max_settle_samples: u32,
 }
 
 /// A moment in the run: `offset` [s] after the start of `phase` in 1-based `cycle`.
@@ -87,14 +65,16 @@ pub struct Tick {
     pub cycle: u32,
     /// Phase.
     pub phase: Phase,
+    /// Samples since the start of the phase.
+    pub phase_sample: u64,
     /// The booleans.
     pub flags: Flags,
-    /// Reference θ*, θ̇*, θ̈* (eq. 22).
-    pub setpoint: Setpoint,
+    /// Reference θ*, θ̇*, θ̈*, θ⃛* (eq. 22).
+    pub setpoint: Kinematics,
     /// Samples since x_est rose, while it is true (the injection's clock).
     pub estimation_sample: Option<u64>,
-    /// True at the sample where x_est fell because the rest in A ended before the axis
-    /// settled.
+    /// True at the first sample after x_est fell because the axis did not settle within
+    /// the longest settling time.
     pub settle_timed_out: bool,
 }
 
@@ -107,8 +87,11 @@ pub struct Sequencer {
     cycle: u32,
     sample: u64,
     estimation_start: Option<u64>,
-    estimation_done: bool,
-    settled_for: u32,
+    /// Sample of the estimation cycle at which x_est fell (the settling time ended).
+    settle_end: Option<u64>,
+    /// Sum and count of the tracking errors of the current settling block.
+    settle_sum: f64,
+    settle_count: u32,
 }
 
 /// Slack when comparing a sample time with a phase boundary, in samples: absorbs rounding
@@ -132,9 +115,7 @@ impl Sequencer {
             if est.cycle == 0 {
                 return Err(InvalidValue::new("estimation cycle", ">= 1", 0.0).into());
             }
-            if !(est.slowdown.is_finite() && est.slowdown >= 1.0) {
-                return Err(InvalidValue::new("slowdown", ">= 1", est.slowdown).into());
-            }
+            check_slowdown(est.slowdown)?;
             check_non_negative("settle_tolerance", ">= 0 rad", est.settle_tolerance)?;
             let lead = f64::from(est.window) * sample_time;
             if lead > times.t_b + GRID_SLACK * sample_time {
@@ -153,8 +134,9 @@ impl Sequencer {
             cycle: 1,
             sample: 0,
             estimation_start: None,
-            estimation_done: false,
-            settled_for: 0,
+            settle_end: None,
+            settle_sum: 0.0,
+            settle_count: 0,
         })
     }
 
@@ -170,41 +152,49 @@ impl Sequencer {
         [t.t_ab, t.t_b, slow * t.t_ba, t.t_a]
     }
 
-    /// Number of samples of 1-based `cycle`.
+    /// Number of samples of 1-based `cycle`, without the settling time of an estimation
+    /// cycle (which depends on the run).
     #[must_use]
-    pub fn cycle_samples(&self, cycle: u32) -> u64 {
+    pub fn nominal_cycle_samples(&self, cycle: u32) -> u64 {
         let total: f64 = self.phase_durations(cycle).iter().sum();
-        crate::math::ceil(total / self.sample_time - GRID_SLACK) as u64
+        to_samples(total, self.sample_time)
     }
 
-    /// Samples before the first sample of 1-based `cycle`.
-    #[must_use]
-    pub fn cycle_start_sample(&self, cycle: u32) -> u64 {
-        (1..cycle).map(|c| self.cycle_samples(c)).sum()
+    /// Length of the current cycle [samples]: nominal, plus the settling time once known;
+    /// `u64::MAX` while an estimation cycle is still settling.
+    fn current_cycle_samples(&self) -> u64 {
+        match &self.estimation {
+            Some(e) if e.cycle == self.cycle => {
+                let d = self.phase_durations(self.cycle);
+                match self.settle_end {
+                    Some(end) => end + to_samples(d[3], self.sample_time),
+                    None => u64::MAX,
+                }
+            }
+            _ => self.nominal_cycle_samples(self.cycle),
+        }
     }
 
-    /// The global sample index of `event`.
+    /// Checks that `event` lies within its phase (nominal durations) and returns its
+    /// offset from the start of the phase [samples].
     ///
     /// # Errors
     /// [`SimError::DoesNotFit`] if the offset is negative or beyond its phase;
     /// [`SimError::Invalid`] for cycle 0.
-    pub fn event_sample(&self, event: &EventTime) -> Result<u64, SimError> {
+    pub fn event_offset(&self, event: &EventTime) -> Result<u64, SimError> {
         if event.cycle == 0 {
             return Err(InvalidValue::new("event cycle", ">= 1", 0.0).into());
         }
-        let d = self.phase_durations(event.cycle);
-        let index = phase_index(event.phase);
-        if !(event.offset >= 0.0 && event.offset <= d[index]) {
+        let d = self.phase_durations(event.cycle)[phase_index(event.phase)];
+        if !(event.offset >= 0.0 && event.offset <= d) {
             return Err(SimError::DoesNotFit {
                 what: "the event offset",
                 duration: event.offset,
                 phase: phase_name(event.phase),
-                available: d[index],
+                available: d,
             });
         }
-        let start: f64 = d[..index].iter().sum::<f64>() + event.offset;
-        Ok(self.cycle_start_sample(event.cycle)
-            + crate::math::ceil(start / self.sample_time - GRID_SLACK) as u64)
+        Ok(to_samples(event.offset, self.sample_time))
     }
 
     /// The sample time t_s [s].
@@ -222,7 +212,7 @@ impl Sequencer {
     /// The 1-based cycle the next [`Sequencer::tick`] belongs to.
     #[must_use]
     pub fn upcoming_cycle(&self) -> u32 {
-        if self.sample >= self.cycle_samples(self.cycle) {
+        if self.sample >= self.current_cycle_samples() {
             self.cycle + 1
         } else {
             self.cycle
@@ -231,66 +221,78 @@ impl Sequencer {
 
     /// Advances one sample: evaluates the reference from `forward` or `backward` and the
     /// booleans. `tracking_error` [rad] is the latest |θ* − θ| (for the settling criterion).
-    pub fn tick<F: Movement + ?Sized, B: Movement + ?Sized>(
+    pub fn tick<F: MotionLaw + ?Sized, B: MotionLaw + ?Sized>(
         &mut self,
         forward: &F,
         backward: &B,
         tracking_error: f64,
     ) -> Tick {
-        if self.sample >= self.cycle_samples(self.cycle) {
+        if self.sample >= self.current_cycle_samples() {
             self.cycle += 1;
             self.sample = 0;
             self.estimation_start = None;
-            self.estimation_done = false;
-            self.settled_for = 0;
+            self.settle_end = None;
+            self.settle_sum = 0.0;
+            self.settle_count = 0;
         }
-        let k = self.sample as f64;
         let ts = self.sample_time;
         let d = self.phase_durations(self.cycle);
-        let bounds = [d[0], d[0] + d[1], d[0] + d[1] + d[2]];
-        let before = |b: f64| k < b / ts - GRID_SLACK;
+        let starts = [
+            0,
+            to_samples(d[0], ts),
+            to_samples(d[0] + d[1], ts),
+            to_samples(d[0] + d[1] + d[2], ts),
+        ];
+        let k = self.sample;
         let stroke = self.times.stroke;
-        let (phase, setpoint) = if before(bounds[0]) {
-            (Phase::Forward, movement(forward, k * ts, d[0], stroke))
-        } else if before(bounds[1]) {
-            (Phase::RestB, rest(stroke))
-        } else if before(bounds[2]) {
+        let (phase, setpoint) = if k < starts[1] {
             (
-                Phase::Backward,
-                movement(backward, k * ts - bounds[1], d[2], stroke),
+                Phase::Forward,
+                movement(forward, k as f64 * ts, d[0], stroke, stroke),
             )
+        } else if k < starts[2] {
+            (Phase::RestB, Kinematics::rest(stroke))
+        } else if k < starts[3] {
+            let t = k as f64 * ts - (d[0] + d[1]);
+            (Phase::Backward, movement(backward, t, d[2], stroke, 0.0))
         } else {
-            (Phase::RestA, rest(0.0))
+            (Phase::RestA, Kinematics::rest(0.0))
         };
+        let phase_sample = k - starts[phase_index(phase)];
 
         let mut settle_timed_out = false;
         if let Some(est) = self.estimation.filter(|e| e.cycle == self.cycle) {
-            let lead_start = bounds[1] / ts - f64::from(est.window);
-            if self.estimation_start.is_none()
-                && !self.estimation_done
-                && k >= lead_start - GRID_SLACK
-            {
-                self.estimation_start = Some(self.sample);
+            let lead_start = starts[2].saturating_sub(u64::from(est.window));
+            if k == lead_start {
+                self.estimation_start = Some(k);
             }
             if self.estimation_start.is_some() && phase == Phase::RestA {
-                if tracking_error.abs() <= est.settle_tolerance {
-                    self.settled_for += 1;
-                } else {
-                    self.settled_for = 0;
+                // `tracking_error` is that of the previous sample; from the second sample in
+                // A on it belongs to the settling time.
+                let mut settled = false;
+                if phase_sample > 0 {
+                    self.settle_sum += tracking_error;
+                    self.settle_count += 1;
+                    if self.settle_count == est.window {
+                        let mean = self.settle_sum / f64::from(est.window);
+                        settled = mean.abs() <= est.settle_tolerance;
+                        self.settle_sum = 0.0;
+                        self.settle_count = 0;
+                    }
                 }
-                let last = self.sample + 1 >= self.cycle_samples(self.cycle);
-                if self.settled_for >= est.settle_samples || last {
-                    settle_timed_out = self.settled_for < est.settle_samples;
+                if settled || phase_sample >= u64::from(est.max_settle_samples) {
+                    settle_timed_out = !settled;
                     self.estimation_start = None;
-                    self.estimation_done = true;
+                    self.settle_end = Some(k);
                 }
             }
         }
-        let estimation_sample = self.estimation_start.map(|s| self.sample - s);
+        let estimation_sample = self.estimation_start.map(|s| k - s);
         self.sample += 1;
         Tick {
             cycle: self.cycle,
             phase,
+            phase_sample,
             flags: Flags {
                 forward: phase == Phase::Forward,
                 rest_b: phase == Phase::RestB,
@@ -302,6 +304,24 @@ impl Sequencer {
             estimation_sample,
             settle_timed_out,
         }
+    }
+}
+
+/// Whole samples in `duration` [s] at `sample_time` [s], rounding up; a duration on the
+/// grid (within 1e-9 samples) is not rounded up further.
+fn to_samples(duration: f64, sample_time: f64) -> u64 {
+    crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
+}
+
+/// The slow-down factor of an estimation movement must be finite and ≥ 1.
+///
+/// # Errors
+/// [`InvalidValue`] naming `slowdown`.
+pub fn check_slowdown(slowdown: f64) -> Result<f64, InvalidValue> {
+    if slowdown.is_finite() && slowdown >= 1.0 {
+        Ok(slowdown)
+    } else {
+        Err(InvalidValue::new("slowdown", ">= 1", slowdown))
     }
 }
 
@@ -325,22 +345,15 @@ pub fn phase_name(phase: Phase) -> &'static str {
     }
 }
 
-fn rest(position: f64) -> Setpoint {
-    Setpoint {
-        position,
-        speed: 0.0,
-        acceleration: 0.0,
-    }
-}
-
-/// θ* = (Δθ/2)(φ + 1) at time `t` [s] into a movement of `duration` [s] (eq. 4–5):
-/// x = 2t/T − 1, θ̇* = (Δθ/T) φ', θ̈* = (2Δθ/T²) φ''.
-fn movement<M: Movement + ?Sized>(m: &M, t: f64, duration: f64, stroke: f64) -> Setpoint {
-    let x = (2.0 * t / duration - 1.0).clamp(-1.0, 1.0);
-    let [phi, d1, d2] = m.scaled(x);
-    Setpoint {
-        position: 0.5 * stroke * (phi + 1.0),
-        speed: stroke / duration * d1,
-        acceleration: 2.0 * stroke / (duration * duration) * d2,
-    }
+/// The reference `t` [s] into a movement of `law` over `duration` [s] (eq. 4–5, by
+/// [`Movement`]); at rest at `end` [rad] should the duration be invalid, which the checks
+/// of [`Sequencer::new`] exclude.
+fn movement<M: MotionLaw + ?Sized>(
+    law: &M,
+    t: f64,
+    duration: f64,
+    stroke: f64,
+    end: f64,
+) -> Kinematics {
+    Movement::new(law, stroke, duration).map_or(Kinematics::rest(end), |m| m.at(t))
 }
