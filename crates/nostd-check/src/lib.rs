@@ -19,3 +19,31 @@ pub fn touch() -> f64 {
         .unwrap_or(0.0);
     ferrocam::math::sqrt(load)
 }
+
+/// One sample through the on-line inertia estimator (SDFTs, conversion, selection, fit),
+/// with its buffers on the stack: no heap, no `std`.
+pub fn touch_estimator() -> f64 {
+    use ferrocam::estimate::{
+        EstimatorConfig, FitConfig, InertiaEstimator, Measurement, RootSelection,
+    };
+    let config = EstimatorConfig {
+        axis: ferrocam::reference::axis(),
+        frequency: 80.0,
+        stroke: ferrocam::reference::STROKE,
+        selection: RootSelection::Lower,
+        fit: FitConfig::for_movement(5, 2300.0),
+    };
+    match InertiaEstimator::<64>::new(&config) {
+        Ok(mut estimator) => {
+            estimator
+                .step(Measurement {
+                    position: 0.0,
+                    speed: 0.0,
+                    torque: 1.0,
+                    estimating: true,
+                })
+                .modulus
+        }
+        Err(_) => f64::NAN,
+    }
+}
