@@ -216,7 +216,9 @@ mod tests {
 
     /// A pure tone at the bin for 10⁸ samples: |X₁| stays within 1e-9 relative of N·A/2
     /// (the bound above predicts ~1e-14). The tone is tabulated over one period so that the
-    /// input itself is exactly periodic and any error is the tracker's.
+    /// input itself is exactly periodic and any error is the tracker's. (The plain
+    /// recursion of eq. 12 on the same input drifts to 4.5e-10 after 10⁷ and 2.2e-9 after
+    /// 10⁸ samples, measured off-line: this bound does tell the two apart.)
     #[test]
     fn pure_tone_after_1e8_samples() {
         const SAMPLES: u64 = 100_000_000;
@@ -235,6 +237,7 @@ mod tests {
             }
         }
         worst = worst.max((dft.magnitude_sqr().sqrt() - exact).abs() / exact);
+        println!("modulated SDFT with re-summation, 1e8 samples: worst relative error {worst:e}");
         assert!(worst < 1e-9, "relative magnitude error {worst:e}");
     }
 }

@@ -169,8 +169,17 @@ impl<const W: usize> RootSelector<W> {
             };
         }
         if let RootSelection::Switching { .. } = self.selection {
-            // NaN M_avg (bad input) counts as inside the band: no estimate.
-            let in_band = modulus_average.is_nan() || modulus_average <= self.threshold;
+            if modulus_average.is_nan() {
+                // Bad input (a NaN sample spoils M_avg for up to 2N values): no estimate,
+                // and no edge — the band state and x_sel stay as they were.
+                return Choice {
+                    inertia: f64::NAN,
+                    modulus_average,
+                    threshold: self.in_band,
+                    upper: self.upper,
+                };
+            }
+            let in_band = modulus_average <= self.threshold;
             if !self.primed {
                 self.primed = true;
             } else if in_band && !self.in_band {
@@ -293,6 +302,31 @@ mod tests {
             "the second crossing was not exercised"
         );
         assert!(valid > samples * 8 / 10, "only {valid} valid samples");
+    }
+
+    /// A burst of NaN moduli (a bad sensor sample) on the J_l2 side is no band passage:
+    /// x_sel stays, and the estimates resume on the right root.
+    #[test]
+    fn a_nan_burst_does_not_toggle() {
+        let m = model();
+        let w = 2.0 * PI * 160.0;
+        let conv = ModulusToInertia::new(&m, w);
+        let switching = RootSelection::Switching {
+            threshold_factor: DEFAULT_THRESHOLD_FACTOR,
+            start_on_upper: true,
+        };
+        let mut sel = RootSelector::<32>::new(switching, &m, w, 25);
+        let j = 0.008;
+        let mm = m_of(j, w);
+        for i in 0..200 {
+            let input = if (80..90).contains(&i) { f64::NAN } else { mm };
+            let c = sel.step(input, conv.roots(input));
+            assert!(c.upper && !c.threshold, "sample {i}");
+            // The window sum heals within 2N = 50 pushes after the last NaN (sample 89).
+            if i >= 24 && !(80..140).contains(&i) {
+                assert!((c.inertia - j).abs() < 1e-9 * j, "sample {i}: {c:?}");
+            }
+        }
     }
 
     #[test]
