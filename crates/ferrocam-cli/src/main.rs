@@ -20,6 +20,8 @@ enum Command {
     Check(commands::check::Args),
     /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
     Estimate(commands::estimate::Args),
+    /// Simulate the closed-loop axis over point-to-point cycles (two-mass or one-mass plant).
+    Simulate(commands::simulate::Args),
     /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
     Bode(commands::bode::Args),
 }
@@ -31,6 +33,7 @@ fn main() -> std::process::ExitCode {
         Command::Check(args) => commands::check::run(&args),
         Command::Estimate(args) => commands::estimate::run(&args),
         Command::Bode(args) => commands::bode::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

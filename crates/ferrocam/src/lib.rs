@@ -31,6 +31,7 @@ pub mod freq;
 pub mod load;
 pub mod math;
 pub mod numerics;
+pub mod optimize;
 pub mod profile;
 pub mod torque;
 

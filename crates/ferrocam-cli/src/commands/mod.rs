@@ -4,3 +4,4 @@ pub mod bode;
 pub mod check;
 pub mod demo;
 pub mod estimate;
+pub mod simulate;
