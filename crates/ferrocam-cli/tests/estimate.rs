@@ -131,6 +131,25 @@ fn estimates_a_simulate_trace() {
     assert!(table.contains(&format!("{eps:.4}")), "{table}");
 }
 
+/// The real pipeline: `ferrocam simulate --estimate` writes the trace, `ferrocam estimate`
+/// reads it; the result is the library's (test `estimate_two_mass`: ε ≈ 0.026).
+#[test]
+fn estimates_what_simulate_writes() {
+    let dir = scratch("pipeline");
+    let out = ferrocam(&dir, &["simulate", "--estimate", "--out", "sim"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = succeeds(
+        &dir,
+        &["estimate", "sim/trace.csv", "--json", "--out", "est"],
+    );
+    let eps = json["rms_error_vs_reference"].as_f64().unwrap();
+    assert!(eps <= 0.028, "{json}");
+}
+
 #[test]
 fn switches_roots_at_160_hz() {
     let dir = scratch("switching");
