@@ -181,7 +181,7 @@ impl<const W: usize> InertiaEstimator<W> {
             conversion,
             torque: SlidingDft::new(window)?,
             speed: SlidingDft::new(window)?,
-            selector: RootSelector::new(config.selection, &config.axis, config.omega(), window),
+            selector: RootSelector::new(config.selection, &config.axis, config.omega(), window)?,
             // Ages 0..=N/2 are read for the window centre.
             positions: History::new(window / 2 + 1, 0.0),
             fit: PolynomialFit::new(config.fit)?,
@@ -283,5 +283,86 @@ impl<const W: usize> InertiaEstimator<W> {
         self.last_fit
             .as_ref()
             .and_then(|f| f.polynomial(self.config.stroke).ok())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::freq::modulus;
+
+    fn config(frequency: f64) -> EstimatorConfig {
+        EstimatorConfig {
+            axis: crate::reference::axis(),
+            frequency,
+            stroke: crate::reference::STROKE,
+            selection: RootSelection::Lower,
+            fit: FitConfig::for_movement(5, 2300.0),
+        }
+    }
+
+    /// Two whole windows of NaN, then the exact inertia at the window centre θ(n − 24.5),
+    /// and the fit finished at the falling edge of x_est.
+    #[test]
+    fn warm_up_delay_and_interval_end() {
+        let c = config(80.0);
+        let mut est: InertiaEstimator = InertiaEstimator::new(&c).unwrap();
+        assert_eq!(est.window(), 50);
+        let w = c.omega();
+        let a = c.axis;
+        let jl = 0.004;
+        let m = modulus(a.rotor_inertia, jl, a.stiffness, a.damping, w);
+        let mut fitted = 0;
+        for i in 0..400 {
+            let wave = (w * i as f64 * a.sample_time).sin();
+            let e = est.step(Measurement {
+                position: 1e-3 * i as f64,
+                speed: m * wave,
+                torque: wave,
+                estimating: true,
+            });
+            fitted += usize::from(e.fitted);
+            if i < 100 {
+                assert!(e.inertia.is_nan(), "sample {i}");
+            } else {
+                // The window holds samples i−49..i: its centre is i − 24.5.
+                assert!((e.position - 1e-3 * (i as f64 - 24.5)).abs() < 1e-15, "{i}");
+                // A tone sampled exactly: M to rounding, J_l to ~1e-12.
+                assert!((e.inertia - jl).abs() < 1e-12, "sample {i}: {e:?}");
+                assert!(e.fitted);
+            }
+        }
+        assert_eq!(fitted, 300);
+        assert!(est.last_fit().is_none());
+        let idle = est.step(Measurement {
+            position: 0.0,
+            speed: 0.0,
+            torque: 0.0,
+            estimating: false,
+        });
+        assert!(idle.inertia.is_nan() && !idle.fitted);
+        assert_eq!(est.last_fit().unwrap().samples_used(), 300);
+        assert_eq!(est.current_fit().samples_used(), 0);
+        // Inside the positions the fit saw (0.0755 … 0.375 rad, a narrow φ range). The zero
+        // prior of the first fit costs J_l²/δ = 1.6e-9; the 300 residuals can take at most
+        // that, so |Ĵ_l − J_l| ≤ sqrt(1.6e-9/300) ≈ 2.3e-6 there.
+        let load = est.last_load().unwrap();
+        let got = crate::load::Load::inertia(&load, 0.2).0;
+        assert!((got - jl).abs() < 2.3e-6, "{got}");
+    }
+
+    #[test]
+    fn rejects_unusable_settings() {
+        let e = InertiaEstimator::<256>::new(&config(75.0)).unwrap_err();
+        assert!(matches!(e, EstimateError::Frequency(_)), "{e}");
+        assert!(e.to_string().contains("75 Hz"), "{e}");
+        let e = InertiaEstimator::<32>::new(&config(80.0)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the window N must be 2 to 32 samples (the buffer capacity), got 50"
+        );
+        let mut bad = config(80.0);
+        bad.stroke = -1.0;
+        assert!(InertiaEstimator::<256>::new(&bad).is_err());
     }
 }

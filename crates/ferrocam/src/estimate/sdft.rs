@@ -48,14 +48,28 @@ pub struct SlidingDft<const W: usize> {
     len: usize,
 }
 
-/// The window length is unusable.
+/// The window length N is unusable for buffers of capacity W.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("the sliding DFT window must hold 2 to {capacity} samples, got {samples}")]
+#[error("the window N must be 2 to {capacity} samples (the buffer capacity), got {samples}")]
 pub struct WindowLengthError {
     /// Samples asked for.
     pub samples: usize,
     /// Capacity W of the tracker.
     pub capacity: usize,
+}
+
+impl WindowLengthError {
+    /// `Ok` if `2 ≤ samples ≤ W`.
+    pub(crate) fn check<const W: usize>(samples: usize) -> Result<(), Self> {
+        if (2..=W).contains(&samples) {
+            Ok(())
+        } else {
+            Err(Self {
+                samples,
+                capacity: W,
+            })
+        }
+    }
 }
 
 impl<const W: usize> SlidingDft<W> {
@@ -64,12 +78,7 @@ impl<const W: usize> SlidingDft<W> {
     /// # Errors
     /// [`WindowLengthError`] unless `2 ≤ samples ≤ W`.
     pub fn new(samples: usize) -> Result<Self, WindowLengthError> {
-        if !(2..=W).contains(&samples) {
-            return Err(WindowLengthError {
-                samples,
-                capacity: W,
-            });
-        }
+        WindowLengthError::check::<W>(samples)?;
         let mut twiddles = [ZERO; W];
         for (i, t) in twiddles.iter_mut().take(samples).enumerate() {
             let angle = -2.0 * core::f64::consts::PI * i as f64 / samples as f64;
@@ -84,14 +93,8 @@ impl<const W: usize> SlidingDft<W> {
 
     /// Window length N [samples].
     #[must_use]
-    pub fn len(&self) -> usize {
+    pub fn window(&self) -> usize {
         self.len
-    }
-
-    /// Always false: a window holds at least 2 samples.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        false
     }
 
     /// Forgets all samples.
@@ -190,7 +193,7 @@ mod tests {
         let err = SlidingDft::<8>::new(9).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "the sliding DFT window must hold 2 to 8 samples, got 9"
+            "the window N must be 2 to 8 samples (the buffer capacity), got 9"
         );
     }
 

@@ -1,6 +1,7 @@
 //! Root selection: which solution of eq. (16) is the load inertia (paper §4.3, §5.1, eq. 27).
 
 use super::conversion::InertiaRoots;
+use super::sdft::WindowLengthError;
 use super::window::WindowSum;
 use crate::error::InvalidValue;
 use crate::freq::switching_inertia;
@@ -107,9 +108,18 @@ pub struct RootSelector<const W: usize> {
 }
 
 impl<const W: usize> RootSelector<W> {
-    /// A selector for `axis` at `omega` [rad/s] averaging M over `window` values
-    /// (`1 ≤ window ≤ W`, checked by the caller).
-    pub(crate) fn new(selection: RootSelection, axis: &Axis, omega: f64, window: usize) -> Self {
+    /// A selector for `axis` (J_r, k, b) at `omega` [rad/s] averaging M over `window`
+    /// values (N, as the estimator uses it).
+    ///
+    /// # Errors
+    /// [`WindowLengthError`] unless `2 ≤ window ≤ W`.
+    pub fn new(
+        selection: RootSelection,
+        axis: &Axis,
+        omega: f64,
+        window: usize,
+    ) -> Result<Self, WindowLengthError> {
+        WindowLengthError::check::<W>(window)?;
         let threshold = match selection {
             RootSelection::Lower => f64::NAN,
             RootSelection::Switching {
@@ -127,7 +137,7 @@ impl<const W: usize> RootSelector<W> {
             primed: false,
         };
         s.clear();
-        s
+        Ok(s)
     }
 
     /// M_th [(rad/s)/(N·m)] (NaN with [`RootSelection::Lower`]).
@@ -265,7 +275,8 @@ mod tests {
             &m,
             w,
             window,
-        );
+        )
+        .unwrap();
         let samples = 4000;
         let truth = |i: usize| {
             let s = (PI * i as f64 / samples as f64).sin();
@@ -315,7 +326,7 @@ mod tests {
             threshold_factor: DEFAULT_THRESHOLD_FACTOR,
             start_on_upper: true,
         };
-        let mut sel = RootSelector::<32>::new(switching, &m, w, 25);
+        let mut sel = RootSelector::<32>::new(switching, &m, w, 25).unwrap();
         let j = 0.008;
         let mm = m_of(j, w);
         for i in 0..200 {
@@ -334,7 +345,7 @@ mod tests {
         let m = model();
         let w = 2.0 * PI * 80.0;
         let conv = ModulusToInertia::new(&m, w);
-        let mut sel = RootSelector::<64>::new(RootSelection::Lower, &m, w, 50);
+        let mut sel = RootSelector::<64>::new(RootSelection::Lower, &m, w, 50).unwrap();
         for i in 0..200 {
             let j = 0.0014 + 1e-5 * i as f64;
             let mm = m_of(j, w);
