@@ -24,7 +24,10 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod control;
 pub mod error;
+pub mod estimate;
+pub mod freq;
 pub mod load;
 pub mod math;
 pub mod numerics;
@@ -35,3 +38,4 @@ pub mod torque;
 pub use error::InvalidValue;
 pub mod machine;
 pub mod reference;
+pub mod sim;

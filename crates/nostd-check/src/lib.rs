@@ -20,6 +20,34 @@ pub fn touch() -> f64 {
     ferrocam::math::sqrt(load)
 }
 
+/// One sample through the on-line inertia estimator (SDFTs, conversion, selection, fit),
+/// with its buffers on the stack: no heap, no `std`.
+pub fn touch_estimator() -> f64 {
+    use ferrocam::estimate::{
+        EstimatorConfig, FitConfig, InertiaEstimator, Measurement, RootSelection,
+    };
+    let config = EstimatorConfig {
+        axis: ferrocam::reference::axis(),
+        frequency: 80.0,
+        stroke: ferrocam::reference::STROKE,
+        selection: RootSelection::Lower,
+        fit: FitConfig::for_movement(5, 2300.0),
+    };
+    match InertiaEstimator::<64>::new(&config) {
+        Ok(mut estimator) => {
+            estimator
+                .step(Measurement {
+                    position: 0.0,
+                    speed: 0.0,
+                    torque: 1.0,
+                    estimating: true,
+                })
+                .modulus
+        }
+        Err(_) => f64::NAN,
+    }
+}
+
 /// Touches the profile, torque and optimizer API: the PTP cycle is evaluated per sample,
 /// the optimizer runs without allocation.
 pub fn touch_profiles() -> f64 {
@@ -31,12 +59,16 @@ pub fn touch_profiles() -> f64 {
         .map(|c| c.at(0.01).kinematics.position)
         .unwrap_or(0.0);
     let load = ferrocam::reference::load();
-    let rms = TorqueProblem::for_cycle(&load, 0.0032, &cycle, Direction::Forward, LoadTorque::Neglect)
-        .ok()
-        .and_then(|p| {
-            ferrocam::optimize::optimize(&p, Direction::Forward, 7, &Default::default()).ok()
-        })
-        .map(|o| o.rms_after)
-        .unwrap_or(0.0);
+    let rms = TorqueProblem::for_cycle(
+        &load,
+        0.0032,
+        &cycle,
+        Direction::Forward,
+        LoadTorque::Neglect,
+    )
+    .ok()
+    .and_then(|p| ferrocam::optimize::optimize(&p, Direction::Forward, 7, &Default::default()).ok())
+    .map(|o| o.rms_after)
+    .unwrap_or(0.0);
     position + rms
 }
