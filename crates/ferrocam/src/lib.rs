@@ -26,6 +26,7 @@ extern crate std;
 
 pub mod control;
 pub mod error;
+pub mod estimate;
 pub mod freq;
 pub mod load;
 pub mod math;

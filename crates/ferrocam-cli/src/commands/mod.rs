@@ -3,4 +3,5 @@
 pub mod bode;
 pub mod check;
 pub mod demo;
+pub mod estimate;
 pub mod simulate;

@@ -23,6 +23,7 @@ pub mod axis;
 pub mod controller;
 pub mod cycle;
 pub mod estimation;
+pub mod estimator;
 pub mod load;
 pub mod optimize;
 pub mod simulation;
@@ -47,6 +48,8 @@ pub struct Config {
     pub load: load::LoadSection,
     /// `[optimize]`: the energy-optimal profile search.
     pub optimize: optimize::OptimizeSection,
+    /// `[estimator]`: the on-line inertia estimator (fit degree, root selection).
+    pub estimator: estimator::EstimatorSection,
     /// `[controller]`: the cascade controller gains.
     pub controller: controller::ControllerSection,
     /// `[estimation]`: the estimation movement and its torque injection.
