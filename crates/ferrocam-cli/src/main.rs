@@ -20,6 +20,12 @@ enum Command {
     Optimize(commands::optimize::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
+    /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
+    Estimate(commands::estimate::Args),
+    /// Simulate the closed-loop axis over point-to-point cycles (two-mass or one-mass plant).
+    Simulate(commands::simulate::Args),
+    /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
+    Bode(commands::bode::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -28,6 +34,9 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Optimize(args) => commands::optimize::run(&args),
+        Command::Estimate(args) => commands::estimate::run(&args),
+        Command::Bode(args) => commands::bode::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -104,7 +104,7 @@ impl OutDir {
     }
 
     /// Stages a CSV file: a header line, then one line per row of numbers, each in the
-    /// shortest form that reads back to the same `f64` (`0.25`, `1.8e-14`).
+    /// shortest form that reads back to the same `f64` (`1`, `0.25`, `1.8e-14`).
     ///
     /// # Errors
     /// If a row's length differs from the header's, or the file cannot be written.
@@ -125,8 +125,7 @@ impl OutDir {
                     row.len(),
                     header.len()
                 );
-                // Debug, unlike Display, switches to an exponent for tiny and huge values.
-                let line: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+                let line: Vec<String> = row.iter().map(|&v| csv_number(v)).collect();
                 writeln!(out, "{}", line.join(","))?;
             }
             Ok(())
@@ -168,6 +167,29 @@ impl Drop for OutDir {
             // Best effort; a file already moved into place is no longer at `temp`.
             let _ = std::fs::remove_file(temp);
         }
+    }
+}
+
+/// Writes `text` to stdout, returning an error instead of panicking when stdout is closed
+/// (e.g. piped into `head`).
+///
+/// # Errors
+/// If stdout cannot be written.
+pub fn print(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .context("cannot write to stdout")
+}
+
+/// `v` in the shortest text that reads back to the same `f64`: whole numbers without a
+/// fraction (`1`, flags and counts), others as Rust's `Debug` writes them, which unlike
+/// `Display` switches to an exponent for tiny and huge values (`1.8e-14`).
+fn csv_number(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{v}")
+    } else {
+        format!("{v:?}")
     }
 }
 
@@ -261,7 +283,7 @@ mod tests {
             .unwrap();
         out.commit().unwrap();
         let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
-        assert_eq!(text.lines().nth(1), Some("0.30000000000000004,-1e-300,2.0"));
+        assert_eq!(text.lines().nth(1), Some("0.30000000000000004,-1e-300,2"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -13,7 +13,8 @@ pub struct Args {}
 pub fn run(_args: &Args) -> anyhow::Result<()> {
     let job = optimize::Job::new(&Config::reference(), None, None)?;
     let results = optimize::solve(&job)?;
-    print!("{}", optimize::table(&job, &results));
-    println!("Write cam tables and plots with: ferrocam optimize --out DIR");
-    Ok(())
+    ferrocam_cli::output::print(&format!(
+        "{}Write cam tables and plots with: ferrocam optimize --out DIR\n",
+        optimize::table(&job, &results)
+    ))
 }
