@@ -144,3 +144,33 @@ fn the_polynomial_example_approximates_the_reference() {
     eprintln!("polynomial example: max relative inertia error {err}");
     assert!(err < 0.015, "{err}");
 }
+
+/// A table may carry the load torque; it is interpolated like the inertia (here linear
+/// data, which the natural spline reproduces exactly) and columns may come in any order.
+#[test]
+fn a_table_with_a_load_torque_column() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("examples-torque-column");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut csv = String::from("load_torque_nm,theta_deg,inertia_kgm2\n");
+    for deg in (0..=180).step_by(10) {
+        csv.push_str(&format!("{},{deg},0.004\n", 2.0 + f64::from(deg) / 100.0));
+    }
+    std::fs::write(dir.join("t.csv"), csv).unwrap();
+    std::fs::write(
+        dir.join("c.toml"),
+        "[load]\nkind = \"table\"\npath = \"t.csv\"\n",
+    )
+    .unwrap();
+    let machine = Config::from_file(&dir.join("c.toml"))
+        .unwrap()
+        .machine()
+        .unwrap();
+    for deg in [0.0, 33.3, 90.0, 173.8] {
+        let torque = machine.load.torque(f64::to_radians(deg));
+        assert!(
+            (torque - (2.0 + deg / 100.0)).abs() < 1e-12,
+            "{deg}°: {torque}"
+        );
+        assert!((machine.load.inertia(f64::to_radians(deg)).0 - 0.004).abs() < 1e-15);
+    }
+}
