@@ -55,7 +55,7 @@ pub struct OptimizeOptions {
     /// Most BFGS iterations (default 200).
     pub max_iterations: usize,
     /// Stop when max_m |∂T_RMS/∂p_m| ≤ `gradient_tolerance` · T_RMS (default 1e-8: the
-    /// coefficients are then within ~1e-10 of the optimum on the reference mechanism).
+    /// coefficients are then within ~1e-9 of the optimum on the reference mechanism).
     pub gradient_tolerance: f64,
 }
 
@@ -162,7 +162,7 @@ pub fn optimize_from(
     let before = problem.figures(start)?;
     let mut search = Search::new(*problem, *start);
     let mut converged = search.run(options);
-    let mut after: TorqueFigures = problem.figures(&search.profile())?;
+    let mut after: TorqueFigures = problem.figures(&search.profile)?;
     // The working rule was chosen for cheb5; make sure it also integrates the optimum.
     while (search.f - after.rms).abs() > RULE_CHECK * after.rms
         && search.problem.quadrature_points() < crate::numerics::MAX_GAUSS_POINTS
@@ -172,9 +172,9 @@ pub fn optimize_from(
         search.problem = search.problem.with_quadrature_points(points)?;
         search.restart();
         converged = search.run(options);
-        after = problem.figures(&search.profile())?;
+        after = problem.figures(&search.profile)?;
     }
-    let profile = search.profile();
+    let profile = search.profile;
     Ok(Optimized {
         profile,
         rms_before: before.rms,
@@ -241,9 +241,12 @@ struct Search {
     fresh: bool,
     iterations: usize,
     evaluations: usize,
-    /// Trial point of the line search and its gradient.
+    /// The profile of the current iterate `x`.
+    profile: Chebyshev,
+    /// Trial point of the line search, its gradient and profile (`None` if not finite).
     xt: [f64; MAX_FREE],
     gt: [f64; MAX_FREE],
+    trial: Option<Chebyshev>,
 }
 
 impl Search {
@@ -262,8 +265,10 @@ impl Search {
             fresh: true,
             iterations: 0,
             evaluations: 0,
+            profile: start,
             xt: [0.0; MAX_FREE],
             gt: [0.0; MAX_FREE],
+            trial: None,
         };
         search.restart();
         search
@@ -274,10 +279,10 @@ impl Search {
     fn restart(&mut self) {
         let x = self.x;
         let mut g = [0.0; MAX_FREE];
-        self.f = self.evaluate(&x, &mut g);
+        self.f = self.evaluate(&x, &mut g).0;
         self.g = g;
         self.reset_hessian();
-        let profile = self.profile();
+        let profile = self.profile;
         let mut gn = [[0.0; MAX_FREE]; MAX_FREE];
         self.problem.gauss_newton(&profile, &mut gn);
         if let Some(inverse) = invert_positive_definite(&gn, self.n) {
@@ -294,21 +299,24 @@ impl Search {
         self.fresh = true;
     }
 
-    fn profile(&self) -> Chebyshev {
-        // The iterate is always finite (a non-finite trial is never accepted).
-        Chebyshev::new(self.direction, &self.x[..self.n])
-            .unwrap_or_else(|_| Chebyshev::cheb5(self.direction))
-    }
-
-    /// T_RMS and its gradient at free coefficients `x`; +∞ if they make no profile.
-    fn evaluate(&mut self, x: &[f64; MAX_FREE], g: &mut [f64; MAX_FREE]) -> f64 {
+    /// T_RMS and its gradient at free coefficients `x`, with their profile; +∞ and
+    /// `None` if they make no profile or no finite torque.
+    fn evaluate(
+        &mut self,
+        x: &[f64; MAX_FREE],
+        g: &mut [f64; MAX_FREE],
+    ) -> (f64, Option<Chebyshev>) {
         self.evaluations += 1;
         match Chebyshev::new(self.direction, &x[..self.n]) {
             Ok(profile) => {
                 let f = self.problem.rms_and_gradient(&profile, &mut g[..self.n]);
-                if f.is_finite() { f } else { f64::INFINITY }
+                if f.is_finite() {
+                    (f, Some(profile))
+                } else {
+                    (f64::INFINITY, None)
+                }
             }
-            Err(_) => f64::INFINITY,
+            Err(_) => (f64::INFINITY, None),
         }
     }
 
@@ -356,6 +364,10 @@ impl Search {
             self.update_hessian(&s, &y);
             self.x = self.xt;
             self.g = self.gt;
+            // An accepted step has a finite value, so its profile exists.
+            if let Some(profile) = self.trial {
+                self.profile = profile;
+            }
             self.f = ft;
             self.iterations += 1;
         }
@@ -400,9 +412,10 @@ impl Search {
             xt[i] = self.x[i] + alpha * p[i];
         }
         let mut gt = [0.0; MAX_FREE];
-        let f = self.evaluate(&xt, &mut gt);
+        let (f, profile) = self.evaluate(&xt, &mut gt);
         self.xt = xt;
         self.gt = gt;
+        self.trial = profile;
         LinePoint {
             alpha,
             f,

@@ -226,16 +226,18 @@ fn reversal_is_found_where_brute_force_finds_it() {
     }
 }
 
-/// Largest |s^(d)| on unit axes over a dense grid including the ends.
-fn sampled_peak(law: &ClassicLaw, d: usize) -> f64 {
-    (0..=200_000)
-        .map(|i| -1.0 + i as f64 / 100_000.0)
-        .map(|x| {
-            let k = law.evaluate(x);
-            // s' = φ', s'' = 2φ'', s''' = 4φ'''.
-            [k.velocity, 2.0 * k.acceleration, 4.0 * k.jerk][d].abs()
-        })
-        .fold(0.0, f64::max)
+/// Largest |s'|, |s''|, |s'''| on unit axes over a dense grid including the ends.
+fn sampled_peaks(law: &ClassicLaw) -> [f64; 3] {
+    let mut peaks = [0.0_f64; 3];
+    for i in 0..=200_000 {
+        let k = law.evaluate(-1.0 + i as f64 / 100_000.0);
+        // s' = φ', s'' = 2φ'', s''' = 4φ'''.
+        let unit = [k.velocity, 2.0 * k.acceleration, 4.0 * k.jerk];
+        for (p, u) in peaks.iter_mut().zip(unit) {
+            *p = p.max(u.abs());
+        }
+    }
+    peaks
 }
 
 const SHAPES: [ClassicShape; 4] = [
@@ -258,13 +260,11 @@ fn classic_characteristic_values_match_their_closed_forms() {
             let law = ClassicLaw::new(shape, direction);
             // The peaks of smooth maxima are sampled to ~(1e-5)² relative; the grid
             // contains the ends and the joins, where the other peaks sit.
-            assert!((sampled_peak(&law, 0) - c.velocity).abs() < 1e-8 * c.velocity);
-            assert!((sampled_peak(&law, 1) - c.acceleration).abs() < 1e-8 * c.acceleration);
+            let [v, a, j] = sampled_peaks(&law);
+            assert!((v - c.velocity).abs() < 1e-8 * c.velocity);
+            assert!((a - c.acceleration).abs() < 1e-8 * c.acceleration);
             if c.jerk.is_finite() {
-                assert!(
-                    (sampled_peak(&law, 2) - c.jerk).abs() < 1e-8 * c.jerk,
-                    "{shape:?}"
-                );
+                assert!((j - c.jerk).abs() < 1e-8 * c.jerk, "{shape:?}");
             }
         }
     }
@@ -426,5 +426,59 @@ fn lane_evaluation_equals_point_evaluation() {
     for l in 0..LANES {
         assert_eq!(a[l], cheb.evaluate(x[l]), "x = {}", x[l]);
         assert_eq!(b[l], law.evaluate(x[l]));
+    }
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn profiles() -> impl Strategy<Value = Chebyshev> {
+        (
+            prop::bool::ANY,
+            prop::collection::vec(-0.05f64..0.05, 0..=MAX_DEGREE - 5),
+        )
+            .prop_map(|(forward, free)| {
+                let direction = if forward {
+                    Direction::Forward
+                } else {
+                    Direction::Backward
+                };
+                Chebyshev::new(direction, &free).unwrap()
+            })
+    }
+
+    proptest! {
+        /// End conditions for any degree and coefficients, relative to the size of the
+        /// cancelling terms (see `end_conditions_hold_for_every_degree_and_direction`).
+        #[test]
+        fn end_conditions_hold(cheb in profiles()) {
+            let s = cheb.direction().sign();
+            for (x, want) in [(-1.0, -s), (1.0, s)] {
+                let k = cheb.evaluate(x);
+                let residual = [k.position - want, k.velocity, k.acceleration];
+                for d in 0..3 {
+                    let scale = term_scale(cheb.coefficients(), d).max(1.0);
+                    prop_assert!(residual[d].abs() <= 1e-12 * scale);
+                }
+            }
+        }
+
+        /// Running a profile backwards twice gives it back exactly; once, it mirrors in time.
+        #[test]
+        fn time_reversal_round_trips(cheb in profiles(), x in -1.0f64..1.0) {
+            prop_assert_eq!(cheb.reversed().reversed(), cheb);
+            let (a, b) = (cheb.evaluate(x), cheb.reversed().evaluate(-x));
+            let scale = term_scale(cheb.coefficients(), 1).max(1.0);
+            prop_assert!((a.position - b.position).abs() <= 1e-14 * scale);
+            prop_assert!((a.velocity + b.velocity).abs() <= 1e-14 * scale);
+        }
+
+        /// The free coefficients given are the ones kept.
+        #[test]
+        fn free_coefficients_round_trip(cheb in profiles()) {
+            let again = Chebyshev::new(cheb.direction(), cheb.free_coefficients()).unwrap();
+            prop_assert_eq!(again, cheb);
+        }
     }
 }
