@@ -457,9 +457,9 @@ mod properties {
             for (x, want) in [(-1.0, -s), (1.0, s)] {
                 let k = cheb.evaluate(x);
                 let residual = [k.position - want, k.velocity, k.acceleration];
-                for d in 0..3 {
+                for (d, r) in residual.iter().enumerate() {
                     let scale = term_scale(cheb.coefficients(), d).max(1.0);
-                    prop_assert!(residual[d].abs() <= 1e-12 * scale);
+                    prop_assert!(r.abs() <= 1e-12 * scale);
                 }
             }
         }
