@@ -16,12 +16,24 @@ struct Cli {
 enum Command {
     /// Run the main job on the built-in reference pick-and-place mechanism.
     Demo(commands::demo::Args),
+    /// Validate a configuration file and print the mechanism it describes.
+    Check(commands::check::Args),
+    /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
+    Estimate(commands::estimate::Args),
+    /// Simulate the closed-loop axis over point-to-point cycles (two-mass or one-mass plant).
+    Simulate(commands::simulate::Args),
+    /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
+    Bode(commands::bode::Args),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
+        Command::Check(args) => commands::check::run(&args),
+        Command::Estimate(args) => commands::estimate::run(&args),
+        Command::Bode(args) => commands::bode::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

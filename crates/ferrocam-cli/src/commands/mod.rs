@@ -1,3 +1,7 @@
 //! One module per subcommand: its `Args` (clap) and its `run`.
 
+pub mod bode;
+pub mod check;
 pub mod demo;
+pub mod estimate;
+pub mod simulate;
