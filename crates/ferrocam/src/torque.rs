@@ -23,9 +23,9 @@ use crate::load::{Load, LoadError, check_motion};
 use crate::machine::CycleTimes;
 use crate::math::sqrt;
 use crate::numerics::{
-    ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, maximize,
+    ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
-use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Movement, ProfileError};
+use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Movement};
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -57,9 +57,6 @@ pub enum TorqueError {
     /// The load cannot carry the motion (domain, inertia ≤ 0, not finite).
     #[error(transparent)]
     Load(#[from] LoadError),
-    /// The profile is invalid.
-    #[error(transparent)]
-    Profile(#[from] ProfileError),
     /// The RMS quadrature did not settle (a load model with a singularity on the stroke).
     #[error("the RMS torque quadrature did not converge: last relative change {relative_change:e}")]
     NotConverged {
@@ -79,10 +76,6 @@ const LADDER: [usize; 7] = [16, 24, 32, 48, 64, 96, 128];
 /// Beyond the ladder, each interval is split into up to this many pieces of 128 points (a
 /// spline-table load needs them: its knots leave the torque only C¹ in time).
 const MAX_PIECES: usize = 64;
-/// Abscissa tolerance of the peak refinement (scaled time): the peak value is then off by
-/// ~½|T''|·(1e-9)² ≈ 1e-16 of it, i.e. exact to rounding.
-const PEAK_X_TOLERANCE: f64 = 1e-9;
-
 /// The torque objective of one movement (stroke, time, load) for Chebyshev profiles.
 ///
 /// ```
@@ -643,28 +636,45 @@ fn converged_mean_square(
 
 /// Grid intervals per segment for the peak search (64 Chebyshev-spaced points).
 const PEAK_GRID: usize = 63;
-/// Local maxima of the grid below this fraction of its best sample are not refined: between
-/// grid points a lobe of the torque rises by far less (~(π/64)²/8 of its curvature scale).
-const PEAK_CANDIDATE: f64 = 0.8;
+/// A local maximum of the grid is refined when the vertex of the parabola through it and
+/// its neighbours comes within this fraction of the best such vertex. For a lobe
+/// T ≈ A cos(k x) sampled at spacing h the vertex misses the lobe's maximum by about
+/// (kh)⁴/24 of it, under 0.3 % for the 64-point grid on any lobe spanning a tenth of the
+/// movement, so a 5 % margin keeps every lobe that could hold the peak.
+const PEAK_CANDIDATE: f64 = 0.95;
+/// Refinement rounds stop when the sample spacing is below this (scaled time): the peak
+/// value is then off by ~½|T''|·(1e-7)² ≲ 1e-11 of it even for a lobe as sharp as
+/// |T''| ≈ 10³ T.
+const PEAK_X_TOLERANCE: f64 = 1e-7;
 
-/// max |T| on [−1, 1] and where: the local maxima of |T| on a grid of 64 Chebyshev-spaced
-/// points per segment (ends and joins included) that come within [`PEAK_CANDIDATE`] of the
-/// best sample, each refined by Brent's method. The torque of a rest-to-rest profile has a
-/// handful of lobes, each spanning many grid intervals, so every lobe's maximum is
-/// bracketed (tested against a 10⁶-point grid).
+/// x and value of the vertex of the parabola through (x − h, l), (x, m), (x + h, r).
+fn parabola_vertex(x: f64, h: f64, l: f64, m: f64, r: f64) -> (f64, f64) {
+    let curvature = l - 2.0 * m + r;
+    if curvature < 0.0 {
+        let shift = 0.5 * (l - r) / curvature;
+        (x + h * shift, m - 0.25 * (l - r) * shift)
+    } else {
+        (x, m)
+    }
+}
+
+/// max |T| on [−1, 1] and where: |T| on a grid of 64 Chebyshev-spaced points per segment
+/// (ends and joins included); every local maximum whose parabolic estimate comes within
+/// [`PEAK_CANDIDATE`] of the best is refined by [`refine_peak`]. The torque of a
+/// rest-to-rest profile has a handful of lobes, each spanning many grid intervals, so every
+/// lobe's maximum is bracketed (tested against a 10⁶-point grid).
 fn true_peak(curve: &impl TorqueCurve, breaks: &[f64]) -> (f64, f64) {
     let (segs, count) = segments(breaks);
     let mut best = (0.0, -1.0);
     for &(a, b) in &segs[..count] {
-        let node = |j: usize| {
-            let c = crate::math::cos(core::f64::consts::PI * j as f64 / PEAK_GRID as f64);
-            0.5 * (a + b) - 0.5 * (b - a) * c
-        };
         let mut xs = [0.0; PEAK_GRID + 1];
-        let mut mags = [0.0; PEAK_GRID + 1];
-        for (j, x) in xs.iter_mut().enumerate() {
-            *x = node(j);
+        lobatto_points(PEAK_GRID, &mut xs);
+        for x in &mut xs {
+            *x = 0.5 * (a + b) + 0.5 * (b - a) * *x;
         }
+        xs[0] = a;
+        xs[PEAK_GRID] = b;
+        let mut mags = [0.0; PEAK_GRID + 1];
         for (x, m) in xs.chunks(LANES).zip(mags.chunks_mut(LANES)) {
             let mut lane = [x[0]; LANES];
             lane[..x.len()].copy_from_slice(x);
@@ -673,7 +683,9 @@ fn true_peak(curve: &impl TorqueCurve, breaks: &[f64]) -> (f64, f64) {
                 *mj = tj.abs();
             }
         }
-        let top = mags.iter().fold(0.0_f64, |m, v| m.max(*v));
+        // Local maxima with their parabolic estimates (ends: the sample itself).
+        let mut candidates = [(0usize, 0.0f64); PEAK_GRID + 1];
+        let mut found = 0;
         for j in 0..=PEAK_GRID {
             let here = mags[j];
             let prev = if j > 0 {
@@ -686,16 +698,78 @@ fn true_peak(curve: &impl TorqueCurve, breaks: &[f64]) -> (f64, f64) {
             } else {
                 f64::NEG_INFINITY
             };
-            if here < prev || here < next || here < PEAK_CANDIDATE * top {
+            if here >= prev && here >= next {
+                let estimate = if j > 0 && j < PEAK_GRID {
+                    let h = 0.5 * (xs[j + 1] - xs[j - 1]);
+                    parabola_vertex(xs[j], h, prev, here, next).1
+                } else {
+                    here
+                };
+                candidates[found] = (j, estimate);
+                found += 1;
+            }
+        }
+        let top = candidates[..found].iter().fold(0.0_f64, |m, c| m.max(c.1));
+        for &(j, estimate) in &candidates[..found] {
+            if estimate < PEAK_CANDIDATE * top {
                 continue;
             }
             let (lo, hi) = (xs[j.saturating_sub(1)], xs[(j + 1).min(PEAK_GRID)]);
-            let (x, v) = maximize(|x| curve.at(x).abs(), lo, hi, PEAK_X_TOLERANCE);
-            let (x, v) = if v >= here { (x, v) } else { (xs[j], here) };
+            let (x, v) = refine_peak(curve, lo, hi, (a, b));
+            let (x, v) = if v >= mags[j] {
+                (x, v)
+            } else {
+                (xs[j], mags[j])
+            };
             if v > best.0 {
                 best = (v, x);
             }
         }
+    }
+    best
+}
+
+/// The maximum of |T| near a grid maximum bracketed by [lo, hi] inside the segment
+/// `segment`: rounds of [`LANES`] evenly spaced samples (one batch each), each followed by
+/// the vertex of the parabola through the best sample and its neighbours; the next round
+/// spans a quarter of the spacing around it (the vertex is off by ~spacing³·|T'''/T''|,
+/// far less). A best sample at a round's edge moves the round that way, or ends the search
+/// at the segment's end (a one-sided maximum at a join).
+fn refine_peak(curve: &impl TorqueCurve, lo: f64, hi: f64, segment: (f64, f64)) -> (f64, f64) {
+    let (mut l, mut h) = (lo, hi);
+    let mut best = (lo, f64::NEG_INFINITY);
+    for _ in 0..24 {
+        let spacing = (h - l) / (LANES - 1) as f64;
+        let mut x = [0.0; LANES];
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = (l + spacing * i as f64).clamp(segment.0, segment.1);
+        }
+        let t = curve.at_lanes(&x);
+        let mut i = 0;
+        for k in 1..LANES {
+            if t[k].abs() > t[i].abs() {
+                i = k;
+            }
+        }
+        if t[i].abs() > best.1 {
+            best = (x[i], t[i].abs());
+        }
+        if spacing <= PEAK_X_TOLERANCE {
+            break;
+        }
+        if i == 0 || i == LANES - 1 {
+            let at_end = (i == 0 && x[0] <= segment.0) || (i == LANES - 1 && x[i] >= segment.1);
+            if at_end {
+                break;
+            }
+            let shift = if i == 0 { -0.75 } else { 0.75 } * (h - l);
+            (l, h) = (l + shift, h + shift);
+            continue;
+        }
+        let (vertex, _) =
+            parabola_vertex(x[i], spacing, t[i - 1].abs(), t[i].abs(), t[i + 1].abs());
+        let half = 0.125 * spacing;
+        (l, h) = (vertex - half, vertex + half);
     }
     best
 }

@@ -8,4 +8,4 @@ mod series;
 
 pub use extremum::maximize;
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
-pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes};
+pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

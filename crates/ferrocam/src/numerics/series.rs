@@ -40,6 +40,34 @@ pub fn clenshaw<const N: usize>(c: &[f64], x: f64) -> [f64; N] {
     f
 }
 
+/// The N + 1 Chebyshev–Lobatto points −cos(πj/N), j = 0..N, ascending from −1 to 1, into
+/// `out[..=n]` (`n` ≥ 1, `out` at least n + 1 long), by the recurrence
+/// c_{j+1} = 2 cos(π/N) c_j − c_{j−1}: one cosine in all. Rounding drifts by ~j ulp, which
+/// is fine for sample grids; the ends are exact.
+///
+/// ```
+/// let mut x = [0.0; 5];
+/// ferrocam::numerics::lobatto_points(4, &mut x);
+/// let h = core::f64::consts::FRAC_1_SQRT_2;
+/// for (a, b) in x.iter().zip([-1.0, -h, 0.0, h, 1.0]) {
+///     assert!((a - b).abs() < 1e-15);
+/// }
+/// ```
+pub fn lobatto_points(n: usize, out: &mut [f64]) {
+    let step = cos(PI / n as f64);
+    let (mut previous, mut c) = (step, 1.0);
+    for x in out.iter_mut().take(n + 1) {
+        *x = -c;
+        (previous, c) = (c, 2.0 * step * c - previous);
+    }
+    if let Some(first) = out.first_mut() {
+        *first = -1.0;
+    }
+    if let Some(last) = out.get_mut(n) {
+        *last = 1.0;
+    }
+}
+
 /// Points evaluated together by [`clenshaw_lanes`].
 pub const LANES: usize = 8;
 

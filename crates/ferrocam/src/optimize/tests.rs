@@ -213,3 +213,26 @@ fn a_reversing_optimum_is_reported() {
             .is_monotonic()
     );
 }
+
+#[test]
+fn the_peak_of_a_flattened_optimum_is_the_true_one() {
+    // The cheb15 optimum spreads the torque over several lobes of nearly equal height:
+    // the hardest case for picking the right lobe.
+    let problem = reference_problem(Direction::Forward);
+    let best = optimize(
+        &problem,
+        Direction::Forward,
+        15,
+        &OptimizeOptions::default(),
+    )
+    .unwrap();
+    let sampled = (0..=100_000)
+        .map(|i| {
+            problem
+                .torque_at(&best.profile, -1.0 + i as f64 / 50_000.0)
+                .abs()
+        })
+        .fold(0.0, f64::max);
+    // Never below a sample; above the best sample by at most ~½|T''|(1e-5)² ≈ 1e-8.
+    assert!(best.peak_after >= sampled && best.peak_after - sampled < 1e-7 * sampled);
+}

@@ -1,6 +1,6 @@
 use super::{Direction, Kinematics, MotionLaw, ProfileError};
 use crate::error::check_finite;
-use crate::numerics::{LANES, clenshaw, clenshaw_lanes, maximize};
+use crate::numerics::{LANES, clenshaw, clenshaw_lanes, lobatto_points, maximize};
 
 /// Highest Chebyshev degree a [`Chebyshev`] profile holds (fixed-size storage).
 pub const MAX_DEGREE: usize = 31;
@@ -151,7 +151,9 @@ impl Chebyshev {
         let sign = self.direction.sign();
         let along = |x: f64| sign * clenshaw::<2>(self.coefficients(), x)[1];
         let samples = 16 * self.degree;
-        let node = |j: usize| -crate::math::cos(core::f64::consts::PI * j as f64 / samples as f64);
+        let mut nodes = [0.0; 16 * MAX_DEGREE + 1];
+        lobatto_points(samples, &mut nodes);
+        let node = |j: usize| nodes[j];
         let mut velocity = [0.0; 16 * MAX_DEGREE + 1];
         for first in (0..=samples).step_by(LANES) {
             let mut x = [1.0; LANES];
