@@ -236,3 +236,27 @@ fn the_peak_of_a_flattened_optimum_is_the_true_one() {
     // Never below a sample; above the best sample by at most ~½|T''|(1e-5)² ≈ 1e-8.
     assert!(best.peak_after >= sampled && best.peak_after - sampled < 1e-7 * sampled);
 }
+
+#[test]
+fn a_too_coarse_working_rule_is_refined() {
+    // An 8-point rule integrates T² of the optimum only to ~1e-4: the optimizer notices the
+    // mismatch with the converged figure and refines the rule until they agree.
+    let fine = reference_problem(Direction::Forward);
+    let coarse = fine.with_quadrature_points(8).unwrap();
+    let options = OptimizeOptions::default();
+    let reference = optimize(&fine, Direction::Forward, 7, &options).unwrap();
+    // The 8-point rule really is off at the optimum, so the refinement must run.
+    let off = coarse.rms_and_gradient(&reference.profile, &mut []) / reference.rms_after - 1.0;
+    assert!(off.abs() > 1e-8, "{off:e}");
+    let refined = optimize(&coarse, Direction::Forward, 7, &options).unwrap();
+    assert!(refined.converged);
+    for (a, b) in refined
+        .profile
+        .free_coefficients()
+        .iter()
+        .zip(reference.profile.free_coefficients())
+    {
+        assert!((a - b).abs() < 1e-8, "{a} vs {b}");
+    }
+    assert!((refined.rms_after - reference.rms_after).abs() < 1e-10 * reference.rms_after);
+}
