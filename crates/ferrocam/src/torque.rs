@@ -557,15 +557,27 @@ impl<F: Fn(f64) -> f64> TorqueCurve for PointwiseCurve<F> {
     }
 }
 
-/// Intervals of [−1, 1] split at `breaks`, as (start, end) pairs; at most 8 joins are used.
+/// Intervals of [−1, 1] split at `breaks`, as (start, end) pairs, in ascending order
+/// whatever order the law lists them in; at most 8 joins are used (more only make the
+/// quadrature converge more slowly, its convergence test still holds).
 fn segments(breaks: &[f64]) -> ([(f64, f64); 9], usize) {
+    let mut joins = [0.0; 8];
+    let mut used = 0;
+    for &b in breaks.iter().filter(|b| **b > -1.0 && **b < 1.0).take(8) {
+        joins[used] = b;
+        used += 1;
+    }
+    let joins = &mut joins[..used];
+    joins.sort_unstable_by(f64::total_cmp);
     let mut out = [(0.0, 0.0); 9];
     let mut count = 0;
     let mut start = -1.0;
-    for &b in breaks.iter().filter(|b| **b > -1.0 && **b < 1.0).take(8) {
-        out[count] = (start, b);
-        count += 1;
-        start = b;
+    for &b in joins.iter() {
+        if b > start {
+            out[count] = (start, b);
+            count += 1;
+            start = b;
+        }
     }
     out[count] = (start, 1.0);
     (out, count + 1)

@@ -307,3 +307,11 @@ fn a_spline_table_load_reports_its_model_error() {
     // The table is close to the mechanism it samples (SPEC §4 cheb5 figure to 0.1 %).
     assert!((direct.rms - 21.299).abs() < 0.02);
 }
+
+#[test]
+fn segments_are_sorted_and_clipped() {
+    let (segs, count) = segments(&[0.5, -0.25, 0.5, 3.0, -1.0]);
+    assert_eq!(&segs[..count], &[(-1.0, -0.25), (-0.25, 0.5), (0.5, 1.0)]);
+    let (segs, count) = segments(&[]);
+    assert_eq!(&segs[..count], &[(-1.0, 1.0)]);
+}
