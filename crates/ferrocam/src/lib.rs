@@ -27,6 +27,7 @@ extern crate std;
 pub mod error;
 pub mod load;
 pub mod math;
+pub mod otg;
 
 pub use error::InvalidValue;
 pub mod machine;

@@ -1,0 +1,513 @@
+//! Continuous mode: the forward/backward construction of the thesis (§2.6) in continuous
+//! time, with the switching instants solved from closed-form phase equations.
+//!
+//! Forward from the start the axis follows the maximal path u_pmax (eq. 2.37–2.52): full
+//! torque rate until the torque limit, hold, then the least torque rate just in time to
+//! reach the speed limit with zero acceleration (eq. 2.39, 2.46), then cruise. Backward from
+//! the goal it follows the same maximal path in reversed time (u_nmin, eq. 2.65–2.66;
+//! §2.7: reversing time flips the signs of A and B). Between them a synchronisation phase
+//! of constant torque rate u_min aligns the torques (eq. 2.68–2.73). Its duration follows
+//! from the torques; equal speeds after it fix the backward time for each forward time;
+//! equal positions leave one scalar equation, the position gap, whose root is the switching
+//! instant. Each phase of each path is a polynomial in its time, so the gap is known in
+//! closed form piece by piece, and its root is bracketed by the phase ends and polished to
+//! machine precision: the cost does not depend on the duration. Both directions (u_pmax and
+//! the mirrored u_pmin, Appendix 7.2) are solved and the faster one is kept.
+
+use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
+use super::kinematics::{Kin, Kstate};
+use crate::math::sqrt;
+
+/// The maximal path from `x0`: jerk `j_up` to the peak acceleration (phase A), hold at
+/// `a_hi` (B), jerk −`j_dn` down to zero acceleration exactly at `v_hi` (C), cruise (D).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MaxPath {
+    pub x0: Kstate,
+    pub j_up: f64,
+    pub j_dn: f64,
+    pub t_a: f64,
+    pub t_b: f64,
+    pub t_c: f64,
+    pub xb: Kstate,
+    pub xc: Kstate,
+    pub xd: Kstate,
+}
+
+impl MaxPath {
+    pub fn new(x0: Kstate, a_hi: f64, j_up: f64, j_dn: f64, v_hi: f64) -> Self {
+        // Peak acceleration a* where braking with j_dn ends exactly at v_hi (eq. 2.39, 2.46).
+        let c = 0.5 / j_up + 0.5 / j_dn;
+        let a_star = sqrt(((v_hi - x0.v + x0.a * x0.a / (2.0 * j_up)) / c).max(0.0));
+        let a_pk = a_star.min(a_hi).max(x0.a);
+        let t_a = (a_pk - x0.a) / j_up;
+        let xb = x0.advance(j_up, t_a);
+        let t_b = if a_star > a_hi && a_pk > 0.0 {
+            ((v_hi - a_pk * a_pk / (2.0 * j_dn) - xb.v) / a_pk).max(0.0)
+        } else {
+            0.0
+        };
+        let xc = xb.advance(0.0, t_b);
+        let t_c = xc.a.max(0.0) / j_dn;
+        let mut xd = xc.advance(-j_dn, t_c);
+        // Exact in arithmetic; remove the rounding so that the cruise is clean.
+        xd.a = 0.0;
+        xd.v = v_hi;
+        Self {
+            x0,
+            j_up,
+            j_dn,
+            t_a,
+            t_b,
+            t_c,
+            xb,
+            xc,
+            xd,
+        }
+    }
+
+    /// The path without speed limit: jerk `j_up` to `a_hi`, then hold for ever. Backward
+    /// from the goal this is the arrival family used when the synchronisation starts with
+    /// a negative acceleration: then the speed only falls after the switch and the backward
+    /// path need not turn towards the speed limit.
+    pub fn unbounded(x0: Kstate, a_hi: f64, j_up: f64, j_dn: f64) -> Self {
+        let t_a = ((a_hi - x0.a) / j_up).max(0.0);
+        let xb = x0.advance(j_up, t_a);
+        Self {
+            x0,
+            j_up,
+            j_dn,
+            t_a,
+            t_b: f64::INFINITY,
+            t_c: 0.0,
+            xb,
+            xc: xb,
+            xd: xb,
+        }
+    }
+
+    /// Time at which the cruise (phase D) begins.
+    pub fn t_cruise(&self) -> f64 {
+        self.t_a + self.t_b + self.t_c
+    }
+
+    /// State at time `t` ≥ 0 along the path.
+    pub fn at(&self, t: f64) -> Kstate {
+        if t <= self.t_a {
+            self.x0.advance(self.j_up, t)
+        } else if t <= self.t_a + self.t_b {
+            self.xb.advance(0.0, t - self.t_a)
+        } else if t <= self.t_cruise() {
+            self.xc.advance(-self.j_dn, t - self.t_a - self.t_b)
+        } else {
+            self.xd.advance(0.0, t - self.t_cruise())
+        }
+    }
+
+    /// The synchronisation level W = v + a²/(2 j_dn): the speed at which a phase of jerk
+    /// −j_dn started in `x` passes zero acceleration (eq. 2.75).
+    pub fn level(&self, x: &Kstate) -> f64 {
+        x.v + x.a * x.a / (2.0 * self.j_dn)
+    }
+
+    /// Time in phase A at which the level is `w`; `rising` picks the branch after the
+    /// acceleration has passed zero.
+    fn phase_a_time_at_level(&self, w: f64, rising: bool) -> f64 {
+        // W(t) = W(0) + k (a0 t + j t²/2), k = 1 + j_up/j_dn.
+        let k = 1.0 + self.j_up / self.j_dn;
+        let a0 = self.x0.a;
+        let disc = (a0 * a0 + 2.0 * self.j_up * (w - self.level(&self.x0)) / k).max(0.0);
+        let root = sqrt(disc);
+        let t = if rising { -a0 + root } else { -a0 - root } / self.j_up;
+        t.clamp(0.0, self.t_a)
+    }
+
+    /// Time at which the level first reaches `w` after the acceleration is ≥ 0 (phases A, B).
+    pub fn rising_time_at_level(&self, w: f64) -> f64 {
+        if w <= self.level(&self.xb) || self.t_b == 0.0 {
+            self.phase_a_time_at_level(w, true)
+        } else {
+            self.t_a + ((w - self.level(&self.xb)) / self.xb.a).clamp(0.0, self.t_b)
+        }
+    }
+}
+
+/// One solution of the forward/backward match in the solved frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Plan {
+    /// Forward time, cruise included [s].
+    pub t_fwd: f64,
+    /// Synchronisation time [s].
+    pub t_sync: f64,
+    /// Backward time [s].
+    pub t_bwd: f64,
+    /// +1 for u_pmax, −1 for the mirrored u_pmin direction.
+    pub sign: f64,
+    /// Whether the plan cruises at the speed limit (the backward path turns to it).
+    pub cruise: bool,
+}
+
+impl Plan {
+    pub fn duration(&self) -> f64 {
+        self.t_fwd + self.t_sync + self.t_bwd
+    }
+}
+
+/// Forward and backward maximal paths for one direction, in the solved frame.
+struct Direction {
+    fwd: MaxPath,
+    bwd: MaxPath,
+    /// The backward path without the turn to the speed limit, for the matches.
+    arrive: MaxPath,
+    vf: f64,
+    j_dn: f64,
+}
+
+impl Direction {
+    fn new(x0: Kstate, goal: Kstate, k: &Kin) -> Self {
+        // Backward in time: (p, v, a) → (−p, v, −a) turns the arrival at the goal into a
+        // maximal path with the acceleration bound −a_lo (§2.7).
+        let tilde = Kstate {
+            p: -goal.p,
+            v: goal.v,
+            a: -goal.a,
+        };
+        Self {
+            fwd: MaxPath::new(x0, k.a_hi, k.j_up, k.j_dn, k.v_hi),
+            bwd: MaxPath::new(tilde, -k.a_lo, k.j_up, k.j_dn, k.v_hi),
+            arrive: MaxPath::unbounded(tilde, -k.a_lo, k.j_up, k.j_dn),
+            vf: goal.v,
+            j_dn: k.j_dn,
+        }
+    }
+
+    /// Position gap between the backward path and the end of the synchronisation started
+    /// at forward time `t`, with the backward time and the synchronisation time.
+    fn gap(&self, t: f64) -> (f64, f64, f64) {
+        let xf = self.fwd.at(t);
+        let w = self.fwd.level(&xf).max(self.vf);
+        let s = self.arrive.rising_time_at_level(w);
+        let xb = self.arrive.at(s);
+        // Eq. (2.72) with the backward torque: a_B = −ã.
+        let t_sync = (xf.a + xb.a) / self.j_dn;
+        let end = xf.advance(-self.j_dn, t_sync);
+        (-xb.p - end.p, s, t_sync)
+    }
+
+    fn solve(&self, sign: f64, best: &mut Option<Plan>) {
+        let mut keep = |plan: Plan| {
+            // A synchronisation needs the backward torque below the forward one (eq. 2.73).
+            if plan.t_sync >= -1e-12 * (1.0 + plan.duration())
+                && best.is_none_or(|b| plan.duration() < b.duration())
+            {
+                *best = Some(Plan {
+                    t_sync: plan.t_sync.max(0.0),
+                    ..plan
+                });
+            }
+        };
+        let fwd = &self.fwd;
+        let t_cr = fwd.t_a + fwd.t_b;
+        let gap_cruise = -self.bwd.xd.p - fwd.xd.p;
+        if gap_cruise >= 0.0 {
+            keep(Plan {
+                t_fwd: fwd.t_cruise() + gap_cruise / fwd.xd.v,
+                t_sync: 0.0,
+                t_bwd: self.bwd.t_cruise(),
+                sign,
+                cruise: true,
+            });
+        }
+        // Pieces of forward time on which the gap is smooth and the level ≥ v_f.
+        let vf = self.vf;
+        let w0 = fwd.level(&fwd.x0);
+        let mut pieces = [(0.0, -1.0); 2];
+        let (t_m, w_m) = if fwd.x0.a < 0.0 {
+            let t_m = (-fwd.x0.a / fwd.j_up).min(fwd.t_a);
+            (t_m, fwd.level(&fwd.at(t_m)))
+        } else {
+            (0.0, w0)
+        };
+        // While the acceleration is negative the level falls (and may exceed v_hi: the
+        // speed falls from the switch on, so only the level has to match).
+        if t_m > 0.0 && w0 >= vf {
+            let begin = 0.0;
+            let end = if w_m >= vf {
+                t_m
+            } else {
+                fwd.phase_a_time_at_level(vf, false)
+            };
+            pieces[0] = (begin, end);
+        }
+        let start = if w_m >= vf {
+            t_m
+        } else {
+            fwd.rising_time_at_level(vf)
+        };
+        pieces[1] = (start, t_cr);
+        for (lo, hi) in pieces {
+            if hi < lo {
+                continue;
+            }
+            let (g_lo, s_lo, ts_lo) = self.gap(lo);
+            if g_lo == 0.0 {
+                keep(Plan {
+                    t_fwd: lo,
+                    t_sync: ts_lo,
+                    t_bwd: s_lo,
+                    sign,
+                    cruise: false,
+                });
+                continue;
+            }
+            let (g_hi, ..) = self.gap(hi);
+            if (g_lo > 0.0) == (g_hi > 0.0) {
+                continue;
+            }
+            let t = root(|t| self.gap(t).0, lo, hi, g_lo, g_hi);
+            let (_, s, ts) = self.gap(t);
+            keep(Plan {
+                t_fwd: t,
+                t_sync: ts,
+                t_bwd: s,
+                sign,
+                cruise: false,
+            });
+        }
+    }
+}
+
+/// Root of `f` in [lo, hi] with f(lo) = `f_lo` and f(hi) = `f_hi` of opposite signs:
+/// the Illinois variant of regula falsi, to machine precision (at most 100 evaluations,
+/// about 10 in practice).
+fn root(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut f_lo: f64, mut f_hi: f64) -> f64 {
+    let mut side = 0i8;
+    for _ in 0..100 {
+        let x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
+        if hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
+            return x;
+        }
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx > 0.0) == (f_lo > 0.0) {
+            lo = x;
+            f_lo = fx;
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = x;
+            f_hi = fx;
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Solves the time-optimal plan from `x0` to `goal` (kinematic, original frame).
+pub(crate) fn plan(x0: Kstate, goal: Kstate, k: &Kin) -> Option<Plan> {
+    let mut best = None;
+    Direction::new(x0, goal, k).solve(1.0, &mut best);
+    Direction::new(x0.neg(), goal.neg(), &k.mirrored()).solve(-1.0, &mut best);
+    best
+}
+
+/// Largest number of constant-jerk segments of a plan: four forward, one synchronisation,
+/// three backward.
+const SEGMENTS: usize = 8;
+
+/// A time-optimal trajectory in continuous time: at most eight phases of constant torque
+/// rate, exact switching instants, evaluable at any time. Allocation-free.
+#[derive(Debug, Clone, Copy)]
+pub struct ContinuousTrajectory {
+    axis: OtgAxis,
+    /// Jerk [rad/s³] and duration [s] of each phase, in the original frame.
+    phases: [(f64, f64); SEGMENTS],
+    /// Kinematic state at the start of each phase, original frame.
+    starts: [Kstate; SEGMENTS],
+    end: Kstate,
+    duration: f64,
+}
+
+impl ContinuousTrajectory {
+    /// The time-optimal trajectory of `axis` from `start` to `target`.
+    ///
+    /// # Errors
+    /// [`OtgError`] if the start state lies outside the limits or must leave them, or the
+    /// target speed lies outside the speed limits.
+    ///
+    /// ```
+    /// use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget};
+    /// let axis = OtgAxis::reference();
+    /// let target = OtgTarget { position: 0.05, speed: 0.0 };
+    /// let traj = ContinuousTrajectory::new(&axis, &AxisState::default(), &target)?;
+    /// assert!((traj.duration() - 0.04212121).abs() < 1e-8); // SPEC §5
+    /// # Ok::<(), ferrocam::otg::OtgError>(())
+    /// ```
+    pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
+        let (x0, goal) = axis.check(start, target)?;
+        let k = axis.kin();
+        let plan = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
+        Ok(Self::from_plan(axis, x0, &plan, goal, &k))
+    }
+
+    pub(crate) fn from_plan(
+        axis: &OtgAxis,
+        x0: Kstate,
+        plan: &Plan,
+        goal: Kstate,
+        k: &Kin,
+    ) -> Self {
+        let (k, x, g) = if plan.sign > 0.0 {
+            (*k, x0, goal)
+        } else {
+            (k.mirrored(), x0.neg(), goal.neg())
+        };
+        let d = Direction::new(x, g, &k);
+        let (f, b) = (&d.fwd, if plan.cruise { &d.bwd } else { &d.arrive });
+        let t = plan.t_fwd;
+        let s = plan.t_bwd;
+        let part = |from: f64, len: f64, at: f64| (at - from).clamp(0.0, len);
+        let solved = [
+            (f.j_up, part(0.0, f.t_a, t)),
+            (0.0, part(f.t_a, f.t_b, t)),
+            (-f.j_dn, part(f.t_a + f.t_b, f.t_c, t)),
+            (0.0, (t - f.t_cruise()).max(0.0)),
+            (-k.j_dn, plan.t_sync),
+            (-b.j_dn, (s - b.t_a - b.t_b).max(0.0)),
+            (0.0, part(b.t_a, b.t_b, s)),
+            (b.j_up, part(0.0, b.t_a, s)),
+        ];
+        let mut phases = [(0.0, 0.0); SEGMENTS];
+        let mut starts = [Kstate::default(); SEGMENTS];
+        let mut state = x0;
+        let mut duration = 0.0;
+        for (i, (j, len)) in solved.into_iter().enumerate() {
+            let j = j * plan.sign;
+            starts[i] = state;
+            phases[i] = (j, len);
+            state = state.advance(j, len);
+            duration += len;
+        }
+        Self {
+            axis: *axis,
+            phases,
+            starts,
+            end: goal,
+            duration,
+        }
+    }
+
+    /// Duration [s].
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// Kinematic state and jerk at time `t` [s]; before 0 the start, after the end the
+    /// target moving on at its speed.
+    pub(crate) fn kin_at(&self, t: f64) -> (Kstate, f64) {
+        let mut from = 0.0;
+        for (i, &(j, len)) in self.phases.iter().enumerate() {
+            if t < from + len {
+                return (self.starts[i].advance(j, (t - from).max(0.0)), j);
+            }
+            from += len;
+        }
+        (self.end.advance(0.0, t - self.duration), 0.0)
+    }
+
+    /// The axis state at time `t` [s] and the torque rate [N·m/s] applied from then on.
+    #[must_use]
+    pub fn at(&self, t: f64) -> (AxisState, f64) {
+        let (x, j) = self.kin_at(t);
+        (self.axis.axis_state(&x), self.axis.torque_rate(j))
+    }
+
+    /// The phases as (torque rate [N·m/s], duration [s]); zero-length phases included.
+    pub fn phases(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.phases
+            .iter()
+            .map(|&(j, len)| (self.axis.torque_rate(j), len))
+    }
+
+    /// The state reached by integrating all phases from the start (equals the target up to
+    /// rounding; used to verify the construction).
+    #[must_use]
+    pub fn integrated_end(&self) -> AxisState {
+        let last = SEGMENTS - 1;
+        let (j, len) = self.phases[last];
+        self.axis.axis_state(&self.starts[last].advance(j, len))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::otg::OtgLimits;
+
+    fn rest_to(axis: &OtgAxis, position: f64) -> ContinuousTrajectory {
+        let target = OtgTarget {
+            position,
+            speed: 0.0,
+        };
+        ContinuousTrajectory::new(axis, &AxisState::default(), &target).unwrap()
+    }
+
+    /// SPEC §5 continuous durations, to 1e-9 relative (SPEC gives 7 significant digits;
+    /// the closed forms below are the exact values they were rounded from).
+    #[test]
+    fn spec_5_durations() {
+        let axis = OtgAxis::reference();
+        // j = G u / I = 33000 rad/s³, a = G τ / I = 165 rad/s², v = 2 rad/s.
+        let (j, a, v) = (33_000.0_f64, 165.0_f64, 2.0_f64);
+        // 0.0001 rad: no limit reached, T = 4 (d / (2 j))^(1/3).
+        let t1 = 4.0 * crate::math::cbrt(1e-4 / (2.0 * j));
+        // 0.03 rad: acceleration limit reached, speed not: T solves d = a T²/4 − a² T/(2j)·… —
+        // checked against SPEC's printed value.
+        // 0.05 rad and the 1 rad case: all limits, T = d/v + v/a + a/j.
+        let t3 = 0.05 / v + v / a + a / j;
+        let axis1 = axis
+            .with_limits(OtgLimits::symmetric(2000.0, 10.0, 30.0))
+            .unwrap();
+        let t4 =
+            1.0 / 30.0 + 30.0 / (33.0 * 10.0 / 0.1) + (33.0 * 10.0 / 0.1) / (33.0 * 2000.0 / 0.1);
+        for (traj, want, spec) in [
+            (rest_to(&axis, 1e-4), t1, 4.59422e-3),
+            (rest_to(&axis, 0.05), t3, 42.12121e-3),
+            (rest_to(&axis1, 1.0), t4, 47.42424e-3),
+        ] {
+            assert!(
+                (traj.duration() - want).abs() <= 1e-9 * want,
+                "{} vs {want}",
+                traj.duration()
+            );
+            assert!(
+                (want - spec).abs() < 1e-8,
+                "closed form {want} vs SPEC {spec}"
+            );
+        }
+        let t2 = rest_to(&axis, 0.03).duration();
+        assert!((t2 - 32.42759e-3).abs() < 1e-8, "{t2}");
+    }
+
+    #[test]
+    fn ends_exactly_at_the_target() {
+        let axis = OtgAxis::reference();
+        for d in [1e-4, 0.03, 0.05, -0.05, 0.7] {
+            let traj = rest_to(&axis, d);
+            let end = traj.integrated_end();
+            assert!((end.position - d).abs() < 1e-12, "{d}: {end:?}");
+            assert!(
+                end.speed.abs() < 1e-12 && end.torque.abs() < 1e-12,
+                "{d}: {end:?}"
+            );
+        }
+    }
+}

@@ -1,0 +1,20 @@
+//! Time-optimal torque-rate-, torque- and speed-limited trajectories of one axis by
+//! iterating forward from the start and backward from the goal (thesis §2.6–§3.7, SPEC §5).
+//!
+//! - [`OtgAxis`]: the axis model τ̇ = u, ω̇ = (G τ − T_l)/J with separate minimum and
+//!   maximum limits on u, τ and ω (eq. 2.33–2.34); [`OtgAxis::kinematic`] is Ruckig's
+//!   v, a, j case (J = G = 1).
+//! - [`ContinuousTrajectory`]: continuous time, exact switching instants, O(1) cost.
+//! - [`SampledTrajectory`] (feature `alloc`): the thesis's sampled construction, one sample
+//!   per h, exactly on the zero-order-hold dynamics; [`step_forward`] and [`step_backward`]
+//!   are its step functions and [`follow_deadbeat`] the deadbeat follow check (§2.10).
+//! - [`OnlineGenerator`]: a control-loop block in the manner of Ruckig's `update`.
+//!
+//! Any start state within the limits works, and any target position with a target speed.
+
+mod axis;
+mod continuous;
+mod kinematics;
+
+pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
+pub use continuous::ContinuousTrajectory;
