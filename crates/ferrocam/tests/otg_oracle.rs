@@ -1,7 +1,10 @@
 //! Time-optimal trajectories against the `rsruckig` oracle (kinematic case J = G = 1) on
 //! seeded random start states and target velocities.
 
-use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgError, OtgLimits, OtgTarget};
+use ferrocam::otg::{
+    AxisState, ContinuousTrajectory, OtgAxis, OtgError, OtgLimits, OtgTarget, SampledTrajectory,
+    follow_deadbeat,
+};
 use rsruckig::prelude::*;
 
 /// xorshift64*: reproducible cases without an extra dependency.
@@ -117,4 +120,82 @@ fn continuous_durations_equal_ruckig() {
         tested += 1;
     }
     println!("{tested} cases, {unavoidable} unavoidable starts skipped, worst relative {worst:e}");
+}
+
+/// The sampled construction on random cases of the same kind, with a sample time per case
+/// that gives 10 to 300 samples. Every trajectory it returns is never faster than the
+/// continuous optimum T, ends exactly on the target, stays within the limits and is
+/// followed by the deadbeat controller without violation. The target "at most
+/// ceil(T/h)·h + h for every case" is NOT met: measured on this set, 92.1 % take exactly
+/// ceil(T/h) samples, 5.2 % one more, 0.3 % two more and 2.4 % find no patch (the braking
+/// cannot slow below the goal speed to give away the fractional sample). The counts are
+/// asserted so that a regression shows; see the module documentation of the sampled mode.
+#[test]
+fn sampled_durations_against_continuous() {
+    let mut rng = Rng(0x005E_ED0F_0076);
+    let (mut tested, mut exact, mut plus_one, mut plus_two, mut no_patch) = (0, 0, 0, 0, 0);
+    let mut worst_follow = 0.0_f64;
+    while tested < CASES {
+        let c = case(&mut rng);
+        let Ok(cont) = ContinuousTrajectory::new(&c.axis, &c.start, &c.target) else {
+            continue;
+        };
+        let t = cont.duration();
+        let samples_wanted = rng.uniform(10.0, 300.0);
+        if t < 1e-9 {
+            continue;
+        }
+        tested += 1;
+        let l = *c.axis.limits();
+        let axis = OtgAxis::new(1.0, 1.0, 0.0, l, t / samples_wanted).unwrap();
+        let h = axis.sample_time();
+        let traj = match SampledTrajectory::new(&axis, &c.start, &c.target) {
+            Ok(traj) => traj,
+            Err(OtgError::NoSampledPatch) => {
+                no_patch += 1;
+                continue;
+            }
+            Err(e) => panic!("{e}"),
+        };
+        let n = traj.samples().len() - 1;
+        let whole = (t / h - 1e-9).ceil() as usize;
+        // T ≤ n h, with 1e-9 relative slack for the rounding of T/h.
+        assert!(
+            n as f64 * h >= t * (1.0 - 1e-9),
+            "faster than optimal: {n} {whole}"
+        );
+        match n - whole {
+            0 => exact += 1,
+            1 => plus_one += 1,
+            2 => plus_two += 1,
+            more => panic!("{more} samples more than ceil(T/h)"),
+        }
+        // 1e-9: the brief's bound; the construction is exact up to rounding (~1e-15).
+        let last = traj.samples()[n];
+        let scale = 1.0 + c.target.position.abs();
+        assert!((last.position - c.target.position).abs() <= 1e-9 * scale);
+        assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
+        for s in traj.samples() {
+            assert!(
+                s.torque_rate <= l.torque_rate_max + 1e-9
+                    && s.torque_rate >= l.torque_rate_min - 1e-9
+            );
+            assert!(s.torque <= l.torque_max + 1e-9 && s.torque >= l.torque_min - 1e-9);
+            assert!(s.speed <= l.speed_max + 1e-9 && s.speed >= l.speed_min - 1e-9);
+        }
+        let follow = follow_deadbeat(&axis, traj.samples());
+        worst_follow = worst_follow.max(follow.max_violation);
+        assert!(
+            follow.max_violation <= 1e-9 && follow.final_error <= 1e-9,
+            "{follow:?}"
+        );
+    }
+    println!(
+        "{tested} cases: {exact} at ceil(T/h), {plus_one} +1, {plus_two} +2, {no_patch} no patch; worst deadbeat violation {worst_follow:e}"
+    );
+    // Regression guard on the measured counts (9207 / 522 / 34 / 237 of 10 000).
+    assert!(
+        exact >= 9200 && no_patch <= 240 && plus_two <= 40,
+        "worse than measured"
+    );
 }

@@ -14,7 +14,19 @@
 
 mod axis;
 mod continuous;
+#[cfg(feature = "alloc")]
+mod follow;
 mod kinematics;
+mod online;
+#[cfg(feature = "alloc")]
+mod sampled;
+mod step;
 
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
 pub use continuous::ContinuousTrajectory;
+#[cfg(feature = "alloc")]
+pub use follow::{FollowReport, follow_deadbeat};
+pub use online::{OnlineGenerator, Setpoint};
+#[cfg(feature = "alloc")]
+pub use sampled::{Sample, SampledTrajectory};
+pub use step::{step_backward, step_forward};

@@ -1,0 +1,307 @@
+//! Sampled mode: the thesis's construction on the zero-order-hold axis (§3.2–§3.3, §3.7).
+//!
+//! 1. Forward from the start the maximal sampled path (u_pmax, [`step_forward`] with u_max).
+//! 2. From each forward sample, the braking search: the synchronisation u_min (eq. 2.73)
+//!    followed by the backward path into the goal speed with zero torque — computed as the
+//!    fastest exact sampled braking from that state, i.e. the minimal path with the goal
+//!    speed as its speed limit, which aligns torque and speed (eq. 2.68–2.72) and returns
+//!    the position where the braking ends.
+//! 3. Lock to first (§3.7): for a length of n samples, starting at n = ceil(T/h) with T the
+//!    continuous optimum, take the last forward sample i whose braking — padded with the
+//!    goal speed to n samples — does not pass the goal position. The switch lies inside
+//!    sample i: bisect the torque rate of that sample for two braking trajectories that
+//!    bracket the goal position at sample n. Both are exact sampled trajectories from the
+//!    start; their interpolation with the constant that puts sample n exactly on the goal
+//!    is again exact (the dynamics are linear) and within the limits (they are convex).
+//!    If no pair exists, n + 1 and n + 2 are tried.
+//!
+//! The braking never goes below the goal speed, so it cannot give away time by slowing
+//! below it: when the goal speed is close to the cruise speed and the fractional sample is
+//! large, no pair brackets the goal and [`OtgError::NoSampledPatch`] is returned.
+//!
+//! [`step_forward`]: super::step_forward
+
+use alloc::vec::Vec;
+
+use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
+use super::continuous::plan;
+use super::kinematics::{Kin, Kstate};
+use super::step::{greedy_jerk, jerk_bounds};
+use crate::math::{ceil, floor};
+
+/// One sample of a sampled trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time from the start [s].
+    pub time: f64,
+    /// Torque rate u held from this sample to the next [N·m/s] (0 on the last sample).
+    pub torque_rate: f64,
+    /// Motor torque τ [N·m].
+    pub torque: f64,
+    /// Position θ [rad].
+    pub position: f64,
+    /// Speed ω [rad/s].
+    pub speed: f64,
+}
+
+/// A time-optimal trajectory on the sample grid: one [`Sample`] per sample time from the
+/// start to the goal, exact on the zero-order-hold dynamics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledTrajectory {
+    axis: OtgAxis,
+    samples: Vec<Sample>,
+}
+
+/// The braking from `x` in the solved frame: the minimal sampled path whose speed limit
+/// is the goal speed `vf`. Appends its jerks to `jerks` if given; returns the number of
+/// samples and the end position, or `None` if the braking cannot end on `vf` (the state
+/// is not yet fast enough).
+fn braking(
+    x: &Kstate,
+    vf: f64,
+    k: &Kin,
+    h: f64,
+    max_steps: usize,
+    mut jerks: Option<&mut Vec<f64>>,
+) -> Option<(usize, f64)> {
+    // Mirror: braking down to vf is the maximal path up to −vf.
+    let kb = Kin {
+        v_hi: -vf,
+        ..k.mirrored()
+    };
+    let mut y = x.neg();
+    let tol_a = 1e-9 * h * kb.j_dn;
+    let tol_v = 1e-9 * h * h * kb.j_dn;
+    // The braking must pass the goal speed from above: the speed where the acceleration
+    // can first be zero again must not lie below it (eq. 2.75).
+    let turn = if y.a >= 0.0 {
+        y.v + y.a * y.a / (2.0 * kb.j_dn)
+    } else {
+        y.v - y.a * y.a / (2.0 * kb.j_up)
+    };
+    if turn > kb.v_hi + tol_v {
+        return None;
+    }
+    for n in 0..max_steps {
+        if y.a.abs() <= tol_a && (y.v - kb.v_hi).abs() <= tol_v {
+            return Some((n, -y.p));
+        }
+        // Still below the goal speed and speeding up: synchronise with u_min (eq. 2.73)
+        // until the speed has passed it; from then on the exact maximal step.
+        let j = if y.v > kb.v_hi && y.a < 0.0 {
+            kb.j_up.min((kb.a_hi - y.a) / h)
+        } else {
+            greedy_jerk(&y, &kb, h)
+        };
+        if let Some(list) = jerks.as_deref_mut() {
+            list.push(-j);
+        }
+        y = y.advance(j, h);
+    }
+    None
+}
+
+impl SampledTrajectory {
+    /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
+    ///
+    /// # Errors
+    /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
+    /// pair of braking trajectories brackets the goal within ceil(T/h) + 2 samples (see the
+    /// module documentation).
+    ///
+    /// ```
+    /// use ferrocam::otg::{AxisState, OtgAxis, OtgTarget, SampledTrajectory};
+    /// let axis = OtgAxis::reference();
+    /// let target = OtgTarget { position: 0.05, speed: 0.0 };
+    /// let traj = SampledTrajectory::new(&axis, &AxisState::default(), &target)?;
+    /// assert_eq!(traj.samples().len() - 1, 106); // 42.4 ms, thesis Fig. 4.31
+    /// # Ok::<(), ferrocam::otg::OtgError>(())
+    /// ```
+    pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
+        let (x0, goal) = axis.check(start, target)?;
+        let k = axis.kin();
+        let h = axis.sample_time();
+        let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
+        let (k, x0, goal) = if p.sign > 0.0 {
+            (k, x0, goal)
+        } else {
+            (k.mirrored(), x0.neg(), goal.neg())
+        };
+        // Bound on the number of samples of any braking: generous, only a safety net.
+        let max_steps = 4 * (p.duration() / h) as usize + 64;
+        // Forward maximal path, extended as the search needs it.
+        let mut fwd = alloc::vec![x0];
+        let mut fwd_jerks = Vec::new();
+        let forward = |i: usize, fwd: &mut Vec<Kstate>, jerks: &mut Vec<f64>| -> Kstate {
+            while fwd.len() <= i {
+                let x = fwd[fwd.len() - 1];
+                let j = greedy_jerk(&x, &k, h);
+                jerks.push(j);
+                fwd.push(x.advance(j, h));
+            }
+            fwd[i]
+        };
+        // Position error at sample n of: forward to `x` at sample i, braking, then the goal
+        // speed — −∞ if the braking cannot end on the goal speed yet, +∞ if it needs more
+        // than n samples.
+        let error_at = |x: &Kstate, i: usize, n: usize| -> f64 {
+            match braking(x, goal.v, &k, h, max_steps, None) {
+                None => f64::NEG_INFINITY,
+                Some((len, _)) if i + len > n => f64::INFINITY,
+                Some((len, end)) => end + goal.v * h * (n - i - len) as f64 - goal.p,
+            }
+        };
+        let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
+        let estimate = floor(p.t_fwd / h).max(0.0) as usize;
+        let mut found = None;
+        'lengths: for n in first..first + 3 {
+            // The last forward sample i whose braking does not overshoot at sample n.
+            let mut i = estimate.min(n - 1);
+            while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
+                i -= 1;
+            }
+            while i + 1 < n && error_at(&forward(i + 1, &mut fwd, &mut fwd_jerks), i + 1, n) <= 0.0
+            {
+                i += 1;
+            }
+            forward(i + 1, &mut fwd, &mut fwd_jerks);
+            // The switch lies inside sample i. Family Z(j): forward to i, torque rate j
+            // over sample i, then the braking; its error at sample n grows with j. Bisect j
+            // for a pair that brackets the goal position, then interpolate (lock to first).
+            let (j_lo, j_hi) = jerk_bounds(&fwd[i], &k, h);
+            let (mut lo, mut hi) = (j_lo, j_hi);
+            let mut under = None;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let e = error_at(&fwd[i].advance(mid, h), i + 1, n);
+                if e <= 0.0 {
+                    lo = mid;
+                    if e > f64::NEG_INFINITY {
+                        under = Some((mid, e));
+                        if e >= -1e-13 * (1.0 + goal.p.abs()) {
+                            found = Some((i, n, mid, e, mid, e));
+                            break 'lengths;
+                        }
+                    }
+                } else {
+                    hi = mid;
+                    if let Some((j_under, e_under)) = under
+                        && e < f64::INFINITY
+                    {
+                        found = Some((i, n, j_under, e_under, mid, e));
+                        break 'lengths;
+                    }
+                }
+            }
+        }
+        let (i, n, j_a, e_a, j_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
+        let make = |j: f64| -> Vec<f64> {
+            let mut jerks = fwd_jerks[..i].to_vec();
+            jerks.push(j);
+            braking(
+                &fwd[i].advance(j, h),
+                goal.v,
+                &k,
+                h,
+                max_steps,
+                Some(&mut jerks),
+            );
+            jerks.resize(n, 0.0);
+            jerks
+        };
+        let (early, late) = (make(j_a), make(j_b));
+        let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
+        let sign = p.sign;
+        let mut samples = Vec::with_capacity(n + 1);
+        let mut x = x0;
+        for step in 0..=n {
+            let j = if step < n {
+                lambda * early[step] + (1.0 - lambda) * late[step]
+            } else {
+                0.0
+            };
+            let s = axis.axis_state(&Kstate {
+                p: sign * x.p,
+                v: sign * x.v,
+                a: sign * x.a,
+            });
+            samples.push(Sample {
+                time: step as f64 * h,
+                torque_rate: axis.torque_rate(sign * j),
+                torque: s.torque,
+                position: s.position,
+                speed: s.speed,
+            });
+            x = x.advance(j, h);
+        }
+        Ok(Self {
+            axis: *axis,
+            samples,
+        })
+    }
+
+    /// The samples, from the start (time 0) to the goal (time = duration).
+    #[must_use]
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// Duration [s]: whole samples.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.time)
+    }
+
+    /// The axis the trajectory was planned for.
+    #[must_use]
+    pub fn axis(&self) -> &OtgAxis {
+        &self.axis
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::otg::OtgLimits;
+
+    fn rest_to(axis: &OtgAxis, position: f64) -> SampledTrajectory {
+        let target = OtgTarget {
+            position,
+            speed: 0.0,
+        };
+        SampledTrajectory::new(axis, &AxisState::default(), &target).unwrap()
+    }
+
+    /// SPEC §5 / thesis Fig. 4.27, 4.29, 4.31, 4.33: 12, 82, 106 and 119 samples.
+    #[test]
+    fn spec_5_sample_counts() {
+        let axis = OtgAxis::reference();
+        let big = axis
+            .with_limits(OtgLimits::symmetric(2000.0, 10.0, 30.0))
+            .unwrap();
+        for (axis, d, samples) in [
+            (axis, 1e-4, 12),
+            (axis, 0.03, 82),
+            (axis, 0.05, 106),
+            (big, 1.0, 119),
+        ] {
+            let traj = rest_to(&axis, d);
+            assert_eq!(traj.samples().len() - 1, samples, "{d} rad");
+            let last = traj.samples().last().unwrap();
+            assert!((last.position - d).abs() < 1e-9 * d.max(1e-3), "{last:?}");
+            assert!(
+                last.speed.abs() < 1e-9 && last.torque.abs() < 1e-9,
+                "{last:?}"
+            );
+            let l = axis.limits();
+            for s in traj.samples() {
+                assert!(
+                    s.torque_rate.abs() <= l.torque_rate_max * (1.0 + 1e-9),
+                    "{s:?}"
+                );
+                assert!(s.torque.abs() <= l.torque_max * (1.0 + 1e-9), "{s:?}");
+                assert!(s.speed.abs() <= l.speed_max * (1.0 + 1e-9), "{s:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! The on-line generator: reaches the target, replans from a moving state, allocates
+//! nothing per cycle.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use ferrocam::otg::{AxisState, ContinuousTrajectory, OnlineGenerator, OtgAxis, OtgTarget};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator and only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn replans_on_a_new_target_without_allocating() {
+    let axis = OtgAxis::reference();
+    let mut otg = OnlineGenerator::new(&axis, AxisState::default());
+    let first = OtgTarget {
+        position: 0.05,
+        speed: 0.0,
+    };
+    let second = OtgTarget {
+        position: -0.02,
+        speed: 0.5,
+    };
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..50 {
+        otg.update(&first).unwrap();
+    }
+    // Mid-way, moving fast: replan from the current setpoint.
+    let moving = *otg.state();
+    let mut cycles = 0;
+    let last = loop {
+        let s = otg.update(&second).unwrap();
+        cycles += 1;
+        if s.finished {
+            break s;
+        }
+    };
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert_eq!(after, before, "the control loop allocated");
+    assert!(moving.speed > 1.0, "{moving:?}");
+    // The replanned trajectory is the time-optimal one from the moving state.
+    let direct = ContinuousTrajectory::new(&axis, &moving, &second).unwrap();
+    assert_eq!(
+        cycles,
+        (direct.duration() / axis.sample_time()).ceil() as usize
+    );
+    assert!(
+        (last.state.position - second.position - 0.5 * (cycles as f64 * 4e-4 - direct.duration()))
+            .abs()
+            < 1e-12
+    );
+    assert!((last.state.speed - 0.5).abs() < 1e-12 && last.state.torque.abs() < 1e-12);
+}
