@@ -103,6 +103,19 @@ impl MaxPath {
         }
     }
 
+    /// Jerk of the path at time `t`.
+    pub fn jerk_at(&self, t: f64) -> f64 {
+        if t < self.t_a {
+            self.j_up
+        } else if t < self.t_a + self.t_b {
+            0.0
+        } else if t < self.t_cruise() {
+            -self.j_dn
+        } else {
+            0.0
+        }
+    }
+
     /// The synchronisation level W = v + a²/(2 j_dn): the speed at which a phase of jerk
     /// −j_dn started in `x` passes zero acceleration (eq. 2.75).
     pub fn level(&self, x: &Kstate) -> f64 {
@@ -181,8 +194,8 @@ impl Direction {
     }
 
     /// Position gap between the backward path and the end of the synchronisation started
-    /// at forward time `t`, with the backward time and the synchronisation time.
-    fn gap(&self, t: f64) -> (f64, f64, f64) {
+    /// at forward time `t`, its slope d/dt, the backward time and the synchronisation time.
+    fn gap(&self, t: f64) -> (f64, f64, f64, f64) {
         let xf = self.fwd.at(t);
         let w = self.fwd.level(&xf).max(self.vf);
         let s = self.arrive.rising_time_at_level(w);
@@ -190,7 +203,13 @@ impl Direction {
         // Eq. (2.72) with the backward torque: a_B = −ã.
         let t_sync = (xf.a + xb.a) / self.j_dn;
         let end = xf.advance(-self.j_dn, t_sync);
-        (-xb.p - end.p, s, t_sync)
+        // Slope: the levels stay equal, ds/dt = W'(t)/V'(s) with W' = a (1 + j/j_dn); the
+        // synchronisation ends with the backward speed, so it enters only through t_sync.
+        let (j_f, j_b) = (self.fwd.jerk_at(t), self.arrive.jerk_at(s));
+        let ds = xf.a * (1.0 + j_f / self.j_dn) / (xb.a * (1.0 + j_b / self.j_dn));
+        let dts = (j_f + j_b * ds) / self.j_dn;
+        let slope = -xb.v * ds - (xf.v + t_sync * (xf.a + t_sync * j_f / 2.0)) - xb.v * dts;
+        (-xb.p - end.p, slope, s, t_sync)
     }
 
     fn solve(&self, sign: f64, best: &mut Option<Plan>) {
@@ -248,7 +267,7 @@ impl Direction {
             if hi < lo {
                 continue;
             }
-            let (g_lo, s_lo, ts_lo) = self.gap(lo);
+            let (g_lo, _, s_lo, ts_lo) = self.gap(lo);
             if g_lo == 0.0 {
                 keep(Plan {
                     t_fwd: lo,
@@ -263,8 +282,8 @@ impl Direction {
             if (g_lo > 0.0) == (g_hi > 0.0) {
                 continue;
             }
-            let t = root(|t| self.gap(t).0, lo, hi, g_lo, g_hi);
-            let (_, s, ts) = self.gap(t);
+            let t = root(|t| self.gap(t), lo, hi, g_lo, g_hi);
+            let (_, _, s, ts) = self.gap(t);
             keep(Plan {
                 t_fwd: t,
                 t_sync: ts,
@@ -276,38 +295,46 @@ impl Direction {
     }
 }
 
-/// Root of `f` in [lo, hi] with f(lo) = `f_lo` and f(hi) = `f_hi` of opposite signs:
-/// the Illinois variant of regula falsi, to machine precision (at most 100 evaluations,
-/// about 10 in practice).
-fn root(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut f_lo: f64, mut f_hi: f64) -> f64 {
-    let mut side = 0i8;
+/// Root of `f` (value, slope) in [lo, hi] with f(lo) = `f_lo` and f(hi) = `f_hi` of
+/// opposite signs: Newton's method kept inside the bracket, bisection when a step would
+/// leave it; to machine precision (at most 100 evaluations, about 5 in practice).
+fn root(
+    f: impl Fn(f64) -> (f64, f64, f64, f64),
+    mut lo: f64,
+    mut hi: f64,
+    f_lo: f64,
+    f_hi: f64,
+) -> f64 {
+    let rising = f_hi > f_lo;
+    let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if !(x > lo && x < hi) {
+        x = 0.5 * (lo + hi);
+    }
     for _ in 0..100 {
-        let x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
-        if hi - lo <= 4.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
-            return x;
-        }
-        let fx = f(x);
+        let (fx, slope, ..) = f(x);
         if fx == 0.0 {
             return x;
         }
-        if (fx > 0.0) == (f_lo > 0.0) {
-            lo = x;
-            f_lo = fx;
-            if side == -1 {
-                f_hi *= 0.5;
-            }
-            side = -1;
-        } else {
+        if (fx > 0.0) == rising {
             hi = x;
-            f_hi = fx;
-            if side == 1 {
-                f_lo *= 0.5;
-            }
-            side = 1;
+        } else {
+            lo = x;
         }
+        let step = fx / slope;
+        let next = x - step;
+        if step.abs() <= 2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE {
+            return next.clamp(lo, hi);
+        }
+        if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
+            return x;
+        }
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
     }
-    0.5 * (lo + hi)
+    x
 }
 
 /// Solves the time-optimal plan from `x0` to `goal` (kinematic, original frame).

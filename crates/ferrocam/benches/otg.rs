@@ -1,0 +1,74 @@
+//! Time-optimal trajectories: continuous mode on the random 1-DoF set (and rsruckig on the
+//! same set), sampled mode on the SPEC §5 0.05 rad case.
+//!
+//! `cargo bench -p ferrocam --bench otg`
+
+use std::cell::Cell;
+
+use divan::{Bencher, black_box};
+use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget, SampledTrajectory};
+use rsruckig::prelude::*;
+
+#[path = "../tests/common/otg_cases.rs"]
+mod otg_cases;
+
+fn main() {
+    divan::main();
+}
+
+/// The first 1000 cases of the oracle test's random set with a feasible start.
+fn cases() -> Vec<otg_cases::Case> {
+    let mut rng = otg_cases::Rng(0x005E_ED0F_0076);
+    let mut out = Vec::new();
+    while out.len() < 1000 {
+        let c = otg_cases::case(&mut rng);
+        if ContinuousTrajectory::new(&c.axis, &c.start, &c.target).is_ok() {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// One case per iteration, cycling through the set: the median is per 1-DoF case.
+#[divan::bench(sample_count = 2000, sample_size = 1)]
+fn continuous_random_case(bencher: Bencher) {
+    let set = cases();
+    let i = Cell::new(0usize);
+    bencher.bench_local(|| {
+        let c = &set[i.get() % set.len()];
+        i.set(i.get() + 1);
+        ContinuousTrajectory::new(
+            black_box(&c.axis),
+            black_box(&c.start),
+            black_box(&c.target),
+        )
+        .map(|t| t.duration())
+    });
+}
+
+/// rsruckig's `calculate` on the same cases, for comparison.
+#[divan::bench(sample_count = 2000, sample_size = 1)]
+fn rsruckig_random_case(bencher: Bencher) {
+    let set = cases();
+    let inputs: Vec<_> = set.iter().map(otg_cases::ruckig_input).collect();
+    let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, 1e-3);
+    let mut traj = Trajectory::new(None);
+    let mut i = 0usize;
+    bencher.bench_local(|| {
+        let input = &inputs[i % inputs.len()];
+        i += 1;
+        let _ = otg.calculate(black_box(input), &mut traj);
+        traj.get_duration()
+    });
+}
+
+/// The SPEC §5 0.05 rad rest-to-rest case in sampled mode (106 samples).
+#[divan::bench]
+fn sampled_0_05_rad() -> SampledTrajectory {
+    let axis = OtgAxis::reference();
+    let target = OtgTarget {
+        position: 0.05,
+        speed: 0.0,
+    };
+    SampledTrajectory::new(black_box(&axis), &AxisState::default(), black_box(&target)).unwrap()
+}
