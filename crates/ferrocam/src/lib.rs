@@ -27,7 +27,11 @@ extern crate std;
 pub mod error;
 pub mod load;
 pub mod math;
+pub mod numerics;
+pub mod optimize;
 pub mod otg;
+pub mod profile;
+pub mod torque;
 
 pub use error::InvalidValue;
 pub mod machine;

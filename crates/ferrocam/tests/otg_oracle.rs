@@ -1,10 +1,7 @@
 //! Time-optimal trajectories against the `rsruckig` oracle (kinematic case J = G = 1) on
 //! seeded random start states and target velocities.
 
-use ferrocam::otg::{
-    AxisState, ContinuousTrajectory, OtgAxis, OtgError, OtgLimits, OtgTarget, SampledTrajectory,
-    follow_deadbeat,
-};
+use ferrocam::otg::{ContinuousTrajectory, OtgAxis, OtgError, SampledTrajectory, follow_deadbeat};
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
