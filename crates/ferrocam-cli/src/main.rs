@@ -20,6 +20,8 @@ enum Command {
     Optimize(commands::optimize::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
+    /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
+    Otg(commands::otg::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -28,6 +30,7 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Optimize(args) => commands::optimize::run(&args),
+        Command::Otg(args) => commands::otg::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -457,6 +457,28 @@ impl ContinuousTrajectory {
         (self.axis.axis_state(&x), self.axis.torque_rate(j))
     }
 
+    /// The trajectory on the sample grid of its axis: t = 0, h, 2h, … before the end, and
+    /// the end itself at t = duration.
+    #[cfg(feature = "alloc")]
+    #[must_use]
+    pub fn sample_grid(&self) -> alloc::vec::Vec<super::Sample> {
+        let h = self.axis.sample_time();
+        let inner = crate::math::ceil(self.duration / h) as usize;
+        (0..=inner)
+            .map(|k| {
+                let t = (k as f64 * h).min(self.duration);
+                let (s, u) = self.at(t);
+                super::Sample {
+                    time: t,
+                    torque_rate: if t < self.duration { u } else { 0.0 },
+                    torque: s.torque,
+                    position: s.position,
+                    speed: s.speed,
+                }
+            })
+            .collect()
+    }
+
     /// The phases as (torque rate [N·m/s], duration [s]); zero-length phases included.
     pub fn phases(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         self.phases

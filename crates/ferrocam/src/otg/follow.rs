@@ -23,7 +23,7 @@ pub struct FollowReport {
 }
 
 /// Relative amount by which `value` leaves [`min`, `max`], 0 inside.
-pub(crate) fn violation(value: f64, min: f64, max: f64) -> f64 {
+fn violation(value: f64, min: f64, max: f64) -> f64 {
     if value > max {
         (value - max) / max.abs()
     } else if value < min {
@@ -31,6 +31,23 @@ pub(crate) fn violation(value: f64, min: f64, max: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// Largest limit violation of `samples` themselves (torque rate, torque, speed), each
+/// relative to the limit it broke; 0 if all lie within.
+#[must_use]
+pub fn limit_violation(axis: &OtgAxis, samples: &[Sample]) -> f64 {
+    let l = axis.limits();
+    samples.iter().fold(0.0, |worst: f64, s| {
+        worst
+            .max(violation(
+                s.torque_rate,
+                l.torque_rate_min,
+                l.torque_rate_max,
+            ))
+            .max(violation(s.torque, l.torque_min, l.torque_max))
+            .max(violation(s.speed, l.speed_min, l.speed_max))
+    })
 }
 
 /// Deadbeat gain for the sampled triple integrator in (a, v, p) with jerk input, by

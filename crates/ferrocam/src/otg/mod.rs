@@ -25,7 +25,7 @@ mod step;
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
 pub use continuous::ContinuousTrajectory;
 #[cfg(feature = "alloc")]
-pub use follow::{FollowReport, follow_deadbeat};
+pub use follow::{FollowReport, follow_deadbeat, limit_violation};
 pub use online::{OnlineGenerator, Setpoint};
 #[cfg(feature = "alloc")]
 pub use sampled::{Sample, SampledTrajectory};
