@@ -101,6 +101,43 @@ fn braking(
     None
 }
 
+/// The braking from `x` down to `v_dip` ≤ `vf`, then the maximal sampled path back up to
+/// `vf` with zero acceleration: with `v_dip` = `vf` the plain braking; below it the tail
+/// gives time away by slowing down. Same returns as [`braking`].
+fn tail(
+    x: &Kstate,
+    v_dip: f64,
+    vf: f64,
+    k: &Kin,
+    h: f64,
+    max_steps: usize,
+    mut jerks: Option<&mut Vec<f64>>,
+) -> Option<(usize, f64)> {
+    let (down, end) = braking(x, v_dip, k, h, max_steps, jerks.as_deref_mut())?;
+    if v_dip >= vf {
+        return Some((down, end));
+    }
+    let up = Kin { v_hi: vf, ..*k };
+    let mut y = Kstate {
+        p: end,
+        v: v_dip,
+        a: 0.0,
+    };
+    let tol_a = 1e-9 * h * up.j_dn;
+    let tol_v = 1e-9 * h * h * up.j_dn;
+    for n in 0..max_steps {
+        if y.a.abs() <= tol_a && (y.v - vf).abs() <= tol_v {
+            return Some((down + n, y.p));
+        }
+        let j = greedy_jerk(&y, &up, h);
+        if let Some(list) = jerks.as_deref_mut() {
+            list.push(j);
+        }
+        y = y.advance(j, h);
+    }
+    None
+}
+
 impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
@@ -144,13 +181,14 @@ impl SampledTrajectory {
         // Position error at sample n of: forward to `x` at sample i, braking, then the goal
         // speed — −∞ if the braking cannot end on the goal speed yet, +∞ if it needs more
         // than n samples.
-        let error_at = |x: &Kstate, i: usize, n: usize| -> f64 {
-            match braking(x, goal.v, &k, h, max_steps, None) {
+        let error_dip = |x: &Kstate, v_dip: f64, i: usize, n: usize| -> f64 {
+            match tail(x, v_dip, goal.v, &k, h, max_steps, None) {
                 None => f64::NEG_INFINITY,
                 Some((len, _)) if i + len > n => f64::INFINITY,
                 Some((len, end)) => end + goal.v * h * (n - i - len) as f64 - goal.p,
             }
         };
+        let error_at = |x: &Kstate, i: usize, n: usize| error_dip(x, goal.v, i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
         let mut found = None;
@@ -179,7 +217,8 @@ impl SampledTrajectory {
                     if e > f64::NEG_INFINITY {
                         under = Some((mid, e));
                         if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                            found = Some((i, n, mid, e, mid, e));
+                            let spec = (i, Some(mid), goal.v);
+                            found = Some((n, spec, e, spec, e));
                             break 'lengths;
                         }
                     }
@@ -188,28 +227,62 @@ impl SampledTrajectory {
                     if let Some((j_under, e_under)) = under
                         && e < f64::INFINITY
                     {
-                        found = Some((i, n, j_under, e_under, mid, e));
+                        found = Some((
+                            n,
+                            (i, Some(j_under), goal.v),
+                            e_under,
+                            (i, Some(mid), goal.v),
+                            e,
+                        ));
                         break 'lengths;
                     }
                 }
             }
+            // Every braking arrives too early (the goal speed is near the cruise speed):
+            // give the fractional sample away by dipping below the goal speed.
+            // Earlier starts leave the dip more samples.
+            for back in [0, 4, 16, 64] {
+                let Some(i) = estimate.min(n - 1).checked_sub(back) else {
+                    break;
+                };
+                let x = forward(i, &mut fwd, &mut fwd_jerks);
+                if error_at(&x, i, n) > 0.0 {
+                    let (mut lo, mut hi) = (k.v_lo, goal.v);
+                    let mut under = None;
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        let e = error_dip(&x, mid, i, n);
+                        if e <= 0.0 {
+                            lo = mid;
+                            if e > f64::NEG_INFINITY {
+                                under = Some((mid, e));
+                            }
+                        } else if e < f64::INFINITY {
+                            hi = mid;
+                            if let Some((v_under, e_under)) = under {
+                                found = Some((n, (i, None, v_under), e_under, (i, None, mid), e));
+                                break 'lengths;
+                            }
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                }
+            }
         }
-        let (i, n, j_a, e_a, j_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
-        let make = |j: f64| -> Vec<f64> {
+        let (n, spec_a, e_a, spec_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
+        let make = |(i, j, v_dip): (usize, Option<f64>, f64)| -> Vec<f64> {
             let mut jerks = fwd_jerks[..i].to_vec();
-            jerks.push(j);
-            braking(
-                &fwd[i].advance(j, h),
-                goal.v,
-                &k,
-                h,
-                max_steps,
-                Some(&mut jerks),
-            );
+            let mut x = fwd[i];
+            if let Some(j) = j {
+                jerks.push(j);
+                x = x.advance(j, h);
+            }
+            tail(&x, v_dip, goal.v, &k, h, max_steps, Some(&mut jerks));
             jerks.resize(n, 0.0);
             jerks
         };
-        let (early, late) = (make(j_a), make(j_b));
+        let (early, late) = (make(spec_a), make(spec_b));
         let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
         let sign = p.sign;
         let mut samples = Vec::with_capacity(n + 1);
