@@ -47,10 +47,10 @@ fn continuous_durations_equal_ruckig() {
 /// that gives 10 to 300 samples. Every trajectory it returns is never faster than the
 /// continuous optimum T, ends exactly on the target, stays within the limits and is
 /// followed by the deadbeat controller without violation. The target "at most
-/// ceil(T/h)·h + h for every case" is NOT met: measured on this set, 92.1 % take exactly
-/// ceil(T/h) samples, 5.2 % one more, 0.3 % two more and 2.4 % find no patch (the braking
-/// cannot slow below the goal speed to give away the fractional sample). The counts are
-/// asserted so that a regression shows; see the module documentation of the sampled mode.
+/// ceil(T/h)·h + h for every case" is NOT met: measured on this set, 93.7 % take exactly
+/// ceil(T/h) samples, 5.4 % one more, 0.36 % two more and 0.57 % find no patch. The counts
+/// are asserted so that a regression shows; see the module documentation of the sampled
+/// mode.
 #[test]
 fn sampled_durations_against_continuous() {
     let mut rng = Rng(0x005E_ED0F_0076);

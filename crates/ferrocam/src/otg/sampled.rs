@@ -15,9 +15,11 @@
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
 //!    If no pair exists, n + 1 and n + 2 are tried.
 //!
-//! The braking never goes below the goal speed, so it cannot give away time by slowing
-//! below it: when the goal speed is close to the cruise speed and the fractional sample is
-//! large, no pair brackets the goal and [`OtgError::NoSampledPatch`] is returned.
+//! A state too slow to pass the goal speed from above lands on it from below instead, and
+//! when every braking arrives early (goal speed near the cruise speed) the tail dips below
+//! the goal speed to give the fractional sample away. Where no pair brackets the goal within
+//! ceil(T/h) + 2 samples, [`OtgError::NoSampledPatch`] is returned (0.6 % of the random
+//! test set): never a wrong trajectory.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -52,58 +54,75 @@ pub struct SampledTrajectory {
     samples: Vec<Sample>,
 }
 
-/// The braking from `x` in the solved frame: the minimal sampled path whose speed limit
-/// is the goal speed `vf`. Appends its jerks to `jerks` if given; returns the number of
-/// samples and the end position, or `None` if the braking cannot end on `vf` (the state
-/// is not yet fast enough).
-fn braking(
-    x: &Kstate,
-    vf: f64,
-    k: &Kin,
+/// Runs the maximal sampled path from `y` (in a frame with limits `lim`, where `sign`
+/// maps back to the solved frame) until it lands on `lim.v_hi` with zero acceleration.
+/// Appends the jerks (solved frame) to `jerks` if given; returns the number of samples and
+/// the end position (solved frame), or `None` after `max_steps`.
+fn land(
+    mut y: Kstate,
+    lim: &Kin,
+    sign: f64,
     h: f64,
     max_steps: usize,
     mut jerks: Option<&mut Vec<f64>>,
 ) -> Option<(usize, f64)> {
-    // Mirror: braking down to vf is the maximal path up to −vf.
-    let kb = Kin {
-        v_hi: -vf,
-        ..k.mirrored()
-    };
-    let mut y = x.neg();
-    let tol_a = 1e-9 * h * kb.j_dn;
-    let tol_v = 1e-9 * h * h * kb.j_dn;
-    // The braking must pass the goal speed from above: the speed where the acceleration
-    // can first be zero again must not lie below it (eq. 2.75).
-    let turn = if y.a >= 0.0 {
-        y.v + y.a * y.a / (2.0 * kb.j_dn)
-    } else {
-        y.v - y.a * y.a / (2.0 * kb.j_up)
-    };
-    if turn > kb.v_hi + tol_v {
-        return None;
-    }
+    // Landing tolerance: 1e-9 of one sample's change of acceleration and of speed; the
+    // exact approach lands to rounding (~1e-16 of them).
+    let tol_a = 1e-9 * h * lim.j_dn;
+    let tol_v = 1e-9 * h * h * lim.j_dn;
     for n in 0..max_steps {
-        if y.a.abs() <= tol_a && (y.v - kb.v_hi).abs() <= tol_v {
-            return Some((n, -y.p));
+        if y.a.abs() <= tol_a && (y.v - lim.v_hi).abs() <= tol_v {
+            return Some((n, sign * y.p));
         }
-        // Still below the goal speed and speeding up: synchronise with u_min (eq. 2.73)
-        // until the speed has passed it; from then on the exact maximal step.
-        let j = if y.v > kb.v_hi && y.a < 0.0 {
-            kb.j_up.min((kb.a_hi - y.a) / h)
+        // Above the speed to land on and slowing: synchronise with full torque rate
+        // (u_min of eq. 2.73 in the solved frame) until the speed has passed it; from then
+        // on the exact maximal step.
+        let j = if y.v > lim.v_hi && y.a < 0.0 {
+            lim.j_up.min((lim.a_hi - y.a) / h)
         } else {
-            greedy_jerk(&y, &kb, h)
+            greedy_jerk(&y, lim, h)
         };
         if let Some(list) = jerks.as_deref_mut() {
-            list.push(-j);
+            list.push(sign * j);
         }
         y = y.advance(j, h);
     }
     None
 }
 
+/// The braking from `x` in the solved frame to the goal speed `vf` with zero acceleration:
+/// the minimal sampled path whose speed limit is `vf` if `x` can pass `vf` from above,
+/// else the maximal one with that limit, landing from below. Same returns as [`land`].
+fn braking(
+    x: &Kstate,
+    vf: f64,
+    k: &Kin,
+    h: f64,
+    max_steps: usize,
+    jerks: Option<&mut Vec<f64>>,
+) -> Option<(usize, f64)> {
+    // Mirrored, braking down to vf is the maximal path up to −vf.
+    let kb = Kin {
+        v_hi: -vf,
+        ..k.mirrored()
+    };
+    let y = x.neg();
+    // The speed where the acceleration can first be zero again (eq. 2.75), mirrored.
+    let turn = if y.a >= 0.0 {
+        y.v + y.a * y.a / (2.0 * kb.j_dn)
+    } else {
+        y.v - y.a * y.a / (2.0 * kb.j_up)
+    };
+    if turn > kb.v_hi + 1e-9 * h * h * kb.j_dn {
+        land(*x, &Kin { v_hi: vf, ..*k }, 1.0, h, max_steps, jerks)
+    } else {
+        land(y, &kb, -1.0, h, max_steps, jerks)
+    }
+}
+
 /// The braking from `x` down to `v_dip` ≤ `vf`, then the maximal sampled path back up to
 /// `vf` with zero acceleration: with `v_dip` = `vf` the plain braking; below it the tail
-/// gives time away by slowing down. Same returns as [`braking`].
+/// gives time away by slowing down. Same returns as [`land`].
 fn tail(
     x: &Kstate,
     v_dip: f64,
@@ -117,25 +136,13 @@ fn tail(
     if v_dip >= vf {
         return Some((down, end));
     }
-    let up = Kin { v_hi: vf, ..*k };
-    let mut y = Kstate {
+    let from = Kstate {
         p: end,
         v: v_dip,
         a: 0.0,
     };
-    let tol_a = 1e-9 * h * up.j_dn;
-    let tol_v = 1e-9 * h * h * up.j_dn;
-    for n in 0..max_steps {
-        if y.a.abs() <= tol_a && (y.v - vf).abs() <= tol_v {
-            return Some((down + n, y.p));
-        }
-        let j = greedy_jerk(&y, &up, h);
-        if let Some(list) = jerks.as_deref_mut() {
-            list.push(j);
-        }
-        y = y.advance(j, h);
-    }
-    None
+    let (up, end) = land(from, &Kin { v_hi: vf, ..*k }, 1.0, h, max_steps, jerks)?;
+    Some((down + up, end))
 }
 
 impl SampledTrajectory {
@@ -283,6 +290,13 @@ impl SampledTrajectory {
             jerks
         };
         let (early, late) = (make(spec_a), make(spec_b));
+        // The interpolation constant from the exact ends of the two trajectories.
+        let end = |jerks: &[f64]| jerks.iter().fold(x0, |x, &j| x.advance(j, h)).p - goal.p;
+        let (e_a, e_b) = if e_a == e_b {
+            (e_a, e_b)
+        } else {
+            (end(&early), end(&late))
+        };
         let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
         let sign = p.sign;
         let mut samples = Vec::with_capacity(n + 1);
