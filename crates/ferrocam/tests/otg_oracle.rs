@@ -120,3 +120,54 @@ fn sampled_durations_against_continuous() {
         "worse than measured"
     );
 }
+
+/// Asymmetric torque-rate limits (which Ruckig cannot express): the continuous trajectory
+/// ends on the target, stays within every limit on a fine grid, and the independent
+/// sampled construction — a feasible trajectory, so never faster than the optimum — never
+/// comes out shorter than it. A continuous plan that missed the optimum would show up as a
+/// sampled trajectory below T.
+#[test]
+fn asymmetric_torque_rate_limits() {
+    let mut rng = Rng(0xA5A5_0F0F_1234);
+    let mut tested = 0;
+    while tested < 2000 {
+        let c = case(&mut rng);
+        let mut l = *c.axis.limits();
+        l.torque_rate_min = -rng.uniform(1.0, 10.0);
+        let h_cases = rng.uniform(20.0, 200.0);
+        let Ok(axis) = OtgAxis::new(1.0, 1.0, 0.0, l, 1e-3) else {
+            continue;
+        };
+        let Ok(cont) = ContinuousTrajectory::new(&axis, &c.start, &c.target) else {
+            continue;
+        };
+        tested += 1;
+        let t = cont.duration();
+        let end = cont.integrated_end();
+        // 1e-9: exactness of the construction, far above rounding.
+        assert!((end.position - c.target.position).abs() <= 1e-9 * (1.0 + c.target.position.abs()));
+        assert!((end.speed - c.target.speed).abs() <= 1e-9 && end.torque.abs() <= 1e-9);
+        for i in 0..=400 {
+            let (s, u) = cont.at(t * f64::from(i) / 400.0);
+            assert!(
+                u <= l.torque_rate_max * (1.0 + 1e-12) && u >= l.torque_rate_min * (1.0 + 1e-12)
+            );
+            assert!(s.torque <= l.torque_max + 1e-9 && s.torque >= l.torque_min - 1e-9);
+            assert!(
+                s.speed <= l.speed_max + 1e-9 && s.speed >= l.speed_min - 1e-9,
+                "{s:?}"
+            );
+        }
+        if t < 1e-9 {
+            continue;
+        }
+        let sampled_axis = OtgAxis::new(1.0, 1.0, 0.0, l, t / h_cases).unwrap();
+        if let Ok(traj) = SampledTrajectory::new(&sampled_axis, &c.start, &c.target) {
+            assert!(
+                traj.duration() >= t * (1.0 - 1e-9),
+                "sampled {} below T {t}",
+                traj.duration()
+            );
+        }
+    }
+}
