@@ -93,6 +93,28 @@ pub enum OtgError {
         /// Upper speed limit [rad/s].
         max: f64,
     },
+    /// The torque limits cannot hold the load at rest at `theta`.
+    #[error(
+        "at theta = {theta} rad the holding torque T_l/G = {hold} N·m lies outside the torque limits [{min}, {max}] N·m"
+    )]
+    NotHoldable {
+        /// Position [rad].
+        theta: f64,
+        /// Holding torque there [N·m].
+        hold: f64,
+        /// Lower torque limit [N·m].
+        min: f64,
+        /// Upper torque limit [N·m].
+        max: f64,
+    },
+    /// The total inertia is not positive at `theta`.
+    #[error("at theta = {theta} rad the total inertia is {inertia} kg·m², it must be > 0")]
+    NonPositiveInertia {
+        /// Position [rad].
+        theta: f64,
+        /// Total inertia there [kg·m²].
+        inertia: f64,
+    },
     /// No forward/backward match was found (a defect; please report the case).
     #[error("no forward/backward match found for this case")]
     NoPlan,

@@ -21,6 +21,7 @@ mod online;
 #[cfg(feature = "alloc")]
 mod sampled;
 mod step;
+mod varying;
 
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
 pub use continuous::ContinuousTrajectory;
@@ -30,3 +31,4 @@ pub use online::{OnlineGenerator, Setpoint};
 #[cfg(feature = "alloc")]
 pub use sampled::{Sample, SampledTrajectory};
 pub use step::{step_backward, step_forward};
+pub use varying::{VaryingLimits, rest_to_rest_duration};

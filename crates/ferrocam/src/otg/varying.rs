@@ -1,0 +1,265 @@
+//! Varying dynamics without a torque-rate limit (issue 7, first part): the axis
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) with τ_min ≤ τ ≤ τ_max and |ω| ≤ ω_max,
+//! rest to rest. The forward path accelerates with τ_max from the start, the backward path
+//! brakes with τ_min into the goal (thesis §2.6 with the jerk limit removed); where they meet
+//! is the switch, and the speed limit adds a cruise between them.
+//!
+//! Both paths are integrated in the position with E = ω²/2, for which
+//! dE/dθ = (G τ − T_l(θ) − J'(θ) E)/J(θ) is regular at rest, and the time
+//! dt/dθ = 1/√(2E). With θ = θ_0 + σ² from the start (θ = θ_f − σ² from the goal) the time
+//! integrand is regular too, so an adaptive Dormand–Prince 5(4) integration with relative
+//! tolerance 1e-12 gives the duration to about 1e-10 (the test's fine-grid reference agrees
+//! to 1e-7). Switching points are located by bisection on the integrated curves to 1e-13 rad.
+
+use super::axis::OtgError;
+use crate::error::{InvalidValue, check_finite, check_positive};
+use crate::load::Load;
+use crate::math::sqrt;
+
+/// Limits and constant part of a varying-dynamics axis without torque-rate limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VaryingLimits {
+    /// Constant inertia at the motor added to the load's J_l(θ) [kg·m²] (rotor, ≥ 0).
+    pub constant_inertia: f64,
+    /// Gear factor G (> 0).
+    pub gear: f64,
+    /// Smallest motor torque [N·m].
+    pub torque_min: f64,
+    /// Largest motor torque [N·m].
+    pub torque_max: f64,
+    /// Speed limit |ω| [rad/s].
+    pub speed_max: f64,
+}
+
+/// Dormand–Prince 5(4) coefficients.
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+const B5: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
+const B4: [f64; 7] = [
+    5179.0 / 57600.0,
+    0.0,
+    7571.0 / 16695.0,
+    393.0 / 640.0,
+    -92097.0 / 339200.0,
+    187.0 / 2100.0,
+    1.0 / 40.0,
+];
+
+/// Relative tolerance of the adaptive integration.
+const RTOL: f64 = 1e-12;
+
+/// Integrates y' = f(s, y) (y = [E, t]) from `s0` to `s1` adaptively.
+fn integrate(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], y0: [f64; 2], s0: f64, s1: f64) -> [f64; 2] {
+    let mut y = y0;
+    let mut s = s0;
+    let span = s1 - s0;
+    if span <= 0.0 {
+        return y;
+    }
+    let mut h = span / 16.0;
+    for _ in 0..100_000 {
+        if s >= s1 {
+            break;
+        }
+        h = h.min(s1 - s);
+        let mut k = [[0.0; 2]; 7];
+        for i in 0..7 {
+            let mut yi = y;
+            for (j, kj) in k.iter().enumerate().take(i) {
+                for d in 0..2 {
+                    yi[d] += h * A[i][j] * kj[d];
+                }
+            }
+            k[i] = f(s + C[i] * h, yi);
+        }
+        let mut y5 = y;
+        let mut err = 0.0_f64;
+        for d in 0..2 {
+            let (mut d5, mut d4) = (0.0, 0.0);
+            for i in 0..7 {
+                d5 += B5[i] * k[i][d];
+                d4 += B4[i] * k[i][d];
+            }
+            y5[d] += h * d5;
+            let scale = RTOL * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
+            err = err.max((h * (d5 - d4)).abs() / scale);
+        }
+        if err <= 1.0 {
+            s += h;
+            y = y5;
+        }
+        let factor = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
+        };
+        h *= factor;
+    }
+    y
+}
+
+/// One path of the phase plane: from rest at `origin` moving in `direction` (+1 away to
+/// larger θ, −1 to smaller) under constant motor torque `torque`, parameterised by
+/// σ = √|θ − origin|. State [E, t].
+struct PhasePath<'a, L: Load> {
+    load: &'a L,
+    limits: &'a VaryingLimits,
+    origin: f64,
+    direction: f64,
+    torque: f64,
+}
+
+impl<L: Load> PhasePath<'_, L> {
+    /// Acceleration along the direction of travel at θ with E = ω²/2.
+    fn slope(&self, theta: f64, energy: f64) -> f64 {
+        let (jl, djl) = self.load.inertia(theta);
+        let j = self.limits.constant_inertia + jl;
+        // dE/dθ along +θ: (G τ − T_l − J' E)/J; along −θ the same with dθ negative.
+        (self.limits.gear * self.torque - self.load.torque(theta) - djl * energy) / j
+    }
+
+    fn rhs(&self, sigma: f64, y: [f64; 2]) -> [f64; 2] {
+        let theta = self.origin + self.direction * sigma * sigma;
+        let de_dtheta = self.slope(theta, y[0].max(0.0));
+        let de_dsigma = 2.0 * sigma * self.direction * de_dtheta;
+        // dt/dσ = 2σ/√(2E), regular: E ≈ |dE/dθ|₀ σ² near the origin.
+        let dt = if y[0] > 0.0 && sigma > 0.0 {
+            2.0 * sigma / sqrt(2.0 * y[0])
+        } else {
+            2.0 / sqrt(2.0 * (self.direction * de_dtheta).abs())
+        };
+        [de_dsigma, dt]
+    }
+
+    /// [E, t] at position `theta`.
+    fn at(&self, theta: f64) -> [f64; 2] {
+        let sigma = sqrt((theta - self.origin).abs());
+        integrate(&|s, y| self.rhs(s, y), [0.0, 0.0], 0.0, sigma)
+    }
+}
+
+/// Bisection for the root of a sign change of `g` between `lo` and `hi` (either order) to
+/// 1e-13 rad.
+fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let g_lo = g(lo) > 0.0;
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if (hi - lo).abs() <= 1e-13 {
+            return mid;
+        }
+        if (g(mid) > 0.0) == g_lo {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The time-optimal duration [s] of the rest-to-rest move from `from` to `to` > `from`
+/// (motor angles, rad) without torque-rate limit.
+///
+/// # Errors
+/// Invalid limits, `to` ≤ `from`, or a position (checked on 257 points of the move) where
+/// the torque limits cannot hold the load at rest or the inertia is not positive.
+pub fn rest_to_rest_duration<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    from: f64,
+    to: f64,
+) -> Result<f64, OtgError> {
+    check_finite("from", from)?;
+    check_finite("to", to)?;
+    if to <= from {
+        return Err(InvalidValue::new("to", "> from", to).into());
+    }
+    check_positive("gear", "> 0", limits.gear)?;
+    check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
+    // The load must be holdable at rest everywhere on the move: τ_min < T_l/G < τ_max.
+    for i in 0..=256 {
+        let theta = from + (to - from) * f64::from(i) / 256.0;
+        let hold = load.torque(theta) / limits.gear;
+        if !(limits.torque_min < hold && hold < limits.torque_max) {
+            return Err(OtgError::NotHoldable {
+                theta,
+                hold,
+                min: limits.torque_min,
+                max: limits.torque_max,
+            });
+        }
+        let inertia = limits.constant_inertia + load.inertia(theta).0;
+        if inertia.is_nan() || inertia <= 0.0 {
+            return Err(OtgError::NonPositiveInertia { theta, inertia });
+        }
+    }
+    let forward = PhasePath {
+        load,
+        limits,
+        origin: from,
+        direction: 1.0,
+        torque: limits.torque_max,
+    };
+    let backward = PhasePath {
+        load,
+        limits,
+        origin: to,
+        direction: -1.0,
+        torque: limits.torque_min,
+    };
+    let e_max = 0.5 * limits.speed_max * limits.speed_max;
+    // Where each path reaches the speed limit, if before the other end.
+    let reach = |path: &PhasePath<'_, L>, far: f64| -> Option<f64> {
+        (path.at(far)[0] >= e_max).then(|| bisect(|th| path.at(th)[0] - e_max, path.origin, far))
+    };
+    let f_limit = reach(&forward, to);
+    let b_limit = reach(&backward, from);
+    if let (Some(fc), Some(bc)) = (f_limit, b_limit)
+        && fc <= bc
+    {
+        return Ok(forward.at(fc)[1] + (bc - fc) / limits.speed_max + backward.at(bc)[1]);
+    }
+    // Otherwise the paths meet below the speed limit: between the backward path's limit
+    // point (or the start) and the forward path's (or the goal).
+    let lo = b_limit.unwrap_or(from);
+    let hi = f_limit.unwrap_or(to);
+    let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
+    let switch = bisect(gap, lo, hi);
+    Ok(forward.at(switch)[1] + backward.at(switch)[1])
+}
