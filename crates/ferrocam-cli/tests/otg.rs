@@ -119,3 +119,18 @@ fn bad_flags_name_the_value() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn stroke_of_the_reference_mechanism() {
+    let dir = scratch("stroke");
+    let v = json(&ferrocam(&dir, &["otg", "--stroke", "--json"]));
+    let t_ab = v["t_ab_s"].as_f64().unwrap();
+    let worst = v["t_ab_worst_case_s"].as_f64().unwrap();
+    // Worst case: J_max = J_r + 0.008867 kg·m² (SPEC §4), bang-bang at 42 N·m over 173.8°.
+    let j_max = 0.0032 + 0.008867;
+    let want = 2.0 * (173.8_f64.to_radians() * j_max / 42.0).sqrt();
+    assert!((worst - want).abs() < 1e-4 * want, "{worst} vs {want}");
+    assert!(t_ab < worst && t_ab > 0.5 * worst, "{t_ab} {worst}");
+    // No gravity: time reversal makes both strokes equally fast.
+    assert!((v["t_ba_s"].as_f64().unwrap() - t_ab).abs() < 1e-9);
+}

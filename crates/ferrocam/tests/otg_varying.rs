@@ -81,5 +81,27 @@ fn bad_limits_name_the_position() {
             .starts_with("at theta = 0.732421875 rad the holding torque"),
         "{err}"
     );
-    assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 0.5).is_err());
+    assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
+}
+
+/// The move back equals the move forward of the mirrored pendulum, and the worst-case
+/// constant plan is slower than the exact one.
+#[test]
+fn backward_move_and_worst_case() {
+    let there = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 2.5).unwrap();
+    let back = rest_to_rest_duration(&Pendulum, &LIMITS, 2.5, 0.0).unwrap();
+    // The model is invariant under time reversal (θ̈ and θ̇² keep their signs) and the torque
+    // limits are symmetric, so the move back takes as long; and q → −q maps 0 → −2.5 onto
+    // 0 → 2.5 (J even, T_l odd). 1e-9: integration tolerance.
+    let mirrored = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, -2.5).unwrap();
+    assert!(
+        (mirrored - there).abs() < 1e-9 * there,
+        "{mirrored} {there}"
+    );
+    assert!((back - there).abs() < 1e-9 * there, "{back} {there}");
+    let worst = ferrocam::otg::worst_case_duration(&Pendulum, &LIMITS, 0.0, 2.5)
+        .unwrap()
+        .unwrap();
+    println!("0 → 2.5 rad: exact {there:.6} s, back {back:.6} s, worst-case constant {worst:.6} s");
+    assert!(worst > there);
 }

@@ -7,8 +7,9 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use ferrocam::otg::{
     AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget, Sample, SampledTrajectory,
-    follow_deadbeat, limit_violation,
+    VaryingLimits, follow_deadbeat, limit_violation, rest_to_rest_duration, worst_case_duration,
 };
+use ferrocam_cli::config::Config;
 use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::{Deserialize, Serialize};
@@ -27,8 +28,15 @@ pub enum Mode {
 /// Arguments of `ferrocam otg`. Defaults: the SPEC §5 reference axis.
 #[derive(clap::Args)]
 pub struct Args {
+    /// TOML configuration for `--stroke` (without it, the built-in reference mechanism).
+    config: Option<PathBuf>,
+    /// The shortest forward and backward strokes of the configured mechanism (varying
+    /// inertia and load torque, peak torque, no torque-rate limit), against the worst-case
+    /// constant-limit plan and the configured cycle.
+    #[arg(long, conflicts_with_all = ["to", "batch"])]
+    stroke: bool,
     /// Target position θ_f [rad].
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    #[arg(long, allow_hyphen_values = true, required_unless_present_any = ["batch", "stroke"])]
     to: Option<f64>,
     /// Start position θ0 [rad].
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -57,9 +65,9 @@ pub struct Args {
     /// Torque limit |τ| [N·m].
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     torque_limit: f64,
-    /// Speed limit |ω| [rad/s].
-    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
-    speed_limit: f64,
+    /// Speed limit |ω| [rad/s] (default 2; with `--stroke` 314.16 = 3000 rpm).
+    #[arg(long, allow_hyphen_values = true)]
+    speed_limit: Option<f64>,
     /// Sample time h [s].
     #[arg(long, default_value_t = 0.4e-3, allow_hyphen_values = true)]
     sample_time: f64,
@@ -131,8 +139,15 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(batch) = &args.batch {
         return run_batch(batch);
     }
+    if args.stroke {
+        return run_stroke(args);
+    }
     let to = args.to.context("--to is required without --batch")?;
-    let limits = OtgLimits::symmetric(args.torque_rate_limit, args.torque_limit, args.speed_limit);
+    let limits = OtgLimits::symmetric(
+        args.torque_rate_limit,
+        args.torque_limit,
+        args.speed_limit.unwrap_or(2.0),
+    );
     let axis = OtgAxis::new(
         args.inertia,
         args.gear,
@@ -303,6 +318,66 @@ fn run_batch(path: &PathBuf) -> Result<()> {
             },
         };
         writeln!(out, "{}", serde_json::to_string(&outcome)?)?;
+    }
+    Ok(())
+}
+
+/// The stroke figures of `--stroke`.
+#[derive(Serialize)]
+struct Stroke {
+    stroke_rad: f64,
+    speed_limit_rad_per_s: f64,
+    t_ab_s: f64,
+    t_ab_worst_case_s: Option<f64>,
+    t_ba_s: f64,
+    t_ba_worst_case_s: Option<f64>,
+    t_ab_configured_s: f64,
+    t_ba_configured_s: f64,
+}
+
+fn run_stroke(args: &Args) -> Result<()> {
+    let config = Config::from_optional_file(args.config.as_deref())?;
+    let machine = config.machine()?;
+    let speed = args.speed_limit.unwrap_or(100.0 * std::f64::consts::PI);
+    let limits = VaryingLimits {
+        constant_inertia: machine.axis.rotor_inertia,
+        gear: 1.0,
+        torque_min: -machine.axis.peak_torque,
+        torque_max: machine.axis.peak_torque,
+        speed_max: speed,
+    };
+    let (load, d) = (&machine.load, machine.cycle.stroke);
+    let s = Stroke {
+        stroke_rad: d,
+        speed_limit_rad_per_s: speed,
+        t_ab_s: rest_to_rest_duration(load, &limits, 0.0, d).context("forward stroke A → B")?,
+        t_ab_worst_case_s: worst_case_duration(load, &limits, 0.0, d)?,
+        t_ba_s: rest_to_rest_duration(load, &limits, d, 0.0).context("backward stroke B → A")?,
+        t_ba_worst_case_s: worst_case_duration(load, &limits, d, 0.0)?,
+        t_ab_configured_s: machine.cycle.t_ab,
+        t_ba_configured_s: machine.cycle.t_ba,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string(&s)?);
+    } else {
+        let ms = |t: Option<f64>| t.map_or("—".to_owned(), |t| format!("{:.3} ms", t * 1e3));
+        println!(
+            "stroke {:.4} rad, peak torque ±{} N·m, speed ≤ {speed:.2} rad/s, no torque-rate limit",
+            d, machine.axis.peak_torque
+        );
+        println!("            time-optimal   worst-case constant   configured");
+        println!(
+            "A → B (t_AB)  {:>12}   {:>19}   {:>10}",
+            ms(Some(s.t_ab_s)),
+            ms(s.t_ab_worst_case_s),
+            ms(Some(s.t_ab_configured_s))
+        );
+        println!(
+            "B → A (t_BA)  {:>12}   {:>19}   {:>10}",
+            ms(Some(s.t_ba_s)),
+            ms(s.t_ba_worst_case_s),
+            ms(Some(s.t_ba_configured_s))
+        );
     }
     Ok(())
 }

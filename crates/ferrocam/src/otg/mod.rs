@@ -31,4 +31,4 @@ pub use online::{OnlineGenerator, Setpoint};
 #[cfg(feature = "alloc")]
 pub use sampled::{Sample, SampledTrajectory};
 pub use step::{step_backward, step_forward};
-pub use varying::{VaryingLimits, rest_to_rest_duration};
+pub use varying::{VaryingLimits, rest_to_rest_duration, worst_case_duration};

@@ -193,13 +193,102 @@ fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// The time-optimal duration [s] of the rest-to-rest move from `from` to `to` > `from`
-/// (motor angles, rad) without torque-rate limit.
+/// The load seen in the mirrored coordinate q = −θ: a move to smaller θ becomes one to
+/// larger q; inertia is even, its slope and the load torque are odd.
+struct Mirrored<'a, L: Load>(&'a L);
+
+impl<L: Load> Load for Mirrored<'_, L> {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        let (j, dj) = self.0.inertia(-q);
+        (j, -dj)
+    }
+    fn torque(&self, q: f64) -> f64 {
+        -self.0.torque(-q)
+    }
+}
+
+/// The time-optimal duration [s] of the rest-to-rest move from `from` to `to` (motor
+/// angles, rad, either direction) without torque-rate limit, for the exact varying model.
+///
+/// ```
+/// use ferrocam::load::ConstantLoad;
+/// use ferrocam::otg::{rest_to_rest_duration, VaryingLimits};
+/// let limits = VaryingLimits {
+///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+/// };
+/// // Constant J = 1: bang-bang over 1 rad takes 2 s.
+/// let t = rest_to_rest_duration(&ConstantLoad::new(1.0)?, &limits, 0.0, 1.0)?;
+/// assert!((t - 2.0).abs() < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// # Errors
-/// Invalid limits, `to` ≤ `from`, or a position (checked on 257 points of the move) where
+/// Invalid limits, `to` = `from`, or a position (checked on 257 points of the move) where
 /// the torque limits cannot hold the load at rest or the inertia is not positive.
 pub fn rest_to_rest_duration<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    from: f64,
+    to: f64,
+) -> Result<f64, OtgError> {
+    if to < from {
+        let mirrored = VaryingLimits {
+            torque_min: -limits.torque_max,
+            torque_max: -limits.torque_min,
+            ..*limits
+        };
+        return increasing(&Mirrored(load), &mirrored, -from, -to);
+    }
+    increasing(load, limits, from, to)
+}
+
+/// The worst-case constant-limit plan of the same move (what a planner with constant
+/// limits, such as Ruckig, must use): the acceleration and deceleration limits are the
+/// least the torque limits give anywhere on the move with the largest local inertia and
+/// load torque, J(θ) and T_l(θ) sampled at 1025 points; the ½ J'(θ) ω² torque, which
+/// constant limits cannot express, is left out, so the plan need not be feasible on the
+/// true model. Returns the duration [s] of the bang-bang move with these limits and the
+/// speed limit, or `None` if the worst case leaves no acceleration.
+///
+/// # Errors
+/// As [`rest_to_rest_duration`].
+pub fn worst_case_duration<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    from: f64,
+    to: f64,
+) -> Result<Option<f64>, OtgError> {
+    // Validates the move as the exact planner does.
+    rest_to_rest_duration(load, limits, from, to)?;
+    let dir = if to > from { 1.0 } else { -1.0 };
+    let (mut acc, mut dec) = (f64::INFINITY, f64::INFINITY);
+    let (lo, hi) = (
+        limits.gear * limits.torque_min,
+        limits.gear * limits.torque_max,
+    );
+    let (push, brake) = if dir > 0.0 { (hi, lo) } else { (lo, hi) };
+    for i in 0..=1024 {
+        let theta = from + (to - from) * f64::from(i) / 1024.0;
+        let j = limits.constant_inertia + load.inertia(theta).0;
+        let tl = load.torque(theta);
+        acc = acc.min(dir * (push - tl) / j);
+        dec = dec.min(-dir * (brake - tl) / j);
+    }
+    if acc <= 0.0 || dec <= 0.0 {
+        return Ok(None);
+    }
+    let d = (to - from).abs();
+    let v = limits.speed_max;
+    let ramps = v * v / (2.0 * acc) + v * v / (2.0 * dec);
+    Ok(Some(if ramps <= d {
+        v / acc + v / dec + (d - ramps) / v
+    } else {
+        let peak = sqrt(2.0 * d * acc * dec / (acc + dec));
+        peak / acc + peak / dec
+    }))
+}
+
+fn increasing<L: Load>(
     load: &L,
     limits: &VaryingLimits,
     from: f64,
@@ -208,7 +297,7 @@ pub fn rest_to_rest_duration<L: Load>(
     check_finite("from", from)?;
     check_finite("to", to)?;
     if to <= from {
-        return Err(InvalidValue::new("to", "> from", to).into());
+        return Err(InvalidValue::new("to", "different from `from`", to).into());
     }
     check_positive("gear", "> 0", limits.gear)?;
     check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
