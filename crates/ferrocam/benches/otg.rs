@@ -72,3 +72,18 @@ fn sampled_0_05_rad() -> SampledTrajectory {
     };
     SampledTrajectory::new(black_box(&axis), &AxisState::default(), black_box(&target)).unwrap()
 }
+
+/// The reference mechanism's forward stroke with its varying inertia (no torque-rate limit,
+/// ±42 N·m, 314 rad/s).
+#[divan::bench]
+fn varying_reference_stroke() -> f64 {
+    let limits = ferrocam::otg::VaryingLimits {
+        constant_inertia: ferrocam::reference::axis().rotor_inertia,
+        gear: 1.0,
+        torque_min: -42.0,
+        torque_max: 42.0,
+        speed_max: 100.0 * std::f64::consts::PI,
+    };
+    let load = ferrocam::reference::load();
+    ferrocam::otg::rest_to_rest_duration(&load, black_box(&limits), 0.0, load.stroke()).unwrap()
+}

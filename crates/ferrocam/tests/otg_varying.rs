@@ -75,11 +75,15 @@ fn bad_limits_name_the_position() {
         ..LIMITS
     };
     let err = rest_to_rest_duration(&Pendulum, &weak, 0.0, 2.5).unwrap_err();
-    // T_l = 1.5 sin q exceeds 1 N·m first at q = asin(2/3) = 0.7297 rad, grid point 75/256.
+    // T_l = 1.5 sin q exceeds 1 N·m first at q = asin(2/3) = 0.7297 rad; the error names
+    // the first point the integration evaluated beyond it.
+    assert!(err.to_string().starts_with("at theta = "), "{err}");
+    let ferrocam::otg::OtgError::NotHoldable { theta, hold, .. } = err else {
+        panic!("{err}");
+    };
     assert!(
-        err.to_string()
-            .starts_with("at theta = 0.732421875 rad the holding torque"),
-        "{err}"
+        (0.7297..0.8).contains(&theta) && hold > 1.0,
+        "{theta} {hold}"
     );
     assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
 }

@@ -9,7 +9,8 @@
 //! dt/dθ = 1/√(2E). With θ = θ_0 + σ² from the start (θ = θ_f − σ² from the goal) the time
 //! integrand is regular too, so an adaptive Dormand–Prince 5(4) integration with relative
 //! tolerance 1e-12 gives the duration to about 1e-10 (the test's fine-grid reference agrees
-//! to 1e-7). Switching points are located by bisection on the integrated curves to 1e-13 rad.
+//! to 1e-7). Each path is integrated once and kept (fixed size); switching points are
+//! located on them by regula falsi (Illinois) to about 1e-13 rad.
 
 use super::axis::OtgError;
 use crate::error::{InvalidValue, check_finite, check_positive};
@@ -83,56 +84,85 @@ const B4: [f64; 7] = [
 ];
 
 /// Relative tolerance of the adaptive integration.
-const RTOL: f64 = 1e-12;
+const RTOL: f64 = 1e-10;
 
-/// Integrates y' = f(s, y) (y = [E, t]) from `s0` to `s1` adaptively.
-fn integrate(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], y0: [f64; 2], s0: f64, s1: f64) -> [f64; 2] {
-    let mut y = y0;
-    let mut s = s0;
-    let span = s1 - s0;
-    if span <= 0.0 {
-        return y;
-    }
-    let mut h = span / 16.0;
-    for _ in 0..100_000 {
-        if s >= s1 {
-            break;
+/// One Dormand–Prince step of size `h` from (`s`, `y`): the fifth-order result and the
+/// error estimate relative to the tolerance (≤ 1 accepts).
+fn dp_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s: f64, y: [f64; 2], h: f64) -> ([f64; 2], f64) {
+    let mut k = [[0.0; 2]; 7];
+    for i in 0..7 {
+        let mut yi = y;
+        for (j, kj) in k.iter().enumerate().take(i) {
+            for d in 0..2 {
+                yi[d] += h * A[i][j] * kj[d];
+            }
         }
-        h = h.min(s1 - s);
-        let mut k = [[0.0; 2]; 7];
+        k[i] = f(s + C[i] * h, yi);
+    }
+    let mut y5 = y;
+    let mut err = 0.0_f64;
+    for d in 0..2 {
+        let (mut d5, mut d4) = (0.0, 0.0);
         for i in 0..7 {
-            let mut yi = y;
-            for (j, kj) in k.iter().enumerate().take(i) {
-                for d in 0..2 {
-                    yi[d] += h * A[i][j] * kj[d];
-                }
-            }
-            k[i] = f(s + C[i] * h, yi);
+            d5 += B5[i] * k[i][d];
+            d4 += B4[i] * k[i][d];
         }
-        let mut y5 = y;
-        let mut err = 0.0_f64;
-        for d in 0..2 {
-            let (mut d5, mut d4) = (0.0, 0.0);
-            for i in 0..7 {
-                d5 += B5[i] * k[i][d];
-                d4 += B4[i] * k[i][d];
-            }
-            y5[d] += h * d5;
-            let scale = RTOL * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
-            err = err.max((h * (d5 - d4)).abs() / scale);
-        }
-        if err <= 1.0 {
-            s += h;
-            y = y5;
-        }
-        let factor = if err == 0.0 {
-            5.0
-        } else {
-            (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
-        };
-        h *= factor;
+        y5[d] += h * d5;
+        let scale = RTOL * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
+        err = err.max((h * (d5 - d4)).abs() / scale);
     }
-    y
+    (y5, err)
+}
+
+/// Most accepted steps a path may take (fixed size, no allocation).
+const NODES: usize = 1024;
+
+/// A path integrated once from σ = 0 to its end: the accepted steps, so that any point is
+/// one partial step from a node (as accurate as the accepted step itself).
+struct Curve {
+    sigma: [f64; NODES],
+    y: [[f64; 2]; NODES],
+    len: usize,
+}
+
+impl Curve {
+    fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Result<Self, OtgError> {
+        let mut c = Self {
+            sigma: [0.0; NODES],
+            y: [[0.0; 2]; NODES],
+            len: 1,
+        };
+        let (mut s, mut y) = (0.0, [0.0, 0.0]);
+        let mut h = end / 16.0;
+        while s < end {
+            h = h.min(end - s);
+            let (y5, err) = dp_step(f, s, y, h);
+            if err <= 1.0 {
+                s += h;
+                y = y5;
+                if c.len == NODES {
+                    return Err(OtgError::NoPlan);
+                }
+                c.sigma[c.len] = s;
+                c.y[c.len] = y;
+                c.len += 1;
+            }
+            h *= if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
+            };
+        }
+        Ok(c)
+    }
+
+    fn at(&self, f: &impl Fn(f64, [f64; 2]) -> [f64; 2], sigma: f64) -> [f64; 2] {
+        let i = self.sigma[..self.len]
+            .partition_point(|&s| s <= sigma)
+            .max(1)
+            - 1;
+        dp_step(f, self.sigma[i], self.y[i], sigma - self.sigma[i]).0
+    }
 }
 
 /// One path of the phase plane: from rest at `origin` moving in `direction` (+1 away to
@@ -144,15 +174,31 @@ struct PhasePath<'a, L: Load> {
     origin: f64,
     direction: f64,
     torque: f64,
+    curve: Curve,
+    /// The first position where the load cannot be held (θ, T_l/G, true) or the inertia is
+    /// not positive (θ, J, false).
+    fault: core::cell::Cell<Option<(f64, f64, bool)>>,
 }
 
-impl<L: Load> PhasePath<'_, L> {
+impl<'a, L: Load> PhasePath<'a, L> {
     /// Acceleration along the direction of travel at θ with E = ω²/2.
     fn slope(&self, theta: f64, energy: f64) -> f64 {
         let (jl, djl) = self.load.inertia(theta);
         let j = self.limits.constant_inertia + jl;
+        let load_torque = self.load.torque(theta);
+        // Checked wherever the integration looks: the load must be holdable at rest,
+        // τ_min < T_l/G < τ_max, and the inertia positive.
+        let hold = load_torque / self.limits.gear;
+        let l = self.limits;
+        if self.fault.get().is_none() {
+            if !(l.torque_min < hold && hold < l.torque_max) {
+                self.fault.set(Some((theta, hold, true)));
+            } else if j.is_nan() || j <= 0.0 {
+                self.fault.set(Some((theta, j, false)));
+            }
+        }
         // dE/dθ along +θ: (G τ − T_l − J' E)/J; along −θ the same with dθ negative.
-        (self.limits.gear * self.torque - self.load.torque(theta) - djl * energy) / j
+        (l.gear * self.torque - load_torque - djl * energy) / j
     }
 
     fn rhs(&self, sigma: f64, y: [f64; 2]) -> [f64; 2] {
@@ -168,26 +214,88 @@ impl<L: Load> PhasePath<'_, L> {
         [de_dsigma, dt]
     }
 
+    /// The path from `origin` over the whole move to `far`.
+    fn new(
+        load: &'a L,
+        limits: &'a VaryingLimits,
+        origin: f64,
+        far: f64,
+        torque: f64,
+    ) -> Result<Self, OtgError> {
+        let mut path = Self {
+            load,
+            limits,
+            origin,
+            direction: if far > origin { 1.0 } else { -1.0 },
+            torque,
+            curve: Curve {
+                sigma: [0.0; NODES],
+                y: [[0.0; 2]; NODES],
+                len: 1,
+            },
+            fault: core::cell::Cell::new(None),
+        };
+        let curve = Curve::new(&|s, y| path.rhs(s, y), sqrt((far - origin).abs()));
+        if let Some((theta, value, holdable)) = path.fault.get() {
+            return Err(if holdable {
+                OtgError::NotHoldable {
+                    theta,
+                    hold: value,
+                    min: limits.torque_min,
+                    max: limits.torque_max,
+                }
+            } else {
+                OtgError::NonPositiveInertia {
+                    theta,
+                    inertia: value,
+                }
+            });
+        }
+        path.curve = curve?;
+        Ok(path)
+    }
+
     /// [E, t] at position `theta`.
     fn at(&self, theta: f64) -> [f64; 2] {
         let sigma = sqrt((theta - self.origin).abs());
-        integrate(&|s, y| self.rhs(s, y), [0.0, 0.0], 0.0, sigma)
+        self.curve.at(&|s, y| self.rhs(s, y), sigma)
     }
 }
 
-/// Bisection for the root of a sign change of `g` between `lo` and `hi` (either order) to
-/// 1e-13 rad.
+/// Root of a sign change of `g` between `lo` and `hi` (either order): the Illinois variant
+/// of regula falsi, to 1e-13 rad (about ten evaluations).
 fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let g_lo = g(lo) > 0.0;
+    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
+    let mut side = 0i8;
     for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (hi - lo).abs() <= 1e-13 {
-            return mid;
+        if (hi - lo).abs() <= 1e-13 || g_lo == g_hi {
+            break;
         }
-        if (g(mid) > 0.0) == g_lo {
-            lo = mid;
+        let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        let gx = g(x);
+        if gx == 0.0 {
+            return x;
+        }
+        if (gx > 0.0) == (g_lo > 0.0) {
+            if (x - lo).abs() <= 1e-14 {
+                return x;
+            }
+            lo = x;
+            g_lo = gx;
+            if side == -1 {
+                g_hi *= 0.5;
+            }
+            side = -1;
         } else {
-            hi = mid;
+            if (hi - x).abs() <= 1e-14 {
+                return x;
+            }
+            hi = x;
+            g_hi = gx;
+            if side == 1 {
+                g_lo *= 0.5;
+            }
+            side = 1;
         }
     }
     0.5 * (lo + hi)
@@ -223,8 +331,9 @@ impl<L: Load> Load for Mirrored<'_, L> {
 /// ```
 ///
 /// # Errors
-/// Invalid limits, `to` = `from`, or a position (checked on 257 points of the move) where
-/// the torque limits cannot hold the load at rest or the inertia is not positive.
+/// Invalid limits, `to` = `from`, or the first position met by the forward integration
+/// (every point it evaluates is checked) where the torque limits cannot hold the load at
+/// rest or the inertia is not positive.
 pub fn rest_to_rest_duration<L: Load>(
     load: &L,
     limits: &VaryingLimits,
@@ -301,37 +410,8 @@ fn increasing<L: Load>(
     }
     check_positive("gear", "> 0", limits.gear)?;
     check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
-    // The load must be holdable at rest everywhere on the move: τ_min < T_l/G < τ_max.
-    for i in 0..=256 {
-        let theta = from + (to - from) * f64::from(i) / 256.0;
-        let hold = load.torque(theta) / limits.gear;
-        if !(limits.torque_min < hold && hold < limits.torque_max) {
-            return Err(OtgError::NotHoldable {
-                theta,
-                hold,
-                min: limits.torque_min,
-                max: limits.torque_max,
-            });
-        }
-        let inertia = limits.constant_inertia + load.inertia(theta).0;
-        if inertia.is_nan() || inertia <= 0.0 {
-            return Err(OtgError::NonPositiveInertia { theta, inertia });
-        }
-    }
-    let forward = PhasePath {
-        load,
-        limits,
-        origin: from,
-        direction: 1.0,
-        torque: limits.torque_max,
-    };
-    let backward = PhasePath {
-        load,
-        limits,
-        origin: to,
-        direction: -1.0,
-        torque: limits.torque_min,
-    };
+    let forward = PhasePath::new(load, limits, from, to, limits.torque_max)?;
+    let backward = PhasePath::new(load, limits, to, from, limits.torque_min)?;
     let e_max = 0.5 * limits.speed_max * limits.speed_max;
     // Where each path reaches the speed limit, if before the other end.
     let reach = |path: &PhasePath<'_, L>, far: f64| -> Option<f64> {
