@@ -518,8 +518,9 @@ mod tests {
         let (j, a, v) = (33_000.0_f64, 165.0_f64, 2.0_f64);
         // 0.0001 rad: no limit reached, T = 4 (d / (2 j))^(1/3).
         let t1 = 4.0 * crate::math::cbrt(1e-4 / (2.0 * j));
-        // 0.03 rad: acceleration limit reached, speed not: T solves d = a T²/4 − a² T/(2j)·… —
-        // checked against SPEC's printed value.
+        // 0.03 rad: acceleration limit reached, speed not: with ramps of a/j and plateaus t_p,
+        // d = a (a/j + t_p)(2a/j + t_p), so T = a/j + √((a/j)² + 4 d/a).
+        let t2 = a / j + crate::math::sqrt((a / j) * (a / j) + 4.0 * 0.03 / a);
         // 0.05 rad and the 1 rad case: all limits, T = d/v + v/a + a/j.
         let t3 = 0.05 / v + v / a + a / j;
         let axis1 = axis
@@ -529,6 +530,7 @@ mod tests {
             1.0 / 30.0 + 30.0 / (33.0 * 10.0 / 0.1) + (33.0 * 10.0 / 0.1) / (33.0 * 2000.0 / 0.1);
         for (traj, want, spec) in [
             (rest_to(&axis, 1e-4), t1, 4.59422e-3),
+            (rest_to(&axis, 0.03), t2, 32.42759e-3),
             (rest_to(&axis, 0.05), t3, 42.12121e-3),
             (rest_to(&axis1, 1.0), t4, 47.42424e-3),
         ] {
@@ -542,8 +544,6 @@ mod tests {
                 "closed form {want} vs SPEC {spec}"
             );
         }
-        let t2 = rest_to(&axis, 0.03).duration();
-        assert!((t2 - 32.42759e-3).abs() < 1e-8, "{t2}");
     }
 
     #[test]
