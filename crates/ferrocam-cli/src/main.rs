@@ -26,6 +26,8 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
     Bode(commands::bode::Args),
+    /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
+    Otg(commands::otg::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -37,6 +39,7 @@ fn main() -> std::process::ExitCode {
         Command::Estimate(args) => commands::estimate::run(&args),
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Otg(args) => commands::otg::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -5,4 +5,5 @@ pub mod check;
 pub mod demo;
 pub mod estimate;
 pub mod optimize;
+pub mod otg;
 pub mod simulate;
