@@ -115,6 +115,20 @@ pub enum OtgError {
         /// Total inertia there [kg·m²].
         inertia: f64,
     },
+    /// The load model does not cover the motion or is not finite there (names the position).
+    #[error(transparent)]
+    Load(#[from] crate::load::LoadError),
+    /// The jerk-limited varying-dynamics plan would pass the speed limit; a cruise at the
+    /// speed limit is not constructed in that mode.
+    #[error(
+        "the jerk-limited plan under varying dynamics would reach {speed} rad/s, above the speed limit {limit} rad/s (a cruise at the speed limit is not supported with a torque-rate limit and varying dynamics)"
+    )]
+    VaryingCruise {
+        /// Peak speed of the plan without cruise [rad/s].
+        speed: f64,
+        /// The speed limit [rad/s].
+        limit: f64,
+    },
     /// No forward/backward match was found (a defect; please report the case).
     #[error("no forward/backward match found for this case")]
     NoPlan,

@@ -22,6 +22,7 @@ mod online;
 mod sampled;
 mod step;
 mod varying;
+mod varying_jerk;
 
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
 pub use continuous::ContinuousTrajectory;
@@ -32,3 +33,4 @@ pub use online::{OnlineGenerator, Setpoint};
 pub use sampled::{Sample, SampledTrajectory};
 pub use step::{step_backward, step_forward};
 pub use varying::{VaryingLimits, rest_to_rest_duration, worst_case_duration};
+pub use varying_jerk::{VaryingJerkLimits, VaryingJerkTrajectory};

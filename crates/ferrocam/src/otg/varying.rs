@@ -114,6 +114,41 @@ fn dp_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s: f64, y: [f64; 2], h: f64) 
     (y5, err)
 }
 
+/// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
+/// Dormand–Prince 5(4) steps at relative tolerance [`RTOL`], calling `accept` with every
+/// accepted (s, y); returns y(s0 + span).
+///
+/// # Errors
+/// Whatever `accept` returns, or [`OtgError::NoPlan`] if the step size collapses.
+pub(super) fn adaptive(
+    f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
+    s0: f64,
+    y0: [f64; 2],
+    span: f64,
+    mut accept: impl FnMut(f64, [f64; 2]) -> Result<(), OtgError>,
+) -> Result<[f64; 2], OtgError> {
+    let (mut s, mut y) = (0.0, y0);
+    let mut h = span / 16.0;
+    while s < span {
+        h = h.min(span - s);
+        if !(h > 1e-15 * span) {
+            return Err(OtgError::NoPlan);
+        }
+        let (y5, err) = dp_step(f, s0 + s, y, h);
+        if err <= 1.0 {
+            s += h;
+            y = y5;
+            accept(s0 + s, y)?;
+        }
+        h *= if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
+        };
+    }
+    Ok(y)
+}
+
 /// Most accepted steps a path may take (fixed size, no allocation).
 const NODES: usize = 1024;
 
@@ -132,27 +167,15 @@ impl Curve {
             y: [[0.0; 2]; NODES],
             len: 1,
         };
-        let (mut s, mut y) = (0.0, [0.0, 0.0]);
-        let mut h = end / 16.0;
-        while s < end {
-            h = h.min(end - s);
-            let (y5, err) = dp_step(f, s, y, h);
-            if err <= 1.0 {
-                s += h;
-                y = y5;
-                if c.len == NODES {
-                    return Err(OtgError::NoPlan);
-                }
-                c.sigma[c.len] = s;
-                c.y[c.len] = y;
-                c.len += 1;
+        adaptive(f, 0.0, [0.0, 0.0], end, |s, y| {
+            if c.len == NODES {
+                return Err(OtgError::NoPlan);
             }
-            h *= if err == 0.0 {
-                5.0
-            } else {
-                (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
-            };
-        }
+            c.sigma[c.len] = s;
+            c.y[c.len] = y;
+            c.len += 1;
+            Ok(())
+        })?;
         Ok(c)
     }
 
@@ -264,7 +287,7 @@ impl<'a, L: Load> PhasePath<'a, L> {
 
 /// Root of a sign change of `g` between `lo` and `hi` (either order): the Illinois variant
 /// of regula falsi, to 1e-13 rad (about ten evaluations).
-fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+pub(super) fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let (mut g_lo, mut g_hi) = (g(lo), g(hi));
     let mut side = 0i8;
     for _ in 0..200 {
@@ -303,7 +326,7 @@ fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 
 /// The load seen in the mirrored coordinate q = −θ: a move to smaller θ becomes one to
 /// larger q; inertia is even, its slope and the load torque are odd.
-struct Mirrored<'a, L: Load>(&'a L);
+pub(super) struct Mirrored<'a, L: Load>(pub(super) &'a L);
 
 impl<L: Load> Load for Mirrored<'_, L> {
     fn inertia(&self, q: f64) -> (f64, f64) {
@@ -340,6 +363,7 @@ pub fn rest_to_rest_duration<L: Load>(
     from: f64,
     to: f64,
 ) -> Result<f64, OtgError> {
+    check_domain(load, from, to)?;
     if to < from {
         let mirrored = VaryingLimits {
             torque_min: -limits.torque_max,
@@ -349,6 +373,47 @@ pub fn rest_to_rest_duration<L: Load>(
         return increasing(&Mirrored(load), &mirrored, -from, -to);
     }
     increasing(load, limits, from, to)
+}
+
+/// Checks that the load's domain, if it has one, covers the motion (cheap: the bounds only;
+/// inertia and holding torque are checked where the integration evaluates them).
+pub(super) fn check_domain<L: Load>(load: &L, from: f64, to: f64) -> Result<(), OtgError> {
+    check_finite("from", from)?;
+    check_finite("to", to)?;
+    if let Some((d0, d1)) = load.domain() {
+        let slack = 1e-9 * (1.0 + d1.abs().max(d0.abs()));
+        if from.min(to) < d0 - slack || from.max(to) > d1 + slack {
+            return Err(crate::load::LoadError::OutsideDomain {
+                from,
+                to,
+                domain_from: d0,
+                domain_to: d1,
+            }
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// The worst-case constant limits over the move (1025 points): the least acceleration
+/// a_max = min (G τ_max − T_l)/J, the least deceleration magnitude min (T_l − G τ_min)/J
+/// (both in +θ terms) and the largest total inertia J_max.
+pub(super) fn worst_case_limits<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    from: f64,
+    to: f64,
+) -> (f64, f64, f64) {
+    let (mut up, mut down, mut j_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
+    for i in 0..=1024 {
+        let theta = from + (to - from) * f64::from(i) / 1024.0;
+        let j = limits.constant_inertia + load.inertia(theta).0;
+        let tl = load.torque(theta);
+        up = up.min((limits.gear * limits.torque_max - tl) / j);
+        down = down.min((tl - limits.gear * limits.torque_min) / j);
+        j_max = j_max.max(j);
+    }
+    (up, down, j_max)
 }
 
 /// The worst-case constant-limit plan of the same move (what a planner with constant
@@ -369,20 +434,10 @@ pub fn worst_case_duration<L: Load>(
 ) -> Result<Option<f64>, OtgError> {
     // Validates the move as the exact planner does.
     rest_to_rest_duration(load, limits, from, to)?;
-    let dir = if to > from { 1.0 } else { -1.0 };
-    let (mut acc, mut dec) = (f64::INFINITY, f64::INFINITY);
-    let (lo, hi) = (
-        limits.gear * limits.torque_min,
-        limits.gear * limits.torque_max,
-    );
-    let (push, brake) = if dir > 0.0 { (hi, lo) } else { (lo, hi) };
-    for i in 0..=1024 {
-        let theta = from + (to - from) * f64::from(i) / 1024.0;
-        let j = limits.constant_inertia + load.inertia(theta).0;
-        let tl = load.torque(theta);
-        acc = acc.min(dir * (push - tl) / j);
-        dec = dec.min(-dir * (brake - tl) / j);
-    }
+    let (up, down, _) = worst_case_limits(load, limits, from, to);
+    // Moving to larger θ accelerates with +θ acceleration and brakes with −θ; the other
+    // direction swaps them.
+    let (acc, dec) = if to > from { (up, down) } else { (down, up) };
     if acc <= 0.0 || dec <= 0.0 {
         return Ok(None);
     }

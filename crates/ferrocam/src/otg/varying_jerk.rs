@@ -1,0 +1,326 @@
+//! Varying dynamics with a torque-rate limit (issue 7): the axis
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u (SPEC §5–§6), u_min ≤ u ≤ u_max,
+//! τ_min ≤ τ ≤ τ_max, |ω| ≤ ω_max, rest to rest (τ = T_l/G at both ends), continuous time.
+//!
+//! The thesis's construction (§2.6, eq. 2.68–2.73) with the exact model: the forward path
+//! raises the torque at u_max to τ_max and holds it; at the switching instant t₁ the sync
+//! phase lowers it at u_min to τ_min, which is held until the final phase raises it at
+//! u_max to the goal's holding torque T_l(θ_f)/G. For a given t₁ the start of the final
+//! phase is the root of the end speed (ω = 0 when the torque arrives), and t₁ is the root
+//! of the stopping position minus θ_f; both roots are located by the Illinois method to
+//! 1e-13 s. Every phase is integrated in time with the adaptive Dormand–Prince 5(4)
+//! integration of the varying module (relative tolerance 1e-10 on θ and ω); torque and
+//! torque rate are exact by construction (piecewise-linear torque).
+//!
+//! The plan has no cruise: if its peak speed passes the speed limit,
+//! [`OtgError::VaryingCruise`] is returned.
+
+use super::axis::AxisState;
+use super::axis::OtgError;
+use super::varying::{Mirrored, VaryingLimits, adaptive, bisect, rest_to_rest_duration};
+use crate::error::InvalidValue;
+use crate::load::Load;
+
+/// Limits of a varying-dynamics axis with a torque-rate limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VaryingJerkLimits {
+    /// Inertia, gear, torque and speed limits.
+    pub base: VaryingLimits,
+    /// Smallest torque rate u_min [N·m/s] (< 0).
+    pub torque_rate_min: f64,
+    /// Largest torque rate u_max [N·m/s] (> 0).
+    pub torque_rate_max: f64,
+}
+
+/// The axis in the frame where the move goes to larger θ (the mirrored frame q = −θ for
+/// moves to smaller θ: torque and torque rate change sign).
+struct Frame<'a, L: Load> {
+    load: &'a L,
+    l: VaryingLimits,
+    u_min: f64,
+    u_max: f64,
+}
+
+impl<L: Load> Frame<'_, L> {
+    /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the largest speed
+    /// met at an accepted step.
+    fn phase(&self, y: [f64; 2], tau: f64, u: f64, dur: f64) -> Result<([f64; 2], f64), OtgError> {
+        let mut peak = y[1];
+        if dur <= 0.0 {
+            return Ok((y, peak));
+        }
+        let (g, jr) = (self.l.gear, self.l.constant_inertia);
+        let rhs = |t: f64, y: [f64; 2]| {
+            let (jl, djl) = self.load.inertia(y[0]);
+            let acc =
+                (g * (tau + u * t) - self.load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
+            [y[1], acc]
+        };
+        let end = adaptive(&rhs, 0.0, y, dur, |_, y| {
+            peak = peak.max(y[1]);
+            Ok(())
+        })?;
+        Ok((end, peak))
+    }
+
+    /// The five phases (torque rate, duration) for switch `t1` and brake length `s`.
+    fn phases(&self, tau0: f64, tau_goal: f64, t1: f64, s: f64) -> [(f64, f64); 5] {
+        let rise = ((self.l.torque_max - tau0) / self.u_max).max(0.0);
+        let tau1 = tau0 + self.u_max * t1.min(rise);
+        let fall = (tau1 - self.l.torque_min) / -self.u_min;
+        let tau2 = tau1 + self.u_min * s.min(fall);
+        [
+            (self.u_max, t1.min(rise)),
+            (0.0, (t1 - rise).max(0.0)),
+            (self.u_min, s.min(fall)),
+            (0.0, (s - fall).max(0.0)),
+            (self.u_max, ((tau_goal - tau2) / self.u_max).max(0.0)),
+        ]
+    }
+
+    /// For switch `t1`: the brake length whose final phase ends at ω = 0, and the phases.
+    fn land(
+        &self,
+        theta0: f64,
+        tau0: f64,
+        tau_goal: f64,
+        t1: f64,
+    ) -> Result<[(f64, f64); 5], OtgError> {
+        let fwd = self.phases(tau0, tau_goal, t1, 0.0);
+        let (y1, _) = self.phase_chain([theta0, 0.0], tau0, &fwd[..2])?;
+        let tau1 = tau0 + fwd[0].0 * fwd[0].1;
+        let speed = |s: f64| -> f64 {
+            let p = self.phases(tau0, tau_goal, t1, s);
+            self.phase_chain(y1, tau1, &p[2..])
+                .map_or(f64::NAN, |(y, _)| y[1])
+        };
+        // Bracket: no braking leaves the axis moving; double until it stops short.
+        let mut hi = (tau1 - self.l.torque_min) / -self.u_min;
+        let mut n = 0;
+        while !(speed(hi) < 0.0) {
+            hi *= 2.0;
+            n += 1;
+            if n > 60 {
+                return Err(OtgError::NoPlan);
+            }
+        }
+        let s = bisect(speed, 0.0, hi);
+        Ok(self.phases(tau0, tau_goal, t1, s))
+    }
+
+    /// Integrates `phases` from the moving state `y` with torque `tau`.
+    fn phase_chain(
+        &self,
+        mut y: [f64; 2],
+        mut tau: f64,
+        phases: &[(f64, f64)],
+    ) -> Result<([f64; 2], f64), OtgError> {
+        let mut peak = y[1];
+        for &(u, dur) in phases {
+            let (next, p) = self.phase(y, tau, u, dur)?;
+            y = next;
+            tau += u * dur;
+            peak = peak.max(p);
+        }
+        Ok((y, peak))
+    }
+}
+
+/// A jerk-limited rest-to-rest trajectory under varying dynamics (continuous time).
+#[derive(Debug, Clone, Copy)]
+pub struct VaryingJerkTrajectory<'a, L: Load> {
+    load: &'a L,
+    limits: VaryingJerkLimits,
+    /// −1 if planned in the mirrored frame.
+    sign: f64,
+    from: f64,
+    tau0: f64,
+    phases: [(f64, f64); 5],
+    duration: f64,
+    peak_speed: f64,
+}
+
+impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
+    /// The time-optimal rest-to-rest move from `from` to `to` [rad] (either direction) of
+    /// the exact varying model with torque-rate, torque and speed limits.
+    ///
+    /// ```
+    /// use ferrocam::load::ConstantLoad;
+    /// use ferrocam::otg::{VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits};
+    /// let base = VaryingLimits {
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    /// };
+    /// let limits = VaryingJerkLimits { base, torque_rate_min: -1e3, torque_rate_max: 1e3 };
+    /// let load = ConstantLoad::new(1.0)?;
+    /// let traj = VaryingJerkTrajectory::new(&load, &limits, 0.0, 1.0)?;
+    /// // Bang-bang over 1 rad takes 2 s; the torque ramps (1 ms each) add about 1 ms.
+    /// assert!((traj.duration() - 2.001).abs() < 1e-4);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`rest_to_rest_duration`] (invalid limits, a load table not covering the move, a
+    /// position where the load cannot be held or the inertia is not positive), invalid
+    /// torque-rate limits, or [`OtgError::VaryingCruise`] if the plan passes the speed limit.
+    pub fn new(
+        load: &'a L,
+        limits: &VaryingJerkLimits,
+        from: f64,
+        to: f64,
+    ) -> Result<Self, OtgError> {
+        crate::error::check_finite("torque_rate_min", limits.torque_rate_min)?;
+        crate::error::check_finite("torque_rate_max", limits.torque_rate_max)?;
+        if limits.torque_rate_min >= 0.0 {
+            return Err(InvalidValue::new(
+                "torque_rate_min",
+                "< 0 N·m/s (eq. 2.34)",
+                limits.torque_rate_min,
+            )
+            .into());
+        }
+        if limits.torque_rate_max <= 0.0 {
+            return Err(InvalidValue::new(
+                "torque_rate_max",
+                "> 0 N·m/s (eq. 2.34)",
+                limits.torque_rate_max,
+            )
+            .into());
+        }
+        // Validates limits, domain, holding torque and inertia over the move, and gives the
+        // lower bound (no torque-rate limit) that seeds the bracket of t₁.
+        let lower = rest_to_rest_duration(load, &limits.base, from, to)?;
+        let b = &limits.base;
+        let (sign, (phases, peak)) = if to > from {
+            let frame = Frame {
+                load,
+                l: *b,
+                u_min: limits.torque_rate_min,
+                u_max: limits.torque_rate_max,
+            };
+            (1.0, solve(&frame, from, to, lower)?)
+        } else {
+            let mirrored = Mirrored(load);
+            let frame = Frame {
+                load: &mirrored,
+                l: VaryingLimits {
+                    torque_min: -b.torque_max,
+                    torque_max: -b.torque_min,
+                    ..*b
+                },
+                u_min: -limits.torque_rate_max,
+                u_max: -limits.torque_rate_min,
+            };
+            (-1.0, solve(&frame, -from, -to, lower)?)
+        };
+        if peak > b.speed_max {
+            return Err(OtgError::VaryingCruise {
+                speed: peak,
+                limit: b.speed_max,
+            });
+        }
+        Ok(Self {
+            load,
+            limits: *limits,
+            sign,
+            from,
+            tau0: load.torque(from) / b.gear,
+            duration: phases.iter().map(|p| p.1).sum(),
+            phases,
+            peak_speed: peak,
+        })
+    }
+
+    /// Duration [s].
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// Largest speed magnitude [rad/s] met at an accepted integration step.
+    #[must_use]
+    pub fn peak_speed(&self) -> f64 {
+        self.peak_speed
+    }
+
+    /// The phases as (torque rate [N·m/s], duration [s]); zero-length phases included.
+    #[must_use]
+    pub fn phases(&self) -> [(f64, f64); 5] {
+        self.phases.map(|(u, d)| (self.sign * u, d))
+    }
+
+    /// The axis state at time `t` [s] (clamped to [0, duration]) and the torque rate
+    /// applied from then on, by integrating the phases on the true model.
+    ///
+    /// # Errors
+    /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
+    pub fn at(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
+        let t = t.clamp(0.0, self.duration);
+        let mut cut = [(0.0, 0.0); 5];
+        let (mut left, mut u_now) = (t, None);
+        for (c, &(u, d)) in cut.iter_mut().zip(&self.phases) {
+            *c = (u, d.min(left));
+            if left < d && u_now.is_none() {
+                u_now = Some(u);
+            }
+            left = (left - d).max(0.0);
+        }
+        let tau: f64 = self.sign * self.tau0 + cut.iter().map(|p| p.0 * p.1).sum::<f64>();
+        let y = if self.sign > 0.0 {
+            let frame = Frame {
+                load: self.load,
+                l: self.limits.base,
+                u_min: 0.0,
+                u_max: 0.0,
+            };
+            frame.phase_chain([self.from, 0.0], self.tau0, &cut)?.0
+        } else {
+            let mirrored = Mirrored(self.load);
+            let frame = Frame {
+                load: &mirrored,
+                l: self.limits.base,
+                u_min: 0.0,
+                u_max: 0.0,
+            };
+            frame.phase_chain([-self.from, 0.0], -self.tau0, &cut)?.0
+        };
+        let state = AxisState {
+            position: self.sign * y[0],
+            speed: self.sign * y[1],
+            torque: self.sign * tau,
+        };
+        Ok((state, self.sign * u_now.unwrap_or(0.0)))
+    }
+}
+
+/// The switch t₁ whose landing stops at `to`: the phases and the peak speed.
+fn solve<L: Load>(
+    frame: &Frame<'_, L>,
+    from: f64,
+    to: f64,
+    lower: f64,
+) -> Result<([(f64, f64); 5], f64), OtgError> {
+    let tau0 = frame.load.torque(from) / frame.l.gear;
+    let tau_goal = frame.load.torque(to) / frame.l.gear;
+    let stop = |t1: f64| -> f64 {
+        if t1 <= 0.0 {
+            return from - to;
+        }
+        frame
+            .land(from, tau0, tau_goal, t1)
+            .and_then(|p| frame.phase_chain([from, 0.0], tau0, &p))
+            .map_or(f64::NAN, |(y, _)| y[0] - to)
+    };
+    let mut hi = 0.5 * lower;
+    let mut n = 0;
+    while !(stop(hi) > 0.0) {
+        if stop(hi).is_nan() || n > 60 {
+            return Err(OtgError::NoPlan);
+        }
+        hi *= 2.0;
+        n += 1;
+    }
+    let t1 = bisect(stop, 0.0, hi);
+    let phases = frame.land(from, tau0, tau_goal, t1)?;
+    let (_, peak) = frame.phase_chain([from, 0.0], tau0, &phases)?;
+    Ok((phases, peak))
+}
