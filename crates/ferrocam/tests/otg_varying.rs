@@ -3,8 +3,12 @@
 //! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |ω| ≤ 20 rad/s, G = 1, rest to rest from 0.
 
 use ferrocam::load::Load;
-use ferrocam::otg::{VaryingLimits, rest_to_rest_duration};
+use ferrocam::otg::{
+    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, rest_to_rest_duration,
+    worst_case_execution,
+};
 
+#[derive(Debug)]
 struct Pendulum;
 impl Load for Pendulum {
     fn inertia(&self, q: f64) -> (f64, f64) {
@@ -86,6 +90,18 @@ fn bad_limits_name_the_position() {
         "{theta} {hold}"
     );
     assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
+    let weak_jerk = VaryingJerkLimits { base: weak, ..JERK };
+    let err = VaryingJerkTrajectory::new(&Pendulum, &weak_jerk, 0.0, 2.5).unwrap_err();
+    assert!(
+        matches!(err, ferrocam::otg::OtgError::NotHoldable { theta, .. } if (0.7297..0.8).contains(&theta)),
+        "{err}"
+    );
+    let bad_rate = VaryingJerkLimits {
+        torque_rate_min: 0.0,
+        ..JERK
+    };
+    let err = VaryingJerkTrajectory::new(&Pendulum, &bad_rate, 0.0, 1.0).unwrap_err();
+    assert!(err.to_string().contains("torque_rate_min"), "{err}");
 }
 
 /// The move back equals the move forward of the mirrored pendulum, and the worst-case
@@ -108,4 +124,310 @@ fn backward_move_and_worst_case() {
         .unwrap();
     println!("0 → 2.5 rad: exact {there:.6} s, back {back:.6} s, worst-case constant {worst:.6} s");
     assert!(worst > there);
+}
+
+const JERK: VaryingJerkLimits = VaryingJerkLimits {
+    base: LIMITS,
+    torque_rate_min: -1000.0,
+    torque_rate_max: 1000.0,
+};
+
+/// Simulates the phases (torque rate, duration) of a plan on the true model from rest at
+/// `from` with an independent fixed-step RK4 (torque linear in time, `n` steps per phase):
+/// the end [θ, ω] and the largest |ω|.
+fn simulate(
+    load: &impl Load,
+    base: &VaryingLimits,
+    from: f64,
+    phases: &[(f64, f64)],
+    n: usize,
+) -> ([f64; 2], f64) {
+    let mut y = [from, 0.0];
+    let mut tau = load.torque(from) / base.gear;
+    let mut peak = 0.0_f64;
+    for &(u, d) in phases {
+        let h = d / n as f64;
+        for k in 0..n {
+            let t0 = k as f64 * h;
+            let f = |t: f64, y: [f64; 2]| {
+                let (jl, djl) = load.inertia(y[0]);
+                let acc = (base.gear * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                    / (base.constant_inertia + jl);
+                [y[1], acc]
+            };
+            let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
+            let k1 = f(t0, y);
+            let k2 = f(t0 + h / 2.0, add(y, k1, h / 2.0));
+            let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
+            let k4 = f(t0 + h, add(y, k3, h));
+            for d in 0..2 {
+                y[d] += h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
+            }
+            peak = peak.max(y[1].abs());
+        }
+        tau += u * d;
+    }
+    (y, peak)
+}
+
+/// The plan's torque stays within its limits and its torque rates are the limits or zero,
+/// checked on the returned phases (torque is piecewise linear, so its extremes are at the
+/// phase ends); returns the largest violation relative to the limit.
+fn phase_violation(
+    load: &impl Load,
+    limits: &VaryingJerkLimits,
+    from: f64,
+    phases: &[(f64, f64)],
+) -> f64 {
+    let b = &limits.base;
+    let mut tau = load.torque(from) / b.gear;
+    let mut worst = 0.0_f64;
+    for &(u, d) in phases {
+        assert!(d >= 0.0, "negative phase {d}");
+        assert!(
+            u == 0.0 || u == limits.torque_rate_max || u == limits.torque_rate_min,
+            "torque rate {u}"
+        );
+        tau += u * d;
+        worst = worst
+            .max((tau - b.torque_max) / b.torque_max)
+            .max((tau - b.torque_min) / b.torque_min.abs() * -1.0);
+    }
+    worst
+}
+
+/// Jerk-limited plans of the pendulum, simulated by an independent fixed-step RK4 on the
+/// true model: within all limits to 1e-9 and at the goal (θ, ω, τ = T_l(θ_f)/G) to 1e-9.
+#[test]
+fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
+    for (from, to) in [(0.0, 1.0), (0.0, -1.0), (0.0, 0.3), (0.5, 1.4), (1.2, 0.4)] {
+        let traj = VaryingJerkTrajectory::new(&Pendulum, &JERK, from, to).unwrap();
+        let phases = traj.phases();
+        assert!(phase_violation(&Pendulum, &JERK, from, &phases) <= 1e-9);
+        // 20 000 RK4 steps per phase (h ≤ 3 µs): global error ~h⁴ ≪ 1e-12.
+        let (end, peak) = simulate(&Pendulum, &LIMITS, from, &phases, 20_000);
+        let tau_end = Pendulum.torque(from) + phases.iter().map(|p| p.0 * p.1).sum::<f64>();
+        let topp = rest_to_rest_duration(&Pendulum, &LIMITS, from, to).unwrap();
+        println!(
+            "{from} → {to} rad: {:.9} s (no torque-rate limit {topp:.9} s), end θ error {:.1e}, ω {:.1e}, τ error {:.1e}, peak speed {peak:.3} rad/s",
+            traj.duration(),
+            end[0] - to,
+            end[1],
+            tau_end - Pendulum.torque(to)
+        );
+        // 1e-9: the issue's bound; the integration tolerance is 1e-10 relative.
+        assert!((end[0] - to).abs() < 1e-9, "{end:?}");
+        assert!(end[1].abs() < 1e-9, "{end:?}");
+        assert!((tau_end - Pendulum.torque(to)).abs() < 1e-9);
+        assert!(peak <= LIMITS.speed_max * (1.0 + 1e-9));
+        // The torque-rate limit can only cost time.
+        assert!(traj.duration() > topp);
+        // The library's own evaluation agrees with the simulation (1e-9: both ≤ 1e-10).
+        let (state, _) = traj.at(traj.duration()).unwrap();
+        assert!((state.position - end[0]).abs() < 1e-9 && (state.speed - end[1]).abs() < 1e-9);
+    }
+}
+
+/// With constant J and T_l the varying planner must reproduce the closed-form constant
+/// planner (issue 6), including asymmetric torque-rate limits.
+#[test]
+fn jerk_limited_constant_load_matches_the_closed_form() {
+    use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget};
+    let load = ferrocam::load::ConstantLoad::new(0.05)
+        .unwrap()
+        .with_torque(2.0)
+        .unwrap();
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            constant_inertia: 0.01,
+            gear: 2.0,
+            torque_min: -8.0,
+            torque_max: 10.0,
+            speed_max: 200.0,
+        },
+        torque_rate_min: -300.0,
+        torque_rate_max: 500.0,
+    };
+    let b = &limits.base;
+    let axis = OtgAxis::new(
+        0.06,
+        2.0,
+        2.0,
+        OtgLimits {
+            torque_rate_min: -300.0,
+            torque_rate_max: 500.0,
+            torque_min: -8.0,
+            torque_max: 10.0,
+            speed_min: -b.speed_max,
+            speed_max: b.speed_max,
+        },
+        1e-3,
+    )
+    .unwrap();
+    for (from, to) in [(0.0, 0.4), (0.0, 3.0), (1.0, -2.0), (0.0, 1e-3)] {
+        let ours = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
+        let start = AxisState {
+            position: from,
+            speed: 0.0,
+            torque: 1.0,
+        };
+        let exact = ContinuousTrajectory::new(
+            &axis,
+            &start,
+            &OtgTarget {
+                position: to,
+                speed: 0.0,
+            },
+        )
+        .unwrap();
+        let rel = (ours.duration() - exact.duration()).abs() / exact.duration();
+        println!(
+            "{from} → {to}: {} s vs closed form {} s ({rel:.1e}) {:?} {:?}",
+            ours.duration(),
+            exact.duration(),
+            ours.phases(),
+            exact.phases().collect::<Vec<_>>()
+        );
+        // 1e-9: the switching instants are roots to 1e-13 s of a 1e-10-accurate integration.
+        assert!(
+            rel < 1e-9,
+            "{from} → {to}: {} vs {}",
+            ours.duration(),
+            exact.duration()
+        );
+    }
+}
+
+/// As the torque-rate limit grows the plan tends to the plan without it: each torque
+/// transition takes Δτ/u, and the 40 N·m of transitions at u = 1e6 N·m/s bound the extra time.
+#[test]
+fn large_torque_rate_tends_to_the_topp_duration() {
+    let fast = VaryingJerkLimits {
+        torque_rate_min: -1e6,
+        torque_rate_max: 1e6,
+        ..JERK
+    };
+    let traj = VaryingJerkTrajectory::new(&Pendulum, &fast, 0.0, 1.0).unwrap();
+    let topp = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 1.0).unwrap();
+    let extra = traj.duration() - topp;
+    println!(
+        "u = 1e6: {} s, TOPP {topp} s, extra {extra:e} s",
+        traj.duration()
+    );
+    assert!(extra > 0.0 && extra < 40.0 / 1e6, "{extra}");
+}
+
+/// A move that would pass the speed limit is refused (no cruise with a torque-rate limit).
+#[test]
+fn jerk_limited_cruise_is_refused() {
+    let err = VaryingJerkTrajectory::new(&Pendulum, &JERK, 0.0, 2.5).unwrap_err();
+    assert!(
+        matches!(err, ferrocam::otg::OtgError::VaryingCruise { .. }),
+        "{err}"
+    );
+}
+
+/// Bad loads: a table that does not cover the move, and a total inertia ≤ 0 — errors that
+/// name the positions.
+#[test]
+fn bad_loads_name_the_position() {
+    use ferrocam::load::{TableLoad, TablePoint};
+    let rows: Vec<TablePoint> = (0..=10)
+        .map(|i| TablePoint {
+            theta: 0.1 * f64::from(i),
+            inertia: 0.01 + 0.001 * f64::from(i),
+            torque: None,
+        })
+        .collect();
+    let table = TableLoad::new(&rows).unwrap();
+    let err = rest_to_rest_duration(&table, &LIMITS, 0.0, 1.5).unwrap_err();
+    assert!(err.to_string().contains("1.5"), "{err}");
+    let err = VaryingJerkTrajectory::new(&table, &JERK, 0.2, -0.1).unwrap_err();
+    assert!(err.to_string().contains("-0.1"), "{err}");
+    #[derive(Debug)]
+    struct Negative;
+    impl Load for Negative {
+        fn inertia(&self, q: f64) -> (f64, f64) {
+            (0.01 - 0.02 * q, -0.02)
+        }
+    }
+    let err = rest_to_rest_duration(&Negative, &LIMITS, 0.0, 1.0).unwrap_err();
+    println!("{err}");
+    let theta = match err {
+        ferrocam::otg::OtgError::NonPositiveInertia { theta, .. } => theta,
+        ferrocam::otg::OtgError::Load(ferrocam::load::LoadError::NonPositiveInertia {
+            theta,
+            ..
+        }) => theta,
+        _ => panic!("{err}"),
+    };
+    assert!((0.5..0.6).contains(&theta), "{theta}");
+}
+
+/// The reference mechanism's stroke with a torque-rate limit against the worst-case
+/// constant plan, and the worst-case plan executed on the true model.
+#[test]
+fn reference_stroke_against_the_worst_case_plan() {
+    let load = ferrocam::reference::load();
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            constant_inertia: ferrocam::reference::axis().rotor_inertia,
+            gear: 1.0,
+            torque_min: -42.0,
+            torque_max: 42.0,
+            speed_max: 100.0 * std::f64::consts::PI,
+        },
+        // 42 N·m in 2 ms.
+        torque_rate_min: -21_000.0,
+        torque_rate_max: 21_000.0,
+    };
+    let d = load.stroke();
+    for (from, to) in [(0.0, d), (d, 0.0)] {
+        let traj = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
+        let (end, peak) = simulate(&load, &limits.base, from, &traj.phases(), 20_000);
+        // 1e-9 relative to the stroke and the peak speed (the integration's tolerance is
+        // 1e-10 relative to the state).
+        assert!(
+            (end[0] - to).abs() < 1e-9 * d && end[1].abs() < 1e-9 * peak,
+            "{end:?}"
+        );
+        assert!(peak <= limits.base.speed_max);
+        let worst = worst_case_execution(&load, &limits, from, to)
+            .unwrap()
+            .unwrap();
+        let shorter = 100.0 * (1.0 - traj.duration() / worst.duration);
+        println!(
+            "{from:.3} → {to:.3} rad: varying {:.4} ms, worst-case constant {:.4} ms ({shorter:.1} % shorter); worst case on the true model needs {:.3}× the torque and {:.3}× the torque rate limit",
+            traj.duration() * 1e3,
+            worst.duration * 1e3,
+            worst.torque_ratio,
+            worst.torque_rate_ratio
+        );
+        // A worst-case plan that is feasible on the true model bounds the optimum.
+        if worst.torque_ratio <= 1.0 && worst.torque_rate_ratio <= 1.0 {
+            assert!(traj.duration() <= worst.duration);
+        }
+    }
+}
+
+/// The same comparison on the pendulum test cases.
+#[test]
+fn pendulum_against_the_worst_case_plan() {
+    for (from, to) in [(0.0, 1.0), (0.0, 0.3), (0.5, 1.4)] {
+        let traj = VaryingJerkTrajectory::new(&Pendulum, &JERK, from, to).unwrap();
+        let worst = worst_case_execution(&Pendulum, &JERK, from, to)
+            .unwrap()
+            .unwrap();
+        println!(
+            "pendulum {from} → {to} rad: varying {:.4} ms, worst case {:.4} ms ({:.1} % shorter), worst case needs {:.4}× torque, {:.4}× torque rate",
+            traj.duration() * 1e3,
+            worst.duration * 1e3,
+            100.0 * (1.0 - traj.duration() / worst.duration),
+            worst.torque_ratio,
+            worst.torque_rate_ratio
+        );
+        if worst.torque_ratio <= 1.0 && worst.torque_rate_ratio <= 1.0 {
+            assert!(traj.duration() <= worst.duration);
+        }
+    }
 }

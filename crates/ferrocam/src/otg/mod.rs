@@ -33,4 +33,7 @@ pub use online::{OnlineGenerator, Setpoint};
 pub use sampled::{Sample, SampledTrajectory};
 pub use step::{step_backward, step_forward};
 pub use varying::{VaryingLimits, rest_to_rest_duration, worst_case_duration};
-pub use varying_jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
+pub use varying_jerk::{
+    EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
+    worst_case_execution,
+};

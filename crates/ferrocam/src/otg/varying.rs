@@ -129,16 +129,22 @@ pub(super) fn adaptive(
 ) -> Result<[f64; 2], OtgError> {
     let (mut s, mut y) = (0.0, y0);
     let mut h = span / 16.0;
-    while s < span {
-        h = h.min(span - s);
-        if !(h > 1e-15 * span) {
+    loop {
+        // The last step takes the whole rest (also a rest left by rounding).
+        let last = s + 1.01 * h >= span;
+        if last {
+            h = span - s;
+        } else if !(h > 1e-14 * span) {
             return Err(OtgError::NoPlan);
         }
         let (y5, err) = dp_step(f, s0 + s, y, h);
         if err <= 1.0 {
-            s += h;
+            s = if last { span } else { s + h };
             y = y5;
             accept(s0 + s, y)?;
+            if last {
+                break;
+            }
         }
         h *= if err == 0.0 {
             5.0
@@ -364,15 +370,22 @@ pub fn rest_to_rest_duration<L: Load>(
     to: f64,
 ) -> Result<f64, OtgError> {
     check_domain(load, from, to)?;
-    if to < from {
+    let planned = if to < from {
         let mirrored = VaryingLimits {
             torque_min: -limits.torque_max,
             torque_max: -limits.torque_min,
             ..*limits
         };
-        return increasing(&Mirrored(load), &mirrored, -from, -to);
+        increasing(&Mirrored(load), &mirrored, -from, -to)
+    } else {
+        increasing(load, limits, from, to)
+    };
+    if let Err(OtgError::NoPlan) = planned {
+        // An integration that collapsed (e.g. at an inertia going to zero) before it
+        // evaluated a faulty point: the sampled load check names the position.
+        crate::load::check_motion(load, limits.constant_inertia, from, to)?;
     }
-    increasing(load, limits, from, to)
+    planned
 }
 
 /// Checks that the load's domain, if it has one, covers the motion (cheap: the bounds only;

@@ -324,3 +324,87 @@ fn solve<L: Load>(
     let (_, peak) = frame.phase_chain([from, 0.0], tau0, &phases)?;
     Ok((phases, peak))
 }
+
+/// The worst-case constant-limit jerk-limited plan (what a planner with constant limits,
+/// such as Ruckig, must use) and what it needs when executed on the true model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstCaseExecution {
+    /// Duration of the constant-limit plan [s].
+    pub duration: f64,
+    /// Largest motor torque the true model needs along the plan, as a fraction of its limit
+    /// (τ/τ_max or τ/τ_min, whichever is larger; > 1 violates the torque limit).
+    pub torque_ratio: f64,
+    /// Largest torque rate the true model needs, as a fraction of its limit (> 1 violates).
+    pub torque_rate_ratio: f64,
+}
+
+/// Points at which [`worst_case_execution`] evaluates the plan on the true model.
+pub const EXECUTION_POINTS: usize = 4000;
+
+/// Plans the move with constant kinematic limits from the worst case over the move
+/// (acceleration and deceleration from the torque limits, the largest inertia and the
+/// load torque, see [`worst_case_duration`](super::worst_case_duration); jerk
+/// G u / J_max) with the exact constant-dynamics planner, then executes it on the true
+/// model: τ = (J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ))/G at [`EXECUTION_POINTS`] + 1 instants, and
+/// the torque rate as the difference quotient between them (the mean over each interval,
+/// so it never exceeds the true largest rate). `None` if the worst case leaves no
+/// acceleration.
+///
+/// # Errors
+/// As [`VaryingJerkTrajectory::new`] for the validation of the move and limits
+/// ([`OtgError::VaryingCruise`] excepted: the constant plan may cruise).
+pub fn worst_case_execution<L: Load>(
+    load: &L,
+    limits: &VaryingJerkLimits,
+    from: f64,
+    to: f64,
+) -> Result<Option<WorstCaseExecution>, OtgError> {
+    rest_to_rest_duration(load, &limits.base, from, to)?;
+    let b = &limits.base;
+    let (up, down, j_max) = super::varying::worst_case_limits(load, b, from, to);
+    if up <= 0.0 || down <= 0.0 {
+        return Ok(None);
+    }
+    let kinematic = super::OtgLimits {
+        torque_rate_min: b.gear * limits.torque_rate_min / j_max,
+        torque_rate_max: b.gear * limits.torque_rate_max / j_max,
+        torque_min: -down,
+        torque_max: up,
+        speed_min: -b.speed_max,
+        speed_max: b.speed_max,
+    };
+    // The sample time is not used by the continuous planner.
+    let axis = super::OtgAxis::new(1.0, 1.0, 0.0, kinematic, 1e-3)?;
+    let start = AxisState {
+        position: from,
+        ..AxisState::default()
+    };
+    let target = super::OtgTarget {
+        position: to,
+        speed: 0.0,
+    };
+    let plan = super::ContinuousTrajectory::new(&axis, &start, &target)?;
+    let duration = plan.duration();
+    let torque = |t: f64| {
+        let (s, _) = plan.at(t);
+        let (jl, djl) = load.inertia(s.position);
+        let j = b.constant_inertia + jl;
+        (j * s.torque + 0.5 * djl * s.speed * s.speed + load.torque(s.position)) / b.gear
+    };
+    let dt = duration / EXECUTION_POINTS as f64;
+    let (mut torque_ratio, mut torque_rate_ratio) = (0.0_f64, 0.0_f64);
+    let mut prev = torque(0.0);
+    for i in 1..=EXECUTION_POINTS {
+        let tau = torque(i as f64 * dt);
+        let rate = (tau - prev) / dt;
+        torque_ratio = torque_ratio.max((tau / b.torque_max).max(tau / b.torque_min));
+        torque_rate_ratio = torque_rate_ratio
+            .max((rate / limits.torque_rate_max).max(rate / limits.torque_rate_min));
+        prev = tau;
+    }
+    Ok(Some(WorstCaseExecution {
+        duration,
+        torque_ratio,
+        torque_rate_ratio,
+    }))
+}
