@@ -5,11 +5,15 @@ use std::io::{BufRead, BufReader, Write as _};
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use ferrocam::load::Load;
+use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::otg::{
     AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget, Sample, SampledTrajectory,
-    VaryingLimits, follow_deadbeat, limit_violation, rest_to_rest_duration, worst_case_duration,
+    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, follow_deadbeat, limit_violation,
+    rest_to_rest_duration, worst_case_duration, worst_case_execution,
 };
 use ferrocam_cli::config::Config;
+use ferrocam_cli::config::load::LoadSection;
 use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::{Deserialize, Serialize};
@@ -25,14 +29,18 @@ pub enum Mode {
     Continuous,
 }
 
-/// Arguments of `ferrocam otg`. Defaults: the SPEC §5 reference axis.
+/// Arguments of `ferrocam otg`. Defaults: the SPEC §5 reference axis; with CONFIG its
+/// `[axis]` and `[load]` (varying inertia and load torque, continuous mode).
 #[derive(clap::Args)]
 pub struct Args {
-    /// TOML configuration for `--stroke` (without it, the built-in reference mechanism).
+    /// TOML configuration: its `[load]` (any kind) is then the load of the single case, and
+    /// `[axis]` gives the defaults of the constant inertia and the torque limit. Also the
+    /// mechanism of `--stroke` (without it, the built-in reference mechanism).
     config: Option<PathBuf>,
     /// The shortest forward and backward strokes of the configured mechanism (varying
-    /// inertia and load torque, peak torque, no torque-rate limit), against the worst-case
-    /// constant-limit plan and the configured cycle.
+    /// inertia and load torque, peak torque, with `--torque-rate-limit` jerk-limited),
+    /// against the worst-case constant-limit plan and the energy-optimal cheb7 profile at
+    /// the configured cycle.
     #[arg(long, conflicts_with_all = ["to", "batch"])]
     stroke: bool,
     /// Target position θ_f [rad].
@@ -44,36 +52,39 @@ pub struct Args {
     /// Start speed ω0 [rad/s].
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     from_speed: f64,
-    /// Start motor torque τ0 [N·m].
+    /// Start motor torque τ0 [N·m] (with a load the start holds it: T_l(θ0)/G).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     from_torque: f64,
     /// Target speed ω_f [rad/s]; the target torque holds it (T_l/G).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     to_speed: f64,
-    /// Load inertia J [kg·m²].
-    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
-    inertia: f64,
-    /// Gear factor G.
-    #[arg(long, default_value_t = 33.0, allow_hyphen_values = true)]
-    gear: f64,
-    /// Constant load torque T_l [N·m] (SPEC §6 sign).
+    /// Load inertia J [kg·m²] (default 0.1); with a CONFIG load the constant part added to
+    /// J_l(θ) (default: `[axis] rotor_inertia`).
+    #[arg(long, allow_hyphen_values = true)]
+    inertia: Option<f64>,
+    /// Gear factor G (default 33; with a CONFIG load 1).
+    #[arg(long, allow_hyphen_values = true)]
+    gear: Option<f64>,
+    /// Constant load torque T_l [N·m] (SPEC §6 sign); not with a CONFIG load.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     load_torque: f64,
-    /// Torque rate limit |u| [N·m/s].
-    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
-    torque_rate_limit: f64,
-    /// Torque limit |τ| [N·m].
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
-    torque_limit: f64,
-    /// Speed limit |ω| [rad/s] (default 2; with `--stroke` 314.16 = 3000 rpm).
+    /// Torque rate limit |u| [N·m/s] (default 100; with a CONFIG load or `--stroke`
+    /// absent means no torque-rate limit).
+    #[arg(long, allow_hyphen_values = true)]
+    torque_rate_limit: Option<f64>,
+    /// Torque limit |τ| [N·m] (default 0.5; with CONFIG `[axis] peak_torque`).
+    #[arg(long, allow_hyphen_values = true)]
+    torque_limit: Option<f64>,
+    /// Speed limit |ω| [rad/s] (default 2; with CONFIG or `--stroke` 314.16 = 3000 rpm).
     #[arg(long, allow_hyphen_values = true)]
     speed_limit: Option<f64>,
     /// Sample time h [s].
     #[arg(long, default_value_t = 0.4e-3, allow_hyphen_values = true)]
     sample_time: f64,
-    /// Sampled or continuous mode.
-    #[arg(long, value_enum, default_value_t = Mode::Sampled)]
-    mode: Mode,
+    /// Sampled or continuous mode (default sampled; with a CONFIG load continuous, the only
+    /// mode for varying dynamics).
+    #[arg(long, value_enum)]
+    mode: Option<Mode>,
     /// Batch: one JSON case per line; one JSON result per line on stdout.
     #[arg(long, value_name = "FILE.jsonl", conflicts_with = "to")]
     batch: Option<PathBuf>,
@@ -84,6 +95,9 @@ pub struct Args {
     #[arg(long)]
     json: bool,
 }
+
+/// The default speed limit with a configured mechanism: 3000 rpm [rad/s].
+const MACHINE_SPEED: f64 = 100.0 * std::f64::consts::PI;
 
 /// What one planned case gave.
 #[derive(Debug, Serialize)]
@@ -96,12 +110,25 @@ struct Outcome {
     error: Option<String>,
 }
 
-/// A planned case: its samples and figures.
+/// A planned case: its samples (none when only the duration is computed) and figures.
 struct Planned {
     samples: Vec<Sample>,
     duration: f64,
-    max_violation: f64,
-    final_error: f64,
+    max_violation: Option<f64>,
+    final_error: Option<f64>,
+}
+
+impl Planned {
+    fn outcome(&self) -> Outcome {
+        Outcome {
+            ok: true,
+            duration_s: Some(self.duration),
+            samples: (!self.samples.is_empty()).then(|| self.samples.len() - 1),
+            max_violation: self.max_violation,
+            final_error: self.final_error,
+            error: None,
+        }
+    }
 }
 
 fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Result<Planned> {
@@ -123,11 +150,87 @@ fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Re
         .max((last.speed - target.speed).abs())
         .max((last.torque - hold).abs());
     Ok(Planned {
-        max_violation: limit_violation(axis, &samples).max(follow),
+        max_violation: Some(limit_violation(axis, &samples).max(follow)),
         samples,
         duration,
-        final_error,
+        final_error: Some(final_error),
     })
+}
+
+/// A rest-to-rest move with a position-dependent load (continuous mode): jerk-limited on
+/// the grid t = 0, h, 2h, … with a torque-rate limit (min, max), otherwise the duration
+/// only (the plan without torque-rate limit is computed as a duration).
+fn plan_varying(
+    load: &dyn Load,
+    limits: &VaryingLimits,
+    torque_rate: Option<(f64, f64)>,
+    from: f64,
+    to: f64,
+    h: f64,
+) -> Result<Planned> {
+    let Some((torque_rate_min, torque_rate_max)) = torque_rate else {
+        return Ok(Planned {
+            samples: Vec::new(),
+            duration: rest_to_rest_duration(&load, limits, from, to)?,
+            max_violation: None,
+            final_error: None,
+        });
+    };
+    anyhow::ensure!(
+        h > 0.0 && h.is_finite(),
+        "sample_time must be > 0 s, got {h}"
+    );
+    let jerk = VaryingJerkLimits {
+        base: *limits,
+        torque_rate_min,
+        torque_rate_max,
+    };
+    let traj = VaryingJerkTrajectory::new(&load, &jerk, from, to)?;
+    let n = (traj.duration() / h).ceil() as usize;
+    let samples = (0..=n)
+        .map(|k| {
+            let time = (k as f64 * h).min(traj.duration());
+            let (s, u) = traj.at(time)?;
+            Ok(Sample {
+                time,
+                torque_rate: if k < n { u } else { 0.0 },
+                torque: s.torque,
+                position: s.position,
+                speed: s.speed,
+            })
+        })
+        .collect::<Result<Vec<_>, ferrocam::otg::OtgError>>()?;
+    // Relative excess over the torque and speed limits (the torque rate is a limit or 0
+    // by construction).
+    let violation = samples
+        .iter()
+        .map(|s| {
+            ((s.torque - limits.torque_max) / limits.torque_max)
+                .max((limits.torque_min - s.torque) / limits.torque_min.abs())
+                .max((s.speed.abs() - limits.speed_max) / limits.speed_max)
+        })
+        .fold(0.0_f64, f64::max);
+    let last = samples.last().context("empty trajectory")?;
+    let hold = load.torque(to) / limits.gear;
+    let final_error = (last.position - to)
+        .abs()
+        .max(last.speed.abs())
+        .max((last.torque - hold).abs());
+    Ok(Planned {
+        samples,
+        duration: traj.duration(),
+        max_violation: Some(violation),
+        final_error: Some(final_error),
+    })
+}
+
+/// Rest to rest is all the varying planner does: other start or target states are refused.
+fn ensure_rest(start_speed: f64, start_torque: f64, target_speed: f64) -> Result<()> {
+    anyhow::ensure!(
+        start_speed == 0.0 && start_torque == 0.0 && target_speed == 0.0,
+        "with a position-dependent load only rest-to-rest moves are planned (start speed and torque and target speed 0; the start holds T_l(θ0)/G)"
+    );
+    Ok(())
 }
 
 /// Runs `ferrocam otg`.
@@ -143,28 +246,74 @@ pub fn run(args: &Args) -> Result<()> {
         return run_stroke(args);
     }
     let to = args.to.context("--to is required without --batch")?;
-    let limits = OtgLimits::symmetric(
-        args.torque_rate_limit,
-        args.torque_limit,
-        args.speed_limit.unwrap_or(2.0),
-    );
-    let axis = OtgAxis::new(
-        args.inertia,
-        args.gear,
-        args.load_torque,
-        limits,
-        args.sample_time,
-    )?;
-    let start = AxisState {
-        position: args.from,
-        speed: args.from_speed,
-        torque: args.from_torque,
+    let (planned, mode) = if let Some(path) = &args.config {
+        let config = Config::from_file(path)?;
+        let machine = config.machine()?;
+        let mode = args.mode.unwrap_or(Mode::Continuous);
+        anyhow::ensure!(
+            mode == Mode::Continuous,
+            "with a CONFIG load the varying dynamics are planned in continuous mode only (--mode continuous)"
+        );
+        anyhow::ensure!(
+            args.load_torque == 0.0,
+            "--load-torque is not used with a CONFIG load (its [load] gives T_l)"
+        );
+        ensure_rest(args.from_speed, args.from_torque, args.to_speed)?;
+        let torque = args.torque_limit.unwrap_or(machine.axis.peak_torque);
+        let limits = VaryingLimits {
+            constant_inertia: args.inertia.unwrap_or(machine.axis.rotor_inertia),
+            gear: args.gear.unwrap_or(1.0),
+            torque_min: -torque,
+            torque_max: torque,
+            speed_max: args.speed_limit.unwrap_or(MACHINE_SPEED),
+        };
+        let rate = args.torque_rate_limit.map(|u| (-u, u));
+        let planned = plan_varying(
+            machine.load.as_ref(),
+            &limits,
+            rate,
+            args.from,
+            to,
+            args.sample_time,
+        )
+        .with_context(|| format!("{}: [load]", config.name()))?;
+        (planned, mode)
+    } else {
+        let limits = OtgLimits::symmetric(
+            args.torque_rate_limit.unwrap_or(100.0),
+            args.torque_limit.unwrap_or(0.5),
+            args.speed_limit.unwrap_or(2.0),
+        );
+        let axis = OtgAxis::new(
+            args.inertia.unwrap_or(0.1),
+            args.gear.unwrap_or(33.0),
+            args.load_torque,
+            limits,
+            args.sample_time,
+        )?;
+        let start = AxisState {
+            position: args.from,
+            speed: args.from_speed,
+            torque: args.from_torque,
+        };
+        let target = OtgTarget {
+            position: to,
+            speed: args.to_speed,
+        };
+        let mode = args.mode.unwrap_or(Mode::Sampled);
+        (plan(&axis, &start, &target, mode)?, mode)
     };
-    let target = OtgTarget {
-        position: to,
-        speed: args.to_speed,
-    };
-    let planned = plan(&axis, &start, &target, args.mode)?;
+    let outcome = planned.outcome();
+    if planned.samples.is_empty() {
+        // Duration only (varying load without torque-rate limit): nothing to plot.
+        if args.json {
+            println!("{}", serde_json::to_string(&outcome)?);
+        } else {
+            println!("mode           continuous, no torque-rate limit (duration only)");
+            println!("duration       {:.6} ms", planned.duration * 1e3);
+        }
+        return Ok(());
+    }
     let out = OutDir::create(&args.out)?;
     let rows: Vec<[f64; 5]> = planned
         .samples
@@ -190,18 +339,10 @@ pub fn run(args: &Args) -> Result<()> {
         .panel(Panel::new("θ [rad]").line("position", series(3)))
         .save(&out, "otg")?;
     let files = out.commit()?;
-    let outcome = Outcome {
-        ok: true,
-        duration_s: Some(planned.duration),
-        samples: Some(planned.samples.len() - 1),
-        max_violation: Some(planned.max_violation),
-        final_error: Some(planned.final_error),
-        error: None,
-    };
     if args.json {
         println!("{}", serde_json::to_string(&outcome)?);
     } else {
-        let mode = match args.mode {
+        let mode = match mode {
             Mode::Sampled => "sampled",
             Mode::Continuous => "continuous",
         };
@@ -210,9 +351,9 @@ pub fn run(args: &Args) -> Result<()> {
         println!("samples        {}", planned.samples.len() - 1);
         println!(
             "max violation  {:.3e} (relative to the limit)",
-            planned.max_violation
+            planned.max_violation.unwrap_or(0.0)
         );
-        println!("final error    {:.3e}", planned.final_error);
+        println!("final error    {:.3e}", planned.final_error.unwrap_or(0.0));
         for f in files {
             println!("wrote          {}", f.display());
         }
@@ -227,13 +368,19 @@ struct BatchCase {
     start: BatchStart,
     target: BatchTarget,
     limits: BatchLimits,
+    /// Inertia [kg·m²]; with `load` the constant part (rotor through the gear) added to
+    /// the load's J_l(θ).
     inertia: f64,
     gear: f64,
     #[serde(default)]
     load_torque: f64,
     sample_time: f64,
-    #[serde(default)]
-    mode: Mode,
+    /// Default sampled; with `load` continuous (the only mode for varying dynamics).
+    mode: Option<Mode>,
+    /// A position-dependent load, as `[load]` of the config (`{"kind": "table", "path": …}`
+    /// with the path relative to the batch file or absolute; polynomial and slider-crank
+    /// are scaled to the reference stroke, SPEC §4).
+    load: Option<LoadSection>,
 }
 
 #[derive(Deserialize)]
@@ -257,7 +404,8 @@ struct BatchTarget {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BatchLimits {
-    torque_rate: f64,
+    /// Required without a load; with a load, absent means no torque-rate limit.
+    torque_rate: Option<f64>,
     torque: f64,
     speed: f64,
     torque_rate_min: Option<f64>,
@@ -265,12 +413,48 @@ struct BatchLimits {
     speed_min: Option<f64>,
 }
 
-fn batch_case(line: &str) -> Result<Planned> {
+fn batch_case(line: &str, base_dir: &std::path::Path) -> Result<Planned> {
     let c: BatchCase = serde_json::from_str(line)?;
     let l = &c.limits;
+    if let Some(section) = &c.load {
+        let (load, what) = section.instantiate(base_dir, ferrocam::reference::STROKE)?;
+        anyhow::ensure!(
+            c.mode.unwrap_or(Mode::Continuous) == Mode::Continuous,
+            "mode must be continuous with a load"
+        );
+        anyhow::ensure!(
+            c.load_torque == 0.0,
+            "load_torque must be 0 with a load (the load gives T_l)"
+        );
+        anyhow::ensure!(
+            l.speed_min.is_none_or(|v| v == -l.speed),
+            "speed_min must be -speed with a load"
+        );
+        ensure_rest(c.start.velocity, c.start.torque, c.target.velocity)?;
+        let limits = VaryingLimits {
+            constant_inertia: c.inertia,
+            gear: c.gear,
+            torque_min: l.torque_min.unwrap_or(-l.torque),
+            torque_max: l.torque,
+            speed_max: l.speed,
+        };
+        let rate = l.torque_rate.map(|u| (l.torque_rate_min.unwrap_or(-u), u));
+        return plan_varying(
+            load.as_ref(),
+            &limits,
+            rate,
+            c.start.position,
+            c.target.position,
+            c.sample_time,
+        )
+        .with_context(|| what);
+    }
+    let torque_rate = l
+        .torque_rate
+        .context("limits.torque_rate is required without a load")?;
     let limits = OtgLimits {
-        torque_rate_min: l.torque_rate_min.unwrap_or(-l.torque_rate),
-        torque_rate_max: l.torque_rate,
+        torque_rate_min: l.torque_rate_min.unwrap_or(-torque_rate),
+        torque_rate_max: torque_rate,
         torque_min: l.torque_min.unwrap_or(-l.torque),
         torque_max: l.torque,
         speed_min: l.speed_min.unwrap_or(-l.speed),
@@ -286,12 +470,13 @@ fn batch_case(line: &str) -> Result<Planned> {
         position: c.target.position,
         speed: c.target.velocity,
     };
-    plan(&axis, &start, &target, c.mode)
+    plan(&axis, &start, &target, c.mode.unwrap_or_default())
 }
 
 fn run_batch(path: &PathBuf) -> Result<()> {
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let base_dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     for (i, line) in BufReader::new(file).lines().enumerate() {
@@ -299,15 +484,8 @@ fn run_batch(path: &PathBuf) -> Result<()> {
         if line.trim().is_empty() {
             continue;
         }
-        let outcome = match batch_case(&line) {
-            Ok(p) => Outcome {
-                ok: true,
-                duration_s: Some(p.duration),
-                samples: Some(p.samples.len() - 1),
-                max_violation: Some(p.max_violation),
-                final_error: Some(p.final_error),
-                error: None,
-            },
+        let outcome = match batch_case(&line, base_dir) {
+            Ok(p) => p.outcome(),
             Err(e) => Outcome {
                 ok: false,
                 duration_s: None,
@@ -322,62 +500,158 @@ fn run_batch(path: &PathBuf) -> Result<()> {
     Ok(())
 }
 
+/// One stroke of `--stroke`.
+#[derive(Serialize)]
+struct StrokeMove {
+    /// Time-optimal duration on the true varying model [s].
+    time_optimal_s: f64,
+    /// Duration of the worst-case constant-limit plan [s].
+    worst_case_s: Option<f64>,
+    /// How much shorter the time-optimal move is than the worst-case plan [%].
+    shorter_percent: Option<f64>,
+    /// With a torque-rate limit: the worst-case plan executed on the true model needs this
+    /// fraction of the torque limit (> 1: it is not feasible) …
+    worst_case_torque_ratio: Option<f64>,
+    /// … and of the torque-rate limit.
+    worst_case_torque_rate_ratio: Option<f64>,
+    /// The configured movement time [s].
+    configured_s: f64,
+    /// Peak and RMS torque of the energy-optimal cheb7 profile at the configured time [N·m].
+    cheb7_peak_torque_nm: f64,
+    cheb7_rms_torque_nm: f64,
+}
+
 /// The stroke figures of `--stroke`.
 #[derive(Serialize)]
 struct Stroke {
     stroke_rad: f64,
+    peak_torque_nm: f64,
     speed_limit_rad_per_s: f64,
-    t_ab_s: f64,
-    t_ab_worst_case_s: Option<f64>,
-    t_ba_s: f64,
-    t_ba_worst_case_s: Option<f64>,
-    t_ab_configured_s: f64,
-    t_ba_configured_s: f64,
+    torque_rate_limit_nm_per_s: Option<f64>,
+    forward: StrokeMove,
+    backward: StrokeMove,
+}
+
+fn stroke_move(
+    load: &dyn Load,
+    limits: &VaryingLimits,
+    rate: Option<f64>,
+    (from, to): (f64, f64),
+    configured_s: f64,
+    cheb7: &ferrocam::optimize::Optimized,
+) -> Result<StrokeMove> {
+    let (time_optimal_s, worst) = match rate {
+        Some(u) => {
+            let jerk = VaryingJerkLimits {
+                base: *limits,
+                torque_rate_min: -u,
+                torque_rate_max: u,
+            };
+            let t = VaryingJerkTrajectory::new(&load, &jerk, from, to)?.duration();
+            (t, worst_case_execution(&load, &jerk, from, to)?)
+        }
+        None => (rest_to_rest_duration(&load, limits, from, to)?, None),
+    };
+    let worst_case_s = match rate {
+        Some(_) => worst.map(|w| w.duration),
+        None => worst_case_duration(&load, limits, from, to)?,
+    };
+    Ok(StrokeMove {
+        time_optimal_s,
+        worst_case_s,
+        shorter_percent: worst_case_s.map(|w| 100.0 * (1.0 - time_optimal_s / w)),
+        worst_case_torque_ratio: worst.map(|w| w.torque_ratio),
+        worst_case_torque_rate_ratio: worst.map(|w| w.torque_rate_ratio),
+        configured_s,
+        cheb7_peak_torque_nm: cheb7.peak_after,
+        cheb7_rms_torque_nm: cheb7.rms_after,
+    })
 }
 
 fn run_stroke(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
-    let speed = args.speed_limit.unwrap_or(100.0 * std::f64::consts::PI);
+    let speed = args.speed_limit.unwrap_or(MACHINE_SPEED);
+    let peak = args.torque_limit.unwrap_or(machine.axis.peak_torque);
     let limits = VaryingLimits {
         constant_inertia: machine.axis.rotor_inertia,
         gear: 1.0,
-        torque_min: -machine.axis.peak_torque,
-        torque_max: machine.axis.peak_torque,
+        torque_min: -peak,
+        torque_max: peak,
         speed_max: speed,
     };
-    let (load, d) = (&machine.load, machine.cycle.stroke);
+    let (load, d) = (machine.load.as_ref(), machine.cycle.stroke);
+    let rate = args.torque_rate_limit;
+    let cheb7 = optimize_cycle(
+        load,
+        machine.axis.rotor_inertia,
+        &machine.cycle,
+        7,
+        config.optimize.load_torque(),
+        &OptimizeOptions::default(),
+    )
+    .context("energy-optimal cheb7 profiles at the configured cycle")?;
     let s = Stroke {
         stroke_rad: d,
+        peak_torque_nm: peak,
         speed_limit_rad_per_s: speed,
-        t_ab_s: rest_to_rest_duration(load, &limits, 0.0, d).context("forward stroke A → B")?,
-        t_ab_worst_case_s: worst_case_duration(load, &limits, 0.0, d)?,
-        t_ba_s: rest_to_rest_duration(load, &limits, d, 0.0).context("backward stroke B → A")?,
-        t_ba_worst_case_s: worst_case_duration(load, &limits, d, 0.0)?,
-        t_ab_configured_s: machine.cycle.t_ab,
-        t_ba_configured_s: machine.cycle.t_ba,
+        torque_rate_limit_nm_per_s: rate,
+        forward: stroke_move(
+            load,
+            &limits,
+            rate,
+            (0.0, d),
+            machine.cycle.t_ab,
+            &cheb7.forward,
+        )
+        .context("forward stroke A → B")?,
+        backward: stroke_move(
+            load,
+            &limits,
+            rate,
+            (d, 0.0),
+            machine.cycle.t_ba,
+            &cheb7.backward,
+        )
+        .context("backward stroke B → A")?,
     };
     if args.json {
         println!("{}", serde_json::to_string(&s)?);
-    } else {
-        let ms = |t: Option<f64>| t.map_or("—".to_owned(), |t| format!("{:.3} ms", t * 1e3));
+        return Ok(());
+    }
+    let ms = |t: Option<f64>| t.map_or("—".to_owned(), |t| format!("{:.3} ms", t * 1e3));
+    let jerk = rate.map_or("no torque-rate limit".to_owned(), |u| {
+        format!("torque rate ≤ {u} N·m/s")
+    });
+    println!("stroke {d:.4} rad, peak torque ±{peak} N·m, speed ≤ {speed:.2} rad/s, {jerk}");
+    println!(
+        "              time-optimal   worst-case constant   shorter   configured   cheb7 T_max / T_RMS at configured"
+    );
+    for (name, m) in [("A → B (t_AB)", &s.forward), ("B → A (t_BA)", &s.backward)] {
         println!(
-            "stroke {:.4} rad, peak torque ±{} N·m, speed ≤ {speed:.2} rad/s, no torque-rate limit",
-            d, machine.axis.peak_torque
+            "{name}  {:>12}   {:>19}   {:>7}   {:>10}   {:.2} / {:.2} N·m",
+            ms(Some(m.time_optimal_s)),
+            ms(m.worst_case_s),
+            m.shorter_percent
+                .map_or("—".to_owned(), |p| format!("{p:.1} %")),
+            ms(Some(m.configured_s)),
+            m.cheb7_peak_torque_nm,
+            m.cheb7_rms_torque_nm
         );
-        println!("            time-optimal   worst-case constant   configured");
-        println!(
-            "A → B (t_AB)  {:>12}   {:>19}   {:>10}",
-            ms(Some(s.t_ab_s)),
-            ms(s.t_ab_worst_case_s),
-            ms(Some(s.t_ab_configured_s))
-        );
-        println!(
-            "B → A (t_BA)  {:>12}   {:>19}   {:>10}",
-            ms(Some(s.t_ba_s)),
-            ms(s.t_ba_worst_case_s),
-            ms(Some(s.t_ba_configured_s))
-        );
+    }
+    for (name, m) in [("A → B", &s.forward), ("B → A", &s.backward)] {
+        if let (Some(t), Some(r)) = (m.worst_case_torque_ratio, m.worst_case_torque_rate_ratio) {
+            println!(
+                "{name}: the worst-case plan executed on the true model needs {:.1} % of the torque limit and {:.1} % of the torque-rate limit{}",
+                100.0 * t,
+                100.0 * r,
+                if t > 1.0 || r > 1.0 {
+                    " (not feasible)"
+                } else {
+                    ""
+                }
+            );
+        }
     }
     Ok(())
 }

@@ -134,7 +134,21 @@ impl LoadSection {
     /// that leaves its domain or has J_r + J_l ≤ 0 somewhere on the stroke (naming θ in °).
     pub fn build(&self, base_dir: &Path, cycle: &CycleTimes, axis: &Axis) -> Result<Box<dyn Load>> {
         let stroke = cycle.stroke;
-        let (load, what): (Box<dyn Load>, String) = match self {
+        let (load, what) = self.instantiate(base_dir, stroke)?;
+        check_motion(&load, axis.rotor_inertia, 0.0, stroke)
+            .map_err(|err| describe_motion_error(&err, stroke))
+            .with_context(|| what)?;
+        Ok(load)
+    }
+
+    /// Builds the load without checking it over a motion (callers that move elsewhere than
+    /// over `[0, stroke]` check their own motion), and how messages name it. `stroke`
+    /// scales the polynomial's φ and fixes the slider-crank's offset.
+    ///
+    /// # Errors
+    /// An invalid key or an unreadable or invalid table (naming file and line).
+    pub fn instantiate(&self, base_dir: &Path, stroke: f64) -> Result<(Box<dyn Load>, String)> {
+        Ok(match self {
             Self::Reference {} => (Box::new(reference::load()), "the reference load".into()),
             Self::Table { path } => {
                 let path = base_dir.join(path);
@@ -157,11 +171,7 @@ impl LoadSection {
                 Box::new(section.to_load(stroke)?),
                 "the slider-crank".into(),
             ),
-        };
-        check_motion(&load, axis.rotor_inertia, 0.0, stroke)
-            .map_err(|err| describe_motion_error(&err, stroke))
-            .with_context(|| what)?;
-        Ok(load)
+        })
     }
 }
 
