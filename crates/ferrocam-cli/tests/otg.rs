@@ -124,13 +124,182 @@ fn bad_flags_name_the_value() {
 fn stroke_of_the_reference_mechanism() {
     let dir = scratch("stroke");
     let v = json(&ferrocam(&dir, &["otg", "--stroke", "--json"]));
-    let t_ab = v["t_ab_s"].as_f64().unwrap();
-    let worst = v["t_ab_worst_case_s"].as_f64().unwrap();
+    let t_ab = v["forward"]["time_optimal_s"].as_f64().unwrap();
+    let worst = v["forward"]["worst_case_s"].as_f64().unwrap();
     // Worst case: J_max = J_r + 0.008867 kg·m² (SPEC §4), bang-bang at 42 N·m over 173.8°.
     let j_max = 0.0032 + 0.008867;
     let want = 2.0 * (173.8_f64.to_radians() * j_max / 42.0).sqrt();
     assert!((worst - want).abs() < 1e-4 * want, "{worst} vs {want}");
     assert!(t_ab < worst && t_ab > 0.5 * worst, "{t_ab} {worst}");
     // No gravity: time reversal makes both strokes equally fast.
-    assert!((v["t_ba_s"].as_f64().unwrap() - t_ab).abs() < 1e-9);
+    let t_ba = v["backward"]["time_optimal_s"].as_f64().unwrap();
+    assert!((t_ba - t_ab).abs() < 1e-9);
+    // SPEC §4: the cheb7 optimum at t_AB = 73.75 ms peaks at 21.113 N·m.
+    let cheb7 = v["forward"]["cheb7_peak_torque_nm"].as_f64().unwrap();
+    assert!((cheb7 - 21.113).abs() < 1e-3, "{cheb7}");
+}
+
+#[test]
+fn jerk_limited_stroke_against_the_library() {
+    use ferrocam::otg::{VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits};
+    let dir = scratch("stroke-jerk");
+    let v = json(&ferrocam(
+        &dir,
+        &["otg", "--stroke", "--torque-rate-limit", "21000", "--json"],
+    ));
+    let load = ferrocam::reference::load();
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            constant_inertia: 0.0032,
+            gear: 1.0,
+            torque_min: -42.0,
+            torque_max: 42.0,
+            speed_max: 100.0 * std::f64::consts::PI,
+        },
+        torque_rate_min: -21_000.0,
+        torque_rate_max: 21_000.0,
+    };
+    let lib = VaryingJerkTrajectory::new(&load, &limits, 0.0, load.stroke())
+        .unwrap()
+        .duration();
+    let t_ab = v["forward"]["time_optimal_s"].as_f64().unwrap();
+    // The same computation: equal up to the JSON round trip.
+    assert!((t_ab - lib).abs() < 1e-12, "{t_ab} vs {lib}");
+    // The worst-case plan's execution on the true model is reported.
+    assert!(
+        v["forward"]["worst_case_torque_rate_ratio"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+}
+
+/// J(q) = 0.01·(2 + cos q) kg·m², T_l(q) = 1.5 sin q N·m as a 1° table (`theta_deg,
+/// inertia_kgm2,load_torque_nm`).
+fn pendulum_table(path: &Path) {
+    let mut text = String::from("theta_deg,inertia_kgm2,load_torque_nm\n");
+    for deg in -10..=100 {
+        let q = f64::from(deg).to_radians();
+        text += &format!("{deg},{},{}\n", 0.01 * (2.0 + q.cos()), 1.5 * q.sin());
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+#[test]
+fn config_load_for_the_single_case() {
+    let dir = scratch("config-load");
+    pendulum_table(&dir.join("pendulum.csv"));
+    std::fs::write(
+        dir.join("machine.toml"),
+        "[cycle]\nstroke_deg = 90\n[axis]\npeak_torque = 10\n[load]\nkind = \"table\"\npath = \"pendulum.csv\"\n",
+    )
+    .unwrap();
+    let v = json(&ferrocam(
+        &dir,
+        &[
+            "otg",
+            "machine.toml",
+            "--to",
+            "1",
+            "--inertia",
+            "0",
+            "--speed-limit",
+            "20",
+            "--torque-rate-limit",
+            "1000",
+            "--json",
+            "--out",
+            "o",
+        ],
+    ));
+    // tests/otg_varying.rs: the analytic pendulum takes 0.114824267 s; the spline of the 1°
+    // table differs from it by ~1e-7 relative (natural end conditions), so 1e-5.
+    let t = v["duration_s"].as_f64().unwrap();
+    assert!((t - 0.114_824_267).abs() < 1e-5 * t, "{t}");
+    assert!(v["max_violation"].as_f64().unwrap() <= 1e-9);
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9);
+    assert!(dir.join("o/otg.csv").exists());
+    // Without torque-rate limit: the duration only; 0.103753028 s analytic.
+    let v = json(&ferrocam(
+        &dir,
+        &[
+            "otg",
+            "machine.toml",
+            "--to",
+            "1",
+            "--inertia",
+            "0",
+            "--speed-limit",
+            "20",
+            "--json",
+        ],
+    ));
+    let t = v["duration_s"].as_f64().unwrap();
+    assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
+    // Beyond the table (100°).
+    let out = ferrocam(&dir, &["otg", "machine.toml", "--to", "2"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("machine.toml") && err.contains("leaves the load's domain"),
+        "{err}"
+    );
+}
+
+#[test]
+fn batch_with_a_table_load() {
+    let dir = scratch("batch-load");
+    std::fs::create_dir_all(dir.join("tables")).unwrap();
+    pendulum_table(&dir.join("tables/pendulum.csv"));
+    let base =
+        r#""limits": {"torque": 10, "speed": 20}, "inertia": 0, "gear": 1, "sample_time": 0.001"#;
+    let lines = [
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+        ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque_rate": 1000, "torque": 10, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+        ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 2}}, {base}, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+        ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "table", "path": "missing.csv"}}}}"#
+        ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque": 1, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+        ),
+        format!(r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}}}"#),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "constant", "inertia": 0.01}}}}"#
+        ),
+    ];
+    std::fs::write(dir.join("cases.jsonl"), lines.join("\n")).unwrap();
+    // Run from elsewhere: the table path is relative to the batch file.
+    let out = ferrocam(&dir.join("tables"), &["otg", "--batch", "../cases.jsonl"]);
+    assert!(out.status.success());
+    let r: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(r.len(), 7, "{r:?}");
+    let t = r[0]["duration_s"].as_f64().unwrap();
+    assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
+    let t = r[1]["duration_s"].as_f64().unwrap();
+    assert!((t - 0.114_824_267).abs() < 1e-5 * t, "{t}");
+    assert!(r[1]["final_error"].as_f64().unwrap() < 1e-9);
+    for (i, needle) in [
+        (2, "leaves the load's domain"),
+        (3, "missing.csv"),
+        (4, "holding torque"),
+        (5, "torque_rate is required"),
+    ] {
+        assert_eq!(r[i]["ok"], false, "{i}");
+        let error = r[i]["error"].as_str().unwrap();
+        assert!(error.contains(needle), "{i}: {error}");
+    }
+    // Constant J = 0.01 kg·m², 10 N·m, 20 rad/s over 1 rad: accelerate to 20 rad/s in
+    // 0.02 s (0.2 rad), cruise 0.6 rad in 0.03 s, brake 0.02 s: 0.07 s.
+    let t = r[6]["duration_s"].as_f64().unwrap();
+    assert!((t - 0.07).abs() < 1e-9, "{t}");
 }

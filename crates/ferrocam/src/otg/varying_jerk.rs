@@ -94,17 +94,10 @@ impl<L: Load> Frame<'_, L> {
             self.phase_chain(y1, tau1, &p[2..])
                 .map_or(f64::NAN, |(y, _)| y[1])
         };
-        // Bracket: no braking leaves the axis moving; double until it stops short.
-        let mut hi = (tau1 - self.l.torque_min) / -self.u_min;
-        let mut n = 0;
-        while !(speed(hi) < 0.0) {
-            hi *= 2.0;
-            n += 1;
-            if n > 60 {
-                return Err(OtgError::NoPlan);
-            }
-        }
-        let s = bisect(speed, 0.0, hi);
+        // No braking leaves the axis moving; from the full torque reversal on, widen until
+        // the final phase ends moving backwards.
+        let (lo, hi) = bracket(&speed, 0.0, (tau1 - self.l.torque_min) / -self.u_min, false)?;
+        let s = bisect(speed, lo, hi);
         Ok(self.phases(tau0, tau_goal, t1, s))
     }
 
@@ -292,6 +285,31 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     }
 }
 
+/// A bracket [lo, hi] of a sign change of `g` (which is of the other sign at `lo`): `hi`
+/// moves away from `lo` in doubling steps until `g(hi)` is positive (`positive`) or
+/// negative; where `g` is undefined (NaN: the path left the load's domain, overshooting)
+/// `hi` is halved back towards `lo`.
+fn bracket(
+    g: &impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    positive: bool,
+) -> Result<(f64, f64), OtgError> {
+    for _ in 0..200 {
+        let v = g(hi);
+        if v.is_nan() {
+            hi = 0.5 * (lo + hi);
+        } else if v != 0.0 && (v > 0.0) == positive {
+            return Ok((lo, hi));
+        } else {
+            let step = hi - lo;
+            lo = hi;
+            hi += 2.0 * step;
+        }
+    }
+    Err(OtgError::NoPlan)
+}
+
 /// The switch t₁ whose landing stops at `to`: the phases and the peak speed.
 fn solve<L: Load>(
     frame: &Frame<'_, L>,
@@ -310,16 +328,8 @@ fn solve<L: Load>(
             .and_then(|p| frame.phase_chain([from, 0.0], tau0, &p))
             .map_or(f64::NAN, |(y, _)| y[0] - to)
     };
-    let mut hi = 0.5 * lower;
-    let mut n = 0;
-    while !(stop(hi) > 0.0) {
-        if stop(hi).is_nan() || n > 60 {
-            return Err(OtgError::NoPlan);
-        }
-        hi *= 2.0;
-        n += 1;
-    }
-    let t1 = bisect(stop, 0.0, hi);
+    let (lo, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
+    let t1 = bisect(stop, lo, hi);
     let phases = frame.land(from, tau0, tau_goal, t1)?;
     let (_, peak) = frame.phase_chain([from, 0.0], tau0, &phases)?;
     Ok((phases, peak))
