@@ -253,21 +253,18 @@ fn batch_with_a_table_load() {
     pendulum_table(&dir.join("tables/pendulum.csv"));
     let base =
         r#""limits": {"torque": 10, "speed": 20}, "inertia": 0, "gear": 1, "sample_time": 0.001"#;
+    let table = r#""load": {"kind": "table", "path": "tables/pendulum.csv"}"#;
     let lines = [
+        format!(r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, {table}}}"#),
         format!(
-            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque_rate": 1000, "torque": 10, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, {table}}}"#
         ),
-        format!(
-            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque_rate": 1000, "torque": 10, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
-        ),
-        format!(
-            r#"{{"start": {{"position": 0}}, "target": {{"position": 2}}, {base}, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
-        ),
+        format!(r#"{{"start": {{"position": 0}}, "target": {{"position": 2}}, {base}, {table}}}"#),
         format!(
             r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "table", "path": "missing.csv"}}}}"#
         ),
         format!(
-            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque": 1, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "load": {{"kind": "table", "path": "tables/pendulum.csv"}}}}"#
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque": 1, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, {table}}}"#
         ),
         format!(r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}}}"#),
         format!(

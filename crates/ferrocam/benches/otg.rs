@@ -87,3 +87,23 @@ fn varying_reference_stroke() -> f64 {
     let load = ferrocam::reference::load();
     ferrocam::otg::rest_to_rest_duration(&load, black_box(&limits), 0.0, load.stroke()).unwrap()
 }
+
+/// The same stroke with a torque-rate limit of 21 000 N·m/s (42 N·m in 2 ms).
+#[divan::bench]
+fn varying_reference_stroke_jerk_limited() -> f64 {
+    let limits = ferrocam::otg::VaryingJerkLimits {
+        base: ferrocam::otg::VaryingLimits {
+            constant_inertia: ferrocam::reference::axis().rotor_inertia,
+            gear: 1.0,
+            torque_min: -42.0,
+            torque_max: 42.0,
+            speed_max: 100.0 * std::f64::consts::PI,
+        },
+        torque_rate_min: -21_000.0,
+        torque_rate_max: 21_000.0,
+    };
+    let load = ferrocam::reference::load();
+    ferrocam::otg::VaryingJerkTrajectory::new(&load, black_box(&limits), 0.0, load.stroke())
+        .unwrap()
+        .duration()
+}

@@ -191,7 +191,7 @@ fn phase_violation(
         tau += u * d;
         worst = worst
             .max((tau - b.torque_max) / b.torque_max)
-            .max((tau - b.torque_min) / b.torque_min.abs() * -1.0);
+            .max((b.torque_min - tau) / b.torque_min.abs());
     }
     worst
 }

@@ -134,7 +134,7 @@ pub(super) fn adaptive(
         let last = s + 1.01 * h >= span;
         if last {
             h = span - s;
-        } else if !(h > 1e-14 * span) {
+        } else if h.is_nan() || h <= 1e-14 * span {
             return Err(OtgError::NoPlan);
         }
         let (y5, err) = dp_step(f, s0 + s, y, h);
