@@ -132,26 +132,33 @@ const JERK: VaryingJerkLimits = VaryingJerkLimits {
     torque_rate_max: 1000.0,
 };
 
-/// Simulates the phases (torque rate, duration) of a plan on the true model from rest at
-/// `from` with an independent fixed-step RK4 (torque linear in time, `n` steps per phase):
-/// the end [θ, ω] and the largest |ω|.
+/// Simulates the seven phases (torque rate, duration) of a plan on the true model from rest
+/// at `from` with an independent fixed-step RK4 (`n` steps per phase): torque linear in time,
+/// except in the cruise (index 3), where it is the torque that holds the speed limit,
+/// τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G. Returns the end [θ, ω], the largest |ω| and the
+/// largest relative excess of the cruise torque and of its rate over their limits.
 fn simulate(
     load: &impl Load,
-    base: &VaryingLimits,
+    limits: &VaryingJerkLimits,
     from: f64,
     phases: &[(f64, f64)],
     n: usize,
-) -> ([f64; 2], f64) {
+) -> ([f64; 2], f64, f64) {
+    let base = &limits.base;
+    let w = base.speed_max;
+    let hold = |q: f64| (load.torque(q) + 0.5 * load.inertia(q).1 * w * w) / base.gear;
     let mut y = [from, 0.0];
     let mut tau = load.torque(from) / base.gear;
-    let mut peak = 0.0_f64;
-    for &(u, d) in phases {
+    let (mut peak, mut cruise_excess) = (0.0_f64, 0.0_f64);
+    for (i, &(u, d)) in phases.iter().enumerate() {
+        let cruise = i == 3 && d > 0.0;
         let h = d / n as f64;
         for k in 0..n {
             let t0 = k as f64 * h;
             let f = |t: f64, y: [f64; 2]| {
                 let (jl, djl) = load.inertia(y[0]);
-                let acc = (base.gear * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                let torque = if cruise { hold(y[0]) } else { tau + u * t };
+                let acc = (base.gear * torque - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
                     / (base.constant_inertia + jl);
                 [y[1], acc]
             };
@@ -160,14 +167,24 @@ fn simulate(
             let k2 = f(t0 + h / 2.0, add(y, k1, h / 2.0));
             let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
             let k4 = f(t0 + h, add(y, k3, h));
+            let before = y[0];
             for d in 0..2 {
                 y[d] += h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
             }
+            if cruise {
+                let (t_a, t_b) = (hold(before), hold(y[0]));
+                let rate = (t_b - t_a) / h;
+                cruise_excess = cruise_excess
+                    .max((t_b - base.torque_max) / base.torque_max)
+                    .max((base.torque_min - t_b) / base.torque_min.abs())
+                    .max((rate - limits.torque_rate_max) / limits.torque_rate_max)
+                    .max((limits.torque_rate_min - rate) / limits.torque_rate_min.abs());
+            }
             peak = peak.max(y[1].abs());
         }
-        tau += u * d;
+        tau = if cruise { hold(y[0]) } else { tau + u * d };
     }
-    (y, peak)
+    (y, peak, cruise_excess)
 }
 
 /// The plan's torque stays within its limits and its torque rates are the limits or zero,
@@ -182,10 +199,11 @@ fn phase_violation(
     let b = &limits.base;
     let mut tau = load.torque(from) / b.gear;
     let mut worst = 0.0_f64;
-    for &(u, d) in phases {
+    for (i, &(u, d)) in phases.iter().enumerate() {
         assert!(d >= 0.0, "negative phase {d}");
+        // Index 3 is the cruise: its mean rate is given (checked by `simulate`).
         assert!(
-            u == 0.0 || u == limits.torque_rate_max || u == limits.torque_rate_min,
+            i == 3 || u == 0.0 || u == limits.torque_rate_max || u == limits.torque_rate_min,
             "torque rate {u}"
         );
         tau += u * d;
@@ -200,26 +218,36 @@ fn phase_violation(
 /// true model: within all limits to 1e-9 and at the goal (θ, ω, τ = T_l(θ_f)/G) to 1e-9.
 #[test]
 fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
-    for (from, to) in [(0.0, 1.0), (0.0, -1.0), (0.0, 0.3), (0.5, 1.4), (1.2, 0.4)] {
+    for (from, to) in [
+        (0.0, 1.0),
+        (0.0, -1.0),
+        (0.0, 0.3),
+        (0.5, 1.4),
+        (1.2, 0.4),
+        (0.0, 2.5),
+        (2.5, -0.5),
+    ] {
         let traj = VaryingJerkTrajectory::new(&Pendulum, &JERK, from, to).unwrap();
         let phases = traj.phases();
         assert!(phase_violation(&Pendulum, &JERK, from, &phases) <= 1e-9);
         // 20 000 RK4 steps per phase (h ≤ 3 µs): global error ~h⁴ ≪ 1e-12.
-        let (end, peak) = simulate(&Pendulum, &LIMITS, from, &phases, 20_000);
+        let (end, peak, cruise_excess) = simulate(&Pendulum, &JERK, from, &phases, 20_000);
         let tau_end = Pendulum.torque(from) + phases.iter().map(|p| p.0 * p.1).sum::<f64>();
         let topp = rest_to_rest_duration(&Pendulum, &LIMITS, from, to).unwrap();
         println!(
-            "{from} → {to} rad: {:.9} s (no torque-rate limit {topp:.9} s), end θ error {:.1e}, ω {:.1e}, τ error {:.1e}, peak speed {peak:.3} rad/s",
+            "{from} → {to} rad: {:.9} s (no torque-rate limit {topp:.9} s), end θ error {:.1e}, ω {:.1e}, τ error {:.1e}, peak speed {peak:.3} rad/s, cruise {:.6} s",
             traj.duration(),
             end[0] - to,
             end[1],
-            tau_end - Pendulum.torque(to)
+            tau_end - Pendulum.torque(to),
+            phases[3].1
         );
         // 1e-9: the bound; the integration tolerance is 1e-10 relative.
         assert!((end[0] - to).abs() < 1e-9, "{end:?}");
         assert!(end[1].abs() < 1e-9, "{end:?}");
         assert!((tau_end - Pendulum.torque(to)).abs() < 1e-9);
-        assert!(peak <= LIMITS.speed_max * (1.0 + 1e-9));
+        assert!(peak <= LIMITS.speed_max * (1.0 + 1e-9), "{peak}");
+        assert!(cruise_excess <= 1e-9, "{cruise_excess}");
         // The torque-rate limit can only cost time.
         assert!(traj.duration() > topp);
         // The library's own evaluation agrees with the simulation (1e-9: both ≤ 1e-10).
@@ -317,12 +345,47 @@ fn large_torque_rate_tends_to_the_topp_duration() {
     assert!(extra > 0.0 && extra < 40.0 / 1e6, "{extra}");
 }
 
-/// A move that would pass the speed limit is refused (no cruise with a torque-rate limit).
+/// The cruise at the speed limit: at u → ∞ the plan tends to the TOPP plan of 2.5 rad
+/// (which cruises), and a cruise the torque rate cannot follow is refused naming the
+/// position.
 #[test]
-fn jerk_limited_cruise_is_refused() {
-    let err = VaryingJerkTrajectory::new(&Pendulum, &JERK, 0.0, 2.5).unwrap_err();
+fn jerk_limited_cruise() {
+    let fast = VaryingJerkLimits {
+        torque_rate_min: -1e6,
+        torque_rate_max: 1e6,
+        ..JERK
+    };
+    let traj = VaryingJerkTrajectory::new(&Pendulum, &fast, 0.0, 2.5).unwrap();
+    let topp = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 2.5).unwrap();
+    let extra = traj.duration() - topp;
+    println!(
+        "2.5 rad, u = 1e6: {} s, TOPP {topp} s, extra {extra:e} s",
+        traj.duration()
+    );
+    // As in `large_torque_rate_tends_to_the_topp_duration`: 40 N·m of transitions at 1e6.
+    assert!(extra > 0.0 && extra < 40.0 / 1e6, "{extra}");
+    assert!(traj.phases()[3].1 > 0.0);
+    // J = 0.02 kg·m², T_l = 0.5 sin 10q: at 20 rad/s the cruise torque changes at up to
+    // 0.5·10·20 = 100 N·m/s, twice the 50 N·m/s allowed.
+    #[derive(Debug)]
+    struct Wavy;
+    impl Load for Wavy {
+        fn inertia(&self, _: f64) -> (f64, f64) {
+            (0.02, 0.0)
+        }
+        fn torque(&self, q: f64) -> f64 {
+            0.5 * (10.0 * q).sin()
+        }
+    }
+    let slow = VaryingJerkLimits {
+        torque_rate_min: -50.0,
+        torque_rate_max: 50.0,
+        ..JERK
+    };
+    let err = VaryingJerkTrajectory::new(&Wavy, &slow, 0.0, 8.0).unwrap_err();
+    println!("{err}");
     assert!(
-        matches!(err, ferrocam::otg::OtgError::VaryingCruise { .. }),
+        matches!(err, ferrocam::otg::OtgError::CruiseInfeasible { .. }),
         "{err}"
     );
 }
@@ -384,7 +447,7 @@ fn reference_stroke_against_the_worst_case_plan() {
     let d = load.stroke();
     for (from, to) in [(0.0, d), (d, 0.0)] {
         let traj = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
-        let (end, peak) = simulate(&load, &limits.base, from, &traj.phases(), 20_000);
+        let (end, peak, _) = simulate(&load, &limits, from, &traj.phases(), 20_000);
         // 1e-9 relative to the stroke and the peak speed (the integration's tolerance is
         // 1e-10 relative to the state).
         assert!(

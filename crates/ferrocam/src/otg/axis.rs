@@ -118,16 +118,28 @@ pub enum OtgError {
     /// The load model does not cover the motion or is not finite there (names the position).
     #[error(transparent)]
     Load(#[from] crate::load::LoadError),
-    /// The jerk-limited varying-dynamics plan would pass the speed limit; a cruise at the
-    /// speed limit is not constructed in that mode.
+    /// The jerk-limited varying-dynamics plan would pass the speed limit, and its braking
+    /// would have to start before a cruise at the speed limit is reached (not constructed).
     #[error(
-        "the jerk-limited plan under varying dynamics would reach {speed} rad/s, above the speed limit {limit} rad/s (a cruise at the speed limit is not supported with a torque-rate limit and varying dynamics)"
+        "the jerk-limited plan under varying dynamics would reach {speed} rad/s, above the speed limit {limit} rad/s, and must brake before it can cruise there (not supported)"
     )]
     VaryingCruise {
         /// Peak speed of the plan without cruise [rad/s].
         speed: f64,
         /// The speed limit [rad/s].
         limit: f64,
+    },
+    /// Cruising at the speed limit would need a torque or torque rate beyond the limits.
+    #[error(
+        "at theta = {theta} rad the cruise at the speed limit needs torque {torque} N·m and torque rate {torque_rate} N·m/s, beyond the limits"
+    )]
+    CruiseInfeasible {
+        /// Position [rad].
+        theta: f64,
+        /// Torque that holds the speed limit there [N·m].
+        torque: f64,
+        /// Its rate along the cruise [N·m/s].
+        torque_rate: f64,
     },
     /// No forward/backward match was found (a defect; please report the case).
     #[error("no forward/backward match found for this case")]

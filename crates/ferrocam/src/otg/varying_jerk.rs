@@ -12,8 +12,13 @@
 //! integration of the varying module (relative tolerance 1e-10 on θ and ω); torque and
 //! torque rate are exact by construction (piecewise-linear torque).
 //!
-//! The plan has no cruise: if its peak speed passes the speed limit,
-//! [`OtgError::VaryingCruise`] is returned.
+//! If that plan would pass the speed limit, a cruise at ω_max is inserted: t₁ becomes the
+//! root of the sync phase's peak speed (where ω̇ = 0) minus ω_max, the cruise holds
+//! ω = ω_max with the torque that holds that speed, τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G,
+//! and the braking starts at the cruise position whose landing stops at θ_f. The cruise
+//! torque and its rate τ_c'(θ) ω_max are checked against the limits at 257 points
+//! ([`OtgError::CruiseInfeasible`] names the position); a plan whose braking would have to
+//! start before the cruise is reached is refused ([`OtgError::VaryingCruise`]).
 
 use super::axis::AxisState;
 use super::axis::OtgError;
@@ -63,42 +68,41 @@ impl<L: Load> Frame<'_, L> {
         Ok((end, peak))
     }
 
-    /// The five phases (torque rate, duration) for switch `t1` and brake length `s`.
-    fn phases(&self, tau0: f64, tau_goal: f64, t1: f64, s: f64) -> [(f64, f64); 5] {
+    /// The forward phases for switch `t1`: u_max until τ_max, then hold.
+    fn rise(&self, tau0: f64, t1: f64) -> [(f64, f64); 2] {
         let rise = ((self.l.torque_max - tau0) / self.u_max).max(0.0);
-        let tau1 = tau0 + self.u_max * t1.min(rise);
+        [(self.u_max, t1.min(rise)), (0.0, (t1 - rise).max(0.0))]
+    }
+
+    /// The braking phases from torque `tau1` for brake length `s`: u_min until τ_min,
+    /// hold, then u_max up to `tau_goal`.
+    fn brake(&self, tau1: f64, tau_goal: f64, s: f64) -> [(f64, f64); 3] {
         let fall = (tau1 - self.l.torque_min) / -self.u_min;
         let tau2 = tau1 + self.u_min * s.min(fall);
         [
-            (self.u_max, t1.min(rise)),
-            (0.0, (t1 - rise).max(0.0)),
             (self.u_min, s.min(fall)),
             (0.0, (s - fall).max(0.0)),
             (self.u_max, ((tau_goal - tau2) / self.u_max).max(0.0)),
         ]
     }
 
-    /// For switch `t1`: the brake length whose final phase ends at ω = 0, and the phases.
-    fn land(
-        &self,
-        theta0: f64,
-        tau0: f64,
-        tau_goal: f64,
-        t1: f64,
-    ) -> Result<[(f64, f64); 5], OtgError> {
-        let fwd = self.phases(tau0, tau_goal, t1, 0.0);
-        let (y1, _) = self.phase_chain([theta0, 0.0], tau0, &fwd[..2])?;
-        let tau1 = tau0 + fwd[0].0 * fwd[0].1;
+    /// The braking phases from the moving state `y1` with torque `tau1` whose final phase
+    /// ends at ω = 0.
+    fn land(&self, y1: [f64; 2], tau1: f64, tau_goal: f64) -> Result<[(f64, f64); 3], OtgError> {
         let speed = |s: f64| -> f64 {
-            let p = self.phases(tau0, tau_goal, t1, s);
-            self.phase_chain(y1, tau1, &p[2..])
+            self.phase_chain(y1, tau1, &self.brake(tau1, tau_goal, s))
                 .map_or(f64::NAN, |(y, _)| y[1])
         };
         // No braking leaves the axis moving; from the full torque reversal on, widen until
         // the final phase ends moving backwards.
         let (lo, hi) = bracket(&speed, 0.0, (tau1 - self.l.torque_min) / -self.u_min, false)?;
-        let s = bisect(speed, lo, hi);
-        Ok(self.phases(tau0, tau_goal, t1, s))
+        Ok(self.brake(tau1, tau_goal, bisect(speed, lo, hi)))
+    }
+
+    /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m].
+    fn cruise_torque(&self, theta: f64) -> f64 {
+        let w = self.l.speed_max;
+        (self.load.torque(theta) + 0.5 * self.load.inertia(theta).1 * w * w) / self.l.gear
     }
 
     /// Integrates `phases` from the moving state `y` with torque `tau`.
@@ -117,6 +121,35 @@ impl<L: Load> Frame<'_, L> {
         }
         Ok((y, peak))
     }
+
+    /// Runs a plan (seven phases, index 3 the cruise) from rest at `from` for `t` [s]:
+    /// [θ, ω], torque and the torque rate applied at `t` (the mean over the cruise there).
+    fn run(
+        &self,
+        from: f64,
+        plan: &[(f64, f64); 7],
+        t: f64,
+    ) -> Result<([f64; 2], f64, f64), OtgError> {
+        let (mut y, mut tau) = ([from, 0.0], self.load.torque(from) / self.l.gear);
+        let mut left = t;
+        for (i, &(u, d)) in plan.iter().enumerate() {
+            let dt = d.min(left);
+            if i == 3 {
+                y = [y[0] + y[1] * dt, y[1]];
+                if d > 0.0 {
+                    tau = self.cruise_torque(y[0]);
+                }
+            } else {
+                y = self.phase(y, tau, u, dt)?.0;
+                tau += u * dt;
+            }
+            if left < d {
+                return Ok((y, tau, u));
+            }
+            left -= d;
+        }
+        Ok((y, tau, 0.0))
+    }
 }
 
 /// A jerk-limited rest-to-rest trajectory under varying dynamics (continuous time).
@@ -127,8 +160,9 @@ pub struct VaryingJerkTrajectory<'a, L: Load> {
     /// −1 if planned in the mirrored frame.
     sign: f64,
     from: f64,
-    tau0: f64,
-    phases: [(f64, f64); 5],
+    /// In the planning frame; index 3 is the cruise at the speed limit (its torque rate
+    /// the mean over it).
+    phases: [(f64, f64); 7],
     duration: f64,
     peak_speed: f64,
 }
@@ -154,7 +188,9 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// # Errors
     /// As [`rest_to_rest_duration`] (invalid limits, a load table not covering the move, a
     /// position where the load cannot be held or the inertia is not positive), invalid
-    /// torque-rate limits, or [`OtgError::VaryingCruise`] if the plan passes the speed limit.
+    /// torque-rate limits, [`OtgError::CruiseInfeasible`] if the cruise at the speed limit
+    /// needs more torque or torque rate than allowed, or [`OtgError::VaryingCruise`] if
+    /// the braking would have to start before the cruise is reached.
     pub fn new(
         load: &'a L,
         limits: &VaryingJerkLimits,
@@ -184,17 +220,51 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         let lower = rest_to_rest_duration(load, &limits.base, from, to)?;
         let b = &limits.base;
         let (sign, (phases, peak)) = if to > from {
-            let frame = Frame {
+            (
+                1.0,
+                solve(&Self::frame(load, limits, 1.0), from, to, lower)?,
+            )
+        } else {
+            let mirrored = Mirrored(load);
+            let frame = Self::frame(&mirrored, limits, -1.0);
+            let (phases, peak) = solve(&frame, -from, -to, lower).map_err(|e| match e {
+                OtgError::CruiseInfeasible {
+                    theta,
+                    torque,
+                    torque_rate,
+                } => OtgError::CruiseInfeasible {
+                    theta: -theta,
+                    torque: -torque,
+                    torque_rate: -torque_rate,
+                },
+                other => other,
+            })?;
+            (-1.0, (phases, peak))
+        };
+        Ok(Self {
+            load,
+            limits: *limits,
+            sign,
+            from,
+            duration: phases.iter().map(|p| p.1).sum(),
+            phases,
+            peak_speed: peak.min(b.speed_max),
+        })
+    }
+
+    /// The axis in the planning frame (`sign` −1: mirrored, limits swapped and negated).
+    fn frame<'m, M: Load>(load: &'m M, limits: &VaryingJerkLimits, sign: f64) -> Frame<'m, M> {
+        let b = &limits.base;
+        if sign > 0.0 {
+            Frame {
                 load,
                 l: *b,
                 u_min: limits.torque_rate_min,
                 u_max: limits.torque_rate_max,
-            };
-            (1.0, solve(&frame, from, to, lower)?)
+            }
         } else {
-            let mirrored = Mirrored(load);
-            let frame = Frame {
-                load: &mirrored,
+            Frame {
+                load,
                 l: VaryingLimits {
                     torque_min: -b.torque_max,
                     torque_max: -b.torque_min,
@@ -202,25 +272,8 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
                 },
                 u_min: -limits.torque_rate_max,
                 u_max: -limits.torque_rate_min,
-            };
-            (-1.0, solve(&frame, -from, -to, lower)?)
-        };
-        if peak > b.speed_max {
-            return Err(OtgError::VaryingCruise {
-                speed: peak,
-                limit: b.speed_max,
-            });
+            }
         }
-        Ok(Self {
-            load,
-            limits: *limits,
-            sign,
-            from,
-            tau0: load.torque(from) / b.gear,
-            duration: phases.iter().map(|p| p.1).sum(),
-            phases,
-            peak_speed: peak,
-        })
     }
 
     /// Duration [s].
@@ -229,15 +282,18 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         self.duration
     }
 
-    /// Largest speed magnitude [rad/s] met at an accepted integration step.
+    /// Largest speed magnitude [rad/s] met at an accepted integration step (the speed
+    /// limit when the plan cruises).
     #[must_use]
     pub fn peak_speed(&self) -> f64 {
         self.peak_speed
     }
 
-    /// The phases as (torque rate [N·m/s], duration [s]); zero-length phases included.
+    /// The seven phases as (torque rate [N·m/s], duration [s]), zero-length phases
+    /// included: u_max, hold, u_min, the cruise at the speed limit (whose torque rate
+    /// varies: the mean is given), u_min, hold, u_max.
     #[must_use]
-    pub fn phases(&self) -> [(f64, f64); 5] {
+    pub fn phases(&self) -> [(f64, f64); 7] {
         self.phases.map(|(u, d)| (self.sign * u, d))
     }
 
@@ -248,40 +304,18 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
     pub fn at(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
         let t = t.clamp(0.0, self.duration);
-        let mut cut = [(0.0, 0.0); 5];
-        let (mut left, mut u_now) = (t, None);
-        for (c, &(u, d)) in cut.iter_mut().zip(&self.phases) {
-            *c = (u, d.min(left));
-            if left < d && u_now.is_none() {
-                u_now = Some(u);
-            }
-            left = (left - d).max(0.0);
-        }
-        let tau: f64 = self.sign * self.tau0 + cut.iter().map(|p| p.0 * p.1).sum::<f64>();
-        let y = if self.sign > 0.0 {
-            let frame = Frame {
-                load: self.load,
-                l: self.limits.base,
-                u_min: 0.0,
-                u_max: 0.0,
-            };
-            frame.phase_chain([self.from, 0.0], self.tau0, &cut)?.0
+        let (y, tau, u) = if self.sign > 0.0 {
+            Self::frame(self.load, &self.limits, 1.0).run(self.from, &self.phases, t)?
         } else {
             let mirrored = Mirrored(self.load);
-            let frame = Frame {
-                load: &mirrored,
-                l: self.limits.base,
-                u_min: 0.0,
-                u_max: 0.0,
-            };
-            frame.phase_chain([-self.from, 0.0], -self.tau0, &cut)?.0
+            Self::frame(&mirrored, &self.limits, -1.0).run(-self.from, &self.phases, t)?
         };
         let state = AxisState {
             position: self.sign * y[0],
             speed: self.sign * y[1],
             torque: self.sign * tau,
         };
-        Ok((state, self.sign * u_now.unwrap_or(0.0)))
+        Ok((state, self.sign * u))
     }
 }
 
@@ -310,29 +344,138 @@ fn bracket(
     Err(OtgError::NoPlan)
 }
 
-/// The switch t₁ whose landing stops at `to`: the phases and the peak speed.
+/// The three braking phases (torque rate, duration).
+type Brake = [(f64, f64); 3];
+
+/// Points at which the cruise torque and its rate are checked.
+const CRUISE_CHECKS: usize = 256;
+
+/// The plan (seven phases) whose landing stops at `to`, and its peak speed.
 fn solve<L: Load>(
     frame: &Frame<'_, L>,
     from: f64,
     to: f64,
     lower: f64,
-) -> Result<([(f64, f64); 5], f64), OtgError> {
+) -> Result<([(f64, f64); 7], f64), OtgError> {
     let tau0 = frame.load.torque(from) / frame.l.gear;
     let tau_goal = frame.load.torque(to) / frame.l.gear;
+    // The state at the switch t₁.
+    let switch = |t1: f64| -> Result<([f64; 2], f64), OtgError> {
+        let r = frame.rise(tau0, t1);
+        let (y1, _) = frame.phase_chain([from, 0.0], tau0, &r)?;
+        Ok((y1, tau0 + r[0].0 * r[0].1))
+    };
     let stop = |t1: f64| -> f64 {
         if t1 <= 0.0 {
             return from - to;
         }
-        frame
-            .land(from, tau0, tau_goal, t1)
-            .and_then(|p| frame.phase_chain([from, 0.0], tau0, &p))
+        switch(t1)
+            .and_then(|(y1, tau1)| {
+                let b = frame.land(y1, tau1, tau_goal)?;
+                frame.phase_chain(y1, tau1, &b)
+            })
             .map_or(f64::NAN, |(y, _)| y[0] - to)
     };
     let (lo, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
     let t1 = bisect(stop, lo, hi);
-    let phases = frame.land(from, tau0, tau_goal, t1)?;
-    let (_, peak) = frame.phase_chain([from, 0.0], tau0, &phases)?;
-    Ok((phases, peak))
+    let (y1, tau1) = switch(t1)?;
+    let b = frame.land(y1, tau1, tau_goal)?;
+    let r = frame.rise(tau0, t1);
+    let (_, peak) = frame.phase_chain(y1, tau1, &b)?;
+    let w = frame.l.speed_max;
+    if peak <= w {
+        return Ok((
+            [r[0], r[1], (frame.u_min, 0.0), (0.0, 0.0), b[0], b[1], b[2]],
+            peak,
+        ));
+    }
+    // Cruise. The sync phase from the switch at `t1c` peaks (ω̇ = 0) exactly at ω_max.
+    let sync_peak = |t1c: f64| -> Result<(f64, [f64; 2], f64), OtgError> {
+        let (y1, tau1) = switch(t1c)?;
+        let fall = (tau1 - frame.l.torque_min) / -frame.u_min;
+        let accel = |d: f64| -> f64 {
+            frame
+                .phase(y1, tau1, frame.u_min, d)
+                .map_or(f64::NAN, |(y, _)| {
+                    let tau = tau1 + frame.u_min * d;
+                    let (jl, djl) = frame.load.inertia(y[0]);
+                    (frame.l.gear * tau - frame.load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                        / (frame.l.constant_inertia + jl)
+                })
+        };
+        let d = if accel(0.0) <= 0.0 {
+            0.0
+        } else {
+            bisect(accel, 0.0, fall)
+        };
+        let (y, _) = frame.phase(y1, tau1, frame.u_min, d)?;
+        Ok((d, y, tau1 + frame.u_min * d))
+    };
+    let t1c = bisect(
+        |t: f64| sync_peak(t).map_or(f64::NAN, |(_, y, _)| y[1] - w),
+        0.0,
+        t1,
+    );
+    let (d, yc, _) = sync_peak(t1c)?;
+    let theta_c1 = yc[0];
+    // The braking from the cruise at θ_c2 whose landing stops at `to`.
+    let land_from = |theta: f64| -> Result<(Brake, [f64; 2]), OtgError> {
+        let (y, tau) = ([theta, w], frame.cruise_torque(theta));
+        let b = frame.land(y, tau, tau_goal)?;
+        Ok((b, frame.phase_chain(y, tau, &b)?.0))
+    };
+    let over = |theta: f64| land_from(theta).map_or(f64::NAN, |(_, y)| y[0] - to);
+    let short = over(theta_c1);
+    if short.is_nan() || short >= 0.0 {
+        return Err(OtgError::VaryingCruise {
+            speed: peak,
+            limit: w,
+        });
+    }
+    let theta_c2 = bisect(over, theta_c1, to);
+    let (b, _) = land_from(theta_c2)?;
+    // The cruise must be feasible: its torque and torque rate within the limits.
+    let (mut prev_theta, mut prev_tau) = (theta_c1, frame.cruise_torque(theta_c1));
+    for i in 1..=CRUISE_CHECKS {
+        let theta = theta_c1 + (theta_c2 - theta_c1) * i as f64 / CRUISE_CHECKS as f64;
+        let tau = frame.cruise_torque(theta);
+        let rate = if theta > prev_theta {
+            (tau - prev_tau) / (theta - prev_theta) * w
+        } else {
+            0.0
+        };
+        if tau > frame.l.torque_max
+            || tau < frame.l.torque_min
+            || rate > frame.u_max
+            || rate < frame.u_min
+        {
+            return Err(OtgError::CruiseInfeasible {
+                theta,
+                torque: tau,
+                torque_rate: rate,
+            });
+        }
+        (prev_theta, prev_tau) = (theta, tau);
+    }
+    let cruise = (theta_c2 - theta_c1) / w;
+    let mean_rate = if cruise > 0.0 {
+        (frame.cruise_torque(theta_c2) - frame.cruise_torque(theta_c1)) / cruise
+    } else {
+        0.0
+    };
+    let r = frame.rise(tau0, t1c);
+    Ok((
+        [
+            r[0],
+            r[1],
+            (frame.u_min, d),
+            (mean_rate, cruise),
+            b[0],
+            b[1],
+            b[2],
+        ],
+        w,
+    ))
 }
 
 /// The worst-case constant-limit jerk-limited plan (what a planner with constant limits,
