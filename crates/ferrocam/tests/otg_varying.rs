@@ -265,34 +265,38 @@ fn jerk_limited_constant_load_matches_the_closed_form() {
         .unwrap()
         .with_torque(2.0)
         .unwrap();
-    let limits = VaryingJerkLimits {
-        base: VaryingLimits {
-            constant_inertia: 0.01,
-            gear: 2.0,
-            torque_min: -8.0,
-            torque_max: 10.0,
-            speed_max: 200.0,
-        },
-        torque_rate_min: -300.0,
-        torque_rate_max: 500.0,
-    };
-    let b = &limits.base;
-    let axis = OtgAxis::new(
-        0.06,
-        2.0,
-        2.0,
-        OtgLimits {
+    // 200 rad/s is never reached; at 15 rad/s the longer moves cruise.
+    for (speed, (from, to)) in [200.0, 15.0]
+        .into_iter()
+        .flat_map(|v| [(0.0, 0.4), (0.0, 3.0), (1.0, -2.0), (0.0, 1e-3)].map(|m| (v, m)))
+    {
+        let limits = VaryingJerkLimits {
+            base: VaryingLimits {
+                constant_inertia: 0.01,
+                gear: 2.0,
+                torque_min: -8.0,
+                torque_max: 10.0,
+                speed_max: speed,
+            },
             torque_rate_min: -300.0,
             torque_rate_max: 500.0,
-            torque_min: -8.0,
-            torque_max: 10.0,
-            speed_min: -b.speed_max,
-            speed_max: b.speed_max,
-        },
-        1e-3,
-    )
-    .unwrap();
-    for (from, to) in [(0.0, 0.4), (0.0, 3.0), (1.0, -2.0), (0.0, 1e-3)] {
+        };
+        let b = &limits.base;
+        let axis = OtgAxis::new(
+            0.06,
+            2.0,
+            2.0,
+            OtgLimits {
+                torque_rate_min: -300.0,
+                torque_rate_max: 500.0,
+                torque_min: -8.0,
+                torque_max: 10.0,
+                speed_min: -b.speed_max,
+                speed_max: b.speed_max,
+            },
+            1e-3,
+        )
+        .unwrap();
         let ours = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
         let start = AxisState {
             position: from,
@@ -310,7 +314,7 @@ fn jerk_limited_constant_load_matches_the_closed_form() {
         .unwrap();
         let rel = (ours.duration() - exact.duration()).abs() / exact.duration();
         println!(
-            "{from} → {to}: {} s vs closed form {} s ({rel:.1e}) {:?} {:?}",
+            "{speed} rad/s, {from} → {to}: {} s vs closed form {} s ({rel:.1e}) {:?} {:?}",
             ours.duration(),
             exact.duration(),
             ours.phases(),
