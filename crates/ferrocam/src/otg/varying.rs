@@ -86,11 +86,20 @@ const B4: [f64; 7] = [
 /// Relative tolerance of the adaptive integration.
 const RTOL: f64 = 1e-10;
 
-/// One Dormand–Prince step of size `h` from (`s`, `y`): the fifth-order result and the
-/// error estimate relative to the tolerance (≤ 1 accepts).
-fn dp_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s: f64, y: [f64; 2], h: f64) -> ([f64; 2], f64) {
+/// One Dormand–Prince step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y)
+/// given: the fifth-order result, the error estimate relative to the tolerance (≤ 1
+/// accepts) and the slope at the result (the last stage, reused as the next step's first:
+/// "first same as last").
+fn dp_step(
+    f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
+    s: f64,
+    y: [f64; 2],
+    h: f64,
+    k1: [f64; 2],
+) -> ([f64; 2], f64, [f64; 2]) {
     let mut k = [[0.0; 2]; 7];
-    for i in 0..7 {
+    k[0] = k1;
+    for i in 1..7 {
         let mut yi = y;
         for (j, kj) in k.iter().enumerate().take(i) {
             for d in 0..2 {
@@ -111,12 +120,12 @@ fn dp_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s: f64, y: [f64; 2], h: f64) 
         let scale = RTOL * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
         err = err.max((h * (d5 - d4)).abs() / scale);
     }
-    (y5, err)
+    (y5, err, k[6])
 }
 
 /// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
 /// Dormand–Prince 5(4) steps at relative tolerance [`RTOL`], calling `accept` with every
-/// accepted (s, y); returns y(s0 + span).
+/// accepted (s, y, f(s, y)); returns y(s0 + span).
 ///
 /// # Errors
 /// Whatever `accept` returns, or [`OtgError::NoPlan`] if the step size collapses.
@@ -125,9 +134,10 @@ pub(super) fn adaptive(
     s0: f64,
     y0: [f64; 2],
     span: f64,
-    mut accept: impl FnMut(f64, [f64; 2]) -> Result<(), OtgError>,
+    mut accept: impl FnMut(f64, [f64; 2], [f64; 2]) -> Result<(), OtgError>,
 ) -> Result<[f64; 2], OtgError> {
     let (mut s, mut y) = (0.0, y0);
+    let mut k1 = f(s0, y0);
     let mut h = span / 16.0;
     loop {
         // The last step takes the whole rest (also a rest left by rounding).
@@ -137,11 +147,12 @@ pub(super) fn adaptive(
         } else if h.is_nan() || h <= 1e-14 * span {
             return Err(OtgError::NoPlan);
         }
-        let (y5, err) = dp_step(f, s0 + s, y, h);
+        let (y5, err, k7) = dp_step(f, s0 + s, y, h, k1);
         if err <= 1.0 {
             s = if last { span } else { s + h };
             y = y5;
-            accept(s0 + s, y)?;
+            k1 = k7;
+            accept(s0 + s, y, k1)?;
             if last {
                 break;
             }
@@ -163,22 +174,22 @@ const NODES: usize = 1024;
 struct Curve {
     sigma: [f64; NODES],
     y: [[f64; 2]; NODES],
+    /// f(σ, y) at each node.
+    slope: [[f64; 2]; NODES],
     len: usize,
 }
 
 impl Curve {
     fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Result<Self, OtgError> {
-        let mut c = Self {
-            sigma: [0.0; NODES],
-            y: [[0.0; 2]; NODES],
-            len: 1,
-        };
-        adaptive(f, 0.0, [0.0, 0.0], end, |s, y| {
+        let mut c = Self::empty();
+        c.slope[0] = f(0.0, [0.0, 0.0]);
+        adaptive(f, 0.0, [0.0, 0.0], end, |s, y, k| {
             if c.len == NODES {
                 return Err(OtgError::NoPlan);
             }
             c.sigma[c.len] = s;
             c.y[c.len] = y;
+            c.slope[c.len] = k;
             c.len += 1;
             Ok(())
         })?;
@@ -190,7 +201,23 @@ impl Curve {
             .partition_point(|&s| s <= sigma)
             .max(1)
             - 1;
-        dp_step(f, self.sigma[i], self.y[i], sigma - self.sigma[i]).0
+        dp_step(
+            f,
+            self.sigma[i],
+            self.y[i],
+            sigma - self.sigma[i],
+            self.slope[i],
+        )
+        .0
+    }
+
+    const fn empty() -> Self {
+        Self {
+            sigma: [0.0; NODES],
+            y: [[0.0; 2]; NODES],
+            slope: [[0.0; 2]; NODES],
+            len: 1,
+        }
     }
 }
 
@@ -257,11 +284,7 @@ impl<'a, L: Load> PhasePath<'a, L> {
             origin,
             direction: if far > origin { 1.0 } else { -1.0 },
             torque,
-            curve: Curve {
-                sigma: [0.0; NODES],
-                y: [[0.0; 2]; NODES],
-                len: 1,
-            },
+            curve: Curve::empty(),
             fault: core::cell::Cell::new(None),
         };
         let curve = Curve::new(&|s, y| path.rhs(s, y), sqrt((far - origin).abs()));
