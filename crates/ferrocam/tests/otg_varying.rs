@@ -79,21 +79,21 @@ fn bad_limits_name_the_position() {
         ..LIMITS
     };
     let err = rest_to_rest_duration(&Pendulum, &weak, 0.0, 2.5).unwrap_err();
-    // T_l = 1.5 sin q exceeds 1 N·m first at q = asin(2/3) = 0.7297 rad; the error names
-    // the first point the integration evaluated beyond it.
+    // T_l = 1.5 sin q exceeds 1 N·m on (asin(2/3), π − asin(2/3)) = (0.7297, 2.4119) rad;
+    // the error names the first point there that one of the two paths evaluated.
     assert!(err.to_string().starts_with("at theta = "), "{err}");
     let ferrocam::otg::OtgError::NotHoldable { theta, hold, .. } = err else {
         panic!("{err}");
     };
     assert!(
-        (0.7297..0.8).contains(&theta) && hold > 1.0,
+        1.5 * theta.sin() > 1.0 && (hold - 1.5 * theta.sin()).abs() < 1e-15,
         "{theta} {hold}"
     );
     assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
     let weak_jerk = VaryingJerkLimits { base: weak, ..JERK };
     let err = VaryingJerkTrajectory::new(&Pendulum, &weak_jerk, 0.0, 2.5).unwrap_err();
     assert!(
-        matches!(err, ferrocam::otg::OtgError::NotHoldable { theta, .. } if (0.7297..0.8).contains(&theta)),
+        matches!(err, ferrocam::otg::OtgError::NotHoldable { theta, .. } if 1.5 * theta.sin() > 1.0),
         "{err}"
     );
     let bad_rate = VaryingJerkLimits {
@@ -428,7 +428,8 @@ fn bad_loads_name_the_position() {
         }) => theta,
         _ => panic!("{err}"),
     };
-    assert!((0.5..0.6).contains(&theta), "{theta}");
+    // J = 0.01 − 0.02 q is ≤ 0 from q = 0.5 on (to the goal at 1).
+    assert!((0.5..=1.0).contains(&theta), "{theta}");
 }
 
 /// The reference mechanism's stroke with a torque-rate limit against the worst-case

@@ -123,9 +123,69 @@ fn dp_step(
     (y5, err, k[6])
 }
 
+/// Adaptive Dormand–Prince 5(4) integration of y' = f(s, y) at relative tolerance
+/// [`RTOL`], one accepted step at a time.
+struct Stepper {
+    s: f64,
+    y: [f64; 2],
+    /// f(s, y).
+    k1: [f64; 2],
+    h: f64,
+    end: f64,
+    span: f64,
+}
+
+impl Stepper {
+    fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s0: f64, y0: [f64; 2], span: f64) -> Self {
+        Self {
+            s: s0,
+            y: y0,
+            k1: f(s0, y0),
+            h: span / 16.0,
+            end: s0 + span,
+            span,
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.s >= self.end
+    }
+
+    /// One accepted step (after any rejected ones): the new (s, y, f(s, y)).
+    fn step(
+        &mut self,
+        f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
+    ) -> Result<(f64, [f64; 2], [f64; 2]), OtgError> {
+        loop {
+            // The last step takes the whole rest (also a rest left by rounding).
+            let last = self.s + 1.01 * self.h >= self.end;
+            if last {
+                self.h = self.end - self.s;
+            } else if self.h.is_nan() || self.h <= 1e-14 * self.span {
+                return Err(OtgError::NoPlan);
+            }
+            let (y5, err, k7) = dp_step(f, self.s, self.y, self.h, self.k1);
+            let accepted = err <= 1.0;
+            if accepted {
+                self.s = if last { self.end } else { self.s + self.h };
+                self.y = y5;
+                self.k1 = k7;
+            }
+            self.h *= if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
+            };
+            if accepted {
+                return Ok((self.s, self.y, self.k1));
+            }
+        }
+    }
+}
+
 /// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
 /// Dormand–Prince 5(4) steps at relative tolerance [`RTOL`], calling `accept` with every
-/// accepted (s, y, f(s, y)); returns y(s0 + span).
+/// accepted (s, y); returns y(s0 + span).
 ///
 /// # Errors
 /// Whatever `accept` returns, or [`OtgError::NoPlan`] if the step size collapses.
@@ -134,66 +194,56 @@ pub(super) fn adaptive(
     s0: f64,
     y0: [f64; 2],
     span: f64,
-    mut accept: impl FnMut(f64, [f64; 2], [f64; 2]) -> Result<(), OtgError>,
+    mut accept: impl FnMut(f64, [f64; 2]) -> Result<(), OtgError>,
 ) -> Result<[f64; 2], OtgError> {
-    let (mut s, mut y) = (0.0, y0);
-    let mut k1 = f(s0, y0);
-    let mut h = span / 16.0;
-    loop {
-        // The last step takes the whole rest (also a rest left by rounding).
-        let last = s + 1.01 * h >= span;
-        if last {
-            h = span - s;
-        } else if h.is_nan() || h <= 1e-14 * span {
-            return Err(OtgError::NoPlan);
-        }
-        let (y5, err, k7) = dp_step(f, s0 + s, y, h, k1);
-        if err <= 1.0 {
-            s = if last { span } else { s + h };
-            y = y5;
-            k1 = k7;
-            accept(s0 + s, y, k1)?;
-            if last {
-                break;
-            }
-        }
-        h *= if err == 0.0 {
-            5.0
-        } else {
-            (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
-        };
+    let mut stepper = Stepper::new(f, s0, y0, span);
+    while !stepper.done() {
+        let (s, y, _) = stepper.step(f)?;
+        accept(s, y)?;
     }
-    Ok(y)
+    Ok(stepper.y)
 }
 
 /// Most accepted steps a path may take (fixed size, no allocation).
 const NODES: usize = 1024;
 
-/// A path integrated once from σ = 0 to its end: the accepted steps, so that any point is
-/// one partial step from a node (as accurate as the accepted step itself).
+/// A path integrated step by step from σ = 0 towards its end, keeping the accepted steps,
+/// so that any covered point is one partial step from a node (as accurate as the accepted
+/// step itself).
 struct Curve {
     sigma: [f64; NODES],
     y: [[f64; 2]; NODES],
     /// f(σ, y) at each node.
     slope: [[f64; 2]; NODES],
     len: usize,
+    stepper: Stepper,
 }
 
 impl Curve {
-    fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Result<Self, OtgError> {
-        let mut c = Self::empty();
-        c.slope[0] = f(0.0, [0.0, 0.0]);
-        adaptive(f, 0.0, [0.0, 0.0], end, |s, y, k| {
-            if c.len == NODES {
-                return Err(OtgError::NoPlan);
-            }
-            c.sigma[c.len] = s;
-            c.y[c.len] = y;
-            c.slope[c.len] = k;
-            c.len += 1;
-            Ok(())
-        })?;
-        Ok(c)
+    fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Self {
+        let stepper = Stepper::new(f, 0.0, [0.0, 0.0], end);
+        let mut slope = [[0.0; 2]; NODES];
+        slope[0] = stepper.k1;
+        Self {
+            sigma: [0.0; NODES],
+            y: [[0.0; 2]; NODES],
+            slope,
+            len: 1,
+            stepper,
+        }
+    }
+
+    /// One more accepted step.
+    fn advance(&mut self, f: &impl Fn(f64, [f64; 2]) -> [f64; 2]) -> Result<(), OtgError> {
+        if self.len == NODES {
+            return Err(OtgError::NoPlan);
+        }
+        let (s, y, k) = self.stepper.step(f)?;
+        self.sigma[self.len] = s;
+        self.y[self.len] = y;
+        self.slope[self.len] = k;
+        self.len += 1;
+        Ok(())
     }
 
     fn at(&self, f: &impl Fn(f64, [f64; 2]) -> [f64; 2], sigma: f64) -> [f64; 2] {
@@ -201,6 +251,9 @@ impl Curve {
             .partition_point(|&s| s <= sigma)
             .max(1)
             - 1;
+        if sigma == self.sigma[i] {
+            return self.y[i];
+        }
         dp_step(
             f,
             self.sigma[i],
@@ -210,33 +263,29 @@ impl Curve {
         )
         .0
     }
-
-    const fn empty() -> Self {
-        Self {
-            sigma: [0.0; NODES],
-            y: [[0.0; 2]; NODES],
-            slope: [[0.0; 2]; NODES],
-            len: 1,
-        }
-    }
 }
 
 /// One path of the phase plane: from rest at `origin` moving in `direction` (+1 away to
 /// larger θ, −1 to smaller) under constant motor torque `torque`, parameterised by
 /// σ = √|θ − origin|. State [E, t].
-struct PhasePath<'a, L: Load> {
+struct PhaseModel<'a, L: Load> {
     load: &'a L,
     limits: &'a VaryingLimits,
     origin: f64,
     direction: f64,
     torque: f64,
-    curve: Curve,
     /// The first position where the load cannot be held (θ, T_l/G, true) or the inertia is
     /// not positive (θ, J, false).
     fault: core::cell::Cell<Option<(f64, f64, bool)>>,
 }
 
-impl<'a, L: Load> PhasePath<'a, L> {
+/// A phase path: its model and the part integrated so far.
+struct PhasePath<'a, L: Load> {
+    model: PhaseModel<'a, L>,
+    curve: Curve,
+}
+
+impl<L: Load> PhaseModel<'_, L> {
     /// Acceleration along the direction of travel at θ with E = ω²/2.
     fn slope(&self, theta: f64, energy: f64) -> f64 {
         let (jl, djl) = self.load.inertia(theta);
@@ -270,7 +319,23 @@ impl<'a, L: Load> PhasePath<'a, L> {
         [de_dsigma, dt]
     }
 
-    /// The path from `origin` over the whole move to `far`.
+    /// The fault met so far, as an error.
+    fn check(&self) -> Result<(), OtgError> {
+        match self.fault.get() {
+            None => Ok(()),
+            Some((theta, hold, true)) => Err(OtgError::NotHoldable {
+                theta,
+                hold,
+                min: self.limits.torque_min,
+                max: self.limits.torque_max,
+            }),
+            Some((theta, inertia, false)) => Err(OtgError::NonPositiveInertia { theta, inertia }),
+        }
+    }
+}
+
+impl<'a, L: Load> PhasePath<'a, L> {
+    /// The path from `origin` towards `far` (not integrated yet).
     fn new(
         load: &'a L,
         limits: &'a VaryingLimits,
@@ -278,39 +343,45 @@ impl<'a, L: Load> PhasePath<'a, L> {
         far: f64,
         torque: f64,
     ) -> Result<Self, OtgError> {
-        let mut path = Self {
+        let model = PhaseModel {
             load,
             limits,
             origin,
             direction: if far > origin { 1.0 } else { -1.0 },
             torque,
-            curve: Curve::empty(),
             fault: core::cell::Cell::new(None),
         };
-        let curve = Curve::new(&|s, y| path.rhs(s, y), sqrt((far - origin).abs()));
-        if let Some((theta, value, holdable)) = path.fault.get() {
-            return Err(if holdable {
-                OtgError::NotHoldable {
-                    theta,
-                    hold: value,
-                    min: limits.torque_min,
-                    max: limits.torque_max,
-                }
-            } else {
-                OtgError::NonPositiveInertia {
-                    theta,
-                    inertia: value,
-                }
-            });
-        }
-        path.curve = curve?;
-        Ok(path)
+        let curve = Curve::new(&|s, y| model.rhs(s, y), sqrt((far - origin).abs()));
+        model.check()?;
+        Ok(Self { model, curve })
     }
 
-    /// [E, t] at position `theta`.
+    /// One more accepted step, checking every point it evaluated.
+    fn advance(&mut self) -> Result<(), OtgError> {
+        let model = &self.model;
+        let stepped = self.curve.advance(&|s, y| model.rhs(s, y));
+        model.check()?;
+        stepped
+    }
+
+    fn done(&self) -> bool {
+        self.curve.stepper.done()
+    }
+
+    /// The position of the last node and its [E, t].
+    fn last(&self) -> (f64, [f64; 2]) {
+        let i = self.curve.len - 1;
+        let sigma = self.curve.sigma[i];
+        (
+            self.model.origin + self.model.direction * sigma * sigma,
+            self.curve.y[i],
+        )
+    }
+
+    /// [E, t] at position `theta` (within the integrated part).
     fn at(&self, theta: f64) -> [f64; 2] {
-        let sigma = sqrt((theta - self.origin).abs());
-        self.curve.at(&|s, y| self.rhs(s, y), sigma)
+        let sigma = sqrt((theta - self.model.origin).abs());
+        self.curve.at(&|s, y| self.model.rhs(s, y), sigma)
     }
 }
 
@@ -501,24 +572,54 @@ fn increasing<L: Load>(
     }
     check_positive("gear", "> 0", limits.gear)?;
     check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
-    let forward = PhasePath::new(load, limits, from, to, limits.torque_max)?;
-    let backward = PhasePath::new(load, limits, to, from, limits.torque_min)?;
-    let e_max = 0.5 * limits.speed_max * limits.speed_max;
-    // Where each path reaches the speed limit, if before the other end.
-    let reach = |path: &PhasePath<'_, L>, far: f64| -> Option<f64> {
-        (path.at(far)[0] >= e_max).then(|| bisect(|th| path.at(th)[0] - e_max, path.origin, far))
+    let mut forward = PhasePath::new(load, limits, from, to, limits.torque_max)?;
+    let mut backward = PhasePath::new(load, limits, to, from, limits.torque_min)?;
+    // Integrate both paths in turn, the one that covers less first, until their covered
+    // parts overlap on [pb, pf] with the gap E_f − E_b changing sign there; a gap of one
+    // sign over the overlap says which path must go on.
+    let (pb, pf) = loop {
+        let ((pf, ef), (pb, eb)) = (forward.last(), backward.last());
+        let (mut need_f, mut need_b) = (false, false);
+        if pf >= pb {
+            let g_hi = ef[0] - backward.at(pf)[0];
+            let g_lo = forward.at(pb)[0] - eb[0];
+            if g_lo <= 0.0 && g_hi >= 0.0 {
+                break (pb, pf);
+            }
+            need_f = g_hi < 0.0;
+            need_b = g_lo > 0.0;
+        } else if pf - from <= to - pb {
+            need_f = true;
+        } else {
+            need_b = true;
+        }
+        if need_f && !forward.done() {
+            forward.advance()?;
+        } else if need_b && !backward.done() {
+            backward.advance()?;
+        } else if !forward.done() {
+            forward.advance()?;
+        } else if !backward.done() {
+            backward.advance()?;
+        } else {
+            return Err(OtgError::NoPlan);
+        }
     };
-    let f_limit = reach(&forward, to);
-    let b_limit = reach(&backward, from);
+    let e_max = 0.5 * limits.speed_max * limits.speed_max;
+    // Where each path reaches the speed limit, if on its covered part.
+    let f_limit =
+        (forward.last().1[0] >= e_max).then(|| bisect(|th| forward.at(th)[0] - e_max, from, pf));
+    let b_limit =
+        (backward.last().1[0] >= e_max).then(|| bisect(|th| backward.at(th)[0] - e_max, to, pb));
     if let (Some(fc), Some(bc)) = (f_limit, b_limit)
         && fc <= bc
     {
         return Ok(forward.at(fc)[1] + (bc - fc) / limits.speed_max + backward.at(bc)[1]);
     }
     // Otherwise the paths meet below the speed limit: between the backward path's limit
-    // point (or the start) and the forward path's (or the goal).
-    let lo = b_limit.unwrap_or(from);
-    let hi = f_limit.unwrap_or(to);
+    // point (or the overlap's start) and the forward path's (or the overlap's end).
+    let lo = b_limit.unwrap_or(pb);
+    let hi = f_limit.unwrap_or(pf);
     let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
     let switch = bisect(gap, lo, hi);
     Ok(forward.at(switch)[1] + backward.at(switch)[1])

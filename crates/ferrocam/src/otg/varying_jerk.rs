@@ -61,7 +61,7 @@ impl<L: Load> Frame<'_, L> {
                 (g * (tau + u * t) - self.load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
             [y[1], acc]
         };
-        let end = adaptive(&rhs, 0.0, y, dur, |_, y, _| {
+        let end = adaptive(&rhs, 0.0, y, dur, |_, y| {
             peak = peak.max(y[1]);
             Ok(())
         })?;
