@@ -8,9 +8,10 @@
 //! dE/dθ = (G τ − T_l(θ) − J'(θ) E)/J(θ) is regular at rest, and the time
 //! dt/dθ = 1/√(2E). With θ = θ_0 + σ² from the start (θ = θ_f − σ² from the goal) the time
 //! integrand is regular too, so an adaptive Dormand–Prince 5(4) integration with relative
-//! tolerance 1e-12 gives the duration to about 1e-10 (the test's fine-grid reference agrees
-//! to 1e-7). Each path is integrated once and kept (fixed size); switching points are
-//! located on them by regula falsi (Illinois) to about 1e-13 rad.
+//! tolerance 1e-9 gives the duration to about 3e-10 (measured against the
+//! fine-grid phase-plane reference of the tests; issue 7 asks 1e-5). The two paths are
+//! integrated in turn, keeping their accepted steps (fixed size), only until they meet;
+//! switching points are located on them by regula falsi (Illinois) to about 1e-13 rad.
 
 use super::axis::OtgError;
 use crate::error::{InvalidValue, check_finite, check_positive};
@@ -83,11 +84,17 @@ const B4: [f64; 7] = [
     1.0 / 40.0,
 ];
 
-/// Relative tolerance of the adaptive integration.
-const RTOL: f64 = 1e-10;
+/// Relative tolerance of the phase-plane paths (no torque-rate limit): 1e-9 puts the
+/// duration within 3e-10 of the reference and the reference stroke at 44 µs (1e-10: 1.3e-10
+/// and 66 µs).
+const PATH_RTOL: f64 = 1e-9;
+
+/// Relative tolerance of the time integration of the jerk-limited phases, whose end
+/// state must meet the goal to 1e-9.
+const PHASE_RTOL: f64 = 1e-10;
 
 /// One Dormand–Prince step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y)
-/// given: the fifth-order result, the error estimate relative to the tolerance (≤ 1
+/// given: the fifth-order result, the error estimate relative to `rtol` (≤ 1
 /// accepts) and the slope at the result (the last stage, reused as the next step's first:
 /// "first same as last").
 fn dp_step(
@@ -96,6 +103,7 @@ fn dp_step(
     y: [f64; 2],
     h: f64,
     k1: [f64; 2],
+    rtol: f64,
 ) -> ([f64; 2], f64, [f64; 2]) {
     let mut k = [[0.0; 2]; 7];
     k[0] = k1;
@@ -117,15 +125,16 @@ fn dp_step(
             d4 += B4[i] * k[i][d];
         }
         y5[d] += h * d5;
-        let scale = RTOL * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
+        let scale = rtol * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
         err = err.max((h * (d5 - d4)).abs() / scale);
     }
     (y5, err, k[6])
 }
 
-/// Adaptive Dormand–Prince 5(4) integration of y' = f(s, y) at relative tolerance
-/// [`RTOL`], one accepted step at a time.
+/// Adaptive Dormand–Prince 5(4) integration of y' = f(s, y) at relative tolerance `rtol`,
+/// one accepted step at a time.
 struct Stepper {
+    rtol: f64,
     s: f64,
     y: [f64; 2],
     /// f(s, y).
@@ -136,8 +145,15 @@ struct Stepper {
 }
 
 impl Stepper {
-    fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], s0: f64, y0: [f64; 2], span: f64) -> Self {
+    fn new(
+        f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
+        s0: f64,
+        y0: [f64; 2],
+        span: f64,
+        rtol: f64,
+    ) -> Self {
         Self {
+            rtol,
             s: s0,
             y: y0,
             k1: f(s0, y0),
@@ -164,7 +180,7 @@ impl Stepper {
             } else if self.h.is_nan() || self.h <= 1e-14 * self.span {
                 return Err(OtgError::NoPlan);
             }
-            let (y5, err, k7) = dp_step(f, self.s, self.y, self.h, self.k1);
+            let (y5, err, k7) = dp_step(f, self.s, self.y, self.h, self.k1, self.rtol);
             let accepted = err <= 1.0;
             if accepted {
                 self.s = if last { self.end } else { self.s + self.h };
@@ -184,7 +200,7 @@ impl Stepper {
 }
 
 /// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
-/// Dormand–Prince 5(4) steps at relative tolerance [`RTOL`], calling `accept` with every
+/// Dormand–Prince 5(4) steps at relative tolerance [`PHASE_RTOL`], calling `accept` with every
 /// accepted (s, y); returns y(s0 + span).
 ///
 /// # Errors
@@ -196,7 +212,7 @@ pub(super) fn adaptive(
     span: f64,
     mut accept: impl FnMut(f64, [f64; 2]) -> Result<(), OtgError>,
 ) -> Result<[f64; 2], OtgError> {
-    let mut stepper = Stepper::new(f, s0, y0, span);
+    let mut stepper = Stepper::new(f, s0, y0, span, PHASE_RTOL);
     while !stepper.done() {
         let (s, y, _) = stepper.step(f)?;
         accept(s, y)?;
@@ -221,7 +237,7 @@ struct Curve {
 
 impl Curve {
     fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Self {
-        let stepper = Stepper::new(f, 0.0, [0.0, 0.0], end);
+        let stepper = Stepper::new(f, 0.0, [0.0, 0.0], end, PATH_RTOL);
         let mut slope = [[0.0; 2]; NODES];
         slope[0] = stepper.k1;
         Self {
@@ -260,6 +276,7 @@ impl Curve {
             self.y[i],
             sigma - self.sigma[i],
             self.slope[i],
+            self.stepper.rtol,
         )
         .0
     }
