@@ -16,6 +16,8 @@ struct Cli {
 enum Command {
     /// Run the main job on the built-in reference pick-and-place mechanism.
     Demo(commands::demo::Args),
+    /// Energy-optimal Chebyshev profiles: minimum RMS motor torque, cam tables and plots.
+    Optimize(commands::optimize::Args),
     /// Validate a configuration file and print the mechanism it describes.
     Check(commands::check::Args),
     /// Estimate the load inertia from a recorded trace (sliding DFT, two-mass model, fit).
@@ -34,6 +36,7 @@ fn main() -> std::process::ExitCode {
         Command::Estimate(args) => commands::estimate::run(&args),
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

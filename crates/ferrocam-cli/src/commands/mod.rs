@@ -5,3 +5,4 @@ pub mod check;
 pub mod demo;
 pub mod estimate;
 pub mod simulate;
+pub mod optimize;
