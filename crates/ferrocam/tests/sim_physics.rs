@@ -39,6 +39,7 @@ fn two_mass_energy_is_conserved_with_varying_inertia() {
         "{s:?}"
     );
     let drift = (plant.energy() - e0).abs() / e0;
+    eprintln!("relative energy drift over 1 s: {drift:.2e}");
     assert!(drift < 1e-6, "relative energy drift {drift:e}");
 }
 
@@ -94,9 +95,12 @@ fn small_signal_run_reproduces_the_plant_gain() {
         .unwrap()
         .plant(80.0)
         .abs();
-    // The zero-order hold scales the fundamental by sinc(π f t_s) = 0.99934 (and delays it
-    // half a sample); the brief allows 1 %.
+    // The zero-order hold scales the fundamental by sinc(π f t_s) = 0.99934, and its images
+    // at (N ± 1) f = 3.92 and 4.08 kHz, where |H| ≈ 1/(J_r ω) and the hold passes 1/49 of
+    // the amplitude, alias back onto f with about 0.3 % each: 0.8 % measured. The brief
+    // allows 1 %.
     let rel = (measured - h).abs() / h;
+    eprintln!("small-signal |θ̇/T| {measured:.6} vs |H(80 Hz)| {h:.6}: {rel:.2e}");
     assert!(rel < 0.01, "measured {measured}, |H| {h}, {rel:e}");
 }
 
@@ -127,7 +131,7 @@ fn closed_loop_injection_matches_g3() {
             &Kinematics::rest(0.0),
             s.motor_angle,
             s.motor_speed,
-            None::<&ConstantLoad>,
+            None::<(&ConstantLoad, &Kinematics)>,
             inj,
         );
         plant.step(cmd.torque);
@@ -145,6 +149,7 @@ fn closed_loop_injection_matches_g3() {
         .2
         .abs();
     let rel = (measured - g3).abs() / g3;
+    eprintln!("closed-loop |θ̇/T_inj| {measured:.6} vs |G3(80 Hz)| {g3:.6}: {rel:.2e}");
     // |G3(80 Hz)| ≈ 0.091 is mostly the plant (|H| ≈ 0.089): the controller's delay changes
     // it by well under 2 %.
     assert!(rel < 0.02, "measured {measured}, |G3| {g3}, {rel:e}");
@@ -245,4 +250,103 @@ fn reference_cycle_on_the_two_mass_plant() {
         fwd.max_tracking_error
     );
     assert!(bwd.saturated_samples > 0 && (bwd.max_torque - 42.0).abs() < 1e-12);
+}
+
+/// SPEC §6 sign convention: T_l is the torque the motor must supply to hold the load. With
+/// the spring pre-deflected by T_l/k and the motor supplying T = T_l, both masses stay at
+/// rest; the one-mass plant holds still with T = T_l too.
+#[test]
+fn load_torque_is_held_by_the_same_motor_torque() {
+    let axis = reference::axis();
+    let holding = 3.0;
+    let load = ConstantLoad::new(0.005)
+        .unwrap()
+        .with_torque(holding)
+        .unwrap();
+    let mut two = TwoMass::new(&axis, load, reference::STROKE).unwrap();
+    let deflection = holding / axis.stiffness;
+    two.set_state(PlantState {
+        motor_angle: 1.0 + deflection,
+        motor_speed: 0.0,
+        load_angle: 1.0,
+        load_speed: 0.0,
+    });
+    let mut one = OneMass::new(&axis, load, reference::STROKE).unwrap();
+    for _ in 0..4000 {
+        two.step(holding);
+        one.step(holding);
+    }
+    let s = two.state();
+    // Exact equilibrium: only rounding moves it.
+    assert!(
+        (s.load_angle - 1.0).abs() < 1e-12 && s.load_speed.abs() < 1e-9,
+        "{s:?}"
+    );
+    assert!((s.motor_angle - s.load_angle - deflection).abs() < 1e-12);
+    let o = one.state();
+    assert!(
+        o.motor_angle.abs() < 1e-12 && o.motor_speed.abs() < 1e-12,
+        "{o:?}"
+    );
+    // And with the opposite torque the load accelerates the other way (T_l adds up).
+    let mut drop = OneMass::new(&axis, load, reference::STROKE).unwrap();
+    drop.step(-holding);
+    assert!(drop.state().motor_speed < 0.0);
+}
+
+/// The torque feedforward carries the load torque with the plant's sign: on the vertically
+/// mounted mechanism, moved 10× slower than the reference cycle so that gravity (up to
+/// about 1 N·m) dominates the 0.4 N·m of inertial torque, the feedforward from the
+/// gravity-aware model tracks far better than the one from the horizontal model, which
+/// leaves gravity to the PI loop.
+#[test]
+fn feedforward_carries_gravity_with_the_right_sign() {
+    let vertical = ferrocam::load::SliderCrank::new(reference::geometry(), [0.0, -9.81]).unwrap();
+    let mut config = SimulationConfig::reference();
+    config.cycle.t_ab *= 10.0;
+    config.cycle.t_ba *= 10.0;
+    let error_with = |model: ferrocam::load::SliderCrank| {
+        let plant = TwoMass::new(&config.axis, vertical, reference::STROKE).unwrap();
+        let mut sim = Simulation::new(
+            config,
+            plant,
+            model,
+            Chebyshev::cheb5(Direction::Forward),
+            Chebyshev::cheb5(Direction::Backward),
+        )
+        .unwrap();
+        summarize(&sim.run_cycles(1), config.axis.sample_time)[0].max_tracking_error
+    };
+    let (aware, blind) = (error_with(vertical), error_with(reference::load()));
+    eprintln!(
+        "max forward tracking error: gravity-aware model {aware:.2e} rad, horizontal model {blind:.2e} rad"
+    );
+    assert!(aware < 0.2 * blind, "{aware} vs {blind}");
+}
+
+/// With the exact model on the one-mass plant, the torque feedforward aimed at the middle of
+/// each held sample reproduces the one-mass objective (eq. 9–11: 21.299 N·m for cheb5
+/// forward, SPEC §4) and leaves almost no work to the feedback.
+#[test]
+fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
+    let config = SimulationConfig::reference();
+    let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
+    let mut sim = Simulation::new(
+        config,
+        plant,
+        reference::load(),
+        Chebyshev::cheb5(Direction::Forward),
+        Chebyshev::cheb5(Direction::Backward),
+    )
+    .unwrap();
+    let forward = summarize(&sim.run_cycles(1), config.axis.sample_time)[0];
+    eprintln!("{forward:?}");
+    // The sampled RMS over 295 held samples against the integral: the midpoint rule's
+    // error, (t_s/T)²/24 relative of the curvature, is far below 1e-4.
+    assert!(
+        (forward.rms_torque - 21.299).abs() < 1e-3 * 21.299,
+        "{forward:?}"
+    );
+    // 0.1 mrad of 3 rad: RK4 and the hold, not the controller, set the error.
+    assert!(forward.max_tracking_error < 1e-4, "{forward:?}");
 }

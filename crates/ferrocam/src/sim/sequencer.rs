@@ -31,30 +31,30 @@ pub struct Flags {
 /// (N samples, which cancels the injected ripple exactly); x_est falls after the first block
 /// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
 /// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
-/// estimation cycle: the full t_A follows the fall of x_est, as the on-line optimizer runs
-/// there (paper §4.5).
+/// estimation cycle: the full t_A (at least the one sample at which x_est fell) follows the
+/// fall of x_est, as the on-line optimizer runs there (paper §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
     /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
     pub cycle: u32,
     /// Slow-down factor of that movement (≥ 1; paper: 10).
     pub slowdown: f64,
-    /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) [samples].
+    /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) \[samples\].
     pub window: u32,
-    /// Settling tolerance on the period-averaged |θ* − θ| [rad].
+    /// Settling tolerance on the period-averaged |θ* − θ| \[rad\].
     pub settle_tolerance: f64,
-    /// Longest settling time [samples].
+    /// Longest settling time \[samples\].
     pub max_settle_samples: u32,
 }
 
-/// A moment in the run: `offset` [s] after the start of `phase` in 1-based `cycle`.
+/// A moment in the run: `offset` \[s\] after the start of `phase` in 1-based `cycle`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventTime {
     /// 1-based cycle.
     pub cycle: u32,
     /// Phase of that cycle.
     pub phase: Phase,
-    /// Time after the start of the phase [s], within the phase.
+    /// Time after the start of the phase \[s\], within the phase.
     pub offset: f64,
 }
 
@@ -69,8 +69,11 @@ pub struct Tick {
     pub phase_sample: u64,
     /// The booleans.
     pub flags: Flags,
-    /// Reference θ*, θ̇*, θ̈*, θ⃛* (eq. 22).
+    /// Reference θ*, θ̇*, θ̈*, θ⃛* at the sample (eq. 22).
     pub setpoint: Kinematics,
+    /// The reference half a sample later, in the middle of the interval over which the
+    /// sample's torque is held: what the torque feedforward should aim at.
+    pub midpoint: Kinematics,
     /// Samples since x_est rose, while it is true (the injection's clock).
     pub estimation_sample: Option<u64>,
     /// True at the first sample after x_est fell because the axis did not settle within
@@ -112,7 +115,7 @@ struct Layout {
 const GRID_SLACK: f64 = 1e-9;
 
 impl Sequencer {
-    /// A sequencer for `times` sampled every `sample_time` [s], starting at cycle 1 in A.
+    /// A sequencer for `times` sampled every `sample_time` \[s\], starting at cycle 1 in A.
     ///
     /// # Errors
     /// [`SimError`] for bad times, a slow-down < 1, a negative tolerance, an estimation
@@ -178,7 +181,7 @@ impl Sequencer {
         }
     }
 
-    /// Durations [s] of the four phases of 1-based `cycle` (the backward movement slowed
+    /// Durations \[s\] of the four phases of 1-based `cycle` (the backward movement slowed
     /// down in the estimation cycle).
     #[must_use]
     pub fn phase_durations(&self, cycle: u32) -> [f64; 4] {
@@ -209,7 +212,7 @@ impl Sequencer {
     }
 
     /// Checks that `event` lies within its phase (nominal durations) and returns its
-    /// offset from the start of the phase [samples].
+    /// offset from the start of the phase \[samples\].
     ///
     /// # Errors
     /// [`SimError::DoesNotFit`] if the offset is negative or beyond its phase;
@@ -230,7 +233,7 @@ impl Sequencer {
         Ok(to_samples(event.offset, self.sample_time))
     }
 
-    /// The sample time t_s [s].
+    /// The sample time t_s \[s\].
     #[must_use]
     pub fn sample_time(&self) -> f64 {
         self.sample_time
@@ -253,7 +256,7 @@ impl Sequencer {
     }
 
     /// Advances one sample: evaluates the reference from `forward` or `backward` and the
-    /// booleans. `tracking_error` [rad] is the latest |θ* − θ| (for the settling criterion).
+    /// booleans. `tracking_error` \[rad\] is the latest |θ* − θ| (for the settling criterion).
     pub fn tick<F: MotionLaw + ?Sized, B: MotionLaw + ?Sized>(
         &mut self,
         forward: &F,
@@ -273,18 +276,22 @@ impl Sequencer {
         let (d, starts) = (self.layout.durations, self.layout.starts);
         let k = self.sample;
         let stroke = self.times.stroke;
-        let (phase, setpoint) = if k < starts[1] {
-            (
-                Phase::Forward,
-                movement(forward, k as f64 * ts, d[0], stroke, stroke),
-            )
+        // The reference at the sample and half a sample later (the middle of the interval
+        // over which the torque is held).
+        let (phase, setpoint, midpoint) = if k < starts[1] {
+            let t = k as f64 * ts;
+            let at = |t| movement(forward, t, d[0], stroke, stroke);
+            (Phase::Forward, at(t), at(t + 0.5 * ts))
         } else if k < starts[2] {
-            (Phase::RestB, Kinematics::rest(stroke))
+            let rest = Kinematics::rest(stroke);
+            (Phase::RestB, rest, rest)
         } else if k < starts[3] {
             let t = k as f64 * ts - (d[0] + d[1]);
-            (Phase::Backward, movement(backward, t, d[2], stroke, 0.0))
+            let at = |t| movement(backward, t, d[2], stroke, 0.0);
+            (Phase::Backward, at(t), at(t + 0.5 * ts))
         } else {
-            (Phase::RestA, Kinematics::rest(0.0))
+            let rest = Kinematics::rest(0.0);
+            (Phase::RestA, rest, rest)
         };
         let phase_sample = k - starts[phase_index(phase)];
 
@@ -329,6 +336,7 @@ impl Sequencer {
                 estimation: estimation_sample.is_some(),
             },
             setpoint,
+            midpoint,
             estimation_sample,
             settle_timed_out,
         }
