@@ -9,7 +9,7 @@ use ferrocam::freq::{self, AdvisorInput, Candidate, ClosedLoop};
 use ferrocam::sim::check_slowdown;
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::Config;
-use ferrocam_cli::output::{OutDir, print, write_csv};
+use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel, Scale};
 use serde::Serialize;
 
@@ -96,6 +96,7 @@ pub fn run(args: &Args) -> Result<()> {
 
     let out = OutDir::create(&args.common.out)?;
     write_plots(&out, &low, &high)?;
+    out.commit()?;
 
     if args.common.json {
         let report = Report {
@@ -187,8 +188,8 @@ fn write_plots(out: &OutDir, low: &ClosedLoop, high: &ClosedLoop) -> Result<()> 
         row[6..11].copy_from_slice(b);
         row
     });
-    write_csv(
-        &out.file("bode.csv"),
+    out.write_csv(
+        "bode.csv",
         &[
             "frequency_hz",
             "h_db_min",

@@ -10,7 +10,7 @@ use ferrocam::estimate::{EstimationRun, Measurement, estimate_trace};
 use ferrocam::load::{Load, PolynomialLoad};
 use ferrocam::sim::check_slowdown;
 use ferrocam_cli::config::Config;
-use ferrocam_cli::output::{self, OutDir};
+use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 
 /// Arguments of `ferrocam estimate`.
@@ -92,6 +92,7 @@ pub fn run(args: &Args) -> Result<()> {
     let error = rms_error(fit, reference, stroke);
     let out = OutDir::create(&args.out)?;
     write_outputs(&out, &trace.times, &run, fit, reference, stroke)?;
+    out.commit()?;
     let summary = Summary {
         coefficients: fit.coefficients().to_vec(),
         phi_domain: [-1.0, 1.0],
@@ -201,8 +202,8 @@ fn write_outputs(
             flag(e.fitted),
         ]
     });
-    output::write_csv(
-        &out.file("estimates.csv"),
+    out.write_csv(
+        "estimates.csv",
         &[
             "t",
             "theta_delayed",
@@ -220,8 +221,8 @@ fn write_outputs(
     let grid: Vec<[f64; 3]> = stroke_grid(stroke)
         .map(|theta| [theta, fit.inertia(theta).0, reference.inertia(theta).0])
         .collect();
-    output::write_csv(
-        &out.file("fit.csv"),
+    out.write_csv(
+        "fit.csv",
         &["theta", "j_l_fit", "j_l_reference"],
         &grid,
     )?;

@@ -14,10 +14,10 @@ use ferrocam::sim::{
 };
 use ferrocam::torque::LoadTorque;
 use ferrocam_cli::args::CommonArgs;
-use ferrocam_cli::config::optimize::Direction as OptimizeDirection;
+use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
-use ferrocam_cli::output::{OutDir, print, write_csv};
+use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::progress::Progress;
 use serde::Serialize;
@@ -162,8 +162,9 @@ pub fn run(args: &Args) -> Result<()> {
     .with_context(context)?;
 
     let out = OutDir::create(&args.common.out)?;
-    write_csv(&out.file("trace.csv"), &COLUMNS, trace.iter().map(row))?;
+    out.write_csv("trace.csv", &COLUMNS, trace.iter().map(row))?;
     plot(&out, &trace)?;
+    out.commit()?;
     let moves = summarize(&trace, machine.axis.sample_time);
     let duration = trace.len() as f64 * machine.axis.sample_time;
     if args.common.json {
@@ -239,12 +240,12 @@ fn profiles(
         &OptimizeOptions::default(),
     )?;
     let direction = config.optimize.direction;
-    let forward = if direction == OptimizeDirection::Backward {
+    let forward = if direction == Directions::Backward {
         cheb5.0
     } else {
         best.forward.profile
     };
-    let backward = if direction == OptimizeDirection::Forward {
+    let backward = if direction == Directions::Forward {
         cheb5.1
     } else {
         best.backward.profile
