@@ -17,6 +17,7 @@
 //!
 //! Units: kg·m², rad, rad/s, N·m, s, Hz; M in (rad/s)/(N·m).
 
+mod accuracy;
 mod conversion;
 mod estimator;
 #[cfg(feature = "alloc")]
@@ -26,6 +27,7 @@ mod sdft;
 mod selection;
 mod window;
 
+pub use accuracy::{FIT_ERROR_POINTS, fit_error};
 pub use conversion::{InertiaRoots, ModulusToInertia};
 pub use estimator::{
     DEFAULT_WINDOW_CAPACITY, Estimate, EstimateError, EstimatorConfig, InertiaEstimator,

@@ -22,6 +22,8 @@
 //! # Ok::<(), ferrocam::sim::SimError>(())
 //! ```
 
+#[cfg(feature = "alloc")]
+mod online;
 mod payload;
 mod plant;
 mod sensor;
@@ -29,6 +31,11 @@ mod sequencer;
 mod simulation;
 
 pub use crate::profile::Phase;
+#[cfg(feature = "alloc")]
+pub use online::{
+    Cause, CycleRecord, Feedforward, OfflineRun, OnlineError, OnlineRun, OnlineSettings, Reduction,
+    Rejection, Trigger, Update, offline_comparison, run_online,
+};
 pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};

@@ -233,6 +233,50 @@ impl Sequencer {
         Ok(to_samples(event.offset, self.sample_time))
     }
 
+    /// Makes 1-based `cycle` the estimation cycle from now on (a re-estimation: the
+    /// on-line loop's trigger or schedule); the previous estimation cycle is forgotten.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] if the sequencer has no estimation timing, if `cycle` has
+    /// already started, or if the current cycle is an estimation cycle whose x_est has not
+    /// fallen yet (its interval would be cut).
+    pub fn schedule_estimation(&mut self, cycle: u32) -> Result<(), SimError> {
+        let current = self.cycle;
+        let estimating_now = self.settle_end.is_none();
+        let Some(est) = self.estimation.as_mut() else {
+            return Err(InvalidValue::new(
+                "estimation cycle",
+                "needs an estimation movement configured",
+                f64::from(cycle),
+            )
+            .into());
+        };
+        if cycle <= current {
+            return Err(InvalidValue::new(
+                "estimation cycle",
+                "> the cycle in progress",
+                f64::from(cycle),
+            )
+            .into());
+        }
+        if est.cycle == current && estimating_now {
+            return Err(InvalidValue::new(
+                "estimation cycle",
+                "not to be changed before x_est of the current estimation falls",
+                f64::from(cycle),
+            )
+            .into());
+        }
+        est.cycle = cycle;
+        Ok(())
+    }
+
+    /// The 1-based cycle whose backward movement is (or was last) the estimation movement.
+    #[must_use]
+    pub fn estimation_cycle(&self) -> Option<u32> {
+        self.estimation.map(|e| e.cycle)
+    }
+
     /// The sample time t_s \[s\].
     #[must_use]
     pub fn sample_time(&self) -> f64 {

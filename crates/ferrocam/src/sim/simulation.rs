@@ -206,6 +206,21 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
         self.pending = Some((forward, backward));
     }
 
+    /// The feedforward model, mutable: the on-line loop replaces the nominal load by the
+    /// estimated one. The caller is responsible for a model that keeps J_r + J_l > 0 on the
+    /// stroke ([`check_motion`]).
+    pub fn model_mut(&mut self) -> &mut L {
+        &mut self.model
+    }
+
+    /// Makes `cycle` the next estimation cycle ([`Sequencer::schedule_estimation`]).
+    ///
+    /// # Errors
+    /// As [`Sequencer::schedule_estimation`].
+    pub fn schedule_estimation(&mut self, cycle: u32) -> Result<(), SimError> {
+        self.sequencer.schedule_estimation(cycle)
+    }
+
     /// The plant.
     pub fn plant(&self) -> &P {
         &self.plant
