@@ -1,6 +1,7 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
 //! ([`config`]), shared arguments ([`args`]), all-or-nothing output files and CSV ([`output`]),
-//! SVG/PNG plots ([`plot`]) and a progress bar ([`progress`]). The commands themselves live
+//! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]) and a progress bar
+//! ([`progress`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
 //!
 //! A command typically reads:
@@ -30,3 +31,4 @@ pub mod config;
 pub mod output;
 pub mod plot;
 pub mod progress;
+pub mod report;

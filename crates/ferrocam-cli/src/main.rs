@@ -14,8 +14,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the main job on the built-in reference pick-and-place mechanism.
+    /// The paper's on-line optimization experiment on the built-in reference mechanism.
     Demo(commands::demo::Args),
+    /// On-line optimization: cheb5, estimation, optimized cycles, payload change, report.
+    Online(commands::online::Args),
     /// Energy-optimal Chebyshev profiles: minimum RMS motor torque, cam tables and plots.
     Optimize(commands::optimize::Args),
     /// Validate a configuration file and print the mechanism it describes.
@@ -32,6 +34,7 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
+        Command::Online(args) => commands::online::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Estimate(args) => commands::estimate::run(&args),
         Command::Bode(args) => commands::bode::run(&args),

@@ -173,18 +173,27 @@ impl Figure {
     /// # Errors
     /// If the figure has no panel or no finite point, or a file cannot be written.
     pub fn save(&self, out: &OutDir, stem: &str) -> Result<()> {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
-            self.draw(&root)?;
-            root.present().map_err(plot_error)?;
-        }
+        let svg = self.to_svg()?;
         out.write_with(&format!("{stem}.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
         out.write_via(&format!("{stem}.png"), |temp| {
             let root = BitMapBackend::new(temp, self.size()).into_drawing_area();
             self.draw(&root)?;
             root.present().map_err(plot_error)
         })
+    }
+
+    /// The figure as an SVG document (for embedding, e.g. in an HTML report).
+    ///
+    /// # Errors
+    /// If the figure has no panel or no finite point.
+    pub fn to_svg(&self) -> Result<String> {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
+            self.draw(&root)?;
+            root.present().map_err(plot_error)?;
+        }
+        Ok(svg)
     }
 
     fn size(&self) -> (u32, u32) {
@@ -363,7 +372,8 @@ where
 fn tick_label(value: &f64) -> String {
     let v = *value;
     let magnitude = v.abs();
-    if magnitude == 0.0 {
+    // A tick computed as a multiple of its step can miss zero by rounding (2e-19).
+    if magnitude < 1e-15 {
         return "0".to_owned();
     }
     let trim = |text: &str| text.trim_end_matches('0').trim_end_matches('.').to_owned();

@@ -155,26 +155,6 @@ fn the_cam_table_obeys_the_one_mass_model() {
 }
 
 #[test]
-fn the_demo_prints_the_table() {
-    let dir = scratch("demo");
-    let out = ferrocam(&dir, &["demo"]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let text = String::from_utf8(out.stdout).unwrap();
-    for needle in [
-        "1/3-profile",
-        "cycloidal",
-        "modified sine",
-        "cheb7 optimized",
-        "-37.1 %",
-        "Backward",
-    ] {
-        assert!(text.contains(needle), "`{needle}` missing in:\n{text}");
-    }
-    // The demo writes nothing.
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
-}
-
-#[test]
 fn degree_below_five_is_rejected() {
     let dir = scratch("degree");
     let out = ferrocam(&dir, &["optimize", "--degree", "4"]);

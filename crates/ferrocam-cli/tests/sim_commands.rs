@@ -85,7 +85,7 @@ fn simulate_writes_the_trace_and_reports_movements() {
         "t,theta_ref,theta,theta_load,speed,torque,torque_inj,x_ab,x_b,x_ba,x_a,x_est"
     );
     assert_eq!(lines.count(), v["samples"].as_u64().unwrap() as usize);
-    assert!(csv.lines().any(|l| l.ends_with(",1")), "x_est never set");
+    assert!(csv.lines().any(|l| l.ends_with(",1.0")), "x_est never set");
     for file in ["trace.svg", "trace.png"] {
         assert!(dir.join("out").join(file).exists(), "{file}");
     }

@@ -1,19 +1,20 @@
-//! `ferrocam demo`: the main job on the built-in reference mechanism. For now, the
-//! off-line optimization of both movements (the same code path as `ferrocam optimize`).
+//! `ferrocam demo`: the main job on the built-in reference pick-and-place mechanism — the
+//! on-line optimization experiment of the paper (§4, Table 1; §5.2), with the simulator's
+//! noise preset, at 80 Hz. The same code path as `ferrocam online` without arguments.
+
+use std::path::Path;
 
 use ferrocam_cli::config::Config;
 
-use super::optimize;
+use super::online;
 
 /// `ferrocam demo` takes no arguments.
 #[derive(clap::Args)]
 pub struct Args {}
 
-/// Optimizes the reference mechanism's cheb7 profiles and prints the table.
+/// Runs the on-line experiment on the reference mechanism, prints the tables and writes
+/// `ferrocam-out/report.html`.
 pub fn run(_args: &Args) -> anyhow::Result<()> {
-    let job = optimize::Job::new(&Config::reference(), None, None)?;
-    let results = optimize::solve(&job)?;
-    print!("{}", optimize::table(&job, &results));
-    println!("Write cam tables and plots with: ferrocam optimize --out DIR");
-    Ok(())
+    let job = online::Job::new(&Config::reference(), true, None, None)?;
+    online::execute(&job, Path::new("ferrocam-out"), false)
 }

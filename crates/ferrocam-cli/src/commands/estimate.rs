@@ -89,7 +89,7 @@ pub fn run(args: &Args) -> Result<()> {
     let reference = machine.load.as_ref();
     let fit = &last.load;
     let stroke = machine.cycle.stroke;
-    let error = rms_error(fit, reference, stroke);
+    let error = ferrocam::estimate::fit_error(fit, reference, stroke);
     let out = OutDir::create(&args.out)?;
     write_outputs(&out, &trace.times, &run, fit, reference, stroke)?;
     out.commit()?;
@@ -166,19 +166,6 @@ fn stroke_grid(stroke: f64) -> impl Iterator<Item = f64> {
     (0..=STROKE_POINTS).map(move |i| stroke * i as f64 / STROKE_POINTS as f64)
 }
 
-/// ε = RMS(Ĵ_l − J_l)/mean(J_l), evenly weighted over the stroke.
-fn rms_error(fit: &PolynomialLoad, reference: &dyn Load, stroke: f64) -> f64 {
-    let (mut sq, mut sum) = (0.0, 0.0);
-    for theta in stroke_grid(stroke) {
-        let j = reference.inertia(theta).0;
-        let e = fit.inertia(theta).0 - j;
-        sq += e * e;
-        sum += j;
-    }
-    let n = (STROKE_POINTS + 1) as f64;
-    (sq / n).sqrt() / (sum / n)
-}
-
 fn write_outputs(
     out: &OutDir,
     times: &[f64],
@@ -221,11 +208,7 @@ fn write_outputs(
     let grid: Vec<[f64; 3]> = stroke_grid(stroke)
         .map(|theta| [theta, fit.inertia(theta).0, reference.inertia(theta).0])
         .collect();
-    out.write_csv(
-        "fit.csv",
-        &["theta", "j_l_fit", "j_l_reference"],
-        &grid,
-    )?;
+    out.write_csv("fit.csv", &["theta", "j_l_fit", "j_l_reference"], &grid)?;
     let estimated = || {
         times
             .iter()

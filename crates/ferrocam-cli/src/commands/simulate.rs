@@ -9,8 +9,8 @@ use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::sim::{
-    EstimationSettings, MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig,
-    TwoMass, phase_name, summarize,
+    MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig, TwoMass, phase_name,
+    summarize,
 };
 use ferrocam::torque::LoadTorque;
 use ferrocam_cli::args::CommonArgs;
@@ -117,27 +117,7 @@ pub fn run(args: &Args) -> Result<()> {
         cycles >= 1,
         "{name}: the number of cycles must be >= 1, got {cycles}"
     );
-    let estimation = args.estimate.then_some(EstimationSettings {
-        cycle: section.estimation_cycle,
-        frequency: config.estimation.frequency,
-        amplitude: config.estimation.amplitude,
-        slowdown: config.estimation.slowdown,
-        settle_tolerance: section.settle_tolerance,
-        max_settle_time: section.max_settle_time,
-    });
-    let sim_config = SimulationConfig {
-        axis: machine.axis,
-        cycle: machine.cycle,
-        gains: config
-            .controller
-            .to_gains()
-            .with_context(|| format!("{name}: [controller]"))?,
-        feedforward: section.feedforward,
-        estimation,
-        measurement: section
-            .measurement(args.noise)
-            .with_context(|| format!("{name}: [simulation]"))?,
-    };
+    let sim_config = config.simulation_config(&machine, args.estimate, args.noise)?;
     let load: &dyn Load = &*machine.load;
     let stroke = machine.cycle.stroke;
     let (forward, backward) =

@@ -25,6 +25,7 @@ pub mod cycle;
 pub mod estimation;
 pub mod estimator;
 pub mod load;
+pub mod online;
 pub mod optimize;
 pub mod simulation;
 mod table;
@@ -56,6 +57,8 @@ pub struct Config {
     pub estimation: estimation::EstimationSection,
     /// `[simulation]`: plant model, run length, measurement realism.
     pub simulation: simulation::SimulationSection,
+    /// `[online]`: the on-line optimization loop, payload change and re-estimation.
+    pub online: online::OnlineSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]
@@ -140,5 +143,88 @@ impl Config {
             .build(self.base_dir(), &cycle, &axis)
             .with_context(|| format!("{name}: [load]"))?;
         Ok(Machine { axis, cycle, load })
+    }
+
+    /// The configured load after a payload change of relative size `fraction` > −1, and
+    /// what changed: a slider-crank's sledge mass × (1 + `fraction`), any other load
+    /// × (1 + `fraction`) as a whole ([`ferrocam::load::Scaled`]); checked over the stroke.
+    ///
+    /// # Errors
+    /// A fraction ≤ −1 or not finite, or a changed load that cannot carry the motion.
+    pub fn changed_load(&self, fraction: f64) -> Result<(Box<dyn Load>, &'static str)> {
+        anyhow::ensure!(
+            fraction.is_finite() && fraction > -1.0,
+            "the mass change must be > -1 (a fraction: 0.2 = +20 %), got {fraction}"
+        );
+        let name = self.name();
+        let machine = self.machine()?;
+        let factor = 1.0 + fraction;
+        let crank = match &self.load {
+            load::LoadSection::Reference {} => Some(load::SliderCrankSection::default()),
+            load::LoadSection::SliderCrank(s) => Some(s.clone()),
+            _ => None,
+        };
+        let (section, what) = match crank {
+            Some(s) => (
+                load::LoadSection::SliderCrank(load::SliderCrankSection {
+                    sledge_mass: s.sledge_mass * factor,
+                    ..s
+                }),
+                "sledge mass",
+            ),
+            None => {
+                let scaled = ferrocam::load::Scaled::new(machine.load, factor)?;
+                ferrocam::load::check_motion(
+                    &scaled,
+                    machine.axis.rotor_inertia,
+                    0.0,
+                    machine.cycle.stroke,
+                )
+                .with_context(|| format!("{name}: [load] after the mass change"))?;
+                return Ok((Box::new(scaled), "load inertia"));
+            }
+        };
+        let changed = section
+            .build(self.base_dir(), &machine.cycle, &machine.axis)
+            .with_context(|| format!("{name}: [load] after the mass change"))?;
+        Ok((changed, what))
+    }
+
+    /// The closed loop's settings for `machine` from `[controller]`, `[simulation]` and, if
+    /// `estimate`, the estimation movement of `[estimation]` in
+    /// `[simulation] estimation_cycle`; measurement realism if `noise` or
+    /// `[simulation] noise`.
+    ///
+    /// # Errors
+    /// An invalid gain or measurement part, naming the config and section.
+    pub fn simulation_config(
+        &self,
+        machine: &Machine,
+        estimate: bool,
+        noise: bool,
+    ) -> Result<ferrocam::sim::SimulationConfig> {
+        let name = self.name();
+        let section = &self.simulation;
+        let estimation = estimate.then_some(ferrocam::sim::EstimationSettings {
+            cycle: section.estimation_cycle,
+            frequency: self.estimation.frequency,
+            amplitude: self.estimation.amplitude,
+            slowdown: self.estimation.slowdown,
+            settle_tolerance: section.settle_tolerance,
+            max_settle_time: section.max_settle_time,
+        });
+        Ok(ferrocam::sim::SimulationConfig {
+            axis: machine.axis,
+            cycle: machine.cycle,
+            gains: self
+                .controller
+                .to_gains()
+                .with_context(|| format!("{name}: [controller]"))?,
+            feedforward: section.feedforward,
+            estimation,
+            measurement: section
+                .measurement(noise)
+                .with_context(|| format!("{name}: [simulation]"))?,
+        })
     }
 }

@@ -11,12 +11,14 @@
 
 mod constant;
 mod polynomial;
+mod scaled;
 mod slider_crank;
 #[cfg(feature = "alloc")]
 mod table;
 
 pub use constant::ConstantLoad;
 pub use polynomial::{MAX_POLYNOMIAL_DEGREE, PolynomialLoad};
+pub use scaled::Scaled;
 pub use slider_crank::{SliderCrank, SliderCrankGeometry};
 #[cfg(feature = "alloc")]
 pub use table::{TableLoad, TablePoint};
