@@ -497,7 +497,7 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             && change.event.cycle == c.index
         {
             events.push(format!(
-                "{} {} in {}",
+                "{} {} ({})",
                 change.what,
                 percent(change.fraction),
                 phase_name(change.event.phase)

@@ -241,7 +241,7 @@ fn inertia_figure(job: &Job, outcome: &Outcome) -> Figure {
     Figure::new("Estimated vs true load inertia", "motor angle θ from A [°]").panel(panel)
 }
 
-/// The samples of one cycle, with the time since the cycle's start [s].
+/// The samples of one cycle, with the time since the cycle's start \[s\].
 struct CycleSamples<'a> {
     index: u32,
     estimation: bool,

@@ -54,7 +54,7 @@ pub struct OnlineSection {
     /// Phase of that cycle: `"forward"`, `"rest-b"`, `"backward"`, `"rest-a"`. Default
     /// `"rest-b"` (just after the forward movement, as in paper Fig. 24).
     pub mass_change_phase: PhaseName,
-    /// Time into that phase [s]. Default 0.
+    /// Time into that phase \[s\]. Default 0.
     pub mass_change_offset: f64,
     /// Re-estimate when a movement's measured RMS torque rises by more than this fraction
     /// above its value after the last optimization; 0 = never. Default 0.05.

@@ -1,31 +1,7 @@
 //! On-line motion profile optimization end to end (paper §4.1 Fig. 12–13, §4.5, §5.2
 //! Fig. 24, §6).
 //!
-//! [`run_online`] runs the closed loop cycle after cycle and does what the paper's
-//! controller does:
-//!
-//! 1. cycle 1 at full speed with cheb5 both ways; the feedforward uses the nominal load
-//!    (what the machine builder knows);
-//! 2. in the estimation cycle (2 by default) the backward movement is slowed down with the
-//!    torque injection on and the feedforward off; the [`InertiaEstimator`] runs on the
-//!    measured position, speed and torque;
-//! 3. at the falling edge of x_est the forward (eq. 11) and backward (eq. 38) profiles of
-//!    the configured degree are optimized on the fitted Ĵ_l(θ), warm-started from the
-//!    profiles in use. The solve is timed with the caller's clock; if it takes longer than
-//!    the rest in A that follows (t_A), it is an *overrun* and the new profiles start one
-//!    cycle later, as on a real controller;
-//! 4. from then on the optimized profiles run at full speed with the feedforward on Ĵ_l.
-//!
-//! A payload change (§5.2) can hit the plant at any moment; the loop re-estimates on a
-//! fixed schedule and/or when the measured RMS torque of a full-speed movement rises more
-//! than a set fraction above its value in the first cycle after the last optimization
-//! (§6) — the estimation then takes place in the next cycle.
-//!
-//! [`offline_comparison`] runs the same closed loop with the profiles optimized on the
-//! *true* load: the off-line optimum the on-line result is measured against.
-//!
-//! The library has no clock: the caller passes one (`FnMut() -> f64`, seconds), e.g.
-//! `std::time::Instant` in the CLI, or a fixed one in tests.
+//! See [`run_online`] and [`offline_comparison`].
 
 use alloc::vec::Vec;
 
@@ -525,12 +501,65 @@ impl Loop<'_> {
     }
 }
 
-/// Runs the on-line loop (see the [module](self) documentation).
+/// Runs the on-line loop.
+///
+/// It runs the closed loop cycle after cycle and does what the paper's
+/// controller does:
+///
+/// 1. cycle 1 at full speed with cheb5 both ways; the feedforward uses the nominal load
+///    (what the machine builder knows);
+/// 2. in the estimation cycle (2 by default) the backward movement is slowed down with the
+///    torque injection on and the feedforward off; the [`InertiaEstimator`] runs on the
+///    measured position, speed and torque;
+/// 3. at the falling edge of x_est the forward (eq. 11) and backward (eq. 38) profiles of
+///    the configured degree are optimized on the fitted Ĵ_l(θ), warm-started from the
+///    profiles in use. The solve is timed with the caller's clock; if it takes longer than
+///    the rest in A that follows (t_A), it is an *overrun* and the new profiles start one
+///    cycle later, as on a real controller;
+/// 4. from then on the optimized profiles run at full speed with the feedforward on Ĵ_l.
+///
+/// A payload change (§5.2) can hit the plant at any moment; the loop re-estimates on a
+/// fixed schedule and/or when the measured RMS torque of a full-speed movement rises more
+/// than a set fraction above its value in the first cycle after the last optimization
+/// (§6) — the estimation then takes place in the next cycle.
+///
+/// [`offline_comparison`] runs the same closed loop with the profiles optimized on the
+/// *true* load: the off-line optimum the on-line result is measured against.
+///
+/// The library has no clock: the caller passes one (`FnMut() -> f64`, seconds), e.g.
+/// `std::time::Instant` in the CLI, or a fixed one in tests.
+///
+/// Inputs:
 ///
 /// `config.estimation` sets the first estimation cycle (≥ 2, so that cycle 1 runs cheb5
 /// at full speed both ways) and the estimation movement; `plant` carries the true load,
 /// with the payload change at `change` if given; `nominal` is the feedforward's model
 /// until the first estimate; `clock` returns seconds.
+///
+/// ```
+/// use ferrocam::estimate::{EstimatorConfig, FitConfig, RootSelection};
+/// use ferrocam::reference;
+/// use ferrocam::sim::{OnlineSettings, Payload, SimulationConfig, TwoMass, run_online};
+/// let config = SimulationConfig {
+///     estimation: Some(reference::estimation()), // cycle 2, 80 Hz, 5 N·m, ×10
+///     ..SimulationConfig::reference()
+/// };
+/// let estimator = EstimatorConfig {
+///     axis: config.axis,
+///     frequency: 80.0,
+///     stroke: reference::STROKE,
+///     selection: RootSelection::Lower,
+///     fit: FitConfig::for_movement(5, 2300.0), // eq. (26): N_BA = 10 t_BA / t_s
+/// };
+/// let load = reference::load();
+/// let payload = Payload::new(load, load, config.axis.rotor_inertia, reference::STROKE)?;
+/// let plant = TwoMass::new(&config.axis, payload, reference::STROKE)?;
+/// let settings = OnlineSettings::reference(3);
+/// let run = run_online(config, &estimator, plant, load, &settings, None, &mut || 0.0)?;
+/// let (cheb5, cheb7) = (run.cycle(1).unwrap(), run.cycle(3).unwrap());
+/// assert!(cheb7.forward.rms_torque < 0.65 * cheb5.forward.rms_torque); // about −37 %
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// # Errors
 /// [`OnlineError`] for bad settings (no estimation movement, a first estimation in
