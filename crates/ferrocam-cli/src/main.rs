@@ -28,6 +28,8 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Bode plots of the axis under the cascade controller and the tracking-frequency advisor.
     Bode(commands::bode::Args),
+    /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
+    Otg(commands::otg::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -36,10 +38,11 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Online(args) => commands::online::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
         Command::Estimate(args) => commands::estimate::run(&args),
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
-        Command::Optimize(args) => commands::optimize::run(&args),
+        Command::Otg(args) => commands::otg::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

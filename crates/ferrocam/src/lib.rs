@@ -32,6 +32,7 @@ pub mod load;
 pub mod math;
 pub mod numerics;
 pub mod optimize;
+pub mod otg;
 pub mod profile;
 pub mod torque;
 

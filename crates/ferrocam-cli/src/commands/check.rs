@@ -25,20 +25,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         j_min = j_min.min(j);
         j_max = j_max.max(j);
     }
-    println!("{}: valid", config.name());
-    println!(
-        "  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)",
+    ferrocam_cli::output::print(&format!(
+        "{}: valid\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
+         axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad\n  \
+         load inertia J_l over the stroke: {j_min:.6} .. {j_max:.6} kg·m²\n",
+        config.name(),
         cycle.stroke.to_degrees(),
         cycle.t_ab,
         cycle.t_b,
         cycle.t_ba,
         cycle.t_a,
-        cycle.period()
-    );
-    println!(
-        "  axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad",
-        axis.rotor_inertia, axis.peak_torque, axis.sample_time, axis.stiffness, axis.damping
-    );
-    println!("  load inertia J_l over the stroke: {j_min:.6} .. {j_max:.6} kg·m²");
-    Ok(())
+        cycle.period(),
+        axis.rotor_inertia,
+        axis.peak_torque,
+        axis.sample_time,
+        axis.stiffness,
+        axis.damping
+    ))
 }

@@ -7,4 +7,5 @@ pub mod estimate;
 pub mod online;
 mod online_report;
 pub mod optimize;
+pub mod otg;
 pub mod simulate;

@@ -16,7 +16,6 @@ use ferrocam::sim::{
     Payload, Plant, Reduction, Rejection, SimError, SimulationConfig, TwoMass, Update,
     offline_comparison, phase_name, run_online,
 };
-use ferrocam::torque::LoadTorque;
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
@@ -141,13 +140,8 @@ impl Job {
             estimation.cycle + 1,
             estimation.cycle
         );
-        let load_torque = if config.optimize.include_load_torque {
-            LoadTorque::Include
-        } else {
-            LoadTorque::Neglect
-        };
         let settings = section
-            .settings(cycles, load_torque)
+            .settings(cycles, config.optimize.load_torque())
             .with_context(|| format!("{name}: [online]"))?;
         ferrocam::profile::Chebyshev::with_degree(
             ferrocam::profile::Direction::Forward,

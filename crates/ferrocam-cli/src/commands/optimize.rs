@@ -12,7 +12,7 @@ use ferrocam::torque::{LoadTorque, TorqueFigures, TorqueProblem};
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::{Config, Machine};
-use ferrocam_cli::output::OutDir;
+use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::Serialize;
 
@@ -70,11 +70,7 @@ impl Job {
             machine: config.machine()?,
             degree,
             directions: directions.unwrap_or(section.direction),
-            load_torque: if section.include_load_torque {
-                LoadTorque::Include
-            } else {
-                LoadTorque::Neglect
-            },
+            load_torque: section.load_torque(),
         })
     }
 }
@@ -393,7 +389,6 @@ pub fn run(args: &Args) -> Result<()> {
     write_outputs(&job, &results, &out)?;
     out.commit()?;
     if args.common.json {
-        println!("{}", json(&results));
         for r in &results {
             if r.optimized.reversal.is_some() {
                 eprintln!(
@@ -402,14 +397,14 @@ pub fn run(args: &Args) -> Result<()> {
                 );
             }
         }
+        print(&format!("{}\n", json(&results)))
     } else {
-        print!("{}", table(&job, &results));
-        println!(
-            "Cam tables and plots written to {}",
+        print(&format!(
+            "{}Cam tables and plots written to {}\n",
+            table(&job, &results),
             args.common.out.display()
-        );
+        ))
     }
-    Ok(())
 }
 
 #[cfg(test)]

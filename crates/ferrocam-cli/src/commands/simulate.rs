@@ -12,7 +12,6 @@ use ferrocam::sim::{
     MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig, TwoMass, phase_name,
     summarize,
 };
-use ferrocam::torque::LoadTorque;
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::simulation::PlantKind;
@@ -216,7 +215,7 @@ fn profiles(
         machine.axis.rotor_inertia,
         &machine.cycle,
         config.optimize.degree,
-        LoadTorque::Include,
+        config.optimize.load_torque(),
         &OptimizeOptions::default(),
     )?;
     let direction = config.optimize.direction;

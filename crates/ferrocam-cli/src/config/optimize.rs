@@ -1,6 +1,7 @@
 //! `[optimize]`: the energy-optimal profile search (paper §2.3).
 
 use ferrocam::profile::Direction;
+use ferrocam::torque::LoadTorque;
 use serde::Deserialize;
 
 /// Which movements to optimize.
@@ -26,6 +27,18 @@ pub struct OptimizeSection {
     /// Whether the objective includes the load torque T_l(θ) of eq. (9). Default `true`;
     /// `false` is the paper's eq. (10), which neglects it (no difference without T_l).
     pub include_load_torque: bool,
+}
+
+impl OptimizeSection {
+    /// Whether the objective includes T_l, as the library's switch.
+    #[must_use]
+    pub fn load_torque(&self) -> LoadTorque {
+        if self.include_load_torque {
+            LoadTorque::Include
+        } else {
+            LoadTorque::Neglect
+        }
+    }
 }
 
 impl Directions {

@@ -40,6 +40,93 @@ pub fn clenshaw<const N: usize>(c: &[f64], x: f64) -> [f64; N] {
     f
 }
 
+/// The N + 1 Chebyshev–Lobatto points −cos(πj/N), j = 0..N, ascending from −1 to 1, into
+/// `out[..=n]` (`n` ≥ 1, `out` at least n + 1 long), by the recurrence
+/// c_{j+1} = 2 cos(π/N) c_j − c_{j−1}: one cosine in all. Rounding drifts by ~j ulp, which
+/// is fine for sample grids; the ends are exact.
+///
+/// ```
+/// let mut x = [0.0; 5];
+/// ferrocam::numerics::lobatto_points(4, &mut x);
+/// let h = core::f64::consts::FRAC_1_SQRT_2;
+/// for (a, b) in x.iter().zip([-1.0, -h, 0.0, h, 1.0]) {
+///     assert!((a - b).abs() < 1e-15);
+/// }
+/// ```
+pub fn lobatto_points(n: usize, out: &mut [f64]) {
+    let step = cos(PI / n as f64);
+    let (mut previous, mut c) = (step, 1.0);
+    for x in out.iter_mut().take(n + 1) {
+        *x = -c;
+        (previous, c) = (c, 2.0 * step * c - previous);
+    }
+    if let Some(first) = out.first_mut() {
+        *first = -1.0;
+    }
+    if let Some(last) = out.get_mut(n) {
+        *last = 1.0;
+    }
+}
+
+/// Points evaluated together by [`clenshaw_lanes`].
+pub const LANES: usize = 8;
+
+/// [`clenshaw`] at [`LANES`] points at once: `out[d][l]` is the d-th derivative at
+/// `x[l]`.
+///
+/// One series at one point is a chain of dependent multiply-adds, so the processor waits
+/// on each step; the recurrences of several points are independent and run side by side
+/// (and vectorise), which makes a batch of 8 cost little more than one point.
+///
+/// ```
+/// use ferrocam::numerics::{clenshaw, clenshaw_lanes, LANES};
+/// let c = [0.5, -0.25, 0.125, 1.0];
+/// let x = [-1.0, -0.7, -0.3, 0.0, 0.2, 0.5, 0.9, 1.0];
+/// let batch = clenshaw_lanes::<2>(&c, &x);
+/// for l in 0..LANES {
+///     let [f, d] = clenshaw::<2>(&c, x[l]);
+///     assert_eq!((batch[0][l], batch[1][l]), (f, d));
+/// }
+/// ```
+#[must_use]
+#[inline]
+pub fn clenshaw_lanes<const N: usize>(c: &[f64], x: &[f64; LANES]) -> [[f64; LANES]; N] {
+    let mut b1 = [[0.0; LANES]; N];
+    let mut b2 = [[0.0; LANES]; N];
+    let mut two_x = [0.0; LANES];
+    for (t, &xl) in two_x.iter_mut().zip(x) {
+        *t = 2.0 * xl;
+    }
+    for k in (1..c.len()).rev() {
+        let mut b0 = [[0.0; LANES]; N];
+        for l in 0..LANES {
+            b0[0][l] = c[k] + two_x[l] * b1[0][l] - b2[0][l];
+        }
+        for d in 1..N {
+            let twice_d = 2.0 * d as f64;
+            for l in 0..LANES {
+                b0[d][l] = two_x[l] * b1[d][l] + twice_d * b1[d - 1][l] - b2[d][l];
+            }
+        }
+        b2 = b1;
+        b1 = b0;
+    }
+    let mut f = [[0.0; LANES]; N];
+    if N == 0 {
+        return f;
+    }
+    let c0 = c.first().copied().unwrap_or(0.0);
+    for l in 0..LANES {
+        f[0][l] = c0 + x[l] * b1[0][l] - b2[0][l];
+    }
+    for d in 1..N {
+        for l in 0..LANES {
+            f[d][l] = x[l] * b1[d][l] + d as f64 * b1[d - 1][l] - b2[d][l];
+        }
+    }
+    f
+}
+
 /// Largest number of coefficients a [`ChebyshevFit`] holds (degree 256).
 pub const MAX_FIT_LEN: usize = 257;
 
