@@ -340,6 +340,21 @@ fn gap(online: &CycleRecord, offline: &CycleRecord) -> (f64, f64) {
 }
 
 impl Outcome {
+    /// T_RMS of cycle `c` vs cycle 1, forward and backward, as percentages ("—" for the
+    /// slowed estimation movement).
+    #[must_use]
+    pub fn rms_vs_cycle1(&self, c: &CycleRecord) -> (String, String) {
+        let dash = || "—".to_owned();
+        let Some(first) = self.run.cycle(1) else {
+            return (dash(), dash());
+        };
+        let (f, b) = pair(first, c);
+        (
+            percent(f.rms),
+            if c.estimation { dash() } else { percent(b.rms) },
+        )
+    }
+
     /// Table 1 (the first optimized cycle vs cycle 1), if an optimized cycle on the
     /// unchanged load ran.
     #[must_use]
@@ -468,7 +483,7 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "  cycle  profile  A→B T_RMS  T_max [N·m]  B→A T_RMS  T_max [N·m]           p6           p7  event"
+        "  cycle  profile  A→B T_RMS  T_max [N·m]  B→A T_RMS  T_max [N·m]  δRMS A→B  δRMS B→A           p6           p7  event"
     );
     let limit = job.machine.axis.peak_torque;
     let mut saturated = false;
@@ -498,15 +513,18 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             ));
         }
         let (fs, bs) = (star(&c.forward), star(&c.backward));
+        let delta = outcome.rms_vs_cycle1(c);
         let _ = writeln!(
             s,
-            "  {:5}  cheb{:<3}  {:9.3}  {:10.3}{fs}  {:9.3}  {:10.3}{bs}  {:>11}  {:>11}  {}",
+            "  {:5}  cheb{:<3}  {:9.3}  {:10.3}{fs}  {:9.3}  {:10.3}{bs}  {:>8}  {:>8}  {:>11}  {:>11}  {}",
             c.index,
             c.forward_profile.degree(),
             c.forward.rms_torque,
             c.forward.max_torque,
             c.backward.rms_torque,
             c.backward.max_torque,
+            delta.0,
+            delta.1,
             coefficient(0),
             coefficient(1),
             events.join("; ")
@@ -632,7 +650,11 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             }
         }
     }
-    s
+    // No trailing blanks where a row has no event.
+    s.lines()
+        .map(str::trim_end)
+        .map(|l| format!("{l}\n"))
+        .collect()
 }
 
 #[derive(Serialize)]

@@ -126,6 +126,7 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
         .map(|c| {
             let free = c.forward_profile.free_coefficients();
             let p = |i: usize| free.get(i).map_or("—".to_owned(), |v| format!("{v:+.8}"));
+            let delta = outcome.rms_vs_cycle1(c);
             let sat = |n: usize| {
                 if n > 0 {
                     format!(" ({n} saturated)")
@@ -148,6 +149,8 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
                     c.backward.max_torque,
                     sat(c.backward.saturated_samples)
                 ),
+                delta.0,
+                delta.1,
                 p(0),
                 p(1),
                 if c.estimation {
@@ -166,6 +169,8 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
             "A→B T_max [N·m]",
             "B→A T_RMS [N·m]",
             "B→A T_max [N·m]",
+            "A→B T_RMS vs cycle 1",
+            "B→A T_RMS vs cycle 1",
             "p6 (A→B)",
             "p7 (A→B)",
             "",
