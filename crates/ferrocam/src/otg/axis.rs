@@ -71,18 +71,6 @@ pub enum OtgError {
         /// Upper limit.
         max: f64,
     },
-    /// The start torque drives the speed over a limit whatever the torque rate does.
-    #[error(
-        "start speed {speed} rad/s with torque {torque} N·m must overshoot the speed limit {limit} rad/s: the torque rate limit cannot return the acceleration to zero in time"
-    )]
-    StartSpeedUnavoidable {
-        /// Start speed [rad/s].
-        speed: f64,
-        /// Start torque [N·m].
-        torque: f64,
-        /// The speed limit that would be crossed [rad/s].
-        limit: f64,
-    },
     /// The target speed lies outside the speed limits.
     #[error("target speed must be within [{min}, {max}] rad/s, got {speed}")]
     TargetSpeedUnreachable {
@@ -350,29 +338,11 @@ impl OtgAxis {
                 max: l.speed_max,
             });
         }
-        let k = self.kin();
-        let a = self.acceleration(start.torque);
-        let v = start.speed;
-        // The speed where the acceleration can first be back at zero (eq. 2.39, 2.46).
-        // Tolerance: 1e-12 of the speed range, for start states taken from a previous plan.
-        let slack = 1e-12 * (k.v_hi - k.v_lo);
-        let (reach, limit) = if a > 0.0 {
-            (v + a * a / (2.0 * k.j_dn), k.v_hi)
-        } else {
-            (v - a * a / (2.0 * k.j_up), k.v_lo)
-        };
-        if (a > 0.0 && reach > limit + slack) || (a < 0.0 && reach < limit - slack) {
-            return Err(OtgError::StartSpeedUnavoidable {
-                speed: v,
-                torque: start.torque,
-                limit,
-            });
-        }
         Ok((
             Kstate {
                 p: start.position,
-                v,
-                a,
+                v: start.speed,
+                a: self.acceleration(start.torque),
             },
             Kstate {
                 p: target.position,
@@ -465,11 +435,6 @@ mod tests {
         assert!(matches!(
             axis.check(&start(0.0, 0.6), &target),
             Err(OtgError::StartOutsideLimits { name: "torque", .. })
-        ));
-        // At 1.99 rad/s with 0.5 N·m the speed must rise by a²/(2j) = 0.0825 rad/s more.
-        assert!(matches!(
-            axis.check(&start(1.99, 0.5), &target),
-            Err(OtgError::StartSpeedUnavoidable { .. })
         ));
         let fast = OtgTarget {
             position: 0.0,

@@ -15,7 +15,7 @@
 //! the mirrored u_pmin, Appendix 7.2) are solved and the faster one is kept.
 
 use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
-use super::kinematics::{Kin, Kstate};
+use super::kinematics::{Kin, Kstate, brake};
 use crate::math::sqrt;
 
 /// The maximal path from `x0`: jerk `j_up` to the peak acceleration (phase A), hold at
@@ -345,12 +345,29 @@ pub(crate) fn plan(x0: Kstate, goal: Kstate, k: &Kin) -> Option<Plan> {
     best
 }
 
-/// Largest number of constant-jerk segments of a plan: four forward, one synchronisation,
-/// three backward.
-const SEGMENTS: usize = 8;
+/// Largest number of constant-jerk segments of a trajectory: two of the brake pre-phase,
+/// four forward, one synchronisation, three backward.
+const SEGMENTS: usize = 10;
 
-/// A time-optimal trajectory in continuous time: at most eight phases of constant torque
+/// The brake pre-phase from `x0` ([`brake`]) and the state where it ends.
+pub(crate) fn braked(x0: Kstate, k: &Kin) -> ([(f64, f64); 2], Kstate) {
+    let phases = brake(&x0, k);
+    let end = phases.iter().fold(
+        x0,
+        |x, &(j, len)| if len > 0.0 { x.advance(j, len) } else { x },
+    );
+    (phases, end)
+}
+
+/// A time-optimal trajectory in continuous time: at most ten phases of constant torque
 /// rate, exact switching instants, evaluable at any time. Allocation-free.
+///
+/// A start whose acceleration must carry the speed over a limit (even the fastest return
+/// to zero torque ends beyond it) begins with a brake pre-phase, as Ruckig's: full negative
+/// torque rate (hold at the torque limit if reached) until the speed is back at the limit,
+/// then the time-optimal trajectory from there. The speed then exceeds its limit for the
+/// brake's duration, by at most a²/(2 j_dn) with a = (G τ₀ − T_l)/J the start acceleration
+/// and j_dn = G |u_min|/J (mirrored for the lower limit).
 #[derive(Debug, Clone, Copy)]
 pub struct ContinuousTrajectory {
     axis: OtgAxis,
@@ -366,8 +383,8 @@ impl ContinuousTrajectory {
     /// The time-optimal trajectory of `axis` from `start` to `target`.
     ///
     /// # Errors
-    /// [`OtgError`] if the start state lies outside the limits or must leave them, or the
-    /// target speed lies outside the speed limits.
+    /// [`OtgError`] if the start state lies outside the limits or the target speed
+    /// outside the speed limits.
     ///
     /// ```
     /// use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget};
@@ -380,12 +397,24 @@ impl ContinuousTrajectory {
     pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
         let (x0, goal) = axis.check(start, target)?;
         let k = axis.kin();
-        let plan = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
-        Ok(Self::from_plan(axis, x0, &plan, goal, &k))
+        let (brake, braked_start) = braked(x0, &k);
+        let plan = plan(braked_start, goal, &k).ok_or(OtgError::NoPlan)?;
+        Ok(Self::from_plan(
+            axis,
+            x0,
+            &brake,
+            braked_start,
+            &plan,
+            goal,
+            &k,
+        ))
     }
 
-    pub(crate) fn from_plan(
+    /// The trajectory from `start`: `brake`, then `plan` from `x0`, the state after it.
+    fn from_plan(
         axis: &OtgAxis,
+        start: Kstate,
+        brake: &[(f64, f64); 2],
         x0: Kstate,
         plan: &Plan,
         goal: Kstate,
@@ -402,6 +431,8 @@ impl ContinuousTrajectory {
         let s = plan.t_bwd;
         let part = |from: f64, len: f64, at: f64| (at - from).clamp(0.0, len);
         let solved = [
+            brake[0],
+            brake[1],
             (f.j_up, part(0.0, f.t_a, t)),
             (0.0, part(f.t_a, f.t_b, t)),
             (-f.j_dn, part(f.t_a + f.t_b, f.t_c, t)),
@@ -413,10 +444,11 @@ impl ContinuousTrajectory {
         ];
         let mut phases = [(0.0, 0.0); SEGMENTS];
         let mut starts = [Kstate::default(); SEGMENTS];
-        let mut state = x0;
+        let mut state = start;
         let mut duration = 0.0;
         for (i, (j, len)) in solved.into_iter().enumerate() {
-            let j = j * plan.sign;
+            // The brake is in the original frame, the plan in the solved one.
+            let j = if i < 2 { j } else { j * plan.sign };
             starts[i] = state;
             phases[i] = (j, len);
             state = state.advance(j, len);

@@ -59,3 +59,50 @@ impl Kstate {
         }
     }
 }
+
+/// The braking pre-phase for a start that must cross a speed limit (as Ruckig's brake
+/// profile): the acceleration is so large that even the fastest return to zero
+/// acceleration (jerk −j_dn, eq. 2.39) ends above v_hi, or, mirrored, below v_lo. Then the
+/// speed limit is exceeded whatever the input; the brake keeps the excursion as short as
+/// possible: jerk −j_dn until the speed is back at v_hi, with a hold at a_lo if that comes
+/// first. It stops early where going on would make the return to zero acceleration from
+/// the other side (jerk j_up) pass below v_lo. Returns up to two (jerk, duration) phases;
+/// both of length 0 if the start can keep within the speed limits. The speed peaks at
+/// v + a²/(2 j_dn), i.e. at most a_hi²/(2 j_dn) above v_hi.
+pub(crate) fn brake(x: &Kstate, k: &Kin) -> [(f64, f64); 2] {
+    // The tolerance of the start check: 1e-12 of the speed range, for start states taken
+    // from a previous plan that runs on the limit.
+    let slack = 1e-12 * (k.v_hi - k.v_lo);
+    if x.a > 0.0 && x.v + x.a * x.a / (2.0 * k.j_dn) > k.v_hi + slack {
+        brake_down(x, k)
+    } else if x.a < 0.0 && x.v - x.a * x.a / (2.0 * k.j_up) < k.v_lo - slack {
+        let [(j0, t0), (j1, t1)] = brake_down(&x.neg(), &k.mirrored());
+        [(-j0, t0), (-j1, t1)]
+    } else {
+        [(0.0, 0.0); 2]
+    }
+}
+
+/// [`brake`] for a start with a > 0 whose return to zero acceleration ends above v_hi.
+fn brake_down(x: &Kstate, k: &Kin) -> [(f64, f64); 2] {
+    use crate::math::sqrt;
+    let (a, v, jd) = (x.a, x.v, k.j_dn);
+    // v(t) = v + a t − jd t²/2 falls back to v_hi (the later root).
+    let to_v_hi = (a + sqrt((a * a + 2.0 * jd * (v - k.v_hi)).max(0.0))) / jd;
+    // The level v(t) − a(t)²/(2 j_up) of the return from below reaches v_lo.
+    let r = 1.0 + jd / k.j_up;
+    let to_v_lo =
+        (a + sqrt((a * a + 2.0 * jd * (v - a * a / (2.0 * k.j_up) - k.v_lo) / r).max(0.0))) / jd;
+    let to_a_lo = (a - k.a_lo) / jd;
+    let first = to_v_hi.min(to_v_lo);
+    if to_a_lo >= first {
+        return [(-jd, first), (0.0, 0.0)];
+    }
+    let at = x.advance(-jd, to_a_lo);
+    let hold_to_v_hi = (k.v_hi - at.v) / k.a_lo;
+    let hold_to_v_lo = (k.v_lo - at.v + k.a_lo * k.a_lo / (2.0 * k.j_up)) / k.a_lo;
+    [
+        (-jd, to_a_lo),
+        (0.0, hold_to_v_hi.min(hold_to_v_lo).max(0.0)),
+    ]
+}

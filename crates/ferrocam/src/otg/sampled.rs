@@ -27,7 +27,7 @@ use alloc::vec::Vec;
 
 use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
 use super::continuous::plan;
-use super::kinematics::{Kin, Kstate};
+use super::kinematics::{Kin, Kstate, brake};
 use super::step::{greedy_jerk, jerk_bounds};
 use crate::math::{ceil, floor};
 
@@ -145,6 +145,34 @@ fn tail(
     Some((down + up, end))
 }
 
+/// The brake pre-phase on the sample grid, for a start that must cross a speed limit
+/// (see [`super::ContinuousTrajectory`]): jerk −j_dn, limited to keep a ≥ a_lo, for whole
+/// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
+/// v_lo), or earlier where one more sample would make the return to zero acceleration
+/// from below pass v_lo. Returns the jerks (original frame) and the state after them.
+fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
+    let mut jerks = Vec::new();
+    let [(j0, t0), _] = brake(&x0, k);
+    if t0 == 0.0 {
+        return (jerks, x0);
+    }
+    let (sign, k, mut y) = if j0 < 0.0 {
+        (1.0, *k, x0)
+    } else {
+        (-1.0, k.mirrored(), x0.neg())
+    };
+    while y.a > 0.0 || y.v > k.v_hi {
+        let j = (-k.j_dn).max((k.a_lo - y.a) / h);
+        let next = y.advance(j, h);
+        if next.a < 0.0 && next.v - next.a * next.a / (2.0 * k.j_up) < k.v_lo {
+            break;
+        }
+        jerks.push(sign * j);
+        y = next;
+    }
+    (jerks, if sign > 0.0 { y } else { y.neg() })
+}
+
 impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
@@ -162,9 +190,10 @@ impl SampledTrajectory {
     /// # Ok::<(), ferrocam::otg::OtgError>(())
     /// ```
     pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
-        let (x0, goal) = axis.check(start, target)?;
+        let (start, goal) = axis.check(start, target)?;
         let k = axis.kin();
         let h = axis.sample_time();
+        let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
         let (k, x0, goal) = if p.sign > 0.0 {
             (k, x0, goal)
@@ -298,23 +327,18 @@ impl SampledTrajectory {
             (end(&early), end(&late))
         };
         let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
-        let sign = p.sign;
-        let mut samples = Vec::with_capacity(n + 1);
-        let mut x = x0;
-        for step in 0..=n {
-            let j = if step < n {
-                lambda * early[step] + (1.0 - lambda) * late[step]
-            } else {
-                0.0
-            };
-            let s = axis.axis_state(&Kstate {
-                p: sign * x.p,
-                v: sign * x.v,
-                a: sign * x.a,
-            });
+        let mut jerks = brake_jerks;
+        jerks.extend(
+            (0..n).map(|step| p.sign * (lambda * early[step] + (1.0 - lambda) * late[step])),
+        );
+        let mut samples = Vec::with_capacity(jerks.len() + 1);
+        let mut x = start;
+        for step in 0..=jerks.len() {
+            let j = jerks.get(step).copied().unwrap_or(0.0);
+            let s = axis.axis_state(&x);
             samples.push(Sample {
                 time: step as f64 * h,
-                torque_rate: axis.torque_rate(sign * j),
+                torque_rate: axis.torque_rate(j),
                 torque: s.torque,
                 position: s.position,
                 speed: s.speed,

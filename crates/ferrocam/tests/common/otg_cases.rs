@@ -60,6 +60,55 @@ pub fn case(rng: &mut Rng) -> Case {
     }
 }
 
+/// Whether the start of `c` must cross a speed limit: even the fastest return to zero
+/// acceleration (eq. 2.39) ends beyond it.
+pub fn must_cross(c: &Case) -> bool {
+    brake_excursion(c, 0.0) > 0.0
+}
+
+/// Largest speed excursion [rad/s] beyond the limits the brake pre-phase of `c` makes
+/// with sample time `h` (0 for the continuous mode): the continuous brake peaks a²/(2 j)
+/// past the start speed; on the sample grid the samples follow that curve until the one in
+/// which the acceleration is clipped at its limit, which gains at most h·|a|/2 more.
+/// 0 when the start need not cross a limit.
+pub fn brake_excursion(c: &Case, h: f64) -> f64 {
+    let l = c.axis.limits();
+    let (v, a) = (c.start.speed, c.start.torque);
+    let over = if a > 0.0 {
+        v + a * a / (2.0 * -l.torque_rate_min) - l.speed_max
+    } else {
+        l.speed_min - (v - a * a / (2.0 * l.torque_rate_max))
+    };
+    if over > 0.0 {
+        over + h * a.abs() / 2.0
+    } else {
+        0.0
+    }
+}
+
+/// The case that starts where the brake pre-phase of a sampled trajectory of `c` ends:
+/// at the first sample whose speed is within the limits and need not cross them. Its
+/// index and the case (the original one and index 0 if `c` needs no brake).
+pub fn after_brake(c: &Case, samples: &[ferrocam::otg::Sample]) -> (usize, Case) {
+    let l = c.axis.limits();
+    for (i, s) in samples.iter().enumerate() {
+        let rest = Case {
+            axis: c.axis,
+            start: AxisState {
+                position: s.position,
+                speed: s.speed,
+                // A sample held on the torque limit may lie beyond it by rounding (1e-15).
+                torque: s.torque.clamp(l.torque_min, l.torque_max),
+            },
+            target: c.target,
+        };
+        if s.speed <= l.speed_max && s.speed >= l.speed_min && !must_cross(&rest) {
+            return (i, rest);
+        }
+    }
+    panic!("the sampled trajectory never returns within the speed limits")
+}
+
 /// Ruckig's input for case `c`.
 pub fn ruckig_input(c: &Case) -> InputParameter<1> {
     let l = c.axis.limits();
