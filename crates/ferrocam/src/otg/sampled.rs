@@ -173,6 +173,39 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
     (jerks, if sign > 0.0 { y } else { y.neg() })
 }
 
+/// A candidate trajectory: the forward path to sample i, optionally torque rate j over
+/// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
+type Spec = (usize, Option<f64>, f64, f64);
+
+/// Bisects the parameter q in [`lo`, `hi`] of a family whose position error `error(q)`
+/// grows with q, is −∞ where the tail cannot end on the goal speed and +∞ where it needs
+/// too many samples (low q). Returns two parameters with finite errors ≤ 0 and > 0.
+fn bracket(
+    error: impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+) -> Option<((f64, f64), (f64, f64))> {
+    let mut under = None;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let e = error(mid);
+        if e <= 0.0 {
+            lo = mid;
+            if e > f64::NEG_INFINITY {
+                under = Some((mid, e));
+            }
+        } else if e < f64::INFINITY {
+            hi = mid;
+            if let Some(u) = under {
+                return Some((u, (mid, e)));
+            }
+        } else {
+            lo = mid;
+        }
+    }
+    None
+}
+
 impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
@@ -217,14 +250,18 @@ impl SampledTrajectory {
         // Position error at sample n of: forward to `x` at sample i, braking, then the goal
         // speed — −∞ if the braking cannot end on the goal speed yet, +∞ if it needs more
         // than n samples.
-        let error_dip = |x: &Kstate, v_dip: f64, i: usize, n: usize| -> f64 {
-            match tail(x, v_dip, goal.v, &k, h, max_steps, None) {
+        // The tail of a spec (i, j, v_dip, a_cap) from `x`: dip to v_dip, land on the goal
+        // speed with the acceleration ceiling a_cap.
+        let error_tail = |x: &Kstate, (_, _, v_dip, a_cap): Spec, i: usize, n: usize| -> f64 {
+            let capped = Kin { a_hi: a_cap, ..k };
+            match tail(x, v_dip, goal.v, &capped, h, max_steps, None) {
                 None => f64::NEG_INFINITY,
                 Some((len, _)) if i + len > n => f64::INFINITY,
                 Some((len, end)) => end + goal.v * h * (n - i - len) as f64 - goal.p,
             }
         };
-        let error_at = |x: &Kstate, i: usize, n: usize| error_dip(x, goal.v, i, n);
+        let error_at =
+            |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
         let mut found = None;
@@ -253,7 +290,7 @@ impl SampledTrajectory {
                     if e > f64::NEG_INFINITY {
                         under = Some((mid, e));
                         if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                            let spec = (i, Some(mid), goal.v);
+                            let spec = (i, Some(mid), goal.v, k.a_hi);
                             found = Some((n, spec, e, spec, e));
                             break 'lengths;
                         }
@@ -265,56 +302,53 @@ impl SampledTrajectory {
                     {
                         found = Some((
                             n,
-                            (i, Some(j_under), goal.v),
+                            (i, Some(j_under), goal.v, k.a_hi),
                             e_under,
-                            (i, Some(mid), goal.v),
+                            (i, Some(mid), goal.v, k.a_hi),
                             e,
                         ));
                         break 'lengths;
                     }
                 }
             }
-            // Every braking arrives too early (the goal speed is near the cruise speed):
-            // give the fractional sample away by dipping below the goal speed.
-            // Earlier starts leave the dip more samples.
+            // Every braking arrives too early (the goal speed is near the cruise speed, or
+            // the landing on it from below is already the maximal path): give the fractional
+            // sample away, either by dipping below the goal speed (parameter v_dip) or by
+            // landing on it from below with a lower acceleration ceiling (parameter a_cap).
+            // Earlier starts leave the tail more samples.
             for back in [0, 4, 16, 64] {
                 let Some(i) = estimate.min(n - 1).checked_sub(back) else {
                     break;
                 };
                 let x = forward(i, &mut fwd, &mut fwd_jerks);
-                if error_at(&x, i, n) > 0.0 {
-                    let (mut lo, mut hi) = (k.v_lo, goal.v);
-                    let mut under = None;
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        let e = error_dip(&x, mid, i, n);
-                        if e <= 0.0 {
-                            lo = mid;
-                            if e > f64::NEG_INFINITY {
-                                under = Some((mid, e));
-                            }
-                        } else if e < f64::INFINITY {
-                            hi = mid;
-                            if let Some((v_under, e_under)) = under {
-                                found = Some((n, (i, None, v_under), e_under, (i, None, mid), e));
-                                break 'lengths;
-                            }
-                        } else {
-                            lo = mid;
-                        }
+                if error_at(&x, i, n) <= 0.0 {
+                    continue;
+                }
+                let families = [
+                    (k.v_lo, goal.v, false),
+                    (0.0, k.a_hi, true),
+                ];
+                for (lo, hi, cap) in families {
+                    let spec = |q: f64| if cap { (i, None, goal.v, q) } else { (i, None, q, k.a_hi) };
+                    if let Some(((q_a, e_a), (q_b, e_b))) =
+                        bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
+                    {
+                        found = Some((n, spec(q_a), e_a, spec(q_b), e_b));
+                        break 'lengths;
                     }
                 }
             }
         }
         let (n, spec_a, e_a, spec_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
-        let make = |(i, j, v_dip): (usize, Option<f64>, f64)| -> Vec<f64> {
+        let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
             let mut jerks = fwd_jerks[..i].to_vec();
             let mut x = fwd[i];
             if let Some(j) = j {
                 jerks.push(j);
                 x = x.advance(j, h);
             }
-            tail(&x, v_dip, goal.v, &k, h, max_steps, Some(&mut jerks));
+            let capped = Kin { a_hi: a_cap, ..k };
+            tail(&x, v_dip, goal.v, &capped, h, max_steps, Some(&mut jerks));
             jerks.resize(n, 0.0);
             jerks
         };
