@@ -8,6 +8,7 @@ use ferrocam::otg::{
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
 use otg_cases::{Rng, after_brake, brake_excursion, case, must_cross, ruckig_duration};
+use rsruckig::prelude::*;
 
 const CASES: usize = 10_000;
 
@@ -54,6 +55,9 @@ fn sampled_durations_against_continuous() {
     // Counts of n − ceil(T/h) = 0, 1, 2, more; no patch; and the same for braked starts.
     let (mut tested, mut extra, mut no_patch) = (0, [0usize; 4], 0);
     let (mut braked, mut braked_extra) = (0, [0usize; 4]);
+    // Cases beyond ceil(T/h) + 1 (or without patch) for which no trajectory of duration
+    // (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked interval).
+    let mut blocked = 0;
     let mut worst_follow = 0.0_f64;
     while tested < CASES {
         let c = case(&mut rng);
@@ -71,7 +75,13 @@ fn sampled_durations_against_continuous() {
             Ok(traj) => traj,
             Err(OtgError::NoSampledPatch) => {
                 no_patch += 1;
-                println!("no patch: {:?} {:?} {:?} h={h:e}", l, c.start, c.target);
+                if !must_cross(&c) && duration_blocked(&c, ((t / h - 1e-9).ceil() + 1.0) * h) {
+                    blocked += 1;
+                }
+                println!(
+                    "no patch: {:?} {:?} {:?} h={h:e} T={t:e}",
+                    l, c.start, c.target
+                );
                 continue;
             }
             Err(e) => panic!("{e}"),
@@ -104,8 +114,11 @@ fn sampled_durations_against_continuous() {
             braked_extra[over] += 1;
         }
         if over > 1 {
+            if m == 0 && duration_blocked(&c, (whole + 1) as f64 * h) {
+                blocked += 1;
+            }
             println!(
-                "+{}: {:?} {:?} {:?} h={h:e}",
+                "+{}: {:?} {:?} {:?} h={h:e} T={t:e}",
                 n - whole,
                 l,
                 c.start,
@@ -158,16 +171,33 @@ fn sampled_durations_against_continuous() {
         );
     }
     println!(
-        "{tested} cases: n - ceil(T/h) = 0, 1, 2, more: {extra:?}, {no_patch} no patch; \
-         {braked} braked starts: {braked_extra:?}; worst extra deadbeat violation {worst_follow:e}"
+        "{tested} cases: n - ceil(T/h) = 0, 1, 2, more: {extra:?}, {no_patch} no patch \
+         ({blocked} of these beyond-target cases provably blocked); {braked} braked starts: \
+         {braked_extra:?}; worst extra deadbeat violation {worst_follow:e}"
     );
-    // The issue's target (every case within ceil(T/h) + 1, no failure) is NOT met; this
-    // guards the measured counts (9393 / 510 / 48 / 0, 49 no patch of 10 000) against
-    // regressions.
+    // The issue's target (every case within ceil(T/h) + 1, no failure) is NOT met, and
+    // cannot be for every case: with a non-zero target speed the feasible durations need
+    // not form an interval (a late arrival must give away distance v_f·δ), so
+    // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
+    // proves so; a sample-only LP (see the README) proves more. This guards the measured
+    // counts (9412 / 507 / 46 / 0, 35 no patch, 12 blocked of 10 000) against regressions.
     assert!(
-        extra[0] >= 9390 && extra[3] == 0 && extra[2] <= 48 && no_patch <= 49,
+        extra[0] >= 9410 && extra[3] == 0 && extra[2] <= 46 && no_patch <= 35 && blocked >= 12,
         "worse than measured"
     );
+}
+
+/// Whether no trajectory of case `c` of duration `d` exists even in continuous time:
+/// Ruckig, asked for at least `d`, must return a longer one (its blocked intervals).
+fn duration_blocked(c: &otg_cases::Case, d: f64) -> bool {
+    let mut input = otg_cases::ruckig_input(c);
+    input.minimum_duration = Some(d);
+    let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, c.axis.sample_time());
+    let mut traj = Trajectory::new(None);
+    otg.calculate(&input, &mut traj)
+        .expect("ruckig rejects the case");
+    // 1e-9 relative: far above Ruckig's rounding, far below a blocked interval's width.
+    traj.get_duration() > d * (1.0 + 1e-9)
 }
 
 /// Asymmetric torque-rate limits (which Ruckig cannot express): the continuous trajectory
