@@ -16,17 +16,11 @@ fn main() {
     divan::main();
 }
 
-/// The first 1000 cases of the oracle test's random set with a feasible start.
+/// The first 1000 cases of the oracle test's random set (about 10 % of them start with
+/// the brake pre-phase).
 fn cases() -> Vec<otg_cases::Case> {
     let mut rng = otg_cases::Rng(0x005E_ED0F_0076);
-    let mut out = Vec::new();
-    while out.len() < 1000 {
-        let c = otg_cases::case(&mut rng);
-        if ContinuousTrajectory::new(&c.axis, &c.start, &c.target).is_ok() {
-            out.push(c);
-        }
-    }
-    out
+    (0..1000).map(|_| otg_cases::case(&mut rng)).collect()
 }
 
 /// One case per iteration, cycling through the set: the median is per 1-DoF case.

@@ -591,4 +591,51 @@ mod tests {
             );
         }
     }
+
+    /// A start at 1.99 rad/s with 0.5 N·m on the SPEC §5 axis (a = 165 rad/s², jerk
+    /// 33 000 rad/s³) must cross the 2 rad/s limit: the brake runs full negative torque
+    /// rate until the speed is back at 2 rad/s, t = a/j + √(a² − 2 j (2 − 1.99))/j (before
+    /// the torque limit at 2a/j = 10 ms), and the speed peaks at 1.99 + a²/(2 j).
+    #[test]
+    fn brake_pre_phase_closed_form() {
+        let axis = OtgAxis::reference();
+        let start = AxisState {
+            position: 0.0,
+            speed: 1.99,
+            torque: 0.5,
+        };
+        let target = OtgTarget {
+            position: 0.05,
+            speed: 0.0,
+        };
+        let traj = ContinuousTrajectory::new(&axis, &start, &target).unwrap();
+        let (a, j) = (165.0_f64, 33_000.0_f64);
+        let t_brake = a / j + sqrt(a * a - 2.0 * j * 0.01) / j;
+        let (u, len) = traj.phases().next().unwrap();
+        // 1e-12: closed form against the solver's own, both in f64.
+        assert!(
+            (u + 100.0).abs() < 1e-12 && (len - t_brake).abs() < 1e-12,
+            "{u} {len}"
+        );
+        let (s, _) = traj.at(t_brake);
+        assert!((s.speed - 2.0).abs() < 1e-12, "{s:?}");
+        let peak = 1.99 + a * a / (2.0 * j);
+        let n = 4000;
+        let top = (0..=n)
+            .map(|i| {
+                traj.at(traj.duration() * f64::from(i) / f64::from(n))
+                    .0
+                    .speed
+            })
+            .fold(f64::MIN, f64::max);
+        // The grid's top lies within (duration/n)² j of the peak; it never exceeds it.
+        assert!(top <= peak + 1e-12 && top > peak - 1e-6, "{top} {peak}");
+        // After the brake the trajectory keeps within the limits and ends on the target.
+        for i in 0..=n {
+            let t = t_brake + (traj.duration() - t_brake) * f64::from(i) / f64::from(n);
+            assert!(traj.at(t).0.speed <= 2.0 + 1e-12);
+        }
+        let end = traj.integrated_end();
+        assert!((end.position - 0.05).abs() < 1e-12 && end.speed.abs() < 1e-12);
+    }
 }

@@ -15,11 +15,22 @@
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
 //!    If no pair exists, n + 1 and n + 2 are tried.
 //!
-//! A state too slow to pass the goal speed from above lands on it from below instead, and
-//! when every braking arrives early (goal speed near the cruise speed) the tail dips below
-//! the goal speed to give the fractional sample away. Where no pair brackets the goal within
-//! ceil(T/h) + 2 samples, [`OtgError::NoSampledPatch`] is returned (0.6 % of the random
-//! test set): never a wrong trajectory.
+//! A state too slow to pass the goal speed from above lands on it from below instead. When
+//! every braking arrives early, the fractional sample is given away by a tail that dips
+//! below the goal speed, or that lands on it from below under a lower acceleration ceiling.
+//! A start that must cross a speed limit first runs the sampled brake pre-phase
+//! (`sampled_brake`; see [`super::ContinuousTrajectory`] for the continuous one): full
+//! negative torque rate for whole samples, the last one clipped at the torque limit, until
+//! the speed is back within its limit. Its excursion beyond the limit exceeds the
+//! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
+//!
+//! Where no pair brackets the goal within ceil(T/h) + 2 samples,
+//! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
+//! cases of `tests/otg_oracle.rs` that is 0.35 %, and 0.46 % take two samples more than
+//! ceil(T/h). With a non-zero goal speed the issue's bound ceil(T/h) + 1 is not always
+//! attainable: arriving later means giving away v_f times the delay in distance, and the
+//! feasible durations need not form an interval (Ruckig's blocked intervals); for 12 of the
+//! failing cases no trajectory of (ceil(T/h) + 1)·h exists even in continuous time.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -214,6 +225,9 @@ impl SampledTrajectory {
     /// pair of braking trajectories brackets the goal within ceil(T/h) + 2 samples (see the
     /// module documentation).
     ///
+    /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
+    /// count ceil(T/h) then applies to the rest, from where the brake ends.
+    ///
     /// ```
     /// use ferrocam::otg::{AxisState, OtgAxis, OtgTarget, SampledTrajectory};
     /// let axis = OtgAxis::reference();
@@ -324,12 +338,15 @@ impl SampledTrajectory {
                 if error_at(&x, i, n) <= 0.0 {
                     continue;
                 }
-                let families = [
-                    (k.v_lo, goal.v, false),
-                    (0.0, k.a_hi, true),
-                ];
+                let families = [(k.v_lo, goal.v, false), (0.0, k.a_hi, true)];
                 for (lo, hi, cap) in families {
-                    let spec = |q: f64| if cap { (i, None, goal.v, q) } else { (i, None, q, k.a_hi) };
+                    let spec = |q: f64| {
+                        if cap {
+                            (i, None, goal.v, q)
+                        } else {
+                            (i, None, q, k.a_hi)
+                        }
+                    };
                     if let Some(((q_a, e_a), (q_b, e_b))) =
                         bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
                     {
