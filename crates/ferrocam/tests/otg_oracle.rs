@@ -57,7 +57,8 @@ fn sampled_durations_against_continuous() {
     let (mut tested, mut extra, mut no_patch) = (0, [0usize; 4], 0);
     let (mut braked, mut braked_extra) = (0, [0usize; 4]);
     // Cases beyond ceil(T/h) + 1 (or without patch) for which no trajectory of duration
-    // (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked interval).
+    // ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked
+    // intervals): for them the bound is impossible.
     let mut blocked = 0;
     let mut worst_follow = 0.0_f64;
     while tested < CASES {
@@ -76,7 +77,7 @@ fn sampled_durations_against_continuous() {
             Ok(traj) => traj,
             Err(OtgError::NoSampledPatch) => {
                 no_patch += 1;
-                if !must_cross(&c) && duration_blocked(&c, ((t / h - 1e-9).ceil() + 1.0) * h) {
+                if !must_cross(&c) && durations_blocked(&c, (t / h - 1e-9).ceil() * h, h) {
                     blocked += 1;
                 }
                 println!(
@@ -115,7 +116,7 @@ fn sampled_durations_against_continuous() {
             braked_extra[over] += 1;
         }
         if over > 1 {
-            if m == 0 && duration_blocked(&c, (whole + 1) as f64 * h) {
+            if m == 0 && durations_blocked(&c, whole as f64 * h, h) {
                 blocked += 1;
             }
             println!(
@@ -181,16 +182,17 @@ fn sampled_durations_against_continuous() {
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
     // proves so; a sample-only LP (see the README) proves more. This guards the measured
-    // counts (9412 / 507 / 46 / 0, 35 no patch, 12 blocked of 10 000) against regressions.
+    // counts (9419 / 505 / 45 / 0, 31 no patch, 6 blocked of 10 000) against regressions.
     assert!(
-        extra[0] >= 9410 && extra[3] == 0 && extra[2] <= 46 && no_patch <= 35 && blocked >= 12,
+        extra[0] >= 9419 && extra[3] == 0 && extra[2] <= 45 && no_patch <= 31 && blocked >= 6,
         "worse than measured"
     );
 }
 
-/// Whether no trajectory of case `c` of duration `d` exists even in continuous time:
-/// Ruckig, asked for at least `d`, must return a longer one (its blocked intervals).
-fn duration_blocked(c: &otg_cases::Case, d: f64) -> bool {
+/// Whether no trajectory of case `c` with a duration in [`d`, `d` + `h`] exists even in
+/// continuous time: Ruckig, asked for at least `d`, must return one longer than `d` + `h`
+/// (its blocked intervals). Then neither d/h nor d/h + 1 samples can do.
+fn durations_blocked(c: &otg_cases::Case, d: f64, h: f64) -> bool {
     let mut input = otg_cases::ruckig_input(c);
     input.minimum_duration = Some(d);
     let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, c.axis.sample_time());
@@ -198,7 +200,7 @@ fn duration_blocked(c: &otg_cases::Case, d: f64) -> bool {
     otg.calculate(&input, &mut traj)
         .expect("ruckig rejects the case");
     // 1e-9 relative: far above Ruckig's rounding, far below a blocked interval's width.
-    traj.get_duration() > d * (1.0 + 1e-9)
+    traj.get_duration() > (d + h) * (1.0 + 1e-9)
 }
 
 /// Asymmetric torque-rate limits (which Ruckig cannot express): the continuous trajectory

@@ -26,11 +26,12 @@
 //!
 //! Where no pair brackets the goal within ceil(T/h) + 2 samples,
 //! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
-//! cases of `tests/otg_oracle.rs` that is 0.35 %, and 0.46 % take two samples more than
+//! cases of `tests/otg_oracle.rs` that is 0.31 %, and 0.45 % take two samples more than
 //! ceil(T/h). With a non-zero goal speed the bound ceil(T/h) + 1 is not always
 //! attainable: arriving later means giving away v_f times the delay in distance, and the
-//! feasible durations need not form an interval (Ruckig's blocked intervals); for 12 of the
-//! failing cases no trajectory of (ceil(T/h) + 1)·h exists even in continuous time.
+//! feasible durations need not form an interval (Ruckig's blocked intervals); for 6 of the
+//! failing cases no trajectory of ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in
+//! continuous time, and a sample-wise LP proves 58 of the 70 checked ones need two more.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -329,11 +330,13 @@ impl SampledTrajectory {
             // the landing on it from below is already the maximal path): give the fractional
             // sample away, either by dipping below the goal speed (parameter v_dip) or by
             // landing on it from below with a lower acceleration ceiling (parameter a_cap).
-            // Earlier starts leave the tail more samples.
-            for back in [0, 4, 16, 64] {
-                let Some(i) = estimate.min(n - 1).checked_sub(back) else {
+            // Earlier starts leave the tail more samples; the candidates go back to the start.
+            let mut tried = None;
+            for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
+                let i = estimate.min(n - 1).saturating_sub(back);
+                if tried.replace(i) == Some(i) {
                     break;
-                };
+                }
                 let x = forward(i, &mut fwd, &mut fwd_jerks);
                 if error_at(&x, i, n) <= 0.0 {
                     continue;
