@@ -97,3 +97,46 @@ impl OnlineGenerator {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    /// A measured state that must cross the speed limit (1.99 rad/s with full torque on the
+    /// SPEC §5 axis) is no error: the generator brakes back inside the limit, as Ruckig does,
+    /// and reaches the target. The speed exceeds 2 rad/s only during the brake, and never the
+    /// brake's peak 1.99 + a²/(2 j) = 2.4025 rad/s.
+    #[test]
+    fn brakes_from_a_state_that_must_cross_the_speed_limit() {
+        let axis = OtgAxis::reference();
+        let mut otg = OnlineGenerator::new(&axis, AxisState::default());
+        otg.reset(AxisState {
+            position: 0.0,
+            speed: 1.99,
+            torque: 0.5,
+        });
+        let target = OtgTarget {
+            position: 0.05,
+            speed: 0.0,
+        };
+        // Peak speed of the brake: start speed + a²/(2 j), a = 165 rad/s², j = 33 000 rad/s³.
+        let peak = 1.99 + 165.0 * 165.0 / (2.0 * 33_000.0);
+        let (mut top, mut over_after_brake) = (0.0_f64, false);
+        let mut back_inside = false;
+        for _ in 0..10_000 {
+            let s = otg.update(&target).unwrap();
+            top = top.max(s.state.speed);
+            if s.state.speed <= 2.0 && s.state.torque < 0.0 {
+                back_inside = true;
+            } else if back_inside && s.state.speed > 2.0 + 1e-12 {
+                over_after_brake = true;
+            }
+            if s.finished {
+                assert!((s.state.position - 0.05).abs() < 1e-12 && s.state.speed.abs() < 1e-12);
+                break;
+            }
+        }
+        assert!(otg.trajectory().is_some_and(|t| t.duration() > 0.0));
+        assert!(top > 2.0 && top <= peak + 1e-12, "{top} {peak}");
+        assert!(back_inside && !over_after_brake);
+    }
+}
