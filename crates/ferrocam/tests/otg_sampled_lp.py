@@ -11,7 +11,7 @@ Usage (needs numpy and scipy; not part of the test suite):
   cargo test --release -p ferrocam --test otg_oracle sampled -- --nocapture \
     | grep '^no patch\|^+' > cases.txt
   python3 crates/ferrocam/tests/otg_sampled_lp.py cases.txt
-Prints, per case, ceil(T/h) and the smallest feasible n up to ceil(T/h) + 3.
+Prints, per case, ceil(T/h) and the smallest feasible n up to ceil(T/h) + 8.
 """
 import re, sys, math
 import numpy as np
@@ -53,8 +53,8 @@ for line in (l for l in open(sys.argv[1]) if "T=" in l):
     if braked:
         print(f"{kind:9s} braked start, skipped (T is after the brake for +2)"); continue
     res = []
-    for n in range(max(1, whole - 1), whole + 4):
+    for n in range(max(1, whole - 1), whole + 9):
         if feasible(lim, x0, pf, vf, h, n):
             res.append(n); break
     nmin = res[0] if res else None
-    print(f"{kind:9s} ceil(T/h)={whole} min feasible n={nmin} ({'+'+str(nmin-whole) if nmin else '>+3'}) h={h:.3e}")
+    print(f"{kind:9s} ceil(T/h)={whole} min feasible n={nmin} ({'+'+str(nmin-whole) if nmin else '>+8'}) h={h:.3e}")

@@ -13,7 +13,7 @@
 //!    bracket the goal position at sample n. Both are exact sampled trajectories from the
 //!    start; their interpolation with the constant that puts sample n exactly on the goal
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
-//!    If no pair exists, n + 1 and n + 2 are tried.
+//!    If no pair exists, n + 1 to n + 7 are tried.
 //!
 //! A state too slow to pass the goal speed from above lands on it from below instead. When
 //! every braking arrives early, the fractional sample is given away by a tail that dips
@@ -24,14 +24,14 @@
 //! the speed is back within its limit. Its excursion beyond the limit exceeds the
 //! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
 //!
-//! Where no pair brackets the goal within ceil(T/h) + 2 samples,
+//! Where no pair brackets the goal within ceil(T/h) + 7 samples,
 //! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
-//! cases of `tests/otg_oracle.rs` that is 0.31 %, and 0.45 % take two samples more than
-//! ceil(T/h). With a non-zero goal speed the bound ceil(T/h) + 1 is not always
-//! attainable: arriving later means giving away v_f times the delay in distance, and the
-//! feasible durations need not form an interval (Ruckig's blocked intervals); for 6 of the
-//! failing cases no trajectory of ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in
-//! continuous time, and a sample-wise LP proves 58 of the 70 checked ones need two more.
+//! cases of `tests/otg_oracle.rs`: 9 419 take ceil(T/h) samples, 505 one more, 45 two more,
+//! 17 three to seven more, 14 find no patch. With a non-zero goal speed ceil(T/h) + 1 is not
+//! always attainable: arriving later means giving away v_f times the delay in distance, and
+//! the feasible durations need not form an interval (Ruckig's blocked intervals). A
+//! feasibility LP over the torque-rate samples proves 58 of the 70 checked cases beyond
+//! ceil(T/h) + 1 need more (10 of the 17 with three or more exactly as many as found here).
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -69,7 +69,9 @@ pub struct SampledTrajectory {
 /// Runs the maximal sampled path from `y` (in a frame with limits `lim`, where `sign`
 /// maps back to the solved frame) until it lands on `lim.v_hi` with zero acceleration.
 /// Appends the jerks (solved frame) to `jerks` if given; returns the number of samples and
-/// the end position (solved frame), or `None` after `max_steps`.
+/// the end position (solved frame), or `None` after `max_steps` or if a sample passes
+/// `lim.v_lo`, the speed limit on the far side (the synchronisation can overshoot the
+/// speed to land on by more than the limits allow when the samples are coarse).
 fn land(
     mut y: Kstate,
     lim: &Kin,
@@ -98,6 +100,9 @@ fn land(
             list.push(sign * j);
         }
         y = y.advance(j, h);
+        if y.v < lim.v_lo - tol_v {
+            return None;
+        }
     }
     None
 }
@@ -223,7 +228,7 @@ impl SampledTrajectory {
     ///
     /// # Errors
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
-    /// pair of braking trajectories brackets the goal within ceil(T/h) + 2 samples (see the
+    /// pair of braking trajectories brackets the goal within ceil(T/h) + 7 samples (see the
     /// module documentation).
     ///
     /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
@@ -280,7 +285,7 @@ impl SampledTrajectory {
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
         let mut found = None;
-        'lengths: for n in first..first + 3 {
+        'lengths: for n in first..first + 8 {
             // The last forward sample i whose braking does not overshoot at sample n.
             let mut i = estimate.min(n - 1);
             while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
