@@ -13,13 +13,25 @@
 //!    bracket the goal position at sample n. Both are exact sampled trajectories from the
 //!    start; their interpolation with the constant that puts sample n exactly on the goal
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
-//!    If no pair exists, n + 1 and n + 2 are tried.
+//!    If no pair exists, n + 1 to n + 7 are tried.
 //!
-//! A state too slow to pass the goal speed from above lands on it from below instead, and
-//! when every braking arrives early (goal speed near the cruise speed) the tail dips below
-//! the goal speed to give the fractional sample away. Where no pair brackets the goal within
-//! ceil(T/h) + 2 samples, [`OtgError::NoSampledPatch`] is returned (0.6 % of the random
-//! test set): never a wrong trajectory.
+//! A state too slow to pass the goal speed from above lands on it from below instead. When
+//! every braking arrives early, the fractional sample is given away by a tail that dips
+//! below the goal speed, or that lands on it from below under a lower acceleration ceiling.
+//! A start that must cross a speed limit first runs the sampled brake pre-phase
+//! (`sampled_brake`; see [`super::ContinuousTrajectory`] for the continuous one): full
+//! negative torque rate for whole samples, the last one clipped at the torque limit, until
+//! the speed is back within its limit. Its excursion beyond the limit exceeds the
+//! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
+//!
+//! Where no pair brackets the goal within ceil(T/h) + 7 samples,
+//! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
+//! cases of `tests/otg_oracle.rs`: 9 419 take ceil(T/h) samples, 505 one more, 45 two more,
+//! 17 three to seven more, 14 find no patch. With a non-zero goal speed ceil(T/h) + 1 is not
+//! always attainable: arriving later means giving away v_f times the delay in distance, and
+//! the feasible durations need not form an interval (Ruckig's blocked intervals). A
+//! feasibility LP over the torque-rate samples proves 58 of the 70 checked cases beyond
+//! ceil(T/h) + 1 need more (10 of the 17 with three or more exactly as many as found here).
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -27,7 +39,7 @@ use alloc::vec::Vec;
 
 use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
 use super::continuous::plan;
-use super::kinematics::{Kin, Kstate};
+use super::kinematics::{Kin, Kstate, brake};
 use super::step::{greedy_jerk, jerk_bounds};
 use crate::math::{ceil, floor};
 
@@ -57,7 +69,9 @@ pub struct SampledTrajectory {
 /// Runs the maximal sampled path from `y` (in a frame with limits `lim`, where `sign`
 /// maps back to the solved frame) until it lands on `lim.v_hi` with zero acceleration.
 /// Appends the jerks (solved frame) to `jerks` if given; returns the number of samples and
-/// the end position (solved frame), or `None` after `max_steps`.
+/// the end position (solved frame), or `None` after `max_steps` or if a sample passes
+/// `lim.v_lo`, the speed limit on the far side (the synchronisation can overshoot the
+/// speed to land on by more than the limits allow when the samples are coarse).
 fn land(
     mut y: Kstate,
     lim: &Kin,
@@ -86,6 +100,9 @@ fn land(
             list.push(sign * j);
         }
         y = y.advance(j, h);
+        if y.v < lim.v_lo - tol_v {
+            return None;
+        }
     }
     None
 }
@@ -145,13 +162,77 @@ fn tail(
     Some((down + up, end))
 }
 
+/// The brake pre-phase on the sample grid, for a start that must cross a speed limit
+/// (see [`super::ContinuousTrajectory`]): jerk −j_dn, limited to keep a ≥ a_lo, for whole
+/// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
+/// v_lo), or earlier where one more sample would make the return to zero acceleration
+/// from below pass v_lo. Returns the jerks (original frame) and the state after them.
+fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
+    let mut jerks = Vec::new();
+    let [(j0, t0), _] = brake(&x0, k);
+    if t0 == 0.0 {
+        return (jerks, x0);
+    }
+    let (sign, k, mut y) = if j0 < 0.0 {
+        (1.0, *k, x0)
+    } else {
+        (-1.0, k.mirrored(), x0.neg())
+    };
+    while y.a > 0.0 || y.v > k.v_hi {
+        let j = (-k.j_dn).max((k.a_lo - y.a) / h);
+        let next = y.advance(j, h);
+        if next.a < 0.0 && next.v - next.a * next.a / (2.0 * k.j_up) < k.v_lo {
+            break;
+        }
+        jerks.push(sign * j);
+        y = next;
+    }
+    (jerks, if sign > 0.0 { y } else { y.neg() })
+}
+
+/// A candidate trajectory: the forward path to sample i, optionally torque rate j over
+/// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
+type Spec = (usize, Option<f64>, f64, f64);
+
+/// Bisects the parameter q in [`lo`, `hi`] of a family whose position error `error(q)`
+/// grows with q, is −∞ where the tail cannot end on the goal speed and +∞ where it needs
+/// too many samples (low q). Returns two parameters with finite errors ≤ 0 and > 0.
+fn bracket(
+    error: impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+) -> Option<((f64, f64), (f64, f64))> {
+    let mut under = None;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let e = error(mid);
+        if e <= 0.0 {
+            lo = mid;
+            if e > f64::NEG_INFINITY {
+                under = Some((mid, e));
+            }
+        } else if e < f64::INFINITY {
+            hi = mid;
+            if let Some(u) = under {
+                return Some((u, (mid, e)));
+            }
+        } else {
+            lo = mid;
+        }
+    }
+    None
+}
+
 impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
     /// # Errors
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
-    /// pair of braking trajectories brackets the goal within ceil(T/h) + 2 samples (see the
+    /// pair of braking trajectories brackets the goal within ceil(T/h) + 7 samples (see the
     /// module documentation).
+    ///
+    /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
+    /// count ceil(T/h) then applies to the rest, from where the brake ends.
     ///
     /// ```
     /// use ferrocam::otg::{AxisState, OtgAxis, OtgTarget, SampledTrajectory};
@@ -162,9 +243,10 @@ impl SampledTrajectory {
     /// # Ok::<(), ferrocam::otg::OtgError>(())
     /// ```
     pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
-        let (x0, goal) = axis.check(start, target)?;
+        let (start, goal) = axis.check(start, target)?;
         let k = axis.kin();
         let h = axis.sample_time();
+        let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
         let (k, x0, goal) = if p.sign > 0.0 {
             (k, x0, goal)
@@ -188,18 +270,22 @@ impl SampledTrajectory {
         // Position error at sample n of: forward to `x` at sample i, braking, then the goal
         // speed — −∞ if the braking cannot end on the goal speed yet, +∞ if it needs more
         // than n samples.
-        let error_dip = |x: &Kstate, v_dip: f64, i: usize, n: usize| -> f64 {
-            match tail(x, v_dip, goal.v, &k, h, max_steps, None) {
+        // The tail of a spec (i, j, v_dip, a_cap) from `x`: dip to v_dip, land on the goal
+        // speed with the acceleration ceiling a_cap.
+        let error_tail = |x: &Kstate, (_, _, v_dip, a_cap): Spec, i: usize, n: usize| -> f64 {
+            let capped = Kin { a_hi: a_cap, ..k };
+            match tail(x, v_dip, goal.v, &capped, h, max_steps, None) {
                 None => f64::NEG_INFINITY,
                 Some((len, _)) if i + len > n => f64::INFINITY,
                 Some((len, end)) => end + goal.v * h * (n - i - len) as f64 - goal.p,
             }
         };
-        let error_at = |x: &Kstate, i: usize, n: usize| error_dip(x, goal.v, i, n);
+        let error_at =
+            |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
         let mut found = None;
-        'lengths: for n in first..first + 3 {
+        'lengths: for n in first..first + 8 {
             // The last forward sample i whose braking does not overshoot at sample n.
             let mut i = estimate.min(n - 1);
             while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
@@ -224,7 +310,7 @@ impl SampledTrajectory {
                     if e > f64::NEG_INFINITY {
                         under = Some((mid, e));
                         if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                            let spec = (i, Some(mid), goal.v);
+                            let spec = (i, Some(mid), goal.v, k.a_hi);
                             found = Some((n, spec, e, spec, e));
                             break 'lengths;
                         }
@@ -236,56 +322,58 @@ impl SampledTrajectory {
                     {
                         found = Some((
                             n,
-                            (i, Some(j_under), goal.v),
+                            (i, Some(j_under), goal.v, k.a_hi),
                             e_under,
-                            (i, Some(mid), goal.v),
+                            (i, Some(mid), goal.v, k.a_hi),
                             e,
                         ));
                         break 'lengths;
                     }
                 }
             }
-            // Every braking arrives too early (the goal speed is near the cruise speed):
-            // give the fractional sample away by dipping below the goal speed.
-            // Earlier starts leave the dip more samples.
-            for back in [0, 4, 16, 64] {
-                let Some(i) = estimate.min(n - 1).checked_sub(back) else {
+            // Every braking arrives too early (the goal speed is near the cruise speed, or
+            // the landing on it from below is already the maximal path): give the fractional
+            // sample away, either by dipping below the goal speed (parameter v_dip) or by
+            // landing on it from below with a lower acceleration ceiling (parameter a_cap).
+            // Earlier starts leave the tail more samples; the candidates go back to the start.
+            let mut tried = None;
+            for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
+                let i = estimate.min(n - 1).saturating_sub(back);
+                if tried.replace(i) == Some(i) {
                     break;
-                };
+                }
                 let x = forward(i, &mut fwd, &mut fwd_jerks);
-                if error_at(&x, i, n) > 0.0 {
-                    let (mut lo, mut hi) = (k.v_lo, goal.v);
-                    let mut under = None;
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        let e = error_dip(&x, mid, i, n);
-                        if e <= 0.0 {
-                            lo = mid;
-                            if e > f64::NEG_INFINITY {
-                                under = Some((mid, e));
-                            }
-                        } else if e < f64::INFINITY {
-                            hi = mid;
-                            if let Some((v_under, e_under)) = under {
-                                found = Some((n, (i, None, v_under), e_under, (i, None, mid), e));
-                                break 'lengths;
-                            }
+                if error_at(&x, i, n) <= 0.0 {
+                    continue;
+                }
+                let families = [(k.v_lo, goal.v, false), (0.0, k.a_hi, true)];
+                for (lo, hi, cap) in families {
+                    let spec = |q: f64| {
+                        if cap {
+                            (i, None, goal.v, q)
                         } else {
-                            lo = mid;
+                            (i, None, q, k.a_hi)
                         }
+                    };
+                    if let Some(((q_a, e_a), (q_b, e_b))) =
+                        bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
+                    {
+                        found = Some((n, spec(q_a), e_a, spec(q_b), e_b));
+                        break 'lengths;
                     }
                 }
             }
         }
         let (n, spec_a, e_a, spec_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
-        let make = |(i, j, v_dip): (usize, Option<f64>, f64)| -> Vec<f64> {
+        let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
             let mut jerks = fwd_jerks[..i].to_vec();
             let mut x = fwd[i];
             if let Some(j) = j {
                 jerks.push(j);
                 x = x.advance(j, h);
             }
-            tail(&x, v_dip, goal.v, &k, h, max_steps, Some(&mut jerks));
+            let capped = Kin { a_hi: a_cap, ..k };
+            tail(&x, v_dip, goal.v, &capped, h, max_steps, Some(&mut jerks));
             jerks.resize(n, 0.0);
             jerks
         };
@@ -298,23 +386,18 @@ impl SampledTrajectory {
             (end(&early), end(&late))
         };
         let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
-        let sign = p.sign;
-        let mut samples = Vec::with_capacity(n + 1);
-        let mut x = x0;
-        for step in 0..=n {
-            let j = if step < n {
-                lambda * early[step] + (1.0 - lambda) * late[step]
-            } else {
-                0.0
-            };
-            let s = axis.axis_state(&Kstate {
-                p: sign * x.p,
-                v: sign * x.v,
-                a: sign * x.a,
-            });
+        let mut jerks = brake_jerks;
+        jerks.extend(
+            (0..n).map(|step| p.sign * (lambda * early[step] + (1.0 - lambda) * late[step])),
+        );
+        let mut samples = Vec::with_capacity(jerks.len() + 1);
+        let mut x = start;
+        for step in 0..=jerks.len() {
+            let j = jerks.get(step).copied().unwrap_or(0.0);
+            let s = axis.axis_state(&x);
             samples.push(Sample {
                 time: step as f64 * h,
-                torque_rate: axis.torque_rate(sign * j),
+                torque_rate: axis.torque_rate(j),
                 torque: s.torque,
                 position: s.position,
                 speed: s.speed,
