@@ -4,6 +4,8 @@ pub mod bode;
 pub mod check;
 pub mod demo;
 pub mod estimate;
+pub mod online;
+mod online_report;
 pub mod optimize;
 pub mod otg;
 pub mod simulate;
