@@ -25,7 +25,7 @@ use crate::math::sqrt;
 use crate::numerics::{
     ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
-use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Movement};
+use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Movement};
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -447,9 +447,43 @@ impl TorqueProblem {
     }
 }
 
+/// Motor torque [N·m] of the one-mass model (eq. 9) at one instant,
+/// T = T_l(θ) + ½ dJ_l/dθ θ̇² + (J_r + J_l(θ)) θ̈, for rotor inertia `rotor_inertia` J_r
+/// [kg·m²] and the motion `k` in physical units (θ from A in rad, θ̇ in rad/s, θ̈ in
+/// rad/s²; the jerk is not used). T_l(θ) counts only with [`LoadTorque::Include`].
+///
+/// This is the torque behind [`rms_and_peak`] and the controller's torque feedforward
+/// ([`crate::control::Controller::update`]); a real-time block (no allocation, no `std`).
+///
+/// ```
+/// use ferrocam::load::ConstantLoad;
+/// use ferrocam::profile::Kinematics;
+/// use ferrocam::torque::{LoadTorque, one_mass_torque};
+/// let load = ConstantLoad::new(0.002)?.with_torque(1.5)?;
+/// let k = Kinematics { position: 0.3, velocity: 4.0, acceleration: 100.0, jerk: 0.0 };
+/// // J θ̈ + T_l = (0.003 + 0.002) · 100 + 1.5 (the inertia is constant: no velocity term).
+/// let t = one_mass_torque(&load, 0.003, &k, LoadTorque::Include);
+/// assert!((t - 2.0).abs() < 1e-12);
+/// # Ok::<(), ferrocam::InvalidValue>(())
+/// ```
+#[must_use]
+pub fn one_mass_torque<L: Load + ?Sized>(
+    load: &L,
+    rotor_inertia: f64,
+    k: &Kinematics,
+    load_torque: LoadTorque,
+) -> f64 {
+    let (j, dj) = load.inertia(k.position);
+    let tl = match load_torque {
+        LoadTorque::Include => load.torque(k.position),
+        LoadTorque::Neglect => 0.0,
+    };
+    tl + 0.5 * dj * k.velocity * k.velocity + (rotor_inertia + j) * k.acceleration
+}
+
 /// T_RMS and the true T_max of `movement` computed directly from `load` with eq. (9) in
-/// physical time, T = T_l(θ) + ½ dJ_l/dθ θ̇² + (J_r + J_l) θ̈, for any law (classic laws
-/// included: the quadrature splits at their joins).
+/// physical time ([`one_mass_torque`]), for any law (classic laws included: the
+/// quadrature splits at their joins).
 ///
 /// ```
 /// use ferrocam::profile::{ClassicLaw, ClassicShape, Direction, Movement};
@@ -474,12 +508,7 @@ pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
     let duration = movement.duration();
     let curve = PointwiseCurve(|x: f64| {
         let k = movement.at(0.5 * duration * (x + 1.0));
-        let (j, dj) = load.inertia(k.position);
-        let tl = match load_torque {
-            LoadTorque::Include => load.torque(k.position),
-            LoadTorque::Neglect => 0.0,
-        };
-        tl + 0.5 * dj * k.velocity * k.velocity + (rotor_inertia + j) * k.acceleration
+        one_mass_torque(load, rotor_inertia, &k, load_torque)
     });
     let breaks = movement.law().breakpoints();
     let (mean_square, _) = converged_mean_square(&curve, breaks, LADDER[0])?;

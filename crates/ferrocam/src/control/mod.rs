@@ -1,7 +1,8 @@
 //! The cascade servo controller of the on-line optimization paper (§3.2, Fig. 10, eq. 17):
 //! a P position loop around a PI speed loop with anti-windup, speed and torque feedforward
-//! from the reference profile and a one-mass load model (eq. 9), and the sinusoidal torque
-//! injection T_inj = A sin(2πft) the inertia estimator listens to.
+//! from the reference profile and a one-mass load model (eq. 9,
+//! [`crate::torque::one_mass_torque`]), and the sinusoidal torque injection
+//! T_inj = A sin(2πft) the inertia estimator listens to.
 //!
 //! Everything here is a real-time block: fixed-size state, `&mut self` per sample, no
 //! allocation, no `std`.
@@ -13,21 +14,8 @@ pub use gains::ControllerGains;
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 use crate::load::Load;
 use crate::profile::Kinematics;
+use crate::torque::{LoadTorque, one_mass_torque};
 use core::f64::consts::PI;
-
-/// The torque the one-mass model (eq. 9) needs to follow `setpoint` (θ*, θ̇*, θ̈*):
-/// T = T_l(θ*) + ½ dJ/dθ θ̇*² + J(θ*) θ̈* with J = J_r + J_l [N·m].
-#[must_use]
-pub fn one_mass_torque<L: Load + ?Sized>(
-    model: &L,
-    rotor_inertia: f64,
-    setpoint: &Kinematics,
-) -> f64 {
-    let (jl, djl) = model.inertia(setpoint.position);
-    model.torque(setpoint.position)
-        + 0.5 * djl * setpoint.velocity * setpoint.velocity
-        + (rotor_inertia + jl) * setpoint.acceleration
-}
 
 /// What the controller commands in one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,7 +76,8 @@ impl Controller {
     /// One sample: the torque for measured position `position` \[rad\] and speed `speed`
     /// [rad/s] against `setpoint`. With `feedforward` = `Some((load, target))` the speed
     /// feedforward θ̇* (of `setpoint`) and the one-mass torque feedforward
-    /// ([`one_mass_torque`] of `load` at `target`) are on; `None` switches both off.
+    /// ([`one_mass_torque`] of `load` at `target`, load torque included) are on; `None`
+    /// switches both off.
     /// `target` is normally the reference half a sample ahead, the middle of the interval
     /// over which the drive holds the torque ([`crate::sim::Tick::midpoint`]); `setpoint`
     /// itself lags by t_s/2. `injection` [N·m] is added after the controller (Fig. 10).
@@ -104,7 +93,7 @@ impl Controller {
         let (speed_ff, torque_ff) = match feedforward {
             Some((load, target)) => (
                 setpoint.velocity,
-                one_mass_torque(load, self.rotor_inertia, target),
+                one_mass_torque(load, self.rotor_inertia, target, LoadTorque::Include),
             ),
             None => (0.0, 0.0),
         };

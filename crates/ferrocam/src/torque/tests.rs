@@ -21,7 +21,8 @@ fn vertical_crank() -> SliderCrank {
     SliderCrank::new(reference::geometry(), [-9.81, 0.0]).unwrap()
 }
 
-/// T_RMS and max |T| by brute force: eq. (9) straight from the load model at 10⁶ midpoints
+/// T_RMS and max |T| by brute force: eq. (9) ([`one_mass_torque`], checked on its own by
+/// `one_mass_torque_balances_the_power`) straight from the load model at 10⁶ midpoints
 /// of the movement time, spread over the law's segments in proportion to their length so
 /// that no cell straddles a join (midpoint rule error ~h²/24·|(T²)''| ≈ 1e-12 relative).
 fn brute_force<L: Load, M: MotionLaw>(
@@ -41,19 +42,44 @@ fn brute_force<L: Load, M: MotionLaw>(
         let h = (b - a) / cells as f64;
         for i in 0..cells {
             let x = a + h * (i as f64 + 0.5);
-            let k = movement.at(0.5 * dur * (x + 1.0));
-            let (j, dj) = load.inertia(k.position);
-            let t_l = if tl == LoadTorque::Include {
-                load.torque(k.position)
-            } else {
-                0.0
-            };
-            let t = t_l + 0.5 * dj * k.velocity * k.velocity + (jr + j) * k.acceleration;
+            let t = one_mass_torque(load, jr, &movement.at(0.5 * dur * (x + 1.0)), tl);
             sum += 0.5 * h * t * t;
             peak = peak.max(t.abs());
         }
     }
     (sqrt(sum), peak)
+}
+
+/// Eq. (9) is the power balance of the one-mass axis: (T − T_l) θ̇ = d/dt (½ J θ̇²). Checked
+/// along cheb5 on the vertical crank (dJ/dθ and T_l both ≠ 0) against a central difference
+/// of the kinetic energy with step 1e-6 s: truncation ~h²/6·|E‴| and rounding ~1e-16·E/h
+/// stay below 1e-8 of the power scale (measured 6.5e-9), so 1e-7 relative is safe; a
+/// factor 0.6 instead of ½ on the velocity term gives 0.1.
+#[test]
+fn one_mass_torque_balances_the_power() {
+    let (load, jr) = (vertical_crank(), reference::axis().rotor_inertia);
+    let movement = Movement::new(
+        Chebyshev::cheb5(Direction::Forward),
+        reference::STROKE,
+        0.07375,
+    )
+    .unwrap();
+    let energy = |t: f64| {
+        let k = movement.at(t);
+        0.5 * (jr + load.inertia(k.position).0) * k.velocity * k.velocity
+    };
+    let (h, mut scale, mut worst) = (1e-6, 0.0_f64, 0.0_f64);
+    for i in 1..50 {
+        let t = movement.duration() * f64::from(i) / 50.0;
+        let k = movement.at(t);
+        let inertial =
+            one_mass_torque(&load, jr, &k, LoadTorque::Include) - load.torque(k.position);
+        let power = inertial * k.velocity;
+        let derivative = (energy(t + h) - energy(t - h)) / (2.0 * h);
+        scale = scale.max(power.abs());
+        worst = worst.max((power - derivative).abs());
+    }
+    assert!(worst <= 1e-7 * scale, "{worst:e} of {scale:e}");
 }
 
 #[test]
