@@ -2,7 +2,11 @@
 
 use std::path::PathBuf;
 
+use ferrocam::freq;
 use ferrocam_cli::config::Config;
+
+/// Positions at which the load is scanned for its inertia range.
+const INERTIA_SCAN: usize = 1000;
 
 /// Arguments of `ferrocam check`.
 #[derive(clap::Args)]
@@ -17,14 +21,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
     let (axis, cycle) = (machine.axis, machine.cycle);
-    let samples = 1000;
-    let (mut j_min, mut j_max) = (f64::INFINITY, f64::NEG_INFINITY);
-    for i in 0..=samples {
-        let theta = cycle.stroke * f64::from(i) / f64::from(samples);
-        let j = machine.load.inertia(theta).0;
-        j_min = j_min.min(j);
-        j_max = j_max.max(j);
-    }
+    let (j_min, j_max) = freq::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
     ferrocam_cli::output::print(&format!(
         "{}: valid\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
          axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad\n  \

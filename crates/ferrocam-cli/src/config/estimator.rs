@@ -7,6 +7,7 @@ use ferrocam::estimate::{
     DEFAULT_FIT_DEGREE, DEFAULT_INITIAL_VARIANCE, DEFAULT_THRESHOLD_FACTOR, EstimatorConfig,
     FitConfig, RootSelection,
 };
+use ferrocam::freq;
 use ferrocam::load::Load;
 use ferrocam::machine::{Axis, CycleTimes};
 use serde::Deserialize;
@@ -58,7 +59,7 @@ impl Default for EstimatorSection {
 }
 
 /// Points at which `auto` looks for the largest load inertia on the stroke.
-const RANGE_SAMPLES: u32 = 2000;
+const RANGE_SAMPLES: usize = 2000;
 
 impl EstimatorSection {
     /// The validated estimator settings for `axis` and `cycle`, tracking at `frequency`
@@ -84,12 +85,7 @@ impl EstimatorSection {
             Selection::Lower => RootSelection::Lower,
             Selection::Switching => switching,
             Selection::Auto => {
-                let max = (0..=RANGE_SAMPLES)
-                    .map(|i| {
-                        let theta = cycle.stroke * f64::from(i) / f64::from(RANGE_SAMPLES);
-                        load.inertia(theta).0
-                    })
-                    .fold(f64::NEG_INFINITY, f64::max);
+                let (_, max) = freq::inertia_range(load, cycle.stroke, RANGE_SAMPLES);
                 match RootSelection::for_inertia_range(axis, omega, max) {
                     RootSelection::Lower => RootSelection::Lower,
                     RootSelection::Switching { .. } => switching,
