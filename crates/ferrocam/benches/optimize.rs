@@ -2,6 +2,7 @@
 //! mechanism (SPEC §4). Run: `cargo bench -p ferrocam --bench optimize`.
 
 use divan::{Bencher, black_box};
+use ferrocam::load::{Load, TableLoad, TablePoint};
 use ferrocam::optimize::{OptimizeOptions, optimize};
 use ferrocam::profile::{Chebyshev, Direction, MotionLaw, PtpCycle};
 use ferrocam::reference;
@@ -20,6 +21,34 @@ fn forward_problem() -> TorqueProblem {
         LoadTorque::Neglect,
     )
     .expect("reference problem")
+}
+
+/// The reference mechanism as a load table in 1° steps plus the end point, like
+/// `examples/reference-table.csv` (a CAD or multibody export).
+fn reference_table() -> TableLoad {
+    let crank = reference::load();
+    let degrees = reference::STROKE.to_degrees();
+    let rows: Vec<TablePoint> = (0..=degrees.floor() as usize)
+        .map(|d| d as f64)
+        .chain(core::iter::once(degrees))
+        .map(|deg| TablePoint {
+            theta: deg.to_radians(),
+            inertia: crank.inertia(deg.to_radians()).0,
+            torque: None,
+        })
+        .collect();
+    TableLoad::new(&rows).expect("table")
+}
+
+fn forward_table_problem(table: &TableLoad) -> TorqueProblem {
+    TorqueProblem::for_cycle(
+        table,
+        reference::axis().rotor_inertia,
+        &reference::cycle(),
+        Direction::Forward,
+        LoadTorque::Neglect,
+    )
+    .expect("table problem")
 }
 
 /// One T_RMS + gradient evaluation of a cheb7 profile (the optimizer's inner step).
@@ -51,6 +80,31 @@ fn cheb7_forward_optimization(bencher: Bencher) {
 fn cheb7_forward_with_setup() {
     let problem = forward_problem();
     black_box(optimize(&problem, Direction::Forward, 7, &OptimizeOptions::default()).ok());
+}
+
+/// Setting up the objective from the 1° load table (spline; series to what it resolves).
+#[divan::bench]
+fn torque_problem_setup_table(bencher: Bencher) {
+    let table = reference_table();
+    bencher.bench_local(|| forward_table_problem(black_box(&table)));
+}
+
+/// cheb7 forward optimization on the 1° load table, objective prepared.
+#[divan::bench]
+fn cheb7_forward_optimization_table(bencher: Bencher) {
+    let problem = forward_table_problem(&reference_table());
+    let options = OptimizeOptions::default();
+    bencher.bench_local(|| optimize(black_box(&problem), Direction::Forward, 7, &options));
+}
+
+/// cheb7 forward optimization on the 1° load table including the objective's set-up.
+#[divan::bench]
+fn cheb7_forward_with_setup_table(bencher: Bencher) {
+    let table = reference_table();
+    bencher.bench_local(|| {
+        let problem = forward_table_problem(black_box(&table));
+        optimize(&problem, Direction::Forward, 7, &OptimizeOptions::default()).ok()
+    });
 }
 
 /// cheb15 forward optimization from cheb5, objective prepared.

@@ -175,7 +175,7 @@ impl TorqueProblem {
             problem: &problem,
             law: &cheb5,
         };
-        let points = converged_mean_square(&curve, &[], LADDER[0])?.1;
+        let points = converged_mean_square(&curve, &[], &problem.rule)?.1;
         problem.with_quadrature_points(points.min(MAX_GAUSS_POINTS))
     }
 
@@ -393,8 +393,7 @@ impl TorqueProblem {
             }
         }
         if mean_square.is_nan() {
-            mean_square =
-                converged_mean_square(&curve, law.breakpoints(), self.check_rule.len())?.0;
+            mean_square = converged_mean_square(&curve, law.breakpoints(), &self.check_rule)?.0;
         }
         let (peak, x) = true_peak(&curve, law.breakpoints());
         Ok(TorqueFigures {
@@ -416,8 +415,10 @@ impl TorqueProblem {
     /// [`TorqueError::Invalid`] if `points` is out of range.
     pub fn with_quadrature_points(mut self, points: usize) -> Result<Self, TorqueError> {
         self.rule = GaussLegendre::new(points)?;
-        let next = LADDER.iter().find(|&&k| k > points).copied();
-        self.check_rule = GaussLegendre::new(next.unwrap_or(MAX_GAUSS_POINTS))?;
+        self.check_rule = match LADDER.iter().find(|&&k| k > points) {
+            Some(&next) => GaussLegendre::new(next)?,
+            None => self.rule,
+        };
         Ok(self)
     }
 
@@ -511,7 +512,7 @@ pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
         one_mass_torque(load, rotor_inertia, &k, load_torque)
     });
     let breaks = movement.law().breakpoints();
-    let (mean_square, _) = converged_mean_square(&curve, breaks, LADDER[0])?;
+    let (mean_square, _) = converged_mean_square(&curve, breaks, &GaussLegendre::new(LADDER[0])?)?;
     let (peak, x) = true_peak(&curve, breaks);
     Ok(TorqueFigures {
         rms: sqrt(mean_square),
@@ -633,13 +634,13 @@ fn integrate_square(curve: &impl TorqueCurve, rule: &GaussLegendre, a: f64, b: f
 }
 
 /// ½ ∫₋₁¹ T² dx, the mean square over the movement, with Gauss–Legendre rules of growing
-/// size (from `min_points`) on each segment, then composite rules, until two refinements
-/// agree to [`QUADRATURE_TOLERANCE`]; also returns the point count per segment piece at
-/// which the coarser of the two already agreed.
+/// size (from `first`, then the larger ones of [`LADDER`]) on each segment, then composite
+/// rules, until two refinements agree to [`QUADRATURE_TOLERANCE`]; also returns the point
+/// count per segment piece at which the coarser of the two already agreed.
 fn converged_mean_square(
     curve: &impl TorqueCurve,
     breaks: &[f64],
-    min_points: usize,
+    first: &GaussLegendre,
 ) -> Result<(f64, usize), TorqueError> {
     let (segs, count) = segments(breaks);
     let estimate = |rule: &GaussLegendre, pieces: usize| -> f64 {
@@ -655,13 +656,18 @@ fn converged_mean_square(
     };
     let mut previous: Option<(f64, usize)> = None;
     let mut change = f64::INFINITY;
-    let steps = LADDER
-        .iter()
-        .filter(|&&k| k >= min_points.min(MAX_GAUSS_POINTS))
-        .map(|&k| (k, 1))
+    let steps = core::iter::once((first.len(), 1))
+        .chain(LADDER.iter().filter(|&&k| k > first.len()).map(|&k| (k, 1)))
         .chain((1..=MAX_PIECES.ilog2()).map(|e| (MAX_GAUSS_POINTS, 1 << e)));
+    // Building a rule costs more than integrating with it (a 128-point one about as much
+    // as a cheb5 objective with a smooth load): each is built once, the composite steps
+    // share the largest.
+    let mut rule = *first;
     for (points, pieces) in steps {
-        let value = estimate(&GaussLegendre::new(points)?, pieces);
+        if rule.len() != points {
+            rule = GaussLegendre::new(points)?;
+        }
+        let value = estimate(&rule, pieces);
         if let Some((last, last_points)) = previous {
             change = (value - last).abs() / value.abs().max(f64::MIN_POSITIVE);
             if change <= QUADRATURE_TOLERANCE {
