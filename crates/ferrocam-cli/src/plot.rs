@@ -3,8 +3,9 @@
 //! A [`Figure`] is a stack of [`Panel`]s sharing one x axis (time, angle or frequency;
 //! linear or logarithmic); each panel has a y label with its unit and any number of named
 //! [`Series`], drawn as lines or points, with a legend placed in the emptiest corner.
-//! [`Figure::save`] stages `<stem>.svg` and `<stem>.png` in an [`OutDir`]. Text is set in DejaVu Sans embedded in the
-//! binary, so PNG rendering needs no system fonts.
+//! [`Figure::save`] stages `<stem>.svg` and `<stem>.png` in an [`OutDir`]: plotters draws
+//! the SVG, resvg renders the PNG from it (anti-aliased). Text is set in DejaVu Sans
+//! embedded in the binary, so PNG rendering needs no system fonts.
 //!
 //! ```no_run
 //! # fn main() -> anyhow::Result<()> {
@@ -21,16 +22,18 @@
 
 use std::io::Write as _;
 use std::ops::Range;
-use std::sync::Once;
+use std::sync::{Arc, Once, OnceLock};
 
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+use resvg::{tiny_skia, usvg};
 
 use crate::output::OutDir;
 
-/// DejaVu Sans (Debian `fonts-dejavu-core`), registered as plotters' `sans-serif`.
+/// DejaVu Sans (Debian `fonts-dejavu-core`), registered as plotters' `sans-serif` (text
+/// metrics) and as resvg's (rendering).
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 /// Pixel size of one figure: width, and the height of each panel and of the title.
@@ -173,18 +176,24 @@ impl Figure {
     /// # Errors
     /// If the figure has no panel or no finite point, or a file cannot be written.
     pub fn save(&self, out: &OutDir, stem: &str) -> Result<()> {
+        let svg = self.to_svg()?;
+        let png = svg_to_png(&svg)?;
+        out.write_with(&format!("{stem}.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
+        out.write_with(&format!("{stem}.png"), |w| Ok(w.write_all(&png)?))
+    }
+
+    /// The figure as an SVG document (for embedding, e.g. in an HTML report).
+    ///
+    /// # Errors
+    /// If the figure has no panel or no finite point.
+    pub fn to_svg(&self) -> Result<String> {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
             self.draw(&root)?;
             root.present().map_err(plot_error)?;
         }
-        out.write_with(&format!("{stem}.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
-        out.write_via(&format!("{stem}.png"), |temp| {
-            let root = BitMapBackend::new(temp, self.size()).into_drawing_area();
-            self.draw(&root)?;
-            root.present().map_err(plot_error)
-        })
+        Ok(svg)
     }
 
     fn size(&self) -> (u32, u32) {
@@ -399,6 +408,28 @@ fn register_font() {
         // The font is embedded and known to parse (tested), so this cannot fail at run time.
         let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
     });
+}
+
+/// `svg` rendered to PNG bytes by resvg at its own size, with the embedded font as the
+/// only one (`sans-serif` resolves to it).
+fn svg_to_png(svg: &str) -> Result<Vec<u8>> {
+    static FONTS: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
+    let fontdb = FONTS.get_or_init(|| {
+        let mut db = usvg::fontdb::Database::new();
+        db.load_font_data(FONT.to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+        Arc::new(db)
+    });
+    let options = usvg::Options {
+        fontdb: Arc::clone(fontdb),
+        ..usvg::Options::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options).map_err(plot_error)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| anyhow!("plotting failed: empty {size:?} image"))?;
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(plot_error)
 }
 
 fn plot_error(err: impl std::fmt::Debug) -> anyhow::Error {
