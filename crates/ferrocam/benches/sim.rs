@@ -3,7 +3,7 @@
 //! machine time). Target: ≥ 500× real time, i.e. ≤ 1.8 ms for the two-mass plant.
 
 use ferrocam::load::SliderCrank;
-use ferrocam::profile::{Chebyshev, Direction};
+use ferrocam::profile::Chebyshev;
 use ferrocam::reference;
 use ferrocam::sim::{OneMass, Plant, Simulation, SimulationConfig, TwoMass};
 
@@ -12,13 +12,7 @@ fn main() {
 }
 
 fn simulation<P: Plant>(plant: P) -> Simulation<P, SliderCrank, Chebyshev> {
-    match Simulation::new(
-        SimulationConfig::reference(),
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    ) {
+    match Simulation::cheb5(SimulationConfig::reference(), plant, reference::load()) {
         Ok(sim) => sim,
         Err(e) => panic!("{e}"),
     }

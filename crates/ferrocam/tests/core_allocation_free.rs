@@ -2,53 +2,18 @@
 //! allocator sees no allocation on the test's thread while they run (the harness's other
 //! threads may allocate meanwhile; they are not counted).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
+use counting_alloc::allocations_during;
 use ferrocam::optimize::{OptimizeOptions, optimize};
 use ferrocam::profile::{Chebyshev, ClassicLaw, ClassicShape, Direction, PtpCycle};
 use ferrocam::reference;
 use ferrocam::torque::{LoadTorque, TorqueProblem};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Whether allocations on this thread are counted.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-// SAFETY: forwards to the system allocator unchanged; only counts the calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
 #[test]
 fn profiles_torque_and_optimizer_do_not_allocate() {
-    let count = allocations_during(|| {
+    let (count, ()) = allocations_during(|| {
         let cycle = reference::cycle();
         let fwd = Chebyshev::new(Direction::Forward, &[-0.00136028, 0.01042414]).unwrap();
         let ptp = PtpCycle::new(fwd, fwd.reversed(), cycle).unwrap();

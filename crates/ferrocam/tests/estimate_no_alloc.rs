@@ -3,57 +3,16 @@
 //! the fit is finished and restarted — under a counting global allocator. (In its own test
 //! binary so that the allocator is local to it.)
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
+use counting_alloc::allocations_during;
 use ferrocam::estimate::{
     EstimatorConfig, FitConfig, InertiaEstimator, Measurement, RootSelection,
 };
 use ferrocam::freq::modulus;
 use ferrocam::load::Load;
 use ferrocam::reference;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only this test's thread is counted (the harness allocates on its own threads).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note();
-        // SAFETY: same contract as ours.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note();
-        // SAFETY: same contract as ours.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note();
-        // SAFETY: same contract as ours.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as ours.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn a_million_samples_allocate_nothing() {
@@ -74,26 +33,26 @@ fn a_million_samples_allocate_nothing() {
     // x_est low for 600 of every 3000 samples.
     let mut fitted = 0usize;
     let mut finished = 0usize;
-    COUNTING.with(|c| c.set(true));
-    for n in 0..1_000_000u64 {
-        let cycle = n % 3000;
-        let estimating = cycle < 2400;
-        let x = cycle as f64 / 2400.0;
-        let theta = reference::STROKE * 0.5 * (1.0 - (2.0 * std::f64::consts::PI * x).cos());
-        let jl = load.inertia(theta).0;
-        let m = modulus(axis.rotor_inertia, jl, axis.stiffness, axis.damping, omega);
-        let wave = 2.5 * (omega * n as f64 * axis.sample_time).sin();
-        let e = estimator.step(Measurement {
-            position: theta,
-            speed: m * wave,
-            torque: wave,
-            estimating,
-        });
-        fitted += usize::from(e.fitted);
-        finished += usize::from(cycle == 2400 && estimator.last_fit().is_some());
-    }
-    COUNTING.with(|c| c.set(false));
-    assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 0);
+    let (count, ()) = allocations_during(|| {
+        for n in 0..1_000_000u64 {
+            let cycle = n % 3000;
+            let estimating = cycle < 2400;
+            let x = cycle as f64 / 2400.0;
+            let theta = reference::STROKE * 0.5 * (1.0 - (2.0 * std::f64::consts::PI * x).cos());
+            let jl = load.inertia(theta).0;
+            let m = modulus(axis.rotor_inertia, jl, axis.stiffness, axis.damping, omega);
+            let wave = 2.5 * (omega * n as f64 * axis.sample_time).sin();
+            let e = estimator.step(Measurement {
+                position: theta,
+                speed: m * wave,
+                torque: wave,
+                estimating,
+            });
+            fitted += usize::from(e.fitted);
+            finished += usize::from(cycle == 2400 && estimator.last_fit().is_some());
+        }
+    });
+    assert_eq!(count, 0);
     // The loop did the real work: most samples were fitted and every interval finished.
     assert!(fitted > 600_000, "{fitted}");
     assert_eq!(finished, 333);

@@ -11,7 +11,6 @@ use ferrocam::estimate::{
 };
 use ferrocam::freq::switching_inertia;
 use ferrocam::load::{Load, PolynomialLoad, SliderCrank};
-use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::reference;
 use ferrocam::sim::{EstimationSettings, MeasurementConfig, Simulation, SimulationConfig, TwoMass};
 
@@ -130,14 +129,7 @@ fn simulate<L: Load + Clone>(
     });
     config.measurement = measurement;
     let plant = TwoMass::new(&config.axis, plant_load.clone(), reference::STROKE).unwrap();
-    let mut sim = Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
-    .unwrap();
+    let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     let a = reference::axis();
     let omega = 2.0 * std::f64::consts::PI * frequency;
     let (jls, _) = switching_inertia(a.rotor_inertia, a.stiffness, a.damping, omega);

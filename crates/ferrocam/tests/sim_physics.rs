@@ -159,14 +159,7 @@ fn closed_loop_injection_matches_g3() {
 /// torques.
 fn forward_torques<P: Plant>(plant: P) -> Vec<f64> {
     let config = SimulationConfig::reference();
-    let mut sim = Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
-    .unwrap();
+    let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     sim.run_cycles(1)
         .iter()
         .filter(|s| s.phase == Phase::Forward)
@@ -206,14 +199,7 @@ fn stiff_coupling_converges_to_one_mass() {
 fn reference_cycle_on_the_two_mass_plant() {
     let config = SimulationConfig::reference();
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
-    let mut sim = Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
-    .unwrap();
+    let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     let trace = sim.run_cycles(1);
     let moves = summarize(&trace, config.axis.sample_time);
     assert_eq!(moves.len(), 2);
@@ -307,14 +293,7 @@ fn feedforward_carries_gravity_with_the_right_sign() {
     config.cycle.t_ba *= 10.0;
     let error_with = |model: ferrocam::load::SliderCrank| {
         let plant = TwoMass::new(&config.axis, vertical, reference::STROKE).unwrap();
-        let mut sim = Simulation::new(
-            config,
-            plant,
-            model,
-            Chebyshev::cheb5(Direction::Forward),
-            Chebyshev::cheb5(Direction::Backward),
-        )
-        .unwrap();
+        let mut sim = Simulation::cheb5(config, plant, model).unwrap();
         summarize(&sim.run_cycles(1), config.axis.sample_time)[0].max_tracking_error
     };
     let (aware, blind) = (error_with(vertical), error_with(reference::load()));
@@ -331,14 +310,7 @@ fn feedforward_carries_gravity_with_the_right_sign() {
 fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
     let config = SimulationConfig::reference();
     let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
-    let mut sim = Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
-    .unwrap();
+    let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     let forward = summarize(&sim.run_cycles(1), config.axis.sample_time)[0];
     eprintln!("{forward:?}");
     // The sampled RMS over 295 held samples against the integral: the midpoint rule's

@@ -22,13 +22,7 @@ fn simulation(
     SimError,
 > {
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE)?;
-    Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
+    Simulation::cheb5(config, plant, reference::load())
 }
 
 /// Cycle 2 of the paper's sequence (Fig. 13–14): the backward movement slowed ×10, x_est
@@ -163,14 +157,7 @@ fn payload_change_takes_effect_at_the_event() {
         reference::STROKE,
     )
     .unwrap();
-    let mut sim = Simulation::new(
-        config,
-        plant,
-        reference::load(),
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    )
-    .unwrap();
+    let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     // After the forward movement of cycle 1, so that the unsaturated forward movement of
     // cycle 2 shows the heavier sledge.
     let change = EventTime {

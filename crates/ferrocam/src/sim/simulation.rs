@@ -10,7 +10,7 @@ use crate::error::check_non_negative;
 use crate::freq::ClosedLoop;
 use crate::load::{Load, check_motion};
 use crate::machine::{Axis, CycleTimes};
-use crate::profile::{MotionLaw, Phase};
+use crate::profile::{Chebyshev, Direction, MotionLaw, Phase};
 
 /// The estimation movement: which cycle, how slow, and the injected torque.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -199,7 +199,36 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
             cycle: 1,
         })
     }
+}
 
+impl<P: Plant, L: Load> Simulation<P, L, Chebyshev> {
+    /// [`Simulation::new`] with the paper's starting profiles, cheb5 both ways (cycle 1 of
+    /// the on-line loop, before any estimate or optimization).
+    ///
+    /// ```
+    /// use ferrocam::reference;
+    /// use ferrocam::sim::{OneMass, Simulation, SimulationConfig};
+    /// let config = SimulationConfig::reference();
+    /// let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE)?;
+    /// let mut sim = Simulation::cheb5(config, plant, reference::load())?;
+    /// assert_eq!(sim.run_cycles(1).len(), 1200); // 300 ms at 0.25 ms
+    /// # Ok::<(), ferrocam::sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Simulation::new`].
+    pub fn cheb5(config: SimulationConfig, plant: P, model: L) -> Result<Self, SimError> {
+        Self::new(
+            config,
+            plant,
+            model,
+            Chebyshev::cheb5(Direction::Forward),
+            Chebyshev::cheb5(Direction::Backward),
+        )
+    }
+}
+
+impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
     /// Uses `forward` and `backward` from the next cycle on (the profile of a movement never
     /// changes while it runs).
     pub fn set_profiles(&mut self, forward: M, backward: M) {
