@@ -104,14 +104,15 @@ fn the_table_config_matches_the_reference_between_knots() {
     }
     eprintln!("spline error: inner {inner:?}, ends {ends:?}");
     // Inside, the cubic spline's own error with h = 1° = 0.01745 rad is h⁴/384·|J''''|
-    // ≈ 3e-11 kg·m² (|J''''| ≤ 0.13 kg·m²/rad⁴ from the table's 4th differences), plus the
-    // decaying end error below; measured 3.3e-10 and 5.6e-8 kg·m²/rad.
-    assert!(inner[0] < 1e-9 && inner[1] < 1e-7, "{inner:?}");
-    // At the ends the natural condition J'' = 0 is wrong (the dead centres are inertia
-    // minima with J'' ≈ 0.008 kg·m²/rad²); its error decays over a few knots. Scale:
-    // J''·h²/8 ≈ 3e-7 kg·m² in the value, J''·h ≈ 1.4e-4 kg·m²/rad in the slope; measured
-    // 1.9e-7 and 7.8e-5.
-    assert!(ends[0] < 1e-6 && ends[1] < 4e-4, "{ends:?}");
+    // ≈ 3e-11 kg·m² in the value and h³/24·|J''''| ≈ 3e-8 kg·m²/rad in the slope
+    // (|J''''| ≤ 0.13 kg·m²/rad⁴ from the table's 4th differences); measured 3.1e-11 and
+    // 5.3e-9.
+    assert!(inner[0] < 1e-10 && inner[1] < 3e-8, "{inner:?}");
+    // The not-a-knot ends make the first and last two intervals one cubic: the same
+    // estimates with 2h, ≈ 5e-10 and 2.3e-7; measured 1.6e-10 and 6.9e-8. (Natural ends,
+    // forcing J'' = 0 at the dead centres where J'' ≈ 0.008 kg·m²/rad², were off by
+    // 1.9e-7 and 7.8e-5.)
+    assert!(ends[0] < 1e-9 && ends[1] < 3e-7, "{ends:?}");
 }
 
 /// Largest |J_l − J_l,ref| / J_l,ref of the config's load over the stroke.
@@ -146,7 +147,7 @@ fn the_polynomial_example_approximates_the_reference() {
 }
 
 /// A table may carry the load torque; it is interpolated like the inertia (here linear
-/// data, which the natural spline reproduces exactly) and columns may come in any order.
+/// data, which the spline reproduces exactly) and columns may come in any order.
 #[test]
 fn a_table_with_a_load_torque_column() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("examples-torque-column");

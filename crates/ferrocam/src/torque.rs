@@ -117,14 +117,16 @@ impl TorqueProblem {
     /// [s] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
     ///
     /// J, dJ/dφ and T_l are sampled once and replaced by Chebyshev series in φ, each to
-    /// 1e-13 of its scale (degree doubled up to 256). Why: the [`Load`] trait gives J_l and
+    /// 1e-13 of its scale (degree doubled up to 256), or to the floor a spline table's
+    /// knots allow ([`crate::numerics::ChebyshevFit`]). Why: the [`Load`] trait gives J_l and
     /// dJ_l/dθ but not d²J_l/dθ², which the analytic gradient needs (the d²J/dφ² term of
     /// SPEC §2); differentiating the series of dJ/dφ gives it consistently, so the gradient
     /// is the exact gradient of the objective that is minimised. A smooth load (slider-crank,
     /// polynomial) needs a few dozen coefficients, and evaluating them is cheaper than the
     /// mechanism's trigonometry at every quadrature node. For a load of limited smoothness
-    /// (a spline table) the series converge slowly; [`TorqueProblem::model_error`] then says
-    /// how far the series are off, and [`rms_and_peak`] evaluates the load directly.
+    /// (a spline table: 1.4e-6 for the reference mechanism in 1° steps)
+    /// [`TorqueProblem::model_error`] says how far the series are off, and
+    /// [`rms_and_peak`] evaluates the load directly.
     ///
     /// The Gauss–Legendre rule used by [`TorqueProblem::rms_and_gradient`] is the smallest
     /// that integrates the cheb5 movement to 1e-10; the optimizer re-checks it for its

@@ -15,8 +15,9 @@ pub struct TablePoint {
 }
 
 /// A load given as a table θ → J_l (and optionally T_l), e.g. exported from CAD or a
-/// multibody tool, interpolated by natural cubic splines: C² in θ, so dJ_l/dθ is continuous
-/// and the torque of eq. (9) has no jumps.
+/// multibody tool, interpolated by cubic splines with not-a-knot ends: C² in θ, so dJ_l/dθ
+/// is continuous and the torque of eq. (9) has no jumps, and accurate to O(h⁴) up to the
+/// ends (natural ends would force J'' = 0 there).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableLoad {
     theta: Vec<f64>,
@@ -69,9 +70,9 @@ impl TableLoad {
             }
         }
         let theta: Vec<f64> = points.iter().map(|p| p.theta).collect();
-        let inertia = Spline::natural(&theta, points.iter().map(|p| p.inertia).collect());
+        let inertia = Spline::not_a_knot(&theta, points.iter().map(|p| p.inertia).collect());
         let torque = has_torque.then(|| {
-            Spline::natural(
+            Spline::not_a_knot(
                 &theta,
                 points.iter().map(|p| p.torque.unwrap_or(0.0)).collect(),
             )
@@ -113,7 +114,7 @@ impl Load for TableLoad {
     }
 }
 
-/// Values and second derivatives of a natural cubic spline on shared knots.
+/// Values and second derivatives of a not-a-knot cubic spline on shared knots.
 #[derive(Debug, Clone, PartialEq)]
 struct Spline {
     y: Vec<f64>,
@@ -121,28 +122,51 @@ struct Spline {
 }
 
 impl Spline {
-    /// Natural end conditions (zero second derivative at both ends), solved by the Thomas
-    /// algorithm on the tridiagonal continuity equations.
-    fn natural(x: &[f64], y: Vec<f64>) -> Self {
+    /// Not-a-knot end conditions (the third derivative is continuous at the second and the
+    /// last but one knot, so the first two and the last two intervals are one cubic each):
+    /// no assumption about the ends, where a mechanism's J'' is generally not zero. The
+    /// continuity equations for the interior second derivatives M_1..M_{n−2}, with M_0 and
+    /// M_{n−1} eliminated by those conditions, are tridiagonal and solved by the Thomas
+    /// algorithm (diagonally dominant for any knot spacing).
+    fn not_a_knot(x: &[f64], y: Vec<f64>) -> Self {
         let n = x.len();
-        let mut second = alloc::vec![0.0; n];
-        let mut diag = alloc::vec![0.0; n];
-        let mut rhs = alloc::vec![0.0; n];
-        for i in 1..n - 1 {
-            let (h0, h1) = (x[i] - x[i - 1], x[i + 1] - x[i]);
-            let sub = h0 / 6.0;
+        let last = n - 2; // the last interior knot
+        let h = |i: usize| x[i + 1] - x[i];
+        // Row i: sub[i] M_{i−1} + diag[i] M_i + sup[i] M_{i+1} = rhs[i], i = 1..=last.
+        let (mut sub, mut diag, mut sup, mut rhs) = (
+            alloc::vec![0.0; n],
+            alloc::vec![0.0; n],
+            alloc::vec![0.0; n],
+            alloc::vec![0.0; n],
+        );
+        for i in 1..=last {
+            let (h0, h1) = (h(i - 1), h(i));
+            sub[i] = h0 / 6.0;
             diag[i] = (h0 + h1) / 3.0;
+            sup[i] = h1 / 6.0;
             rhs[i] = (y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0;
-            if i > 1 {
-                let w = sub / diag[i - 1];
-                diag[i] -= w * sub; // row i−1's super-diagonal is h0/6 too
-                rhs[i] -= w * rhs[i - 1];
-            }
         }
-        for i in (1..n - 1).rev() {
-            let sup = (x[i + 1] - x[i]) / 6.0;
-            second[i] = (rhs[i] - sup * second[i + 1]) / diag[i];
+        // M_0 = ((h_0 + h_1) M_1 − h_0 M_2) / h_1 folded into row 1, and the mirror image
+        // M_{n−1} = ((h_a + h_b) M_last − h_b M_{last−1}) / h_a (h_a, h_b the last two
+        // intervals) into row `last`.
+        let (h0, h1) = (h(0), h(1));
+        diag[1] = (h0 + h1) * (h0 + 2.0 * h1) / (6.0 * h1);
+        sup[1] = (h1 * h1 - h0 * h0) / (6.0 * h1);
+        let (ha, hb) = (h(last - 1), h(last));
+        diag[last] = (ha + hb) * (2.0 * ha + hb) / (6.0 * ha);
+        sub[last] = (ha * ha - hb * hb) / (6.0 * ha);
+        for i in 2..=last {
+            let w = sub[i] / diag[i - 1];
+            diag[i] -= w * sup[i - 1];
+            rhs[i] -= w * rhs[i - 1];
         }
+        let mut second = alloc::vec![0.0; n];
+        second[last] = rhs[last] / diag[last];
+        for i in (1..last).rev() {
+            second[i] = (rhs[i] - sup[i] * second[i + 1]) / diag[i];
+        }
+        second[0] = ((h0 + h1) * second[1] - h0 * second[2]) / h1;
+        second[n - 1] = ((ha + hb) * second[last] - hb * second[last - 1]) / ha;
         Self { y, second }
     }
 
@@ -196,6 +220,36 @@ mod tests {
             let (j, dj) = table.inertia(t);
             assert!((j - (1.0 + 0.5 * t)).abs() < 1e-14);
             assert!((dj - 0.5).abs() < 1e-14);
+        }
+    }
+
+    /// Not-a-knot ends reproduce any cubic exactly, ends included and on uneven knots (a
+    /// natural spline would bend it to J'' = 0 at the ends); 4 rows are one cubic.
+    #[test]
+    fn reproduces_a_cubic_up_to_the_ends() {
+        let f = |t: f64| 2.0 + t - 0.3 * t * t + 0.05 * t * t * t;
+        let df = |t: f64| 1.0 - 0.6 * t + 0.15 * t * t;
+        for knots in [
+            &[0.0, 0.4, 1.5, 2.0][..],
+            &[0.0, 0.1, 0.5, 0.7, 1.6, 2.4, 3.0],
+        ] {
+            let points: Vec<TablePoint> = knots
+                .iter()
+                .map(|&theta| TablePoint {
+                    theta,
+                    inertia: f(theta),
+                    torque: None,
+                })
+                .collect();
+            let table = TableLoad::new(&points).unwrap();
+            let end = knots[knots.len() - 1];
+            for i in 0..=60 {
+                let t = end * f64::from(i) / 60.0;
+                let (j, dj) = table.inertia(t);
+                // Rounding of the O(1) solve: a few ulp of the values.
+                assert!((j - f(t)).abs() < 1e-13, "value at {t} on {knots:?}");
+                assert!((dj - df(t)).abs() < 1e-12, "slope at {t} on {knots:?}");
+            }
         }
     }
 

@@ -130,14 +130,24 @@ pub fn clenshaw_lanes<const N: usize>(c: &[f64], x: &[f64; LANES]) -> [[f64; LAN
 /// Largest number of coefficients a [`ChebyshevFit`] holds (degree 256).
 pub const MAX_FIT_LEN: usize = 257;
 
+/// A doubling of the degree (from 32 on) that leaves more than this fraction of the error
+/// estimate has met the function's floor, and the fit stops at the lower degree. Even
+/// the slowest algebraic convergence a C¹ function allows, coefficients ~ k⁻³, divides
+/// the estimate by 4 per doubling; below degree 32 the asymptotic decay of a smooth but
+/// unresolved function may not have set in, so the rule waits for that.
+pub const PLATEAU: f64 = 0.5;
+
 /// A function on [−1, 1] replaced by its Chebyshev interpolant at Chebyshev–Lobatto
 /// points, with the degree doubled (16, 32, … 256) until the trailing coefficients fall
-/// below a relative tolerance, then trailing negligible coefficients chopped off.
+/// below a relative tolerance, or stop falling, then trailing negligible coefficients
+/// chopped off.
 ///
 /// For an analytic function the coefficients fall geometrically, so the interpolant is
-/// exact to rounding at a modest degree; for a function with limited smoothness (a spline
-/// table) they fall algebraically and [`ChebyshevFit::error_estimate`] says how far off
-/// the fit may be.
+/// exact to rounding at a modest degree; for a function with limited smoothness they fall
+/// algebraically and [`ChebyshevFit::error_estimate`] says how far off the fit may be. A
+/// spline table has a floor: once the degree resolves its knots, the coefficients are its
+/// pieces' joins and a doubling no longer halves the estimate ([`PLATEAU`]); the shorter
+/// fit is then kept, as accurate as the longer one and cheaper to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChebyshevFit {
     coefficients: [f64; MAX_FIT_LEN],
@@ -162,6 +172,7 @@ impl ChebyshevFit {
         };
         let mut fits = [empty; K];
         let mut done = [false; K];
+        let mut previous: [Option<Self>; K] = [None; K];
         let mut values = [[0.0; K]; MAX_FIT_LEN];
         let mut points = [0.0; MAX_FIT_LEN];
         let mut intervals = 16;
@@ -185,11 +196,20 @@ impl ChebyshevFit {
                 for (dst, v) in column.iter_mut().zip(&values[..=intervals]) {
                     *dst = v[i];
                 }
-                *fit = Self::from_lobatto_values(
+                let next = Self::from_lobatto_values(
                     &points[..=intervals],
                     &column[..=intervals],
                     tolerance,
                 );
+                if let Some(shorter) = previous[i]
+                    .filter(|p| intervals >= 64 && next.error_estimate > PLATEAU * p.error_estimate)
+                {
+                    *fit = shorter;
+                    done[i] = true;
+                    continue;
+                }
+                *fit = next;
+                previous[i] = Some(next);
                 done[i] = fit.error_estimate <= tolerance * fit.scale() || last_round;
             }
             if done.iter().all(|&d| d) {
