@@ -9,7 +9,7 @@ pub struct Axis {
     pub rotor_inertia: f64,
     /// Peak motor torque [N·m]; the drive saturates there.
     pub peak_torque: f64,
-    /// Controller sample time t_s [s].
+    /// Controller sample time t_s \[s\].
     pub sample_time: f64,
     /// Coupling stiffness k between rotor and load [N·m/rad] (two-mass model, eq. 1).
     pub stiffness: f64,
@@ -37,15 +37,15 @@ impl Axis {
 /// for `t_a` (paper §4.2, Fig. 12).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CycleTimes {
-    /// Stroke Δθ from A to B [rad], > 0.
+    /// Stroke Δθ from A to B \[rad\], > 0.
     pub stroke: f64,
-    /// Duration of the forward movement A→B [s].
+    /// Duration of the forward movement A→B \[s\].
     pub t_ab: f64,
-    /// Rest in B [s].
+    /// Rest in B \[s\].
     pub t_b: f64,
-    /// Duration of the backward movement B→A [s].
+    /// Duration of the backward movement B→A \[s\].
     pub t_ba: f64,
-    /// Rest in A [s].
+    /// Rest in A \[s\].
     pub t_a: f64,
 }
 
@@ -63,7 +63,7 @@ impl CycleTimes {
         Ok(())
     }
 
-    /// Length of the whole cycle t_AB + t_B + t_BA + t_A [s].
+    /// Length of the whole cycle t_AB + t_B + t_BA + t_A \[s\].
     #[must_use]
     pub fn period(&self) -> f64 {
         self.t_ab + self.t_b + self.t_ba + self.t_a

@@ -44,7 +44,7 @@ pub struct TorqueFigures {
     pub rms: f64,
     /// T_max = max |T| over the movement [N·m], the refined true peak.
     pub peak: f64,
-    /// Time of the peak from the start of the movement [s].
+    /// Time of the peak from the start of the movement \[s\].
     pub peak_time: f64,
 }
 
@@ -113,8 +113,8 @@ pub struct TorqueProblem {
 // The lane loops index several parallel fixed-size arrays at once; indices read best.
 #[allow(clippy::needless_range_loop)]
 impl TorqueProblem {
-    /// The objective for a movement over `stroke` Δθ [rad] (θ from A) in `duration` T_m
-    /// [s] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
+    /// The objective for a movement over `stroke` Δθ \[rad\] (θ from A) in `duration` T_m
+    /// \[s\] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
     ///
     /// J, dJ/dφ and T_l are sampled once and replaced by Chebyshev series in φ, each to
     /// 1e-13 of its scale (degree doubled up to 256), or to the floor a spline table's
@@ -437,13 +437,13 @@ impl TorqueProblem {
             .fold(0.0, f64::max)
     }
 
-    /// Movement time T_m [s].
+    /// Movement time T_m \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.duration
     }
 
-    /// Stroke Δθ [rad].
+    /// Stroke Δθ \[rad\].
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke

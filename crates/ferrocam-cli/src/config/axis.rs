@@ -12,7 +12,7 @@ pub struct AxisSection {
     pub rotor_inertia: f64,
     /// Peak motor torque [N·m]. Default 42.
     pub peak_torque: f64,
-    /// Controller sample time t_s [s]; also the step of exported cam tables. Default 0.00025.
+    /// Controller sample time t_s \[s\]; also the step of exported cam tables. Default 0.00025.
     pub sample_time: f64,
     /// Coupling stiffness k of the two-mass model [N·m/rad]. Default 4220.
     pub stiffness: f64,

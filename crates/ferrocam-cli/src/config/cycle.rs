@@ -11,13 +11,13 @@ use serde::Deserialize;
 pub struct CycleSection {
     /// Stroke Δθ from A to B, motor angle [°]. Default 173.8.
     pub stroke_deg: f64,
-    /// Forward movement time A → B [s]. Default 0.07375.
+    /// Forward movement time A → B \[s\]. Default 0.07375.
     pub t_ab: f64,
-    /// Rest in B [s]. Default 0.09375.
+    /// Rest in B \[s\]. Default 0.09375.
     pub t_b: f64,
-    /// Backward movement time B → A [s]. Default 0.0575.
+    /// Backward movement time B → A \[s\]. Default 0.0575.
     pub t_ba: f64,
-    /// Rest in A [s]. Default 0.075.
+    /// Rest in A \[s\]. Default 0.075.
     pub t_a: f64,
 }
 

@@ -7,7 +7,7 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimationSection {
-    /// Tracking frequency f of the injected torque [Hz]; N = 1/(f t_s) must be an integer.
+    /// Tracking frequency f of the injected torque \[Hz\]; N = 1/(f t_s) must be an integer.
     /// Default 80.
     pub frequency: f64,
     /// Amplitude A of the injected torque [N·m]. Default 5.

@@ -63,7 +63,7 @@ const RANGE_SAMPLES: usize = 2000;
 
 impl EstimatorSection {
     /// The validated estimator settings for `axis` and `cycle`, tracking at `frequency`
-    /// [Hz] during a movement slowed by `slowdown`; `load` (the configured mechanism) gives
+    /// \[Hz\] during a movement slowed by `slowdown`; `load` (the configured mechanism) gives
     /// the inertia range for `selection = "auto"`.
     ///
     /// # Errors

@@ -56,21 +56,21 @@ pub enum LoadSection {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SliderCrankSection {
-    /// Crank radius r [m]. Default 0.05.
+    /// Crank radius r \[m\]. Default 0.05.
     pub crank_radius: f64,
-    /// Rod length l [m]. Default 0.22.
+    /// Rod length l \[m\]. Default 0.22.
     pub rod_length: f64,
-    /// Distance of the rod's centre of mass from the crank pin [m]. Default 0.11.
+    /// Distance of the rod's centre of mass from the crank pin \[m\]. Default 0.11.
     pub rod_com: f64,
-    /// Rod mass [kg]. Default 0.3.
+    /// Rod mass \[kg\]. Default 0.3.
     pub rod_mass: f64,
     /// Rod inertia about its centre of mass [kg·m²]. Default 0.00121.
     pub rod_inertia: f64,
-    /// Sledge mass [kg]. Default 2.264.
+    /// Sledge mass \[kg\]. Default 2.264.
     pub sledge_mass: f64,
     /// Crank and coupling inertia about the pivot [kg·m²]. Default 0.001134.
     pub crank_inertia: f64,
-    /// Offset e of the sledge guide from the crank pivot [m]. Default: the offset that makes
+    /// Offset e of the sledge guide from the crank pivot \[m\]. Default: the offset that makes
     /// the dead-centre-to-dead-centre stroke equal `[cycle] stroke_deg`.
     pub offset: Option<f64>,
     /// Gravity [m/s²] in the mechanism frame (x along the guide, y across it). Default

@@ -38,10 +38,10 @@ pub struct SimulationSection {
     /// The cycle whose backward movement is the estimation movement with `--estimate`.
     /// Default 2.
     pub estimation_cycle: u32,
-    /// Settling tolerance on the period-averaged tracking error that ends x_est [rad].
+    /// Settling tolerance on the period-averaged tracking error that ends x_est \[rad\].
     /// Default 0.003.
     pub settle_tolerance: f64,
-    /// Longest settling time after the estimation movement [s]. Default 0.5.
+    /// Longest settling time after the estimation movement \[s\]. Default 0.5.
     pub max_settle_time: f64,
     /// Measurement realism on (also `--noise`). Default false.
     pub noise: bool,

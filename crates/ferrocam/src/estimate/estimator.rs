@@ -12,7 +12,7 @@ use crate::load::PolynomialLoad;
 use crate::machine::Axis;
 use crate::math::sqrt;
 
-/// Default capacity W of the estimator's buffers [samples]: the longest window N it takes.
+/// Default capacity W of the estimator's buffers \[samples\]: the longest window N it takes.
 pub const DEFAULT_WINDOW_CAPACITY: usize = 256;
 
 /// Why an estimator could not be built.
@@ -35,9 +35,9 @@ pub struct EstimatorConfig {
     /// The axis: J_r, k, b of the two-mass model used for the conversion (eq. 15–16) and
     /// the sample time t_s.
     pub axis: Axis,
-    /// Tracking frequency f [Hz] of the injected torque; 1/(f·t_s) must be whole.
+    /// Tracking frequency f \[Hz\] of the injected torque; 1/(f·t_s) must be whole.
     pub frequency: f64,
-    /// Stroke Δθ [rad]: positions are motor angles from A, φ = 2θ/Δθ − 1.
+    /// Stroke Δθ \[rad\]: positions are motor angles from A, φ = 2θ/Δθ − 1.
     pub stroke: f64,
     /// J_l1 only, or the switching scheme (eq. 27).
     pub selection: RootSelection,
@@ -46,7 +46,7 @@ pub struct EstimatorConfig {
 }
 
 impl EstimatorConfig {
-    /// The window N = 1/(f·t_s) (eq. 13) [samples], from [`crate::freq::window`].
+    /// The window N = 1/(f·t_s) (eq. 13) \[samples\], from [`crate::freq::window`].
     ///
     /// # Errors
     /// [`EstimateError::Frequency`] if f or t_s is not > 0 or N is not whole.
@@ -77,7 +77,7 @@ impl EstimatorConfig {
 /// One sample of the axis, as the controller sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {
-    /// Motor position θ from A [rad].
+    /// Motor position θ from A \[rad\].
     pub position: f64,
     /// Motor speed θ̇ [rad/s].
     pub speed: f64,
@@ -91,10 +91,10 @@ pub struct Measurement {
 /// interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
-    /// Position θ(n − (N−1)/2) [rad]: the centre of the DFT window, to which the modulus
+    /// Position θ(n − (N−1)/2) \[rad\]: the centre of the DFT window, to which the modulus
     /// belongs (the paper's N/2 delay; for even N the mean of the two middle samples).
     pub position: f64,
-    /// M = |X₁[θ̇]|/|X₁[T]| (eq. 14) [(rad/s)/(N·m)], NaN until the first window is full.
+    /// M = |X₁\[θ̇\]|/|X₁\[T\]| (eq. 14) [(rad/s)/(N·m)], NaN until the first window is full.
     pub modulus: f64,
     /// M_avg over the last N moduli [(rad/s)/(N·m)].
     pub modulus_average: f64,
@@ -196,7 +196,7 @@ impl<const W: usize> InertiaEstimator<W> {
         &self.config
     }
 
-    /// The window N [samples].
+    /// The window N \[samples\].
     #[must_use]
     pub fn window(&self) -> usize {
         self.window

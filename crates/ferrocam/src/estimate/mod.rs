@@ -5,7 +5,7 @@
 //!
 //! 1. tracks the first DFT bin of motor torque T and speed θ̇ over one period N = 1/(f·t_s)
 //!    with two [`SlidingDft`]s (eq. 12–13, drift-free form);
-//! 2. forms the modulus M = |X₁[θ̇]|/|X₁[T]| (eq. 14) and converts it to both load inertias
+//! 2. forms the modulus M = |X₁\[θ̇\]|/|X₁\[T\]| (eq. 14) and converts it to both load inertias
 //!    J_l1, J_l2 that the two-mass model gives for it ([`ModulusToInertia`], eq. 15–16);
 //! 3. selects one ([`RootSelection`]: J_l1 only, or the threshold scheme around the
 //!    switching point (J_ls, M_s) of eq. 23 and 27);

@@ -24,7 +24,7 @@ pub struct EstimationRun {
     pub estimates: Vec<Estimate>,
     /// The fits, in order; an interval still open at the end of the trace is finished there.
     pub fits: Vec<IntervalFit>,
-    /// The window N [samples].
+    /// The window N \[samples\].
     pub window: usize,
 }
 

@@ -225,7 +225,7 @@ impl PolynomialFit {
         (out, n)
     }
 
-    /// The fit as a [`PolynomialLoad`] over a stroke of `stroke` [rad] (φ = 2θ/Δθ − 1).
+    /// The fit as a [`PolynomialLoad`] over a stroke of `stroke` \[rad\] (φ = 2θ/Δθ − 1).
     ///
     /// # Errors
     /// [`InvalidValue`] if `stroke` is not > 0 or a coefficient is not finite.

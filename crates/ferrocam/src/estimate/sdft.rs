@@ -91,7 +91,7 @@ impl<const W: usize> SlidingDft<W> {
         })
     }
 
-    /// Window length N [samples].
+    /// Window length N \[samples\].
     #[must_use]
     pub fn window(&self) -> usize {
         self.len

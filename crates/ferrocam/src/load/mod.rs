@@ -25,7 +25,7 @@ use crate::error::InvalidValue;
 
 /// A mechanism seen from the motor shaft.
 pub trait Load {
-    /// Load inertia J_l and its slope dJ_l/dθ at motor angle `theta` [rad]:
+    /// Load inertia J_l and its slope dJ_l/dθ at motor angle `theta` \[rad\]:
     /// (kg·m², kg·m²/rad). The ½ dJ_l/dθ θ̇² term of eq. (9) of the on-line optimization
     /// paper comes from the slope.
     fn inertia(&self, theta: f64) -> (f64, f64);
@@ -37,7 +37,7 @@ pub trait Load {
         0.0
     }
 
-    /// The motor-angle interval [rad] on which the model is defined, `None` if everywhere.
+    /// The motor-angle interval \[rad\] on which the model is defined, `None` if everywhere.
     fn domain(&self) -> Option<(f64, f64)> {
         None
     }
@@ -79,13 +79,13 @@ pub enum LoadError {
         "the motion from {from} rad to {to} rad leaves the load's domain [{domain_from}, {domain_to}] rad"
     )]
     OutsideDomain {
-        /// Start of the motion [rad].
+        /// Start of the motion \[rad\].
         from: f64,
-        /// End of the motion [rad].
+        /// End of the motion \[rad\].
         to: f64,
-        /// Start of the load's domain [rad].
+        /// Start of the load's domain \[rad\].
         domain_from: f64,
-        /// End of the load's domain [rad].
+        /// End of the load's domain \[rad\].
         domain_to: f64,
     },
     /// The total inertia is not positive, or the load inertia is negative, at `theta`.
@@ -93,7 +93,7 @@ pub enum LoadError {
         "inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {load_inertia} kg·m² (total {total_inertia} kg·m²)"
     )]
     NonPositiveInertia {
-        /// Where [rad].
+        /// Where \[rad\].
         theta: f64,
         /// J_l there [kg·m²].
         load_inertia: f64,
@@ -103,7 +103,7 @@ pub enum LoadError {
     /// The model returns a non-finite value at `theta`.
     #[error("the load model is not finite at theta = {theta} rad")]
     NotFinite {
-        /// Where [rad].
+        /// Where \[rad\].
         theta: f64,
     },
     /// A table row is wrong.
@@ -130,15 +130,15 @@ pub enum TableRowProblem {
         "theta {theta} rad is not greater than the previous row's {previous} rad (rows must be sorted by theta)"
     )]
     Unsorted {
-        /// This row's θ [rad].
+        /// This row's θ \[rad\].
         theta: f64,
-        /// The previous row's θ [rad].
+        /// The previous row's θ \[rad\].
         previous: f64,
     },
     /// θ equals the previous row's.
     #[error("duplicate theta {theta} rad")]
     Duplicate {
-        /// The repeated θ [rad].
+        /// The repeated θ \[rad\].
         theta: f64,
     },
     /// A value is NaN or infinite.

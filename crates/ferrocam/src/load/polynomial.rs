@@ -15,7 +15,7 @@ pub struct PolynomialLoad {
 }
 
 impl PolynomialLoad {
-    /// J_l(φ) = Σ `coefficients[i]` φ^i [kg·m²] over a stroke of `stroke` [rad] (θ = 0 at A).
+    /// J_l(φ) = Σ `coefficients[i]` φ^i [kg·m²] over a stroke of `stroke` \[rad\] (θ = 0 at A).
     ///
     /// # Errors
     /// If there are no coefficients or more than [`MAX_POLYNOMIAL_DEGREE`]` + 1`, a
@@ -46,7 +46,7 @@ impl PolynomialLoad {
         &self.coefficients[..self.len]
     }
 
-    /// The stroke Δθ [rad].
+    /// The stroke Δθ \[rad\].
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke

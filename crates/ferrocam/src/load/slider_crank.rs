@@ -9,34 +9,34 @@ use core::f64::consts::PI;
 /// connecting rod has its centre of mass `rod_com` from the crank pin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SliderCrankGeometry {
-    /// Crank radius r [m].
+    /// Crank radius r \[m\].
     pub crank_radius: f64,
-    /// Rod length l [m].
+    /// Rod length l \[m\].
     pub rod_length: f64,
-    /// Distance a of the rod's centre of mass from the crank pin [m].
+    /// Distance a of the rod's centre of mass from the crank pin \[m\].
     pub rod_com: f64,
-    /// Rod mass m_c [kg].
+    /// Rod mass m_c \[kg\].
     pub rod_mass: f64,
     /// Rod inertia about its centre of mass I_c [kg·m²].
     pub rod_inertia: f64,
-    /// Sledge mass m_s [kg].
+    /// Sledge mass m_s \[kg\].
     pub sledge_mass: f64,
     /// Crank and coupling inertia about the crank pivot I_k [kg·m²].
     pub crank_inertia: f64,
-    /// Offset e of the sledge guide from the crank pivot [m].
+    /// Offset e of the sledge guide from the crank pivot \[m\].
     pub offset: f64,
 }
 
 impl SliderCrankGeometry {
-    /// Stroke Δθ = q_B − q_A [rad] between the two dead centres for these dimensions.
+    /// Stroke Δθ = q_B − q_A \[rad\] between the two dead centres for these dimensions.
     #[must_use]
     pub fn stroke(&self) -> f64 {
         let (r, l, e) = (self.crank_radius, self.rod_length, self.offset);
         PI + asin(e / (l + r)) - asin(e / (l - r))
     }
 
-    /// The offset e [m] that makes the dead-centre-to-dead-centre stroke equal `stroke`
-    /// [rad] for crank radius `r` and rod length `l` [m] (bisection to machine precision).
+    /// The offset e \[m\] that makes the dead-centre-to-dead-centre stroke equal `stroke`
+    /// \[rad\] for crank radius `r` and rod length `l` \[m\] (bisection to machine precision).
     ///
     /// # Errors
     /// If `r`, `l` are not positive with l > r, or `stroke` is not in (0, π] rad (an offset
@@ -142,19 +142,19 @@ impl SliderCrank {
         &self.geometry
     }
 
-    /// Stroke Δθ [rad] from dead centre A to dead centre B.
+    /// Stroke Δθ \[rad\] from dead centre A to dead centre B.
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.geometry.stroke()
     }
 
-    /// Crank angle q_A [rad] at position A (θ = 0).
+    /// Crank angle q_A \[rad\] at position A (θ = 0).
     #[must_use]
     pub fn crank_angle_a(&self) -> f64 {
         self.crank_angle_a
     }
 
-    /// Sledge position x_s [m] at motor angle `theta` [rad].
+    /// Sledge position x_s \[m\] at motor angle `theta` \[rad\].
     #[must_use]
     pub fn sledge_position(&self, theta: f64) -> f64 {
         let g = &self.geometry;

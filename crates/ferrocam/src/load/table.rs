@@ -2,11 +2,11 @@ use alloc::vec::Vec;
 
 use super::{Load, LoadError, TableRowProblem};
 
-/// One row of a load table: motor angle from position A [rad], load inertia reflected to
+/// One row of a load table: motor angle from position A \[rad\], load inertia reflected to
 /// the motor [kg·m²] and, optionally, load torque [N·m].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TablePoint {
-    /// Motor angle from position A [rad].
+    /// Motor angle from position A \[rad\].
     pub theta: f64,
     /// J_l [kg·m²].
     pub inertia: f64,

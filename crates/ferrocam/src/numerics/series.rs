@@ -135,7 +135,7 @@ pub const MAX_FIT_LEN: usize = 257;
 /// the slowest algebraic convergence a C¹ function allows, coefficients ~ k⁻³, divides
 /// the estimate by 4 per doubling; below degree 32 the asymptotic decay of a smooth but
 /// unresolved function may not have set in, so the rule waits for that.
-pub const PLATEAU: f64 = 0.5;
+const PLATEAU: f64 = 0.5;
 
 /// A function on [−1, 1] replaced by its Chebyshev interpolant at Chebyshev–Lobatto
 /// points, with the degree doubled (16, 32, … 256) until the trailing coefficients fall
@@ -146,7 +146,7 @@ pub const PLATEAU: f64 = 0.5;
 /// exact to rounding at a modest degree; for a function with limited smoothness they fall
 /// algebraically and [`ChebyshevFit::error_estimate`] says how far off the fit may be. A
 /// spline table has a floor: once the degree resolves its knots, the coefficients are its
-/// pieces' joins and a doubling no longer halves the estimate ([`PLATEAU`]); the shorter
+/// pieces' joins and a doubling no longer halves the estimate; the shorter
 /// fit is then kept, as accurate as the longer one and cheaper to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChebyshevFit {

@@ -64,7 +64,7 @@ impl Direction {
 /// A position and its first three time derivatives.
 ///
 /// For a [`MotionLaw`] these are φ, φ', φ'', φ''' on the scaled axes (dimensionless); for a
-/// [`Movement`] or [`PtpCycle`] they are θ [rad], θ̇ [rad/s], θ̈ [rad/s²], θ⃛ [rad/s³].
+/// [`Movement`] or [`PtpCycle`] they are θ \[rad\], θ̇ [rad/s], θ̈ [rad/s²], θ⃛ [rad/s³].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Kinematics {
     /// φ or θ.

@@ -17,7 +17,7 @@ pub struct Movement<L> {
 }
 
 impl<L: MotionLaw> Movement<L> {
-    /// `law` over a stroke Δθ = `stroke` [rad] in `duration` T [s].
+    /// `law` over a stroke Δθ = `stroke` \[rad\] in `duration` T \[s\].
     ///
     /// # Errors
     /// [`ProfileError::Invalid`] if `stroke` or `duration` is not finite and > 0.
@@ -31,7 +31,7 @@ impl<L: MotionLaw> Movement<L> {
         })
     }
 
-    /// θ [rad], θ̇ [rad/s], θ̈ [rad/s²], θ⃛ [rad/s³] at time `t` [s] from the start.
+    /// θ \[rad\], θ̇ [rad/s], θ̈ [rad/s²], θ⃛ [rad/s³] at time `t` \[s\] from the start.
     #[must_use]
     pub fn at(&self, t: f64) -> Kinematics {
         let (dth, tt) = (self.stroke, self.duration);
@@ -56,13 +56,13 @@ impl<L: MotionLaw> Movement<L> {
         &self.law
     }
 
-    /// Stroke Δθ [rad].
+    /// Stroke Δθ \[rad\].
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke
     }
 
-    /// Duration T [s].
+    /// Duration T \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.duration
@@ -88,9 +88,9 @@ pub enum Phase {
 pub struct CycleSample {
     /// Which part of the cycle.
     pub phase: Phase,
-    /// Time since the start of that part [s].
+    /// Time since the start of that part \[s\].
     pub phase_time: f64,
-    /// θ [rad] from A and its derivatives.
+    /// θ \[rad\] from A and its derivatives.
     pub kinematics: Kinematics,
 }
 
@@ -143,7 +143,7 @@ impl<F: MotionLaw, B: MotionLaw> PtpCycle<F, B> {
         })
     }
 
-    /// The state at time `t` [s] from the start of a cycle; the cycle repeats, so any `t`
+    /// The state at time `t` \[s\] from the start of a cycle; the cycle repeats, so any `t`
     /// is taken modulo the period. A non-finite `t` gives NaN kinematics.
     #[must_use]
     pub fn at(&self, t: f64) -> CycleSample {

@@ -99,7 +99,7 @@ pub struct Sequencer {
     layout: Layout,
 }
 
-/// Phase durations [s] and phase starts [samples] of one cycle.
+/// Phase durations \[s\] and phase starts \[samples\] of one cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Layout {
     durations: [f64; 4],
@@ -343,7 +343,7 @@ impl Sequencer {
     }
 }
 
-/// Whole samples in `duration` [s] at `sample_time` [s], rounding up; a duration on the
+/// Whole samples in `duration` \[s\] at `sample_time` \[s\], rounding up; a duration on the
 /// grid (within 1e-9 samples) is not rounded up further.
 fn to_samples(duration: f64, sample_time: f64) -> u64 {
     crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
@@ -381,8 +381,8 @@ pub fn phase_name(phase: Phase) -> &'static str {
     }
 }
 
-/// The reference `t` [s] into a movement of `law` over `duration` [s] (eq. 4–5, by
-/// [`Movement`]); at rest at `end` [rad] should the duration be invalid, which the checks
+/// The reference `t` \[s\] into a movement of `law` over `duration` \[s\] (eq. 4–5, by
+/// [`Movement`]); at rest at `end` \[rad\] should the duration be invalid, which the checks
 /// of [`Sequencer::new`] exclude.
 fn movement<M: MotionLaw + ?Sized>(
     law: &M,
