@@ -25,7 +25,7 @@ use crate::math::sqrt;
 use crate::numerics::{
     ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
-use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Movement};
+use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Movement};
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -44,7 +44,7 @@ pub struct TorqueFigures {
     pub rms: f64,
     /// T_max = max |T| over the movement [N·m], the refined true peak.
     pub peak: f64,
-    /// Time of the peak from the start of the movement [s].
+    /// Time of the peak from the start of the movement \[s\].
     pub peak_time: f64,
 }
 
@@ -113,18 +113,20 @@ pub struct TorqueProblem {
 // The lane loops index several parallel fixed-size arrays at once; indices read best.
 #[allow(clippy::needless_range_loop)]
 impl TorqueProblem {
-    /// The objective for a movement over `stroke` Δθ [rad] (θ from A) in `duration` T_m
-    /// [s] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
+    /// The objective for a movement over `stroke` Δθ \[rad\] (θ from A) in `duration` T_m
+    /// \[s\] with rotor inertia `rotor_inertia` J_r [kg·m²] and `load`.
     ///
     /// J, dJ/dφ and T_l are sampled once and replaced by Chebyshev series in φ, each to
-    /// 1e-13 of its scale (degree doubled up to 256). Why: the [`Load`] trait gives J_l and
+    /// 1e-13 of its scale (degree doubled up to 256), or to the floor a spline table's
+    /// knots allow ([`crate::numerics::ChebyshevFit`]). Why: the [`Load`] trait gives J_l and
     /// dJ_l/dθ but not d²J_l/dθ², which the analytic gradient needs (the d²J/dφ² term of
     /// SPEC §2); differentiating the series of dJ/dφ gives it consistently, so the gradient
     /// is the exact gradient of the objective that is minimised. A smooth load (slider-crank,
     /// polynomial) needs a few dozen coefficients, and evaluating them is cheaper than the
     /// mechanism's trigonometry at every quadrature node. For a load of limited smoothness
-    /// (a spline table) the series converge slowly; [`TorqueProblem::model_error`] then says
-    /// how far the series are off, and [`rms_and_peak`] evaluates the load directly.
+    /// (a spline table: 1.4e-6 for the reference mechanism in 1° steps)
+    /// [`TorqueProblem::model_error`] says how far the series are off, and
+    /// [`rms_and_peak`] evaluates the load directly.
     ///
     /// The Gauss–Legendre rule used by [`TorqueProblem::rms_and_gradient`] is the smallest
     /// that integrates the cheb5 movement to 1e-10; the optimizer re-checks it for its
@@ -175,7 +177,7 @@ impl TorqueProblem {
             problem: &problem,
             law: &cheb5,
         };
-        let points = converged_mean_square(&curve, &[], LADDER[0])?.1;
+        let points = converged_mean_square(&curve, &[], &problem.rule)?.1;
         problem.with_quadrature_points(points.min(MAX_GAUSS_POINTS))
     }
 
@@ -393,8 +395,7 @@ impl TorqueProblem {
             }
         }
         if mean_square.is_nan() {
-            mean_square =
-                converged_mean_square(&curve, law.breakpoints(), self.check_rule.len())?.0;
+            mean_square = converged_mean_square(&curve, law.breakpoints(), &self.check_rule)?.0;
         }
         let (peak, x) = true_peak(&curve, law.breakpoints());
         Ok(TorqueFigures {
@@ -416,8 +417,10 @@ impl TorqueProblem {
     /// [`TorqueError::Invalid`] if `points` is out of range.
     pub fn with_quadrature_points(mut self, points: usize) -> Result<Self, TorqueError> {
         self.rule = GaussLegendre::new(points)?;
-        let next = LADDER.iter().find(|&&k| k > points).copied();
-        self.check_rule = GaussLegendre::new(next.unwrap_or(MAX_GAUSS_POINTS))?;
+        self.check_rule = match LADDER.iter().find(|&&k| k > points) {
+            Some(&next) => GaussLegendre::new(next)?,
+            None => self.rule,
+        };
         Ok(self)
     }
 
@@ -434,22 +437,56 @@ impl TorqueProblem {
             .fold(0.0, f64::max)
     }
 
-    /// Movement time T_m [s].
+    /// Movement time T_m \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.duration
     }
 
-    /// Stroke Δθ [rad].
+    /// Stroke Δθ \[rad\].
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke
     }
 }
 
+/// Motor torque [N·m] of the one-mass model (eq. 9) at one instant,
+/// T = T_l(θ) + ½ dJ_l/dθ θ̇² + (J_r + J_l(θ)) θ̈, for rotor inertia `rotor_inertia` J_r
+/// [kg·m²] and the motion `k` in physical units (θ from A in rad, θ̇ in rad/s, θ̈ in
+/// rad/s²; the jerk is not used). T_l(θ) counts only with [`LoadTorque::Include`].
+///
+/// This is the torque behind [`rms_and_peak`] and the controller's torque feedforward
+/// ([`crate::control::Controller::update`]); a real-time block (no allocation, no `std`).
+///
+/// ```
+/// use ferrocam::load::ConstantLoad;
+/// use ferrocam::profile::Kinematics;
+/// use ferrocam::torque::{LoadTorque, one_mass_torque};
+/// let load = ConstantLoad::new(0.002)?.with_torque(1.5)?;
+/// let k = Kinematics { position: 0.3, velocity: 4.0, acceleration: 100.0, jerk: 0.0 };
+/// // J θ̈ + T_l = (0.003 + 0.002) · 100 + 1.5 (the inertia is constant: no velocity term).
+/// let t = one_mass_torque(&load, 0.003, &k, LoadTorque::Include);
+/// assert!((t - 2.0).abs() < 1e-12);
+/// # Ok::<(), ferrocam::InvalidValue>(())
+/// ```
+#[must_use]
+pub fn one_mass_torque<L: Load + ?Sized>(
+    load: &L,
+    rotor_inertia: f64,
+    k: &Kinematics,
+    load_torque: LoadTorque,
+) -> f64 {
+    let (j, dj) = load.inertia(k.position);
+    let tl = match load_torque {
+        LoadTorque::Include => load.torque(k.position),
+        LoadTorque::Neglect => 0.0,
+    };
+    tl + 0.5 * dj * k.velocity * k.velocity + (rotor_inertia + j) * k.acceleration
+}
+
 /// T_RMS and the true T_max of `movement` computed directly from `load` with eq. (9) in
-/// physical time, T = T_l(θ) + ½ dJ_l/dθ θ̇² + (J_r + J_l) θ̈, for any law (classic laws
-/// included: the quadrature splits at their joins).
+/// physical time ([`one_mass_torque`]), for any law (classic laws included: the
+/// quadrature splits at their joins).
 ///
 /// ```
 /// use ferrocam::profile::{ClassicLaw, ClassicShape, Direction, Movement};
@@ -474,15 +511,10 @@ pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
     let duration = movement.duration();
     let curve = PointwiseCurve(|x: f64| {
         let k = movement.at(0.5 * duration * (x + 1.0));
-        let (j, dj) = load.inertia(k.position);
-        let tl = match load_torque {
-            LoadTorque::Include => load.torque(k.position),
-            LoadTorque::Neglect => 0.0,
-        };
-        tl + 0.5 * dj * k.velocity * k.velocity + (rotor_inertia + j) * k.acceleration
+        one_mass_torque(load, rotor_inertia, &k, load_torque)
     });
     let breaks = movement.law().breakpoints();
-    let (mean_square, _) = converged_mean_square(&curve, breaks, LADDER[0])?;
+    let (mean_square, _) = converged_mean_square(&curve, breaks, &GaussLegendre::new(LADDER[0])?)?;
     let (peak, x) = true_peak(&curve, breaks);
     Ok(TorqueFigures {
         rms: sqrt(mean_square),
@@ -604,13 +636,13 @@ fn integrate_square(curve: &impl TorqueCurve, rule: &GaussLegendre, a: f64, b: f
 }
 
 /// ½ ∫₋₁¹ T² dx, the mean square over the movement, with Gauss–Legendre rules of growing
-/// size (from `min_points`) on each segment, then composite rules, until two refinements
-/// agree to [`QUADRATURE_TOLERANCE`]; also returns the point count per segment piece at
-/// which the coarser of the two already agreed.
+/// size (from `first`, then the larger ones of [`LADDER`]) on each segment, then composite
+/// rules, until two refinements agree to [`QUADRATURE_TOLERANCE`]; also returns the point
+/// count per segment piece at which the coarser of the two already agreed.
 fn converged_mean_square(
     curve: &impl TorqueCurve,
     breaks: &[f64],
-    min_points: usize,
+    first: &GaussLegendre,
 ) -> Result<(f64, usize), TorqueError> {
     let (segs, count) = segments(breaks);
     let estimate = |rule: &GaussLegendre, pieces: usize| -> f64 {
@@ -626,13 +658,18 @@ fn converged_mean_square(
     };
     let mut previous: Option<(f64, usize)> = None;
     let mut change = f64::INFINITY;
-    let steps = LADDER
-        .iter()
-        .filter(|&&k| k >= min_points.min(MAX_GAUSS_POINTS))
-        .map(|&k| (k, 1))
+    let steps = core::iter::once((first.len(), 1))
+        .chain(LADDER.iter().filter(|&&k| k > first.len()).map(|&k| (k, 1)))
         .chain((1..=MAX_PIECES.ilog2()).map(|e| (MAX_GAUSS_POINTS, 1 << e)));
+    // Building a rule costs more than integrating with it (a 128-point one about as much
+    // as a cheb5 objective with a smooth load): each is built once, the composite steps
+    // share the largest.
+    let mut rule = *first;
     for (points, pieces) in steps {
-        let value = estimate(&GaussLegendre::new(points)?, pieces);
+        if rule.len() != points {
+            rule = GaussLegendre::new(points)?;
+        }
+        let value = estimate(&rule, pieces);
         if let Some((last, last_points)) = previous {
             change = (value - last).abs() / value.abs().max(f64::MIN_POSITIVE);
             if change <= QUADRATURE_TOLERANCE {
