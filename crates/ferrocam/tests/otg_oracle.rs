@@ -141,6 +141,20 @@ fn sampled_durations_against_continuous() {
         );
         assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
         let excursion = brake_excursion(&c, h);
+        // Between the samples: the speed's extremum inside a sample, where the torque
+        // (= acceleration, J = G = 1) crosses zero, within the same bounds.
+        for s in traj.samples() {
+            let crossing = -s.torque / s.torque_rate;
+            if crossing > 0.0 && crossing < h {
+                let v = s.speed + s.torque * crossing / 2.0;
+                assert!(
+                    v <= l.speed_max + excursion + 1e-9 && v >= l.speed_min - excursion - 1e-9,
+                    "{v} inside {s:?} {l:?} {:?} {:?} h={h:e}",
+                    c.start,
+                    c.target
+                );
+            }
+        }
         for s in traj.samples() {
             assert!(
                 s.torque_rate <= l.torque_rate_max + 1e-9
@@ -183,9 +197,11 @@ fn sampled_durations_against_continuous() {
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
     // proves so; a sample-only LP (see the README) proves more. This guards the measured
-    // counts (9419 / 505 / 45 / 17, 14 no patch, 6 blocked of 10 000) against regressions.
+    // counts (9415 / 505 / 43 / 18, 19 no patch, 6 blocked of 10 000; 5 of the no-patch
+    // cases are patches rejected for passing the speed limit between samples) against
+    // regressions.
     assert!(
-        extra[0] >= 9419 && extra[2] <= 45 && extra[3] <= 17 && no_patch <= 14 && blocked >= 6,
+        extra[0] >= 9415 && extra[2] <= 43 && extra[3] <= 18 && no_patch <= 19 && blocked >= 6,
         "worse than measured"
     );
 }

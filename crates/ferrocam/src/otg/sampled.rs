@@ -24,14 +24,19 @@
 //! the speed is back within its limit. Its excursion beyond the limit exceeds the
 //! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
 //!
-//! Where no pair brackets the goal within ceil(T/h) + 7 samples,
+//! The limits hold at the samples and between them: inside a sample the speed peaks where
+//! the acceleration crosses zero, and a coarse sample can put that peak beyond the speed
+//! limit although both samples are within it. Such a patch is rejected and the next length
+//! tried. Where no pair brackets the goal within ceil(T/h) + 7 samples,
 //! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
-//! cases of `tests/otg_oracle.rs`: 9 419 take ceil(T/h) samples, 505 one more, 45 two more,
-//! 17 three to seven more, 14 find no patch. With a non-zero goal speed ceil(T/h) + 1 is not
-//! always attainable: arriving later means giving away v_f times the delay in distance, and
-//! the feasible durations need not form an interval (Ruckig's blocked intervals). A
-//! feasibility LP over the torque-rate samples proves 58 of the 70 checked cases beyond
-//! ceil(T/h) + 1 need more (10 of the 17 with three or more exactly as many as found here).
+//! cases of `tests/otg_oracle.rs`: 9 415 take ceil(T/h) samples, 505 one more, 43 two more,
+//! 18 three to seven more, 19 find no patch (5 of them because every patch found passed the
+//! speed limit between samples: 4 by 0.18 % to 1.7 %, 1 a brake start after its brake). With a non-zero goal speed
+//! ceil(T/h) + 1 is not always attainable: arriving later means giving away v_f times the
+//! delay in distance, and the feasible durations need not form an interval (Ruckig's
+//! blocked intervals). A feasibility LP over the torque-rate samples (limits at the samples
+//! only) proved 58 of the 70 cases beyond ceil(T/h) + 1 checked before the between-sample
+//! rejection need more.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -190,6 +195,22 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
     (jerks, if sign > 0.0 { y } else { y.neg() })
 }
 
+/// Whether the speed of the trajectory from `x0` with `jerks` (sample time `h`) stays within
+/// [`k.v_lo`, `k.v_hi`] between the samples too: inside a sample the acceleration is linear
+/// and the speed quadratic, with its extremum where the acceleration crosses zero. 1e-12
+/// relative covers the rounding of a trajectory that lands on the limit.
+fn within_between_samples(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
+    let mut x = x0;
+    jerks.iter().all(|&j| {
+        let crossing = -x.a / j;
+        let v = x.advance(j, crossing).v;
+        let ok = !(crossing > 0.0 && crossing < h)
+            || (v <= k.v_hi * (1.0 + 1e-12) && v >= k.v_lo * (1.0 + 1e-12));
+        x = x.advance(j, h);
+        ok
+    })
+}
+
 /// A candidate trajectory: the forward path to sample i, optionally torque rate j over
 /// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
 type Spec = (usize, Option<f64>, f64, f64);
@@ -284,111 +305,126 @@ impl SampledTrajectory {
             |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
-        let mut found = None;
-        'lengths: for n in first..first + 8 {
-            // The last forward sample i whose braking does not overshoot at sample n.
-            let mut i = estimate.min(n - 1);
-            while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
-                i -= 1;
-            }
-            while i + 1 < n && error_at(&forward(i + 1, &mut fwd, &mut fwd_jerks), i + 1, n) <= 0.0
-            {
-                i += 1;
-            }
-            forward(i + 1, &mut fwd, &mut fwd_jerks);
-            // The switch lies inside sample i. Family Z(j): forward to i, torque rate j
-            // over sample i, then the braking; its error at sample n grows with j. Bisect j
-            // for a pair that brackets the goal position, then interpolate (lock to first).
-            let (j_lo, j_hi) = jerk_bounds(&fwd[i], &k, h);
-            let (mut lo, mut hi) = (j_lo, j_hi);
-            let mut under = None;
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                let e = error_at(&fwd[i].advance(mid, h), i + 1, n);
-                if e <= 0.0 {
-                    lo = mid;
-                    if e > f64::NEG_INFINITY {
-                        under = Some((mid, e));
-                        if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                            let spec = (i, Some(mid), goal.v, k.a_hi);
-                            found = Some((n, spec, e, spec, e));
-                            break 'lengths;
+        let mut solved = None;
+        for n in first..first + 8 {
+            let found = 'search: {
+                // The last forward sample i whose braking does not overshoot at sample n.
+                let mut i = estimate.min(n - 1);
+                while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
+                    i -= 1;
+                }
+                while i + 1 < n
+                    && error_at(&forward(i + 1, &mut fwd, &mut fwd_jerks), i + 1, n) <= 0.0
+                {
+                    i += 1;
+                }
+                forward(i + 1, &mut fwd, &mut fwd_jerks);
+                // The switch lies inside sample i. Family Z(j): forward to i, torque rate j
+                // over sample i, then the braking; its error at sample n grows with j. Bisect j
+                // for a pair that brackets the goal position, then interpolate (lock to first).
+                let (j_lo, j_hi) = jerk_bounds(&fwd[i], &k, h);
+                let (mut lo, mut hi) = (j_lo, j_hi);
+                let mut under = None;
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    let e = error_at(&fwd[i].advance(mid, h), i + 1, n);
+                    if e <= 0.0 {
+                        lo = mid;
+                        if e > f64::NEG_INFINITY {
+                            under = Some((mid, e));
+                            if e >= -1e-13 * (1.0 + goal.p.abs()) {
+                                let spec = (i, Some(mid), goal.v, k.a_hi);
+                                break 'search Some((spec, e, spec, e));
+                            }
+                        }
+                    } else {
+                        hi = mid;
+                        if let Some((j_under, e_under)) = under
+                            && e < f64::INFINITY
+                        {
+                            break 'search Some((
+                                (i, Some(j_under), goal.v, k.a_hi),
+                                e_under,
+                                (i, Some(mid), goal.v, k.a_hi),
+                                e,
+                            ));
                         }
                     }
-                } else {
-                    hi = mid;
-                    if let Some((j_under, e_under)) = under
-                        && e < f64::INFINITY
-                    {
-                        found = Some((
-                            n,
-                            (i, Some(j_under), goal.v, k.a_hi),
-                            e_under,
-                            (i, Some(mid), goal.v, k.a_hi),
-                            e,
-                        ));
-                        break 'lengths;
+                }
+                // Every braking arrives too early (the goal speed is near the cruise speed, or
+                // the landing on it from below is already the maximal path): give the fractional
+                // sample away, either by dipping below the goal speed (parameter v_dip) or by
+                // landing on it from below with a lower acceleration ceiling (parameter a_cap).
+                // Earlier starts leave the tail more samples; the candidates go back to the start.
+                let mut tried = None;
+                for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
+                    let i = estimate.min(n - 1).saturating_sub(back);
+                    if tried.replace(i) == Some(i) {
+                        break;
                     }
-                }
-            }
-            // Every braking arrives too early (the goal speed is near the cruise speed, or
-            // the landing on it from below is already the maximal path): give the fractional
-            // sample away, either by dipping below the goal speed (parameter v_dip) or by
-            // landing on it from below with a lower acceleration ceiling (parameter a_cap).
-            // Earlier starts leave the tail more samples; the candidates go back to the start.
-            let mut tried = None;
-            for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
-                let i = estimate.min(n - 1).saturating_sub(back);
-                if tried.replace(i) == Some(i) {
-                    break;
-                }
-                let x = forward(i, &mut fwd, &mut fwd_jerks);
-                if error_at(&x, i, n) <= 0.0 {
-                    continue;
-                }
-                let families = [(k.v_lo, goal.v, false), (0.0, k.a_hi, true)];
-                for (lo, hi, cap) in families {
-                    let spec = |q: f64| {
-                        if cap {
-                            (i, None, goal.v, q)
-                        } else {
-                            (i, None, q, k.a_hi)
+                    let x = forward(i, &mut fwd, &mut fwd_jerks);
+                    if error_at(&x, i, n) <= 0.0 {
+                        continue;
+                    }
+                    let families = [(k.v_lo, goal.v, false), (0.0, k.a_hi, true)];
+                    for (lo, hi, cap) in families {
+                        let spec = |q: f64| {
+                            if cap {
+                                (i, None, goal.v, q)
+                            } else {
+                                (i, None, q, k.a_hi)
+                            }
+                        };
+                        if let Some(((q_a, e_a), (q_b, e_b))) =
+                            bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
+                        {
+                            break 'search Some((spec(q_a), e_a, spec(q_b), e_b));
                         }
-                    };
-                    if let Some(((q_a, e_a), (q_b, e_b))) =
-                        bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
-                    {
-                        found = Some((n, spec(q_a), e_a, spec(q_b), e_b));
-                        break 'lengths;
                     }
                 }
+                None
+            };
+            let Some((spec_a, e_a, spec_b, e_b)) = found else {
+                continue;
+            };
+            let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
+                let mut jerks = fwd_jerks[..i].to_vec();
+                let mut x = fwd[i];
+                if let Some(j) = j {
+                    jerks.push(j);
+                    x = x.advance(j, h);
+                }
+                let capped = Kin { a_hi: a_cap, ..k };
+                tail(&x, v_dip, goal.v, &capped, h, max_steps, Some(&mut jerks));
+                jerks.resize(n, 0.0);
+                jerks
+            };
+            let (early, late) = (make(spec_a), make(spec_b));
+            // The interpolation constant from the exact ends of the two trajectories.
+            let end = |jerks: &[f64]| jerks.iter().fold(x0, |x, &j| x.advance(j, h)).p - goal.p;
+            let (e_a, e_b) = if e_a == e_b {
+                (e_a, e_b)
+            } else {
+                (end(&early), end(&late))
+            };
+            let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
+            let jerks: Vec<f64> = (0..n)
+                .map(|step| lambda * early[step] + (1.0 - lambda) * late[step])
+                .collect();
+            // The interpolation keeps the limits at the samples; between them the speed
+            // peaks where the acceleration crosses zero, which a coarse sample can put
+            // beyond the speed limit: then the next length is tried.
+            if within_between_samples(x0, &jerks, &k, h) {
+                solved = Some(jerks);
+                break;
             }
         }
-        let (n, spec_a, e_a, spec_b, e_b) = found.ok_or(OtgError::NoSampledPatch)?;
-        let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
-            let mut jerks = fwd_jerks[..i].to_vec();
-            let mut x = fwd[i];
-            if let Some(j) = j {
-                jerks.push(j);
-                x = x.advance(j, h);
-            }
-            let capped = Kin { a_hi: a_cap, ..k };
-            tail(&x, v_dip, goal.v, &capped, h, max_steps, Some(&mut jerks));
-            jerks.resize(n, 0.0);
-            jerks
-        };
-        let (early, late) = (make(spec_a), make(spec_b));
-        // The interpolation constant from the exact ends of the two trajectories.
-        let end = |jerks: &[f64]| jerks.iter().fold(x0, |x, &j| x.advance(j, h)).p - goal.p;
-        let (e_a, e_b) = if e_a == e_b {
-            (e_a, e_b)
-        } else {
-            (end(&early), end(&late))
-        };
-        let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
         let mut jerks = brake_jerks;
         jerks.extend(
-            (0..n).map(|step| p.sign * (lambda * early[step] + (1.0 - lambda) * late[step])),
+            solved
+                .ok_or(OtgError::NoSampledPatch)?
+                .iter()
+                .map(|j| p.sign * j),
         );
         let mut samples = Vec::with_capacity(jerks.len() + 1);
         let mut x = start;
