@@ -219,7 +219,8 @@ fn config_load_for_the_single_case() {
     assert!(v["max_violation"].as_f64().unwrap() <= 1e-9);
     assert!(v["final_error"].as_f64().unwrap() < 1e-9);
     assert!(dir.join("o/otg.csv").exists());
-    // Without torque-rate limit: the duration only; 0.103753028 s analytic.
+    // Without torque-rate limit: 0.103753028 s analytic (tests/otg_varying.rs), and the
+    // trajectory on the default 0.4 ms grid in the CSV and plots.
     let v = json(&ferrocam(
         &dir,
         &[
@@ -232,10 +233,21 @@ fn config_load_for_the_single_case() {
             "--speed-limit",
             "20",
             "--json",
+            "--out",
+            "free",
         ],
     ));
     let t = v["duration_s"].as_f64().unwrap();
     assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
+    // ceil(0.10375 s / 0.4 ms) = 260 intervals.
+    assert_eq!(v["samples"].as_u64(), Some(260));
+    // Torques are ±10 N·m exactly; the speed stays below 20 rad/s (no cruise at 1 rad).
+    assert!(v["max_violation"].as_f64().unwrap() <= 0.0);
+    // The last sample is the goal at rest, holding T_l(1)/G (spline: the table's value).
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9);
+    let csv = std::fs::read_to_string(dir.join("free/otg.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 261);
+    assert!(dir.join("free/otg.svg").exists());
     // Beyond the table (100°).
     let out = ferrocam(&dir, &["otg", "machine.toml", "--to", "2"]);
     assert!(!out.status.success());

@@ -4,8 +4,8 @@
 
 use ferrocam::load::Load;
 use ferrocam::otg::{
-    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, rest_to_rest_duration,
-    worst_case_execution,
+    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingTrajectory,
+    rest_to_rest_duration, worst_case_execution,
 };
 
 #[derive(Debug)]
@@ -497,5 +497,166 @@ fn pendulum_against_the_worst_case_plan() {
         if worst.torque_ratio <= 1.0 && worst.torque_rate_ratio <= 1.0 {
             assert!(traj.duration() <= worst.duration);
         }
+    }
+}
+
+/// Replays the torque of a [`VaryingTrajectory`] on the true model with an independent
+/// fixed-step RK4 in time (`n` steps per phase, aligned with the phase boundaries where the
+/// torque jumps): full torque towards the goal, the trajectory's own torque along the cruise
+/// (queried strictly inside it), full braking torque. Returns the final [θ, ω], the
+/// largest gap between the replayed state and `at` at the phase ends (position [rad],
+/// speed [rad/s]), the peak speed and the largest torque excess over the limits relative to
+/// them.
+fn replay(
+    load: &impl Load,
+    limits: &VaryingLimits,
+    traj: &VaryingTrajectory<'_, impl Load>,
+    from: f64,
+    to: f64,
+    n: usize,
+) -> ([f64; 2], [f64; 2], f64, f64) {
+    let (push, brake) = if to > from {
+        (limits.torque_max, limits.torque_min)
+    } else {
+        (limits.torque_min, limits.torque_max)
+    };
+    let mut y = [from, 0.0];
+    let (mut gap, mut peak, mut excess) = ([0.0_f64; 2], 0.0_f64, 0.0_f64);
+    let mut start = 0.0;
+    for (i, &d) in traj.phases().iter().enumerate() {
+        if d == 0.0 {
+            continue;
+        }
+        let end = start + d;
+        let h = d / n as f64;
+        let torque = |t: f64| match i {
+            0 => push,
+            2 => brake,
+            _ => traj.at(t.clamp(start, end - 1e-12)).unwrap().torque,
+        };
+        for k in 0..n {
+            let t0 = start + k as f64 * h;
+            let mut f = |t: f64, y: [f64; 2]| {
+                let (jl, djl) = load.inertia(y[0]);
+                let tau = torque(t);
+                excess = excess
+                    .max((tau - limits.torque_max) / limits.torque_max)
+                    .max((limits.torque_min - tau) / limits.torque_min.abs());
+                let acc = (limits.gear * tau - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                    / (limits.constant_inertia + jl);
+                [y[1], acc]
+            };
+            let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
+            let k1 = f(t0, y);
+            let k2 = f(t0 + h / 2.0, add(y, k1, h / 2.0));
+            let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
+            let k4 = f(t0 + h, add(y, k3, h));
+            for d in 0..2 {
+                y[d] += h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
+            }
+            peak = peak.max(y[1].abs());
+        }
+        // `at` just before the phase end (its torque changes there, the state does not).
+        let s = traj.at(end - 1e-12).unwrap();
+        gap[0] = gap[0].max((s.position - y[0]).abs());
+        gap[1] = gap[1].max((s.speed - y[1]).abs());
+        start = end;
+    }
+    (y, gap, peak, excess)
+}
+
+/// Without torque-rate limit the queried trajectory, replayed on the true model by an
+/// independent integrator, reaches the goal within the limits (pendulum cases with and
+/// without cruise, both directions, and the reference stroke at ±42 N·m, 314 rad/s).
+#[test]
+fn unlimited_rate_trajectory_replays_to_the_goal() {
+    let stroke_limits = VaryingLimits {
+        constant_inertia: ferrocam::reference::axis().rotor_inertia,
+        gear: 1.0,
+        torque_min: -42.0,
+        torque_max: 42.0,
+        speed_max: 100.0 * std::f64::consts::PI,
+    };
+    let reference = ferrocam::reference::load();
+    let d = reference.stroke();
+    let mut cases: Vec<(&dyn Load, VaryingLimits, f64, f64)> = vec![];
+    for (from, to) in [(0.0, 1.0), (0.0, 2.5), (2.5, 0.0), (-0.5, 1.4)] {
+        cases.push((&Pendulum, LIMITS, from, to));
+    }
+    cases.push((&reference, stroke_limits, 0.0, d));
+    cases.push((&reference, stroke_limits, d, 0.0));
+    for (load, limits, from, to) in cases {
+        let traj = VaryingTrajectory::new(&load, &limits, from, to).unwrap();
+        let expected = rest_to_rest_duration(&load, &limits, from, to).unwrap();
+        assert_eq!(traj.duration(), expected);
+        let (end, gap, peak, excess) = replay(&load, &limits, &traj, from, to, 20_000);
+        println!(
+            "{from} → {to}: {:.9} s, phases {:?}, end {end:?}, gap {gap:?}, peak {peak}, excess {excess}",
+            traj.duration(),
+            traj.phases()
+        );
+        // The phase durations come from the phase-plane paths at relative tolerance 1e-9
+        // (within 3e-10 of the reference above); a switch off by δ moves the end by about
+        // a·δ in speed, i.e. ~1e-9 of the peak speed. Measured worst: 1.5e-9 of the
+        // stroke in position, 1.9e-9 of the peak speed (reference stroke back); 1e-8
+        // leaves a factor 5. RK4 with 20,000 steps per phase adds < 1e-12.
+        let span = (to - from).abs();
+        assert!((end[0] - to).abs() < 1e-8 * span, "{end:?}");
+        assert!(end[1].abs() < 1e-8 * peak, "{end:?}");
+        assert!(gap[0] < 1e-8 * span && gap[1] < 1e-8 * peak, "{gap:?}");
+        // Torques are the limits or the cruise torque (checked within the limits); the
+        // cruise runs at the limit itself, the replay reaches it within its 1e-9.
+        assert!(excess <= 0.0, "{excess}");
+        assert!(peak <= limits.speed_max * (1.0 + 1e-9), "{peak}");
+        // The queried torque in the full-torque phases is the limit, the end holds T_l/G.
+        let mid = traj.at(0.5 * traj.phases()[0]).unwrap();
+        let push = if to > from {
+            limits.torque_max
+        } else {
+            limits.torque_min
+        };
+        assert_eq!(mid.torque, push);
+        let last = traj.at(traj.duration()).unwrap();
+        assert_eq!((last.position, last.speed), (to, 0.0));
+        assert_eq!(last.torque, load.torque(to) / limits.gear);
+    }
+    // The 2.5 rad pendulum move and the −0.5 → 1.4 rad one cruise, the 1 rad one does not.
+    let cruise = |from, to| {
+        VaryingTrajectory::new(&Pendulum, &LIMITS, from, to)
+            .unwrap()
+            .phases()[1]
+    };
+    assert!(cruise(0.0, 2.5) > 0.0 && cruise(-0.5, 1.4) > 0.0 && cruise(0.0, 1.0) == 0.0);
+}
+
+/// A cruise whose holding torque (T_l + ½ J' ω_max²)/G leaves the torque limits is refused
+/// naming the position, in either direction.
+#[test]
+fn unlimited_rate_cruise_beyond_the_torque_limit_is_refused() {
+    /// J = 1 + 0.1 (q − 10)²: J' = 0.2 (q − 10), so cruising at 5 rad/s needs
+    /// 2.5 (q − 10) N·m, beyond ±10 N·m for |q − 10| > 4.
+    #[derive(Debug)]
+    struct Bowl;
+    impl Load for Bowl {
+        fn inertia(&self, q: f64) -> (f64, f64) {
+            (1.0 + 0.1 * (q - 10.0) * (q - 10.0), 0.2 * (q - 10.0))
+        }
+    }
+    let limits = VaryingLimits {
+        torque_min: -10.0,
+        torque_max: 10.0,
+        speed_max: 5.0,
+        ..LIMITS
+    };
+    for (from, to) in [(0.0, 20.0), (20.0, 0.0)] {
+        let err = VaryingTrajectory::new(&Bowl, &limits, from, to).unwrap_err();
+        let ferrocam::otg::OtgError::CruiseInfeasible { theta, torque, .. } = err else {
+            panic!("{from} → {to}: {err}");
+        };
+        println!("{from} → {to}: {err}");
+        assert!((torque - 2.5 * (theta - 10.0)).abs() < 1e-12, "{err}");
+        assert!(torque.abs() > 10.0, "{err}");
+        assert!(err.to_string().starts_with("at theta = "), "{err}");
+        assert!(rest_to_rest_duration(&Bowl, &limits, from, to).is_err());
     }
 }

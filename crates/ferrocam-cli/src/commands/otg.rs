@@ -9,8 +9,8 @@ use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::otg::{
     AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget, Sample, SampledTrajectory,
-    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, follow_deadbeat, limit_violation,
-    rest_to_rest_duration, worst_case_duration, worst_case_execution,
+    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingTrajectory, follow_deadbeat,
+    limit_violation, rest_to_rest_duration, worst_case_duration, worst_case_execution,
 };
 use ferrocam_cli::config::Config;
 use ferrocam_cli::config::load::LoadSection;
@@ -110,7 +110,7 @@ struct Outcome {
     error: Option<String>,
 }
 
-/// A planned case: its samples (none when only the duration is computed) and figures.
+/// A planned case: its samples and figures.
 struct Planned {
     samples: Vec<Sample>,
     duration: f64,
@@ -157,9 +157,9 @@ fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Re
     })
 }
 
-/// A rest-to-rest move with a position-dependent load (continuous mode): jerk-limited on
-/// the grid t = 0, h, 2h, … with a torque-rate limit (min, max), otherwise the duration
-/// only (the plan without torque-rate limit is computed as a duration).
+/// A rest-to-rest move with a position-dependent load (continuous mode) on the grid
+/// t = 0, h, 2h, …: jerk-limited with a torque-rate limit (min, max); without one the
+/// torque jumps, and the rate column is the difference quotient of the sampled torque.
 fn plan_varying(
     load: &dyn Load,
     limits: &VaryingLimits,
@@ -168,38 +168,59 @@ fn plan_varying(
     to: f64,
     h: f64,
 ) -> Result<Planned> {
-    let Some((torque_rate_min, torque_rate_max)) = torque_rate else {
-        return Ok(Planned {
-            samples: Vec::new(),
-            duration: rest_to_rest_duration(&load, limits, from, to)?,
-            max_violation: None,
-            final_error: None,
-        });
-    };
     anyhow::ensure!(
         h > 0.0 && h.is_finite(),
         "sample_time must be > 0 s, got {h}"
     );
-    let jerk = VaryingJerkLimits {
-        base: *limits,
-        torque_rate_min,
-        torque_rate_max,
+    let grid = |duration: f64| {
+        let n = (duration / h).ceil() as usize;
+        (0..=n).map(move |k| (k, n, (k as f64 * h).min(duration)))
     };
-    let traj = VaryingJerkTrajectory::new(&load, &jerk, from, to)?;
-    let n = (traj.duration() / h).ceil() as usize;
-    let samples = (0..=n)
-        .map(|k| {
-            let time = (k as f64 * h).min(traj.duration());
-            let (s, u) = traj.at(time)?;
-            Ok(Sample {
-                time,
-                torque_rate: if k < n { u } else { 0.0 },
-                torque: s.torque,
-                position: s.position,
-                speed: s.speed,
-            })
-        })
-        .collect::<Result<Vec<_>, ferrocam::otg::OtgError>>()?;
+    let (duration, samples) = match torque_rate {
+        Some((torque_rate_min, torque_rate_max)) => {
+            let jerk = VaryingJerkLimits {
+                base: *limits,
+                torque_rate_min,
+                torque_rate_max,
+            };
+            let traj = VaryingJerkTrajectory::new(&load, &jerk, from, to)?;
+            let samples = grid(traj.duration())
+                .map(|(k, n, time)| {
+                    let (s, u) = traj.at(time)?;
+                    Ok(Sample {
+                        time,
+                        torque_rate: if k < n { u } else { 0.0 },
+                        torque: s.torque,
+                        position: s.position,
+                        speed: s.speed,
+                    })
+                })
+                .collect::<Result<Vec<_>, ferrocam::otg::OtgError>>()?;
+            (traj.duration(), samples)
+        }
+        None => {
+            let traj = VaryingTrajectory::new(&load, limits, from, to)?;
+            let mut samples = grid(traj.duration())
+                .map(|(_, _, time)| {
+                    let s = traj.at(time)?;
+                    Ok(Sample {
+                        time,
+                        torque_rate: 0.0,
+                        torque: s.torque,
+                        position: s.position,
+                        speed: s.speed,
+                    })
+                })
+                .collect::<Result<Vec<_>, ferrocam::otg::OtgError>>()?;
+            for k in 1..samples.len() {
+                let dt = samples[k].time - samples[k - 1].time;
+                if dt > 0.0 {
+                    samples[k - 1].torque_rate = (samples[k].torque - samples[k - 1].torque) / dt;
+                }
+            }
+            (traj.duration(), samples)
+        }
+    };
     // Relative excess over the torque and speed limits (the torque rate is a limit or 0
     // by construction).
     let violation = samples
@@ -218,7 +239,7 @@ fn plan_varying(
         .max((last.torque - hold).abs());
     Ok(Planned {
         samples,
-        duration: traj.duration(),
+        duration,
         max_violation: Some(violation),
         final_error: Some(final_error),
     })
@@ -304,16 +325,6 @@ pub fn run(args: &Args) -> Result<()> {
         (plan(&axis, &start, &target, mode)?, mode)
     };
     let outcome = planned.outcome();
-    if planned.samples.is_empty() {
-        // Duration only (varying load without torque-rate limit): nothing to plot.
-        if args.json {
-            println!("{}", serde_json::to_string(&outcome)?);
-        } else {
-            println!("mode           continuous, no torque-rate limit (duration only)");
-            println!("duration       {:.6} ms", planned.duration * 1e3);
-        }
-        return Ok(());
-    }
     let out = OutDir::create(&args.out)?;
     let rows: Vec<[f64; 5]> = planned
         .samples

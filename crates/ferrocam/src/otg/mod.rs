@@ -8,6 +8,8 @@
 //! - [`SampledTrajectory`] (feature `alloc`): the thesis's sampled construction, one sample
 //!   per h, exactly on the zero-order-hold dynamics; [`step_forward`] and [`step_backward`]
 //!   are its step functions and [`follow_deadbeat`] the deadbeat follow check (§2.10).
+//! - [`VaryingTrajectory`], [`VaryingJerkTrajectory`]: rest-to-rest moves of the exact
+//!   varying model J(θ), T_l(θ) without and with a torque-rate limit (issue 7).
 //! - [`OnlineGenerator`]: a control-loop block in the manner of Ruckig's `update`.
 //!
 //! Any start state within the limits works, and any target position with a target speed.
@@ -23,6 +25,7 @@ mod sampled;
 mod step;
 mod varying;
 mod varying_jerk;
+mod varying_trajectory;
 
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
 pub use continuous::ContinuousTrajectory;
@@ -37,3 +40,4 @@ pub use varying_jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
     worst_case_execution,
 };
+pub use varying_trajectory::VaryingTrajectory;

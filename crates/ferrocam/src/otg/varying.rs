@@ -2,7 +2,9 @@
 //! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) with τ_min ≤ τ ≤ τ_max and |ω| ≤ ω_max,
 //! rest to rest. The forward path accelerates with τ_max from the start, the backward path
 //! brakes with τ_min into the goal (thesis §2.6 with the jerk limit removed); where they meet
-//! is the switch, and the speed limit adds a cruise between them.
+//! is the switch, and the speed limit adds a cruise between them (its holding torque
+//! (T_l + ½ J' ω_max²)/G checked against the torque limits). [`super::VaryingTrajectory`]
+//! evaluates the move at any time.
 //!
 //! Both paths are integrated in the position with E = ω²/2, for which
 //! dE/dθ = (G τ − T_l(θ) − J'(θ) E)/J(θ) is regular at rest, and the time
@@ -473,21 +475,47 @@ impl<L: Load> Load for Mirrored<'_, L> {
 /// # Errors
 /// Invalid limits, `to` = `from`, or the first position met by the forward integration
 /// (every point it evaluates is checked) where the torque limits cannot hold the load at
-/// rest or the inertia is not positive.
+/// rest or the inertia is not positive; [`OtgError::CruiseInfeasible`] if holding the speed
+/// limit needs a torque beyond the limits somewhere on the cruise (checked at 257 points;
+/// no torque-rate limit here, so its reported rate is 0).
 pub fn rest_to_rest_duration<L: Load>(
     load: &L,
     limits: &VaryingLimits,
     from: f64,
     to: f64,
 ) -> Result<f64, OtgError> {
+    Ok(rest_to_rest_plan(load, limits, from, to)?.duration())
+}
+
+/// The three phases of a rest-to-rest move without torque-rate limit, in the frame where
+/// the move goes to larger θ (q = −θ for moves to smaller θ): τ_max for `accel` [s] up to
+/// `accel_end` [rad], the cruise at the speed limit for `cruise` [s] (0 if none), then
+/// τ_min for `brake` [s] into the goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct BangPlan {
+    pub(super) accel: f64,
+    pub(super) accel_end: f64,
+    pub(super) cruise: f64,
+    pub(super) brake: f64,
+}
+
+impl BangPlan {
+    pub(super) fn duration(&self) -> f64 {
+        self.accel + self.cruise + self.brake
+    }
+}
+
+/// The phases of the move (see [`rest_to_rest_duration`]; errors name positions in the
+/// caller's frame).
+pub(super) fn rest_to_rest_plan<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    from: f64,
+    to: f64,
+) -> Result<BangPlan, OtgError> {
     check_domain(load, from, to)?;
     let planned = if to < from {
-        let mirrored = VaryingLimits {
-            torque_min: -limits.torque_max,
-            torque_max: -limits.torque_min,
-            ..*limits
-        };
-        increasing(&Mirrored(load), &mirrored, -from, -to)
+        increasing(&Mirrored(load), &mirror_limits(limits), -from, -to).map_err(unmirror)
     } else {
         increasing(load, limits, from, to)
     };
@@ -498,6 +526,56 @@ pub fn rest_to_rest_duration<L: Load>(
     }
     planned
 }
+
+/// The limits in the mirrored frame q = −θ: the torque limits swap and change sign.
+pub(super) fn mirror_limits(limits: &VaryingLimits) -> VaryingLimits {
+    VaryingLimits {
+        torque_min: -limits.torque_max,
+        torque_max: -limits.torque_min,
+        ..*limits
+    }
+}
+
+/// An error of the mirrored frame q = −θ in the caller's frame.
+pub(super) fn unmirror(e: OtgError) -> OtgError {
+    match e {
+        OtgError::NotHoldable {
+            theta,
+            hold,
+            min,
+            max,
+        } => OtgError::NotHoldable {
+            theta: -theta,
+            hold: -hold,
+            min: -max,
+            max: -min,
+        },
+        OtgError::NonPositiveInertia { theta, inertia } => OtgError::NonPositiveInertia {
+            theta: -theta,
+            inertia,
+        },
+        OtgError::CruiseInfeasible {
+            theta,
+            torque,
+            torque_rate,
+        } => OtgError::CruiseInfeasible {
+            theta: -theta,
+            torque: -torque,
+            torque_rate: -torque_rate,
+        },
+        other => other,
+    }
+}
+
+/// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m] (from the
+/// model with θ̈ = 0).
+pub(super) fn cruise_torque<L: Load>(load: &L, limits: &VaryingLimits, theta: f64) -> f64 {
+    let w = limits.speed_max;
+    (load.torque(theta) + 0.5 * load.inertia(theta).1 * w * w) / limits.gear
+}
+
+/// Points at which a cruise at the speed limit is checked against the torque limits.
+pub(super) const CRUISE_CHECKS: usize = 256;
 
 /// Checks that the load's domain, if it has one, covers the motion (cheap: the bounds only;
 /// inertia and holding torque are checked where the integration evaluates them).
@@ -581,7 +659,7 @@ fn increasing<L: Load>(
     limits: &VaryingLimits,
     from: f64,
     to: f64,
-) -> Result<f64, OtgError> {
+) -> Result<BangPlan, OtgError> {
     check_finite("from", from)?;
     check_finite("to", to)?;
     if to <= from {
@@ -631,7 +709,24 @@ fn increasing<L: Load>(
     if let (Some(fc), Some(bc)) = (f_limit, b_limit)
         && fc <= bc
     {
-        return Ok(forward.at(fc)[1] + (bc - fc) / limits.speed_max + backward.at(bc)[1]);
+        // Without torque-rate limit only the cruise torque itself is limited.
+        for i in 0..=CRUISE_CHECKS {
+            let theta = fc + (bc - fc) * i as f64 / CRUISE_CHECKS as f64;
+            let torque = cruise_torque(load, limits, theta);
+            if !(limits.torque_min..=limits.torque_max).contains(&torque) {
+                return Err(OtgError::CruiseInfeasible {
+                    theta,
+                    torque,
+                    torque_rate: 0.0,
+                });
+            }
+        }
+        return Ok(BangPlan {
+            accel: forward.at(fc)[1],
+            accel_end: fc,
+            cruise: (bc - fc) / limits.speed_max,
+            brake: backward.at(bc)[1],
+        });
     }
     // Otherwise the paths meet below the speed limit: between the backward path's limit
     // point (or the overlap's start) and the forward path's (or the overlap's end).
@@ -639,5 +734,10 @@ fn increasing<L: Load>(
     let hi = f_limit.unwrap_or(pf);
     let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
     let switch = bisect(gap, lo, hi);
-    Ok(forward.at(switch)[1] + backward.at(switch)[1])
+    Ok(BangPlan {
+        accel: forward.at(switch)[1],
+        accel_end: switch,
+        cruise: 0.0,
+        brake: backward.at(switch)[1],
+    })
 }

@@ -22,7 +22,10 @@
 
 use super::axis::AxisState;
 use super::axis::OtgError;
-use super::varying::{Mirrored, VaryingLimits, adaptive, bisect, rest_to_rest_duration};
+use super::varying::{
+    CRUISE_CHECKS, Mirrored, VaryingLimits, adaptive, bisect, cruise_torque, rest_to_rest_duration,
+    unmirror,
+};
 use crate::error::InvalidValue;
 use crate::load::Load;
 
@@ -35,6 +38,36 @@ pub struct VaryingJerkLimits {
     pub torque_rate_min: f64,
     /// Largest torque rate u_max [N·m/s] (> 0).
     pub torque_rate_max: f64,
+}
+
+/// [θ, ω] of the true model after `dur` [s] from `y` with the torque τ(t) = `tau` + `u` t,
+/// by the adaptive Dormand–Prince integration in time (relative tolerance 1e-10), and the
+/// largest speed met at an accepted step. With `u` = 0 and `y` at rest this is also the
+/// time-reversed motion (the model is even in θ̇): from rest at the goal it runs the
+/// braking phase backwards, with the speed's sign flipped.
+pub(super) fn integrate_phase<L: Load>(
+    load: &L,
+    l: &VaryingLimits,
+    y: [f64; 2],
+    tau: f64,
+    u: f64,
+    dur: f64,
+) -> Result<([f64; 2], f64), OtgError> {
+    let mut peak = y[1];
+    if dur <= 0.0 {
+        return Ok((y, peak));
+    }
+    let (g, jr) = (l.gear, l.constant_inertia);
+    let rhs = |t: f64, y: [f64; 2]| {
+        let (jl, djl) = load.inertia(y[0]);
+        let acc = (g * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
+        [y[1], acc]
+    };
+    let end = adaptive(&rhs, 0.0, y, dur, |_, y| {
+        peak = peak.max(y[1]);
+        Ok(())
+    })?;
+    Ok((end, peak))
 }
 
 /// The axis in the frame where the move goes to larger θ (the mirrored frame q = −θ for
@@ -50,22 +83,7 @@ impl<L: Load> Frame<'_, L> {
     /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the largest speed
     /// met at an accepted step.
     fn phase(&self, y: [f64; 2], tau: f64, u: f64, dur: f64) -> Result<([f64; 2], f64), OtgError> {
-        let mut peak = y[1];
-        if dur <= 0.0 {
-            return Ok((y, peak));
-        }
-        let (g, jr) = (self.l.gear, self.l.constant_inertia);
-        let rhs = |t: f64, y: [f64; 2]| {
-            let (jl, djl) = self.load.inertia(y[0]);
-            let acc =
-                (g * (tau + u * t) - self.load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
-            [y[1], acc]
-        };
-        let end = adaptive(&rhs, 0.0, y, dur, |_, y| {
-            peak = peak.max(y[1]);
-            Ok(())
-        })?;
-        Ok((end, peak))
+        integrate_phase(self.load, &self.l, y, tau, u, dur)
     }
 
     /// The forward phases for switch `t1`: u_max until τ_max, then hold.
@@ -101,8 +119,7 @@ impl<L: Load> Frame<'_, L> {
 
     /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m].
     fn cruise_torque(&self, theta: f64) -> f64 {
-        let w = self.l.speed_max;
-        (self.load.torque(theta) + 0.5 * self.load.inertia(theta).1 * w * w) / self.l.gear
+        cruise_torque(self.load, &self.l, theta)
     }
 
     /// Integrates `phases` from the moving state `y` with torque `tau`.
@@ -227,18 +244,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         } else {
             let mirrored = Mirrored(load);
             let frame = Self::frame(&mirrored, limits, -1.0);
-            let (phases, peak) = solve(&frame, -from, -to, lower).map_err(|e| match e {
-                OtgError::CruiseInfeasible {
-                    theta,
-                    torque,
-                    torque_rate,
-                } => OtgError::CruiseInfeasible {
-                    theta: -theta,
-                    torque: -torque,
-                    torque_rate: -torque_rate,
-                },
-                other => other,
-            })?;
+            let (phases, peak) = solve(&frame, -from, -to, lower).map_err(unmirror)?;
             (-1.0, (phases, peak))
         };
         Ok(Self {
@@ -346,9 +352,6 @@ fn bracket(
 
 /// The three braking phases (torque rate, duration).
 type Brake = [(f64, f64); 3];
-
-/// Points at which the cruise torque and its rate are checked.
-const CRUISE_CHECKS: usize = 256;
 
 /// The plan (seven phases) whose landing stops at `to`, and its peak speed.
 fn solve<L: Load>(

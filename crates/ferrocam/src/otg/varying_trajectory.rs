@@ -1,0 +1,120 @@
+//! The time-optimal rest-to-rest trajectory of the varying model
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) without torque-rate limit, queryable at
+//! any time: τ_max up to the switch (or the speed limit), the cruise at ω_max held by
+//! τ_c(θ) = (T_l + ½ J' ω_max²)/G, then τ_min into the goal. The phase durations come from
+//! the phase-plane paths of [`rest_to_rest_duration`](super::rest_to_rest_duration); a
+//! query integrates the true model in time (adaptive Dormand–Prince, relative tolerance
+//! 1e-10): forward from the start in the acceleration, in closed form along the cruise, and
+//! backward from the goal in the braking (the model is even in θ̇, so the braking run
+//! backwards is a forward run from rest at the goal). The state is therefore exact at both
+//! ends and continuous to the integration tolerance at the switch.
+
+use super::axis::{AxisState, OtgError};
+use super::varying::{
+    BangPlan, Mirrored, VaryingLimits, cruise_torque, mirror_limits, rest_to_rest_plan,
+};
+use super::varying_jerk::integrate_phase;
+use crate::load::Load;
+
+/// A rest-to-rest move of the exact varying model without torque-rate limit.
+#[derive(Debug, Clone, Copy)]
+pub struct VaryingTrajectory<'a, L: Load> {
+    load: &'a L,
+    /// The limits in the planning frame (mirrored for moves to smaller θ).
+    limits: VaryingLimits,
+    /// −1 if planned in the mirrored frame q = −θ.
+    sign: f64,
+    from: f64,
+    to: f64,
+    plan: BangPlan,
+}
+
+impl<'a, L: Load> VaryingTrajectory<'a, L> {
+    /// The time-optimal move from rest at `from` to rest at `to` [rad] (either direction).
+    ///
+    /// ```
+    /// use ferrocam::load::ConstantLoad;
+    /// use ferrocam::otg::{VaryingLimits, VaryingTrajectory};
+    /// let limits = VaryingLimits {
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    /// };
+    /// let load = ConstantLoad::new(1.0)?;
+    /// let traj = VaryingTrajectory::new(&load, &limits, 0.0, 1.0)?;
+    /// // Constant J = 1: bang-bang over 1 rad, switching at 1 s and 0.5 rad.
+    /// let mid = traj.at(1.0)?;
+    /// assert!((traj.duration() - 2.0).abs() < 1e-9);
+    /// assert!((mid.position - 0.5).abs() < 1e-9 && (mid.speed - 1.0).abs() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`rest_to_rest_duration`](super::rest_to_rest_duration), and
+    /// [`OtgError::CruiseInfeasible`] if holding the speed limit needs a torque beyond the
+    /// limits somewhere on the cruise.
+    pub fn new(load: &'a L, limits: &VaryingLimits, from: f64, to: f64) -> Result<Self, OtgError> {
+        let plan = rest_to_rest_plan(load, limits, from, to)?;
+        let (sign, limits) = if to < from {
+            (-1.0, mirror_limits(limits))
+        } else {
+            (1.0, *limits)
+        };
+        Ok(Self {
+            load,
+            limits,
+            sign,
+            from,
+            to,
+            plan,
+        })
+    }
+
+    /// Duration [s].
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.plan.duration()
+    }
+
+    /// The phase durations [s]: full torque towards the goal (τ_max for a move to larger θ,
+    /// τ_min otherwise), the cruise at the speed limit (0 if none), full braking torque.
+    #[must_use]
+    pub fn phases(&self) -> [f64; 3] {
+        [self.plan.accel, self.plan.cruise, self.plan.brake]
+    }
+
+    /// The axis state at time `t` [s] (clamped to [0, duration]); its torque is the one
+    /// applied from `t` on (the holding torque T_l(θ_f)/G at the end).
+    ///
+    /// # Errors
+    /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
+    pub fn at(&self, t: f64) -> Result<AxisState, OtgError> {
+        if self.sign > 0.0 {
+            self.at_in(self.load, t)
+        } else {
+            self.at_in(&Mirrored(self.load), t)
+        }
+    }
+
+    fn at_in<M: Load>(&self, load: &M, t: f64) -> Result<AxisState, OtgError> {
+        let (s, l, p) = (self.sign, &self.limits, &self.plan);
+        let t = t.clamp(0.0, p.duration());
+        let (q, w, tau) = if t < p.accel {
+            let (y, _) = integrate_phase(load, l, [s * self.from, 0.0], l.torque_max, 0.0, t)?;
+            (y[0], y[1], l.torque_max)
+        } else if t < p.accel + p.cruise {
+            let q = p.accel_end + l.speed_max * (t - p.accel);
+            (q, l.speed_max, cruise_torque(load, l, q))
+        } else if t < p.duration() {
+            let back = p.duration() - t;
+            let (y, _) = integrate_phase(load, l, [s * self.to, 0.0], l.torque_min, 0.0, back)?;
+            (y[0], -y[1], l.torque_min)
+        } else {
+            let q = s * self.to;
+            (q, 0.0, load.torque(q) / l.gear)
+        };
+        Ok(AxisState {
+            position: s * q,
+            speed: s * w,
+            torque: s * tau,
+        })
+    }
+}
