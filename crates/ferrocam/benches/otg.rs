@@ -101,3 +101,24 @@ fn varying_reference_stroke_jerk_limited() -> f64 {
         .unwrap()
         .duration()
 }
+
+/// The same stroke without torque-rate limit as a trajectory: planned once, then the
+/// state queried on the 0.4 ms grid (`VaryingTrajectory::at`, 110 samples).
+#[divan::bench]
+fn varying_reference_stroke_trajectory_grid(bencher: Bencher) {
+    let limits = ferrocam::otg::VaryingLimits {
+        constant_inertia: ferrocam::reference::axis().rotor_inertia,
+        gear: 1.0,
+        torque_min: -42.0,
+        torque_max: 42.0,
+        speed_max: 100.0 * std::f64::consts::PI,
+    };
+    let load = ferrocam::reference::load();
+    let traj = ferrocam::otg::VaryingTrajectory::new(&load, &limits, 0.0, load.stroke()).unwrap();
+    let n = (traj.duration() / 4e-4).ceil() as usize;
+    bencher.bench_local(|| {
+        (0..=n)
+            .map(|k| black_box(&traj).at(k as f64 * 4e-4).unwrap().speed)
+            .sum::<f64>()
+    });
+}
