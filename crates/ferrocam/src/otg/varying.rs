@@ -488,9 +488,9 @@ pub fn rest_to_rest_duration<L: Load>(
 }
 
 /// The three phases of a rest-to-rest move without torque-rate limit, in the frame where
-/// the move goes to larger θ (q = −θ for moves to smaller θ): τ_max for `accel` [s] up to
-/// `accel_end` [rad], the cruise at the speed limit for `cruise` [s] (0 if none), then
-/// τ_min for `brake` [s] into the goal.
+/// the move goes to larger θ (q = −θ for moves to smaller θ): τ_max for `accel` \[s\] up to
+/// `accel_end` \[rad\], the cruise at the speed limit for `cruise` \[s\] (0 if none), then
+/// τ_min for `brake` \[s\] into the goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct BangPlan {
     pub(super) accel: f64,
@@ -567,7 +567,7 @@ pub(super) fn unmirror(e: OtgError) -> OtgError {
     }
 }
 
-/// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m] (from the
+/// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G \[N·m\] (from the
 /// model with θ̈ = 0).
 pub(super) fn cruise_torque<L: Load>(load: &L, limits: &VaryingLimits, theta: f64) -> f64 {
     let w = limits.speed_max;

@@ -40,7 +40,7 @@ pub struct VaryingJerkLimits {
     pub torque_rate_max: f64,
 }
 
-/// [θ, ω] of the true model after `dur` [s] from `y` with the torque τ(t) = `tau` + `u` t,
+/// [θ, ω] of the true model after `dur` \[s\] from `y` with the torque τ(t) = `tau` + `u` t,
 /// by the adaptive Dormand–Prince integration in time (relative tolerance 1e-10), and the
 /// largest speed met at an accepted step. With `u` = 0 and `y` at rest this is also the
 /// time-reversed motion (the model is even in θ̇): from rest at the goal it runs the

@@ -30,7 +30,7 @@ pub struct VaryingTrajectory<'a, L: Load> {
 }
 
 impl<'a, L: Load> VaryingTrajectory<'a, L> {
-    /// The time-optimal move from rest at `from` to rest at `to` [rad] (either direction).
+    /// The time-optimal move from rest at `from` to rest at `to` \[rad\] (either direction).
     ///
     /// ```
     /// use ferrocam::load::ConstantLoad;
@@ -68,20 +68,20 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
         })
     }
 
-    /// Duration [s].
+    /// Duration \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.plan.duration()
     }
 
-    /// The phase durations [s]: full torque towards the goal (τ_max for a move to larger θ,
+    /// The phase durations \[s\]: full torque towards the goal (τ_max for a move to larger θ,
     /// τ_min otherwise), the cruise at the speed limit (0 if none), full braking torque.
     #[must_use]
     pub fn phases(&self) -> [f64; 3] {
         [self.plan.accel, self.plan.cruise, self.plan.brake]
     }
 
-    /// The axis state at time `t` [s] (clamped to [0, duration]); its torque is the one
+    /// The axis state at time `t` \[s\] (clamped to [0, duration]); its torque is the one
     /// applied from `t` on (the holding torque T_l(θ_f)/G at the end).
     ///
     /// # Errors
