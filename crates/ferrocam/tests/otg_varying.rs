@@ -90,6 +90,15 @@ fn bad_limits_name_the_position() {
         "{theta} {hold}"
     );
     assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
+    // The move back is planned mirrored (q = −θ); its error is in the caller's frame.
+    let err = rest_to_rest_duration(&Pendulum, &weak, 2.5, 0.0).unwrap_err();
+    let ferrocam::otg::OtgError::NotHoldable { theta, hold, .. } = err else {
+        panic!("{err}");
+    };
+    assert!(
+        1.5 * theta.sin() > 1.0 && (hold - 1.5 * theta.sin()).abs() < 1e-15,
+        "{theta} {hold}"
+    );
     let weak_jerk = VaryingJerkLimits { base: weak, ..JERK };
     let err = VaryingJerkTrajectory::new(&Pendulum, &weak_jerk, 0.0, 2.5).unwrap_err();
     assert!(
