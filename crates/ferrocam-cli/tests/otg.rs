@@ -112,6 +112,12 @@ fn bad_flags_name_the_value() {
             &["otg", "--to", "NaN"][..],
             "target position must be finite",
         ),
+        // 1e9 rad at 2 rad/s would be 1.25e12 samples: refused before any allocation.
+        (&["otg", "--to", "1e9"][..], "more than the 2000000 samples"),
+        (
+            &["otg", "--to", "1e9", "--mode", "continuous"][..],
+            "more than the 2000000 samples",
+        ),
     ] {
         let out = ferrocam(&dir, args);
         assert!(!out.status.success());

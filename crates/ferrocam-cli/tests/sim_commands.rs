@@ -169,6 +169,12 @@ fn bad_simulation_input_is_named() {
             &["config.toml", "`plnat`"],
         ),
         (
+            "too_many_cycles",
+            "",
+            &["simulate", "--cycles", "100000000"],
+            &["config.toml", "100000000 cycles are", "use fewer --cycles"],
+        ),
+        (
             "zero_cycles",
             "[simulation]\ncycles = 0\n",
             &["simulate"],

@@ -131,17 +131,31 @@ impl Planned {
     }
 }
 
+/// The most samples a trajectory written to CSV may have (40 bytes each in memory): a
+/// longer move is refused before anything is allocated.
+const MAX_SAMPLES: f64 = 2.0e6;
+
+/// Refuses a grid of `duration / h` samples larger than [`MAX_SAMPLES`].
+fn check_grid_size(duration: f64, h: f64) -> Result<()> {
+    let samples = (duration / h).ceil();
+    anyhow::ensure!(
+        samples <= MAX_SAMPLES,
+        "the trajectory lasts {duration:.6} s, {samples:.0} samples at {h} s: more than the {MAX_SAMPLES:.0} samples a trajectory file may have (use a larger --sample-time or a shorter move)"
+    );
+    Ok(())
+}
+
 fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Result<Planned> {
+    // The continuous optimum is cheap whatever the duration and bounds the sampled one.
+    let continuous = ContinuousTrajectory::new(axis, start, target)?;
+    check_grid_size(continuous.duration(), axis.sample_time())?;
     let (samples, duration, follow) = match mode {
         Mode::Sampled => {
             let traj = SampledTrajectory::new(axis, start, target)?;
             let follow = follow_deadbeat(axis, traj.samples()).max_violation;
             (traj.samples().to_vec(), traj.duration(), follow)
         }
-        Mode::Continuous => {
-            let traj = ContinuousTrajectory::new(axis, start, target)?;
-            (traj.sample_grid(), traj.duration(), 0.0)
-        }
+        Mode::Continuous => (continuous.sample_grid(), continuous.duration(), 0.0),
     };
     let last = samples.last().context("empty trajectory")?;
     let hold = axis.load_torque() / axis.gear();
@@ -172,9 +186,10 @@ fn plan_varying(
         h > 0.0 && h.is_finite(),
         "sample_time must be > 0 s, got {h}"
     );
-    let grid = |duration: f64| {
+    let grid = |duration: f64| -> Result<_> {
+        check_grid_size(duration, h)?;
         let n = (duration / h).ceil() as usize;
-        (0..=n).map(move |k| (k, n, (k as f64 * h).min(duration)))
+        Ok((0..=n).map(move |k| (k, n, (k as f64 * h).min(duration))))
     };
     let (duration, samples) = match torque_rate {
         Some((torque_rate_min, torque_rate_max)) => {
@@ -184,7 +199,7 @@ fn plan_varying(
                 torque_rate_max,
             };
             let traj = VaryingJerkTrajectory::new(&load, &jerk, from, to)?;
-            let samples = grid(traj.duration())
+            let samples = grid(traj.duration())?
                 .map(|(k, n, time)| {
                     let (s, u) = traj.at(time)?;
                     Ok(Sample {
@@ -200,7 +215,7 @@ fn plan_varying(
         }
         None => {
             let traj = VaryingTrajectory::new(&load, limits, from, to)?;
-            let mut samples = grid(traj.duration())
+            let mut samples = grid(traj.duration())?
                 .map(|(_, _, time)| {
                     let s = traj.at(time)?;
                     Ok(Sample {

@@ -232,6 +232,10 @@ fn profiles(
     Ok((forward, backward))
 }
 
+/// The most samples a trace may have (it is kept in memory and written to `trace.csv`):
+/// 4·10⁶ samples are 1000 s of machine time at 0.25 ms.
+const MAX_TRACE_SAMPLES: u64 = 4_000_000;
+
 /// Runs `cycles` cycles on `plant` with feedforward model `model`, with a progress bar.
 fn simulate<P: Plant>(
     config: SimulationConfig,
@@ -239,11 +243,15 @@ fn simulate<P: Plant>(
     model: &dyn Load,
     (forward, backward): (Chebyshev, Chebyshev),
     cycles: u32,
-) -> Result<Vec<Sample>, ferrocam::sim::SimError> {
+) -> Result<Vec<Sample>> {
     let mut sim = Simulation::new(config, plant, model, forward, backward)?;
     let nominal: u64 = (1..=cycles)
         .map(|c| sim.sequencer().nominal_cycle_samples(c))
         .sum();
+    anyhow::ensure!(
+        nominal <= MAX_TRACE_SAMPLES,
+        "{cycles} cycles are {nominal} samples, more than the {MAX_TRACE_SAMPLES} a trace may have (use fewer --cycles)"
+    );
     let progress = Progress::new(nominal, "simulating");
     let mut trace = Vec::with_capacity(nominal as usize);
     sim.run_cycles_with(cycles, |_, s| {
