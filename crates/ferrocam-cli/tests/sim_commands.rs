@@ -169,6 +169,15 @@ fn bad_simulation_input_is_named() {
             &["config.toml", "`plnat`"],
         ),
         (
+            "coarse_sampling",
+            "[axis]\nsample_time = 0.006\n",
+            &["simulate"],
+            &[
+                "config.toml",
+                "t_ba must be >= 10 × sample_time s, got 0.0575",
+            ],
+        ),
+        (
             "too_many_cycles",
             "",
             &["simulate", "--cycles", "100000000"],

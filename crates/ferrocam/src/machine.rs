@@ -33,6 +33,9 @@ impl Axis {
     }
 }
 
+/// The fewest controller periods a movement may span ([`CycleTimes::check_sampling`]).
+pub const MIN_SAMPLES_PER_MOVEMENT: u32 = 10;
+
 /// A point-to-point cycle: A→B in `t_ab`, rest in B for `t_b`, B→A in `t_ba`, rest in A
 /// for `t_a` (paper §4.2, Fig. 12).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,6 +66,32 @@ impl CycleTimes {
         Ok(())
     }
 
+    /// Checks that each movement spans at least [`MIN_SAMPLES_PER_MOVEMENT`] controller
+    /// periods of `sample_time` \[s\]: with fewer, a cam table or a sampled set-point cannot
+    /// represent the profile, and the controller cannot follow it.
+    ///
+    /// # Errors
+    /// [`InvalidValue`] naming `t_ab` or `t_ba`, or `sample_time` if it is not > 0.
+    pub fn check_sampling(&self, sample_time: f64) -> Result<(), InvalidValue> {
+        check_positive("sample_time", "> 0 s", sample_time)?;
+        let min = f64::from(MIN_SAMPLES_PER_MOVEMENT) * sample_time;
+        if self.t_ab < min {
+            return Err(InvalidValue::new(
+                "t_ab",
+                ">= 10 × sample_time s",
+                self.t_ab,
+            ));
+        }
+        if self.t_ba < min {
+            return Err(InvalidValue::new(
+                "t_ba",
+                ">= 10 × sample_time s",
+                self.t_ba,
+            ));
+        }
+        Ok(())
+    }
+
     /// Length of the whole cycle t_AB + t_B + t_BA + t_A \[s\].
     #[must_use]
     pub fn period(&self) -> f64 {
@@ -83,6 +112,14 @@ mod tests {
         );
         c.t_ab = f64::NAN;
         assert!(c.validate().is_err());
+        let c = crate::reference::cycle();
+        assert!(c.check_sampling(0.25e-3).is_ok());
+        assert_eq!(
+            c.check_sampling(0.006).unwrap_err().to_string(),
+            "t_ba must be >= 10 × sample_time s, got 0.0575"
+        );
+        assert_eq!(c.check_sampling(0.008).unwrap_err().name, "t_ab");
+        assert!(c.check_sampling(0.0).is_err());
         let mut a = crate::reference::axis();
         assert!(a.validate().is_ok());
         a.stiffness = -1.0;

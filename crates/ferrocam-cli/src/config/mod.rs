@@ -137,7 +137,8 @@ impl Config {
         let cycle = self
             .cycle
             .to_cycle()
-            .with_context(|| format!("{name}: [cycle]"))?;
+            .and_then(|cycle| cycle.check_sampling(axis.sample_time).map(|()| cycle))
+            .with_context(|| format!("{name}: [cycle] with [axis] sample_time"))?;
         let load = self
             .load
             .build(self.base_dir(), &cycle, &axis)

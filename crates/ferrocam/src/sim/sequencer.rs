@@ -3,7 +3,7 @@
 //! estimation movement (real-time block: no allocation).
 
 use super::SimError;
-use crate::error::{InvalidValue, check_non_negative, check_positive};
+use crate::error::{InvalidValue, check_non_negative};
 use crate::machine::CycleTimes;
 use crate::profile::{Kinematics, MotionLaw, Movement, Phase};
 
@@ -126,7 +126,7 @@ impl Sequencer {
         estimation: Option<EstimationTiming>,
     ) -> Result<Self, SimError> {
         times.validate()?;
-        check_positive("sample_time", "> 0 s", sample_time)?;
+        times.check_sampling(sample_time)?;
         if let Some(est) = &estimation {
             if est.cycle == 0 {
                 return Err(InvalidValue::new("estimation cycle", ">= 1", 0.0).into());
