@@ -24,7 +24,7 @@ pub struct Args {
     /// estimate is compared with. Without it, the built-in reference mechanism.
     #[arg(long, value_name = "CONFIG")]
     pub config: Option<PathBuf>,
-    /// Tracking frequency f of the injected torque [Hz]; 1/(f·t_s) must be whole. Default:
+    /// Tracking frequency f of the injected torque (Hz); 1/(f·t_s) must be whole. Default:
     /// `[estimation] frequency` (80 Hz).
     #[arg(long, value_name = "F")]
     pub frequency: Option<f64>,
@@ -34,16 +34,16 @@ pub struct Args {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Name of the time column [s].
+    /// Name of the time column (s).
     #[arg(long, value_name = "NAME", default_value = "t")]
     pub time_column: String,
     /// Name of the motor position column [rad from A].
     #[arg(long, value_name = "NAME", default_value = "theta")]
     pub position_column: String,
-    /// Name of the motor speed column [rad/s].
+    /// Name of the motor speed column (rad/s).
     #[arg(long, value_name = "NAME", default_value = "speed")]
     pub speed_column: String,
-    /// Name of the motor torque column [N·m].
+    /// Name of the motor torque column (N·m).
     #[arg(long, value_name = "NAME", default_value = "torque")]
     pub torque_column: String,
     /// Name of the x_est column (0/1). Default: `x_est` if the trace has it, otherwise the
@@ -114,7 +114,7 @@ pub fn run(args: &Args) -> Result<()> {
 /// The `--json` object.
 #[derive(serde::Serialize)]
 struct Summary {
-    /// a_0..a_d of Ĵ_l(φ) = Σ a_i φ^i [kg·m²] (the last interval's fit).
+    /// a_0..a_d of Ĵ_l(φ) = Σ a_i φ^i (kg·m²) (the last interval's fit).
     coefficients: Vec<f64>,
     /// φ = 2θ/Δθ − 1 runs over [−1, 1] on the stroke.
     phi_domain: [f64; 2],
@@ -122,13 +122,13 @@ struct Summary {
     samples_used: usize,
     /// ε = RMS(Ĵ_l − J_l)/mean(J_l) over the stroke against the configured load.
     rms_error_vs_reference: f64,
-    /// Tracking frequency [Hz].
+    /// Tracking frequency (Hz).
     frequency: f64,
-    /// Window N [samples].
+    /// Window N (samples).
     window: usize,
     /// Estimation intervals found (one fit each).
     intervals: usize,
-    /// Stroke Δθ [rad].
+    /// Stroke Δθ (rad).
     stroke_rad: f64,
 }
 
