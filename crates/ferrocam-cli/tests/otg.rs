@@ -248,6 +248,44 @@ fn config_load_for_the_single_case() {
     let csv = std::fs::read_to_string(dir.join("free/otg.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 261);
     assert!(dir.join("free/otg.svg").exists());
+    // Sampled mode (jerk-limited, default 0.4 ms samples): whole samples, ≥ the continuous
+    // 0.114824 s and within one sample of it (ceil(0.114824 s / 0.4 ms) = 288 for the
+    // analytic pendulum, tests/otg_varying_sampled.rs), at the goal at rest.
+    let v = json(&ferrocam(
+        &dir,
+        &[
+            "otg",
+            "machine.toml",
+            "--to",
+            "1",
+            "--inertia",
+            "0",
+            "--speed-limit",
+            "20",
+            "--torque-rate-limit",
+            "1000",
+            "--mode",
+            "sampled",
+            "--json",
+            "--out",
+            "sampled",
+        ],
+    ));
+    let t = v["duration_s"].as_f64().unwrap();
+    assert!((0.114_82..0.114_83 + 4e-4).contains(&t), "{t}");
+    assert_eq!(v["samples"].as_u64(), Some(288));
+    assert!(v["max_violation"].as_f64().unwrap() <= 1e-9);
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9);
+    let csv = std::fs::read_to_string(dir.join("sampled/otg.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 289);
+    // Sampled without a torque-rate limit is refused.
+    let out = ferrocam(
+        &dir,
+        &["otg", "machine.toml", "--to", "1", "--mode", "sampled"],
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("needs a torque-rate limit"), "{err}");
     // Beyond the table (100°).
     let out = ferrocam(&dir, &["otg", "machine.toml", "--to", "2"]);
     assert!(!out.status.success());

@@ -9,8 +9,9 @@ use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::otg::{
     AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget, Sample, SampledTrajectory,
-    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingTrajectory, follow_deadbeat,
-    limit_violation, rest_to_rest_duration, worst_case_duration, worst_case_execution,
+    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingSampledTrajectory,
+    VaryingTrajectory, follow_deadbeat, limit_violation, rest_to_rest_duration,
+    worst_case_duration, worst_case_execution,
 };
 use ferrocam_cli::config::Config;
 use ferrocam_cli::config::load::LoadSection;
@@ -81,8 +82,8 @@ pub struct Args {
     /// Sample time h [s].
     #[arg(long, default_value_t = 0.4e-3, allow_hyphen_values = true)]
     sample_time: f64,
-    /// Sampled or continuous mode (default sampled; with a CONFIG load continuous, the only
-    /// mode for varying dynamics).
+    /// Sampled or continuous mode (default sampled; with a CONFIG load continuous, and
+    /// sampled needs `--torque-rate-limit`).
     #[arg(long, value_enum)]
     mode: Option<Mode>,
     /// Batch: one JSON case per line; one JSON result per line on stdout.
@@ -157,16 +158,18 @@ fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Re
     })
 }
 
-/// A rest-to-rest move with a position-dependent load (continuous mode) on the grid
-/// t = 0, h, 2h, …: jerk-limited with a torque-rate limit (min, max); without one the
-/// torque jumps, and the rate column is the difference quotient of the sampled torque.
+/// A rest-to-rest move with a position-dependent load. Continuous mode: the continuous
+/// plan on the grid t = 0, h, 2h, …: jerk-limited with a torque-rate limit (min, max);
+/// without one the torque jumps, and the rate column is the difference quotient of the
+/// sampled torque. Sampled mode (needs a torque-rate limit): whole samples, u held over
+/// each, the state integrated on the true model.
 fn plan_varying(
     load: &dyn Load,
     limits: &VaryingLimits,
     torque_rate: Option<(f64, f64)>,
-    from: f64,
-    to: f64,
+    (from, to): (f64, f64),
     h: f64,
+    mode: Mode,
 ) -> Result<Planned> {
     anyhow::ensure!(
         h > 0.0 && h.is_finite(),
@@ -176,8 +179,20 @@ fn plan_varying(
         let n = (duration / h).ceil() as usize;
         (0..=n).map(move |k| (k, n, (k as f64 * h).min(duration)))
     };
-    let (duration, samples) = match torque_rate {
-        Some((torque_rate_min, torque_rate_max)) => {
+    let (duration, samples) = match (torque_rate, mode) {
+        (None, Mode::Sampled) => anyhow::bail!(
+            "the sampled mode with a position-dependent load needs a torque-rate limit"
+        ),
+        (Some((torque_rate_min, torque_rate_max)), Mode::Sampled) => {
+            let jerk = VaryingJerkLimits {
+                base: *limits,
+                torque_rate_min,
+                torque_rate_max,
+            };
+            let traj = VaryingSampledTrajectory::new(&load, &jerk, from, to, h)?;
+            (traj.duration(), traj.samples().to_vec())
+        }
+        (Some((torque_rate_min, torque_rate_max)), Mode::Continuous) => {
             let jerk = VaryingJerkLimits {
                 base: *limits,
                 torque_rate_min,
@@ -198,7 +213,7 @@ fn plan_varying(
                 .collect::<Result<Vec<_>, ferrocam::otg::OtgError>>()?;
             (traj.duration(), samples)
         }
-        None => {
+        (None, Mode::Continuous) => {
             let traj = VaryingTrajectory::new(&load, limits, from, to)?;
             let mut samples = grid(traj.duration())
                 .map(|(_, _, time)| {
@@ -272,10 +287,6 @@ pub fn run(args: &Args) -> Result<()> {
         let machine = config.machine()?;
         let mode = args.mode.unwrap_or(Mode::Continuous);
         anyhow::ensure!(
-            mode == Mode::Continuous,
-            "with a CONFIG load the varying dynamics are planned in continuous mode only (--mode continuous)"
-        );
-        anyhow::ensure!(
             args.load_torque == 0.0,
             "--load-torque is not used with a CONFIG load (its [load] gives T_l)"
         );
@@ -293,9 +304,9 @@ pub fn run(args: &Args) -> Result<()> {
             machine.load.as_ref(),
             &limits,
             rate,
-            args.from,
-            to,
+            (args.from, to),
             args.sample_time,
+            mode,
         )
         .with_context(|| format!("{}: [load]", config.name()))?;
         (planned, mode)
@@ -386,7 +397,7 @@ struct BatchCase {
     #[serde(default)]
     load_torque: f64,
     sample_time: f64,
-    /// Default sampled; with `load` continuous (the only mode for varying dynamics).
+    /// Default sampled; with `load` continuous (sampled needs `limits.torque_rate`).
     mode: Option<Mode>,
     /// A position-dependent load, as `[load]` of the config (`{"kind": "table", "path": …}`
     /// with the path relative to the batch file or absolute; polynomial and slider-crank
@@ -430,10 +441,6 @@ fn batch_case(line: &str, base_dir: &std::path::Path) -> Result<Planned> {
     if let Some(section) = &c.load {
         let (load, what) = section.instantiate(base_dir, ferrocam::reference::STROKE)?;
         anyhow::ensure!(
-            c.mode.unwrap_or(Mode::Continuous) == Mode::Continuous,
-            "mode must be continuous with a load"
-        );
-        anyhow::ensure!(
             c.load_torque == 0.0,
             "load_torque must be 0 with a load (the load gives T_l)"
         );
@@ -454,9 +461,9 @@ fn batch_case(line: &str, base_dir: &std::path::Path) -> Result<Planned> {
             load.as_ref(),
             &limits,
             rate,
-            c.start.position,
-            c.target.position,
+            (c.start.position, c.target.position),
             c.sample_time,
+            c.mode.unwrap_or(Mode::Continuous),
         )
         .with_context(|| what);
     }

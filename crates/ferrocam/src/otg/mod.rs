@@ -9,7 +9,8 @@
 //!   per h, exactly on the zero-order-hold dynamics; [`step_forward`] and [`step_backward`]
 //!   are its step functions and [`follow_deadbeat`] the deadbeat follow check (§2.10).
 //! - [`VaryingTrajectory`], [`VaryingJerkTrajectory`]: rest-to-rest moves of the exact
-//!   varying model J(θ), T_l(θ) without and with a torque-rate limit (issue 7).
+//!   varying model J(θ), T_l(θ) without and with a torque-rate limit (issue 7);
+//!   [`VaryingSampledTrajectory`] (feature `alloc`) is the jerk-limited one on the sample grid.
 //! - [`OnlineGenerator`]: a control-loop block in the manner of Ruckig's `update`.
 //!
 //! Any start state within the limits works, and any target position with a target speed.
@@ -25,6 +26,8 @@ mod sampled;
 mod step;
 mod varying;
 mod varying_jerk;
+#[cfg(feature = "alloc")]
+mod varying_sampled;
 mod varying_trajectory;
 
 pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
@@ -40,4 +43,6 @@ pub use varying_jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
     worst_case_execution,
 };
+#[cfg(feature = "alloc")]
+pub use varying_sampled::{EXTRA_SAMPLES, VaryingSampledTrajectory};
 pub use varying_trajectory::VaryingTrajectory;

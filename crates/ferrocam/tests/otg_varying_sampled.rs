@@ -1,0 +1,232 @@
+//! The sampled mode under varying dynamics (issue 7), replayed by an independent fixed-step
+//! RK4 on the true model J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ with the samples' torque rates
+//! held over each sample: within all limits (at and between samples) to 1e-9, at the goal,
+//! and no faster than the continuous plan. Pendulum: J(q) = 0.01·(2 + cos q) kg·m²,
+//! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |u| ≤ 1000 N·m/s, |ω| ≤ 20 rad/s, G = 1.
+
+use ferrocam::load::Load;
+use ferrocam::otg::{OtgError, Sample, VaryingJerkLimits, VaryingLimits, VaryingSampledTrajectory};
+
+#[derive(Debug)]
+struct Pendulum;
+impl Load for Pendulum {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        (0.01 * (2.0 + q.cos()), -0.01 * q.sin())
+    }
+    fn torque(&self, q: f64) -> f64 {
+        1.5 * q.sin()
+    }
+}
+
+const JERK: VaryingJerkLimits = VaryingJerkLimits {
+    base: VaryingLimits {
+        constant_inertia: 0.0,
+        gear: 1.0,
+        torque_min: -10.0,
+        torque_max: 10.0,
+        speed_max: 20.0,
+    },
+    torque_rate_min: -1000.0,
+    torque_rate_max: 1000.0,
+};
+
+/// Result of a replay: the end state and the worst relative limit excesses.
+struct Replay {
+    end: [f64; 2],
+    /// Largest |ω| met at any RK4 step (between samples included) [rad/s].
+    peak: f64,
+    /// Largest torque excess over the limits, relative to them.
+    torque_excess: f64,
+    /// Largest torque-rate excess over the limits, relative to them.
+    rate_excess: f64,
+    /// Largest gap between the replayed state and a sample [rad], [rad/s].
+    gap: [f64; 2],
+}
+
+/// Replays the samples' torque rates from rest at the first sample with `n` classical RK4
+/// steps per sample (torque linear within the sample, starting from the first sample's
+/// torque and accumulating u h — the library's own torques are not used).
+fn replay(load: &impl Load, limits: &VaryingJerkLimits, samples: &[Sample], n: usize) -> Replay {
+    let b = &limits.base;
+    let h = samples[1].time - samples[0].time;
+    let mut y = [samples[0].position, samples[0].speed];
+    let mut tau = samples[0].torque;
+    let mut out = Replay {
+        end: y,
+        peak: 0.0,
+        torque_excess: f64::NEG_INFINITY,
+        rate_excess: f64::NEG_INFINITY,
+        gap: [0.0, 0.0],
+    };
+    for pair in samples.windows(2) {
+        let u = pair[0].torque_rate;
+        out.gap[0] = out.gap[0].max((y[0] - pair[0].position).abs());
+        out.gap[1] = out.gap[1].max((y[1] - pair[0].speed).abs());
+        out.rate_excess = out
+            .rate_excess
+            .max((u - limits.torque_rate_max) / limits.torque_rate_max)
+            .max((limits.torque_rate_min - u) / limits.torque_rate_min.abs());
+        let dt = h / n as f64;
+        let f = |t: f64, y: [f64; 2]| {
+            let (jl, djl) = load.inertia(y[0]);
+            let acc = (b.gear * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                / (b.constant_inertia + jl);
+            [y[1], acc]
+        };
+        let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
+        for k in 0..n {
+            let t0 = k as f64 * dt;
+            let k1 = f(t0, y);
+            let k2 = f(t0 + dt / 2.0, add(y, k1, dt / 2.0));
+            let k3 = f(t0 + dt / 2.0, add(y, k2, dt / 2.0));
+            let k4 = f(t0 + dt, add(y, k3, dt));
+            for d in 0..2 {
+                y[d] += dt / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
+            }
+            out.peak = out.peak.max(y[1].abs());
+        }
+        // Torque is linear within a sample: its extremes are at the sample ends.
+        for t in [tau, tau + u * h] {
+            out.torque_excess = out
+                .torque_excess
+                .max((t - b.torque_max) / b.torque_max)
+                .max((b.torque_min - t) / b.torque_min.abs());
+        }
+        tau += u * h;
+    }
+    out.end = y;
+    out
+}
+
+/// Checks one sampled move against its replay and returns (samples beyond ⌈T/h⌉,
+/// duration / continuous duration − 1).
+fn check(
+    load: &impl Load,
+    limits: &VaryingJerkLimits,
+    from: f64,
+    to: f64,
+    h: f64,
+    n: usize,
+) -> (usize, f64) {
+    let traj = VaryingSampledTrajectory::new(load, limits, from, to, h).unwrap();
+    let s = traj.samples();
+    let r = replay(load, limits, s, n);
+    let tau_end = s[0].torque + s.iter().map(|p| p.torque_rate * h).sum::<f64>();
+    let stroke = (to - from).abs();
+    let extra = s.len() - 1 - (traj.continuous_duration() / h - 1e-9).ceil() as usize;
+    println!(
+        "{from} → {to} rad, h = {h}: {} samples (+{extra}), {:.6} ms vs continuous {:.6} ms; replay end θ error {:.1e}, ω {:.1e}, τ {:.1e}; gaps {:.1e} rad, {:.1e} rad/s; peak {:.4} rad/s",
+        s.len() - 1,
+        traj.duration() * 1e3,
+        traj.continuous_duration() * 1e3,
+        r.end[0] - to,
+        r.end[1],
+        tau_end - load.torque(to) / limits.base.gear,
+        r.gap[0],
+        r.gap[1],
+        r.peak
+    );
+    // The goal: 1e-9 relative to the stroke and to the speed limit. The library's samples
+    // land within 1e-11; the rest is the two integrations' error (1e-10 relative
+    // tolerance, RK4 with n steps per sample).
+    assert!((r.end[0] - to).abs() < 1e-9 * stroke, "{:?}", r.end);
+    assert!(r.end[1].abs() < 1e-9 * limits.base.speed_max, "{:?}", r.end);
+    assert!((tau_end - load.torque(to) / limits.base.gear).abs() < 1e-9);
+    assert!(r.gap[0] < 1e-9 * stroke && r.gap[1] < 1e-9 * limits.base.speed_max);
+    // Limits (1e-9 relative), the speed between samples included.
+    assert!(r.torque_excess <= 1e-9, "{}", r.torque_excess);
+    assert!(r.rate_excess <= 1e-9, "{}", r.rate_excess);
+    assert!(r.peak <= limits.base.speed_max * (1.0 + 1e-9), "{}", r.peak);
+    // Never faster than the continuous optimum.
+    assert!(traj.duration() >= traj.continuous_duration());
+    (extra, traj.duration() / traj.continuous_duration() - 1.0)
+}
+
+#[test]
+fn pendulum_samples_replay_to_the_goal_within_the_limits() {
+    let mut extras = [0usize; ferrocam::otg::EXTRA_SAMPLES + 1];
+    let mut worst = 0.0_f64;
+    for (from, to) in [(0.0, 1.0), (0.0, -1.0), (0.0, 0.3), (0.5, 1.4), (1.2, 0.4)] {
+        for h in [1e-3, 2.5e-4, 1.7e-4] {
+            // 40 RK4 steps per sample (≤ 25 µs): error ~ (25 µs)⁴ scale ≪ 1e-12.
+            let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 40);
+            extras[extra] += 1;
+            worst = worst.max(rel);
+        }
+    }
+    println!("samples beyond ⌈T/h⌉: {extras:?}; largest sampled/continuous − 1 = {worst:.3e}");
+}
+
+/// A deterministic sweep of 60 pendulum moves (start in [−1, 1] rad, stroke ±[0.02, 2]
+/// rad, h in [0.1, 2] ms, a linear congruential generator): every one that does not cruise
+/// is constructed and replays within the limits; reports how many cruise and the
+/// distribution of extra samples.
+#[test]
+fn pendulum_sweep() {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut extras, mut cruise) = ([0usize; ferrocam::otg::EXTRA_SAMPLES + 1], 0);
+    let mut worst = 0.0_f64;
+    for _ in 0..60 {
+        let from = 2.0 * next() - 1.0;
+        let stroke = 0.02 + 1.98 * next();
+        let to = if next() < 0.5 {
+            from + stroke
+        } else {
+            from - stroke
+        };
+        let h = 1e-4 + 1.9e-3 * next();
+        match VaryingSampledTrajectory::new(&Pendulum, &JERK, from, to, h) {
+            Err(OtgError::SampledCruise { .. }) => cruise += 1,
+            Err(e) => panic!("{from} → {to}, h = {h}: {e}"),
+            Ok(_) => {
+                // 20 RK4 steps per sample (≤ 0.1 ms): error ≪ 1e-12.
+                let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 20);
+                extras[extra] += 1;
+                worst = worst.max(rel);
+            }
+        }
+    }
+    println!(
+        "sweep: {cruise} cruise (refused); samples beyond ⌈T/h⌉: {extras:?}; largest sampled/continuous − 1 = {worst:.3e}"
+    );
+}
+
+/// The reference mechanism's stroke at ±42 N·m, 21 kN·m/s, 314 rad/s, h = 0.25 ms.
+#[test]
+fn reference_stroke_sampled() {
+    let load = ferrocam::reference::load();
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            constant_inertia: ferrocam::reference::axis().rotor_inertia,
+            gear: 1.0,
+            torque_min: -42.0,
+            torque_max: 42.0,
+            speed_max: 100.0 * std::f64::consts::PI,
+        },
+        torque_rate_min: -21_000.0,
+        torque_rate_max: 21_000.0,
+    };
+    let d = load.stroke();
+    for (from, to) in [(0.0, d), (d, 0.0)] {
+        check(&load, &limits, from, to, 2.5e-4, 20);
+    }
+}
+
+#[test]
+fn cruise_and_bad_sample_time_are_refused() {
+    let fast = VaryingJerkLimits {
+        torque_rate_min: -1e6,
+        torque_rate_max: 1e6,
+        ..JERK
+    };
+    let err = VaryingSampledTrajectory::new(&Pendulum, &fast, 0.0, 2.5, 1e-3).unwrap_err();
+    assert!(matches!(err, OtgError::SampledCruise { .. }), "{err}");
+    let err = VaryingSampledTrajectory::new(&Pendulum, &JERK, 0.0, 1.0, -1e-3).unwrap_err();
+    assert!(err.to_string().contains("sample_time"), "{err}");
+}
