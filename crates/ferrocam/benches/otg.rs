@@ -102,6 +102,32 @@ fn varying_reference_stroke_jerk_limited() -> f64 {
         .duration()
 }
 
+/// The jerk-limited stroke in the sampled mode, h = 0.25 ms (183 samples).
+#[divan::bench]
+fn varying_reference_stroke_sampled() -> f64 {
+    let limits = ferrocam::otg::VaryingJerkLimits {
+        base: ferrocam::otg::VaryingLimits {
+            constant_inertia: ferrocam::reference::axis().rotor_inertia,
+            gear: 1.0,
+            torque_min: -42.0,
+            torque_max: 42.0,
+            speed_max: 100.0 * std::f64::consts::PI,
+        },
+        torque_rate_min: -21_000.0,
+        torque_rate_max: 21_000.0,
+    };
+    let load = ferrocam::reference::load();
+    ferrocam::otg::VaryingSampledTrajectory::new(
+        &load,
+        black_box(&limits),
+        0.0,
+        load.stroke(),
+        2.5e-4,
+    )
+    .unwrap()
+    .duration()
+}
+
 /// The same stroke without torque-rate limit as a trajectory: planned once, then the
 /// state queried on the 0.4 ms grid (`VaryingTrajectory::at`, 110 samples).
 #[divan::bench]
