@@ -320,6 +320,9 @@ fn batch_with_a_table_load() {
         format!(
             r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "load": {{"kind": "constant", "inertia": 0.01}}}}"#
         ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque_rate": 1000, "torque": 10, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "mode": "sampled", {table}}}"#
+        ),
     ];
     std::fs::write(dir.join("cases.jsonl"), lines.join("\n")).unwrap();
     // Run from elsewhere: the table path is relative to the batch file.
@@ -329,7 +332,11 @@ fn batch_with_a_table_load() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert_eq!(r.len(), 7, "{r:?}");
+    assert_eq!(r.len(), 8, "{r:?}");
+    // Sampled at 1 ms: ceil(0.114824267 s / 1 ms) = 115 samples (tests/otg_varying_sampled.rs).
+    assert_eq!(r[7]["samples"].as_u64(), Some(115), "{:?}", r[7]);
+    assert!(r[7]["final_error"].as_f64().unwrap() < 1e-9);
+    assert!(r[7]["max_violation"].as_f64().unwrap() <= 1e-9);
     let t = r[0]["duration_s"].as_f64().unwrap();
     assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
     let t = r[1]["duration_s"].as_f64().unwrap();
