@@ -230,3 +230,37 @@ fn cruise_and_bad_sample_time_are_refused() {
     let err = VaryingSampledTrajectory::new(&Pendulum, &JERK, 0.0, 1.0, -1e-3).unwrap_err();
     assert!(err.to_string().contains("sample_time"), "{err}");
 }
+
+/// A constant load against the constant-dynamics sampled mode (`SampledTrajectory`, the
+/// thesis's exact sampled construction, time-optimal on the grid): the varying sampled mode
+/// can never use fewer samples, and its samples are reported next to it. Also very coarse
+/// samples (a move of 4 samples).
+#[test]
+fn constant_load_against_the_constant_sampled_mode() {
+    use ferrocam::load::ConstantLoad;
+    use ferrocam::otg::{AxisState, OtgAxis, OtgLimits, OtgTarget, SampledTrajectory};
+    let load = ConstantLoad::new(0.01).unwrap();
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            constant_inertia: 0.0,
+            ..JERK.base
+        },
+        ..JERK
+    };
+    let axis_limits = OtgLimits::symmetric(1000.0, 10.0, 20.0);
+    for (to, h) in [(0.3, 1e-3), (0.3, 2e-2), (0.6, 2.5e-4), (0.05, 1e-3)] {
+        let ours = VaryingSampledTrajectory::new(&load, &limits, 0.0, to, h).unwrap();
+        let axis = OtgAxis::new(0.01, 1.0, 0.0, axis_limits, h).unwrap();
+        let target = OtgTarget {
+            position: to,
+            speed: 0.0,
+        };
+        let exact = SampledTrajectory::new(&axis, &AxisState::default(), &target).unwrap();
+        let (n, m) = (ours.samples().len() - 1, exact.samples().len() - 1);
+        println!(
+            "constant J, 0 → {to} rad, h = {h}: varying sampled {n}, constant sampled {m} samples"
+        );
+        assert!(n >= m, "{n} < {m}");
+        check(&load, &limits, 0.0, to, h, 40);
+    }
+}
