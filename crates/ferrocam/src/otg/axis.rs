@@ -135,9 +135,9 @@ pub enum OtgError {
         "the sampled mode under varying dynamics does not support cruising at the speed limit {limit} rad/s (the continuous plan cruises for {cruise} s)"
     )]
     SampledCruise {
-        /// The speed limit [rad/s].
+        /// The speed limit \[rad/s\].
         limit: f64,
-        /// Duration of the continuous plan's cruise [s].
+        /// Duration of the continuous plan's cruise \[s\].
         cruise: f64,
     },
     /// No forward/backward match was found (a defect; please report the case).
