@@ -204,6 +204,11 @@ fn plan_varying(
                 torque_rate_min,
                 torque_rate_max,
             };
+            // The continuous plan (a few ms) bounds the sample count before any allocation.
+            check_grid_size(
+                VaryingJerkTrajectory::new(&load, &jerk, from, to)?.duration(),
+                h,
+            )?;
             let traj = VaryingSampledTrajectory::new(&load, &jerk, from, to, h)?;
             (traj.duration(), traj.samples().to_vec())
         }
