@@ -44,10 +44,10 @@ pub struct Args {
     /// the configured cycle.
     #[arg(long, conflicts_with_all = ["to", "batch"])]
     stroke: bool,
-    /// Target position θ_f [rad].
+    /// Target position θ_f (rad).
     #[arg(long, allow_hyphen_values = true, required_unless_present_any = ["batch", "stroke"])]
     to: Option<f64>,
-    /// Start position θ0 [rad].
+    /// Start position θ0 (rad).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     from: f64,
     /// Start speed ω0 [rad/s].
@@ -79,7 +79,7 @@ pub struct Args {
     /// Speed limit |ω| [rad/s] (default 2; with CONFIG or `--stroke` 314.16 = 3000 rpm).
     #[arg(long, allow_hyphen_values = true)]
     speed_limit: Option<f64>,
-    /// Sample time h [s].
+    /// Sample time h (s).
     #[arg(long, default_value_t = 0.4e-3, allow_hyphen_values = true)]
     sample_time: f64,
     /// Sampled or continuous mode (default sampled; with a CONFIG load continuous, and
@@ -541,9 +541,9 @@ fn run_batch(path: &PathBuf) -> Result<()> {
 /// One stroke of `--stroke`.
 #[derive(Serialize)]
 struct StrokeMove {
-    /// Time-optimal duration on the true varying model [s].
+    /// Time-optimal duration on the true varying model (s).
     time_optimal_s: f64,
-    /// Duration of the worst-case constant-limit plan [s].
+    /// Duration of the worst-case constant-limit plan (s).
     worst_case_s: Option<f64>,
     /// How much shorter the time-optimal move is than the worst-case plan [%].
     shorter_percent: Option<f64>,
@@ -552,7 +552,7 @@ struct StrokeMove {
     worst_case_torque_ratio: Option<f64>,
     /// … and of the torque-rate limit.
     worst_case_torque_rate_ratio: Option<f64>,
-    /// The configured movement time [s].
+    /// The configured movement time (s).
     configured_s: f64,
     /// Peak and RMS torque of the energy-optimal cheb7 profile at the configured time [N·m].
     cheb7_peak_torque_nm: f64,

@@ -86,7 +86,7 @@ pub enum OtgError {
         "at theta = {theta} rad the holding torque T_l/G = {hold} N·m lies outside the torque limits [{min}, {max}] N·m"
     )]
     NotHoldable {
-        /// Position [rad].
+        /// Position \[rad\].
         theta: f64,
         /// Holding torque there [N·m].
         hold: f64,
@@ -98,7 +98,7 @@ pub enum OtgError {
     /// The total inertia is not positive at `theta`.
     #[error("at theta = {theta} rad the total inertia is {inertia} kg·m², it must be > 0")]
     NonPositiveInertia {
-        /// Position [rad].
+        /// Position \[rad\].
         theta: f64,
         /// Total inertia there [kg·m²].
         inertia: f64,
@@ -122,7 +122,7 @@ pub enum OtgError {
         "at theta = {theta} rad the cruise at the speed limit needs torque {torque} N·m and torque rate {torque_rate} N·m/s, beyond the limits"
     )]
     CruiseInfeasible {
-        /// Position [rad].
+        /// Position \[rad\].
         theta: f64,
         /// Torque that holds the speed limit there [N·m].
         torque: f64,
@@ -148,10 +148,10 @@ pub enum OtgError {
     NoSampledPatch,
 }
 
-/// The state of the axis: position θ [rad], speed ω [rad/s], motor torque τ [N·m].
+/// The state of the axis: position θ \[rad\], speed ω [rad/s], motor torque τ [N·m].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AxisState {
-    /// Position θ [rad].
+    /// Position θ \[rad\].
     pub position: f64,
     /// Speed ω [rad/s].
     pub speed: f64,
@@ -159,11 +159,11 @@ pub struct AxisState {
     pub torque: f64,
 }
 
-/// Where the trajectory ends: position θ_f [rad] and speed ω_f [rad/s], with zero
+/// Where the trajectory ends: position θ_f \[rad\] and speed ω_f [rad/s], with zero
 /// acceleration, i.e. the holding torque τ_f = T_l/G (τ_f = 0 without load torque).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OtgTarget {
-    /// Target position θ_f [rad].
+    /// Target position θ_f \[rad\].
     pub position: f64,
     /// Target speed ω_f [rad/s].
     pub speed: f64,
@@ -176,7 +176,7 @@ fn rule(name: &'static str, rule: &'static str, value: f64) -> InvalidValue {
 impl OtgAxis {
     /// An axis of load inertia `inertia` J [kg·m²], gear factor `gear` G, constant load
     /// torque `load_torque` T_l [N·m] (SPEC §6 sign: the torque the load needs to be held),
-    /// `limits` and `sample_time` h [s].
+    /// `limits` and `sample_time` h \[s\].
     ///
     /// # Errors
     /// [`OtgError::Invalid`] if a value is not finite, J, G or h is not > 0, or the limits
@@ -309,7 +309,7 @@ impl OtgAxis {
     pub const fn limits(&self) -> &OtgLimits {
         &self.limits
     }
-    /// Sample time h [s].
+    /// Sample time h \[s\].
     #[must_use]
     pub const fn sample_time(&self) -> f64 {
         self.sample_time

@@ -463,7 +463,7 @@ impl ContinuousTrajectory {
         }
     }
 
-    /// Duration [s].
+    /// Duration \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.duration
@@ -482,7 +482,7 @@ impl ContinuousTrajectory {
         (self.end.advance(0.0, t - self.duration), 0.0)
     }
 
-    /// The axis state at time `t` [s] and the torque rate [N·m/s] applied from then on.
+    /// The axis state at time `t` \[s\] and the torque rate [N·m/s] applied from then on.
     #[must_use]
     pub fn at(&self, t: f64) -> (AxisState, f64) {
         let (x, j) = self.kin_at(t);
@@ -511,7 +511,7 @@ impl ContinuousTrajectory {
             .collect()
     }
 
-    /// The phases as (torque rate [N·m/s], duration [s]); zero-length phases included.
+    /// The phases as (torque rate [N·m/s], duration \[s\]); zero-length phases included.
     pub fn phases(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         self.phases
             .iter()

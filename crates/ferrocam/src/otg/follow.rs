@@ -15,9 +15,9 @@ pub struct FollowReport {
     /// Largest limit violation of the followed plant (torque rate, torque, speed), each
     /// relative to the limit it broke; 0 if all stay within.
     pub max_violation: f64,
-    /// Largest position error of the plant against the trajectory [rad].
+    /// Largest position error of the plant against the trajectory \[rad\].
     pub max_position_error: f64,
-    /// Largest of the plant's final position [rad], speed [rad/s] and torque [N·m]
+    /// Largest of the plant's final position \[rad\], speed [rad/s] and torque [N·m]
     /// deviation from the last sample, three samples after the end.
     pub final_error: f64,
 }

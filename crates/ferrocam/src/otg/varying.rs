@@ -457,7 +457,7 @@ impl<L: Load> Load for Mirrored<'_, L> {
     }
 }
 
-/// The time-optimal duration [s] of the rest-to-rest move from `from` to `to` (motor
+/// The time-optimal duration \[s\] of the rest-to-rest move from `from` to `to` (motor
 /// angles, rad, either direction) without torque-rate limit, for the exact varying model.
 ///
 /// ```
@@ -623,7 +623,7 @@ pub(super) fn worst_case_limits<L: Load>(
 /// least the torque limits give anywhere on the move with the largest local inertia and
 /// load torque, J(θ) and T_l(θ) sampled at 1025 points; the ½ J'(θ) ω² torque, which
 /// constant limits cannot express, is left out, so the plan need not be feasible on the
-/// true model. Returns the duration [s] of the bang-bang move with these limits and the
+/// true model. Returns the duration \[s\] of the bang-bang move with these limits and the
 /// speed limit, or `None` if the worst case leaves no acceleration.
 ///
 /// # Errors

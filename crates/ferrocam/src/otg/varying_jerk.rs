@@ -185,7 +185,7 @@ pub struct VaryingJerkTrajectory<'a, L: Load> {
 }
 
 impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
-    /// The time-optimal rest-to-rest move from `from` to `to` [rad] (either direction) of
+    /// The time-optimal rest-to-rest move from `from` to `to` \[rad\] (either direction) of
     /// the exact varying model with torque-rate, torque and speed limits.
     ///
     /// ```
@@ -282,7 +282,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         }
     }
 
-    /// Duration [s].
+    /// Duration \[s\].
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.duration
@@ -295,7 +295,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         self.peak_speed
     }
 
-    /// The seven phases as (torque rate [N·m/s], duration [s]), zero-length phases
+    /// The seven phases as (torque rate [N·m/s], duration \[s\]), zero-length phases
     /// included: u_max, hold, u_min, the cruise at the speed limit (whose torque rate
     /// varies: the mean is given), u_min, hold, u_max.
     #[must_use]
@@ -303,7 +303,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         self.phases.map(|(u, d)| (self.sign * u, d))
     }
 
-    /// The axis state at time `t` [s] (clamped to [0, duration]) and the torque rate
+    /// The axis state at time `t` \[s\] (clamped to [0, duration]) and the torque rate
     /// applied from then on, by integrating the phases on the true model.
     ///
     /// # Errors
@@ -485,7 +485,7 @@ fn solve<L: Load>(
 /// such as Ruckig, must use) and what it needs when executed on the true model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorstCaseExecution {
-    /// Duration of the constant-limit plan [s].
+    /// Duration of the constant-limit plan \[s\].
     pub duration: f64,
     /// Largest motor torque the true model needs along the plan, as a fraction of its limit
     /// (τ/τ_max or τ/τ_min, whichever is larger; > 1 violates the torque limit).
