@@ -13,7 +13,9 @@
 //!    bracket the goal position at sample n. Both are exact sampled trajectories from the
 //!    start; their interpolation with the constant that puts sample n exactly on the goal
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
-//!    If no pair exists, n + 1 to n + 7 are tried.
+//!    If no pair exists (or the patch breaks a limit), n + 1 to n + 7 are tried; beyond,
+//!    where the feasible lengths can be blocked for many samples, n + 15, n + 31, …,
+//!    n + 2047, and from the first that succeeds a bisection back towards the last failure.
 //!
 //! A state too slow to pass the goal speed from above lands on it from below instead. When
 //! every braking arrives early, the fractional sample is given away by a tail that dips
@@ -24,19 +26,19 @@
 //! the speed is back within its limit. Its excursion beyond the limit exceeds the
 //! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
 //!
-//! The limits hold at the samples and between them: inside a sample the speed peaks where
-//! the acceleration crosses zero, and a coarse sample can put that peak beyond the speed
-//! limit although both samples are within it. Such a patch is rejected and the next length
-//! tried. Where no pair brackets the goal within ceil(T/h) + 7 samples,
-//! [`OtgError::NoSampledPatch`] is returned: never a wrong trajectory. On the 10 000 random
-//! cases of `tests/otg_oracle.rs`: 9 415 take ceil(T/h) samples, 505 one more, 43 two more,
-//! 18 three to seven more, 19 find no patch (5 of them because every patch found passed the
-//! speed limit between samples: 4 by 0.18 % to 1.7 %, 1 a brake start after its brake). With a non-zero goal speed
-//! ceil(T/h) + 1 is not always attainable: arriving later means giving away v_f times the
-//! delay in distance, and the feasible durations need not form an interval (Ruckig's
-//! blocked intervals). A feasibility LP over the torque-rate samples (limits at the samples
-//! only) proved 58 of the 70 cases beyond ceil(T/h) + 1 checked before the between-sample
-//! rejection need more.
+//! Every patch is checked against the limits before it is returned — torque rate, torque
+//! and speed at the samples, and the speed between them: inside a sample the speed peaks
+//! where the acceleration crosses zero, and a coarse sample can put that peak beyond the
+//! speed limit although both samples are within it; the tails of the longer lengths can
+//! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
+//! length up to ceil(T/h) + 2047 gives a patch, [`OtgError::NoSampledPatch`] is returned:
+//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 415 take
+//! ceil(T/h) samples, 505 one more, 43 two more, 18 three to seven more, 3 more than seven
+//! (+10, +11, +206), 16 find no patch. With a non-zero goal speed ceil(T/h) + 1 is not
+//! always attainable: arriving later means giving away v_f times the delay in distance, and
+//! the feasible durations need not form an interval (Ruckig's blocked intervals). A
+//! feasibility LP over the torque-rate samples (limits at the samples only) proved 58 of
+//! the 70 cases beyond ceil(T/h) + 1 checked before the between-sample check need more.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -195,21 +197,32 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
     (jerks, if sign > 0.0 { y } else { y.neg() })
 }
 
-/// Whether the speed of the trajectory from `x0` with `jerks` (sample time `h`) stays within
-/// [`k.v_lo`, `k.v_hi`] between the samples too: inside a sample the acceleration is linear
-/// and the speed quadratic, with its extremum where the acceleration crosses zero. 1e-12
-/// relative covers the rounding of a trajectory that lands on the limit.
-fn within_between_samples(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
+/// Whether the trajectory from `x0` with `jerks` (sample time `h`) keeps the limits `k`:
+/// the jerks, the acceleration and the speed at every sample, and the speed between the
+/// samples too — inside a sample the acceleration is linear and the speed quadratic, with
+/// its extremum where the acceleration crosses zero. 1e-12 of the limit covers the rounding
+/// of a trajectory that lands on it.
+fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
+    let inside = |x: f64, lo: f64, hi: f64| {
+        let slack = 1e-9 * hi.abs().max(lo.abs());
+        x <= hi + slack && x >= lo - slack
+    };
     let mut x = x0;
     jerks.iter().all(|&j| {
         let crossing = -x.a / j;
-        let v = x.advance(j, crossing).v;
-        let ok = !(crossing > 0.0 && crossing < h)
-            || (v <= k.v_hi * (1.0 + 1e-12) && v >= k.v_lo * (1.0 + 1e-12));
+        let peak_ok =
+            !(crossing > 0.0 && crossing < h) || inside(x.advance(j, crossing).v, k.v_lo, k.v_hi);
         x = x.advance(j, h);
-        ok
+        peak_ok
+            && inside(j, -k.j_dn, k.j_up)
+            && inside(x.a, k.a_lo, k.a_hi)
+            && inside(x.v, k.v_lo, k.v_hi)
     })
 }
+
+/// The largest step of the length search beyond ceil(T/h) + 7: lengths up to
+/// ceil(T/h) + 2 · `FAR_SAMPLES` − 1 are probed.
+const FAR_SAMPLES: usize = 1024;
 
 /// A candidate trajectory: the forward path to sample i, optionally torque rate j over
 /// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
@@ -249,8 +262,8 @@ impl SampledTrajectory {
     ///
     /// # Errors
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
-    /// pair of braking trajectories brackets the goal within ceil(T/h) + 7 samples (see the
-    /// module documentation).
+    /// pair of braking trajectories brackets the goal within the limits in the lengths
+    /// searched, up to ceil(T/h) + 2047 samples (see the module documentation).
     ///
     /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
     /// count ceil(T/h) then applies to the rest, from where the brake ends.
@@ -305,8 +318,27 @@ impl SampledTrajectory {
             |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
-        let mut solved = None;
-        for n in first..first + 8 {
+        // The speed limits the patch is checked against: a start the brake pre-phase left
+        // beyond one (it stops a sample early rather than pass the other limit) keeps the
+        // brake's excursion, x0's turning speed (eq. 2.75) plus h·|a|/2 for the sampling.
+        let turn_hi = x0.v + x0.a.max(0.0) * x0.a / (2.0 * k.j_dn);
+        let turn_lo = x0.v - x0.a.min(0.0) * x0.a / (2.0 * k.j_up);
+        let sampling = h * x0.a.abs() / 2.0;
+        let checked = Kin {
+            v_hi: if turn_hi > k.v_hi {
+                turn_hi + sampling
+            } else {
+                k.v_hi
+            },
+            v_lo: if turn_lo < k.v_lo {
+                turn_lo - sampling
+            } else {
+                k.v_lo
+            },
+            ..k
+        };
+        // One length n: the lock-to-first patch of n samples, if one keeps the limits.
+        let mut attempt = |n: usize| -> Option<Vec<f64>> {
             let found = 'search: {
                 // The last forward sample i whose braking does not overshoot at sample n.
                 let mut i = estimate.min(n - 1);
@@ -384,9 +416,7 @@ impl SampledTrajectory {
                 }
                 None
             };
-            let Some((spec_a, e_a, spec_b, e_b)) = found else {
-                continue;
-            };
+            let (spec_a, e_a, spec_b, e_b) = found?;
             let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
                 let mut jerks = fwd_jerks[..i].to_vec();
                 let mut x = fwd[i];
@@ -413,10 +443,30 @@ impl SampledTrajectory {
                 .collect();
             // The interpolation keeps the limits at the samples; between them the speed
             // peaks where the acceleration crosses zero, which a coarse sample can put
-            // beyond the speed limit: then the next length is tried.
-            if within_between_samples(x0, &jerks, &k, h) {
-                solved = Some(jerks);
-                break;
+            // beyond the speed limit. The tails of longer lengths are not always within
+            // the limits either. Every candidate is checked; a failed one, another length.
+            within_limits(x0, &jerks, &checked, h).then_some(jerks)
+        };
+        // Lengths ceil(T/h) .. + 7 one by one; beyond, where the feasible lengths can be
+        // blocked for many samples, probes at + 15, + 31, ... + 2047, and from the first
+        // that succeeds a bisection back to the shortest success after the last failure.
+        let mut solved = (first..first + 8).find_map(&mut attempt);
+        let (mut failed, mut step) = (first + 7, 8);
+        while solved.is_none() && step <= FAR_SAMPLES {
+            let n = failed + step;
+            if let Some(jerks) = attempt(n) {
+                let mut best = (n, jerks);
+                while best.0 - failed > 1 {
+                    let mid = failed + (best.0 - failed) / 2;
+                    match attempt(mid) {
+                        Some(jerks) => best = (mid, jerks),
+                        None => failed = mid,
+                    }
+                }
+                solved = Some(best.1);
+            } else {
+                failed = n;
+                step *= 2;
             }
         }
         let mut jerks = brake_jerks;
@@ -476,6 +526,31 @@ mod tests {
             speed: 0.0,
         };
         SampledTrajectory::new(axis, &AxisState::default(), &target).unwrap()
+    }
+
+    /// The limit check of a patch: hand-computed triple-integrator samples (h = 1 s).
+    #[test]
+    fn limit_check_at_and_between_samples() {
+        let k = |v_hi: f64| Kin {
+            a_hi: 1.0,
+            a_lo: -1.0,
+            j_up: 2.0,
+            j_dn: 2.0,
+            v_hi,
+            v_lo: -1.0,
+        };
+        let rest = Kstate::default();
+        // Jerk 1, 1 from rest: a = 1, then 2 > a_hi.
+        assert!(!within_limits(rest, &[1.0, 1.0], &k(5.0), 1.0));
+        // Jerk 1, −1: a = 1, 0 and v = 0.5, 1.0 — within v_hi = 2, not within 0.9.
+        assert!(within_limits(rest, &[1.0, -1.0], &k(2.0), 1.0));
+        assert!(!within_limits(rest, &[1.0, -1.0], &k(0.9), 1.0));
+        // Jerk 3 > j_up.
+        assert!(!within_limits(rest, &[3.0], &k(2.0), 1.0));
+        // From a = 1, jerk −2: v(t) = t − t², 0 at both samples, peak 0.25 at t = 0.5.
+        let x0 = Kstate { a: 1.0, ..rest };
+        assert!(within_limits(x0, &[-2.0], &k(0.3), 1.0));
+        assert!(!within_limits(x0, &[-2.0], &k(0.2), 1.0));
     }
 
     /// SPEC §5 / thesis Fig. 4.27, 4.29, 4.31, 4.33: 12, 82, 106 and 119 samples.
