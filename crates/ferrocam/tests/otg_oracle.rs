@@ -207,13 +207,13 @@ fn sampled_durations_against_continuous() {
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
     // proves so; a sample-only LP (see the README) proves more. This guards the measured
-    // counts (9415 / 505 / 43 / 21 of which 3 beyond + 7 (+10, +11, +206), 16 no patch,
+    // counts (9420 / 511 / 35 / 19 of which 2 beyond + 7 (+10, +206), 15 no patch,
     // 6 blocked of 10 000) against regressions: a case may only move to fewer samples.
     assert!(
-        extra[0] >= 9415
-            && extra[0] + extra[1] >= 9920
-            && extra[0] + extra[1] + extra[2] >= 9963
-            && no_patch <= 16
+        extra[0] >= 9420
+            && extra[0] + extra[1] >= 9931
+            && extra[0] + extra[1] + extra[2] >= 9966
+            && no_patch <= 15
             && blocked >= 6,
         "worse than measured"
     );

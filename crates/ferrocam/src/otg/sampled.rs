@@ -13,6 +13,10 @@
 //!    bracket the goal position at sample n. Both are exact sampled trajectories from the
 //!    start; their interpolation with the constant that puts sample n exactly on the goal
 //!    is again exact (the dynamics are linear) and within the limits (they are convex).
+//!    Where the error is not monotone in that torque rate and the tails below cannot
+//!    bracket either, the torque rate of samples i − 3 to i + 1 on a grid: the nearest
+//!    errors below and above the goal make the pair (two trajectories of n samples are all
+//!    the interpolation needs).
 //!    If no pair exists (or the patch breaks a limit), n + 1 to n + 7 are tried; beyond,
 //!    where the feasible lengths can be blocked for many samples, n + 15, n + 31, …,
 //!    n + 2047, and from the first that succeeds a bisection back towards the last failure.
@@ -32,9 +36,11 @@
 //! speed limit although both samples are within it; the tails of the longer lengths can
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
 //! length up to ceil(T/h) + 2047 gives a patch, [`OtgError::NoSampledPatch`] is returned:
-//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 415 take
-//! ceil(T/h) samples, 505 one more, 43 two more, 18 three to seven more, 3 more than seven
-//! (+10, +11, +206), 16 find no patch. With a non-zero goal speed ceil(T/h) + 1 is not
+//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 420 take
+//! ceil(T/h) samples, 511 one more, 35 two more, 17 three to seven more, 2 more than seven
+//! (+10, +206), 15 find no patch (for 9 of them, and a brake start, Ruckig finds a
+//! continuous trajectory of exactly ceil(T/h)·h; 5 are blocked in continuous time for
+//! another 540 to 2 515 samples). With a non-zero goal speed ceil(T/h) + 1 is not
 //! always attainable: arriving later means giving away v_f times the delay in distance, and
 //! the feasible durations need not form an interval (Ruckig's blocked intervals). A
 //! feasibility LP over the torque-rate samples (limits at the samples only) proved 58 of
@@ -223,6 +229,9 @@ fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
 /// The largest step of the length search beyond ceil(T/h) + 7: lengths up to
 /// ceil(T/h) + 2 · `FAR_SAMPLES` − 1 are probed.
 const FAR_SAMPLES: usize = 1024;
+
+/// Torque-rate intervals of the last-resort grid over one sample.
+const GRID: usize = 16;
 
 /// A candidate trajectory: the forward path to sample i, optionally torque rate j over
 /// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
@@ -414,7 +423,26 @@ impl SampledTrajectory {
                         }
                     }
                 }
-                None
+                // Last resort, where the error is not monotone in the torque rate: the torque
+                // rate of samples i − 3 to i + 1 on a grid, and the finite errors nearest the
+                // goal from below and from above — lock to first needs no more than two
+                // trajectories of n samples that bracket the goal.
+                let (mut below, mut above) = (None::<(Spec, f64)>, None::<(Spec, f64)>);
+                for s in i.saturating_sub(3)..(i + 2).min(n) {
+                    let x = forward(s, &mut fwd, &mut fwd_jerks);
+                    let (j_lo, j_hi) = jerk_bounds(&x, &k, h);
+                    for g in 0..=GRID {
+                        let j = j_lo + (j_hi - j_lo) * g as f64 / GRID as f64;
+                        let e = error_at(&x.advance(j, h), s + 1, n);
+                        let spec = (s, Some(j), goal.v, k.a_hi);
+                        let side = if e <= 0.0 { &mut below } else { &mut above };
+                        if e.is_finite() && side.is_none_or(|(_, near)| e.abs() < near.abs()) {
+                            *side = Some((spec, e));
+                        }
+                    }
+                }
+                let ((spec_a, e_a), (spec_b, e_b)) = (below?, above?);
+                Some((spec_a, e_a, spec_b, e_b))
             };
             let (spec_a, e_a, spec_b, e_b) = found?;
             let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
