@@ -59,13 +59,13 @@ use crate::math::{ceil, floor};
 /// One sample of a sampled trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// Time from the start [s].
+    /// Time from the start \[s\].
     pub time: f64,
     /// Torque rate u held from this sample to the next [N·m/s] (0 on the last sample).
     pub torque_rate: f64,
     /// Motor torque τ [N·m].
     pub torque: f64,
-    /// Position θ [rad].
+    /// Position θ \[rad\].
     pub position: f64,
     /// Speed ω [rad/s].
     pub speed: f64,
@@ -530,7 +530,7 @@ impl SampledTrajectory {
         &self.samples
     }
 
-    /// Duration [s]: whole samples.
+    /// Duration \[s\]: whole samples.
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.time)
