@@ -79,11 +79,12 @@ fn sampled_durations_against_continuous() {
             Ok(traj) => traj,
             Err(OtgError::NoSampledPatch) => {
                 no_patch += 1;
-                if !must_cross(&c) && durations_blocked(&c, (t / h - 1e-9).ceil() * h, h) {
+                let proven = !must_cross(&c) && durations_blocked(&c, (t / h - 1e-9).ceil() * h, h);
+                if proven {
                     blocked += 1;
                 }
                 println!(
-                    "no patch: {:?} {:?} {:?} h={h:e} T={t:e}",
+                    "no patch (blocked {proven}): {:?} {:?} {:?} h={h:e} T={t:e}",
                     l, c.start, c.target
                 );
                 continue;
@@ -207,13 +208,13 @@ fn sampled_durations_against_continuous() {
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
     // proves so; a sample-only LP (see the README) proves more. This guards the measured
-    // counts (9420 / 511 / 35 / 19 of which 2 beyond + 7 (+10, +206), 15 no patch,
+    // counts (9427 / 511 / 36 / 17 of which 2 beyond + 7 (+10, +206), 9 no patch,
     // 6 blocked of 10 000) against regressions: a case may only move to fewer samples.
     assert!(
-        extra[0] >= 9420
-            && extra[0] + extra[1] >= 9931
-            && extra[0] + extra[1] + extra[2] >= 9966
-            && no_patch <= 15
+        extra[0] >= 9427
+            && extra[0] + extra[1] >= 9938
+            && extra[0] + extra[1] + extra[2] >= 9974
+            && no_patch <= 9
             && blocked >= 6,
         "worse than measured"
     );

@@ -17,7 +17,11 @@
 //!    bracket either, the torque rate of samples i − 3 to i + 1 on a grid: the nearest
 //!    errors below and above the goal make the pair (two trajectories of n samples are all
 //!    the interpolation needs).
-//!    If no pair exists (or the patch breaks a limit), n + 1 to n + 7 are tried; beyond,
+//!    If no pair exists (or the patch breaks a limit), the same search runs on forward
+//!    paths that start with 1, 2, 3, 4, 6 or 8 samples of the minimal path (u_pmin): a
+//!    dip at the start gives the fractional sample away where every tail from the
+//!    maximal path arrives early or breaks a limit.
+//!    If none succeeds, n + 1 to n + 7 are tried (each with the dips too); beyond,
 //!    where the feasible lengths can be blocked for many samples, n + 15, n + 31, …,
 //!    n + 2047, and from the first that succeeds a bisection back towards the last failure.
 //!
@@ -36,13 +40,13 @@
 //! speed limit although both samples are within it; the tails of the longer lengths can
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
 //! length up to ceil(T/h) + 2047 gives a patch, [`OtgError::NoSampledPatch`] is returned:
-//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 420 take
-//! ceil(T/h) samples, 511 one more, 35 two more, 17 three to seven more, 2 more than seven
-//! (+10, +206), 15 find no patch (for 9 of them, and a brake start, Ruckig finds a
-//! continuous trajectory of exactly ceil(T/h)·h; 5 are blocked in continuous time for
-//! another 540 to 2 515 samples). With a non-zero goal speed ceil(T/h) + 1 is not
-//! always attainable: arriving later means giving away v_f times the delay in distance, and
-//! the feasible durations need not form an interval (Ruckig's blocked intervals). A
+//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
+//! ceil(T/h) samples, 511 one more, 36 two more, 15 three to seven more, 2 more than seven
+//! (+10, +206), 9 find no patch (4 of them have a continuous trajectory of ceil(T/h)·h or
+//! one sample more, all with 15 to 39 coarse samples around a speed reversal; 5 are
+//! blocked in continuous time for another 540 to 2 515 samples). With a non-zero goal
+//! speed ceil(T/h) + 1 is not always attainable: arriving later means giving away v_f
+//! times the delay in distance, and the feasible durations need not form an interval (Ruckig's blocked intervals). A
 //! feasibility LP over the torque-rate samples (limits at the samples only) proved 58 of
 //! the 70 cases beyond ceil(T/h) + 1 checked before the between-sample check need more.
 //!
@@ -230,6 +234,9 @@ fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
 /// ceil(T/h) + 2 · `FAR_SAMPLES` − 1 are probed.
 const FAR_SAMPLES: usize = 1024;
 
+/// Numbers of minimal-path samples the forward path may start with (0: the maximal path).
+const DIPS: [usize; 7] = [0, 1, 2, 3, 4, 6, 8];
+
 /// Torque-rate intervals of the last-resort grid over one sample.
 const GRID: usize = 16;
 
@@ -301,6 +308,8 @@ impl SampledTrajectory {
         // Forward maximal path, extended as the search needs it.
         let mut fwd = alloc::vec![x0];
         let mut fwd_jerks = Vec::new();
+        // The number of minimal-path samples the forward path currently starts with.
+        let mut fwd_dip = 0;
         let forward = |i: usize, fwd: &mut Vec<Kstate>, jerks: &mut Vec<f64>| -> Kstate {
             while fwd.len() <= i {
                 let x = fwd[fwd.len() - 1];
@@ -347,10 +356,26 @@ impl SampledTrajectory {
             ..k
         };
         // One length n: the lock-to-first patch of n samples, if one keeps the limits.
-        let mut attempt = |n: usize| -> Option<Vec<f64>> {
+        // One length n with a forward path that starts with `dip` samples of the minimal
+        // path (u_pmin, the exact greedy step towards the lower limits): where every tail
+        // from the maximal path misses the goal, slowing down at the start gives the
+        // fractional sample away instead.
+        let mut attempt_dip = |dip: usize, n: usize| -> Option<Vec<f64>> {
+            if dip != fwd_dip {
+                fwd.truncate(1);
+                fwd_jerks.clear();
+                let km = k.mirrored();
+                for _ in 0..dip {
+                    let x = fwd[fwd.len() - 1];
+                    let j = -greedy_jerk(&x.neg(), &km, h);
+                    fwd_jerks.push(j);
+                    fwd.push(x.advance(j, h));
+                }
+                fwd_dip = dip;
+            }
             let found = 'search: {
                 // The last forward sample i whose braking does not overshoot at sample n.
-                let mut i = estimate.min(n - 1);
+                let mut i = estimate.max(dip).min(n - 1);
                 while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
                     i -= 1;
                 }
@@ -478,15 +503,21 @@ impl SampledTrajectory {
         // Lengths ceil(T/h) .. + 7 one by one; beyond, where the feasible lengths can be
         // blocked for many samples, probes at + 15, + 31, ... + 2047, and from the first
         // that succeeds a bisection back to the shortest success after the last failure.
+        // Each length first with the maximal forward path, then with the dips.
+        let mut attempt = |n: usize| {
+            DIPS.iter()
+                .take_while(|&&dip| dip < n)
+                .find_map(|&dip| attempt_dip(dip, n))
+        };
         let mut solved = (first..first + 8).find_map(&mut attempt);
         let (mut failed, mut step) = (first + 7, 8);
         while solved.is_none() && step <= FAR_SAMPLES {
             let n = failed + step;
-            if let Some(jerks) = attempt(n) {
+            if let Some(jerks) = attempt_dip(0, n) {
                 let mut best = (n, jerks);
                 while best.0 - failed > 1 {
                     let mid = failed + (best.0 - failed) / 2;
-                    match attempt(mid) {
+                    match attempt_dip(0, mid) {
                         Some(jerks) => best = (mid, jerks),
                         None => failed = mid,
                     }
