@@ -5,7 +5,9 @@
 //! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |u| ≤ 1000 N·m/s, |ω| ≤ 20 rad/s, G = 1.
 
 use ferrocam::load::Load;
-use ferrocam::otg::{OtgError, Sample, VaryingJerkLimits, VaryingLimits, VaryingSampledTrajectory};
+use ferrocam::otg::{
+    Sample, VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingSampledTrajectory,
+};
 
 #[derive(Debug)]
 struct Pendulum;
@@ -158,9 +160,9 @@ fn pendulum_samples_replay_to_the_goal_within_the_limits() {
 }
 
 /// A deterministic sweep of 60 pendulum moves (start in [−1, 1] rad, stroke ±[0.02, 2]
-/// rad, h in [0.1, 2] ms, a linear congruential generator): every one that does not cruise
-/// is constructed and replays within the limits; reports how many cruise and the
-/// distribution of extra samples.
+/// rad, h in [0.1, 2] ms, a linear congruential generator): every one is constructed and
+/// replays within the limits, those whose continuous plan cruises at the speed limit
+/// included; reports how many cruise and the distribution of extra samples.
 #[test]
 fn pendulum_sweep() {
     let mut state: u64 = 0x2545_f491_4f6c_dd1d;
@@ -171,7 +173,7 @@ fn pendulum_sweep() {
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     let (mut extras, mut cruise) = ([0usize; ferrocam::otg::EXTRA_SAMPLES + 1], 0);
-    let mut worst = 0.0_f64;
+    let (mut worst, mut worst_cruise) = (0.0_f64, 0.0_f64);
     for _ in 0..60 {
         let from = 2.0 * next() - 1.0;
         let stroke = 0.02 + 1.98 * next();
@@ -181,20 +183,22 @@ fn pendulum_sweep() {
             from - stroke
         };
         let h = 1e-4 + 1.9e-3 * next();
-        match VaryingSampledTrajectory::new(&Pendulum, &JERK, from, to, h) {
-            Err(OtgError::SampledCruise { .. }) => cruise += 1,
-            Err(e) => panic!("{from} → {to}, h = {h}: {e}"),
-            Ok(_) => {
-                // 20 RK4 steps per sample (≤ 0.1 ms): error ≪ 1e-12.
-                let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 20);
-                extras[extra] += 1;
-                worst = worst.max(rel);
-            }
+        // 20 RK4 steps per sample (≤ 0.1 ms): error ≪ 1e-12.
+        let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 20);
+        let plan = VaryingJerkTrajectory::new(&Pendulum, &JERK, from, to).unwrap();
+        if plan.phases()[3].1 > 0.0 {
+            cruise += 1;
+            worst_cruise = worst_cruise.max(rel);
         }
+        extras[extra] += 1;
+        worst = worst.max(rel);
     }
     println!(
-        "sweep: {cruise} cruise (refused); samples beyond ⌈T/h⌉: {extras:?}; largest sampled/continuous − 1 = {worst:.3e}"
+        "sweep: {cruise} cruise at the speed limit (worst sampled/continuous − 1 = {worst_cruise:.3e}); samples beyond ⌈T/h⌉: {extras:?}; largest sampled/continuous − 1 = {worst:.3e}"
     );
+    // The deterministic sweep contains cruising plans (22 of the 60), so the sampled
+    // cruise is exercised.
+    assert!(cruise > 0);
 }
 
 /// The reference mechanism's stroke at ±42 N·m, 21 kN·m/s, 314 rad/s, h = 0.25 ms.
@@ -218,15 +222,29 @@ fn reference_stroke_sampled() {
     }
 }
 
+/// The 2.5 rad move cruises at 20 rad/s (also at a 10× faster torque rate, where the
+/// cruise is longer), both directions: replays within the limits and reaches the goal.
 #[test]
-fn cruise_and_bad_sample_time_are_refused() {
+fn sampled_cruise_at_the_speed_limit() {
     let fast = VaryingJerkLimits {
-        torque_rate_min: -1e6,
-        torque_rate_max: 1e6,
+        torque_rate_min: -1e4,
+        torque_rate_max: 1e4,
         ..JERK
     };
-    let err = VaryingSampledTrajectory::new(&Pendulum, &fast, 0.0, 2.5, 1e-3).unwrap_err();
-    assert!(matches!(err, OtgError::SampledCruise { .. }), "{err}");
+    for limits in [&JERK, &fast] {
+        let plan = VaryingJerkTrajectory::new(&Pendulum, limits, 0.0, 2.5).unwrap();
+        assert!(plan.phases()[3].1 > 0.0, "the continuous plan cruises");
+        for (from, to) in [(0.0, 2.5), (2.5, 0.0)] {
+            for h in [1e-3, 2.5e-4] {
+                // 20 RK4 steps per sample (≤ 50 µs): error ≪ 1e-12.
+                check(&Pendulum, limits, from, to, h, 20);
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_sample_time_is_refused() {
     let err = VaryingSampledTrajectory::new(&Pendulum, &JERK, 0.0, 1.0, -1e-3).unwrap_err();
     assert!(err.to_string().contains("sample_time"), "{err}");
 }

@@ -129,17 +129,6 @@ pub enum OtgError {
         /// Its rate along the cruise [N·m/s].
         torque_rate: f64,
     },
-    /// The sampled mode under varying dynamics does not construct a plan that cruises at
-    /// the speed limit (the torque that holds it is not linear in time).
-    #[error(
-        "the sampled mode under varying dynamics does not support cruising at the speed limit {limit} rad/s (the continuous plan cruises for {cruise} s)"
-    )]
-    SampledCruise {
-        /// The speed limit \[rad/s\].
-        limit: f64,
-        /// Duration of the continuous plan's cruise \[s\].
-        cruise: f64,
-    },
     /// No forward/backward match was found (a defect; please report the case).
     #[error("no forward/backward match found for this case")]
     NoPlan,

@@ -17,9 +17,16 @@
 //! sample lands on θ_f at rest; when no solution with a final ramp within the torque-rate
 //! limit exists on N samples, N + 1 is tried (up to [`EXTRA_SAMPLES`] more).
 //!
-//! Plans that cruise at the speed limit are not constructed ([`OtgError::SampledCruise`]):
-//! the torque that holds ω_max is not linear in time, so a sampled cruise would have to run
-//! slightly below the limit, which is not implemented.
+//! Plans that cruise at the speed limit keep the continuous plan's switch t₁ and sync
+//! phase (u_min for d, the sync peak at ω_max at t₁ + d) and insert a sampled cruise
+//! between the sync phase and the braking: the torque that holds a speed is not linear in
+//! time, so from the first sample at or after t₁ + d the cruise speed ω_c is the speed there
+//! (at most ω_max (1 − [`CRUISE_MARGIN`]); the sampled sync phase, whose corners are cut by
+//! the linear interpolation, stays below the continuous one) and each cruise sample's end
+//! torque is set by a deadbeat law on the linearised sample (`cruise_step`), clamped to the
+//! torque and torque-rate limits. The braking starts at t₁ + d + c from the torque holding
+//! ω_c at the predicted position. The Newton unknowns are then the cruise length c and the
+//! brake length s; the replay's speed check (at and between samples) guards ω ≤ ω_max.
 
 use alloc::vec::Vec;
 
@@ -31,6 +38,9 @@ use crate::load::Load;
 
 /// How many samples beyond ⌈T/h⌉ are tried before giving up.
 pub const EXTRA_SAMPLES: usize = 4;
+
+/// Relative margin of the sampled cruise speed below the speed limit.
+pub const CRUISE_MARGIN: f64 = 1e-7;
 
 /// Newton iterations per sample count.
 const NEWTON_ITERATIONS: usize = 40;
@@ -60,44 +70,86 @@ struct Profile {
     n: usize,
     /// N h [s].
     end: f64,
+    /// The start t₁ + d [s] of the sampled cruise (`None`: no cruise).
+    cruise: Option<f64>,
+}
+
+/// Free parameters of a profile: switch t₁, cruise length c, brake length s [s].
+#[derive(Debug, Clone, Copy)]
+struct Params {
+    t1: f64,
+    c: f64,
+    s: f64,
 }
 
 /// Samples and the largest speed met at an accepted integration step [rad/s].
 type Run = Option<(Vec<Sample>, f64)>;
 
 impl Profile {
-    /// Torque at the switch and at the start of the final ramp, and the ramp's rate; `None`
-    /// if the final ramp does not fit before `end` within the torque-rate limits.
-    fn corners(&self, t1: f64, s: f64) -> Option<(f64, f64, f64)> {
-        if t1 < 0.0 || s < 0.0 {
-            return None;
-        }
-        let tau1 = (self.tau0 + self.u_max * t1).min(self.tau_max);
-        let tau2 = (tau1 + self.u_min * s).max(self.tau_min);
-        let left = self.end - t1 - s;
+    /// Torque at the switch [N·m].
+    fn switch_torque(&self, t1: f64) -> f64 {
+        (self.tau0 + self.u_max * t1).min(self.tau_max)
+    }
+
+    /// The braking from torque `tau_b` at `t_b` [s] for brake length `s`: the torque at the
+    /// start of the final ramp and the ramp's rate; `None` if the final ramp does not fit
+    /// before `end` within the torque-rate limits.
+    fn brake(&self, t_b: f64, tau_b: f64, s: f64) -> Option<(f64, f64)> {
+        let tau2 = (tau_b + self.u_min * s).max(self.tau_min);
+        let left = self.end - t_b - s;
         if left <= 0.0 {
             return None;
         }
         let rate = (self.tau_goal - tau2) / left;
-        (rate <= self.u_max && rate >= self.u_min).then_some((tau1, tau2, rate))
+        (rate <= self.u_max && rate >= self.u_min).then_some((tau2, rate))
     }
 
-    /// Torque at time `t` for the corners of [`Self::corners`].
-    fn at(&self, t1: f64, s: f64, corners: (f64, f64, f64), t: f64) -> f64 {
-        let (tau1, tau2, rate) = corners;
+    /// Torque at time `t` outside the cruise: rise and hold to `t1`, fall from there, and
+    /// from `t_b` the braking from `tau_b` for `s` with the corners of [`Self::brake`].
+    fn at(&self, t1: f64, (t_b, tau_b, s): (f64, f64, f64), brake: (f64, f64), t: f64) -> f64 {
+        let (tau2, rate) = brake;
         if t <= t1 {
             (self.tau0 + self.u_max * t).min(self.tau_max)
-        } else if t <= t1 + s {
-            (tau1 + self.u_min * (t - t1)).max(self.tau_min)
+        } else if t <= t_b {
+            (self.switch_torque(t1) + self.u_min * (t - t1)).max(self.tau_min)
+        } else if t <= t_b + s {
+            (tau_b + self.u_min * (t - t_b)).max(self.tau_min)
         } else if t < self.end {
-            tau2 + rate * (t - t1 - s)
+            tau2 + rate * (t - t_b - s)
         } else {
             self.tau_goal
         }
     }
 }
 
-/// The samples of the profile with parameters (t₁, s), integrated on the true model from
+/// The torque [N·m] that holds speed `w` [rad/s] at θ: (T_l + ½ J' w²)/G.
+fn holding_torque<L: Load>(load: &L, l: &VaryingLimits, theta: f64, w: f64) -> f64 {
+    (load.torque(theta) + 0.5 * load.inertia(theta).1 * w * w) / l.gear
+}
+
+/// The torque [N·m] at the end of a cruise sample from state `y` with torque `tau` that
+/// holds the speed `w` [rad/s]: with the torque excess e = τ − τ_w(θ) over the holding
+/// torque τ_w and the speed error δ = ω − w, the linearised sample
+/// δ' = δ + G h (e + e')/(2 J) with e' = −e/2 − J δ/(G h) takes both to zero in two
+/// samples (deadbeat); clamped to the torque and torque-rate limits.
+fn cruise_step<L: Load>(
+    load: &L,
+    l: &VaryingLimits,
+    profile: &Profile,
+    y: [f64; 2],
+    tau: f64,
+    w: f64,
+) -> f64 {
+    let h = profile.h;
+    let j = l.constant_inertia + load.inertia(y[0]).0;
+    let excess = tau - holding_torque(load, l, y[0], w);
+    let want =
+        holding_torque(load, l, y[0] + y[1] * h, w) - 0.5 * excess + j * (w - y[1]) / (l.gear * h);
+    want.clamp(tau + profile.u_min * h, tau + profile.u_max * h)
+        .clamp(profile.tau_min, profile.tau_max)
+}
+
+/// The samples of the profile with parameters `p`, integrated on the true model from
 /// rest at `from` (planning frame), and the largest speed met at an accepted integration
 /// step; `None` if the profile is not admissible.
 fn run<L: Load>(
@@ -105,35 +157,73 @@ fn run<L: Load>(
     l: &VaryingLimits,
     profile: &Profile,
     from: f64,
-    t1: f64,
-    s: f64,
+    p: Params,
 ) -> Result<Run, OtgError> {
     let (h, n) = (profile.h, profile.n);
-    let Some(corners) = profile.corners(t1, s) else {
+    if p.t1 < 0.0 || p.s < 0.0 || p.c < 0.0 {
         return Ok(None);
+    }
+    // The braking start: after the cruise, or at the switch without one.
+    let t_c1 = profile.cruise.unwrap_or(p.t1);
+    let t_b = if profile.cruise.is_some() {
+        t_c1 + p.c
+    } else {
+        p.t1
     };
+    let mut brake = None;
+    if profile.cruise.is_none() {
+        let tau1 = profile.switch_torque(p.t1);
+        let Some(corners) = profile.brake(t_b, tau1, p.s) else {
+            return Ok(None);
+        };
+        brake = Some((tau1, corners));
+    }
+    // The cruise speed ω_c, set at the first sample of the cruise.
+    let mut w_c = None;
     let mut samples = Vec::with_capacity(n + 1);
     let mut y = [from, 0.0];
     let mut tau = profile.tau0;
     let mut peak = 0.0_f64;
     for k in 0..n {
+        let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
         let next = if k + 1 == n {
             profile.tau_goal
+        } else if profile.cruise.is_some() && t >= t_c1 && t_next <= t_b {
+            let w = *w_c.get_or_insert(y[1].min(l.speed_max * (1.0 - CRUISE_MARGIN)));
+            cruise_step(load, l, profile, y, tau, w)
         } else {
-            profile.at(t1, s, corners, (k + 1) as f64 * h)
+            if brake.is_none() && t_next > t_b {
+                // The braking starts from the holding torque at the cruise's predicted end.
+                let w = *w_c.get_or_insert(y[1].min(l.speed_max * (1.0 - CRUISE_MARGIN)));
+                let tau_b = holding_torque(load, l, y[0] + y[1] * (t_b - t), w);
+                let Some(corners) = profile.brake(t_b, tau_b, p.s) else {
+                    return Ok(None);
+                };
+                brake = Some((tau_b, corners));
+            }
+            let (tau_b, corners) = brake.unwrap_or((0.0, (0.0, 0.0)));
+            profile.at(p.t1, (t_b, tau_b, p.s), corners, t_next)
         };
         let u = (next - tau) / h;
+        // The profile keeps u within its limits by construction (rounding aside); the
+        // sample that leaves the cruise is checked.
+        if u > profile.u_max * (1.0 + 1e-12) || u < profile.u_min * (1.0 + 1e-12) {
+            return Ok(None);
+        }
         samples.push(Sample {
-            time: k as f64 * h,
+            time: t,
             torque_rate: u,
             torque: tau,
             position: y[0],
             speed: y[1],
         });
-        let (end, p) = integrate_phase(load, l, y, tau, u, h)?;
-        peak = peak.max(p).max(end[1]);
+        let (end, pk) = integrate_phase(load, l, y, tau, u, h)?;
+        peak = peak.max(pk).max(end[1]);
         y = end;
         tau = next;
+    }
+    if brake.is_none() {
+        return Ok(None);
     }
     samples.push(Sample {
         time: n as f64 * h,
@@ -145,13 +235,15 @@ fn run<L: Load>(
     Ok(Some((samples, peak)))
 }
 
-/// Solves (t₁, s) so that the last sample lands on `to` at rest; `None` if Newton finds no
-/// admissible solution within [`NEWTON_ITERATIONS`].
+/// Solves the two unknowns (a, b) — (t₁, s) without cruise, (c, s) with one, mapped to
+/// the profile's parameters by `params` — so that the last sample lands on `to` at rest;
+/// `None` if Newton finds no admissible solution within [`NEWTON_ITERATIONS`].
 fn solve<L: Load>(
     load: &L,
     l: &VaryingLimits,
     profile: &Profile,
     (from, to): (f64, f64),
+    params: &impl Fn(f64, f64) -> Params,
     guess: (f64, f64),
     speed_scale: f64,
 ) -> Result<Run, OtgError> {
@@ -159,10 +251,12 @@ fn solve<L: Load>(
     // time scale.
     let scale = (to - from).abs() / speed_scale;
     let residual = |t1: f64, s: f64| -> Result<Option<Landing>, OtgError> {
-        Ok(run(load, l, profile, from, t1, s)?.map(|(samples, peak)| {
-            let last = samples[samples.len() - 1];
-            ([last.position - to, last.speed * scale], samples, peak)
-        }))
+        Ok(
+            run(load, l, profile, from, params(t1, s))?.map(|(samples, peak)| {
+                let last = samples[samples.len() - 1];
+                ([last.position - to, last.speed * scale], samples, peak)
+            }),
+        )
     };
     let (mut t1, mut s) = guess;
     let Some((mut r, mut samples, mut peak)) = residual(t1, s)? else {
@@ -234,7 +328,6 @@ impl VaryingSampledTrajectory {
     ///
     /// # Errors
     /// As [`VaryingJerkTrajectory::new`]; an invalid sample time;
-    /// [`OtgError::SampledCruise`] if the continuous plan cruises at the speed limit;
     /// [`OtgError::NoSampledPatch`] if no sample count up to ⌈T/h⌉ + [`EXTRA_SAMPLES`]
     /// gives an admissible landing, or if the sampled move would pass the speed limit.
     pub fn new<L: Load>(
@@ -246,14 +339,7 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let plan = VaryingJerkTrajectory::new(load, limits, from, to)?;
-        let phases = plan.phases();
-        if phases[3].1 > 0.0 {
-            return Err(OtgError::SampledCruise {
-                limit: limits.base.speed_max,
-                cruise: phases[3].1,
-            });
-        }
-        let guess = (phases[0].1 + phases[1].1, phases[4].1 + phases[5].1);
+        let phases = plan.phases().map(|(_, d)| d);
         let continuous_duration = plan.duration();
         let speed_scale = plan.peak_speed().max(f64::MIN_POSITIVE);
         let b = &limits.base;
@@ -264,7 +350,7 @@ impl VaryingSampledTrajectory {
                 (limits.torque_rate_min, limits.torque_rate_max),
                 (from, to),
                 (continuous_duration, sample_time),
-                guess,
+                &phases,
                 speed_scale,
             )?
         } else {
@@ -274,7 +360,7 @@ impl VaryingSampledTrajectory {
                 (-limits.torque_rate_max, -limits.torque_rate_min),
                 (-from, -to),
                 (continuous_duration, sample_time),
-                guess,
+                &phases,
                 speed_scale,
             )
             .map_err(unmirror)?
@@ -336,16 +422,25 @@ impl VaryingSampledTrajectory {
 type Landing = ([f64; 2], Vec<Sample>, f64);
 
 /// Tries N = ⌈T/h⌉ … ⌈T/h⌉ + [`EXTRA_SAMPLES`] in the planning frame, for the continuous
-/// duration T and sample time h.
+/// duration T, sample time h and the continuous plan's seven phase durations `phases`
+/// (which seed the unknowns; a cruise there gives a sampled cruise).
 fn build<L: Load>(
     load: &L,
     l: &VaryingLimits,
     (u_min, u_max): (f64, f64),
     (from, to): (f64, f64),
     (continuous, h): (f64, f64),
-    guess: (f64, f64),
+    phases: &[f64; 7],
     speed_scale: f64,
 ) -> Result<Option<(Vec<Sample>, f64)>, OtgError> {
+    let t1 = phases[0] + phases[1];
+    let brake = phases[4] + phases[5];
+    let cruise = (phases[3] > 0.0).then_some(t1 + phases[2]);
+    let (guess, params): ((f64, f64), &dyn Fn(f64, f64) -> Params) = if cruise.is_some() {
+        ((phases[3], brake), &|c, s| Params { t1, c, s })
+    } else {
+        ((t1, brake), &|t1, s| Params { t1, c: 0.0, s })
+    };
     // A continuous duration within 1e-9 of a whole number of samples needs no extra one.
     let first = crate::math::ceil(continuous / h - 1e-9).max(1.0) as usize;
     for n in first..=first + EXTRA_SAMPLES {
@@ -359,8 +454,10 @@ fn build<L: Load>(
             h,
             n,
             end: n as f64 * h,
+            cruise,
         };
-        if let Some((samples, peak)) = solve(load, l, &profile, (from, to), guess, speed_scale)?
+        if let Some((samples, peak)) =
+            solve(load, l, &profile, (from, to), &params, guess, speed_scale)?
             && peak <= l.speed_max
         {
             return Ok(Some((samples, peak)));
