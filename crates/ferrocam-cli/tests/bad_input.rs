@@ -1,32 +1,14 @@
 //! Bad input gets a clear error (exit code 1, stderr naming the file, key or line and the
 //! value) and never a panic. Each test writes its files into its own scratch directory.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
-/// A scratch directory holding `files` (name, content).
+use common::fails;
+
 fn scratch(test: &str, files: &[(&str, &str)]) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("bad_input-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    for (name, content) in files {
-        std::fs::write(dir.join(name), content).unwrap();
-    }
-    dir
-}
-
-/// Runs `ferrocam <args>` in `dir`; returns stderr after checking the exit code is 1 (an
-/// error, not a panic, which exits with 101).
-fn fails(dir: &PathBuf, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    stderr
+    common::scratch("bad_input", test, files)
 }
 
 /// `config.toml` holding `toml` is rejected by `ferrocam check`, with every one of

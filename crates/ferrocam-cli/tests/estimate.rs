@@ -7,8 +7,11 @@
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+use common::ferrocam;
 
 use ferrocam::freq::modulus;
 use ferrocam::load::Load;
@@ -70,18 +73,7 @@ fn write_trace(dir: &Path, name: &str, header: &str, rows: &[String]) {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("estimate-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ferrocam(dir: &Path, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    common::scratch("estimate", test, &[])
 }
 
 fn succeeds(dir: &Path, args: &[&str]) -> serde_json::Value {

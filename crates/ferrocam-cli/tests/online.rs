@@ -2,22 +2,15 @@
 //! the same run, the report, and bad input. The figures themselves are tested against
 //! their targets in the library (`crates/ferrocam/tests/online_loop.rs`).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn scratch(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("online-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::ferrocam;
 
-fn ferrocam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+fn scratch(test: &str) -> PathBuf {
+    common::scratch("online", test, &[])
 }
 
 fn stdout(out: &Output) -> String {

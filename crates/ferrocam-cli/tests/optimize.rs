@@ -1,24 +1,17 @@
 //! `ferrocam optimize` end to end: the JSON record, the cam table against the one-mass
 //! model, the output files, and bad settings.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+use common::ferrocam;
 
 use ferrocam::load::Load;
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("optimize-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ferrocam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    common::scratch("optimize", test, &[])
 }
 
 fn stderr(out: &Output) -> String {

@@ -1,21 +1,14 @@
 //! `ferrocam otg` end to end: the SPEC §5 cases, the CSV, a batch with bad lines.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+use common::ferrocam;
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("otg-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ferrocam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    common::scratch("otg", test, &[])
 }
 
 fn json(out: &Output) -> serde_json::Value {

@@ -1,38 +1,17 @@
 //! `ferrocam simulate` and `ferrocam bode`: outputs, JSON fields, and bad input (exit code 1
 //! with a message naming the config and the rule, never a panic).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-/// A scratch directory holding `files` (name, content).
+use std::path::{Path, PathBuf};
+
+use common::{fails, ferrocam};
+
 fn scratch(test: &str, files: &[(&str, &str)]) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("sim_commands-{test}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    for (name, content) in files {
-        std::fs::write(dir.join(name), content).unwrap();
-    }
-    dir
+    common::scratch("sim_commands", test, files)
 }
 
-fn ferrocam(dir: &PathBuf, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrocam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
-
-/// Runs and expects exit code 1 (an error, not a panic's 101); returns stderr.
-fn fails(dir: &PathBuf, args: &[&str]) -> String {
-    let out = ferrocam(dir, args);
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    stderr
-}
-
-fn succeeds(dir: &PathBuf, args: &[&str]) -> String {
+fn succeeds(dir: &Path, args: &[&str]) -> String {
     let out = ferrocam(dir, args);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "stderr: {stderr}");
