@@ -140,24 +140,14 @@ fn stroke_of_the_reference_mechanism() {
 
 #[test]
 fn jerk_limited_stroke_against_the_library() {
-    use ferrocam::otg::{VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits};
+    use ferrocam::otg::VaryingJerkTrajectory;
     let dir = scratch("stroke-jerk");
     let v = json(&ferrocam(
         &dir,
         &["otg", "--stroke", "--torque-rate-limit", "21000", "--json"],
     ));
     let load = ferrocam::reference::load();
-    let limits = VaryingJerkLimits {
-        base: VaryingLimits {
-            constant_inertia: 0.0032,
-            gear: 1.0,
-            torque_min: -42.0,
-            torque_max: 42.0,
-            speed_max: 100.0 * std::f64::consts::PI,
-        },
-        torque_rate_min: -21_000.0,
-        torque_rate_max: 21_000.0,
-    };
+    let limits = ferrocam::reference::varying_jerk_limits();
     let lib = VaryingJerkTrajectory::new(&load, &limits, 0.0, load.stroke())
         .unwrap()
         .duration();

@@ -71,13 +71,7 @@ fn sampled_0_05_rad() -> SampledTrajectory {
 /// ±42 N·m, 314 rad/s).
 #[divan::bench]
 fn varying_reference_stroke() -> f64 {
-    let limits = ferrocam::otg::VaryingLimits {
-        constant_inertia: ferrocam::reference::axis().rotor_inertia,
-        gear: 1.0,
-        torque_min: -42.0,
-        torque_max: 42.0,
-        speed_max: 100.0 * std::f64::consts::PI,
-    };
+    let limits = ferrocam::reference::varying_limits();
     let load = ferrocam::reference::load();
     ferrocam::otg::rest_to_rest_duration(&load, black_box(&limits), 0.0, load.stroke()).unwrap()
 }
@@ -85,17 +79,7 @@ fn varying_reference_stroke() -> f64 {
 /// The same stroke with a torque-rate limit of 21 000 N·m/s (42 N·m in 2 ms).
 #[divan::bench]
 fn varying_reference_stroke_jerk_limited() -> f64 {
-    let limits = ferrocam::otg::VaryingJerkLimits {
-        base: ferrocam::otg::VaryingLimits {
-            constant_inertia: ferrocam::reference::axis().rotor_inertia,
-            gear: 1.0,
-            torque_min: -42.0,
-            torque_max: 42.0,
-            speed_max: 100.0 * std::f64::consts::PI,
-        },
-        torque_rate_min: -21_000.0,
-        torque_rate_max: 21_000.0,
-    };
+    let limits = ferrocam::reference::varying_jerk_limits();
     let load = ferrocam::reference::load();
     ferrocam::otg::VaryingJerkTrajectory::new(&load, black_box(&limits), 0.0, load.stroke())
         .unwrap()
@@ -105,17 +89,7 @@ fn varying_reference_stroke_jerk_limited() -> f64 {
 /// The jerk-limited stroke in the sampled mode, h = 0.25 ms (183 samples).
 #[divan::bench]
 fn varying_reference_stroke_sampled() -> f64 {
-    let limits = ferrocam::otg::VaryingJerkLimits {
-        base: ferrocam::otg::VaryingLimits {
-            constant_inertia: ferrocam::reference::axis().rotor_inertia,
-            gear: 1.0,
-            torque_min: -42.0,
-            torque_max: 42.0,
-            speed_max: 100.0 * std::f64::consts::PI,
-        },
-        torque_rate_min: -21_000.0,
-        torque_rate_max: 21_000.0,
-    };
+    let limits = ferrocam::reference::varying_jerk_limits();
     let load = ferrocam::reference::load();
     ferrocam::otg::VaryingSampledTrajectory::new(
         &load,
@@ -132,13 +106,7 @@ fn varying_reference_stroke_sampled() -> f64 {
 /// state queried on the 0.4 ms grid (`VaryingTrajectory::at`, 110 samples).
 #[divan::bench]
 fn varying_reference_stroke_trajectory_grid(bencher: Bencher) {
-    let limits = ferrocam::otg::VaryingLimits {
-        constant_inertia: ferrocam::reference::axis().rotor_inertia,
-        gear: 1.0,
-        torque_min: -42.0,
-        torque_max: 42.0,
-        speed_max: 100.0 * std::f64::consts::PI,
-    };
+    let limits = ferrocam::reference::varying_limits();
     let load = ferrocam::reference::load();
     let traj = ferrocam::otg::VaryingTrajectory::new(&load, &limits, 0.0, load.stroke()).unwrap();
     let n = (traj.duration() / 4e-4).ceil() as usize;

@@ -5,6 +5,7 @@
 use crate::control::ControllerGains;
 use crate::load::{SliderCrank, SliderCrankGeometry};
 use crate::machine::{Axis, CycleTimes};
+use crate::otg::{VaryingJerkLimits, VaryingLimits};
 use crate::sim::EstimationSettings;
 
 /// Stroke Δθ from dead centre A to dead centre B: 173.8° \[rad\].
@@ -92,6 +93,36 @@ pub fn estimation() -> EstimationSettings {
         slowdown: 10.0,
         settle_tolerance: 3e-3,
         max_settle_time: 0.5,
+    }
+}
+
+/// Speed limit of the reference motor for time-optimal planning: 3000 rpm = 100π rad/s.
+pub const SPEED_LIMIT: f64 = 100.0 * core::f64::consts::PI;
+
+/// Torque-rate limit of the reference motor: its 42 N·m peak in 2 ms, 21 000 N·m/s.
+pub const TORQUE_RATE_LIMIT: f64 = 21_000.0;
+
+/// The reference axis as time-optimal limits without a torque-rate limit: direct drive
+/// (G = 1), J_r as the constant inertia, ± the peak torque, [`SPEED_LIMIT`].
+#[must_use]
+pub fn varying_limits() -> VaryingLimits {
+    let axis = axis();
+    VaryingLimits {
+        constant_inertia: axis.rotor_inertia,
+        gear: 1.0,
+        torque_min: -axis.peak_torque,
+        torque_max: axis.peak_torque,
+        speed_max: SPEED_LIMIT,
+    }
+}
+
+/// [`varying_limits`] with the torque-rate limit ± [`TORQUE_RATE_LIMIT`].
+#[must_use]
+pub fn varying_jerk_limits() -> VaryingJerkLimits {
+    VaryingJerkLimits {
+        base: varying_limits(),
+        torque_rate_min: -TORQUE_RATE_LIMIT,
+        torque_rate_max: TORQUE_RATE_LIMIT,
     }
 }
 

@@ -446,18 +446,7 @@ fn bad_loads_name_the_position() {
 #[test]
 fn reference_stroke_against_the_worst_case_plan() {
     let load = ferrocam::reference::load();
-    let limits = VaryingJerkLimits {
-        base: VaryingLimits {
-            constant_inertia: ferrocam::reference::axis().rotor_inertia,
-            gear: 1.0,
-            torque_min: -42.0,
-            torque_max: 42.0,
-            speed_max: 100.0 * std::f64::consts::PI,
-        },
-        // 42 N·m in 2 ms.
-        torque_rate_min: -21_000.0,
-        torque_rate_max: 21_000.0,
-    };
+    let limits = ferrocam::reference::varying_jerk_limits();
     let d = load.stroke();
     for (from, to) in [(0.0, d), (d, 0.0)] {
         let traj = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
@@ -579,13 +568,7 @@ fn replay(
 /// without cruise, both directions, and the reference stroke at ±42 N·m, 314 rad/s).
 #[test]
 fn unlimited_rate_trajectory_replays_to_the_goal() {
-    let stroke_limits = VaryingLimits {
-        constant_inertia: ferrocam::reference::axis().rotor_inertia,
-        gear: 1.0,
-        torque_min: -42.0,
-        torque_max: 42.0,
-        speed_max: 100.0 * std::f64::consts::PI,
-    };
+    let stroke_limits = ferrocam::reference::varying_limits();
     let reference = ferrocam::reference::load();
     let d = reference.stroke();
     let mut cases: Vec<(&dyn Load, VaryingLimits, f64, f64)> = vec![];

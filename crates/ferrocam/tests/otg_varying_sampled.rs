@@ -205,17 +205,7 @@ fn pendulum_sweep() {
 #[test]
 fn reference_stroke_sampled() {
     let load = ferrocam::reference::load();
-    let limits = VaryingJerkLimits {
-        base: VaryingLimits {
-            constant_inertia: ferrocam::reference::axis().rotor_inertia,
-            gear: 1.0,
-            torque_min: -42.0,
-            torque_max: 42.0,
-            speed_max: 100.0 * std::f64::consts::PI,
-        },
-        torque_rate_min: -21_000.0,
-        torque_rate_max: 21_000.0,
-    };
+    let limits = ferrocam::reference::varying_jerk_limits();
     let d = load.stroke();
     for (from, to) in [(0.0, d), (d, 0.0)] {
         check(&load, &limits, from, to, 2.5e-4, 20);

@@ -97,8 +97,8 @@ pub struct Args {
     json: bool,
 }
 
-/// The default speed limit with a configured mechanism: 3000 rpm [rad/s].
-const MACHINE_SPEED: f64 = 100.0 * std::f64::consts::PI;
+/// The default speed limit with a configured mechanism: 3000 rpm, as the reference motor.
+const MACHINE_SPEED: f64 = ferrocam::reference::SPEED_LIMIT;
 
 /// What one planned case gave.
 #[derive(Debug, Serialize)]
