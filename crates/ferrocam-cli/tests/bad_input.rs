@@ -136,6 +136,8 @@ fn inertia_must_be_positive_on_the_whole_stroke() {
             "J_r + J_l > 0",
             "theta = 0.0000°",
             "J_l = -0.001",
+            // J_r = 0.0032: the sum printed without its binary rounding noise.
+            "J_r + J_l = 0.0022 kg·m²",
         ],
     );
 }

@@ -195,8 +195,11 @@ fn describe_motion_error(err: &LoadError, stroke: f64) -> anyhow::Error {
             total_inertia,
         } => anyhow!(
             "the load inertia must be >= 0 and J_r + J_l > 0 on the whole stroke; at theta = {:.4}° \
-             J_l = {load_inertia} kg·m² (J_r + J_l = {total_inertia} kg·m², J_r from [axis] rotor_inertia)",
-            deg(theta)
+             J_l = {load_inertia} kg·m² (J_r + J_l = {} kg·m², J_r from [axis] rotor_inertia)",
+            deg(theta),
+            // The sum's binary rounding (…0000000005) is noise: 1e-12 kg·m² is far below
+            // any inertia a user states.
+            (total_inertia * 1e12).round() / 1e12
         ),
         LoadError::NotFinite { theta } => {
             anyhow!("the load is not finite at theta = {:.4}°", deg(theta))
