@@ -63,6 +63,16 @@ pub enum TorqueError {
         /// Relative change between the last two refinements.
         relative_change: f64,
     },
+    /// The squared torque along the movement is not a finite number: the load's or the
+    /// movement's magnitudes overflow `f64` (e.g. an inertia of 1e300 kg·m²).
+    #[error(
+        "the torque along the movement overflows: its mean square is {mean_square} N²·m² \
+         (check the magnitudes of the load and the stroke)"
+    )]
+    Overflow {
+        /// The quadrature's value of the mean square torque [N²·m²].
+        mean_square: f64,
+    },
 }
 
 /// Relative tolerance of the Chebyshev series of J, dJ/dφ and T_l.
@@ -135,7 +145,8 @@ impl TorqueProblem {
     /// # Errors
     /// [`TorqueError::Invalid`] if `stroke` or `duration` is not finite and > 0 or
     /// `rotor_inertia` is negative; [`TorqueError::Load`] if the load is not defined over
-    /// the stroke or J_r + J_l ≤ 0 somewhere on it (named by position).
+    /// the stroke or J_r + J_l ≤ 0 somewhere on it (named by position);
+    /// [`TorqueError::Overflow`] if the torque's square overflows `f64`.
     pub fn new<L: Load + ?Sized>(
         load: &L,
         rotor_inertia: f64,
@@ -381,7 +392,8 @@ impl TorqueProblem {
     /// of any law, from the series model.
     ///
     /// # Errors
-    /// [`TorqueError::NotConverged`] if the quadrature does not settle.
+    /// [`TorqueError::NotConverged`] if the quadrature does not settle,
+    /// [`TorqueError::Overflow`] if the torque's square overflows.
     pub fn figures(&self, law: &impl MotionLaw) -> Result<TorqueFigures, TorqueError> {
         let curve = SeriesCurve { problem: self, law };
         // Usually the working rule and the next larger one agree at once; otherwise (or
@@ -500,7 +512,8 @@ pub fn one_mass_torque<L: Load + ?Sized>(
 ///
 /// # Errors
 /// [`TorqueError::Load`] if the load cannot carry the movement, [`TorqueError::NotConverged`]
-/// if the quadrature does not settle.
+/// if the quadrature does not settle, [`TorqueError::Overflow`] if the torque's square
+/// overflows.
 pub fn rms_and_peak<L: Load + ?Sized, M: MotionLaw>(
     load: &L,
     rotor_inertia: f64,
@@ -670,6 +683,9 @@ fn converged_mean_square(
             rule = GaussLegendre::new(points)?;
         }
         let value = estimate(&rule, pieces);
+        if !value.is_finite() {
+            return Err(TorqueError::Overflow { mean_square: value });
+        }
         if let Some((last, last_points)) = previous {
             change = (value - last).abs() / value.abs().max(f64::MIN_POSITIVE);
             if change <= QUADRATURE_TOLERANCE {

@@ -268,6 +268,17 @@ fn bad_inputs_are_typed_errors() {
         ),
         Err(TorqueError::Load(_))
     ));
+    // Finite inputs whose squared torque overflows: named as such, not as a quadrature
+    // that did not settle.
+    for huge in [
+        ConstantLoad::new(1e300).unwrap(),
+        ConstantLoad::new(0.01).unwrap().with_torque(1e300).unwrap(),
+    ] {
+        match TorqueProblem::new(&huge, jr, 1.0, 0.1, LoadTorque::Include) {
+            Err(TorqueError::Overflow { mean_square }) => assert!(!mean_square.is_finite()),
+            other => panic!("{other:?}"),
+        }
+    }
 }
 
 #[test]
