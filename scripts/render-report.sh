@@ -19,7 +19,10 @@ trap 'rm -rf "$log" "$profile"' EXIT
 url="file://$(cd "$(dirname "$report")" && pwd)/$(basename "$report")"
 # --enable-logging=stderr --v=0 makes Chromium print every console message as
 # "CONSOLE(line)" (level and text); an HTML report must produce none.
+# The network flags keep Chromium from calling home (refused on a closed network).
 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+    --disable-background-networking --disable-component-update --disable-sync \
+    --disable-quic --no-first-run \
     --user-data-dir="$profile" --enable-logging=stderr --v=0 \
     --window-size=1200,5200 --screenshot="$png" "$url" 2>"$log" >/dev/null || true
 if grep -q 'CONSOLE' "$log"; then

@@ -68,6 +68,27 @@ fn demo_prints_table_1_and_the_mass_change_and_writes_the_report() {
         percent(red("offline_vs_cycle1", "backward", "rms_reduction")),
     );
     assert!(text.contains(&row), "`{row}` missing in:\n{text}");
+    // A good fit (ε ≈ 2.6 %) raises no warning.
+    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+}
+
+/// An estimate the estimator's two-mass conversion cannot get right (a one-mass plant) is
+/// applied, as the loop has no truth to compare with, but the run warns with its ε.
+#[test]
+fn a_fit_far_from_the_plant_is_warned_about() {
+    let dir = scratch("one_mass_warning");
+    std::fs::write(dir.join("om.toml"), "[simulation]\nplant = \"one-mass\"\n").unwrap();
+    let out = ferrocam(
+        &dir,
+        &["online", "om.toml", "--cycles", "3", "--mass-change", "0@1"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("warning: the inertia estimated in cycle 2 is 34.")
+            && err.contains("the plant is one-mass"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -204,6 +225,12 @@ fn the_report_renders_in_headless_chromium() {
         .output()
         .unwrap();
     if render.status.code() == Some(77) {
+        // CI installs Chromium and sets this, so there the test cannot skip.
+        assert!(
+            std::env::var_os("FERROCAM_REQUIRE_CHROMIUM").is_none(),
+            "FERROCAM_REQUIRE_CHROMIUM is set but: {}",
+            stderr(&render).trim()
+        );
         eprintln!("skipped: {}", stderr(&render).trim());
         return;
     }

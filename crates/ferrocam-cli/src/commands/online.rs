@@ -830,6 +830,9 @@ pub fn json(job: &Job, outcome: &Outcome) -> Result<String> {
 /// If the job cannot run or the report cannot be written.
 pub fn execute(job: &Job, out: &std::path::Path, as_json: bool) -> Result<()> {
     let outcome = solve(job)?;
+    for warning in fit_warnings(job, &outcome.run) {
+        eprintln!("warning: {warning}");
+    }
     let text = text(job, &outcome);
     let dir = OutDir::create(out)?;
     online_report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
@@ -839,6 +842,36 @@ pub fn execute(job: &Job, out: &std::path::Path, as_json: bool) -> Result<()> {
     }
     let report = out.join("report.html");
     print(&format!("{text}\n  wrote {}\n", report.display()))
+}
+
+/// A fit this far from the plant's true load ([`ferrocam::estimate::fit_error`]) is
+/// reported: twice the 3 % the paper found on its machine and the 2.6 % of the reference
+/// demo, so the noise preset never raises it, while a model the estimator does not
+/// describe (a one-mass plant: 34 %) always does.
+const FIT_WARNING: f64 = 0.06;
+
+/// Warnings for fits that were applied although they are far from the plant's load — the
+/// estimator's conversion (eq. 15–16) assumes the two-mass plant, so a mismatch between
+/// model and plant biases the estimate without any other sign.
+fn fit_warnings(job: &Job, run: &OnlineRun) -> Vec<String> {
+    let hint = match job.plant {
+        PlantKind::OneMass => {
+            ": the plant is one-mass ([simulation] plant), but the estimator converts the \
+             measured modulus with the two-mass model of [axis] (eq. 15–16)"
+        }
+        PlantKind::TwoMass => "",
+    };
+    run.updates
+        .iter()
+        .filter(|u| u.fit_error > FIT_WARNING)
+        .map(|u| {
+            format!(
+                "the inertia estimated in cycle {} is {:.1} % (RMS) off the plant's load{hint}",
+                u.cycle,
+                100.0 * u.fit_error
+            )
+        })
+        .collect()
 }
 
 /// `ferrocam online`.
