@@ -40,6 +40,22 @@ const FAMILY: &str = "sans-serif";
 const WIDTH: u32 = 1100;
 const PANEL_HEIGHT: u32 = 260;
 const TITLE_HEIGHT: u32 = 40;
+/// plotters rounds every coordinate to a whole unit of its canvas, which makes curves
+/// visibly stepped at 1 unit per pixel; the figure is drawn on a canvas this many times
+/// finer and the SVG declares the pixel size above (its viewBox keeps the fine
+/// coordinates), so the SVG and the PNG resvg renders from it are resolved to ¼ pixel.
+const FINE: u32 = 4;
+
+/// `v` pixels in canvas units.
+const fn px(v: u32) -> u32 {
+    v * FINE
+}
+
+/// `v` pixels in canvas units, as a signed backend coordinate.
+#[allow(clippy::cast_possible_wrap)] // px of a small constant: far below i32::MAX
+const fn ipx(v: u32) -> i32 {
+    px(v) as i32
+}
 /// Distinguishable colours (the "tab10" set), cycled per panel.
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -189,13 +205,15 @@ impl Figure {
     pub fn to_svg(&self) -> Result<String> {
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, self.size()).into_drawing_area();
+            let (w, h) = self.size();
+            let root = SVGBackend::with_string(&mut svg, (px(w), px(h))).into_drawing_area();
             self.draw(&root)?;
             root.present().map_err(plot_error)?;
         }
-        Ok(svg)
+        Ok(declare_pixel_size(&svg, self.size()))
     }
 
+    /// The figure's size in pixels.
     fn size(&self) -> (u32, u32) {
         let panels = u32::try_from(self.panels.len()).unwrap_or(1).max(1);
         (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT * panels)
@@ -221,7 +239,11 @@ impl Figure {
         .ok_or_else(|| anyhow!("figure `{}` has no finite point", self.title))?;
 
         root.fill(&WHITE).map_err(plot_error)?;
-        let body = root.titled(&self.title, (FAMILY, 24)).map_err(plot_error)?;
+        // plotters pads the title by at most 5 canvas units: 4 pixels more above it.
+        let body = root
+            .margin(px(4), 0, 0, 0)
+            .titled(&self.title, (FAMILY, px(24)))
+            .map_err(plot_error)?;
         let areas = body.split_evenly((self.panels.len(), 1));
         for (i, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
             let y_range = padded_range(
@@ -315,20 +337,22 @@ where
     X::CoordDescType: ValueFormatter<f64>,
 {
     let mut chart = ChartBuilder::on(area)
-        .margin_left(10)
-        .margin_right(25)
-        .margin_top(8)
-        .margin_bottom(4)
-        .x_label_area_size(if layout.bottom { 50 } else { 28 })
-        .y_label_area_size(90)
+        .margin_left(px(10))
+        .margin_right(px(25))
+        .margin_top(px(8))
+        .margin_bottom(px(4))
+        .x_label_area_size(px(if layout.bottom { 50 } else { 28 }))
+        .y_label_area_size(px(90))
         .build_cartesian_2d(x_range, y_range)
         .map_err(plot_error)?;
     let mut mesh = chart.configure_mesh();
     mesh.y_desc(panel.y_label.as_str())
-        .label_style((FAMILY, 15))
-        .axis_desc_style((FAMILY, 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(205, 205, 205));
+        .label_style((FAMILY, px(15)))
+        .axis_desc_style((FAMILY, px(17)))
+        .axis_style(BLACK.stroke_width(px(1)))
+        .set_all_tick_mark_size(px(5))
+        .light_line_style(RGBColor(235, 235, 235).stroke_width(px(1)))
+        .bold_line_style(RGBColor(205, 205, 205).stroke_width(px(1)));
     if layout.bottom {
         mesh.x_desc(figure.x_label.as_str());
     }
@@ -344,28 +368,38 @@ where
         let points = series.points.iter().copied().filter(|p| keep(p));
         match series.mark {
             Mark::Line => chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .draw_series(LineSeries::new(points, color.stroke_width(px(2))))
                 .map_err(plot_error)?
                 .label(series.name.as_str())
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+                    PathElement::new(vec![(x, y), (x + ipx(22), y)], color.stroke_width(px(3)))
                 }),
             Mark::Points => chart
-                .draw_series(points.map(|p| Circle::new(p, 3, color.filled())))
+                .draw_series(points.map(|p| Circle::new(p, px(3), color.filled())))
                 .map_err(plot_error)?
                 .label(series.name.as_str())
-                .legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled())),
+                .legend(move |(x, y)| Circle::new((x + ipx(11), y), px(4), color.filled())),
         };
     }
     chart
         .configure_series_labels()
         .position(layout.legend.clone())
-        .label_font((FAMILY, 15))
+        .label_font((FAMILY, px(15)))
+        .margin(px(5))
+        .legend_area_size(px(30))
         .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
+        .border_style(RGBColor(160, 160, 160).stroke_width(px(1)))
         .draw()
         .map_err(plot_error)?;
     Ok(())
+}
+
+/// `svg` as plotters wrote it on the fine canvas, with its root's `width` and `height`
+/// set to the figure's `pixels`: the viewBox keeps the canvas, so every viewer scales it.
+fn declare_pixel_size(svg: &str, pixels: (u32, u32)) -> String {
+    let (w, h) = pixels;
+    let canvas = format!("width=\"{}\" height=\"{}\"", px(w), px(h));
+    svg.replacen(&canvas, &format!("width=\"{w}\" height=\"{h}\""), 1)
 }
 
 /// A tick value as short as it reads: `20`, `0.5`, `-4000`, `1.5e-6`.
@@ -476,6 +510,14 @@ mod tests {
         assert_eq!(&png[1..4], b"PNG");
         let svg = std::fs::read_to_string(dir.join("bode.svg")).unwrap();
         assert!(svg.contains("frequency f [Hz]") && svg.contains("measured"));
+        // Drawn on the fine canvas, declared at the pixel size, rendered at that size.
+        let (w, h) = (WIDTH, TITLE_HEIGHT + PANEL_HEIGHT);
+        assert!(svg.starts_with(&format!(
+            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {} {}\"",
+            px(w),
+            px(h)
+        )));
+        assert_eq!(&png[16..24], [w.to_be_bytes(), h.to_be_bytes()].concat());
         assert!(!dir.join("empty.svg").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
