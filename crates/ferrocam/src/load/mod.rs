@@ -23,7 +23,7 @@ pub use slider_crank::{SliderCrank, SliderCrankGeometry};
 #[cfg(feature = "alloc")]
 pub use table::{TableLoad, TablePoint};
 
-use crate::error::InvalidValue;
+use crate::error::{InvalidValue, Readable};
 
 /// A mechanism seen from the motor shaft.
 pub trait Load {
@@ -92,7 +92,9 @@ pub enum LoadError {
     },
     /// The total inertia is not positive, or the load inertia is negative, at `theta`.
     #[error(
-        "inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {load_inertia} kg·m² (total {total_inertia} kg·m²)"
+        "inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {} kg·m² (total {} kg·m²)",
+        Readable(*load_inertia),
+        Readable(*total_inertia)
     )]
     NonPositiveInertia {
         /// Where \[rad\].
@@ -152,7 +154,7 @@ pub enum TableRowProblem {
         value: f64,
     },
     /// The inertia is not positive.
-    #[error("inertia must be > 0 kg·m², got {value}")]
+    #[error("inertia must be > 0 kg·m², got {}", Readable(*value))]
     NonPositiveInertia {
         /// The value [kg·m²].
         value: f64,
