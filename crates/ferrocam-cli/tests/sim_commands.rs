@@ -106,6 +106,17 @@ fn bad_simulation_input_is_named() {
             &["config.toml", "unstable"],
         ),
         (
+            // Stable in continuous time, unstable sampled at 0.25 ms (limit 25.6).
+            "unstable_sampled",
+            "[controller]\nspeed_gain = 50.0\n",
+            &["simulate"],
+            &[
+                "config.toml",
+                "K_ps = 50",
+                "unstable when sampled at t_s = 0.00025 s",
+            ],
+        ),
+        (
             "window",
             "[estimation]\nfrequency = 70.0\n",
             &["simulate", "--estimate"],

@@ -116,6 +116,23 @@ pub enum FreqError {
         /// The load inertia at which the check failed [kg·m²].
         load_inertia: f64,
     },
+    /// The loop is stable in continuous time, but the controller sampled at t_s is not: a
+    /// pole of the sampled loop lies on or outside the unit circle.
+    #[error(
+        "the controller gains K_pp = {position_gain} 1/s, K_ps = {speed_gain} N·m·s/rad, K_is = {integral_gain} 1/s make the loop unstable when sampled at t_s = {sample_time} s, at load inertia {load_inertia} kg·m² (a pole of the sampled loop lies outside the unit circle; lower the gains or the sample time)"
+    )]
+    UnstableSampled {
+        /// t_s \[s\].
+        sample_time: f64,
+        /// K_pp [1/s].
+        position_gain: f64,
+        /// K_ps [N·m·s/rad].
+        speed_gain: f64,
+        /// K_is [1/s].
+        integral_gain: f64,
+        /// The load inertia at which the check failed [kg·m²].
+        load_inertia: f64,
+    },
     /// |G1| does not fall below 1/√2 below the search limit.
     #[error("|G1| stays above -3 dB up to {limit_hz} Hz: no bandwidth found")]
     NoBandwidth {
@@ -148,6 +165,8 @@ pub struct ClosedLoop {
     pub stiffness: f64,
     /// Coupling damping b [N·m·s/rad].
     pub damping: f64,
+    /// Controller sample time t_s \[s\].
+    pub sample_time: f64,
     /// Controller gains.
     pub gains: ControllerGains,
 }
@@ -166,6 +185,7 @@ impl ClosedLoop {
             load_inertia,
             stiffness: axis.stiffness,
             damping: axis.damping,
+            sample_time: axis.sample_time,
             gains,
         })
     }
@@ -291,26 +311,169 @@ impl ClosedLoop {
         ]
     }
 
-    /// Checks that the closed loop is asymptotically stable (all roots of
-    /// [`ClosedLoop::characteristic_polynomial`] in the open left half plane, by
-    /// Routh–Hurwitz). This is the continuous-time loop; the sampled controller adds a delay
-    /// of about t_s/2, negligible while the crossover stays far below 1/t_s.
+    /// Checks that the closed loop is asymptotically stable, first in continuous time (all
+    /// roots of [`ClosedLoop::characteristic_polynomial`] in the open left half plane, by
+    /// Routh–Hurwitz), then as the simulator runs it, sampled at t_s
+    /// ([`ClosedLoop::sampled_characteristic_polynomial`]: all roots inside the unit
+    /// circle, by Routh–Hurwitz after the bilinear map z = (1 + w)/(1 − w)). Gains whose
+    /// crossover comes near 1/t_s pass the first and fail the second.
     ///
     /// # Errors
-    /// [`FreqError::Unstable`] if a Routh column entry is not > 0.
+    /// [`FreqError::Unstable`] if the continuous loop is unstable,
+    /// [`FreqError::UnstableSampled`] if only the sampled one is.
     pub fn check_stable(&self) -> Result<(), FreqError> {
-        if routh_stable(self.characteristic_polynomial()) {
-            Ok(())
-        } else {
-            let g = &self.gains;
-            Err(FreqError::Unstable {
+        let g = &self.gains;
+        if !routh_stable(self.characteristic_polynomial()) {
+            return Err(FreqError::Unstable {
                 position_gain: g.position_gain,
                 speed_gain: g.speed_gain,
                 integral_gain: g.integral_gain,
                 load_inertia: self.load_inertia,
-            })
+            });
+        }
+        if !schur_stable(self.sampled_characteristic_polynomial()) {
+            return Err(FreqError::UnstableSampled {
+                sample_time: self.sample_time,
+                position_gain: g.position_gain,
+                speed_gain: g.speed_gain,
+                integral_gain: g.integral_gain,
+                load_inertia: self.load_inertia,
+            });
+        }
+        Ok(())
+    }
+
+    /// The state matrix of the loop as the simulator runs it, from one controller sample to
+    /// the next, for the state (θ, θ̇, θ_l, θ̇_l, ∫e dt) with a zero set-point: at each
+    /// sample the controller of eq. (17) (forward-Euler integral, as
+    /// [`crate::control::Controller`]) computes T from the measured θ and θ̇, and the
+    /// linearized two-mass plant of eq. (1) runs with T held for t_s (exact zero-order-hold
+    /// discretization by the matrix exponential).
+    #[must_use]
+    pub fn sampled_state_matrix(&self) -> [[f64; 5]; 5] {
+        let (jr, jl, k, b) = (
+            self.rotor_inertia,
+            self.load_inertia,
+            self.stiffness,
+            self.damping,
+        );
+        // d/dt (θ, θ̇, θ_l, θ̇_l) = A x + B T, augmented to [[A, B], [0, 0]].
+        let mut m = [[0.0; 5]; 5];
+        m[0][1] = 1.0;
+        m[1] = [-k / jr, -b / jr, k / jr, b / jr, 1.0 / jr];
+        m[2][3] = 1.0;
+        m[3] = [k / jl, b / jl, -k / jl, -b / jl, 0.0];
+        let zoh = expm5(&m, self.sample_time);
+        // T = K_ps (e + K_is I) with e = −K_pp θ − θ̇; I_{k+1} = I_k + t_s e.
+        let g = &self.gains;
+        let e = [-g.position_gain, -1.0, 0.0, 0.0, 0.0];
+        let mut torque = e.map(|c| g.speed_gain * c);
+        torque[4] = g.speed_gain * g.integral_gain;
+        let mut a = [[0.0; 5]; 5];
+        for i in 0..4 {
+            for j in 0..5 {
+                // The fifth column of `zoh` is the held torque's effect Γ.
+                let own = if j < 4 { zoh[i][j] } else { 0.0 };
+                a[i][j] = own + zoh[i][4] * torque[j];
+            }
+        }
+        a[4] = e.map(|c| self.sample_time * c);
+        a[4][4] = 1.0;
+        a
+    }
+
+    /// Coefficients (highest power first) of det(z I − Φ_cl), Φ_cl =
+    /// [`ClosedLoop::sampled_state_matrix`], by the Faddeev–LeVerrier recursion.
+    #[must_use]
+    pub fn sampled_characteristic_polynomial(&self) -> [f64; 6] {
+        let a = self.sampled_state_matrix();
+        let mut c = [0.0; 6];
+        c[0] = 1.0;
+        // M_0 = 0; M_k = A M_{k−1} + c_{k−1} I; c_k = −tr(A M_k)/k.
+        let mut mk = [[0.0; 5]; 5];
+        for k in 1..=5 {
+            let mut next = mat_mul(&a, &mk);
+            for (i, row) in next.iter_mut().enumerate() {
+                row[i] += c[k - 1];
+            }
+            mk = next;
+            let am = mat_mul(&a, &mk);
+            let trace: f64 = (0..5).map(|i| am[i][i]).sum();
+            c[k] = -trace / k as f64;
+        }
+        c
+    }
+}
+
+/// Whether every root of the degree-5 polynomial p (highest power first) lies strictly
+/// inside the unit circle: the bilinear map z = (1 + w)/(1 − w) takes the unit disc to the
+/// left half plane, so Routh–Hurwitz applies to q(w) = (1 − w)⁵ p((1 + w)/(1 − w)).
+fn schur_stable(p: [f64; 6]) -> bool {
+    // q = Σ p_i (1 + w)^(5−i) (1 − w)^i; polynomials lowest power first while building.
+    let mut q = [0.0; 6];
+    for (i, &pi) in p.iter().enumerate() {
+        let mut term = [0.0; 6];
+        term[0] = pi;
+        for factor in 0..5 {
+            let sign = if factor < 5 - i { 1.0 } else { -1.0 };
+            for d in (1..6).rev() {
+                term[d] += sign * term[d - 1];
+            }
+        }
+        for d in 0..6 {
+            q[d] += term[d];
         }
     }
+    // Highest power first, leading coefficient positive (a root at z = −1 makes it 0).
+    q.reverse();
+    if q[0] < 0.0 {
+        q = q.map(|c| -c);
+    }
+    routh_stable(q)
+}
+
+fn mat_mul(a: &[[f64; 5]; 5], b: &[[f64; 5]; 5]) -> [[f64; 5]; 5] {
+    let mut c = [[0.0; 5]; 5];
+    for i in 0..5 {
+        for j in 0..5 {
+            c[i][j] = (0..5).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+/// e^(m t) by scaling and squaring: m t halved until its ∞-norm is ≤ 1/2, a degree-16
+/// Taylor polynomial (truncation below 1e-20 relative), squared back.
+fn expm5(m: &[[f64; 5]; 5], t: f64) -> [[f64; 5]; 5] {
+    let norm = m
+        .iter()
+        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut squarings = 0;
+    let mut scale = t;
+    while norm * scale > 0.5 && squarings < 60 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let x = m.map(|row| row.map(|v| v * scale));
+    let mut result = [[0.0; 5]; 5];
+    let mut term = [[0.0; 5]; 5];
+    for i in 0..5 {
+        result[i][i] = 1.0;
+        term[i][i] = 1.0;
+    }
+    for n in 1..=16 {
+        term = mat_mul(&term, &x).map(|row| row.map(|v| v / f64::from(n)));
+        for i in 0..5 {
+            for j in 0..5 {
+                result[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..squarings {
+        result = mat_mul(&result, &result);
+    }
+    result
 }
 
 /// The paper's minimum disturbance-to-position ratio (eq. 20).
@@ -611,19 +774,140 @@ mod tests {
         }
     }
 
-    /// Routh–Hurwitz against polynomials with known roots.
+    /// Π (x − r_i) for real roots r_i, highest power first.
+    fn expand(roots: [f64; 5]) -> [f64; 6] {
+        let mut c = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for (deg, r) in roots.iter().enumerate() {
+            for i in (1..=deg + 1).rev() {
+                c[i] -= r * c[i - 1];
+            }
+        }
+        c
+    }
+
+    /// The unit-circle test against polynomials with known roots.
     #[test]
-    fn routh_agrees_with_known_roots() {
-        // Expand Π (s − r_i) for real roots r_i.
-        let expand = |roots: [f64; 5]| {
-            let mut c = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-            for (deg, r) in roots.iter().enumerate() {
-                for i in (1..=deg + 1).rev() {
-                    c[i] -= r * c[i - 1];
-                }
+    fn schur_agrees_with_known_roots() {
+        assert!(schur_stable(expand([0.5, -0.9, 0.99, 0.1, -0.3])));
+        assert!(schur_stable(expand([0.9999, 0.0, 0.0, 0.0, 0.0])));
+        assert!(!schur_stable(expand([0.5, -0.9, 1.01, 0.1, -0.3])));
+        assert!(!schur_stable(expand([0.5, -1.0, 0.2, 0.1, -0.3])));
+        assert!(!schur_stable(expand([0.5, -1.001, 0.2, 0.1, -0.3])));
+        // A complex pair r e^(±i) times (z − 0.5)³, inside and just outside the circle.
+        let pair = |r: f64| {
+            let (a, b) = (-2.0 * r * 1.0_f64.cos(), r * r);
+            let cubic = expand([0.5, 0.5, 0.5, 0.0, 0.0]);
+            let mut c = [0.0; 6];
+            for i in 0..4 {
+                c[i] += cubic[i];
+                c[i + 1] += a * cubic[i];
+                c[i + 2] += b * cubic[i];
             }
             c
         };
+        assert!(schur_stable(pair(0.98)));
+        assert!(!schur_stable(pair(1.02)));
+    }
+
+    /// The matrix exponential against RK4 on dx/dt = M x over t_s in 20 000 steps (error
+    /// ~(‖M‖ h)⁴ ≈ 1e-14 per step), column by column, on the reference axis.
+    #[test]
+    fn zero_order_hold_matches_a_fine_integration() {
+        let cl = reference_loop();
+        let (jr, jl, k, b) = (cl.rotor_inertia, cl.load_inertia, cl.stiffness, cl.damping);
+        let mut m = [[0.0; 5]; 5];
+        m[0][1] = 1.0;
+        m[1] = [-k / jr, -b / jr, k / jr, b / jr, 1.0 / jr];
+        m[2][3] = 1.0;
+        m[3] = [k / jl, b / jl, -k / jl, -b / jl, 0.0];
+        let exact = expm5(&m, cl.sample_time);
+        let f = |x: [f64; 5]| -> [f64; 5] {
+            core::array::from_fn(|i| (0..5).map(|j| m[i][j] * x[j]).sum())
+        };
+        let steps = 20_000;
+        let h = cl.sample_time / f64::from(steps);
+        for col in 0..5 {
+            let mut x = [0.0; 5];
+            x[col] = 1.0;
+            for _ in 0..steps {
+                let k1 = f(x);
+                let k2 = f(core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]));
+                let k3 = f(core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]));
+                let k4 = f(core::array::from_fn(|i| x[i] + h * k3[i]));
+                x = core::array::from_fn(|i| {
+                    x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                });
+            }
+            let scale = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            for row in 0..5 {
+                assert!(
+                    (exact[row][col] - x[row]).abs() <= 1e-10 * scale,
+                    "({row}, {col}): {} vs {}",
+                    exact[row][col],
+                    x[row]
+                );
+            }
+        }
+    }
+
+    /// Faddeev–LeVerrier against det(z I − Φ) by Gaussian elimination at a few z.
+    #[test]
+    fn sampled_polynomial_is_the_determinant() {
+        let cl = reference_loop();
+        let a = cl.sampled_state_matrix();
+        let c = cl.sampled_characteristic_polynomial();
+        for z in [0.3, 0.98, 1.7, -2.0] {
+            let mut m: [[f64; 5]; 5] = core::array::from_fn(|i| core::array::from_fn(|j| -a[i][j]));
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += z;
+            }
+            let mut det = 1.0;
+            for col in 0..5 {
+                let pivot = (col..5)
+                    .max_by(|&p, &q| m[p][col].abs().total_cmp(&m[q][col].abs()))
+                    .unwrap();
+                if pivot != col {
+                    m.swap(pivot, col);
+                    det = -det;
+                }
+                det *= m[col][col];
+                let pivot_row = m[col];
+                for row in m.iter_mut().skip(col + 1) {
+                    let factor = row[col] / pivot_row[col];
+                    for (x, p) in row.iter_mut().zip(pivot_row).skip(col) {
+                        *x -= factor * p;
+                    }
+                }
+            }
+            let poly = c.iter().fold(0.0, |acc, &ci| acc * z + ci);
+            assert!(
+                (poly - det).abs() <= 1e-9 * det.abs().max(1e-6),
+                "z = {z}: {poly} vs {det}"
+            );
+        }
+    }
+
+    /// The sampled check: the reference gains pass at 0.25 ms; K_ps = 50 N·m·s/rad is
+    /// stable in continuous time but not sampled at 0.25 ms (crossover ≈ K_ps/J ≈ 10⁴ rad/s,
+    /// beyond the ≈ 2/t_s = 8000 rad/s a sampled loop can reach), and passes again at
+    /// t_s = 10 µs.
+    #[test]
+    fn sampling_can_destabilize_a_continuous_stable_loop() {
+        assert!(reference_loop().check_stable().is_ok());
+        let mut cl = reference_loop();
+        cl.gains.speed_gain = 50.0;
+        assert!(routh_stable(cl.characteristic_polynomial()));
+        assert!(matches!(
+            cl.check_stable(),
+            Err(FreqError::UnstableSampled { sample_time, .. }) if sample_time == 0.00025
+        ));
+        cl.sample_time = 1e-5;
+        assert!(cl.check_stable().is_ok());
+    }
+
+    /// Routh–Hurwitz against polynomials with known roots.
+    #[test]
+    fn routh_agrees_with_known_roots() {
         assert!(routh_stable(expand([-1.0, -2.0, -3.0, -4.0, -5.0])));
         assert!(!routh_stable(expand([-1.0, -2.0, 3.0, -4.0, -5.0])));
         assert!(!routh_stable(expand([-1.0, -2.0, -3.0, -4.0, 0.5])));

@@ -322,3 +322,71 @@ fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
     // 0.1 mrad of 3 rad: RK4 and the hold, not the controller, set the error.
     assert!(forward.max_tracking_error < 1e-4, "{forward:?}");
 }
+
+/// The sampled stability check against brute force: the real controller on the real
+/// two-mass plant (constant load, no torque limit), from a 1 mrad position error, run for
+/// 2 s. At 0.99× the largest K_ps the check accepts the error dies away, at 1.01× it grows
+/// — at the smallest and the largest load inertia of the reference stroke. (The limit,
+/// 25.59 N·m·s/rad, is K_ps t_s / J_r ≈ 2: the rotor alone, above the coupling resonance.)
+#[test]
+fn sampled_stability_limit_matches_the_simulated_loop() {
+    use ferrocam::control::Controller;
+    use ferrocam::freq::FreqError;
+    let axis = reference::axis();
+    for jl in [0.001384, 0.008867] {
+        let stable = |kps: f64| {
+            let mut gains = reference::controller();
+            gains.speed_gain = kps;
+            match ClosedLoop::new(&axis, jl, gains).unwrap().check_stable() {
+                Ok(()) => true,
+                Err(FreqError::UnstableSampled { .. }) => false,
+                Err(e) => panic!("{e}"),
+            }
+        };
+        // Bisection for the limit: the reference K_ps = 1.1 is stable, 200 is not.
+        let (mut lo, mut hi) = (1.1, 200.0);
+        assert!(stable(lo) && !stable(hi));
+        while hi - lo > 1e-6 * hi {
+            let mid = 0.5 * (lo + hi);
+            if stable(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let final_error = |kps: f64| {
+            let mut gains = reference::controller();
+            gains.speed_gain = kps;
+            let mut wide = axis;
+            wide.peak_torque = 1e12;
+            let load = ConstantLoad::new(jl).unwrap();
+            let mut plant = TwoMass::new(&wide, load, 1.0).unwrap();
+            let mut controller = Controller::new(
+                gains,
+                axis.rotor_inertia,
+                wide.peak_torque,
+                axis.sample_time,
+            )
+            .unwrap();
+            let target = Kinematics::rest(1e-3);
+            for _ in 0..8000 {
+                let s = plant.state();
+                let command = controller.update(
+                    &target,
+                    s.motor_angle,
+                    s.motor_speed,
+                    None::<(&ConstantLoad, &Kinematics)>,
+                    0.0,
+                );
+                plant.step(command.torque);
+            }
+            (plant.state().motor_angle - 1e-3).abs()
+        };
+        let (below, above) = (final_error(0.99 * lo), final_error(1.01 * lo));
+        println!(
+            "J_l = {jl}: K_ps limit {lo:.4} N·m·s/rad; error after 2 s {below:e} / {above:e} rad"
+        );
+        assert!(below < 1e-9, "0.99× the limit: {below}");
+        assert!(above > 1.0, "1.01× the limit: {above}");
+    }
+}

@@ -135,7 +135,7 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
     /// A simulation starting at rest in A, cycle 1, with profiles `forward` and `backward`.
     ///
     /// Checks before any step: the axis, cycle and gains; the model load on the stroke;
-    /// loop stability (Routh–Hurwitz, [`ClosedLoop::check_stable`]) at 65 model inertias
+    /// loop stability in continuous time and sampled at t_s ([`ClosedLoop::check_stable`]) at 65 model inertias
     /// along the stroke; the injection window N = 1/(f t_s) is an integer; the lead 1/f fits
     /// into the rest in B; settling settings are valid.
     ///
