@@ -121,6 +121,15 @@ fn inertia_must_be_positive_on_the_whole_stroke() {
         "[axis]\nrotor_inertia = 0.0\n",
         &["[axis]", "rotor_inertia must be > 0 kg·m², got 0"],
     );
+    // `check` runs the simulator's stability check: stable in continuous time, not at 0.25 ms.
+    config_rejected(
+        "unstable_when_sampled",
+        "[controller]\nspeed_gain = 50.0\n",
+        &[
+            "[controller] on [axis] and [load]",
+            "unstable when sampled at t_s = 0.00025 s",
+        ],
+    );
     config_rejected(
         "constant_negative",
         "[load]\nkind = \"constant\"\ninertia = -0.01\n",

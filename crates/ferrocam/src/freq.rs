@@ -667,6 +667,30 @@ pub fn inertia_range<L: Load + ?Sized>(load: &L, stroke: f64, samples: usize) ->
         })
 }
 
+/// Positions at which [`check_stable_along`] checks the loop along the stroke.
+pub const STABILITY_SCAN: usize = 64;
+
+/// [`ClosedLoop::check_stable`] at the load inertia of `load` at [`STABILITY_SCAN`] + 1
+/// evenly spaced positions on [0, `stroke`] \[rad\]: the loop must be stable wherever the
+/// axis is.
+///
+/// # Errors
+/// As [`ClosedLoop::new`] and [`ClosedLoop::check_stable`], for the first position that
+/// fails.
+pub fn check_stable_along<L: Load + ?Sized>(
+    axis: &Axis,
+    load: &L,
+    stroke: f64,
+    gains: ControllerGains,
+) -> Result<(), FreqError> {
+    for i in 0..=STABILITY_SCAN {
+        let theta = stroke * i as f64 / STABILITY_SCAN as f64;
+        let jl = load.inertia(theta).0.max(f64::MIN_POSITIVE);
+        ClosedLoop::new(axis, jl, gains)?.check_stable()?;
+    }
+    Ok(())
+}
+
 /// Gain in dB: 20 log10 |z|.
 #[must_use]
 pub fn db(z: Complex) -> f64 {

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use anyhow::Context as _;
 use ferrocam::freq;
 use ferrocam_cli::config::Config;
 
@@ -15,16 +16,22 @@ pub struct Args {
     pub config: Option<PathBuf>,
 }
 
-/// Loads and validates the config, then prints the axis, the cycle and the load inertia
-/// range over the stroke.
+/// Loads and validates the config, including the stability of the controller on the
+/// axis along the whole stroke, then prints the axis, the cycle, the gains and the load
+/// inertia range over the stroke.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
     let (axis, cycle) = (machine.axis, machine.cycle);
+    let gains = config.simulation_config(&machine, false, false)?.gains;
+    freq::check_stable_along(&axis, &*machine.load, cycle.stroke, gains)
+        .with_context(|| format!("{}: [controller] on [axis] and [load]", config.name()))?;
     let (j_min, j_max) = freq::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
     ferrocam_cli::output::print(&format!(
         "{}: valid\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
          axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad\n  \
+         controller: K_pp {} 1/s, K_ps {} N·m·s/rad, K_is {} 1/s — stable along the stroke, \
+         continuous and sampled at t_s\n  \
          load inertia J_l over the stroke: {j_min:.6} .. {j_max:.6} kg·m²\n",
         config.name(),
         cycle.stroke.to_degrees(),
@@ -37,6 +44,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         axis.peak_torque,
         axis.sample_time,
         axis.stiffness,
-        axis.damping
+        axis.damping,
+        gains.position_gain,
+        gains.speed_gain,
+        gains.integral_gain
     ))
 }

@@ -7,7 +7,7 @@ use super::sensor::{MeasurementConfig, Sensor};
 use super::sequencer::{EstimationTiming, EventTime, Flags, Sequencer, Tick};
 use crate::control::{Controller, ControllerGains, Injection};
 use crate::error::check_non_negative;
-use crate::freq::ClosedLoop;
+use crate::freq::check_stable_along;
 use crate::load::{Load, check_motion};
 use crate::machine::{Axis, CycleTimes};
 use crate::profile::{Chebyshev, Direction, MotionLaw, Phase};
@@ -128,14 +128,11 @@ pub struct Simulation<P, L, M> {
     cycle: u32,
 }
 
-/// Positions at which [`Simulation::new`] checks loop stability along the stroke.
-const STABILITY_SCAN: usize = 64;
-
 impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
     /// A simulation starting at rest in A, cycle 1, with profiles `forward` and `backward`.
     ///
     /// Checks before any step: the axis, cycle and gains; the model load on the stroke;
-    /// loop stability in continuous time and sampled at t_s ([`ClosedLoop::check_stable`]) at 65 model inertias
+    /// loop stability in continuous time and sampled at t_s ([`check_stable_along`]) at 65 model inertias
     /// along the stroke; the injection window N = 1/(f t_s) is an integer; the lead 1/f fits
     /// into the rest in B; settling settings are valid.
     ///
@@ -152,11 +149,7 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
         axis.validate()?;
         config.cycle.validate()?;
         check_motion(&model, axis.rotor_inertia, 0.0, config.cycle.stroke)?;
-        for i in 0..=STABILITY_SCAN {
-            let theta = config.cycle.stroke * i as f64 / STABILITY_SCAN as f64;
-            let jl = model.inertia(theta).0.max(f64::MIN_POSITIVE);
-            ClosedLoop::new(axis, jl, config.gains)?.check_stable()?;
-        }
+        check_stable_along(axis, &model, config.cycle.stroke, config.gains)?;
         let (injection, timing) = match &config.estimation {
             None => (None, None),
             Some(est) => {
