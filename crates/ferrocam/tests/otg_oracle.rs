@@ -46,7 +46,7 @@ fn continuous_durations_equal_ruckig() {
 
 /// The sampled construction on random cases of the same kind, with a sample time per case
 /// that gives 10 to 300 samples. Every trajectory is never faster than the continuous
-/// optimum T, at most 2047 samples longer than ceil(T/h)·h (the construction's length
+/// optimum T, at most 4095 samples longer than ceil(T/h)·h (the construction's length
 /// search; issue 6 asks for one — see the counts at the end), ends exactly on the
 /// target, stays within the limits (beyond the speed limit only by the brake excursion of
 /// a start that must cross it) and is followed by the deadbeat controller exactly.
@@ -55,6 +55,9 @@ fn sampled_durations_against_continuous() {
     let mut rng = Rng(0x005E_ED0F_0076);
     // Counts of n − ceil(T/h) = 0, 1, 2, more; no patch; and the same for braked starts.
     let (mut tested, mut extra, mut no_patch) = (0, [0usize; 4], 0);
+    // Starts that must pass a speed limit on the sample grid although not in continuous
+    // time (`OtgError::SampledStartCrossesLimit`: no sampled trajectory exists).
+    let mut grid_crossing = 0;
     let (mut braked, mut braked_extra) = (0, [0usize; 4]);
     // Cases beyond ceil(T/h) + 1 (or without patch) for which no trajectory of duration
     // ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked
@@ -63,6 +66,8 @@ fn sampled_durations_against_continuous() {
     let mut worst_follow = 0.0_f64;
     // Cases beyond ceil(T/h) + 7: found by the probing length search.
     let mut far = 0;
+    // Largest n − (continuous lower bound) over the blocked cases.
+    let mut blocked_gap = 0;
     while tested < CASES {
         let c = case(&mut rng);
         let cont = ContinuousTrajectory::new(&c.axis, &c.start, &c.target).unwrap();
@@ -79,12 +84,32 @@ fn sampled_durations_against_continuous() {
             Ok(traj) => traj,
             Err(OtgError::NoSampledPatch) => {
                 no_patch += 1;
-                let proven = !must_cross(&c) && durations_blocked(&c, (t / h - 1e-9).ceil() * h, h);
+                let whole = (t / h - 1e-9).ceil() as usize;
+                let proven = !must_cross(&c) && continuous_bound(&c, whole, h) > whole + 1;
                 if proven {
                     blocked += 1;
                 }
                 println!(
                     "no patch (blocked {proven}): {:?} {:?} {:?} h={h:e} T={t:e}",
+                    l, c.start, c.target
+                );
+                continue;
+            }
+            Err(OtgError::SampledStartCrossesLimit {
+                sample_time,
+                speed,
+                limit,
+            }) => {
+                grid_crossing += 1;
+                // The claim is about a start that is no brake start in continuous time,
+                // with this sample time, and names a speed beyond one of its limits.
+                assert!(!must_cross(&c) && sample_time == h);
+                assert!(
+                    (limit == l.speed_min && speed < limit)
+                        || (limit == l.speed_max && speed > limit)
+                );
+                println!(
+                    "grid crossing ({speed} beyond {limit}): {:?} {:?} {:?} h={h:e} T={t:e}",
                     l, c.start, c.target
                 );
                 continue;
@@ -114,7 +139,7 @@ fn sampled_durations_against_continuous() {
         );
         let over = (n - whole).min(3);
         assert!(
-            n - whole <= 2047,
+            n - whole <= 4095,
             "{} samples more than ceil(T/h)",
             n - whole
         );
@@ -127,12 +152,21 @@ fn sampled_durations_against_continuous() {
             braked_extra[over] += 1;
         }
         if over > 1 {
-            if m == 0 && durations_blocked(&c, whole as f64 * h, h) {
+            // The lower bound on n from continuous time (blocked durations), for starts
+            // without a brake (the others are compared from where the brake ends).
+            let bound = if m == 0 {
+                continuous_bound(&c, whole, h)
+            } else {
+                whole
+            };
+            if bound > whole + 1 {
                 blocked += 1;
+                blocked_gap = blocked_gap.max(n - bound);
             }
             println!(
-                "+{}: {:?} {:?} {:?} h={h:e} T={t:e}",
+                "+{} (continuous bound +{}): {:?} {:?} {:?} h={h:e} T={t:e}",
                 n - whole,
+                bound - whole,
                 l,
                 c.start,
                 c.target
@@ -199,39 +233,46 @@ fn sampled_durations_against_continuous() {
     }
     println!(
         "{tested} cases: n - ceil(T/h) = 0, 1, 2, more: {extra:?} ({far} beyond + 7), \
-         {no_patch} no patch \
-         ({blocked} of these beyond-target cases provably blocked); {braked} braked starts: \
+         {no_patch} no patch, {grid_crossing} must pass a speed limit on the grid \
+         ({blocked} of the beyond-target cases provably blocked, n at most \
+         {blocked_gap} above their continuous bound); {braked} braked starts: \
          {braked_extra:?}; worst extra deadbeat violation {worst_follow:e}"
     );
     // The issue's target (every case within ceil(T/h) + 1, no failure) is NOT met, and
     // cannot be for every case: with a non-zero target speed the feasible durations need
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
-    // proves so; a sample-only LP (see the README) proves more. This guards the measured
-    // counts (9427 / 511 / 36 / 17 of which 2 beyond + 7 (+10, +206), 9 no patch,
-    // 6 blocked of 10 000) against regressions: a case may only move to fewer samples.
+    // proves so; a sample-only LP (see the README) proves more. The grid crossings have no
+    // sampled trajectory within the limits at all (the LP of `otg_sampled_lp.py --prefix`
+    // confirms it independently). This guards the measured counts (9427 / 511 / 36 / 22 of
+    // which 7 beyond + 7, 0 no patch, 4 grid crossings, 6 blocked and these at most 1
+    // sample above their continuous bound, of 10 000) against regressions: a case may only
+    // move to fewer samples.
     assert!(
         extra[0] >= 9427
             && extra[0] + extra[1] >= 9938
             && extra[0] + extra[1] + extra[2] >= 9974
-            && no_patch <= 9
-            && blocked >= 6,
+            && no_patch == 0
+            && no_patch + grid_crossing <= 4
+            && blocked >= 6
+            && blocked_gap <= 1,
         "worse than measured"
     );
 }
 
-/// Whether no trajectory of case `c` with a duration in [`d`, `d` + `h`] exists even in
-/// continuous time: Ruckig, asked for at least `d`, must return one longer than `d` + `h`
-/// (its blocked intervals). Then neither d/h nor d/h + 1 samples can do.
-fn durations_blocked(c: &otg_cases::Case, d: f64, h: f64) -> bool {
+/// The smallest sample count n ≥ `whole` that continuous time allows for case `c` with
+/// sample time `h`: Ruckig, asked for a duration of at least `whole`·h, returns the
+/// shortest feasible one D (past a blocked interval if `whole`·h lies in one); a sampled
+/// trajectory within the limits is a continuous one, so n·h ≥ D. 1e-9 relative: far above
+/// Ruckig's rounding, far below a sample.
+fn continuous_bound(c: &otg_cases::Case, whole: usize, h: f64) -> usize {
     let mut input = otg_cases::ruckig_input(c);
-    input.minimum_duration = Some(d);
+    input.minimum_duration = Some(whole as f64 * h);
     let mut otg = Ruckig::<1, ThrowErrorHandler>::new(None, c.axis.sample_time());
     let mut traj = Trajectory::new(None);
     otg.calculate(&input, &mut traj)
         .expect("ruckig rejects the case");
-    // 1e-9 relative: far above Ruckig's rounding, far below a blocked interval's width.
-    traj.get_duration() > (d + h) * (1.0 + 1e-9)
+    ((traj.get_duration() / h - 1e-9).ceil() as usize).max(whole)
 }
 
 /// Asymmetric torque-rate limits (which Ruckig cannot express): the continuous trajectory

@@ -23,7 +23,7 @@
 //!    maximal path arrives early or breaks a limit.
 //!    If none succeeds, n + 1 to n + 7 are tried (each with the dips too); beyond,
 //!    where the feasible lengths can be blocked for many samples, n + 15, n + 31, …,
-//!    n + 2047, and from the first that succeeds a bisection back towards the last failure.
+//!    n + 4095, and from the first that succeeds a bisection back towards the last failure.
 //!
 //! A state too slow to pass the goal speed from above lands on it from below instead. When
 //! every braking arrives early, the fractional sample is given away by a tail that dips
@@ -39,7 +39,7 @@
 //! where the acceleration crosses zero, and a coarse sample can put that peak beyond the
 //! speed limit although both samples are within it; the tails of the longer lengths can
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
-//! length up to ceil(T/h) + 2047 gives a patch, [`OtgError::NoSampledPatch`] is returned:
+//! length up to ceil(T/h) + 4095 gives a patch, [`OtgError::NoSampledPatch`] is returned:
 //! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
 //! ceil(T/h) samples, 511 one more, 36 two more, 15 three to seven more, 2 more than seven
 //! (+10, +206), 9 find no patch (4 of them have a continuous trajectory of ceil(T/h)·h or
@@ -57,7 +57,7 @@ use alloc::vec::Vec;
 use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
 use super::continuous::plan;
 use super::kinematics::{Kin, Kstate, brake};
-use super::step::{greedy_jerk, jerk_bounds};
+use super::step::{greedy_jerk, jerk_bounds, lowest_speed};
 use crate::math::{ceil, floor};
 
 /// One sample of a sampled trajectory.
@@ -154,19 +154,26 @@ fn braking(
     }
 }
 
-/// The braking from `x` down to `v_dip` ≤ `vf`, then the maximal sampled path back up to
-/// `vf` with zero acceleration: with `v_dip` = `vf` the plain braking; below it the tail
-/// gives time away by slowing down. Same returns as [`land`].
+/// The braking from `x` down to `v_dip` ≤ `vf`, a cruise at `v_dip` for `hold` samples,
+/// then the maximal sampled path back up to `vf` with zero acceleration: with `v_dip` =
+/// `vf` the plain braking; below it the tail gives time away by slowing down (and, with
+/// the cruise, by a whole number of samples at the lower speed). Same returns as [`land`].
+#[allow(clippy::too_many_arguments)]
 fn tail(
     x: &Kstate,
     v_dip: f64,
     vf: f64,
+    hold: usize,
     k: &Kin,
     h: f64,
     max_steps: usize,
     mut jerks: Option<&mut Vec<f64>>,
 ) -> Option<(usize, f64)> {
     let (down, end) = braking(x, v_dip, k, h, max_steps, jerks.as_deref_mut())?;
+    if let Some(list) = jerks.as_deref_mut() {
+        list.resize(list.len() + hold, 0.0);
+    }
+    let (down, end) = (down + hold, end + v_dip * h * hold as f64);
     if v_dip >= vf {
         return Some((down, end));
     }
@@ -184,11 +191,30 @@ fn tail(
 /// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
 /// v_lo), or earlier where one more sample would make the return to zero acceleration
 /// from below pass v_lo. Returns the jerks (original frame) and the state after them.
-fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
+///
+/// # Errors
+/// [`OtgError::SampledStartCrossesLimit`] for a start that need not cross a speed limit in
+/// continuous time but must on the sample grid ([`lowest_speed`] beyond a limit by more
+/// than the slack of the patch check).
+fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> Result<(Vec<f64>, Kstate), OtgError> {
     let mut jerks = Vec::new();
     let [(j0, t0), _] = brake(&x0, k);
     if t0 == 0.0 {
-        return (jerks, x0);
+        let low = lowest_speed(&x0, k, h);
+        let high = -lowest_speed(&x0.neg(), &k.mirrored(), h);
+        let slack = slack(k.v_lo, k.v_hi);
+        let crossed = |speed, limit| OtgError::SampledStartCrossesLimit {
+            sample_time: h,
+            speed,
+            limit,
+        };
+        if low < k.v_lo - slack {
+            return Err(crossed(low, k.v_lo));
+        }
+        if high > k.v_hi + slack {
+            return Err(crossed(high, k.v_hi));
+        }
+        return Ok((jerks, x0));
     }
     let (sign, k, mut y) = if j0 < 0.0 {
         (1.0, *k, x0)
@@ -204,17 +230,22 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
         jerks.push(sign * j);
         y = next;
     }
-    (jerks, if sign > 0.0 { y } else { y.neg() })
+    Ok((jerks, if sign > 0.0 { y } else { y.neg() }))
+}
+
+/// The slack of the limit checks on [`lo`, `hi`]: 1e-9 of the larger magnitude, which
+/// covers the rounding of a trajectory that lands on a limit.
+fn slack(lo: f64, hi: f64) -> f64 {
+    1e-9 * hi.abs().max(lo.abs())
 }
 
 /// Whether the trajectory from `x0` with `jerks` (sample time `h`) keeps the limits `k`:
 /// the jerks, the acceleration and the speed at every sample, and the speed between the
 /// samples too — inside a sample the acceleration is linear and the speed quadratic, with
-/// its extremum where the acceleration crosses zero. 1e-12 of the limit covers the rounding
-/// of a trajectory that lands on it.
+/// its extremum where the acceleration crosses zero. Within [`slack`] of the limits.
 fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
     let inside = |x: f64, lo: f64, hi: f64| {
-        let slack = 1e-9 * hi.abs().max(lo.abs());
+        let slack = slack(lo, hi);
         x <= hi + slack && x >= lo - slack
     };
     let mut x = x0;
@@ -232,7 +263,7 @@ fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
 
 /// The largest step of the length search beyond ceil(T/h) + 7: lengths up to
 /// ceil(T/h) + 2 · `FAR_SAMPLES` − 1 are probed.
-const FAR_SAMPLES: usize = 1024;
+const FAR_SAMPLES: usize = 2048;
 
 /// Numbers of minimal-path samples the forward path may start with (0: the maximal path).
 const DIPS: [usize; 7] = [0, 1, 2, 3, 4, 6, 8];
@@ -241,8 +272,22 @@ const DIPS: [usize; 7] = [0, 1, 2, 3, 4, 6, 8];
 const GRID: usize = 16;
 
 /// A candidate trajectory: the forward path to sample i, optionally torque rate j over
-/// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap.
-type Spec = (usize, Option<f64>, f64, f64);
+/// sample i, then the [`tail`] dipping to v_dip and landing with acceleration ceiling a_cap;
+/// the samples left to n are spent at v_dip between dip and landing if the flag is set,
+/// else at the goal speed after the landing.
+type Spec = (usize, Option<f64>, f64, f64, bool);
+
+/// A one-parameter family of tails (see [`Spec`]): the parameter q is v_dip, or a_cap if
+/// [`Family::Cap`].
+#[derive(Clone, Copy)]
+enum Family {
+    /// Dip to q, the rest at the goal speed.
+    Dip,
+    /// Land with acceleration ceiling q.
+    Cap,
+    /// Dip to q and cruise there for the rest.
+    Cruise,
+}
 
 /// Bisects the parameter q in [`lo`, `hi`] of a family whose position error `error(q)`
 /// grows with q, is −∞ where the tail cannot end on the goal speed and +∞ where it needs
@@ -279,7 +324,7 @@ impl SampledTrajectory {
     /// # Errors
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
     /// pair of braking trajectories brackets the goal within the limits in the lengths
-    /// searched, up to ceil(T/h) + 2047 samples (see the module documentation).
+    /// searched, up to ceil(T/h) + 4095 samples (see the module documentation).
     ///
     /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
     /// count ceil(T/h) then applies to the rest, from where the brake ends.
@@ -296,14 +341,15 @@ impl SampledTrajectory {
         let (start, goal) = axis.check(start, target)?;
         let k = axis.kin();
         let h = axis.sample_time();
-        let (brake_jerks, x0) = sampled_brake(start, &k, h);
+        let (brake_jerks, x0) = sampled_brake(start, &k, h)?;
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
         let (k, x0, goal) = if p.sign > 0.0 {
             (k, x0, goal)
         } else {
             (k.mirrored(), x0.neg(), goal.neg())
         };
-        // Bound on the number of samples of any braking: generous, only a safety net.
+        // Bound on the number of samples of any braking: generous, only a safety net; a
+        // tail for a length of n samples may take up to n (a cruise at a low speed).
         let max_steps = 4 * (p.duration() / h) as usize + 64;
         // Forward maximal path, extended as the search needs it.
         let mut fwd = alloc::vec![x0];
@@ -324,16 +370,18 @@ impl SampledTrajectory {
         // than n samples.
         // The tail of a spec (i, j, v_dip, a_cap) from `x`: dip to v_dip, land on the goal
         // speed with the acceleration ceiling a_cap.
-        let error_tail = |x: &Kstate, (_, _, v_dip, a_cap): Spec, i: usize, n: usize| -> f64 {
-            let capped = Kin { a_hi: a_cap, ..k };
-            match tail(x, v_dip, goal.v, &capped, h, max_steps, None) {
-                None => f64::NEG_INFINITY,
-                Some((len, _)) if i + len > n => f64::INFINITY,
-                Some((len, end)) => end + goal.v * h * (n - i - len) as f64 - goal.p,
-            }
-        };
+        let error_tail =
+            |x: &Kstate, (_, _, v_dip, a_cap, cruise): Spec, i: usize, n: usize| -> f64 {
+                let capped = Kin { a_hi: a_cap, ..k };
+                let rest = if cruise { v_dip } else { goal.v };
+                match tail(x, v_dip, goal.v, 0, &capped, h, max_steps.max(n + 1), None) {
+                    None => f64::NEG_INFINITY,
+                    Some((len, _)) if i + len > n => f64::INFINITY,
+                    Some((len, end)) => end + rest * h * (n - i - len) as f64 - goal.p,
+                }
+            };
         let error_at =
-            |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi), i, n);
+            |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi, false), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let estimate = floor(p.t_fwd / h).max(0.0) as usize;
         // The speed limits the patch is checked against: a start the brake pre-phase left
@@ -373,6 +421,39 @@ impl SampledTrajectory {
                 }
                 fwd_dip = dip;
             }
+            // The tail families from the forward samples: earlier starts leave the tail more
+            // samples, so the candidates go back from the estimate to the start; the first
+            // family that brackets the goal gives the pair.
+            let tails = |families: &[Family], fwd: &mut Vec<Kstate>, fwd_jerks: &mut Vec<f64>| {
+                let mut tried = None;
+                for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
+                    let i = estimate.min(n - 1).saturating_sub(back);
+                    if tried.replace(i) == Some(i) {
+                        break;
+                    }
+                    let x = forward(i, fwd, fwd_jerks);
+                    if error_at(&x, i, n) <= 0.0 {
+                        continue;
+                    }
+                    for &family in families {
+                        let (lo, hi) = match family {
+                            Family::Cap => (0.0, k.a_hi),
+                            Family::Dip | Family::Cruise => (k.v_lo, goal.v),
+                        };
+                        let spec = |q: f64| match family {
+                            Family::Dip => (i, None, q, k.a_hi, false),
+                            Family::Cap => (i, None, goal.v, q, false),
+                            Family::Cruise => (i, None, q, k.a_hi, true),
+                        };
+                        if let Some(((q_a, e_a), (q_b, e_b))) =
+                            bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
+                        {
+                            return Some((spec(q_a), e_a, spec(q_b), e_b));
+                        }
+                    }
+                }
+                None
+            };
             let found = 'search: {
                 // The last forward sample i whose braking does not overshoot at sample n.
                 let mut i = estimate.max(dip).min(n - 1);
@@ -399,7 +480,7 @@ impl SampledTrajectory {
                         if e > f64::NEG_INFINITY {
                             under = Some((mid, e));
                             if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                                let spec = (i, Some(mid), goal.v, k.a_hi);
+                                let spec = (i, Some(mid), goal.v, k.a_hi, false);
                                 break 'search Some((spec, e, spec, e));
                             }
                         }
@@ -409,9 +490,9 @@ impl SampledTrajectory {
                             && e < f64::INFINITY
                         {
                             break 'search Some((
-                                (i, Some(j_under), goal.v, k.a_hi),
+                                (i, Some(j_under), goal.v, k.a_hi, false),
                                 e_under,
-                                (i, Some(mid), goal.v, k.a_hi),
+                                (i, Some(mid), goal.v, k.a_hi, false),
                                 e,
                             ));
                         }
@@ -421,32 +502,8 @@ impl SampledTrajectory {
                 // the landing on it from below is already the maximal path): give the fractional
                 // sample away, either by dipping below the goal speed (parameter v_dip) or by
                 // landing on it from below with a lower acceleration ceiling (parameter a_cap).
-                // Earlier starts leave the tail more samples; the candidates go back to the start.
-                let mut tried = None;
-                for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
-                    let i = estimate.min(n - 1).saturating_sub(back);
-                    if tried.replace(i) == Some(i) {
-                        break;
-                    }
-                    let x = forward(i, &mut fwd, &mut fwd_jerks);
-                    if error_at(&x, i, n) <= 0.0 {
-                        continue;
-                    }
-                    let families = [(k.v_lo, goal.v, false), (0.0, k.a_hi, true)];
-                    for (lo, hi, cap) in families {
-                        let spec = |q: f64| {
-                            if cap {
-                                (i, None, goal.v, q)
-                            } else {
-                                (i, None, q, k.a_hi)
-                            }
-                        };
-                        if let Some(((q_a, e_a), (q_b, e_b))) =
-                            bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
-                        {
-                            break 'search Some((spec(q_a), e_a, spec(q_b), e_b));
-                        }
-                    }
+                if let Some(found) = tails(&[Family::Dip, Family::Cap], &mut fwd, &mut fwd_jerks) {
+                    break 'search Some(found);
                 }
                 // Last resort, where the error is not monotone in the torque rate: the torque
                 // rate of samples i − 3 to i + 1 on a grid, and the finite errors nearest the
@@ -459,18 +516,23 @@ impl SampledTrajectory {
                     for g in 0..=GRID {
                         let j = j_lo + (j_hi - j_lo) * g as f64 / GRID as f64;
                         let e = error_at(&x.advance(j, h), s + 1, n);
-                        let spec = (s, Some(j), goal.v, k.a_hi);
+                        let spec = (s, Some(j), goal.v, k.a_hi, false);
                         let side = if e <= 0.0 { &mut below } else { &mut above };
                         if e.is_finite() && side.is_none_or(|(_, near)| e.abs() < near.abs()) {
                             *side = Some((spec, e));
                         }
                     }
                 }
-                let ((spec_a, e_a), (spec_b, e_b)) = (below?, above?);
-                Some((spec_a, e_a, spec_b, e_b))
+                if let Some(((spec_a, e_a), (spec_b, e_b))) = below.zip(above) {
+                    break 'search Some((spec_a, e_a, spec_b, e_b));
+                }
+                // Where the goal speed is reached long before sample n (a duration past a
+                // blocked interval, Ruckig's term): the time is spent cruising at v_dip below
+                // the goal speed, down to the far speed limit (going back where v_dip < 0).
+                tails(&[Family::Cruise], &mut fwd, &mut fwd_jerks)
             };
             let (spec_a, e_a, spec_b, e_b) = found?;
-            let make = |(i, j, v_dip, a_cap): Spec| -> Vec<f64> {
+            let make = |(i, j, v_dip, a_cap, cruise): Spec| -> Vec<f64> {
                 let mut jerks = fwd_jerks[..i].to_vec();
                 let mut x = fwd[i];
                 if let Some(j) = j {
@@ -478,7 +540,12 @@ impl SampledTrajectory {
                     x = x.advance(j, h);
                 }
                 let capped = Kin { a_hi: a_cap, ..k };
-                tail(&x, v_dip, goal.v, &capped, h, max_steps, Some(&mut jerks));
+                let steps = max_steps.max(n + 1);
+                let hold = match tail(&x, v_dip, goal.v, 0, &capped, h, steps, None) {
+                    Some((len, _)) if cruise => n.saturating_sub(jerks.len() + len),
+                    _ => 0,
+                };
+                tail(&x, v_dip, goal.v, hold, &capped, h, steps, Some(&mut jerks));
                 jerks.resize(n, 0.0);
                 jerks
             };
@@ -501,7 +568,7 @@ impl SampledTrajectory {
             within_limits(x0, &jerks, &checked, h).then_some(jerks)
         };
         // Lengths ceil(T/h) .. + 7 one by one; beyond, where the feasible lengths can be
-        // blocked for many samples, probes at + 15, + 31, ... + 2047, and from the first
+        // blocked for many samples, probes at + 15, + 31, ... + 4095, and from the first
         // that succeeds a bisection back to the shortest success after the last failure.
         // Each length first with the maximal forward path, then with the dips.
         let mut attempt = |n: usize| {

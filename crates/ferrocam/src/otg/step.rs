@@ -54,6 +54,27 @@ pub(crate) fn greedy_jerk(x: &Kstate, k: &Kin, h: f64) -> f64 {
     ((a_next - a) / h).clamp(-k.j_dn, j_cap)
 }
 
+/// The lowest speed [rad/s] that no sampled trajectory from `x` can stay above: that of
+/// the path whose acceleration rises as fast as the limits allow (jerk min(j_up,
+/// (a_hi − a)/h) per sample of `h`), at the instant its acceleration crosses zero (inside a
+/// sample). Every admissible trajectory has, at every instant, an acceleration at most that
+/// path's (by induction over the samples: both ends of each sample are at most its, and the
+/// acceleration is linear in between), hence a speed at most its; so if this speed lies
+/// below v_lo, every trajectory from `x` passes below v_lo. `x.v` if `x.a` ≥ 0.
+pub(crate) fn lowest_speed(x: &Kstate, k: &Kin, h: f64) -> f64 {
+    let mut x = *x;
+    while x.a < 0.0 {
+        // a_hi > 0 > a, so the jerk is positive and the loop ends after at most
+        // ceil(−a / (h·min(j_up, a_hi/h))) samples.
+        let j = k.j_up.min((k.a_hi - x.a) / h);
+        if x.a + h * j >= 0.0 {
+            return x.v - x.a * x.a / (2.0 * j);
+        }
+        x = x.advance(j, h);
+    }
+    x.v
+}
+
 /// Admissible jerk interval from `x`: [smallest, largest].
 pub(crate) fn jerk_bounds(x: &Kstate, k: &Kin, h: f64) -> (f64, f64) {
     let hi = greedy_jerk(x, k, h);
@@ -159,6 +180,80 @@ mod tests {
             (s.speed - 2.0).abs() < 1e-12 && s.torque.abs() < 1e-12,
             "{s:?}"
         );
+    }
+
+    /// The lowest unavoidable speed on hand-computed triple-integrator samples (h = 1 s).
+    #[test]
+    fn lowest_speed_by_hand() {
+        let k = |a_hi: f64, j_up: f64| Kin {
+            a_hi,
+            a_lo: -3.0,
+            j_up,
+            j_dn: 2.0,
+            v_hi: 5.0,
+            v_lo: -5.0,
+        };
+        let x = |v: f64, a: f64| Kstate { p: 0.0, v, a };
+        // Jerk 2 from a = −1: a crosses zero at t = 0.5, v = −1·0.5 + 2·0.25/2 = −0.25.
+        assert!((lowest_speed(&x(0.0, -1.0), &k(1.0, 2.0), 1.0) + 0.25).abs() < 1e-15);
+        // The torque limit a_hi = 0.5 caps the jerk at 1.5: v = −1/(2·1.5) = −1/3.
+        assert!((lowest_speed(&x(0.0, -1.0), &k(0.5, 2.0), 1.0) + 1.0 / 3.0).abs() < 1e-15);
+        // Jerk 1 from a = −3 for three samples: v = −2.5, −4, then −4.5 at the crossing
+        // (the continuous v − a²/(2 j) when the jerk is not capped).
+        assert!((lowest_speed(&x(0.0, -3.0), &k(1.0, 1.0), 1.0) + 4.5).abs() < 1e-15);
+        // Accelerating already: the start speed.
+        assert_eq!(lowest_speed(&x(0.3, 0.5), &k(1.0, 1.0), 1.0), 0.3);
+    }
+
+    /// No admissible jerk sequence stays above [`lowest_speed`]: at the instant where the
+    /// fastest rising acceleration crosses zero, 2000 pseudo-random sequences (jerks within
+    /// their limits, acceleration kept within its limits) are all at or below that speed.
+    #[test]
+    fn lowest_speed_bounds_every_sequence() {
+        let k = Kin {
+            a_hi: 0.7,
+            a_lo: -2.5,
+            j_up: 3.0,
+            j_dn: 4.0,
+            v_hi: 5.0,
+            v_lo: -5.0,
+        };
+        let (h, x0) = (
+            0.6,
+            Kstate {
+                p: 0.0,
+                v: 1.0,
+                a: -2.2,
+            },
+        );
+        let low = lowest_speed(&x0, &k, h);
+        // The instant of the bound: the fastest rising path's zero crossing.
+        let (mut g, mut t_star) = (x0, 0.0);
+        loop {
+            let j = k.j_up.min((k.a_hi - g.a) / h);
+            if g.a + h * j >= 0.0 {
+                t_star += -g.a / j;
+                break;
+            }
+            g = g.advance(j, h);
+            t_star += h;
+        }
+        let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
+        for _ in 0..2000 {
+            let (mut x, mut t) = (x0, 0.0);
+            while t + h <= t_star {
+                seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                let r = (seed >> 11) as f64 / (1u64 << 53) as f64;
+                let lo = (-k.j_dn).max((k.a_lo - x.a) / h);
+                let hi = k.j_up.min((k.a_hi - x.a) / h);
+                x = x.advance(lo + (hi - lo) * r, h);
+                t += h;
+            }
+            // The rest up to t* with the largest jerk: the most favourable continuation.
+            let j = k.j_up.min((k.a_hi - x.a) / h);
+            let v = x.advance(j, t_star - t).v;
+            assert!(v <= low + 1e-12, "{v} above {low}");
+        }
     }
 
     /// Stepping backward then forward with the applied torque rate returns to the state.
