@@ -28,11 +28,21 @@
 //! A state too slow to pass the goal speed from above lands on it from below instead. When
 //! every braking arrives early, the fractional sample is given away by a tail that dips
 //! below the goal speed, or that lands on it from below under a lower acceleration ceiling.
+//! Where a length is far beyond the time-optimal one (with a non-zero goal speed the
+//! durations just above T can be blocked: arriving later means giving away v_f times the
+//! delay in distance, so the trajectory must turn back — Ruckig's blocked intervals), the
+//! last family cruises at a speed v_c between the far speed limit and the goal speed:
+//! braking to v_c, the samples left over at v_c, then the maximal path up to the goal
+//! speed; v_c is bisected for the bracketing pair as above.
 //! A start that must cross a speed limit first runs the sampled brake pre-phase
 //! (`sampled_brake`; see [`super::ContinuousTrajectory`] for the continuous one): full
 //! negative torque rate for whole samples, the last one clipped at the torque limit, until
 //! the speed is back within its limit. Its excursion beyond the limit exceeds the
-//! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample).
+//! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample). A start that
+//! need not cross in continuous time can still have to on a coarse grid: where even the
+//! fastest rising torque on the grid (`step::lowest_speed`, capped at the torque limit for
+//! whole samples) carries the speed beyond a limit, no sampled trajectory of any length
+//! keeps it, and [`OtgError::SampledStartCrossesLimit`] says so.
 //!
 //! Every patch is checked against the limits before it is returned — torque rate, torque
 //! and speed at the samples, and the speed between them: inside a sample the speed peaks
@@ -41,14 +51,16 @@
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
 //! length up to ceil(T/h) + 4095 gives a patch, [`OtgError::NoSampledPatch`] is returned:
 //! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
-//! ceil(T/h) samples, 511 one more, 36 two more, 15 three to seven more, 2 more than seven
-//! (+10, +206), 9 find no patch (4 of them have a continuous trajectory of ceil(T/h)·h or
-//! one sample more, all with 15 to 39 coarse samples around a speed reversal; 5 are
-//! blocked in continuous time for another 540 to 2 515 samples). With a non-zero goal
-//! speed ceil(T/h) + 1 is not always attainable: arriving later means giving away v_f
-//! times the delay in distance, and the feasible durations need not form an interval (Ruckig's blocked intervals). A
-//! feasibility LP over the torque-rate samples (limits at the samples only) proved 58 of
-//! the 70 cases beyond ceil(T/h) + 1 checked before the between-sample check need more.
+//! ceil(T/h) samples, 511 one more, 36 two more, 15 three to seven more, 7 more than seven
+//! (+10, +206, +540, +649, +990, +2 461, +2 516), none finds no patch, and 4 starts must
+//! pass a speed limit on the grid (h = 0.40 to 1.34 s; the LP of `tests/otg_sampled_lp.py`
+//! confirms that no sampled trajectory keeps the limits for them). Six cases are blocked
+//! in continuous time beyond ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but
+//! the +10 one, each at most one sample above the shortest duration Ruckig allows past its
+//! blocked interval. The feasibility LP of `tests/otg_sampled_lp.py --between` (limits at
+//! and between the samples) proves the other counts beyond ceil(T/h) + 1 minimal: every
+//! shorter length is infeasible for the 50 cases of + 2 to + 7 without a brake start and
+//! for the +10.
 //!
 //! [`step_forward`]: super::step_forward
 
@@ -324,7 +336,10 @@ impl SampledTrajectory {
     /// # Errors
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
     /// pair of braking trajectories brackets the goal within the limits in the lengths
-    /// searched, up to ceil(T/h) + 4095 samples (see the module documentation).
+    /// searched, up to ceil(T/h) + 4095 samples (see the module documentation) — which
+    /// does not prove that none exists; [`OtgError::SampledStartCrossesLimit`] if the start
+    /// must pass a speed limit on the sample grid although not in continuous time (then no
+    /// sampled trajectory of any length keeps the speed limits: proven).
     ///
     /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
     /// count ceil(T/h) then applies to the rest, from where the brake ends.
