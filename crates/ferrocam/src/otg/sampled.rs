@@ -556,9 +556,11 @@ impl SampledTrajectory {
                 }
                 let capped = Kin { a_hi: a_cap, ..k };
                 let steps = max_steps.max(n + 1);
-                let hold = match tail(&x, v_dip, goal.v, 0, &capped, h, steps, None) {
-                    Some((len, _)) if cruise => n.saturating_sub(jerks.len() + len),
-                    _ => 0,
+                let hold = if cruise {
+                    tail(&x, v_dip, goal.v, 0, &capped, h, steps, None)
+                        .map_or(0, |(len, _)| n.saturating_sub(jerks.len() + len))
+                } else {
+                    0
                 };
                 tail(&x, v_dip, goal.v, hold, &capped, h, steps, Some(&mut jerks));
                 jerks.resize(n, 0.0);
