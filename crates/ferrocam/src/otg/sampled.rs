@@ -696,6 +696,47 @@ mod tests {
         assert!(!within_limits(x0, &[-2.0], &k(0.2), 1.0));
     }
 
+    /// A start that needs no brake in continuous time (v − a²/(2 j) = −3.45 − 2.2²/19.2 =
+    /// −3.702 > −3.84) but must pass the speed limit on a 0.65 s grid: the torque limit
+    /// caps the first torque rate at (0.75 + 2.2)/0.65 = 4.538, and the speed bottoms out
+    /// at −3.45 − 2.2²·0.65/(2·2.95) = −3.98322 inside that sample. On a 0.1 s grid it can.
+    #[test]
+    fn coarse_grid_start_must_pass_the_speed_limit() {
+        let limits = OtgLimits {
+            torque_rate_min: -9.6,
+            torque_rate_max: 9.6,
+            torque_min: -2.4,
+            torque_max: 0.75,
+            speed_min: -3.84,
+            speed_max: 0.5,
+        };
+        let start = AxisState {
+            position: 0.0,
+            speed: -3.45,
+            torque: -2.2,
+        };
+        let target = OtgTarget {
+            position: -5.0,
+            speed: 0.0,
+        };
+        let axis = |h| OtgAxis::new(1.0, 1.0, 0.0, limits, h).unwrap();
+        let err = SampledTrajectory::new(&axis(0.65), &start, &target).unwrap_err();
+        let OtgError::SampledStartCrossesLimit {
+            sample_time,
+            speed,
+            limit,
+        } = err
+        else {
+            panic!("{err}");
+        };
+        assert_eq!((sample_time, limit), (0.65, -3.84));
+        assert!(
+            (speed + 3.45 + 2.2 * 2.2 * 0.65 / 5.9).abs() < 1e-12,
+            "{speed}"
+        );
+        assert!(SampledTrajectory::new(&axis(0.1), &start, &target).is_ok());
+    }
+
     /// SPEC §5 / thesis Fig. 4.27, 4.29, 4.31, 4.33: 12, 82, 106 and 119 samples.
     #[test]
     fn spec_5_sample_counts() {
