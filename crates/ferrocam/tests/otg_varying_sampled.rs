@@ -7,6 +7,7 @@
 use ferrocam::load::Load;
 use ferrocam::otg::{
     Sample, VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingSampledTrajectory,
+    rest_to_rest_duration,
 };
 
 #[derive(Debug)]
@@ -48,8 +49,13 @@ struct Replay {
 /// Replays the samples' torque rates from rest at the first sample with `n` classical RK4
 /// steps per sample (torque linear within the sample, starting from the first sample's
 /// torque and accumulating u h — the library's own torques are not used).
-fn replay(load: &impl Load, limits: &VaryingJerkLimits, samples: &[Sample], n: usize) -> Replay {
-    let b = &limits.base;
+fn replay(
+    load: &impl Load,
+    b: &VaryingLimits,
+    rate: Option<(f64, f64)>,
+    samples: &[Sample],
+    n: usize,
+) -> Replay {
     let h = samples[1].time - samples[0].time;
     let mut y = [samples[0].position, samples[0].speed];
     let mut tau = samples[0].torque;
@@ -64,10 +70,12 @@ fn replay(load: &impl Load, limits: &VaryingJerkLimits, samples: &[Sample], n: u
         let u = pair[0].torque_rate;
         out.gap[0] = out.gap[0].max((y[0] - pair[0].position).abs());
         out.gap[1] = out.gap[1].max((y[1] - pair[0].speed).abs());
-        out.rate_excess = out
-            .rate_excess
-            .max((u - limits.torque_rate_max) / limits.torque_rate_max)
-            .max((limits.torque_rate_min - u) / limits.torque_rate_min.abs());
+        if let Some((rate_min, rate_max)) = rate {
+            out.rate_excess = out
+                .rate_excess
+                .max((u - rate_max) / rate_max)
+                .max((rate_min - u) / rate_min.abs());
+        }
         let dt = h / n as f64;
         let f = |t: f64, y: [f64; 2]| {
             let (jl, djl) = load.inertia(y[0]);
@@ -100,8 +108,8 @@ fn replay(load: &impl Load, limits: &VaryingJerkLimits, samples: &[Sample], n: u
     out
 }
 
-/// Checks one sampled move against its replay and returns (samples beyond ⌈T/h⌉,
-/// duration / continuous duration − 1).
+/// Checks one sampled jerk-limited move against its replay and returns (samples beyond
+/// ⌈T/h⌉, duration / continuous duration − 1, samples N).
 fn check(
     load: &impl Load,
     limits: &VaryingJerkLimits,
@@ -109,10 +117,26 @@ fn check(
     to: f64,
     h: f64,
     n: usize,
-) -> (usize, f64) {
+) -> (usize, f64, usize) {
     let traj = VaryingSampledTrajectory::new(load, limits, from, to, h).unwrap();
+    let rate = Some((limits.torque_rate_min, limits.torque_rate_max));
+    check_traj(load, &limits.base, rate, &traj, (from, to), n)
+}
+
+/// Checks a sampled move `traj` against its replay with `n` RK4 steps per sample, within
+/// the limits `b` and the torque-rate limits `rate` [N·m/s] (if any), and returns (samples
+/// beyond ⌈T/h⌉ for its continuous duration T, duration / T − 1, samples N).
+fn check_traj(
+    load: &impl Load,
+    b: &VaryingLimits,
+    rate: Option<(f64, f64)>,
+    traj: &VaryingSampledTrajectory,
+    (from, to): (f64, f64),
+    n: usize,
+) -> (usize, f64, usize) {
+    let h = traj.sample_time();
     let s = traj.samples();
-    let r = replay(load, limits, s, n);
+    let r = replay(load, b, rate, s, n);
     let tau_end = s[0].torque + s.iter().map(|p| p.torque_rate * h).sum::<f64>();
     let stroke = (to - from).abs();
     let extra = s.len() - 1 - (traj.continuous_duration() / h - 1e-9).ceil() as usize;
@@ -123,7 +147,7 @@ fn check(
         traj.continuous_duration() * 1e3,
         r.end[0] - to,
         r.end[1],
-        tau_end - load.torque(to) / limits.base.gear,
+        tau_end - load.torque(to) / b.gear,
         r.gap[0],
         r.gap[1],
         r.peak
@@ -132,16 +156,17 @@ fn check(
     // land within 1e-11; the rest is the two integrations' error (1e-10 relative
     // tolerance, RK4 with n steps per sample).
     assert!((r.end[0] - to).abs() < 1e-9 * stroke, "{:?}", r.end);
-    assert!(r.end[1].abs() < 1e-9 * limits.base.speed_max, "{:?}", r.end);
-    assert!((tau_end - load.torque(to) / limits.base.gear).abs() < 1e-9);
-    assert!(r.gap[0] < 1e-9 * stroke && r.gap[1] < 1e-9 * limits.base.speed_max);
+    assert!(r.end[1].abs() < 1e-9 * b.speed_max, "{:?}", r.end);
+    assert!((tau_end - load.torque(to) / b.gear).abs() < 1e-9);
+    assert!(r.gap[0] < 1e-9 * stroke && r.gap[1] < 1e-9 * b.speed_max);
     // Limits (1e-9 relative), the speed between samples included.
     assert!(r.torque_excess <= 1e-9, "{}", r.torque_excess);
     assert!(r.rate_excess <= 1e-9, "{}", r.rate_excess);
-    assert!(r.peak <= limits.base.speed_max * (1.0 + 1e-9), "{}", r.peak);
+    assert!(r.peak <= b.speed_max * (1.0 + 1e-9), "{}", r.peak);
     // Never faster than the continuous optimum.
     assert!(traj.duration() >= traj.continuous_duration());
-    (extra, traj.duration() / traj.continuous_duration() - 1.0)
+    let rel = traj.duration() / traj.continuous_duration() - 1.0;
+    (extra, rel, s.len() - 1)
 }
 
 #[test]
@@ -151,7 +176,7 @@ fn pendulum_samples_replay_to_the_goal_within_the_limits() {
     for (from, to) in [(0.0, 1.0), (0.0, -1.0), (0.0, 0.3), (0.5, 1.4), (1.2, 0.4)] {
         for h in [1e-3, 2.5e-4, 1.7e-4] {
             // 40 RK4 steps per sample (≤ 25 µs): error ~ (25 µs)⁴ scale ≪ 1e-12.
-            let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 40);
+            let (extra, rel, _) = check(&Pendulum, &JERK, from, to, h, 40);
             extras[extra] += 1;
             worst = worst.max(rel);
         }
@@ -184,7 +209,7 @@ fn pendulum_sweep() {
         };
         let h = 1e-4 + 1.9e-3 * next();
         // 20 RK4 steps per sample (≤ 0.1 ms): error ≪ 1e-12.
-        let (extra, rel) = check(&Pendulum, &JERK, from, to, h, 20);
+        let (extra, rel, _) = check(&Pendulum, &JERK, from, to, h, 20);
         let plan = VaryingJerkTrajectory::new(&Pendulum, &JERK, from, to).unwrap();
         if plan.phases()[3].1 > 0.0 {
             cruise += 1;
@@ -271,4 +296,91 @@ fn constant_load_against_the_constant_sampled_mode() {
         assert!(n >= m, "{n} < {m}");
         check(&load, &limits, 0.0, to, h, 40);
     }
+}
+
+/// A torque-rate limit ±u [N·m/s] on `base`, or none.
+fn sampled(
+    load: &impl Load,
+    base: &VaryingLimits,
+    rate: Option<f64>,
+    (from, to): (f64, f64),
+    h: f64,
+) -> usize {
+    // 20 RK4 steps per sample (≤ 50 µs): error ≪ 1e-12.
+    let (extra, _, n) = if let Some(u) = rate {
+        let limits = VaryingJerkLimits {
+            base: *base,
+            torque_rate_min: -u,
+            torque_rate_max: u,
+        };
+        check(load, &limits, from, to, h, 20)
+    } else {
+        let traj =
+            VaryingSampledTrajectory::without_torque_rate_limit(load, base, from, to, h).unwrap();
+        // The continuous bound is the no-jerk optimum (checked against the fine-grid phase
+        // plane in `otg_varying.rs`).
+        let t0 = rest_to_rest_duration(load, base, from, to).unwrap();
+        assert_eq!(traj.continuous_duration(), t0);
+        check_traj(load, base, None, &traj, (from, to), 20)
+    };
+    println!("  torque-rate limit {rate:?} N·m/s: {n} samples, +{extra} beyond ⌈T/h⌉");
+    n
+}
+
+/// The sample counts at torque-rate limits from the reference 21 000 N·m/s up to 1e7 N·m/s
+/// (where the ramps are far shorter than a sample: 84 N·m at 1e7 N·m/s take 8.4 µs) and
+/// without one, at sample time `h`, for the pendulum moves `pendulum` and the reference
+/// stroke both ways (if `reference`): each replays within the limits to the goal, and the
+/// count never grows as the limit is raised or removed.
+fn rate_sweep(h: f64, pendulum: &[(f64, f64)], reference: bool) {
+    let rates = [
+        Some(ferrocam::reference::TORQUE_RATE_LIMIT),
+        Some(1e5),
+        Some(1e7),
+        None,
+    ];
+    let load = ferrocam::reference::load();
+    let d = load.stroke();
+    let mut counts = Vec::new();
+    for &(from, to) in pendulum {
+        let n: Vec<usize> = rates
+            .iter()
+            .map(|&u| sampled(&Pendulum, &JERK.base, u, (from, to), h))
+            .collect();
+        counts.push((from, to, n));
+    }
+    let strokes: &[(f64, f64)] = if reference {
+        &[(0.0, d), (d, 0.0)]
+    } else {
+        &[]
+    };
+    for &(from, to) in strokes {
+        let base = ferrocam::reference::varying_limits();
+        let n: Vec<usize> = rates
+            .iter()
+            .map(|&u| sampled(&load, &base, u, (from, to), h))
+            .collect();
+        counts.push((from, to, n));
+    }
+    for (from, to, n) in counts {
+        println!("{from:.4} → {to:.4} rad, h = {h}: samples at {rates:?} N·m/s: {n:?}");
+        assert!(n.windows(2).all(|w| w[1] <= w[0]), "{n:?}");
+    }
+}
+
+/// The pendulum's 1 rad and cruising 2.5 rad moves, both directions.
+const PENDULUM_MOVES: [(f64, f64); 4] = [(0.0, 1.0), (1.0, 0.0), (0.0, 2.5), (2.5, 0.0)];
+
+/// [`rate_sweep`] at h = 1 ms (pendulum and reference stroke) and 0.25 ms (reference
+/// stroke).
+#[test]
+fn torque_rate_limits_up_to_none() {
+    rate_sweep(1e-3, &PENDULUM_MOVES, true);
+    rate_sweep(2.5e-4, &[], true);
+}
+
+/// [`rate_sweep`] of the pendulum at h = 0.25 ms (a test of its own: about 3 s unoptimised).
+#[test]
+fn torque_rate_limits_up_to_none_fine_pendulum() {
+    rate_sweep(2.5e-4, &PENDULUM_MOVES, false);
 }

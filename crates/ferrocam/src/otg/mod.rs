@@ -10,7 +10,7 @@
 //!   are its step functions and [`follow_deadbeat`] the deadbeat follow check (§2.10).
 //! - [`VaryingTrajectory`], [`VaryingJerkTrajectory`]: rest-to-rest moves of the exact
 //!   varying model J(θ), T_l(θ) without and with a torque-rate limit (issue 7);
-//!   [`VaryingSampledTrajectory`] (feature `alloc`) is the jerk-limited one on the sample grid.
+//!   [`VaryingSampledTrajectory`] (feature `alloc`) is either on the sample grid.
 //! - [`OnlineGenerator`]: a control-loop block in the manner of Ruckig's `update`.
 //!
 //! Any start state within the limits works, and any target position with a target speed.

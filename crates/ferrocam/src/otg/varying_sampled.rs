@@ -1,8 +1,9 @@
 //! The sampled mode under varying dynamics (issue 7): one sample per sample time h of the
-//! jerk-limited rest-to-rest move of J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u (SPEC §5–§6),
-//! with u constant within each sample (the thesis's zero-order hold, §2.10) and the state
-//! advanced by integrating the true model over the sample (adaptive Dormand–Prince,
-//! relative tolerance 1e-10).
+//! rest-to-rest move of J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u (SPEC §5–§6), with or
+//! without a torque-rate limit, u constant within each sample (the thesis's zero-order
+//! hold, §2.10: the torque is linear between samples) and the state advanced by
+//! integrating the true model over the sample (adaptive Dormand–Prince, relative
+//! tolerance 1e-10).
 //!
 //! The constant-dynamics closed forms of [`SampledTrajectory`](super::SampledTrajectory)
 //! (exact sample, eq. 3.12) do not carry over, so the construction starts from the
@@ -16,6 +17,17 @@
 //! Newton method with a finite-difference Jacobian on the true model so that the last
 //! sample lands on θ_f at rest; when no solution with a final ramp within the torque-rate
 //! limit exists on N samples, N + 1 is tried (up to [`EXTRA_SAMPLES`] more).
+//!
+//! Fast torque rates. No sample-to-sample torque change within the torque limits exceeds
+//! τ_max − τ_min, so a torque-rate limit beyond ±(τ_max − τ_min)/h admits the same samples
+//! as that one, and the construction clamps it there (its continuous plan then seeds the
+//! samples); no torque-rate limit at all
+//! ([`VaryingSampledTrajectory::without_torque_rate_limit`]) is the same construction at
+//! ±(τ_max − τ_min)/h. Every ramp of the profile lasts at least one sample (a shorter one
+//! is stretched to h, and the final ramp may not start within the last sample): a ramp
+//! shorter than a sample gives the same sample torques as the stretched one, shifted, but
+//! over part of each sample its start would change none of them, and Newton would stall
+//! there (before, e.g. the reference stroke at 1e6 N·m/s and h = 1 ms found no solution).
 //!
 //! Plans that cruise at the speed limit keep the continuous plan's switch t₁ and sync
 //! phase (u_min for d, the sync peak at ω_max at t₁ + d) and insert a sampled cruise
@@ -32,7 +44,7 @@ use alloc::vec::Vec;
 
 use super::axis::OtgError;
 use super::sampled::Sample;
-use super::varying::{Mirrored, VaryingLimits, mirror_limits, unmirror};
+use super::varying::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
 use super::varying_jerk::{VaryingJerkLimits, VaryingJerkTrajectory, integrate_phase};
 use crate::load::Load;
 
@@ -86,34 +98,45 @@ struct Params {
 type Run = Option<(Vec<Sample>, f64)>;
 
 impl Profile {
+    /// Torque [N·m] `t` [s] into a ramp from `a` to `b` at the torque-rate magnitude `rate`
+    /// [N·m/s], stretched to last at least one sample h (then at the lower rate |b − a|/h):
+    /// the sample torques of a shorter ramp are those of the stretched one, shifted, but its
+    /// start would leave them unchanged over part of each sample (no Newton step there).
+    fn ramp(&self, (a, b): (f64, f64), rate: f64, t: f64) -> f64 {
+        let span = ((b - a) / rate).abs().max(self.h);
+        a + (b - a) * (t / span).clamp(0.0, 1.0)
+    }
+
     /// Torque at the switch [N·m].
     fn switch_torque(&self, t1: f64) -> f64 {
-        (self.tau0 + self.u_max * t1).min(self.tau_max)
+        self.ramp((self.tau0, self.tau_max), self.u_max, t1)
     }
 
     /// The braking from torque `tau_b` at `t_b` [s] for brake length `s`: the torque at the
     /// start of the final ramp and the ramp's rate; `None` if the final ramp does not fit
-    /// before `end` within the torque-rate limits.
+    /// before `end` within the torque-rate limits or is shorter than one sample (its start
+    /// would then not move the sample torques).
     fn brake(&self, t_b: f64, tau_b: f64, s: f64) -> Option<(f64, f64)> {
-        let tau2 = (tau_b + self.u_min * s).max(self.tau_min);
+        let tau2 = self.ramp((tau_b, self.tau_min), self.u_min, s);
         let left = self.end - t_b - s;
-        if left <= 0.0 {
+        if left < self.h * (1.0 - 1e-9) {
             return None;
         }
         let rate = (self.tau_goal - tau2) / left;
         (rate <= self.u_max && rate >= self.u_min).then_some((tau2, rate))
     }
 
-    /// Torque at time `t` outside the cruise: rise and hold to `t1`, fall from there, and
-    /// from `t_b` the braking from `tau_b` for `s` with the corners of [`Self::brake`].
+    /// Torque at time `t` outside the cruise: rise and hold to `t1`, the sync fall at u_min
+    /// from there (cruising plans only: its length is the continuous plan's), and from `t_b`
+    /// the braking from `tau_b` for `s` with the corners of [`Self::brake`].
     fn at(&self, t1: f64, (t_b, tau_b, s): (f64, f64, f64), brake: (f64, f64), t: f64) -> f64 {
         let (tau2, rate) = brake;
         if t <= t1 {
-            (self.tau0 + self.u_max * t).min(self.tau_max)
+            self.ramp((self.tau0, self.tau_max), self.u_max, t)
         } else if t <= t_b {
             (self.switch_torque(t1) + self.u_min * (t - t1)).max(self.tau_min)
         } else if t <= t_b + s {
-            (tau_b + self.u_min * (t - t_b)).max(self.tau_min)
+            self.ramp((tau_b, self.tau_min), self.u_min, t - t_b)
         } else if t < self.end {
             tau2 + rate * (t - t_b - s)
         } else {
@@ -309,7 +332,10 @@ fn solve<L: Load>(
 
 impl VaryingSampledTrajectory {
     /// The sampled jerk-limited rest-to-rest move from `from` to `to` \[rad\] (either
-    /// direction) with sample time `sample_time` \[s\].
+    /// direction) with sample time `sample_time` \[s\]. Torque-rate limits beyond
+    /// ±(τ_max − τ_min)/h constrain no sample sequence and are planned as that (the samples
+    /// are then those of [`Self::without_torque_rate_limit`]); the continuous bound is the
+    /// continuous plan with the limits given.
     ///
     /// ```
     /// use ferrocam::load::ConstantLoad;
@@ -339,8 +365,72 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let plan = VaryingJerkTrajectory::new(load, limits, from, to)?;
+        let grid = grid_limits(limits, sample_time);
+        if grid == *limits {
+            Self::on_grid(load, &grid, &plan, plan.duration(), (from, to), sample_time)
+        } else {
+            let seed = VaryingJerkTrajectory::new(load, &grid, from, to)?;
+            Self::on_grid(load, &grid, &seed, plan.duration(), (from, to), sample_time)
+        }
+    }
+
+    /// The sampled rest-to-rest move without a torque-rate limit. The torque is still
+    /// linear between samples (the deadbeat follower applies it so, SPEC §5), so the
+    /// sample-to-sample torque change is all that is limited, and only by the torque limits:
+    /// it is at most τ_max − τ_min. The move is therefore [`Self::new`] with the torque-rate
+    /// limit ±(τ_max − τ_min)/h, which constrains no sequence of sample torques within the
+    /// torque limits (and which [`Self::new`] uses for any larger limit); its continuous
+    /// duration is the one without torque-rate limit ([`rest_to_rest_duration`], a lower
+    /// bound of the sampled one).
+    ///
+    /// ```
+    /// use ferrocam::load::ConstantLoad;
+    /// use ferrocam::otg::{VaryingLimits, VaryingSampledTrajectory};
+    /// let limits = VaryingLimits {
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    /// };
+    /// let load = ConstantLoad::new(1.0)?;
+    /// let traj =
+    ///     VaryingSampledTrajectory::without_torque_rate_limit(&load, &limits, 0.0, 1.0, 1e-3)?;
+    /// // Bang-bang over 1 rad takes 2 s; the sampled move a few samples more.
+    /// assert!((traj.continuous_duration() - 2.0).abs() < 1e-9);
+    /// assert!(traj.duration() >= 2.0 && traj.duration() < 2.005);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`rest_to_rest_duration`] and [`Self::new`].
+    pub fn without_torque_rate_limit<L: Load>(
+        load: &L,
+        limits: &VaryingLimits,
+        from: f64,
+        to: f64,
+        sample_time: f64,
+    ) -> Result<Self, OtgError> {
+        crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
+        let continuous = rest_to_rest_duration(load, limits, from, to)?;
+        let unlimited = VaryingJerkLimits {
+            base: *limits,
+            torque_rate_min: f64::NEG_INFINITY,
+            torque_rate_max: f64::INFINITY,
+        };
+        let grid = grid_limits(&unlimited, sample_time);
+        let seed = VaryingJerkTrajectory::new(load, &grid, from, to)?;
+        Self::on_grid(load, &grid, &seed, continuous, (from, to), sample_time)
+    }
+
+    /// The samples seeded by the continuous jerk-limited `plan` with the limits `limits`
+    /// of [`grid_limits`], reporting `continuous_duration` \[s\] as the continuous bound.
+    fn on_grid<L: Load>(
+        load: &L,
+        limits: &VaryingJerkLimits,
+        plan: &VaryingJerkTrajectory<'_, L>,
+        continuous_duration: f64,
+        (from, to): (f64, f64),
+        sample_time: f64,
+    ) -> Result<Self, OtgError> {
         let phases = plan.phases().map(|(_, d)| d);
-        let continuous_duration = plan.duration();
+        let seed_duration = plan.duration();
         let speed_scale = plan.peak_speed().max(f64::MIN_POSITIVE);
         let b = &limits.base;
         let found = if to >= from {
@@ -349,7 +439,7 @@ impl VaryingSampledTrajectory {
                 b,
                 (limits.torque_rate_min, limits.torque_rate_max),
                 (from, to),
-                (continuous_duration, sample_time),
+                (seed_duration, sample_time),
                 &phases,
                 speed_scale,
             )?
@@ -359,7 +449,7 @@ impl VaryingSampledTrajectory {
                 &mirror_limits(b),
                 (-limits.torque_rate_max, -limits.torque_rate_min),
                 (-from, -to),
-                (continuous_duration, sample_time),
+                (seed_duration, sample_time),
                 &phases,
                 speed_scale,
             )
@@ -397,7 +487,8 @@ impl VaryingSampledTrajectory {
         self.sample_time * (self.samples.len() - 1) as f64
     }
 
-    /// Duration of the continuous plan \[s\] ([`VaryingJerkTrajectory::duration`]).
+    /// Duration of the continuous optimum \[s\]: [`VaryingJerkTrajectory::duration`], or
+    /// [`rest_to_rest_duration`] without a torque-rate limit.
     #[must_use]
     pub fn continuous_duration(&self) -> f64 {
         self.continuous_duration
@@ -417,12 +508,26 @@ impl VaryingSampledTrajectory {
     }
 }
 
+/// The torque-rate limits clamped to ±(τ_max − τ_min)/h [N·m/s]: no sample-to-sample
+/// torque change within the torque limits exceeds τ_max − τ_min, so beyond that a limit
+/// admits the same samples, and the continuous plan at the clamped rate seeds them better
+/// (its sync phase and cruise are what the samples can follow).
+fn grid_limits(limits: &VaryingJerkLimits, h: f64) -> VaryingJerkLimits {
+    let span = (limits.base.torque_max - limits.base.torque_min) / h;
+    VaryingJerkLimits {
+        torque_rate_min: limits.torque_rate_min.max(-span),
+        torque_rate_max: limits.torque_rate_max.min(span),
+        ..*limits
+    }
+}
+
 /// Residual (position error [rad], speed error times a time scale [rad]), samples and peak
 /// speed.
 type Landing = ([f64; 2], Vec<Sample>, f64);
 
-/// Tries N = ⌈T/h⌉ … ⌈T/h⌉ + [`EXTRA_SAMPLES`] in the planning frame, for the continuous
-/// duration T, sample time h and the continuous plan's seven phase durations `phases`
+/// Tries N = ⌈T/h⌉ … ⌈T/h⌉ + [`EXTRA_SAMPLES`] in the planning frame, for the duration T
+/// of the continuous jerk-limited plan (a lower bound: the samples keep its limits), sample
+/// time h and the continuous plan's seven phase durations `phases`
 /// (which seed the unknowns; a cruise there gives a sampled cruise).
 fn build<L: Load>(
     load: &L,
@@ -456,8 +561,11 @@ fn build<L: Load>(
             end: n as f64 * h,
             cruise,
         };
+        // The seed's final ramp must last a sample (`Profile::brake`).
+        let t_b = cruise.map_or(guess.0, |t_c| t_c + guess.0);
+        let seed = (guess.0, guess.1.min(profile.end - h - t_b).max(0.0));
         if let Some((samples, peak)) =
-            solve(load, l, &profile, (from, to), &params, guess, speed_scale)?
+            solve(load, l, &profile, (from, to), &params, seed, speed_scale)?
             && peak <= l.speed_max
         {
             return Ok(Some((samples, peak)));
