@@ -267,14 +267,38 @@ fn config_load_for_the_single_case() {
     assert!(v["final_error"].as_f64().unwrap() < 1e-9);
     let csv = std::fs::read_to_string(dir.join("sampled/otg.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 289);
-    // Sampled without a torque-rate limit is refused.
-    let out = ferrocam(
+    // Sampled without a torque-rate limit (1 ms samples): whole samples, at least the
+    // no-jerk optimum 0.103753 s, and 105 samples as for the analytic pendulum
+    // (tests/otg_varying_sampled.rs, `torque_rate_limits_up_to_none`), within the limits
+    // and at the goal at rest.
+    let v = json(&ferrocam(
         &dir,
-        &["otg", "machine.toml", "--to", "1", "--mode", "sampled"],
-    );
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("needs a torque-rate limit"), "{err}");
+        &[
+            "otg",
+            "machine.toml",
+            "--to",
+            "1",
+            "--inertia",
+            "0",
+            "--speed-limit",
+            "20",
+            "--sample-time",
+            "0.001",
+            "--mode",
+            "sampled",
+            "--json",
+            "--out",
+            "sampled-free",
+        ],
+    ));
+    let t = v["duration_s"].as_f64().unwrap();
+    assert!(t >= 0.103_753_028, "{t}");
+    assert_eq!(v["samples"].as_u64(), Some(105));
+    assert!((t - 0.105).abs() < 1e-12, "{t}");
+    assert!(v["max_violation"].as_f64().unwrap() <= 1e-9);
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9);
+    let csv = std::fs::read_to_string(dir.join("sampled-free/otg.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 106);
     // Beyond the table (100°).
     let out = ferrocam(&dir, &["otg", "machine.toml", "--to", "2"]);
     assert!(!out.status.success());
@@ -312,6 +336,9 @@ fn batch_with_a_table_load() {
         format!(
             r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, "limits": {{"torque_rate": 1000, "torque": 10, "speed": 20}}, "inertia": 0, "gear": 1, "sample_time": 0.001, "mode": "sampled", {table}}}"#
         ),
+        format!(
+            r#"{{"start": {{"position": 0}}, "target": {{"position": 1}}, {base}, "mode": "sampled", {table}}}"#
+        ),
     ];
     std::fs::write(dir.join("cases.jsonl"), lines.join("\n")).unwrap();
     // Run from elsewhere: the table path is relative to the batch file.
@@ -321,11 +348,16 @@ fn batch_with_a_table_load() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert_eq!(r.len(), 8, "{r:?}");
+    assert_eq!(r.len(), 9, "{r:?}");
     // Sampled at 1 ms: ceil(0.114824267 s / 1 ms) = 115 samples (tests/otg_varying_sampled.rs).
     assert_eq!(r[7]["samples"].as_u64(), Some(115), "{:?}", r[7]);
     assert!(r[7]["final_error"].as_f64().unwrap() < 1e-9);
     assert!(r[7]["max_violation"].as_f64().unwrap() <= 1e-9);
+    // Sampled at 1 ms without a torque-rate limit: 105 samples as for the analytic
+    // pendulum (tests/otg_varying_sampled.rs, `torque_rate_limits_up_to_none`).
+    assert_eq!(r[8]["samples"].as_u64(), Some(105), "{:?}", r[8]);
+    assert!(r[8]["final_error"].as_f64().unwrap() < 1e-9);
+    assert!(r[8]["max_violation"].as_f64().unwrap() <= 1e-9);
     let t = r[0]["duration_s"].as_f64().unwrap();
     assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
     let t = r[1]["duration_s"].as_f64().unwrap();

@@ -83,7 +83,8 @@ pub struct Args {
     #[arg(long, default_value_t = 0.4e-3, allow_hyphen_values = true)]
     sample_time: f64,
     /// Sampled or continuous mode (default sampled; with a CONFIG load continuous, and
-    /// sampled needs `--torque-rate-limit`).
+    /// sampled without `--torque-rate-limit` bounds the torque change per sample by the
+    /// torque limits only).
     #[arg(long, value_enum)]
     mode: Option<Mode>,
     /// Batch: one JSON case per line; one JSON result per line on stdout.
@@ -175,8 +176,9 @@ fn plan(axis: &OtgAxis, start: &AxisState, target: &OtgTarget, mode: Mode) -> Re
 /// A rest-to-rest move with a position-dependent load. Continuous mode: the continuous
 /// plan on the grid t = 0, h, 2h, …: jerk-limited with a torque-rate limit (min, max);
 /// without one the torque jumps, and the rate column is the difference quotient of the
-/// sampled torque. Sampled mode (needs a torque-rate limit): whole samples, u held over
-/// each, the state integrated on the true model.
+/// sampled torque. Sampled mode: whole samples, u held over each (the torque linear
+/// between samples; without a torque-rate limit only the torque limits bound its change
+/// per sample), the state integrated on the true model.
 fn plan_varying(
     load: &dyn Load,
     limits: &VaryingLimits,
@@ -195,9 +197,13 @@ fn plan_varying(
         Ok((0..=n).map(move |k| (k, n, (k as f64 * h).min(duration))))
     };
     let (duration, samples) = match (torque_rate, mode) {
-        (None, Mode::Sampled) => anyhow::bail!(
-            "the sampled mode with a position-dependent load needs a torque-rate limit"
-        ),
+        (None, Mode::Sampled) => {
+            // The continuous optimum bounds the sample count before any allocation.
+            check_grid_size(rest_to_rest_duration(&load, limits, from, to)?, h)?;
+            let traj =
+                VaryingSampledTrajectory::without_torque_rate_limit(&load, limits, from, to, h)?;
+            (traj.duration(), traj.samples().to_vec())
+        }
         (Some((torque_rate_min, torque_rate_max)), Mode::Sampled) => {
             let jerk = VaryingJerkLimits {
                 base: *limits,
@@ -417,7 +423,8 @@ struct BatchCase {
     #[serde(default)]
     load_torque: f64,
     sample_time: f64,
-    /// Default sampled; with `load` continuous (sampled needs `limits.torque_rate`).
+    /// Default sampled; with `load` continuous (sampled with or without
+    /// `limits.torque_rate`).
     mode: Option<Mode>,
     /// A position-dependent load, as `[load]` of the config (`{"kind": "table", "path": …}`
     /// with the path relative to the batch file or absolute; polynomial and slider-crank
