@@ -265,6 +265,58 @@ fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
     }
 }
 
+/// The plan's peak speed is the true maximum of ω, also inside an integration step (the
+/// accepted steps of the 1e-10 integration are up to ~1 ms long, and their end speeds alone
+/// missed the pendulum's 1 rad peak by 1.1e-4 relative): against the independent RK4
+/// simulation, and a speed limit 1e-7 below that peak must give a cruise that keeps it.
+#[test]
+fn peak_speed_is_the_true_maximum() {
+    let reference = ferrocam::reference::load();
+    let d = reference.stroke();
+    peak_case(&Pendulum, &JERK, 0.0, 1.0);
+    peak_case(&Pendulum, &JERK, 1.0, 0.0);
+    peak_case(
+        &reference,
+        &ferrocam::reference::varying_jerk_limits(),
+        0.0,
+        d,
+    );
+}
+
+/// [`peak_speed_is_the_true_maximum`] for one move, with `limits` but no speed limit
+/// (1e4 rad/s), then with the speed limit 1e-7 below the simulated peak.
+fn peak_case(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) {
+    let with_speed = |w: f64| VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: w,
+            ..limits.base
+        },
+        ..*limits
+    };
+    let (planned, simulated, _) = peak_check(load, &with_speed(1e4), from, to);
+    println!("peak {planned:.12} rad/s, simulated {simulated:.12} rad/s");
+    // The simulation samples ω every ≤ 0.3 µs (below the maximum by ≤ ½ ω̈ (0.15 µs)²,
+    // < 1e-10 relative) and its RK4 error is ≪ 1e-12: the two agree to 1e-9 relative
+    // (measured 2e-12 … 2e-11; the end speeds of the steps alone were up to 1.1e-4 low).
+    assert!(
+        (planned - simulated).abs() <= 1e-9 * simulated,
+        "{planned} vs {simulated}"
+    );
+    let capped = with_speed(simulated * (1.0 - 1e-7));
+    let (_, peak, cruise) = peak_check(load, &capped, from, to);
+    assert!(cruise > 0.0, "no cruise");
+    assert!(peak <= capped.base.speed_max * (1.0 + 1e-9), "{peak}");
+}
+
+/// The plan from `from` to `to`: its peak speed, the largest |ω| of its RK4 simulation
+/// (200 000 steps per phase) and its cruise length [s].
+fn peak_check(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) -> (f64, f64, f64) {
+    let traj = VaryingJerkTrajectory::new(load, limits, from, to).unwrap();
+    let phases = traj.phases();
+    let (_, simulated, _) = simulate(load, limits, from, &phases, 200_000);
+    (traj.peak_speed(), simulated, phases[3].1)
+}
+
 /// With constant J and T_l the varying planner must reproduce the closed-form constant
 /// planner (issue 6), including asymmetric torque-rate limits.
 #[test]

@@ -93,13 +93,13 @@ const PATH_RTOL: f64 = 1e-9;
 
 /// Relative tolerance of the time integration of the jerk-limited phases, whose end
 /// state must meet the goal to 1e-9.
-const PHASE_RTOL: f64 = 1e-10;
+pub(super) const PHASE_RTOL: f64 = 1e-10;
 
 /// One Dormand–Prince step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y)
 /// given: the fifth-order result, the error estimate relative to `rtol` (≤ 1
 /// accepts) and the slope at the result (the last stage, reused as the next step's first:
 /// "first same as last").
-fn dp_step(
+pub(super) fn dp_step(
     f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
     s: f64,
     y: [f64; 2],
@@ -203,7 +203,7 @@ impl Stepper {
 
 /// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
 /// Dormand–Prince 5(4) steps at relative tolerance [`PHASE_RTOL`], calling `accept` with every
-/// accepted (s, y); returns y(s0 + span).
+/// accepted step as (start, end) of (s, y, f(s, y)); returns y(s0 + span).
 ///
 /// # Errors
 /// Whatever `accept` returns, or [`OtgError::NoPlan`] if the step size collapses.
@@ -212,15 +212,20 @@ pub(super) fn adaptive(
     s0: f64,
     y0: [f64; 2],
     span: f64,
-    mut accept: impl FnMut(f64, [f64; 2]) -> Result<(), OtgError>,
+    mut accept: impl FnMut(Node, Node) -> Result<(), OtgError>,
 ) -> Result<[f64; 2], OtgError> {
     let mut stepper = Stepper::new(f, s0, y0, span, PHASE_RTOL);
+    let mut prev = (s0, y0, stepper.k1);
     while !stepper.done() {
-        let (s, y, _) = stepper.step(f)?;
-        accept(s, y)?;
+        let next = stepper.step(f)?;
+        accept(prev, next)?;
+        prev = next;
     }
     Ok(stepper.y)
 }
+
+/// A point of an integration: (s, y, f(s, y)).
+pub(super) type Node = (f64, [f64; 2], [f64; 2]);
 
 /// Most accepted steps a path may take (fixed size, no allocation).
 const NODES: usize = 1024;

@@ -23,8 +23,8 @@
 use super::axis::AxisState;
 use super::axis::OtgError;
 use super::varying::{
-    CRUISE_CHECKS, Mirrored, VaryingLimits, adaptive, bisect, cruise_torque, rest_to_rest_duration,
-    unmirror,
+    CRUISE_CHECKS, Mirrored, PHASE_RTOL, VaryingLimits, adaptive, bisect, cruise_torque, dp_step,
+    rest_to_rest_duration, unmirror,
 };
 use crate::error::InvalidValue;
 use crate::load::Load;
@@ -42,7 +42,9 @@ pub struct VaryingJerkLimits {
 
 /// [θ, ω] of the true model after `dur` \[s\] from `y` with the torque τ(t) = `tau` + `u` t,
 /// by the adaptive Dormand–Prince integration in time (relative tolerance 1e-10), and the
-/// largest speed met at an accepted step. With `u` = 0 and `y` at rest this is also the
+/// largest speed on the way: at the accepted steps, and within a step where the
+/// acceleration falls through zero the speed at the maximum of the cubic Hermite
+/// interpolant of ω ([`step_peak`]), integrated there by a partial step. With `u` = 0 and `y` at rest this is also the
 /// time-reversed motion (the model is even in θ̇): from rest at the goal it runs the
 /// braking phase backwards, with the speed's sign flipped.
 pub(super) fn integrate_phase<L: Load>(
@@ -63,11 +65,37 @@ pub(super) fn integrate_phase<L: Load>(
         let acc = (g * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
         [y[1], acc]
     };
-    let end = adaptive(&rhs, 0.0, y, dur, |_, y| {
-        peak = peak.max(y[1]);
+    let end = adaptive(&rhs, 0.0, y, dur, |a, b| {
+        peak = peak.max(b.1[1]);
+        if a.2[1] > 0.0 && b.2[1] <= 0.0 {
+            // The speed at the maximum of the interpolant, by a partial step from `a`.
+            let dt = b.0 - a.0;
+            let x = step_peak(dt, [a.1[1], b.1[1]], [a.2[1], b.2[1]]);
+            peak = peak.max(dp_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0[1]);
+        }
         Ok(())
     })?;
     Ok((end, peak))
+}
+
+/// Where within a step of length `dt` [s] with end speeds `w` and end accelerations `acc`
+/// (the first > 0 ≥ the second) the speed peaks, as a fraction x ∈ (0, 1] of the step: the
+/// maximum of the cubic Hermite interpolant ω(x) = c₀ + c₁ x + c₂ x² + c₃ x³, the root of
+/// ω'(x) = c₁ + 2 c₂ x + 3 c₃ x² there. Near its maximum ω is flat, so the speed taken
+/// there is within ½ ω̈ (δx dt)² of the maximum for an error δx of the interpolant's peak.
+fn step_peak(dt: f64, w: [f64; 2], acc: [f64; 2]) -> f64 {
+    let (m0, m1) = (dt * acc[0], dt * acc[1]);
+    let c1 = m0;
+    let c2 = -3.0 * w[0] - 2.0 * m0 + 3.0 * w[1] - m1;
+    let c3 = 2.0 * w[0] + m0 - 2.0 * w[1] + m1;
+    // ω'(0) = m0 > 0 ≥ ω'(1) = m1: one root in (0, 1]; the stable quadratic formula.
+    let disc = (c2 * c2 - 3.0 * c1 * c3).max(0.0);
+    let q = -(c2 + crate::math::sqrt(disc).copysign(c2));
+    let roots = [if c3 != 0.0 { q / (3.0 * c3) } else { f64::NAN }, c1 / q];
+    roots
+        .into_iter()
+        .find(|x| (0.0..=1.0).contains(x))
+        .unwrap_or(1.0)
 }
 
 /// The axis in the frame where the move goes to larger θ (the mirrored frame q = −θ for
