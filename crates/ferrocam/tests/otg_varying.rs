@@ -317,6 +317,67 @@ fn peak_check(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) 
     (traj.peak_speed(), simulated, phases[3].1)
 }
 
+/// A cam-like load with nine lobes per radian: J = 0.01·(1 + 0.2 sin 9q) kg·m²,
+/// T_l = 5 cos 9q N·m.
+#[derive(Debug)]
+struct Lobed;
+impl Load for Lobed {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        (
+            0.01 * (1.0 + 0.2 * (9.0 * q).sin()),
+            0.018 * (9.0 * q).cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        5.0 * (9.0 * q).cos()
+    }
+}
+
+/// `OtgError::VaryingCruise` occurs: on the lobed load, 1 → −0.7 rad at ±10 N·m and
+/// ±8000 N·m/s, the plan without speed limit peaks at 39.07 rad/s after a first hump of
+/// its speed (38.3 rad/s, the lobes' load torque). With a 38.5 rad/s limit the switch
+/// whose sync phase peaks at the limit lands beyond the goal: the stopping position is not
+/// monotone in the switch instant here, and the plan's single cruise after the sync peak
+/// cannot express the move, which is refused with the speeds named.
+#[test]
+fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 1e4,
+            ..LIMITS
+        },
+        torque_rate_min: -8000.0,
+        torque_rate_max: 8000.0,
+    };
+    let free = VaryingJerkTrajectory::new(&Lobed, &limits, 1.0, -0.7).unwrap();
+    // Humps of |ω| (400 points): local maxima (38.3, 36.2 rad/s) and dips before the peak.
+    let speeds: Vec<f64> = (0..=400)
+        .map(|i| {
+            let t = free.duration() * f64::from(i) / 400.0;
+            free.at(t).unwrap().0.speed.abs()
+        })
+        .collect();
+    let humps = speeds
+        .windows(3)
+        .filter(|w| w[1] > w[0] && w[1] >= w[2] && w[1] > 30.0)
+        .count();
+    assert!(humps >= 2, "{speeds:?}");
+    let capped = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 38.5,
+            ..LIMITS
+        },
+        ..limits
+    };
+    let err = VaryingJerkTrajectory::new(&Lobed, &capped, 1.0, -0.7).unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::VaryingCruise { speed, limit } = err else {
+        panic!("{err}");
+    };
+    assert_eq!(limit, 38.5);
+    assert!((speed - free.peak_speed()).abs() < 1e-9 * speed, "{speed}");
+}
+
 /// With constant J and T_l the varying planner must reproduce the closed-form constant
 /// planner (issue 6), including asymmetric torque-rate limits.
 #[test]

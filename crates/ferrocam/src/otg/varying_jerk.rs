@@ -18,7 +18,11 @@
 //! and the braking starts at the cruise position whose landing stops at θ_f. The cruise
 //! torque and its rate τ_c'(θ) ω_max are checked against the limits at 257 points
 //! ([`OtgError::CruiseInfeasible`] names the position); a plan whose braking would have to
-//! start before the cruise is reached is refused ([`OtgError::VaryingCruise`]).
+//! start before the cruise is reached is refused ([`OtgError::VaryingCruise`]). The landing
+//! from the sync peak is the plan without cruise switched at that t₁ (the same phases from
+//! the same state), so this happens exactly where the stopping position is not monotone
+//! in t₁: loads whose torque and inertia vary within the move so much that the speed
+//! has several humps (tests/otg_varying.rs: nine lobes per radian).
 
 use super::axis::AxisState;
 use super::axis::OtgError;
