@@ -561,11 +561,8 @@ fn build<L: Load>(
             end: n as f64 * h,
             cruise,
         };
-        // The seed's final ramp must last a sample (`Profile::brake`).
-        let t_b = cruise.map_or(guess.0, |t_c| t_c + guess.0);
-        let seed = (guess.0, guess.1.min(profile.end - h - t_b).max(0.0));
         if let Some((samples, peak)) =
-            solve(load, l, &profile, (from, to), &params, seed, speed_scale)?
+            solve(load, l, &profile, (from, to), &params, guess, speed_scale)?
             && peak <= l.speed_max
         {
             return Ok(Some((samples, peak)));
