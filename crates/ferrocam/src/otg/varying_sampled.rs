@@ -23,11 +23,13 @@
 //! as that one, and the construction clamps it there (its continuous plan then seeds the
 //! samples); no torque-rate limit at all
 //! ([`VaryingSampledTrajectory::without_torque_rate_limit`]) is the same construction at
-//! ±(τ_max − τ_min)/h. Every ramp of the profile lasts at least one sample (a shorter one
-//! is stretched to h, and the final ramp may not start within the last sample): a ramp
-//! shorter than a sample gives the same sample torques as the stretched one, shifted, but
-//! over part of each sample its start would change none of them, and Newton would stall
-//! there (before, e.g. the reference stroke at 1e6 N·m/s and h = 1 ms found no solution).
+//! ±(τ_max − τ_min)/h. The profile's rise and its braking fall last at least one sample
+//! each (a shorter one is stretched to h; the cruise's sync fall keeps the continuous
+//! plan's length): a ramp shorter than a sample gives the same sample torques as the
+//! stretched one, shifted, but over part of each sample its start would change none of
+//! them, and Newton stalls there (before, the reference stroke at 1e6 N·m/s and h = 1 ms
+//! found no solution; with the clamp alone, pendulum moves of the sweep test still did
+//! not).
 //!
 //! Plans that cruise at the speed limit keep the continuous plan's switch t₁ and sync
 //! phase (u_min for d, the sync peak at ω_max at t₁ + d) and insert a sampled cruise
@@ -114,12 +116,11 @@ impl Profile {
 
     /// The braking from torque `tau_b` at `t_b` [s] for brake length `s`: the torque at the
     /// start of the final ramp and the ramp's rate; `None` if the final ramp does not fit
-    /// before `end` within the torque-rate limits or is shorter than one sample (its start
-    /// would then not move the sample torques).
+    /// before `end` within the torque-rate limits.
     fn brake(&self, t_b: f64, tau_b: f64, s: f64) -> Option<(f64, f64)> {
         let tau2 = self.ramp((tau_b, self.tau_min), self.u_min, s);
         let left = self.end - t_b - s;
-        if left < self.h * (1.0 - 1e-9) {
+        if left <= 0.0 {
             return None;
         }
         let rate = (self.tau_goal - tau2) / left;
