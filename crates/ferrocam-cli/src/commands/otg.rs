@@ -31,7 +31,7 @@ pub enum Mode {
 }
 
 /// Arguments of `ferrocam otg`. Defaults: the SPEC §5 reference axis; with CONFIG its
-/// `[axis]` and `[load]` (varying inertia and load torque, continuous mode).
+/// `[axis]` and `[load]` (varying inertia and load torque, continuous mode by default).
 #[derive(clap::Args)]
 pub struct Args {
     /// TOML configuration: its `[load]` (any kind) is then the load of the single case, and
