@@ -265,6 +265,119 @@ fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
     }
 }
 
+/// The plan's peak speed is the true maximum of ω, also inside an integration step (the
+/// accepted steps of the 1e-10 integration are up to ~1 ms long, and their end speeds alone
+/// missed the pendulum's 1 rad peak by 1.1e-4 relative): against the independent RK4
+/// simulation, and a speed limit 1e-7 below that peak must give a cruise that keeps it.
+#[test]
+fn peak_speed_is_the_true_maximum() {
+    let reference = ferrocam::reference::load();
+    let d = reference.stroke();
+    peak_case(&Pendulum, &JERK, 0.0, 1.0);
+    peak_case(&Pendulum, &JERK, 1.0, 0.0);
+    peak_case(
+        &reference,
+        &ferrocam::reference::varying_jerk_limits(),
+        0.0,
+        d,
+    );
+}
+
+/// [`peak_speed_is_the_true_maximum`] for one move, with `limits` but no speed limit
+/// (1e4 rad/s), then with the speed limit 1e-7 below the simulated peak.
+fn peak_case(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) {
+    let with_speed = |w: f64| VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: w,
+            ..limits.base
+        },
+        ..*limits
+    };
+    let (planned, simulated, _) = peak_check(load, &with_speed(1e4), from, to);
+    println!("peak {planned:.12} rad/s, simulated {simulated:.12} rad/s");
+    // The simulation samples ω every ≤ 0.3 µs (below the maximum by ≤ ½ ω̈ (0.15 µs)²,
+    // < 1e-10 relative) and its RK4 error is ≪ 1e-12: the two agree to 1e-9 relative
+    // (measured 2e-12 … 2e-11; the end speeds of the steps alone were up to 1.1e-4 low).
+    assert!(
+        (planned - simulated).abs() <= 1e-9 * simulated,
+        "{planned} vs {simulated}"
+    );
+    let capped = with_speed(simulated * (1.0 - 1e-7));
+    let (_, peak, cruise) = peak_check(load, &capped, from, to);
+    assert!(cruise > 0.0, "no cruise");
+    assert!(peak <= capped.base.speed_max * (1.0 + 1e-9), "{peak}");
+}
+
+/// The plan from `from` to `to`: its peak speed, the largest |ω| of its RK4 simulation
+/// (200 000 steps per phase) and its cruise length [s].
+fn peak_check(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) -> (f64, f64, f64) {
+    let traj = VaryingJerkTrajectory::new(load, limits, from, to).unwrap();
+    let phases = traj.phases();
+    let (_, simulated, _) = simulate(load, limits, from, &phases, 200_000);
+    (traj.peak_speed(), simulated, phases[3].1)
+}
+
+/// A cam-like load with nine lobes per radian: J = 0.01·(1 + 0.2 sin 9q) kg·m²,
+/// T_l = 5 cos 9q N·m.
+#[derive(Debug)]
+struct Lobed;
+impl Load for Lobed {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        (
+            0.01 * (1.0 + 0.2 * (9.0 * q).sin()),
+            0.018 * (9.0 * q).cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        5.0 * (9.0 * q).cos()
+    }
+}
+
+/// `OtgError::VaryingCruise` occurs: on the lobed load, 1 → −0.7 rad at ±10 N·m and
+/// ±8000 N·m/s, the plan without speed limit peaks at 39.07 rad/s after a first hump of
+/// its speed (38.3 rad/s, the lobes' load torque). With a 38.5 rad/s limit the switch
+/// whose sync phase peaks at the limit lands beyond the goal: the stopping position is not
+/// monotone in the switch instant here, and the plan's single cruise after the sync peak
+/// cannot express the move, which is refused with the speeds named.
+#[test]
+fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 1e4,
+            ..LIMITS
+        },
+        torque_rate_min: -8000.0,
+        torque_rate_max: 8000.0,
+    };
+    let free = VaryingJerkTrajectory::new(&Lobed, &limits, 1.0, -0.7).unwrap();
+    // Humps of |ω| (400 points): local maxima (38.3, 36.2 rad/s) and dips before the peak.
+    let speeds: Vec<f64> = (0..=400)
+        .map(|i| {
+            let t = free.duration() * f64::from(i) / 400.0;
+            free.at(t).unwrap().0.speed.abs()
+        })
+        .collect();
+    let humps = speeds
+        .windows(3)
+        .filter(|w| w[1] > w[0] && w[1] >= w[2] && w[1] > 30.0)
+        .count();
+    assert!(humps >= 2, "{speeds:?}");
+    let capped = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 38.5,
+            ..LIMITS
+        },
+        ..limits
+    };
+    let err = VaryingJerkTrajectory::new(&Lobed, &capped, 1.0, -0.7).unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::VaryingCruise { speed, limit } = err else {
+        panic!("{err}");
+    };
+    assert_eq!(limit, 38.5);
+    assert!((speed - free.peak_speed()).abs() < 1e-9 * speed, "{speed}");
+}
+
 /// With constant J and T_l the varying planner must reproduce the closed-form constant
 /// planner (issue 6), including asymmetric torque-rate limits.
 #[test]
