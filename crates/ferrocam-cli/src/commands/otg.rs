@@ -5,6 +5,7 @@ use std::io::{BufRead, BufReader, Write as _};
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use ferrocam::error::Readable;
 use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::otg::{
@@ -142,7 +143,9 @@ fn check_grid_size(duration: f64, h: f64) -> Result<()> {
     let samples = (duration / h).ceil();
     anyhow::ensure!(
         samples <= MAX_SAMPLES,
-        "the trajectory lasts {duration:.6} s, {samples:.0} samples at {h} s: more than the {MAX_SAMPLES:.0} samples a trajectory file may have (use a larger --sample-time or a shorter move)"
+        "the trajectory lasts {} s, {} samples at {h} s: more than the {MAX_SAMPLES:.0} samples a trajectory file may have (use a larger --sample-time or a shorter move)",
+        Readable(duration),
+        Readable(samples)
     );
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! ω̇ = (G τ − T_l)/J, with limits on u, τ and ω, and its validation (eq. 2.34).
 
 use super::kinematics::{Kin, Kstate};
-use crate::error::{InvalidValue, check_finite, check_positive};
+use crate::error::{InvalidValue, Readable, check_finite, check_positive};
 
 /// Limits of one axis, each with its own minimum and maximum (SPEC §5, eq. 2.33).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,7 +83,8 @@ pub enum OtgError {
     },
     /// The torque limits cannot hold the load at rest at `theta`.
     #[error(
-        "at theta = {theta} rad the holding torque T_l/G = {hold} N·m lies outside the torque limits [{min}, {max}] N·m"
+        "at theta = {theta} rad the holding torque T_l/G = {} N·m lies outside the torque limits [{min}, {max}] N·m",
+        Readable(*hold)
     )]
     NotHoldable {
         /// Position \[rad\].
