@@ -7,7 +7,9 @@ use ferrocam::otg::{
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
-use otg_cases::{Rng, after_brake, brake_excursion, case, must_cross, ruckig_duration};
+use otg_cases::{
+    Rng, after_brake, brake_excursion, case, grid_crossing, must_cross, ruckig_duration,
+};
 use rsruckig::prelude::*;
 
 const CASES: usize = 10_000;
@@ -49,15 +51,16 @@ fn continuous_durations_equal_ruckig() {
 /// optimum T, at most 4095 samples longer than ceil(T/h)·h (the construction's length
 /// search; issue 6 asks for one — see the counts at the end), ends exactly on the
 /// target, stays within the limits (beyond the speed limit only by the brake excursion of
-/// a start that must cross it) and is followed by the deadbeat controller exactly.
+/// a start that must cross it, in continuous time or on the grid) and is followed by the
+/// deadbeat controller exactly.
 #[test]
 fn sampled_durations_against_continuous() {
     let mut rng = Rng(0x005E_ED0F_0076);
     // Counts of n − ceil(T/h) = 0, 1, 2, more; no patch; and the same for braked starts.
     let (mut tested, mut extra, mut no_patch) = (0, [0usize; 4], 0);
     // Starts that must pass a speed limit on the sample grid although not in continuous
-    // time (`OtgError::SampledStartCrossesLimit`: no sampled trajectory exists).
-    let mut grid_crossing = 0;
+    // time (no sampled trajectory keeps the limit): planned with the grid brake.
+    let mut grid_crossings = 0;
     let (mut braked, mut braked_extra) = (0, [0usize; 4]);
     // Cases beyond ceil(T/h) + 1 (or without patch) for which no trajectory of duration
     // ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked
@@ -95,31 +98,12 @@ fn sampled_durations_against_continuous() {
                 );
                 continue;
             }
-            Err(OtgError::SampledStartCrossesLimit {
-                sample_time,
-                speed,
-                limit,
-            }) => {
-                grid_crossing += 1;
-                // The claim is about a start that is no brake start in continuous time,
-                // with this sample time, and names a speed beyond one of its limits.
-                assert!(!must_cross(&c) && sample_time == h);
-                assert!(
-                    (limit == l.speed_min && speed < limit)
-                        || (limit == l.speed_max && speed > limit)
-                );
-                println!(
-                    "grid crossing ({speed} beyond {limit}): {:?} {:?} {:?} h={h:e} T={t:e}",
-                    l, c.start, c.target
-                );
-                continue;
-            }
             Err(e) => panic!("{e}"),
         };
         // A braked start is compared from where its sampled brake ends: the sampled and
         // the continuous brake leave the speed limit differently (the sampled one lands on
         // the torque limit at a sample), so only the rest is a like-for-like comparison.
-        let (m, rest) = after_brake(&c, traj.samples());
+        let (m, rest) = after_brake(&c, traj.samples(), h);
         let t = if m == 0 {
             t
         } else {
@@ -128,6 +112,56 @@ fn sampled_durations_against_continuous() {
                 .duration()
         };
         let n = traj.samples().len() - 1 - m;
+        // The speed's extremes over the trajectory, at and between the samples (where the
+        // torque, = acceleration for J = G = 1, crosses zero inside a sample).
+        let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in traj.samples() {
+            let crossing = -s.torque / s.torque_rate;
+            let inner =
+                (crossing > 0.0 && crossing < h).then(|| s.speed + s.torque * crossing / 2.0);
+            for v in [Some(s.speed), inner].into_iter().flatten() {
+                v_min = v_min.min(v);
+                v_max = v_max.max(v);
+            }
+        }
+        // A grid crossing passes the limit by the least any sampled trajectory must
+        // (`grid_crossing`'s speed, to 1e-9 rad/s: the construction is exact to rounding),
+        // within the documented bound v_lim − (v₀ − a₀²/(2 j)) + h·|a₀|/2 ≤ h·|a₀|/2, and
+        // `limit_violation` reports it.
+        let mut excursion = brake_excursion(&c, h);
+        if let Some(lowest) = grid_crossing(&c, h) {
+            grid_crossings += 1;
+            let (v, a) = (c.start.speed, c.start.torque);
+            let (reached, limit, over) = if a < 0.0 {
+                (
+                    v_min,
+                    l.speed_min,
+                    l.speed_min - (v - a * a / (2.0 * l.torque_rate_max)),
+                )
+            } else {
+                (
+                    v_max,
+                    l.speed_max,
+                    v + a * a / (2.0 * -l.torque_rate_min) - l.speed_max,
+                )
+            };
+            let bound = over + h * a.abs() / 2.0;
+            excursion = (reached - limit).abs();
+            assert!(
+                (reached - lowest).abs() <= 1e-9 && excursion <= bound + 1e-9,
+                "grid crossing to {reached}, least {lowest}, bound {bound} beyond {limit}"
+            );
+            let own = limit_violation(&axis, traj.samples());
+            assert!(own >= excursion / limit.abs() * (1.0 - 1e-9), "{own}");
+            println!(
+                "grid crossing ({reached} beyond {limit}, bound {bound}, +{} after {m} \
+                 brake samples): {:?} {:?} {:?} h={h:e} T={t:e}",
+                n - (t / h - 1e-9).ceil() as usize,
+                l,
+                c.start,
+                c.target
+            );
+        }
         let whole = (t / h - 1e-9).ceil() as usize;
         // T ≤ n h, with 1e-9 relative slack for the rounding of T/h.
         assert!(
@@ -184,7 +218,6 @@ fn sampled_durations_against_continuous() {
             must_cross(&c)
         );
         assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
-        let excursion = brake_excursion(&c, h);
         // Between the samples: the speed's extremum inside a sample, where the torque
         // (= acceleration, J = G = 1) crosses zero, within the same bounds.
         for s in traj.samples() {
@@ -233,7 +266,7 @@ fn sampled_durations_against_continuous() {
     }
     println!(
         "{tested} cases: n - ceil(T/h) = 0, 1, 2, more: {extra:?} ({far} beyond + 7), \
-         {no_patch} no patch, {grid_crossing} must pass a speed limit on the grid \
+         {no_patch} no patch, {grid_crossings} grid crossings (planned with the grid brake) \
          ({blocked} of the beyond-target cases provably blocked, n at most \
          {blocked_gap} above their continuous bound); {braked} braked starts: \
          {braked_extra:?}; worst extra deadbeat violation {worst_follow:e}"
@@ -244,16 +277,18 @@ fn sampled_durations_against_continuous() {
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
     // proves so; a sample-only LP (see the README) proves more. The grid crossings have no
     // sampled trajectory within the limits at all (the LP of `otg_sampled_lp.py --prefix`
-    // confirms it independently). This guards the measured counts (9427 / 511 / 36 / 22 of
-    // which 7 beyond + 7, 0 no patch, 4 grid crossings, 6 blocked and these at most 1
-    // sample above their continuous bound, of 10 000) against regressions: a case may only
-    // move to fewer samples.
+    // confirms it independently), so they are planned with the least excursion and
+    // counted from where that brake ends. This guards the measured counts (9427 / 515 /
+    // 36 / 22 of which 7 beyond + 7, 0 no patch, 4 grid crossings — a property of the
+    // seeded set, checked exactly —, 6 blocked and these at most 1 sample above their
+    // continuous bound, of 10 000) against regressions: a case may only move to fewer
+    // samples.
     assert!(
         extra[0] >= 9427
-            && extra[0] + extra[1] >= 9938
+            && extra[0] + extra[1] >= 9942
             && extra[0] + extra[1] + extra[2] >= 9974
             && no_patch == 0
-            && no_patch + grid_crossing <= 4
+            && grid_crossings == 4
             && blocked >= 6
             && blocked_gap <= 1,
         "worse than measured"
@@ -318,7 +353,7 @@ fn asymmetric_torque_rate_limits() {
         }
         let sampled_axis = OtgAxis::new(1.0, 1.0, 0.0, l, t / h_cases).unwrap();
         if let Ok(traj) = SampledTrajectory::new(&sampled_axis, &c.start, &c.target) {
-            let (m, rest) = after_brake(&c, traj.samples());
+            let (m, rest) = after_brake(&c, traj.samples(), sampled_axis.sample_time());
             let t = if m == 0 {
                 t
             } else {

@@ -15,7 +15,8 @@ added as a constraint (valid for every trajectory) and the LP solved again. Eith
 --prefix drops the end condition: if the first m samples cannot stay within the limits
 (at and between the samples), no trajectory of any length can (a trajectory that ends on
 (p_f, v_f, 0) within the limits can be continued with zero jerk). Prints the smallest such
-m for the cases `SampledTrajectory` rejects with `SampledStartCrossesLimit`.
+m for the `grid crossing` cases of the oracle test (starts that must pass a speed limit on
+the grid; `SampledTrajectory` plans them with its grid brake).
 
 Usage (needs numpy and scipy; not part of the test suite):
   cargo test --release -p ferrocam --test otg_oracle sampled -- --nocapture \

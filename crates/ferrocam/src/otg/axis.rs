@@ -136,22 +136,6 @@ pub enum OtgError {
     /// lengths it searches (this does not prove that no sampled trajectory exists).
     #[error("the sampled forward/backward construction found no patch for this case")]
     NoSampledPatch,
-    /// On the sample grid the start cannot keep within the speed limits: even the fastest
-    /// return of the torque to zero (full torque rate, capped by the torque limit, held for
-    /// whole samples of `sample_time`) carries the speed to `speed`, beyond `limit`, so no
-    /// sampled trajectory of any length keeps the speed limits (in continuous time the start
-    /// can: it is not a brake start).
-    #[error(
-        "with sample time {sample_time} s the start must pass the speed limit {limit} rad/s: even the fastest return of the torque to zero on the sample grid reaches {speed} rad/s, so no sampled trajectory keeps the speed limits"
-    )]
-    SampledStartCrossesLimit {
-        /// Sample time \[s\].
-        sample_time: f64,
-        /// The speed the fastest sampled return reaches [rad/s].
-        speed: f64,
-        /// The speed limit it passes [rad/s].
-        limit: f64,
-    },
 }
 
 /// The state of the axis: position θ \[rad\], speed ω [rad/s], motor torque τ [N·m].

@@ -12,8 +12,8 @@ use super::sampled::Sample;
 /// What following a trajectory with the deadbeat controller gave.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FollowReport {
-    /// Largest limit violation of the followed plant (torque rate, torque, speed), each
-    /// relative to the limit it broke; 0 if all stay within.
+    /// Largest limit violation of the followed plant (torque rate, torque, speed at and
+    /// between the samples), each relative to the limit it broke; 0 if all stay within.
     pub max_violation: f64,
     /// Largest position error of the plant against the trajectory \[rad\].
     pub max_position_error: f64,
@@ -33,20 +33,37 @@ fn violation(value: f64, min: f64, max: f64) -> f64 {
     }
 }
 
-/// Largest limit violation of `samples` themselves (torque rate, torque, speed), each
-/// relative to the limit it broke; 0 if all lie within.
+/// Largest violation of the limits of `axis` by the state `x` held with jerk `j` for one
+/// sample of `h` [s] (torque rate, torque and speed at the sample, and the speed's
+/// extremum inside the sample, where the acceleration crosses zero), each relative to the
+/// limit it broke; 0 if all lie within.
+fn sample_violation(axis: &OtgAxis, x: &Kstate, j: f64, h: f64) -> f64 {
+    let l = axis.limits();
+    let speed = |v: f64| violation(v, l.speed_min, l.speed_max);
+    violation(axis.torque_rate(j), l.torque_rate_min, l.torque_rate_max)
+        .max(violation(axis.torque(x.a), l.torque_min, l.torque_max))
+        .max(speed(x.v))
+        .max(x.inner_speed(j, h).map_or(0.0, speed))
+}
+
+/// The kinematic state of a sample.
+fn kin(axis: &OtgAxis, s: &Sample) -> Kstate {
+    Kstate {
+        p: s.position,
+        v: s.speed,
+        a: axis.acceleration(s.torque),
+    }
+}
+
+/// Largest limit violation of `samples` themselves (torque rate, torque, speed, and the
+/// speed between the samples: its extremum inside a sample, where the torque passes the
+/// holding torque), each relative to the limit it broke; 0 if all lie within.
 #[must_use]
 pub fn limit_violation(axis: &OtgAxis, samples: &[Sample]) -> f64 {
-    let l = axis.limits();
+    let h = axis.sample_time();
     samples.iter().fold(0.0, |worst: f64, s| {
-        worst
-            .max(violation(
-                s.torque_rate,
-                l.torque_rate_min,
-                l.torque_rate_max,
-            ))
-            .max(violation(s.torque, l.torque_min, l.torque_max))
-            .max(violation(s.speed, l.speed_min, l.speed_max))
+        let j = axis.gear() * s.torque_rate / axis.inertia();
+        worst.max(sample_violation(axis, &kin(axis, s), j, h))
     })
 }
 
@@ -74,13 +91,8 @@ pub fn follow_deadbeat(axis: &OtgAxis, samples: &[Sample]) -> FollowReport {
         return FollowReport::default();
     };
     let h = axis.sample_time();
-    let l = axis.limits();
     let gain = deadbeat_gain(h);
-    let kin = |s: &Sample| Kstate {
-        p: s.position,
-        v: s.speed,
-        a: axis.acceleration(s.torque),
-    };
+    let kin = |s: &Sample| kin(axis, s);
     let last = samples[samples.len() - 1];
     let mut x = kin(first);
     let mut report = FollowReport::default();
@@ -98,15 +110,7 @@ pub fn follow_deadbeat(axis: &OtgAxis, samples: &[Sample]) -> FollowReport {
         let j = j_ff + gain[0] * e[0] + gain[1] * e[1] + gain[2] * e[2];
         let torque = axis.torque(x.a);
         report.max_position_error = report.max_position_error.max(e[2].abs());
-        report.max_violation = report
-            .max_violation
-            .max(violation(
-                axis.torque_rate(j),
-                l.torque_rate_min,
-                l.torque_rate_max,
-            ))
-            .max(violation(torque, l.torque_min, l.torque_max))
-            .max(violation(x.v, l.speed_min, l.speed_max));
+        report.max_violation = report.max_violation.max(sample_violation(axis, &x, j, h));
         if k + 1 == samples.len() + 3 {
             let end = kin(&last).advance(0.0, 3.0 * h);
             report.final_error = (x.p - end.p)

@@ -42,7 +42,10 @@
 //! need not cross in continuous time can still have to on a coarse grid: where even the
 //! fastest rising torque on the grid (`step::lowest_speed`, capped at the torque limit for
 //! whole samples) carries the speed beyond a limit, no sampled trajectory of any length
-//! keeps it, and [`OtgError::SampledStartCrossesLimit`] says so.
+//! keeps it. Such a start runs the grid brake (`grid_brake`) first: that fastest rising
+//! torque until the speed is back within the limit at a sample, which passes the limit
+//! by the least any sampled trajectory must, at most v_lo − (v₀ − a₀²/(2 j_up)) + h·|a₀|/2
+//! ≤ h·|a₀|/2 (mirrored for v_hi); `limit_violation` and `follow_deadbeat` report it.
 //!
 //! Every patch is checked against the limits before it is returned — torque rate, torque
 //! and speed at the samples, and the speed between them: inside a sample the speed peaks
@@ -51,11 +54,14 @@
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
 //! length up to ceil(T/h) + 4095 gives a patch, [`OtgError::NoSampledPatch`] is returned:
 //! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
-//! ceil(T/h) samples, 511 one more, 36 two more, 15 three to seven more, 7 more than seven
-//! (+10, +206, +540, +649, +990, +2 461, +2 516), none finds no patch, and 4 starts must
-//! pass a speed limit on the grid (h = 0.40 to 1.34 s; the LP of `tests/otg_sampled_lp.py`
-//! confirms that no sampled trajectory keeps the limits for them). Six cases are blocked
-//! in continuous time beyond ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but
+//! ceil(T/h) samples, 515 one more, 36 two more, 15 three to seven more, 7 more than seven
+//! (+10, +206, +540, +649, +990, +2 461, +2 516), none finds no patch (brake starts
+//! counted from where the brake ends, i.e. from the first sample that need not cross a
+//! limit in continuous time nor on the grid). Among them 4 starts must pass a speed limit
+//! on the grid (h = 0.40 to 1.34 s; the LP of `tests/otg_sampled_lp.py --prefix` confirms
+//! that no sampled trajectory keeps the limits for them): their grid brakes (1 or 2
+//! samples) pass it by 0.011 to 0.140 rad/s, against bounds of 0.32 to 2.19 rad/s, and two
+//! take ceil(T/h), two one more. Six cases are blocked in continuous time beyond ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but
 //! the +10 one, each at most one sample above the shortest duration Ruckig allows past its
 //! blocked interval. The feasibility LP of `tests/otg_sampled_lp.py --between` (limits at
 //! and between the samples) proves the other counts beyond ceil(T/h) + 1 minimal: every
@@ -202,31 +208,14 @@ fn tail(
 /// (see [`super::ContinuousTrajectory`]): jerk −j_dn, limited to keep a ≥ a_lo, for whole
 /// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
 /// v_lo), or earlier where one more sample would make the return to zero acceleration
-/// from below pass v_lo. Returns the jerks (original frame) and the state after them.
-///
-/// # Errors
-/// [`OtgError::SampledStartCrossesLimit`] for a start that need not cross a speed limit in
-/// continuous time but must on the sample grid ([`lowest_speed`] beyond a limit by more
-/// than the slack of the patch check).
-fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> Result<(Vec<f64>, Kstate), OtgError> {
-    let mut jerks = Vec::new();
+/// from below pass v_lo. A start that need not cross in continuous time but must on the
+/// grid first runs [`grid_brake`]. Returns the jerks (original frame) and the state after
+/// them.
+fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
+    let (mut jerks, x0) = grid_brake(x0, k, h);
     let [(j0, t0), _] = brake(&x0, k);
     if t0 == 0.0 {
-        let low = lowest_speed(&x0, k, h);
-        let high = -lowest_speed(&x0.neg(), &k.mirrored(), h);
-        let slack = slack(k.v_lo, k.v_hi);
-        let crossed = |speed, limit| OtgError::SampledStartCrossesLimit {
-            sample_time: h,
-            speed,
-            limit,
-        };
-        if low < k.v_lo - slack {
-            return Err(crossed(low, k.v_lo));
-        }
-        if high > k.v_hi + slack {
-            return Err(crossed(high, k.v_hi));
-        }
-        return Ok((jerks, x0));
+        return (jerks, x0);
     }
     let (sign, k, mut y) = if j0 < 0.0 {
         (1.0, *k, x0)
@@ -242,7 +231,40 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> Result<(Vec<f64>, Kstate), OtgE
         jerks.push(sign * j);
         y = next;
     }
-    Ok((jerks, if sign > 0.0 { y } else { y.neg() }))
+    (jerks, if sign > 0.0 { y } else { y.neg() })
+}
+
+/// The minimal-excursion brake for a start that need not cross a speed limit in
+/// continuous time but must on the grid of `h` [s]: where even the fastest rising
+/// acceleration the grid allows ([`lowest_speed`]: jerk min(j_up, (a_hi − a)/h) for whole
+/// samples) carries the speed below v_lo, no sampled trajectory keeps the limit, and this
+/// one passes it least — every admissible trajectory is at every instant at most as fast
+/// (see [`lowest_speed`]), so its speed dips lowest at the instant this one's does. Runs
+/// that path (mirrored for v_hi) until the speed at a sample is back within the limit,
+/// with a ≥ 0; the time-optimal trajectory goes on from there. The excursion is
+/// v_lo − `lowest_speed`(x0) ≤ v_lo − (v₀ − a₀²/(2 j_up)) + h·|a₀|/2 ≤ h·|a₀|/2: the
+/// continuous return to zero acceleration keeps the limit, and only the last sample of the
+/// rise, where the torque limit caps the jerk at j′ = (a_hi − a_k)/h ≥ |a_k|/h, loses up
+/// to a_k²/(2 j′) ≤ h·|a_k|/2 ≤ h·|a₀|/2 against it. Returns the jerks and the state after
+/// them (no jerks, `x0`, for any other start).
+fn grid_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
+    let mut jerks = Vec::new();
+    let slack = slack(k.v_lo, k.v_hi);
+    let (sign, k, mut y) = if lowest_speed(&x0, k, h) < k.v_lo - slack {
+        (1.0, *k, x0)
+    } else if lowest_speed(&x0.neg(), &k.mirrored(), h) < -k.v_hi - slack {
+        (-1.0, k.mirrored(), x0.neg())
+    } else {
+        return (jerks, x0);
+    };
+    // Ends: the acceleration rises by min(h·j_up, a_hi − a) > 0 per sample up to a_hi,
+    // and from a ≥ 0 on the speed climbs back.
+    while lowest_speed(&y, &k, h) < k.v_lo - slack {
+        let j = k.j_up.min((k.a_hi - y.a) / h);
+        jerks.push(sign * j);
+        y = y.advance(j, h);
+    }
+    (jerks, if sign > 0.0 { y } else { y.neg() })
 }
 
 /// The slack of the limit checks on [`lo`, `hi`]: 1e-9 of the larger magnitude, which
@@ -262,9 +284,9 @@ fn within_limits(x0: Kstate, jerks: &[f64], k: &Kin, h: f64) -> bool {
     };
     let mut x = x0;
     jerks.iter().all(|&j| {
-        let crossing = -x.a / j;
-        let peak_ok =
-            !(crossing > 0.0 && crossing < h) || inside(x.advance(j, crossing).v, k.v_lo, k.v_hi);
+        let peak_ok = x
+            .inner_speed(j, h)
+            .is_none_or(|v| inside(v, k.v_lo, k.v_hi));
         x = x.advance(j, h);
         peak_ok
             && inside(j, -k.j_dn, k.j_up)
@@ -337,12 +359,12 @@ impl SampledTrajectory {
     /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
     /// pair of braking trajectories brackets the goal within the limits in the lengths
     /// searched, up to ceil(T/h) + 4095 samples (see the module documentation) — which
-    /// does not prove that none exists; [`OtgError::SampledStartCrossesLimit`] if the start
-    /// must pass a speed limit on the sample grid although not in continuous time (then no
-    /// sampled trajectory of any length keeps the speed limits: proven).
+    /// does not prove that none exists.
     ///
-    /// A start that must cross a speed limit begins with the sampled brake pre-phase; the
-    /// count ceil(T/h) then applies to the rest, from where the brake ends.
+    /// A start that must cross a speed limit begins with the sampled brake pre-phase, one
+    /// that must cross it on the sample grid only with the grid brake (see the module
+    /// documentation for both excursions); the count ceil(T/h) then applies to the rest,
+    /// from where the brake ends.
     ///
     /// ```
     /// use ferrocam::otg::{AxisState, OtgAxis, OtgTarget, SampledTrajectory};
@@ -356,7 +378,7 @@ impl SampledTrajectory {
         let (start, goal) = axis.check(start, target)?;
         let k = axis.kin();
         let h = axis.sample_time();
-        let (brake_jerks, x0) = sampled_brake(start, &k, h)?;
+        let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
         let (k, x0, goal) = if p.sign > 0.0 {
             (k, x0, goal)
@@ -699,9 +721,13 @@ mod tests {
     /// A start that needs no brake in continuous time (v − a²/(2 j) = −3.45 − 2.2²/19.2 =
     /// −3.702 > −3.84) but must pass the speed limit on a 0.65 s grid: the torque limit
     /// caps the first torque rate at (0.75 + 2.2)/0.65 = 4.538, and the speed bottoms out
-    /// at −3.45 − 2.2²·0.65/(2·2.95) = −3.98322 inside that sample. On a 0.1 s grid it can.
+    /// at −3.45 − 2.2²·0.65/(2·2.95) = −3.98322 inside that sample, 0.14322 beyond the
+    /// limit (within the bound −3.84 + 3.702 + 0.65·2.2/2 = 0.577). The grid brake takes
+    /// exactly that path, `limit_violation` reports it, and the trajectory ends on the
+    /// target. On a 0.1 s grid the start keeps the limit.
     #[test]
-    fn coarse_grid_start_must_pass_the_speed_limit() {
+    fn coarse_grid_start_brakes_with_the_least_excursion() {
+        use crate::otg::limit_violation;
         let limits = OtgLimits {
             torque_rate_min: -9.6,
             torque_rate_max: 9.6,
@@ -720,21 +746,30 @@ mod tests {
             speed: 0.0,
         };
         let axis = |h| OtgAxis::new(1.0, 1.0, 0.0, limits, h).unwrap();
-        let err = SampledTrajectory::new(&axis(0.65), &start, &target).unwrap_err();
-        let OtgError::SampledStartCrossesLimit {
-            sample_time,
-            speed,
-            limit,
-        } = err
-        else {
-            panic!("{err}");
+        let traj = SampledTrajectory::new(&axis(0.65), &start, &target).unwrap();
+        let s = traj.samples();
+        assert!((s[0].torque_rate - 2.95 / 0.65).abs() < 1e-12, "{:?}", s[0]);
+        let lowest = -3.45 - 2.2 * 2.2 * 0.65 / (2.0 * 2.95);
+        let x = Kstate {
+            p: 0.0,
+            v: s[0].speed,
+            a: s[0].torque,
         };
-        assert_eq!((sample_time, limit), (0.65, -3.84));
+        let inner = x.inner_speed(s[0].torque_rate, 0.65).unwrap();
+        assert!((inner - lowest).abs() < 1e-12, "{inner}");
+        // 1e-12: rounding of the hand-computed figure; the violation is relative to 3.84.
+        let violation = limit_violation(&axis(0.65), s);
         assert!(
-            (speed + 3.45 + 2.2 * 2.2 * 0.65 / 5.9).abs() < 1e-12,
-            "{speed}"
+            (violation - (-3.84 - lowest) / 3.84).abs() < 1e-12,
+            "{violation}"
         );
-        assert!(SampledTrajectory::new(&axis(0.1), &start, &target).is_ok());
+        let last = s[s.len() - 1];
+        assert!(
+            (last.position + 5.0).abs() < 1e-9 && last.speed.abs() < 1e-9,
+            "{last:?}"
+        );
+        let fine = SampledTrajectory::new(&axis(0.1), &start, &target).unwrap();
+        assert!(limit_violation(&axis(0.1), fine.samples()) < 1e-9);
     }
 
     /// SPEC §5 / thesis Fig. 4.27, 4.29, 4.31, 4.33: 12, 82, 106 and 119 samples.

@@ -86,10 +86,45 @@ pub fn brake_excursion(c: &Case, h: f64) -> f64 {
     }
 }
 
-/// The case that starts where the brake pre-phase of a sampled trajectory of `c` ends:
-/// at the first sample whose speed is within the limits and need not cross them. Its
-/// index and the case (the original one and index 0 if `c` needs no brake).
-pub fn after_brake(c: &Case, samples: &[ferrocam::otg::Sample]) -> (usize, Case) {
+/// The speed [rad/s] beyond which the start of `c` must pass a speed limit on the grid
+/// of `h` [s] although it need not in continuous time, `None` if it need not (or is a
+/// brake start). Worked out independently of the library: the acceleration rising as fast
+/// as the grid allows (jerk min(j, (a_max − a)/h) held per sample) is at every instant the
+/// highest any admissible trajectory can have, so its speed where the acceleration
+/// crosses zero bounds every trajectory's from below; mirrored for a > 0.
+pub fn grid_crossing(c: &Case, h: f64) -> Option<f64> {
+    let l = c.axis.limits();
+    if must_cross(c) {
+        return None;
+    }
+    // In the frame where the acceleration is negative.
+    let (s, a_max, j_up, v_lo) = if c.start.torque < 0.0 {
+        (1.0, l.torque_max, l.torque_rate_max, l.speed_min)
+    } else {
+        (-1.0, -l.torque_min, -l.torque_rate_min, -l.speed_max)
+    };
+    let (mut v, mut a) = (s * c.start.speed, s * c.start.torque);
+    let lowest = loop {
+        let j = j_up.min((a_max - a) / h);
+        if a >= 0.0 {
+            break v;
+        }
+        if a + j * h >= 0.0 {
+            break v - a * a / (2.0 * j);
+        }
+        v += h * a + h * h * j / 2.0;
+        a += h * j;
+    };
+    // The slack of the library's limit checks: 1e-9 of the larger speed limit.
+    let slack = 1e-9 * l.speed_max.abs().max(l.speed_min.abs());
+    (lowest < v_lo - slack).then_some(s * lowest)
+}
+
+/// The case that starts where the brake pre-phase of a sampled trajectory of `c` (sample
+/// time `h`) ends: at the first sample whose speed is within the limits and need not
+/// cross them, in continuous time or on the grid. Its index and the case (the original
+/// one and index 0 if `c` needs no brake).
+pub fn after_brake(c: &Case, samples: &[ferrocam::otg::Sample], h: f64) -> (usize, Case) {
     let l = c.axis.limits();
     for (i, s) in samples.iter().enumerate() {
         let rest = Case {
@@ -102,7 +137,11 @@ pub fn after_brake(c: &Case, samples: &[ferrocam::otg::Sample]) -> (usize, Case)
             },
             target: c.target,
         };
-        if s.speed <= l.speed_max && s.speed >= l.speed_min && !must_cross(&rest) {
+        if s.speed <= l.speed_max
+            && s.speed >= l.speed_min
+            && !must_cross(&rest)
+            && grid_crossing(&rest, h).is_none()
+        {
             return (i, rest);
         }
     }
