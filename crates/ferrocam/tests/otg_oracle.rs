@@ -280,8 +280,8 @@ fn sampled_durations_against_continuous() {
     // confirms it independently), so they are planned with the least excursion and
     // counted from where that brake ends. This guards the measured counts (9427 / 515 /
     // 36 / 22 of which 7 beyond + 7, 0 no patch, 4 grid crossings — a property of the
-    // seeded set, checked exactly —, 6 blocked and these at most 1 sample above their
-    // continuous bound, of 10 000) against regressions: a case may only move to fewer
+    // seeded set, checked exactly —, 6 blocked and these exactly on their continuous
+    // bound, of 10 000) against regressions: a case may only move to fewer
     // samples.
     assert!(
         extra[0] >= 9427
@@ -290,7 +290,7 @@ fn sampled_durations_against_continuous() {
             && no_patch == 0
             && grid_crossings == 4
             && blocked >= 6
-            && blocked_gap <= 1,
+            && blocked_gap == 0,
         "worse than measured"
     );
 }

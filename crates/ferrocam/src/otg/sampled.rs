@@ -23,7 +23,10 @@
 //!    maximal path arrives early or breaks a limit.
 //!    If none succeeds, n + 1 to n + 7 are tried (each with the dips too); beyond,
 //!    where the feasible lengths can be blocked for many samples, n + 15, n + 31, …,
-//!    n + 4095, and from the first that succeeds a bisection back towards the last failure.
+//!    n + 4095, and from the first that succeeds a bisection back towards the last failure;
+//!    each of these lengths is tried with the maximal forward path and then with the turn:
+//!    the minimal forward path throughout, switched to the braking inside the last sample
+//!    whose braking still fits in n samples or an earlier one (its torque rate bisected).
 //!
 //! A state too slow to pass the goal speed from above lands on it from below instead. When
 //! every braking arrives early, the fractional sample is given away by a tail that dips
@@ -33,7 +36,11 @@
 //! delay in distance, so the trajectory must turn back — Ruckig's blocked intervals), the
 //! last family cruises at a speed v_c between the far speed limit and the goal speed:
 //! braking to v_c, the samples left over at v_c, then the maximal path up to the goal
-//! speed; v_c is bisected for the bracketing pair as above.
+//! speed; v_c is bisected for the bracketing pair as above. The cruise lands on v_c with
+//! zero acceleration at a sample, which can cost a sample where the fastest turn back
+//! passes its extremal speed inside one; the turn above (minimal path, then the braking)
+//! has no such landing, and gives the fraction away by its switching torque rate (or,
+//! after the whole turn, by a dip below the goal speed or a lower acceleration ceiling).
 //! A start that must cross a speed limit first runs the sampled brake pre-phase
 //! (`sampled_brake`; see [`super::ContinuousTrajectory`] for the continuous one): full
 //! negative torque rate for whole samples, the last one clipped at the torque limit, until
@@ -55,15 +62,17 @@
 //! length up to ceil(T/h) + 4095 gives a patch, [`OtgError::NoSampledPatch`] is returned:
 //! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
 //! ceil(T/h) samples, 515 one more, 36 two more, 15 three to seven more, 7 more than seven
-//! (+10, +206, +540, +649, +990, +2 461, +2 516), none finds no patch (brake starts
+//! (+10, +205, +540, +648, +989, +2 460, +2 515), none finds no patch (brake starts
 //! counted from where the brake ends, i.e. from the first sample that need not cross a
 //! limit in continuous time nor on the grid). Among them 4 starts must pass a speed limit
 //! on the grid (h = 0.40 to 1.34 s; the LP of `tests/otg_sampled_lp.py --prefix` confirms
 //! that no sampled trajectory keeps the limits for them): their grid brakes (1 or 2
 //! samples) pass it by 0.011 to 0.140 rad/s, against bounds of 0.32 to 2.19 rad/s, and two
-//! take ceil(T/h), two one more. Six cases are blocked in continuous time beyond ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but
-//! the +10 one, each at most one sample above the shortest duration Ruckig allows past its
-//! blocked interval. The feasibility LP of `tests/otg_sampled_lp.py --between` (limits at
+//! take ceil(T/h), two one more. Six cases are blocked in continuous time beyond
+//! ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but the +10 one, each exactly
+//! ceil(D/h) samples long with D the shortest duration Ruckig allows past its blocked
+//! interval, hence minimal (the turn took the +206, +649, +990, +2 461 and +2 516 of the
+//! cruise one sample down to that). The feasibility LP of `tests/otg_sampled_lp.py --between` (limits at
 //! and between the samples) proves the other counts beyond ceil(T/h) + 1 minimal: every
 //! shorter length is infeasible for the 50 cases of + 2 to + 7 without a brake start and
 //! for the +10.
@@ -321,6 +330,9 @@ enum Family {
     Cap,
     /// Dip to q and cruise there for the rest.
     Cruise,
+    /// Torque rate q over sample i, then the braking: the turn of a minimal forward path,
+    /// which needs too many samples where q holds the acceleration (low q).
+    Turn,
 }
 
 /// Bisects the parameter q in [`lo`, `hi`] of a family whose position error `error(q)`
@@ -461,10 +473,27 @@ impl SampledTrajectory {
             // The tail families from the forward samples: earlier starts leave the tail more
             // samples, so the candidates go back from the estimate to the start; the first
             // family that brackets the goal gives the pair.
+            // Where the forward path is the minimal path throughout (the turn of a length past
+            // a blocked interval), the continuous estimate says nothing: the tails start from
+            // the last sample whose braking fits in n samples (bisected).
+            let anchor = if dip + 1 >= n {
+                let (mut fits, mut long) = (0, n - 1);
+                while long - fits > 1 {
+                    let mid = fits + (long - fits) / 2;
+                    if error_at(&forward(mid, &mut fwd, &mut fwd_jerks), mid, n) < f64::INFINITY {
+                        fits = mid;
+                    } else {
+                        long = mid;
+                    }
+                }
+                fits
+            } else {
+                estimate
+            };
             let tails = |families: &[Family], fwd: &mut Vec<Kstate>, fwd_jerks: &mut Vec<f64>| {
                 let mut tried = None;
                 for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
-                    let i = estimate.min(n - 1).saturating_sub(back);
+                    let i = anchor.min(n - 1).saturating_sub(back);
                     if tried.replace(i) == Some(i) {
                         break;
                     }
@@ -476,15 +505,22 @@ impl SampledTrajectory {
                         let (lo, hi) = match family {
                             Family::Cap => (0.0, k.a_hi),
                             Family::Dip | Family::Cruise => (k.v_lo, goal.v),
+                            Family::Turn => jerk_bounds(&x, &k, h),
                         };
                         let spec = |q: f64| match family {
                             Family::Dip => (i, None, q, k.a_hi, false),
                             Family::Cap => (i, None, goal.v, q, false),
                             Family::Cruise => (i, None, q, k.a_hi, true),
+                            Family::Turn => (i, Some(q), goal.v, k.a_hi, false),
                         };
-                        if let Some(((q_a, e_a), (q_b, e_b))) =
-                            bracket(|q| error_tail(&x, spec(q), i, n), lo, hi)
-                        {
+                        if let Some(((q_a, e_a), (q_b, e_b))) = bracket(
+                            |q| match family {
+                                Family::Turn => error_at(&x.advance(q, h), i + 1, n),
+                                _ => error_tail(&x, spec(q), i, n),
+                            },
+                            lo,
+                            hi,
+                        ) {
                             return Some((spec(q_a), e_a, spec(q_b), e_b));
                         }
                     }
@@ -539,7 +575,12 @@ impl SampledTrajectory {
                 // the landing on it from below is already the maximal path): give the fractional
                 // sample away, either by dipping below the goal speed (parameter v_dip) or by
                 // landing on it from below with a lower acceleration ceiling (parameter a_cap).
-                if let Some(found) = tails(&[Family::Dip, Family::Cap], &mut fwd, &mut fwd_jerks) {
+                let families: &[Family] = if dip + 1 >= n {
+                    &[Family::Turn, Family::Dip, Family::Cap]
+                } else {
+                    &[Family::Dip, Family::Cap]
+                };
+                if let Some(found) = tails(families, &mut fwd, &mut fwd_jerks) {
                     break 'search Some(found);
                 }
                 // Last resort, where the error is not monotone in the torque rate: the torque
@@ -609,21 +650,24 @@ impl SampledTrajectory {
         // Lengths ceil(T/h) .. + 7 one by one; beyond, where the feasible lengths can be
         // blocked for many samples, probes at + 15, + 31, ... + 4095, and from the first
         // that succeeds a bisection back to the shortest success after the last failure.
-        // Each length first with the maximal forward path, then with the dips.
+        // Each length first with the maximal forward path, then with the dips; the far
+        // ones with the maximal path, then the turn (a minimal forward path of n − 1
+        // samples, from which the tails start at the last sample whose braking fits).
         let mut attempt = |n: usize| {
             DIPS.iter()
                 .take_while(|&&dip| dip < n)
                 .find_map(|&dip| attempt_dip(dip, n))
         };
         let mut solved = (first..first + 8).find_map(&mut attempt);
+        let mut far = |n: usize| attempt_dip(0, n).or_else(|| attempt_dip(n - 1, n));
         let (mut failed, mut step) = (first + 7, 8);
         while solved.is_none() && step <= FAR_SAMPLES {
             let n = failed + step;
-            if let Some(jerks) = attempt_dip(0, n) {
+            if let Some(jerks) = far(n) {
                 let mut best = (n, jerks);
                 while best.0 - failed > 1 {
                     let mid = failed + (best.0 - failed) / 2;
-                    match attempt_dip(0, mid) {
+                    match far(mid) {
                         Some(jerks) => best = (mid, jerks),
                         None => failed = mid,
                     }
