@@ -767,8 +767,8 @@ mod tests {
     /// caps the first torque rate at (0.75 + 2.2)/0.65 = 4.538, and the speed bottoms out
     /// at −3.45 − 2.2²·0.65/(2·2.95) = −3.98322 inside that sample, 0.14322 beyond the
     /// limit (within the bound −3.84 + 3.702 + 0.65·2.2/2 = 0.577). The grid brake takes
-    /// exactly that path, `limit_violation` reports it, and the trajectory ends on the
-    /// target. On a 0.1 s grid the start keeps the limit.
+    /// exactly that path, `limit_violation` and `follow_deadbeat` report it, and the
+    /// trajectory ends on the target. On a 0.1 s grid the start keeps the limit.
     #[test]
     fn coarse_grid_start_brakes_with_the_least_excursion() {
         use crate::otg::limit_violation;
@@ -806,6 +806,12 @@ mod tests {
         assert!(
             (violation - (-3.84 - lowest) / 3.84).abs() < 1e-12,
             "{violation}"
+        );
+        // The deadbeat plant follows it exactly, so it reports the same excursion.
+        let follow = crate::otg::follow_deadbeat(&axis(0.65), s);
+        assert!(
+            (follow.max_violation - violation).abs() < 1e-12,
+            "{follow:?}"
         );
         let last = s[s.len() - 1];
         assert!(
