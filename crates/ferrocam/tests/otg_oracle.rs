@@ -278,13 +278,13 @@ fn sampled_durations_against_continuous() {
     // proves so; a sample-only LP (see the README) proves more. The grid crossings have no
     // sampled trajectory within the limits at all (the LP of `otg_sampled_lp.py --prefix`
     // confirms it independently), so they are planned with the least excursion and
-    // counted from where that brake ends. This guards the measured counts (9427 / 515 /
+    // counted from where that brake ends. This guards the measured counts (9429 / 513 /
     // 36 / 22 of which 7 beyond + 7, 0 no patch, 4 grid crossings — a property of the
     // seeded set, checked exactly —, 6 blocked and these exactly on their continuous
     // bound, of 10 000) against regressions: a case may only move to fewer
     // samples.
     assert!(
-        extra[0] >= 9427
+        extra[0] >= 9429
             && extra[0] + extra[1] >= 9942
             && extra[0] + extra[1] + extra[2] >= 9974
             && no_patch == 0

@@ -60,8 +60,8 @@
 //! speed limit although both samples are within it; the tails of the longer lengths can
 //! also pass the torque limit. A failed patch is discarded and the search goes on. Where no
 //! length up to ceil(T/h) + 4095 gives a patch, [`OtgError::NoSampledPatch`] is returned:
-//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 427 take
-//! ceil(T/h) samples, 515 one more, 36 two more, 15 three to seven more, 7 more than seven
+//! never a wrong trajectory. On the 10 000 random cases of `tests/otg_oracle.rs`: 9 429 take
+//! ceil(T/h) samples, 513 one more, 36 two more, 15 three to seven more, 7 more than seven
 //! (+10, +205, +540, +648, +989, +2 460, +2 515), none finds no patch (brake starts
 //! counted from where the brake ends, i.e. from the first sample that need not cross a
 //! limit in continuous time nor on the grid). Among them 4 starts must pass a speed limit
@@ -213,15 +213,20 @@ fn tail(
     Some((down + up, end))
 }
 
-/// The brake pre-phase on the sample grid, for a start that must cross a speed limit
-/// (see [`super::ContinuousTrajectory`]): jerk −j_dn, limited to keep a ≥ a_lo, for whole
+/// The brake pre-phases on the sample grid. A start that must cross a speed limit (see
+/// [`super::ContinuousTrajectory`]) gets jerk −j_dn, limited to keep a ≥ a_lo, for whole
 /// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
 /// v_lo), or earlier where one more sample would make the return to zero acceleration
 /// from below pass v_lo. A start that need not cross in continuous time but must on the
-/// grid first runs [`grid_brake`]. Returns the jerks (original frame) and the state after
-/// them.
+/// grid gets [`grid_brake`] (and the first brake after it, should it end on a start that
+/// must cross). Returns the jerks (original frame) and the state after them.
 fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
-    let (mut jerks, x0) = grid_brake(x0, k, h);
+    let mut jerks = Vec::new();
+    let x0 = if brake(&x0, k)[0].1 == 0.0 {
+        grid_brake(x0, k, h, &mut jerks)
+    } else {
+        x0
+    };
     let [(j0, t0), _] = brake(&x0, k);
     if t0 == 0.0 {
         return (jerks, x0);
@@ -254,17 +259,16 @@ fn sampled_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
 /// v_lo − `lowest_speed`(x0) ≤ v_lo − (v₀ − a₀²/(2 j_up)) + h·|a₀|/2 ≤ h·|a₀|/2: the
 /// continuous return to zero acceleration keeps the limit, and only the last sample of the
 /// rise, where the torque limit caps the jerk at j′ = (a_hi − a_k)/h ≥ |a_k|/h, loses up
-/// to a_k²/(2 j′) ≤ h·|a_k|/2 ≤ h·|a₀|/2 against it. Returns the jerks and the state after
-/// them (no jerks, `x0`, for any other start).
-fn grid_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
-    let mut jerks = Vec::new();
+/// to a_k²/(2 j′) ≤ h·|a_k|/2 ≤ h·|a₀|/2 against it. Appends the jerks to `jerks` and
+/// returns the state after them (`x0` for any other start).
+fn grid_brake(x0: Kstate, k: &Kin, h: f64, jerks: &mut Vec<f64>) -> Kstate {
     let slack = slack(k.v_lo, k.v_hi);
     let (sign, k, mut y) = if lowest_speed(&x0, k, h) < k.v_lo - slack {
         (1.0, *k, x0)
     } else if lowest_speed(&x0.neg(), &k.mirrored(), h) < -k.v_hi - slack {
         (-1.0, k.mirrored(), x0.neg())
     } else {
-        return (jerks, x0);
+        return x0;
     };
     // Ends: the acceleration rises by min(h·j_up, a_hi − a) > 0 per sample up to a_hi,
     // and from a ≥ 0 on the speed climbs back.
@@ -273,7 +277,7 @@ fn grid_brake(x0: Kstate, k: &Kin, h: f64) -> (Vec<f64>, Kstate) {
         jerks.push(sign * j);
         y = y.advance(j, h);
     }
-    (jerks, if sign > 0.0 { y } else { y.neg() })
+    if sign > 0.0 { y } else { y.neg() }
 }
 
 /// The slack of the limit checks on [`lo`, `hi`]: 1e-9 of the larger magnitude, which
