@@ -16,7 +16,8 @@ added as a constraint (valid for every trajectory) and the LP solved again. Eith
 (at and between the samples), no trajectory of any length can (a trajectory that ends on
 (p_f, v_f, 0) within the limits can be continued with zero jerk). Prints the smallest such
 m for the `grid crossing` cases of the oracle test (starts that must pass a speed limit on
-the grid; `SampledTrajectory` plans them with its grid brake).
+the grid; `SampledTrajectory` plans them with its grid brake). Without --prefix these cases
+are checked from where the grid brake (re-derived here) ends, as the oracle test counts them.
 
 Usage (needs numpy and scipy; not part of the test suite):
   cargo test --release -p ferrocam --test otg_oracle sampled -- --nocapture \
@@ -92,6 +93,27 @@ def feasible(lim, x0, h, n, end=None, between=False, rounds=400):
             return True
     return None
 
+def grid_brake(lim, x0, h):
+    """The state after `SampledTrajectory`'s grid brake (re-derived): the fastest rising
+    acceleration the grid allows, jerk min(j, (a_max - a)/h) per sample, until the speed where
+    that path's acceleration crosses zero is back within the limit (mirrored for a > 0)."""
+    s = 1.0 if x0[2] < 0 else -1.0
+    j_up, a_hi = (lim["jhi"], lim["ahi"]) if s > 0 else (-lim["jlo"], -lim["alo"])
+    v_lo = lim["vlo"] if s > 0 else -lim["vhi"]
+    slack = 1e-9 * max(abs(lim["vlo"]), abs(lim["vhi"]))
+    def lowest(v, a):
+        while a < 0:
+            j = min(j_up, (a_hi - a)/h)
+            if a + h*j >= 0:
+                return v - a*a/(2*j)
+            v, a = v + h*a + h*h*j/2, a + h*j
+        return v
+    p, v, a = (s*x for x in x0)
+    while lowest(v, a) < v_lo - slack:
+        j = min(j_up, (a_hi - a)/h)
+        p, v, a = p + h*v + h*h*a/2 + h**3*j/6, v + h*a + h*h*j/2, a + h*j
+    return [s*p, s*v, s*a]
+
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 between, prefix = "--between" in sys.argv, "--prefix" in sys.argv
 for line in (l for l in open(args[0]) if "T=" in l):
@@ -103,6 +125,9 @@ for line in (l for l in open(args[0]) if "T=" in l):
         print(f"{kind:40s} h={h:.3e} first {m} samples infeasible" if m else
               f"{kind:40s} h={h:.3e} prefixes of 1..12 samples feasible")
         continue
+    if kind.startswith("grid crossing"):
+        # The oracle test prints T from where the grid brake ends: the lengths from there.
+        x0 = grid_brake(lim, x0, h)
     v, a = x0[1], x0[2]
     braked = (a > 0 and v + a*a/(2*-lim["jlo"]) > lim["vhi"]) or (a < 0 and v - a*a/(2*lim["jhi"]) < lim["vlo"])
     if braked:

@@ -68,7 +68,8 @@
 //! on the grid (h = 0.40 to 1.34 s; the LP of `tests/otg_sampled_lp.py --prefix` confirms
 //! that no sampled trajectory keeps the limits for them): their grid brakes (1 or 2
 //! samples) pass it by 0.011 to 0.140 rad/s, against bounds of 0.32 to 2.19 rad/s, and two
-//! take ceil(T/h), two one more. Six cases are blocked in continuous time beyond
+//! take ceil(T/h), two one more (the LP finds ceil(T/h) from the brake's end infeasible for
+//! both). Six cases are blocked in continuous time beyond
 //! ceil(T/h) + 1 (`rsruckig` with a minimum duration): all but the +10 one, each exactly
 //! ceil(D/h) samples long with D the shortest duration Ruckig allows past its blocked
 //! interval, hence minimal (the turn took the +206, +649, +990, +2 461 and +2 516 of the
