@@ -333,14 +333,15 @@ impl Load for Lobed {
     }
 }
 
-/// `OtgError::VaryingCruise` occurs: on the lobed load, 1 → −0.7 rad at ±10 N·m and
-/// ±8000 N·m/s, the plan without speed limit peaks at 39.07 rad/s after a first hump of
-/// its speed (38.3 rad/s, the lobes' load torque). With a 38.5 rad/s limit the switch
-/// whose sync phase peaks at the limit lands beyond the goal: the stopping position is not
-/// monotone in the switch instant here, and the plan's single cruise after the sync peak
-/// cannot express the move, which is refused with the speeds named.
+/// A lobed load that defeated the single-root search: on it the stopping position is
+/// not monotone in the switch t₁, and the speed of the plan without speed limit has
+/// humps (38.3 and 36.2 rad/s) before its 39.07 rad/s peak (1 → −0.7 rad at ±10 N·m and
+/// ±8000 N·m/s). With a 38.5 rad/s limit every candidate of the root scan is refused:
+/// the cruise whose sync phase peaks at the limit passes it again on a later hump (it
+/// was refused as `VaryingCruise` before the candidates were replayed). The refusal names
+/// the position and the (backward, in this move's direction) speed.
 #[test]
-fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
+fn lobed_overspeed_is_refused_naming_position_and_speed() {
     let limits = VaryingJerkLimits {
         base: VaryingLimits {
             speed_max: 1e4,
@@ -371,11 +372,131 @@ fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
     };
     let err = VaryingJerkTrajectory::new(&Lobed, &capped, 1.0, -0.7).unwrap_err();
     println!("{err}");
-    let ferrocam::otg::OtgError::VaryingCruise { speed, limit } = err else {
+    let ferrocam::otg::OtgError::SpeedLimitBroken {
+        theta,
+        speed,
+        limit,
+    } = err
+    else {
         panic!("{err}");
     };
     assert_eq!(limit, 38.5);
-    assert!((speed - free.peak_speed()).abs() < 1e-9 * speed, "{speed}");
+    // Moving to smaller θ: the speed is negative, beyond the limit but not beyond the
+    // free plan's peak, and the position lies on the move.
+    assert!(
+        speed < -38.5 && -speed <= free.peak_speed() * (1.0 + 1e-9),
+        "{speed}"
+    );
+    assert!((-0.7..=1.0).contains(&theta), "{theta}");
+}
+
+/// The case found by the previous helper: J = 0.01·(1 + 0.1 sin 9q) kg·m²,
+/// T_l = 6 cos 9q N·m, ±10 N·m, ±200 N·m/s.
+#[derive(Debug)]
+struct Lobed6;
+impl Load for Lobed6 {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        (
+            0.01 * (1.0 + 0.1 * (9.0 * q).sin()),
+            0.009 * (9.0 * q).cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        6.0 * (9.0 * q).cos()
+    }
+}
+
+/// Replays a jerk-limited plan on the independent RK4 (`n` steps per phase) and asserts
+/// that it reaches the goal and keeps every limit; `tol` is the relative tolerance of
+/// the replay (its RK4 error; the plan itself is good to ~1e-10).
+fn assert_replays(
+    load: &impl Load,
+    limits: &VaryingJerkLimits,
+    (from, to): (f64, f64),
+    traj: &VaryingJerkTrajectory<'_, impl Load>,
+    n: usize,
+    tol: f64,
+) -> f64 {
+    let phases = traj.phases();
+    assert!(
+        phase_violation(load, limits, from, &phases) <= 1e-9,
+        "{phases:?}"
+    );
+    let (end, peak, cruise_excess) = simulate(load, limits, from, &phases, n);
+    let span = (to - from).abs();
+    assert!((end[0] - to).abs() <= tol * span, "{from} → {to}: {end:?}");
+    assert!(
+        end[1].abs() <= tol * peak.max(1.0),
+        "{from} → {to}: {end:?}"
+    );
+    assert!(
+        peak <= limits.base.speed_max * (1.0 + tol),
+        "{from} → {to}: {peak}"
+    );
+    assert!(cruise_excess <= tol, "{from} → {to}: {cruise_excess}");
+    peak
+}
+
+/// On the lobed loads the duration does not grow as the speed limit is raised, and every
+/// plan replays on the independent RK4 to the goal within all limits. The helper's case
+/// (−0.25 → 0.7 rad at ±200 N·m/s) took 0.1666 s at 26 rad/s but 0.1940 s at 28 rad/s,
+/// its plan reversing to −20.5 rad/s without limit; now the landing never reverses and
+/// the plan peaks at 12.04 rad/s (below that, the cruise's torque rate, ~54 ω N·m/s for
+/// 6 cos 9q, exceeds 200 N·m/s: refused). The other lobed case (1 → −0.7 rad at
+/// ±8000 N·m/s) cruises below its 39.07 rad/s peak where its humps allow.
+#[test]
+fn lobed_duration_is_monotone_in_the_speed_limit() {
+    let sweep = |load: &dyn Load, rate: f64, (from, to): (f64, f64), speeds: &[f64]| {
+        let mut last: Option<(f64, f64)> = None;
+        let mut planned = 0;
+        for &w in speeds {
+            let l = VaryingJerkLimits {
+                base: VaryingLimits {
+                    speed_max: w,
+                    ..LIMITS
+                },
+                torque_rate_min: -rate,
+                torque_rate_max: rate,
+            };
+            match VaryingJerkTrajectory::new(&load, &l, from, to) {
+                Ok(traj) => {
+                    // 20 000 steps per phase (h ≤ 5 µs): the replay is good to ≪ 1e-9.
+                    let peak = assert_replays(&load, &l, (from, to), &traj, 20_000, 1e-9);
+                    println!(
+                        "{from} → {to}, {w} rad/s: {:.9} s, peak {peak:.4} rad/s, cruise {:.6} s",
+                        traj.duration(),
+                        traj.phases()[3].1
+                    );
+                    if let Some((w0, t0)) = last {
+                        // 1e-9: equal plans differ by their root accuracy only.
+                        assert!(
+                            traj.duration() <= t0 * (1.0 + 1e-9),
+                            "{w0} rad/s: {t0} s, {w} rad/s: {} s",
+                            traj.duration()
+                        );
+                    }
+                    last = Some((w, traj.duration()));
+                    planned += 1;
+                }
+                Err(e) => println!("{from} → {to}, {w} rad/s: {e}"),
+            }
+        }
+        planned
+    };
+    let helper = sweep(
+        &Lobed6,
+        200.0,
+        (-0.25, 0.7),
+        &[6.0, 10.0, 12.0, 12.5, 13.0, 20.0, 26.0, 28.0, 1e4],
+    );
+    assert!(helper >= 6, "{helper}");
+    let other = sweep(
+        &Lobed,
+        8000.0,
+        (1.0, -0.7),
+        &[30.0, 34.0, 36.0, 37.0, 38.0, 38.5, 39.0, 40.0, 1e4],
+    );
+    println!("planned {helper} of 9 and {other} of 9");
 }
 
 /// With constant J and T_l the varying planner must reproduce the closed-form constant

@@ -117,6 +117,19 @@ pub enum OtgError {
         /// The speed limit [rad/s].
         limit: f64,
     },
+    /// The varying-dynamics plan would pass the speed limit in either direction (the
+    /// fastest point found, forward or backward, and no admissible plan was found).
+    #[error(
+        "at theta = {theta} rad the varying-dynamics plan would move at {speed} rad/s, beyond the speed limit ±{limit} rad/s"
+    )]
+    SpeedLimitBroken {
+        /// Position \[rad\].
+        theta: f64,
+        /// Speed there [rad/s] (negative: moving backwards).
+        speed: f64,
+        /// The speed limit [rad/s].
+        limit: f64,
+    },
     /// Cruising at the speed limit would need a torque or torque rate beyond the limits.
     #[error(
         "at theta = {theta} rad the cruise at the speed limit needs torque {torque} N·m and torque rate {torque_rate} N·m/s, beyond the limits"

@@ -402,6 +402,32 @@ impl<'a, L: Load> PhasePath<'a, L> {
         )
     }
 
+    /// Position of node `k`.
+    fn node(&self, k: usize) -> f64 {
+        let sigma = self.curve.sigma[k];
+        self.model.origin + self.model.direction * sigma * sigma
+    }
+
+    /// The position where the path first reaches the energy `e` on its integrated part
+    /// (its energy need not grow monotonically on lobed loads): refined by the Illinois
+    /// method within the step to the first node at or above `e`.
+    fn first_reach(&self, e: f64) -> Option<f64> {
+        let c = &self.curve;
+        let k = c.y[..c.len].iter().position(|y| y[0] >= e)?;
+        let (a, b) = (self.node(k.saturating_sub(1)), self.node(k));
+        Some(bisect(|th| self.at(th)[0] - e, a, b))
+    }
+
+    /// The node of largest energy between the positions `a` and `b` (either order):
+    /// (θ, E), or (a, 0) if no node lies there.
+    fn fastest(&self, a: f64, b: f64) -> (f64, f64) {
+        let (lo, hi) = (a.min(b), a.max(b));
+        (0..self.curve.len)
+            .map(|k| (self.node(k), self.curve.y[k][0]))
+            .filter(|(th, _)| (lo..=hi).contains(th))
+            .fold((a, 0.0), |best, n| if n.1 > best.1 { n } else { best })
+    }
+
     /// [E, t] at position `theta` (within the integrated part).
     fn at(&self, theta: f64) -> [f64; 2] {
         let sigma = sqrt((theta - self.model.origin).abs());
@@ -568,6 +594,15 @@ pub(super) fn unmirror(e: OtgError) -> OtgError {
             torque: -torque,
             torque_rate: -torque_rate,
         },
+        OtgError::SpeedLimitBroken {
+            theta,
+            speed,
+            limit,
+        } => OtgError::SpeedLimitBroken {
+            theta: -theta,
+            speed: -speed,
+            limit,
+        },
         other => other,
     }
 }
@@ -578,6 +613,47 @@ pub(super) fn cruise_torque<L: Load>(load: &L, limits: &VaryingLimits, theta: f6
     let w = limits.speed_max;
     (load.torque(theta) + 0.5 * load.inertia(theta).1 * w * w) / limits.gear
 }
+
+/// Relative slack of the speed-limit check at the nodes of the phase-plane paths (their
+/// speed-limit points are roots to 1e-13 rad).
+const SPEED_SLACK: f64 = 1e-9;
+
+/// The meeting of the paths without cruise must be a true meeting within both integrated
+/// parts (a sign change the Illinois method refined, not an end of a bracket without one:
+/// the energies agree within [`MEET_GUARD`]), and neither path may pass the speed limit at
+/// its nodes on its part of the move (forward from the start to the switch, backward
+/// from there to the goal) — [`OtgError::SpeedLimitBroken`] names the fastest node.
+/// Between nodes a hump of the speed above the limit is not seen.
+fn check_meeting<L: Load>(
+    forward: &PhasePath<'_, L>,
+    backward: &PhasePath<'_, L>,
+    switch: f64,
+    speed_max: f64,
+) -> Result<(), OtgError> {
+    let (pf, pb) = (forward.last().0, backward.last().0);
+    let (ef, eb) = (forward.at(switch)[0], backward.at(switch)[0]);
+    if !(pb..=pf).contains(&switch) || (ef - eb).abs() > MEET_GUARD * ef.max(eb) {
+        return Err(OtgError::NoPlan);
+    }
+    let e_max = 0.5 * speed_max * speed_max;
+    for (theta, e) in [
+        forward.fastest(forward.model.origin, switch),
+        backward.fastest(switch, backward.model.origin),
+    ] {
+        if e > e_max * (1.0 + SPEED_SLACK) {
+            return Err(OtgError::SpeedLimitBroken {
+                theta,
+                speed: sqrt(2.0 * e),
+                limit: speed_max,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Relative tolerance of the energy gap at the switch in [`check_meeting`] (a guard: the
+/// paths meet there to ~1e-9).
+const MEET_GUARD: f64 = 1e-6;
 
 /// Points at which a cruise at the speed limit is checked against the torque limits.
 pub(super) const CRUISE_CHECKS: usize = 256;
@@ -706,11 +782,9 @@ fn increasing<L: Load>(
         }
     };
     let e_max = 0.5 * limits.speed_max * limits.speed_max;
-    // Where each path reaches the speed limit, if on its covered part.
-    let f_limit =
-        (forward.last().1[0] >= e_max).then(|| bisect(|th| forward.at(th)[0] - e_max, from, pf));
-    let b_limit =
-        (backward.last().1[0] >= e_max).then(|| bisect(|th| backward.at(th)[0] - e_max, to, pb));
+    // Where each path first reaches the speed limit, if on its covered part.
+    let f_limit = forward.first_reach(e_max);
+    let b_limit = backward.first_reach(e_max);
     if let (Some(fc), Some(bc)) = (f_limit, b_limit)
         && fc <= bc
     {
@@ -739,6 +813,7 @@ fn increasing<L: Load>(
     let hi = f_limit.unwrap_or(pf);
     let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
     let switch = bisect(gap, lo, hi);
+    check_meeting(&forward, &backward, switch, limits.speed_max)?;
     Ok(BangPlan {
         accel: forward.at(switch)[1],
         accel_end: switch,

@@ -44,13 +44,68 @@ pub struct VaryingJerkLimits {
     pub torque_rate_max: f64,
 }
 
+/// Relative slack of the speed-limit check of a plan: the cruise's sync peak meets ω_max
+/// to the integration's relative tolerance (1e-10).
+const SPEED_SLACK: f64 = 1e-9;
+
+/// The states [θ, ω] of a motion where its speed is largest and smallest (forward and
+/// backward extremes).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SpeedRange {
+    /// The state with the largest ω.
+    pub(super) max: [f64; 2],
+    /// The state with the smallest ω (most backward).
+    pub(super) min: [f64; 2],
+}
+
+impl SpeedRange {
+    fn new(y: [f64; 2]) -> Self {
+        Self { max: y, min: y }
+    }
+
+    fn include(&mut self, y: [f64; 2]) {
+        if y[1] > self.max[1] {
+            self.max = y;
+        }
+        if y[1] < self.min[1] {
+            self.min = y;
+        }
+    }
+
+    fn merge(&mut self, other: &Self) {
+        self.include(other.max);
+        self.include(other.min);
+    }
+
+    /// Largest speed magnitude [rad/s].
+    pub(super) fn magnitude(&self) -> f64 {
+        self.max[1].max(-self.min[1])
+    }
+
+    /// [`OtgError::SpeedLimitBroken`] at the extreme beyond ±`limit` [rad/s] (relative
+    /// slack [`SPEED_SLACK`]), forward first.
+    fn check(&self, limit: f64) -> Result<(), OtgError> {
+        match [self.max, self.min]
+            .into_iter()
+            .find(|y| y[1].abs() > limit * (1.0 + SPEED_SLACK))
+        {
+            Some([theta, speed]) => Err(OtgError::SpeedLimitBroken {
+                theta,
+                speed,
+                limit,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 /// [θ, ω] of the true model after `dur` \[s\] from `y` with the torque τ(t) = `tau` + `u` t,
 /// by the adaptive Dormand–Prince integration in time (relative tolerance 1e-10), and the
-/// largest speed on the way: at the accepted steps, and within a step where the
-/// acceleration falls through zero the speed at the maximum of the cubic Hermite
-/// interpolant of ω ([`step_peak`]), integrated there by a partial step. With `u` = 0 and `y` at rest this is also the
-/// time-reversed motion (the model is even in θ̇): from rest at the goal it runs the
-/// braking phase backwards, with the speed's sign flipped.
+/// extremes of the speed on the way: at the accepted steps, and within a step where the
+/// acceleration changes sign the speed at the extreme of the cubic Hermite interpolant of
+/// ω ([`step_peak`]), integrated there by a partial step. With `u` = 0 and `y` at rest
+/// this is also the time-reversed motion (the model is even in θ̇): from rest at the goal
+/// it runs the braking phase backwards, with the speed's sign flipped.
 pub(super) fn integrate_phase<L: Load>(
     load: &L,
     l: &VaryingLimits,
@@ -58,10 +113,10 @@ pub(super) fn integrate_phase<L: Load>(
     tau: f64,
     u: f64,
     dur: f64,
-) -> Result<([f64; 2], f64), OtgError> {
-    let mut peak = y[1];
+) -> Result<([f64; 2], SpeedRange), OtgError> {
+    let mut range = SpeedRange::new(y);
     if dur <= 0.0 {
-        return Ok((y, peak));
+        return Ok((y, range));
     }
     let (g, jr) = (l.gear, l.constant_inertia);
     let rhs = |t: f64, y: [f64; 2]| {
@@ -70,16 +125,22 @@ pub(super) fn integrate_phase<L: Load>(
         [y[1], acc]
     };
     let end = adaptive(&rhs, 0.0, y, dur, |a, b| {
-        peak = peak.max(b.1[1]);
-        if a.2[1] > 0.0 && b.2[1] <= 0.0 {
-            // The speed at the maximum of the interpolant, by a partial step from `a`.
-            let dt = b.0 - a.0;
-            let x = step_peak(dt, [a.1[1], b.1[1]], [a.2[1], b.2[1]]);
-            peak = peak.max(dp_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0[1]);
-        }
+        range.include(b.1);
+        // A maximum (s = 1) or minimum (s = −1) of ω inside the step: the state at the
+        // extreme of the interpolant, by a partial step from `a`.
+        let s = if a.2[1] > 0.0 && b.2[1] <= 0.0 {
+            1.0
+        } else if a.2[1] < 0.0 && b.2[1] >= 0.0 {
+            -1.0
+        } else {
+            return Ok(());
+        };
+        let dt = b.0 - a.0;
+        let x = step_peak(dt, [s * a.1[1], s * b.1[1]], [s * a.2[1], s * b.2[1]]);
+        range.include(dp_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0);
         Ok(())
     })?;
-    Ok((end, peak))
+    Ok((end, range))
 }
 
 /// Where within a step of length `dt` [s] with end speeds `w` and end accelerations `acc`
@@ -112,9 +173,15 @@ struct Frame<'a, L: Load> {
 }
 
 impl<L: Load> Frame<'_, L> {
-    /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the largest speed
-    /// met at an accepted step.
-    fn phase(&self, y: [f64; 2], tau: f64, u: f64, dur: f64) -> Result<([f64; 2], f64), OtgError> {
+    /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the extremes of
+    /// the speed on the way.
+    fn phase(
+        &self,
+        y: [f64; 2],
+        tau: f64,
+        u: f64,
+        dur: f64,
+    ) -> Result<([f64; 2], SpeedRange), OtgError> {
         integrate_phase(self.load, &self.l, y, tau, u, dur)
     }
 
@@ -136,17 +203,26 @@ impl<L: Load> Frame<'_, L> {
         ]
     }
 
-    /// The braking phases from the moving state `y1` with torque `tau1` whose final phase
-    /// ends at ω = 0.
+    /// The braking phases from the moving state `y1` (ω > 0) with torque `tau1` whose
+    /// final phase ends at ω = 0 without the axis stopping before: the brake length is
+    /// the root of the smallest speed over the braking (the end speed while the axis keeps
+    /// moving forward, ≤ 0 once it stops or reverses on the way), so a landing never
+    /// reverses. Where the speed reaches zero only inside the braking (the axis stalls
+    /// there: on lobed loads, the load torque helping the braking), that is the result.
     fn land(&self, y1: [f64; 2], tau1: f64, tau_goal: f64) -> Result<[(f64, f64); 3], OtgError> {
-        let speed = |s: f64| -> f64 {
+        let slowest = |s: f64| -> f64 {
             self.phase_chain(y1, tau1, &self.brake(tau1, tau_goal, s))
-                .map_or(f64::NAN, |(y, _)| y[1])
+                .map_or(f64::NAN, |(_, r)| r.min[1])
         };
         // No braking leaves the axis moving; from the full torque reversal on, widen until
-        // the final phase ends moving backwards.
-        let (lo, hi) = bracket(&speed, 0.0, (tau1 - self.l.torque_min) / -self.u_min, false)?;
-        Ok(self.brake(tau1, tau_goal, bisect(speed, lo, hi)))
+        // the axis stops on the way.
+        let (lo, hi) = bracket(
+            &slowest,
+            0.0,
+            (tau1 - self.l.torque_min) / -self.u_min,
+            false,
+        )?;
+        Ok(self.brake(tau1, tau_goal, bisect(slowest, lo, hi)))
     }
 
     /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m].
@@ -160,44 +236,63 @@ impl<L: Load> Frame<'_, L> {
         mut y: [f64; 2],
         mut tau: f64,
         phases: &[(f64, f64)],
-    ) -> Result<([f64; 2], f64), OtgError> {
-        let mut peak = y[1];
+    ) -> Result<([f64; 2], SpeedRange), OtgError> {
+        let mut range = SpeedRange::new(y);
         for &(u, dur) in phases {
-            let (next, p) = self.phase(y, tau, u, dur)?;
+            let (next, r) = self.phase(y, tau, u, dur)?;
             y = next;
             tau += u * dur;
-            peak = peak.max(p);
+            range.merge(&r);
         }
-        Ok((y, peak))
+        Ok((y, range))
     }
 
     /// Runs a plan (seven phases, index 3 the cruise) from rest at `from` for `t` [s]:
-    /// [θ, ω], torque and the torque rate applied at `t` (the mean over the cruise there).
+    /// [θ, ω], torque and the torque rate applied at `t` (the mean over the cruise there),
+    /// and the extremes of the speed up to `t`.
     fn run(
         &self,
         from: f64,
         plan: &[(f64, f64); 7],
         t: f64,
-    ) -> Result<([f64; 2], f64, f64), OtgError> {
+    ) -> Result<([f64; 2], f64, f64, SpeedRange), OtgError> {
         let (mut y, mut tau) = ([from, 0.0], self.load.torque(from) / self.l.gear);
+        let mut range = SpeedRange::new(y);
         let mut left = t;
         for (i, &(u, d)) in plan.iter().enumerate() {
             let dt = d.min(left);
             if i == 3 {
                 y = [y[0] + y[1] * dt, y[1]];
+                range.include(y);
                 if d > 0.0 {
                     tau = self.cruise_torque(y[0]);
                 }
             } else {
-                y = self.phase(y, tau, u, dt)?.0;
+                let (next, r) = self.phase(y, tau, u, dt)?;
+                y = next;
+                range.merge(&r);
                 tau += u * dt;
             }
             if left < d {
-                return Ok((y, tau, u));
+                return Ok((y, tau, u, range));
             }
             left -= d;
         }
-        Ok((y, tau, 0.0))
+        Ok((y, tau, 0.0, range))
+    }
+
+    /// The extremes of the speed of a whole plan from rest at `from`, which must end at
+    /// rest at `to` (within [`GOAL_GUARD`] of the span and of its largest speed; the plan's
+    /// own accuracy is ~1e-10): a guard against a root taken across a discontinuity.
+    fn verify(&self, from: f64, to: f64, plan: &[(f64, f64); 7]) -> Result<SpeedRange, OtgError> {
+        let (end, _, _, range) = self.run(from, plan, f64::INFINITY)?;
+        let landed = (end[0] - to).abs() <= GOAL_GUARD * (to - from).abs()
+            && end[1].abs() <= GOAL_GUARD * range.magnitude();
+        if landed {
+            Ok(range)
+        } else {
+            Err(OtgError::NoPlan)
+        }
     }
 }
 
@@ -342,7 +437,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
     pub fn at(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
         let t = t.clamp(0.0, self.duration);
-        let (y, tau, u) = if self.sign > 0.0 {
+        let (y, tau, u, _) = if self.sign > 0.0 {
             Self::frame(self.load, &self.limits, 1.0).run(self.from, &self.phases, t)?
         } else {
             let mirrored = Mirrored(self.load);
@@ -385,132 +480,207 @@ fn bracket(
 /// The three braking phases (torque rate, duration).
 type Brake = [(f64, f64); 3];
 
-/// The plan (seven phases) whose landing stops at `to`, and its peak speed.
-fn solve<L: Load>(
-    frame: &Frame<'_, L>,
+/// A plan: the seven phases (index 3 the cruise) and its largest speed magnitude [rad/s].
+type Plan = ([(f64, f64); 7], f64);
+
+/// Intervals of the scan of the stopping position over the switch t₁ ∈ [0, t_hi].
+const SWITCH_GRID: usize = 16;
+
+/// Relative tolerance of [`Frame::verify`]'s goal check.
+const GOAL_GUARD: f64 = 1e-7;
+
+/// The rest-to-rest move in the planning frame: start and goal [rad] and their holding
+/// torques [N·m].
+struct Move {
     from: f64,
     to: f64,
-    lower: f64,
-) -> Result<([(f64, f64); 7], f64), OtgError> {
-    let tau0 = frame.load.torque(from) / frame.l.gear;
-    let tau_goal = frame.load.torque(to) / frame.l.gear;
-    // The state at the switch t₁.
-    let switch = |t1: f64| -> Result<([f64; 2], f64), OtgError> {
-        let r = frame.rise(tau0, t1);
-        let (y1, _) = frame.phase_chain([from, 0.0], tau0, &r)?;
-        Ok((y1, tau0 + r[0].0 * r[0].1))
-    };
-    let stop = |t1: f64| -> f64 {
+    tau0: f64,
+    tau_goal: f64,
+}
+
+impl<L: Load> Frame<'_, L> {
+    /// The state at the switch `t1` [s] and the torque there.
+    fn switch(&self, m: &Move, t1: f64) -> Result<([f64; 2], f64), OtgError> {
+        let r = self.rise(m.tau0, t1);
+        let (y1, _) = self.phase_chain([m.from, 0.0], m.tau0, &r)?;
+        Ok((y1, m.tau0 + r[0].0 * r[0].1))
+    }
+
+    /// The stopping position minus the goal for the switch `t1`: where the landing
+    /// ([`Self::land`]) is slowest, its end, or where it stalls (NaN where it leaves the
+    /// load's domain or is not found).
+    fn stop(&self, m: &Move, t1: f64) -> f64 {
         if t1 <= 0.0 {
-            return from - to;
+            return m.from - m.to;
         }
-        switch(t1)
+        self.switch(m, t1)
             .and_then(|(y1, tau1)| {
-                let b = frame.land(y1, tau1, tau_goal)?;
-                frame.phase_chain(y1, tau1, &b)
+                let b = self.land(y1, tau1, m.tau_goal)?;
+                self.phase_chain(y1, tau1, &b)
             })
-            .map_or(f64::NAN, |(y, _)| y[0] - to)
-    };
-    let (lo, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
-    let t1 = bisect(stop, lo, hi);
-    let (y1, tau1) = switch(t1)?;
-    let b = frame.land(y1, tau1, tau_goal)?;
-    let r = frame.rise(tau0, t1);
-    let (_, peak) = frame.phase_chain(y1, tau1, &b)?;
-    let w = frame.l.speed_max;
-    if peak <= w {
-        return Ok((
-            [r[0], r[1], (frame.u_min, 0.0), (0.0, 0.0), b[0], b[1], b[2]],
-            peak,
-        ));
+            .map_or(f64::NAN, |(_, r)| r.min[0] - m.to)
     }
-    // Cruise. The sync phase from the switch at `t1c` peaks (ω̇ = 0) exactly at ω_max.
-    let sync_peak = |t1c: f64| -> Result<(f64, [f64; 2], f64), OtgError> {
-        let (y1, tau1) = switch(t1c)?;
-        let fall = (tau1 - frame.l.torque_min) / -frame.u_min;
-        let accel = |d: f64| -> f64 {
-            frame
-                .phase(y1, tau1, frame.u_min, d)
-                .map_or(f64::NAN, |(y, _)| {
-                    let tau = tau1 + frame.u_min * d;
-                    let (jl, djl) = frame.load.inertia(y[0]);
-                    (frame.l.gear * tau - frame.load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
-                        / (frame.l.constant_inertia + jl)
-                })
-        };
-        let d = if accel(0.0) <= 0.0 {
-            0.0
-        } else {
-            bisect(accel, 0.0, fall)
-        };
-        let (y, _) = frame.phase(y1, tau1, frame.u_min, d)?;
-        Ok((d, y, tau1 + frame.u_min * d))
-    };
-    let t1c = bisect(
-        |t: f64| sync_peak(t).map_or(f64::NAN, |(_, y, _)| y[1] - w),
-        0.0,
-        t1,
-    );
-    let (d, yc, _) = sync_peak(t1c)?;
-    let theta_c1 = yc[0];
-    // The braking from the cruise at θ_c2 whose landing stops at `to`.
-    let land_from = |theta: f64| -> Result<(Brake, [f64; 2]), OtgError> {
-        let (y, tau) = ([theta, w], frame.cruise_torque(theta));
-        let b = frame.land(y, tau, tau_goal)?;
-        Ok((b, frame.phase_chain(y, tau, &b)?.0))
-    };
-    let over = |theta: f64| land_from(theta).map_or(f64::NAN, |(_, y)| y[0] - to);
-    let short = over(theta_c1);
-    if short.is_nan() || short >= 0.0 {
-        return Err(OtgError::VaryingCruise {
-            speed: peak,
-            limit: w,
-        });
+
+    /// The plan switched at the root `t1` of [`Self::stop`]: as is if it keeps the speed
+    /// limit in both directions, with a cruise ([`Self::cruise`]) if it passes it forward.
+    fn candidate(&self, m: &Move, t1: f64) -> Result<Plan, OtgError> {
+        let (y1, tau1) = self.switch(m, t1)?;
+        let b = self.land(y1, tau1, m.tau_goal)?;
+        let r = self.rise(m.tau0, t1);
+        let plan = [r[0], r[1], (self.u_min, 0.0), (0.0, 0.0), b[0], b[1], b[2]];
+        let range = self.verify(m.from, m.to, &plan)?;
+        let w = self.l.speed_max;
+        if range.max[1] <= w {
+            range.check(w)?;
+            return Ok((plan, range.magnitude()));
+        }
+        let plan = self.cruise(m, t1, range.max[1])?;
+        let range = self.verify(m.from, m.to, &plan)?;
+        range.check(w)?;
+        Ok((plan, range.magnitude()))
     }
-    let theta_c2 = bisect(over, theta_c1, to);
-    let (b, _) = land_from(theta_c2)?;
-    // The cruise must be feasible: its torque and torque rate within the limits.
-    let (mut prev_theta, mut prev_tau) = (theta_c1, frame.cruise_torque(theta_c1));
-    for i in 1..=CRUISE_CHECKS {
-        let theta = theta_c1 + (theta_c2 - theta_c1) * i as f64 / CRUISE_CHECKS as f64;
-        let tau = frame.cruise_torque(theta);
-        let rate = if theta > prev_theta {
-            (tau - prev_tau) / (theta - prev_theta) * w
-        } else {
-            0.0
+
+    /// The plan that cruises at ω_max, for a plan switched at `t1` whose forward speed
+    /// peaks at `peak` > ω_max: the switch t₁c ∈ [0, t1] whose sync phase peaks (ω̇ = 0)
+    /// exactly at ω_max, the cruise, and the braking whose landing stops at the goal.
+    fn cruise(&self, m: &Move, t1: f64, peak: f64) -> Result<[(f64, f64); 7], OtgError> {
+        let w = self.l.speed_max;
+        let sync_peak = |t1c: f64| -> Result<(f64, [f64; 2]), OtgError> {
+            let (y1, tau1) = self.switch(m, t1c)?;
+            let fall = (tau1 - self.l.torque_min) / -self.u_min;
+            let accel = |d: f64| -> f64 {
+                self.phase(y1, tau1, self.u_min, d)
+                    .map_or(f64::NAN, |(y, _)| {
+                        let tau = tau1 + self.u_min * d;
+                        let (jl, djl) = self.load.inertia(y[0]);
+                        (self.l.gear * tau - self.load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
+                            / (self.l.constant_inertia + jl)
+                    })
+            };
+            let d = if accel(0.0) <= 0.0 {
+                0.0
+            } else {
+                bisect(accel, 0.0, fall)
+            };
+            let (y, _) = self.phase(y1, tau1, self.u_min, d)?;
+            Ok((d, y))
         };
-        if tau > frame.l.torque_max
-            || tau < frame.l.torque_min
-            || rate > frame.u_max
-            || rate < frame.u_min
-        {
-            return Err(OtgError::CruiseInfeasible {
-                theta,
-                torque: tau,
-                torque_rate: rate,
+        let t1c = bisect(
+            |t: f64| sync_peak(t).map_or(f64::NAN, |(_, y)| y[1] - w),
+            0.0,
+            t1,
+        );
+        let (d, yc) = sync_peak(t1c)?;
+        let theta_c1 = yc[0];
+        // The braking from the cruise at θ_c2 whose landing stops at the goal.
+        let land_from = |theta: f64| -> Result<(Brake, [f64; 2]), OtgError> {
+            let (y, tau) = ([theta, w], self.cruise_torque(theta));
+            let b = self.land(y, tau, m.tau_goal)?;
+            Ok((b, self.phase_chain(y, tau, &b)?.0))
+        };
+        let over = |theta: f64| land_from(theta).map_or(f64::NAN, |(_, y)| y[0] - m.to);
+        let short = over(theta_c1);
+        if short.is_nan() || short >= 0.0 {
+            return Err(OtgError::VaryingCruise {
+                speed: peak,
+                limit: w,
             });
         }
-        (prev_theta, prev_tau) = (theta, tau);
-    }
-    let cruise = (theta_c2 - theta_c1) / w;
-    let mean_rate = if cruise > 0.0 {
-        (frame.cruise_torque(theta_c2) - frame.cruise_torque(theta_c1)) / cruise
-    } else {
-        0.0
-    };
-    let r = frame.rise(tau0, t1c);
-    Ok((
-        [
+        let theta_c2 = bisect(over, theta_c1, m.to);
+        let (b, _) = land_from(theta_c2)?;
+        self.check_cruise(theta_c1, theta_c2)?;
+        let cruise = (theta_c2 - theta_c1) / w;
+        let mean_rate = if cruise > 0.0 {
+            (self.cruise_torque(theta_c2) - self.cruise_torque(theta_c1)) / cruise
+        } else {
+            0.0
+        };
+        let r = self.rise(m.tau0, t1c);
+        Ok([
             r[0],
             r[1],
-            (frame.u_min, d),
+            (self.u_min, d),
             (mean_rate, cruise),
             b[0],
             b[1],
             b[2],
-        ],
-        w,
-    ))
+        ])
+    }
+
+    /// The cruise from `theta_c1` to `theta_c2` must be feasible: its torque and torque
+    /// rate within the limits at [`CRUISE_CHECKS`] + 1 points.
+    fn check_cruise(&self, theta_c1: f64, theta_c2: f64) -> Result<(), OtgError> {
+        let w = self.l.speed_max;
+        let (mut prev_theta, mut prev_tau) = (theta_c1, self.cruise_torque(theta_c1));
+        for i in 1..=CRUISE_CHECKS {
+            let theta = theta_c1 + (theta_c2 - theta_c1) * i as f64 / CRUISE_CHECKS as f64;
+            let tau = self.cruise_torque(theta);
+            let rate = if theta > prev_theta {
+                (tau - prev_tau) / (theta - prev_theta) * w
+            } else {
+                0.0
+            };
+            if tau > self.l.torque_max
+                || tau < self.l.torque_min
+                || rate > self.u_max
+                || rate < self.u_min
+            {
+                return Err(OtgError::CruiseInfeasible {
+                    theta,
+                    torque: tau,
+                    torque_rate: rate,
+                });
+            }
+            (prev_theta, prev_tau) = (theta, tau);
+        }
+        Ok(())
+    }
+}
+
+/// The shortest plan of the thesis's single-switch structure that stops at `to` and keeps
+/// all limits, and its largest speed magnitude. The stopping position need not be
+/// monotone in t₁ (lobed loads), so it is scanned on [`SWITCH_GRID`] equal intervals of
+/// [0, t_hi], t_hi the first point of the doubling bracket where the stop lies beyond the
+/// goal, and every sign change is refined by the Illinois method; each root gives a
+/// candidate ([`Frame::candidate`]). A pair of roots within one grid interval (a stop
+/// that crosses the goal twice between two grid points) is not seen, nor is a root
+/// beyond t_hi: then a shorter plan may exist, but no returned plan breaks a limit, since
+/// every candidate is replayed and checked. With no admissible candidate the error of
+/// the first root is returned.
+fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Result<Plan, OtgError> {
+    let m = Move {
+        from,
+        to,
+        tau0: frame.load.torque(from) / frame.l.gear,
+        tau_goal: frame.load.torque(to) / frame.l.gear,
+    };
+    let stop = |t1: f64| frame.stop(&m, t1);
+    let (_, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
+    let mut best: Option<Plan> = None;
+    let mut refused = None;
+    let (mut t_prev, mut s_prev) = (0.0, from - to);
+    for i in 1..=SWITCH_GRID {
+        let t = hi * i as f64 / SWITCH_GRID as f64;
+        let s = stop(t);
+        if s.is_nan() {
+            continue;
+        }
+        if (s > 0.0) != (s_prev > 0.0) {
+            match frame.candidate(&m, bisect(stop, t_prev, t)) {
+                Ok(plan) => {
+                    let duration = |p: &Plan| p.0.iter().map(|q| q.1).sum::<f64>();
+                    if best.as_ref().is_none_or(|b| duration(&plan) < duration(b)) {
+                        best = Some(plan);
+                    }
+                }
+                Err(e) => {
+                    refused.get_or_insert(e);
+                }
+            }
+        }
+        (t_prev, s_prev) = (t, s);
+    }
+    best.ok_or_else(|| refused.unwrap_or(OtgError::NoPlan))
 }
 
 /// The worst-case constant-limit jerk-limited plan (what a planner with constant limits,

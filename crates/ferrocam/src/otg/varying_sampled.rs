@@ -96,7 +96,7 @@ struct Params {
     s: f64,
 }
 
-/// Samples and the largest speed met at an accepted integration step [rad/s].
+/// Samples and the largest speed magnitude met (forward or backward) [rad/s].
 type Run = Option<(Vec<Sample>, f64)>;
 
 impl Profile {
@@ -174,8 +174,8 @@ fn cruise_step<L: Load>(
 }
 
 /// The samples of the profile with parameters `p`, integrated on the true model from
-/// rest at `from` (planning frame), and the largest speed met at an accepted integration
-/// step; `None` if the profile is not admissible.
+/// rest at `from` (planning frame), and the largest speed magnitude met (forward or
+/// backward, within the samples too); `None` if the profile is not admissible.
 fn run<L: Load>(
     load: &L,
     l: &VaryingLimits,
@@ -242,7 +242,7 @@ fn run<L: Load>(
             speed: y[1],
         });
         let (end, pk) = integrate_phase(load, l, y, tau, u, h)?;
-        peak = peak.max(pk).max(end[1]);
+        peak = peak.max(pk.magnitude()).max(end[1].abs());
         y = end;
         tau = next;
     }
