@@ -886,3 +886,152 @@ fn unlimited_rate_cruise_beyond_the_torque_limit_is_refused() {
         assert!(rest_to_rest_duration(&Bowl, &limits, from, to).is_err());
     }
 }
+
+/// A random lobed load: J = 0.01·(1 + a sin(kq + φ)) kg·m², T_l = b cos(kq + φ) N·m.
+#[derive(Debug)]
+struct RandomLobed {
+    a: f64,
+    b: f64,
+    k: f64,
+    phi: f64,
+}
+impl Load for RandomLobed {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        let x = self.k * q + self.phi;
+        (
+            0.01 * (1.0 + self.a * x.sin()),
+            0.01 * self.a * self.k * x.cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        self.b * (self.k * q + self.phi).cos()
+    }
+}
+
+/// Outcomes of [`lobed_sweep`]: plans, then errors by kind.
+#[derive(Debug, Default)]
+struct Outcomes {
+    planned: usize,
+    speed_limit: usize,
+    cruise_infeasible: usize,
+    varying_cruise: usize,
+    other: usize,
+    /// Largest relative end error or limit excess of a replayed plan.
+    worst: f64,
+}
+
+impl Outcomes {
+    fn count(&mut self, e: &ferrocam::otg::OtgError) {
+        use ferrocam::otg::OtgError as E;
+        match e {
+            E::SpeedLimitBroken { .. } => self.speed_limit += 1,
+            E::CruiseInfeasible { .. } => self.cruise_infeasible += 1,
+            E::VaryingCruise { .. } => self.varying_cruise += 1,
+            _ => {
+                println!("other: {e}");
+                self.other += 1;
+            }
+        }
+    }
+}
+
+/// `cases` random lobed moves (seeded splitmix64: a ∈ [0, 0.3], b ∈ [0, 7] N·m,
+/// k ∈ [3, 11] rad⁻¹, φ ∈ [0, 2π), start in [−1, 1] rad, 0.2–1.5 rad either way,
+/// ±10 N·m, torque rate 200–8000 N·m/s log-uniform, speed limit 8–45 rad/s or, in half
+/// the cases, 0.9–0.999 of the peak of the jerk-limited plan without it), planned with
+/// and without torque-rate limit; every returned plan is replayed on the independent RK4
+/// (5000 steps per phase) and must reach the goal within all limits: jerk-limited plans
+/// to 1e-7 relative (RK4 error on up to eleven lobes per radian at 45 rad/s; the plans
+/// are good to ~1e-10), plans without torque-rate limit to 1e-6 (see below).
+fn lobed_sweep(cases: usize, mut seed: u64) -> (Outcomes, Outcomes) {
+    let mut uniform = |lo: f64, hi: f64| {
+        seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut jerk, mut free) = (Outcomes::default(), Outcomes::default());
+    for _ in 0..cases {
+        let load = RandomLobed {
+            a: uniform(0.0, 0.3),
+            b: uniform(0.0, 7.0),
+            k: uniform(3.0, 11.0),
+            phi: uniform(0.0, std::f64::consts::TAU),
+        };
+        let from = uniform(-1.0, 1.0);
+        let d = uniform(0.2, 1.5);
+        let to = if uniform(0.0, 1.0) < 0.5 {
+            from + d
+        } else {
+            from - d
+        };
+        let rate = 200.0 * 40f64.powf(uniform(0.0, 1.0));
+        let with_speed = |speed_max: f64| VaryingJerkLimits {
+            base: VaryingLimits {
+                speed_max,
+                ..LIMITS
+            },
+            torque_rate_min: -rate,
+            torque_rate_max: rate,
+        };
+        // Half the cases just below the peak of the plan without speed limit (where the
+        // humps of the speed matter), if there is one.
+        let (w_lo, w_hi) = (uniform(8.0, 45.0), uniform(0.9, 0.999));
+        let w = match VaryingJerkTrajectory::new(&load, &with_speed(1e4), from, to) {
+            Ok(free) if uniform(0.0, 1.0) < 0.5 => w_hi * free.peak_speed(),
+            _ => w_lo,
+        };
+        let limits = with_speed(w);
+        let base = limits.base;
+        match VaryingJerkTrajectory::new(&load, &limits, from, to) {
+            Ok(traj) => {
+                let phases = traj.phases();
+                let (end, peak, cruise) = simulate(&load, &limits, from, &phases, 5000);
+                let worst = ((end[0] - to).abs() / d)
+                    .max(end[1].abs() / peak)
+                    .max(peak / w - 1.0)
+                    .max(cruise);
+                jerk.worst = jerk.worst.max(worst);
+                assert_replays(&load, &limits, (from, to), &traj, 5000, 1e-7);
+                jerk.planned += 1;
+            }
+            Err(e) => jerk.count(&e),
+        }
+        match VaryingTrajectory::new(&load, &base, from, to) {
+            Ok(traj) => {
+                let (end, _, peak, excess) = replay(&load, &base, &traj, from, to, 5000);
+                // 1e-6: the phase-plane durations are less accurate on lobed loads than on
+                // the pendulum (the replay is converged: 50 000 steps per phase change
+                // nothing): measured up to 1.5e-7 of the span at the end and 1.3e-7 above
+                // the speed limit (the full-torque phase a few ns long).
+                let worst = ((end[0] - to).abs() / d)
+                    .max(end[1].abs() / peak)
+                    .max(peak / base.speed_max - 1.0);
+                free.worst = free.worst.max(worst);
+                assert!(worst < 1e-6, "{load:?} {from} → {to}: {end:?} {peak}");
+                assert!(excess <= 0.0, "{excess}");
+                free.planned += 1;
+            }
+            Err(e) => free.count(&e),
+        }
+    }
+    println!("{cases} lobed moves, jerk-limited: {jerk:?}; no torque-rate limit: {free:?}");
+    (jerk, free)
+}
+
+/// A few random lobed moves (a few seconds in debug); none returned breaks a limit.
+#[test]
+fn random_lobed_plans_keep_the_limits() {
+    let (jerk, free) = lobed_sweep(20, 7);
+    assert!(jerk.planned + free.planned > 0);
+}
+
+/// The longer sweep: `cargo test --release -p ferrocam --test otg_varying -- --ignored
+/// random_lobed_sweep --nocapture` (about a minute in release).
+#[test]
+#[ignore = "long: 2000 random lobed moves"]
+fn random_lobed_sweep() {
+    lobed_sweep(2000, 11);
+}

@@ -508,7 +508,10 @@ impl<L: Load> Load for Mirrored<'_, L> {
 /// (every point it evaluates is checked) where the torque limits cannot hold the load at
 /// rest or the inertia is not positive; [`OtgError::CruiseInfeasible`] if holding the speed
 /// limit needs a torque beyond the limits somewhere on the cruise (checked at 257 points;
-/// no torque-rate limit here, so its reported rate is 0).
+/// no torque-rate limit here, so its reported rate is 0); [`OtgError::SpeedLimitBroken`] if
+/// a path passes the speed limit at one of its nodes on its part of a move without cruise
+/// (lobed loads, whose energy along a full-torque path need not grow monotonically: the
+/// speed-limit point is where a path first reaches the limit).
 pub fn rest_to_rest_duration<L: Load>(
     load: &L,
     limits: &VaryingLimits,

@@ -6,14 +6,25 @@
 //! raises the torque at u_max to τ_max and holds it; at the switching instant t₁ the sync
 //! phase lowers it at u_min to τ_min, which is held until the final phase raises it at
 //! u_max to the goal's holding torque T_l(θ_f)/G. For a given t₁ the start of the final
-//! phase is the root of the end speed (ω = 0 when the torque arrives), and t₁ is the root
-//! of the stopping position minus θ_f; both roots are located by the Illinois method to
-//! 1e-13 s. Every phase is integrated in time with the adaptive Dormand–Prince 5(4)
-//! integration of the varying module (relative tolerance 1e-10 on θ and ω); torque and
-//! torque rate are exact by construction (piecewise-linear torque).
+//! phase is the first root of the slowest speed of the braking (ω = 0 when the torque
+//! arrives, the axis never stopping or reversing before), and t₁ is a root of the
+//! stopping position minus θ_f; roots are located by the Illinois method to 1e-13 s.
+//! On lobed loads the stopping position is not monotone in t₁: it is scanned on 16
+//! intervals and every root is a candidate, replayed and checked against the speed limit
+//! in both directions ([`OtgError::SpeedLimitBroken`] names position and speed); the
+//! shortest admissible candidate is the plan. That is the time-optimal plan within the
+//! thesis's single-switch structure (as far as the scan finds its roots: a pair of roots
+//! within one scan interval is missed), not the time-optimal control of the lobed axis,
+//! which may need several switches (accelerating again after a lobe) that this structure
+//! cannot express; such moves may be refused. Every phase is integrated in time with the
+//! adaptive Dormand–Prince 5(4) integration of the varying module (relative tolerance
+//! 1e-10 on θ and ω); torque and torque rate are exact by construction (piecewise-linear
+//! torque).
 //!
-//! If that plan would pass the speed limit, a cruise at ω_max is inserted: t₁ becomes the
-//! root of the sync phase's peak speed (where ω̇ = 0) minus ω_max, the cruise holds
+//! If a candidate would pass the speed limit forward, a cruise at ω_max is inserted: t₁
+//! becomes the root in [0, t₁] of the sync phase's peak speed (where ω̇ = 0) minus ω_max
+//! (the plan with cruise is replayed too: a later hump above the limit refuses it), the
+//! cruise holds
 //! ω = ω_max with the torque that holds that speed, τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G,
 //! and the braking starts at the cruise position whose landing stops at θ_f. The cruise
 //! torque and its rate τ_c'(θ) ω_max are checked against the limits at 257 points
@@ -333,8 +344,11 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// As [`rest_to_rest_duration`] (invalid limits, a load table not covering the move, a
     /// position where the load cannot be held or the inertia is not positive), invalid
     /// torque-rate limits, [`OtgError::CruiseInfeasible`] if the cruise at the speed limit
-    /// needs more torque or torque rate than allowed, or [`OtgError::VaryingCruise`] if
-    /// the braking would have to start before the cruise is reached.
+    /// needs more torque or torque rate than allowed, [`OtgError::VaryingCruise`] if
+    /// the braking would have to start before the cruise is reached, or
+    /// [`OtgError::SpeedLimitBroken`] if the plan would pass the speed limit in either
+    /// direction (naming the position and speed); with several roots of the switch, the
+    /// error of the first one when none gives an admissible plan.
     pub fn new(
         load: &'a L,
         limits: &VaryingJerkLimits,

@@ -356,7 +356,8 @@ impl VaryingSampledTrajectory {
     /// # Errors
     /// As [`VaryingJerkTrajectory::new`]; an invalid sample time;
     /// [`OtgError::NoSampledPatch`] if no sample count up to ⌈T/h⌉ + [`EXTRA_SAMPLES`]
-    /// gives an admissible landing, or if the sampled move would pass the speed limit.
+    /// gives an admissible landing, or if the sampled move would pass the speed limit (in
+    /// either direction, between the samples too).
     pub fn new<L: Load>(
         load: &L,
         limits: &VaryingJerkLimits,
