@@ -915,6 +915,7 @@ struct Outcomes {
     speed_limit: usize,
     cruise_infeasible: usize,
     varying_cruise: usize,
+    stop_jumps: usize,
     other: usize,
     /// Largest relative end error or limit excess of a replayed plan.
     worst: f64,
@@ -927,6 +928,7 @@ impl Outcomes {
             E::SpeedLimitBroken { .. } => self.speed_limit += 1,
             E::CruiseInfeasible { .. } => self.cruise_infeasible += 1,
             E::VaryingCruise { .. } => self.varying_cruise += 1,
+            E::StopJumps { .. } => self.stop_jumps += 1,
             _ => {
                 println!("other: {e}");
                 self.other += 1;
@@ -1019,6 +1021,42 @@ fn lobed_sweep(cases: usize, mut seed: u64) -> (Outcomes, Outcomes) {
     }
     println!("{cases} lobed moves, jerk-limited: {jerk:?}; no torque-rate limit: {free:?}");
     (jerk, free)
+}
+
+/// A move of the random sweep whose stopping position jumps over the goal: for switches
+/// up to t₁ = 0.0544 s the landing stalls at θ ≈ 0.008 rad (a dip of the speed to zero),
+/// beyond it the axis passes the dip and stops beyond the goal at 0.195 rad. The sign
+/// change is refused as such, naming the switch and the stopping position there (it was
+/// an untyped `NoPlan` from the replay guard).
+#[test]
+fn stop_that_jumps_over_the_goal_is_refused() {
+    let load = RandomLobed {
+        a: 0.1409669457241614,
+        b: 6.663372691784453,
+        k: 9.364162192825251,
+        phi: 3.808354439106418,
+    };
+    let rate = 215.36416720957595;
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 15.334162467459738,
+            ..LIMITS
+        },
+        torque_rate_min: -rate,
+        torque_rate_max: rate,
+    };
+    let (from, to) = (-0.7454790715122608, 0.19453612976086765);
+    let err = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::StopJumps { switch, stop } = err else {
+        panic!("{err}");
+    };
+    assert!(
+        switch > 0.0 && (from..to).contains(&stop),
+        "{switch} {stop}"
+    );
+    // Far from the goal: a jump, not a root missed by the root's accuracy.
+    assert!(to - stop > 0.1, "{stop}");
 }
 
 /// A few random lobed moves (a few seconds in debug); none returned breaks a limit.

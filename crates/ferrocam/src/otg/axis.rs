@@ -130,6 +130,19 @@ pub enum OtgError {
         /// The speed limit [rad/s].
         limit: f64,
     },
+    /// The jerk-limited plan under varying dynamics has no root of its switch: the
+    /// stopping position jumps over the goal at the switch instant `switch`, because the
+    /// landing stalls on the way (a dip of the speed to zero on a lobed load) for the
+    /// earlier switches; the single-switch structure has no plan there.
+    #[error(
+        "the jerk-limited plan under varying dynamics stops at theta = {stop} rad for the switch at {switch} s and jumps over the goal there (the landing stalls on the way): no single-switch plan"
+    )]
+    StopJumps {
+        /// Switch instant t₁ \[s\].
+        switch: f64,
+        /// Stopping position for that switch \[rad\].
+        stop: f64,
+    },
     /// Cruising at the speed limit would need a torque or torque rate beyond the limits.
     #[error(
         "at theta = {theta} rad the cruise at the speed limit needs torque {torque} N·m and torque rate {torque_rate} N·m/s, beyond the limits"

@@ -606,6 +606,10 @@ pub(super) fn unmirror(e: OtgError) -> OtgError {
             speed: -speed,
             limit,
         },
+        OtgError::StopJumps { switch, stop } => OtgError::StopJumps {
+            switch,
+            stop: -stop,
+        },
         other => other,
     }
 }

@@ -9,7 +9,7 @@
 //! phase is the first root of the slowest speed of the braking (ω = 0 when the torque
 //! arrives, the axis never stopping or reversing before), and t₁ is a root of the
 //! stopping position minus θ_f; roots are located by the Illinois method to 1e-13 s.
-//! On lobed loads the stopping position is not monotone in t₁: it is scanned on 16
+//! On lobed loads the stopping position is not monotone in t₁: it is scanned on 12
 //! intervals and every root is a candidate, replayed and checked against the speed limit
 //! in both directions ([`OtgError::SpeedLimitBroken`] names position and speed); the
 //! shortest admissible candidate is the plan. That is the time-optimal plan within the
@@ -24,9 +24,8 @@
 //! If a candidate would pass the speed limit forward, a cruise at ω_max is inserted: t₁
 //! becomes the root in [0, t₁] of the sync phase's peak speed (where ω̇ = 0) minus ω_max
 //! (the plan with cruise is replayed too: a later hump above the limit refuses it), the
-//! cruise holds
-//! ω = ω_max with the torque that holds that speed, τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G,
-//! and the braking starts at the cruise position whose landing stops at θ_f. The cruise
+//! cruise holds ω = ω_max with the torque that holds that speed,
+//! τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G, and the braking starts at the cruise position whose landing stops at θ_f. The cruise
 //! torque and its rate τ_c'(θ) ω_max are checked against the limits at 257 points
 //! ([`OtgError::CruiseInfeasible`] names the position); a plan whose braking would have to
 //! start before the cruise is reached is refused ([`OtgError::VaryingCruise`]). The landing
@@ -347,8 +346,9 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// needs more torque or torque rate than allowed, [`OtgError::VaryingCruise`] if
     /// the braking would have to start before the cruise is reached, or
     /// [`OtgError::SpeedLimitBroken`] if the plan would pass the speed limit in either
-    /// direction (naming the position and speed); with several roots of the switch, the
-    /// error of the first one when none gives an admissible plan.
+    /// direction (naming the position and speed), [`OtgError::StopJumps`] if the stopping
+    /// position jumps over the goal instead of crossing it; with several sign changes of
+    /// the stop, the error of the first one when none gives an admissible plan.
     pub fn new(
         load: &'a L,
         limits: &VaryingJerkLimits,
@@ -498,7 +498,7 @@ type Brake = [(f64, f64); 3];
 type Plan = ([(f64, f64); 7], f64);
 
 /// Intervals of the scan of the stopping position over the switch t₁ ∈ [0, t_hi].
-const SWITCH_GRID: usize = 16;
+const SWITCH_GRID: usize = 12;
 
 /// Relative tolerance of [`Frame::verify`]'s goal check.
 const GOAL_GUARD: f64 = 1e-7;
@@ -659,8 +659,10 @@ impl<L: Load> Frame<'_, L> {
 /// candidate ([`Frame::candidate`]). A pair of roots within one grid interval (a stop
 /// that crosses the goal twice between two grid points) is not seen, nor is a root
 /// beyond t_hi: then a shorter plan may exist, but no returned plan breaks a limit, since
-/// every candidate is replayed and checked. With no admissible candidate the error of
-/// the first root is returned.
+/// every candidate is replayed and checked. A sign change across a jump of the stop
+/// (the landing stalls on the way for the earlier switches) is no root
+/// ([`OtgError::StopJumps`]). With no admissible candidate the error of the first sign
+/// change is returned.
 fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Result<Plan, OtgError> {
     let m = Move {
         from,
@@ -680,12 +682,20 @@ fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Resul
             continue;
         }
         if (s > 0.0) != (s_prev > 0.0) {
-            match frame.candidate(&m, bisect(stop, t_prev, t)) {
+            let root = bisect(stop, t_prev, t);
+            match frame.candidate(&m, root) {
                 Ok(plan) => {
                     let duration = |p: &Plan| p.0.iter().map(|q| q.1).sum::<f64>();
                     if best.as_ref().is_none_or(|b| duration(&plan) < duration(b)) {
                         best = Some(plan);
                     }
+                }
+                Err(OtgError::NoPlan) if stop(root).abs() > GOAL_GUARD * (to - from) => {
+                    // A sign change across a jump of the stop, not a root.
+                    refused.get_or_insert(OtgError::StopJumps {
+                        switch: root,
+                        stop: stop(root) + to,
+                    });
                 }
                 Err(e) => {
                     refused.get_or_insert(e);
