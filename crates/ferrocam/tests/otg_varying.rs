@@ -333,14 +333,15 @@ impl Load for Lobed {
     }
 }
 
-/// `OtgError::VaryingCruise` occurs: on the lobed load, 1 → −0.7 rad at ±10 N·m and
-/// ±8000 N·m/s, the plan without speed limit peaks at 39.07 rad/s after a first hump of
-/// its speed (38.3 rad/s, the lobes' load torque). With a 38.5 rad/s limit the switch
-/// whose sync phase peaks at the limit lands beyond the goal: the stopping position is not
-/// monotone in the switch instant here, and the plan's single cruise after the sync peak
-/// cannot express the move, which is refused with the speeds named.
+/// A lobed load that defeated the single-root search: on it the stopping position is
+/// not monotone in the switch t₁, and the speed of the plan without speed limit has
+/// humps (38.3 and 36.2 rad/s) before its 39.07 rad/s peak (1 → −0.7 rad at ±10 N·m and
+/// ±8000 N·m/s). With a 38.5 rad/s limit every candidate of the root scan is refused:
+/// the cruise whose sync phase peaks at the limit passes it again on a later hump (it
+/// was refused as `VaryingCruise` before the candidates were replayed). The refusal names
+/// the position and the (backward, in this move's direction) speed.
 #[test]
-fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
+fn lobed_overspeed_is_refused_naming_position_and_speed() {
     let limits = VaryingJerkLimits {
         base: VaryingLimits {
             speed_max: 1e4,
@@ -371,11 +372,131 @@ fn varying_cruise_is_refused_when_the_stop_is_not_monotone() {
     };
     let err = VaryingJerkTrajectory::new(&Lobed, &capped, 1.0, -0.7).unwrap_err();
     println!("{err}");
-    let ferrocam::otg::OtgError::VaryingCruise { speed, limit } = err else {
+    let ferrocam::otg::OtgError::SpeedLimitBroken {
+        theta,
+        speed,
+        limit,
+    } = err
+    else {
         panic!("{err}");
     };
     assert_eq!(limit, 38.5);
-    assert!((speed - free.peak_speed()).abs() < 1e-9 * speed, "{speed}");
+    // Moving to smaller θ: the speed is negative, beyond the limit but not beyond the
+    // free plan's peak, and the position lies on the move.
+    assert!(
+        speed < -38.5 && -speed <= free.peak_speed() * (1.0 + 1e-9),
+        "{speed}"
+    );
+    assert!((-0.7..=1.0).contains(&theta), "{theta}");
+}
+
+/// The case found by the previous helper: J = 0.01·(1 + 0.1 sin 9q) kg·m²,
+/// T_l = 6 cos 9q N·m, ±10 N·m, ±200 N·m/s.
+#[derive(Debug)]
+struct Lobed6;
+impl Load for Lobed6 {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        (
+            0.01 * (1.0 + 0.1 * (9.0 * q).sin()),
+            0.009 * (9.0 * q).cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        6.0 * (9.0 * q).cos()
+    }
+}
+
+/// Replays a jerk-limited plan on the independent RK4 (`n` steps per phase) and asserts
+/// that it reaches the goal and keeps every limit; `tol` is the relative tolerance of
+/// the replay (its RK4 error; the plan itself is good to ~1e-10).
+fn assert_replays(
+    load: &impl Load,
+    limits: &VaryingJerkLimits,
+    (from, to): (f64, f64),
+    traj: &VaryingJerkTrajectory<'_, impl Load>,
+    n: usize,
+    tol: f64,
+) -> f64 {
+    let phases = traj.phases();
+    assert!(
+        phase_violation(load, limits, from, &phases) <= 1e-9,
+        "{phases:?}"
+    );
+    let (end, peak, cruise_excess) = simulate(load, limits, from, &phases, n);
+    let span = (to - from).abs();
+    assert!((end[0] - to).abs() <= tol * span, "{from} → {to}: {end:?}");
+    assert!(
+        end[1].abs() <= tol * peak.max(1.0),
+        "{from} → {to}: {end:?}"
+    );
+    assert!(
+        peak <= limits.base.speed_max * (1.0 + tol),
+        "{from} → {to}: {peak}"
+    );
+    assert!(cruise_excess <= tol, "{from} → {to}: {cruise_excess}");
+    peak
+}
+
+/// On the lobed loads the duration does not grow as the speed limit is raised, and every
+/// plan replays on the independent RK4 to the goal within all limits. The helper's case
+/// (−0.25 → 0.7 rad at ±200 N·m/s) took 0.1666 s at 26 rad/s but 0.1940 s at 28 rad/s,
+/// its plan reversing to −20.5 rad/s without limit; now the landing never reverses and
+/// the plan peaks at 12.04 rad/s (below that, the cruise's torque rate, ~54 ω N·m/s for
+/// 6 cos 9q, exceeds 200 N·m/s: refused). The other lobed case (1 → −0.7 rad at
+/// ±8000 N·m/s) cruises below its 39.07 rad/s peak where its humps allow.
+#[test]
+fn lobed_duration_is_monotone_in_the_speed_limit() {
+    let sweep = |load: &dyn Load, rate: f64, (from, to): (f64, f64), speeds: &[f64]| {
+        let mut last: Option<(f64, f64)> = None;
+        let mut planned = 0;
+        for &w in speeds {
+            let l = VaryingJerkLimits {
+                base: VaryingLimits {
+                    speed_max: w,
+                    ..LIMITS
+                },
+                torque_rate_min: -rate,
+                torque_rate_max: rate,
+            };
+            match VaryingJerkTrajectory::new(&load, &l, from, to) {
+                Ok(traj) => {
+                    // 20 000 steps per phase (h ≤ 5 µs): the replay is good to ≪ 1e-9.
+                    let peak = assert_replays(&load, &l, (from, to), &traj, 20_000, 1e-9);
+                    println!(
+                        "{from} → {to}, {w} rad/s: {:.9} s, peak {peak:.4} rad/s, cruise {:.6} s",
+                        traj.duration(),
+                        traj.phases()[3].1
+                    );
+                    if let Some((w0, t0)) = last {
+                        // 1e-9: equal plans differ by their root accuracy only.
+                        assert!(
+                            traj.duration() <= t0 * (1.0 + 1e-9),
+                            "{w0} rad/s: {t0} s, {w} rad/s: {} s",
+                            traj.duration()
+                        );
+                    }
+                    last = Some((w, traj.duration()));
+                    planned += 1;
+                }
+                Err(e) => println!("{from} → {to}, {w} rad/s: {e}"),
+            }
+        }
+        planned
+    };
+    let helper = sweep(
+        &Lobed6,
+        200.0,
+        (-0.25, 0.7),
+        &[6.0, 10.0, 12.0, 12.5, 13.0, 20.0, 26.0, 28.0, 1e4],
+    );
+    assert!(helper >= 6, "{helper}");
+    let other = sweep(
+        &Lobed,
+        8000.0,
+        (1.0, -0.7),
+        &[30.0, 34.0, 36.0, 37.0, 38.0, 38.5, 39.0, 40.0, 1e4],
+    );
+    println!("planned {helper} of 9 and {other} of 9");
 }
 
 /// With constant J and T_l the varying planner must reproduce the closed-form constant
@@ -764,4 +885,191 @@ fn unlimited_rate_cruise_beyond_the_torque_limit_is_refused() {
         assert!(err.to_string().starts_with("at theta = "), "{err}");
         assert!(rest_to_rest_duration(&Bowl, &limits, from, to).is_err());
     }
+}
+
+/// A random lobed load: J = 0.01·(1 + a sin(kq + φ)) kg·m², T_l = b cos(kq + φ) N·m.
+#[derive(Debug)]
+struct RandomLobed {
+    a: f64,
+    b: f64,
+    k: f64,
+    phi: f64,
+}
+impl Load for RandomLobed {
+    fn inertia(&self, q: f64) -> (f64, f64) {
+        let x = self.k * q + self.phi;
+        (
+            0.01 * (1.0 + self.a * x.sin()),
+            0.01 * self.a * self.k * x.cos(),
+        )
+    }
+    fn torque(&self, q: f64) -> f64 {
+        self.b * (self.k * q + self.phi).cos()
+    }
+}
+
+/// Outcomes of [`lobed_sweep`]: plans, then errors by kind.
+#[derive(Debug, Default)]
+struct Outcomes {
+    planned: usize,
+    speed_limit: usize,
+    cruise_infeasible: usize,
+    varying_cruise: usize,
+    stop_jumps: usize,
+    other: usize,
+    /// Largest relative end error or limit excess of a replayed plan.
+    worst: f64,
+}
+
+impl Outcomes {
+    fn count(&mut self, e: &ferrocam::otg::OtgError) {
+        use ferrocam::otg::OtgError as E;
+        match e {
+            E::SpeedLimitBroken { .. } => self.speed_limit += 1,
+            E::CruiseInfeasible { .. } => self.cruise_infeasible += 1,
+            E::VaryingCruise { .. } => self.varying_cruise += 1,
+            E::StopJumps { .. } => self.stop_jumps += 1,
+            _ => {
+                println!("other: {e}");
+                self.other += 1;
+            }
+        }
+    }
+}
+
+/// `cases` random lobed moves (seeded splitmix64: a ∈ [0, 0.3], b ∈ [0, 7] N·m,
+/// k ∈ [3, 11] rad⁻¹, φ ∈ [0, 2π), start in [−1, 1] rad, 0.2–1.5 rad either way,
+/// ±10 N·m, torque rate 200–8000 N·m/s log-uniform, speed limit 8–45 rad/s or, in half
+/// the cases, 0.9–0.999 of the peak of the jerk-limited plan without it), planned with
+/// and without torque-rate limit; every returned plan is replayed on the independent RK4
+/// (5000 steps per phase) and must reach the goal within all limits: jerk-limited plans
+/// to 1e-7 relative (RK4 error on up to eleven lobes per radian at 45 rad/s; the plans
+/// are good to ~1e-10), plans without torque-rate limit to 1e-6 (see below).
+fn lobed_sweep(cases: usize, mut seed: u64) -> (Outcomes, Outcomes) {
+    let mut uniform = |lo: f64, hi: f64| {
+        seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut jerk, mut free) = (Outcomes::default(), Outcomes::default());
+    for _ in 0..cases {
+        let load = RandomLobed {
+            a: uniform(0.0, 0.3),
+            b: uniform(0.0, 7.0),
+            k: uniform(3.0, 11.0),
+            phi: uniform(0.0, std::f64::consts::TAU),
+        };
+        let from = uniform(-1.0, 1.0);
+        let d = uniform(0.2, 1.5);
+        let to = if uniform(0.0, 1.0) < 0.5 {
+            from + d
+        } else {
+            from - d
+        };
+        let rate = 200.0 * 40f64.powf(uniform(0.0, 1.0));
+        let with_speed = |speed_max: f64| VaryingJerkLimits {
+            base: VaryingLimits {
+                speed_max,
+                ..LIMITS
+            },
+            torque_rate_min: -rate,
+            torque_rate_max: rate,
+        };
+        // Half the cases just below the peak of the plan without speed limit (where the
+        // humps of the speed matter), if there is one.
+        let (w_lo, w_hi) = (uniform(8.0, 45.0), uniform(0.9, 0.999));
+        let w = match VaryingJerkTrajectory::new(&load, &with_speed(1e4), from, to) {
+            Ok(free) if uniform(0.0, 1.0) < 0.5 => w_hi * free.peak_speed(),
+            _ => w_lo,
+        };
+        let limits = with_speed(w);
+        let base = limits.base;
+        match VaryingJerkTrajectory::new(&load, &limits, from, to) {
+            Ok(traj) => {
+                let phases = traj.phases();
+                let (end, peak, cruise) = simulate(&load, &limits, from, &phases, 5000);
+                let worst = ((end[0] - to).abs() / d)
+                    .max(end[1].abs() / peak)
+                    .max(peak / w - 1.0)
+                    .max(cruise);
+                jerk.worst = jerk.worst.max(worst);
+                assert_replays(&load, &limits, (from, to), &traj, 5000, 1e-7);
+                jerk.planned += 1;
+            }
+            Err(e) => jerk.count(&e),
+        }
+        match VaryingTrajectory::new(&load, &base, from, to) {
+            Ok(traj) => {
+                let (end, _, peak, excess) = replay(&load, &base, &traj, from, to, 5000);
+                // 1e-6: the phase-plane durations are less accurate on lobed loads than on
+                // the pendulum (the replay is converged: 50 000 steps per phase change
+                // nothing): measured up to 1.5e-7 of the span at the end and 1.3e-7 above
+                // the speed limit (the full-torque phase a few ns long).
+                let worst = ((end[0] - to).abs() / d)
+                    .max(end[1].abs() / peak)
+                    .max(peak / base.speed_max - 1.0);
+                free.worst = free.worst.max(worst);
+                assert!(worst < 1e-6, "{load:?} {from} → {to}: {end:?} {peak}");
+                assert!(excess <= 0.0, "{excess}");
+                free.planned += 1;
+            }
+            Err(e) => free.count(&e),
+        }
+    }
+    println!("{cases} lobed moves, jerk-limited: {jerk:?}; no torque-rate limit: {free:?}");
+    (jerk, free)
+}
+
+/// A move of the random sweep whose stopping position jumps over the goal: for switches
+/// up to t₁ = 0.0544 s the landing stalls at θ ≈ 0.008 rad (a dip of the speed to zero),
+/// beyond it the axis passes the dip and stops beyond the goal at 0.195 rad. The sign
+/// change is refused as such, naming the switch and the stopping position there (it was
+/// an untyped `NoPlan` from the replay guard).
+#[test]
+fn stop_that_jumps_over_the_goal_is_refused() {
+    let load = RandomLobed {
+        a: 0.1409669457241614,
+        b: 6.663372691784453,
+        k: 9.364162192825251,
+        phi: 3.808354439106418,
+    };
+    let rate = 215.36416720957595;
+    let limits = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_max: 15.334162467459738,
+            ..LIMITS
+        },
+        torque_rate_min: -rate,
+        torque_rate_max: rate,
+    };
+    let (from, to) = (-0.7454790715122608, 0.19453612976086765);
+    let err = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::StopJumps { switch, stop } = err else {
+        panic!("{err}");
+    };
+    assert!(
+        switch > 0.0 && (from..to).contains(&stop),
+        "{switch} {stop}"
+    );
+    // Far from the goal: a jump, not a root missed by the root's accuracy.
+    assert!(to - stop > 0.1, "{stop}");
+}
+
+/// A few random lobed moves (a few seconds in debug); none returned breaks a limit.
+#[test]
+fn random_lobed_plans_keep_the_limits() {
+    let (jerk, free) = lobed_sweep(20, 7);
+    assert!(jerk.planned + free.planned > 0);
+}
+
+/// The longer sweep: `cargo test --release -p ferrocam --test otg_varying -- --ignored
+/// random_lobed_sweep --nocapture` (about a minute in release).
+#[test]
+#[ignore = "long: 2000 random lobed moves"]
+fn random_lobed_sweep() {
+    lobed_sweep(2000, 11);
 }
