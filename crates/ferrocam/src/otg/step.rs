@@ -61,6 +61,7 @@ pub(crate) fn greedy_jerk(x: &Kstate, k: &Kin, h: f64) -> f64 {
 /// path's (by induction over the samples: both ends of each sample are at most its, and the
 /// acceleration is linear in between), hence a speed at most its; so if this speed lies
 /// below v_lo, every trajectory from `x` passes below v_lo. `x.v` if `x.a` ≥ 0.
+#[cfg(feature = "alloc")]
 pub(crate) fn lowest_speed(x: &Kstate, k: &Kin, h: f64) -> f64 {
     let mut x = *x;
     while x.a < 0.0 {
