@@ -45,7 +45,9 @@ fn signals(frequency: f64) -> Vec<Measurement> {
 
 /// One sample through both sliding DFTs, the conversion, the selection and the fit update,
 /// in the steady state of an estimation interval (every sample is fitted or thresholded).
-#[divan::bench(args = [(80.0, 5), (160.0, 5), (80.0, 7)])]
+/// Each timing sample averages 1000 consecutive steps (as a controller runs them); left to
+/// itself divan times as few as 100, which on a shared VM makes the median wander by 1.5×.
+#[divan::bench(args = [(80.0, 5), (160.0, 5), (80.0, 7)], sample_size = 1000)]
 fn estimator_step(bencher: Bencher, (frequency, degree): (f64, usize)) {
     let axis = reference::axis();
     let omega = 2.0 * std::f64::consts::PI * frequency;

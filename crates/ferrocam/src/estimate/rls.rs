@@ -158,10 +158,13 @@ impl PolynomialFit {
         }
         let error = value - predicted;
         let inv = 1.0 / alpha;
+        // One division for the n(n+1)/2 entries (each would cost as much as the rest of its
+        // update); the product differs from the quotient by at most one rounding.
+        let inv_lambda = 1.0 / lambda;
         let mut trace = 0.0;
         for i in 0..n {
             for j in i..n {
-                let p = (self.covariance[i][j] - g[i] * g[j] * inv) / lambda;
+                let p = (self.covariance[i][j] - g[i] * g[j] * inv) * inv_lambda;
                 self.covariance[i][j] = p;
                 self.covariance[j][i] = p;
             }
