@@ -8,24 +8,9 @@ use ferrocam::otg::{
     rest_to_rest_duration, worst_case_execution,
 };
 
-#[derive(Debug)]
-struct Pendulum;
-impl Load for Pendulum {
-    fn inertia(&self, q: f64) -> (f64, f64) {
-        (0.01 * (2.0 + q.cos()), -0.01 * q.sin())
-    }
-    fn torque(&self, q: f64) -> f64 {
-        1.5 * q.sin()
-    }
-}
-
-const LIMITS: VaryingLimits = VaryingLimits {
-    constant_inertia: 0.0,
-    gear: 1.0,
-    torque_min: -10.0,
-    torque_max: 10.0,
-    speed_max: 20.0,
-};
+#[path = "common/true_model.rs"]
+mod true_model;
+use true_model::{JERK, LIMITS, Pendulum, rk4_step};
 
 /// Fine-grid phase plane: E = ω²/2 on a uniform grid of `n` intervals, forward with
 /// τ_max from 0 and backward with τ_min from q_f (classical RK4 in q), both clamped at
@@ -135,12 +120,6 @@ fn backward_move_and_worst_case() {
     assert!(worst > there);
 }
 
-const JERK: VaryingJerkLimits = VaryingJerkLimits {
-    base: LIMITS,
-    torque_rate_min: -1000.0,
-    torque_rate_max: 1000.0,
-};
-
 /// Simulates the seven phases (torque rate, duration) of a plan on the true model from rest
 /// at `from` with an independent fixed-step RK4 (`n` steps per phase): torque linear in time,
 /// except in the cruise (index 3), where it is the torque that holds the speed limit,
@@ -162,24 +141,10 @@ fn simulate(
     for (i, &(u, d)) in phases.iter().enumerate() {
         let cruise = i == 3 && d > 0.0;
         let h = d / n as f64;
+        let mut torque = |t: f64, q: f64| if cruise { hold(q) } else { tau + u * t };
         for k in 0..n {
-            let t0 = k as f64 * h;
-            let f = |t: f64, y: [f64; 2]| {
-                let (jl, djl) = load.inertia(y[0]);
-                let torque = if cruise { hold(y[0]) } else { tau + u * t };
-                let acc = (base.gear * torque - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
-                    / (base.constant_inertia + jl);
-                [y[1], acc]
-            };
-            let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
-            let k1 = f(t0, y);
-            let k2 = f(t0 + h / 2.0, add(y, k1, h / 2.0));
-            let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
-            let k4 = f(t0 + h, add(y, k3, h));
             let before = y[0];
-            for d in 0..2 {
-                y[d] += h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
-            }
+            y = rk4_step(load, base, y, k as f64 * h, h, &mut torque);
             if cruise {
                 let (t_a, t_b) = (hold(before), hold(y[0]));
                 let rate = (t_b - t_a) / h;
@@ -761,31 +726,19 @@ fn replay(
         }
         let end = start + d;
         let h = d / n as f64;
-        let torque = |t: f64| match i {
-            0 => push,
-            2 => brake,
-            _ => traj.at(t.clamp(start, end - 1e-12)).unwrap().torque,
+        let mut torque = |t: f64, _: f64| {
+            let tau = match i {
+                0 => push,
+                2 => brake,
+                _ => traj.at(t.clamp(start, end - 1e-12)).unwrap().torque,
+            };
+            excess = excess
+                .max((tau - limits.torque_max) / limits.torque_max)
+                .max((limits.torque_min - tau) / limits.torque_min.abs());
+            tau
         };
         for k in 0..n {
-            let t0 = start + k as f64 * h;
-            let mut f = |t: f64, y: [f64; 2]| {
-                let (jl, djl) = load.inertia(y[0]);
-                let tau = torque(t);
-                excess = excess
-                    .max((tau - limits.torque_max) / limits.torque_max)
-                    .max((limits.torque_min - tau) / limits.torque_min.abs());
-                let acc = (limits.gear * tau - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
-                    / (limits.constant_inertia + jl);
-                [y[1], acc]
-            };
-            let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
-            let k1 = f(t0, y);
-            let k2 = f(t0 + h / 2.0, add(y, k1, h / 2.0));
-            let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
-            let k4 = f(t0 + h, add(y, k3, h));
-            for d in 0..2 {
-                y[d] += h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
-            }
+            y = rk4_step(load, limits, y, start + k as f64 * h, h, &mut torque);
             peak = peak.max(y[1].abs());
         }
         // `at` just before the phase end (its torque changes there, the state does not).

@@ -10,28 +10,9 @@ use ferrocam::otg::{
     rest_to_rest_duration,
 };
 
-#[derive(Debug)]
-struct Pendulum;
-impl Load for Pendulum {
-    fn inertia(&self, q: f64) -> (f64, f64) {
-        (0.01 * (2.0 + q.cos()), -0.01 * q.sin())
-    }
-    fn torque(&self, q: f64) -> f64 {
-        1.5 * q.sin()
-    }
-}
-
-const JERK: VaryingJerkLimits = VaryingJerkLimits {
-    base: VaryingLimits {
-        constant_inertia: 0.0,
-        gear: 1.0,
-        torque_min: -10.0,
-        torque_max: 10.0,
-        speed_max: 20.0,
-    },
-    torque_rate_min: -1000.0,
-    torque_rate_max: 1000.0,
-};
+#[path = "common/true_model.rs"]
+mod true_model;
+use true_model::{JERK, Pendulum, rk4_step};
 
 /// Result of a replay: the end state and the worst relative limit excesses.
 struct Replay {
@@ -77,22 +58,8 @@ fn replay(
                 .max((rate_min - u) / rate_min.abs());
         }
         let dt = h / n as f64;
-        let f = |t: f64, y: [f64; 2]| {
-            let (jl, djl) = load.inertia(y[0]);
-            let acc = (b.gear * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
-                / (b.constant_inertia + jl);
-            [y[1], acc]
-        };
-        let add = |y: [f64; 2], k: [f64; 2], c: f64| [y[0] + c * k[0], y[1] + c * k[1]];
         for k in 0..n {
-            let t0 = k as f64 * dt;
-            let k1 = f(t0, y);
-            let k2 = f(t0 + dt / 2.0, add(y, k1, dt / 2.0));
-            let k3 = f(t0 + dt / 2.0, add(y, k2, dt / 2.0));
-            let k4 = f(t0 + dt, add(y, k3, dt));
-            for d in 0..2 {
-                y[d] += dt / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]);
-            }
+            y = rk4_step(load, b, y, k as f64 * dt, dt, &mut |t, _| tau + u * t);
             out.peak = out.peak.max(y[1].abs());
         }
         // Torque is linear within a sample: its extremes are at the sample ends.
