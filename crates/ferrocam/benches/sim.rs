@@ -5,14 +5,14 @@
 use ferrocam::load::SliderCrank;
 use ferrocam::profile::Chebyshev;
 use ferrocam::reference;
-use ferrocam::sim::{OneMass, Plant, Simulation, SimulationConfig, TwoMass};
+use ferrocam::sim::{OneMass, Plant, Simulation, TwoMass};
 
 fn main() {
     divan::main();
 }
 
 fn simulation<P: Plant>(plant: P) -> Simulation<P, SliderCrank, Chebyshev> {
-    match Simulation::cheb5(SimulationConfig::reference(), plant, reference::load()) {
+    match Simulation::cheb5(reference::simulation(), plant, reference::load()) {
         Ok(sim) => sim,
         Err(e) => panic!("{e}"),
     }

@@ -285,7 +285,7 @@ impl Search {
         let profile = self.profile;
         let mut gn = [[0.0; MAX_FREE]; MAX_FREE];
         self.problem.gauss_newton(&profile, &mut gn);
-        if let Some(inverse) = invert_positive_definite(&gn, self.n) {
+        if let Some(inverse) = crate::numerics::cholesky_inverse(&gn, self.n) {
             self.h = inverse;
             self.fresh = false;
         }
@@ -519,48 +519,6 @@ fn cubic_step(a: LinePoint, b: LinePoint) -> f64 {
     } else {
         bisect
     }
-}
-
-/// The inverse of the symmetric positive definite leading n×n block of `a` by Cholesky
-/// factorisation, or `None` if it is not numerically positive definite.
-// Dense triangular solves read best with explicit indices.
-#[allow(clippy::needless_range_loop)]
-fn invert_positive_definite(
-    a: &[[f64; MAX_FREE]; MAX_FREE],
-    n: usize,
-) -> Option<[[f64; MAX_FREE]; MAX_FREE]> {
-    // a = L Lᵀ.
-    let mut l = [[0.0; MAX_FREE]; MAX_FREE];
-    for i in 0..n {
-        for j in 0..=i {
-            let sum: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
-            if i == j {
-                let d = a[i][i] - sum;
-                if d.is_nan() || d <= 1e-14 * a[i][i] {
-                    return None;
-                }
-                l[i][i] = crate::math::sqrt(d);
-            } else {
-                l[i][j] = (a[i][j] - sum) / l[j][j];
-            }
-        }
-    }
-    // Columns of a⁻¹ from L Lᵀ x = e_c.
-    let mut inv = [[0.0; MAX_FREE]; MAX_FREE];
-    for c in 0..n {
-        let mut z = [0.0; MAX_FREE];
-        for i in 0..n {
-            let e = if i == c { 1.0 } else { 0.0 };
-            z[i] = (e - (0..i).map(|k| l[i][k] * z[k]).sum::<f64>()) / l[i][i];
-        }
-        for i in (0..n).rev() {
-            z[i] = (z[i] - (i + 1..n).map(|k| l[k][i] * z[k]).sum::<f64>()) / l[i][i];
-        }
-        for i in 0..n {
-            inv[i][c] = z[i];
-        }
-    }
-    Some(inv)
 }
 
 /// The Armijo condition f(α) ≤ f(0) + c₁ α f'(0); false for a NaN value.

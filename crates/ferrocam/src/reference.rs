@@ -6,7 +6,21 @@ use crate::control::ControllerGains;
 use crate::load::{SliderCrank, SliderCrankGeometry};
 use crate::machine::{Axis, CycleTimes};
 use crate::otg::{VaryingJerkLimits, VaryingLimits};
-use crate::sim::EstimationSettings;
+use crate::sim::{EstimationSettings, MeasurementConfig, SimulationConfig};
+
+/// The reference machine in the closed loop: its axis, cycle and controller, feedforward on,
+/// ideal sensors, no estimation.
+#[must_use]
+pub fn simulation() -> SimulationConfig {
+    SimulationConfig {
+        axis: axis(),
+        cycle: cycle(),
+        gains: controller(),
+        feedforward: true,
+        estimation: None,
+        measurement: MeasurementConfig::IDEAL,
+    }
+}
 
 /// Stroke Δθ from dead centre A to dead centre B: 173.8° \[rad\].
 pub const STROKE: f64 = 173.8 * core::f64::consts::PI / 180.0;

@@ -12,7 +12,7 @@ use ferrocam::estimate::{
 use ferrocam::freq::switching_inertia;
 use ferrocam::load::{Load, PolynomialLoad, SliderCrank};
 use ferrocam::reference;
-use ferrocam::sim::{EstimationSettings, MeasurementConfig, Simulation, SimulationConfig, TwoMass};
+use ferrocam::sim::{EstimationSettings, MeasurementConfig, Simulation, TwoMass};
 
 const GRID: usize = 2000;
 
@@ -121,7 +121,7 @@ fn simulate<L: Load + Clone>(
     measurement: MeasurementConfig,
     estimator: &mut InertiaEstimator,
 ) -> Stats {
-    let mut config = SimulationConfig::reference();
+    let mut config = reference::simulation();
     config.estimation = Some(EstimationSettings {
         frequency,
         amplitude,

@@ -14,7 +14,7 @@ fn a_simulation_step_does_not_allocate() {
     let config = SimulationConfig {
         estimation: Some(reference::estimation()),
         measurement: MeasurementConfig::REALISTIC,
-        ..SimulationConfig::reference()
+        ..reference::simulation()
     };
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();

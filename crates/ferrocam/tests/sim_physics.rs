@@ -4,9 +4,7 @@ use ferrocam::freq::ClosedLoop;
 use ferrocam::load::{ConstantLoad, Load};
 use ferrocam::profile::{Chebyshev, Direction, Kinematics, Movement};
 use ferrocam::reference;
-use ferrocam::sim::{
-    OneMass, Phase, Plant, PlantState, Simulation, SimulationConfig, TwoMass, summarize,
-};
+use ferrocam::sim::{OneMass, Phase, Plant, PlantState, Simulation, TwoMass, summarize};
 use ferrocam::torque::{LoadTorque, rms_and_peak};
 use std::f64::consts::PI;
 
@@ -158,7 +156,7 @@ fn closed_loop_injection_matches_g3() {
 /// Runs one forward movement of cheb5 at full speed with feedforward and returns the applied
 /// torques.
 fn forward_torques<P: Plant>(plant: P) -> Vec<f64> {
-    let config = SimulationConfig::reference();
+    let config = reference::simulation();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     sim.run_cycles(1)
         .iter()
@@ -197,7 +195,7 @@ fn stiff_coupling_converges_to_one_mass() {
 /// backward movement saturates at the 42 N·m peak torque.
 #[test]
 fn reference_cycle_on_the_two_mass_plant() {
-    let config = SimulationConfig::reference();
+    let config = reference::simulation();
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     let trace = sim.run_cycles(1);
@@ -288,7 +286,7 @@ fn load_torque_is_held_by_the_same_motor_torque() {
 #[test]
 fn feedforward_carries_gravity_with_the_right_sign() {
     let vertical = ferrocam::load::SliderCrank::new(reference::geometry(), [0.0, -9.81]).unwrap();
-    let mut config = SimulationConfig::reference();
+    let mut config = reference::simulation();
     config.cycle.t_ab *= 10.0;
     config.cycle.t_ba *= 10.0;
     let error_with = |model: ferrocam::load::SliderCrank| {
@@ -308,7 +306,7 @@ fn feedforward_carries_gravity_with_the_right_sign() {
 /// forward, SPEC §4) and leaves almost no work to the feedback.
 #[test]
 fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
-    let config = SimulationConfig::reference();
+    let config = reference::simulation();
     let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     let forward = summarize(&sim.run_cycles(1), config.axis.sample_time)[0];

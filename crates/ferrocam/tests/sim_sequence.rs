@@ -11,7 +11,7 @@ use ferrocam::sim::{
 fn estimating_config() -> SimulationConfig {
     SimulationConfig {
         estimation: Some(reference::estimation()),
-        ..SimulationConfig::reference()
+        ..reference::simulation()
     }
 }
 
@@ -106,7 +106,7 @@ fn estimation_cycle_timing() {
         .unwrap()
         .responses(1.0 / (2.0 * 0.575))
         .0;
-    let lag = (ferrocam::freq::Complex::from(1.0) - g1).abs() * reference::STROKE / 2.0;
+    let lag = (ferrocam::numerics::Complex::from(1.0) - g1).abs() * reference::STROKE / 2.0;
     let ratio = slowed.max_tracking_error / lag;
     assert!(
         (0.7..1.3).contains(&ratio),
@@ -141,7 +141,7 @@ fn noisy_measurements_are_seeded() {
 /// movement of cycle 2 needs more torque than that of cycle 1.
 #[test]
 fn payload_change_takes_effect_at_the_event() {
-    let config = SimulationConfig::reference();
+    let config = reference::simulation();
     let mut heavy_geometry = reference::geometry();
     heavy_geometry.sledge_mass *= 1.2;
     let heavy = ferrocam::load::SliderCrank::new(heavy_geometry, [0.0, 0.0]).unwrap();
@@ -197,7 +197,7 @@ fn payload_change_takes_effect_at_the_event() {
 /// Profiles set during a run take effect at the next cycle.
 #[test]
 fn profiles_switch_at_the_cycle_start() {
-    let mut sim = simulation(SimulationConfig::reference()).unwrap();
+    let mut sim = simulation(reference::simulation()).unwrap();
     sim.run_cycles(1);
     sim.set_profiles(
         Chebyshev::cheb5(Direction::Forward),

@@ -72,7 +72,7 @@ pub fn run(args: &Args) -> Result<()> {
         .with_context(|| format!("{name}: [estimation]"))?
         .window();
     check_slowdown(est.slowdown).with_context(|| format!("{name}: [estimation]"))?;
-    let (j_min, j_max) = freq::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
+    let (j_min, j_max) = ferrocam::load::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
     let input = AdvisorInput {
         axis,
         gains,

@@ -26,7 +26,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let gains = config.simulation_config(&machine, false, false)?.gains;
     freq::check_stable_along(&axis, &*machine.load, cycle.stroke, gains)
         .with_context(|| format!("{}: [controller] on [axis] and [load]", config.name()))?;
-    let (j_min, j_max) = freq::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
+    let (j_min, j_max) = ferrocam::load::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
     ferrocam_cli::output::print(&format!(
         "{}: valid\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
          axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad\n  \

@@ -12,9 +12,9 @@ use ferrocam::estimate::EstimatorConfig;
 use ferrocam::load::Load;
 use ferrocam::profile::Phase;
 use ferrocam::sim::{
-    Cause, CycleRecord, EventTime, MovementSummary, OfflineRun, OneMass, OnlineRun, OnlineSettings,
-    Payload, Plant, Reduction, Rejection, SimError, SimulationConfig, TwoMass, Update,
-    offline_comparison, phase_name, run_online,
+    AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, EventTime, MovementSummary, OfflineRun,
+    OneMass, Payload, Plant, Reduction, Rejection, SimError, SimulationConfig, TwoMass, Update,
+    offline_comparison, phase_name, run_adaptive,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::simulation::PlantKind;
@@ -98,7 +98,7 @@ pub struct Job {
     /// The estimator.
     pub estimator: EstimatorConfig,
     /// The loop.
-    pub settings: OnlineSettings,
+    pub settings: AdaptiveSettings,
     /// The plant model.
     pub plant: PlantKind,
     /// The payload change, if any.
@@ -211,7 +211,7 @@ impl Job {
 /// What a job produced.
 pub struct Outcome {
     /// The on-line run.
-    pub run: OnlineRun,
+    pub run: AdaptiveRun,
     /// The off-line optimum on the configured load.
     pub offline: OfflineRun,
     /// The off-line optimum on the changed load.
@@ -249,7 +249,7 @@ where
     };
     let start = Instant::now();
     let mut clock = || start.elapsed().as_secs_f64();
-    let run = run_online(
+    let run = run_adaptive(
         job.simulation,
         &job.estimator,
         make(payload(before, after)?).with_context(context)?,
@@ -853,7 +853,7 @@ const FIT_WARNING: f64 = 0.06;
 /// Warnings for fits that were applied although they are far from the plant's load — the
 /// estimator's conversion (eq. 15–16) assumes the two-mass plant, so a mismatch between
 /// model and plant biases the estimate without any other sign.
-fn fit_warnings(job: &Job, run: &OnlineRun) -> Vec<String> {
+fn fit_warnings(job: &Job, run: &AdaptiveRun) -> Vec<String> {
     let hint = match job.plant {
         PlantKind::OneMass => {
             ": the plant is one-mass ([simulation] plant), but the estimator converts the \

@@ -7,7 +7,6 @@ use ferrocam::estimate::{
     DEFAULT_FIT_DEGREE, DEFAULT_INITIAL_VARIANCE, DEFAULT_THRESHOLD_FACTOR, EstimatorConfig,
     FitConfig, RootSelection,
 };
-use ferrocam::freq;
 use ferrocam::load::Load;
 use ferrocam::machine::{Axis, CycleTimes};
 use serde::Deserialize;
@@ -85,7 +84,7 @@ impl EstimatorSection {
             Selection::Lower => RootSelection::Lower,
             Selection::Switching => switching,
             Selection::Auto => {
-                let (_, max) = freq::inertia_range(load, cycle.stroke, RANGE_SAMPLES);
+                let (_, max) = ferrocam::load::inertia_range(load, cycle.stroke, RANGE_SAMPLES);
                 match RootSelection::for_inertia_range(axis, omega, max) {
                     RootSelection::Lower => RootSelection::Lower,
                     RootSelection::Switching { .. } => switching,

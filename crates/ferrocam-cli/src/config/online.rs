@@ -5,7 +5,7 @@
 use anyhow::{Result, ensure};
 use ferrocam::optimize::OptimizeOptions;
 use ferrocam::profile::Phase;
-use ferrocam::sim::{OnlineSettings, Trigger};
+use ferrocam::sim::{AdaptiveSettings, Trigger};
 use ferrocam::torque::LoadTorque;
 use serde::Deserialize;
 
@@ -66,7 +66,7 @@ pub struct OnlineSection {
 
 impl Default for OnlineSection {
     fn default() -> Self {
-        let reference = OnlineSettings::reference(6);
+        let reference = AdaptiveSettings::reference(6);
         Self {
             cycles: reference.cycles,
             degree: reference.degree,
@@ -86,7 +86,7 @@ impl OnlineSection {
     ///
     /// # Errors
     /// A negative or non-finite `rms_rise`, or `every` = 1.
-    pub fn settings(&self, cycles: u32, load_torque: LoadTorque) -> Result<OnlineSettings> {
+    pub fn settings(&self, cycles: u32, load_torque: LoadTorque) -> Result<AdaptiveSettings> {
         ensure!(
             self.rms_rise.is_finite() && self.rms_rise >= 0.0,
             "key `rms_rise` must be >= 0 (0: no trigger), got {}",
@@ -96,7 +96,7 @@ impl OnlineSection {
             self.every != 1,
             "key `every` must be 0 (no schedule) or >= 2 cycles, got 1"
         );
-        Ok(OnlineSettings {
+        Ok(AdaptiveSettings {
             cycles,
             degree: self.degree,
             load_torque,

@@ -12,6 +12,7 @@ mod gains;
 pub use gains::ControllerGains;
 
 use crate::error::{InvalidValue, check_non_negative, check_positive};
+use crate::estimate::{TrackingWindowError, tracking_window};
 use crate::load::Load;
 use crate::profile::Kinematics;
 use crate::torque::{LoadTorque, one_mass_torque};
@@ -126,14 +127,14 @@ impl Injection {
     /// Amplitude `amplitude` A [N·m] at frequency f \[Hz\] on sample time t_s \[s\].
     ///
     /// # Errors
-    /// [`crate::freq::FreqError`] if A < 0, or N = 1/(f t_s) is not an integer ≥ 2.
+    /// [`TrackingWindowError`] if A < 0, or N = 1/(f t_s) is not an integer ≥ 2.
     pub fn new(
         amplitude: f64,
         frequency: f64,
         sample_time: f64,
-    ) -> Result<Self, crate::freq::FreqError> {
+    ) -> Result<Self, TrackingWindowError> {
         check_non_negative("amplitude", ">= 0 N·m", amplitude)?;
-        let window = crate::freq::window(frequency, sample_time)?;
+        let window = tracking_window(frequency, sample_time)?;
         Ok(Self { amplitude, window })
     }
 
@@ -215,7 +216,7 @@ mod tests {
         assert_eq!(inj.torque(7), inj.torque(7 + 50 * 1000));
         assert!(matches!(
             Injection::new(5.0, 70.0, 0.25e-3),
-            Err(crate::freq::FreqError::WindowNotInteger { .. })
+            Err(TrackingWindowError::NotInteger { .. })
         ));
         assert!(Injection::new(-1.0, 80.0, 0.25e-3).is_err());
         assert!(Controller::new(gains(), 0.003, 42.0, 0.0).is_err());

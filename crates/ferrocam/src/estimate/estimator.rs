@@ -3,11 +3,10 @@
 
 use super::conversion::{InertiaRoots, ModulusToInertia};
 use super::rls::{FitConfig, PolynomialFit};
-use super::sdft::{SlidingDft, WindowLengthError};
+use super::sdft::{SlidingDft, TrackingWindowError, WindowLengthError, tracking_window};
 use super::selection::{RootSelection, RootSelector};
 use super::window::History;
 use crate::error::{InvalidValue, check_positive};
-use crate::freq::FreqError;
 use crate::load::PolynomialLoad;
 use crate::machine::Axis;
 use crate::math::sqrt;
@@ -23,7 +22,7 @@ pub enum EstimateError {
     Invalid(#[from] InvalidValue),
     /// The tracking frequency is unusable (N = 1/(f·t_s) not a whole number ≥ 2).
     #[error(transparent)]
-    Frequency(#[from] FreqError),
+    Frequency(#[from] TrackingWindowError),
     /// The window does not fit the buffers.
     #[error(transparent)]
     Window(#[from] WindowLengthError),
@@ -46,12 +45,12 @@ pub struct EstimatorConfig {
 }
 
 impl EstimatorConfig {
-    /// The window N = 1/(f·t_s) (eq. 13) \[samples\], from [`crate::freq::window`].
+    /// The window N = 1/(f·t_s) (eq. 13) \[samples\], from [`tracking_window`].
     ///
     /// # Errors
     /// [`EstimateError::Frequency`] if f or t_s is not > 0 or N is not whole.
     pub fn window_samples(&self) -> Result<usize, EstimateError> {
-        Ok(crate::freq::window(self.frequency, self.axis.sample_time)? as usize)
+        Ok(tracking_window(self.frequency, self.axis.sample_time)? as usize)
     }
 
     /// Angular tracking frequency ω = 2πf [rad/s].

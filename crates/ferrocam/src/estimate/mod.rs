@@ -38,5 +38,5 @@ pub use offline::{EstimationRun, IntervalFit, estimate_trace};
 pub use rls::{
     DEFAULT_FIT_DEGREE, DEFAULT_INITIAL_VARIANCE, FitConfig, MAX_FIT_DEGREE, PolynomialFit,
 };
-pub use sdft::{SlidingDft, WindowLengthError};
+pub use sdft::{SlidingDft, TrackingWindowError, WindowLengthError, tracking_window};
 pub use selection::{Choice, DEFAULT_THRESHOLD_FACTOR, RootSelection, RootSelector};

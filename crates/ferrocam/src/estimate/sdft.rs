@@ -1,13 +1,60 @@
 //! Sliding DFT of the first harmonic, modulated form with exact periodic re-summation.
 
 use super::window::WindowSum;
-use crate::freq::Complex;
+use crate::error::{InvalidValue, check_positive};
 use crate::math::{cos, sin, sqrt};
+use crate::numerics::Complex;
 
 const ZERO: Complex = Complex::new(0.0, 0.0);
 
 fn norm_sqr(z: Complex) -> f64 {
-    z.re * z.re + z.im * z.im
+    z.norm_sqr()
+}
+
+/// The tracking frequency is unusable for a sliding DFT on the controller's sample grid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrackingWindowError {
+    /// f or t_s broke its rule.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
+    /// N = 1/(f t_s) is not a whole number of samples ≥ 2.
+    #[error(
+        "the tracking frequency {frequency} Hz gives N = 1/(f t_s) = {window} samples at t_s = {sample_time} s; it must be an integer"
+    )]
+    NotInteger {
+        /// The frequency \[Hz\].
+        frequency: f64,
+        /// 1/(f t_s).
+        window: f64,
+        /// t_s \[s\].
+        sample_time: f64,
+    },
+}
+
+/// The SDFT window N = 1/(f t_s) for tracking frequency `frequency` \[Hz\] at sample time
+/// `sample_time` \[s\] (eq. 13 of Vanbecelaere et al. 2022), which must be an integer ≥ 2
+/// (within 1e-9 relative).
+///
+/// ```
+/// assert_eq!(ferrocam::estimate::tracking_window(80.0, 0.25e-3), Ok(50));
+/// ```
+///
+/// # Errors
+/// [`TrackingWindowError::Invalid`] for a non-positive f or t_s;
+/// [`TrackingWindowError::NotInteger`].
+pub fn tracking_window(frequency: f64, sample_time: f64) -> Result<u32, TrackingWindowError> {
+    check_positive("frequency", "> 0 Hz", frequency)?;
+    check_positive("sample_time", "> 0 s", sample_time)?;
+    let n = 1.0 / (frequency * sample_time);
+    let rounded = crate::math::round(n);
+    if rounded < 2.0 || rounded > f64::from(u32::MAX) || (n - rounded).abs() > 1e-9 * n {
+        return Err(TrackingWindowError::NotInteger {
+            frequency,
+            window: n,
+            sample_time,
+        });
+    }
+    Ok(rounded as u32)
 }
 
 /// Tracks the first DFT bin (h = 1) of the last `N` samples of a signal, one sample at a
@@ -242,5 +289,17 @@ mod tests {
         worst = worst.max((dft.magnitude_sqr().sqrt() - exact).abs() / exact);
         println!("modulated SDFT with re-summation, 1e8 samples: worst relative error {worst:e}");
         assert!(worst < 1e-9, "relative magnitude error {worst:e}");
+    }
+
+    #[test]
+    fn window_must_be_an_integer() {
+        assert_eq!(tracking_window(80.0, 0.25e-3), Ok(50));
+        assert_eq!(tracking_window(160.0, 0.25e-3), Ok(25));
+        assert!(matches!(
+            tracking_window(75.0, 0.25e-3),
+            Err(TrackingWindowError::NotInteger { .. })
+        ));
+        assert!(tracking_window(80.0, 0.0).is_err());
+        assert!(tracking_window(-80.0, 0.25e-3).is_err());
     }
 }

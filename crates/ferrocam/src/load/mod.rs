@@ -212,6 +212,18 @@ pub fn check_motion<L: Load + ?Sized>(
     Ok(())
 }
 
+/// Smallest and largest load inertia [kg·m²] of `load` at `samples` + 1 evenly spaced
+/// positions on [0, `stroke`] (`samples` ≥ 1).
+#[must_use]
+pub fn inertia_range<L: Load + ?Sized>(load: &L, stroke: f64, samples: usize) -> (f64, f64) {
+    let samples = samples.max(1);
+    (0..=samples)
+        .map(|i| load.inertia(stroke * i as f64 / samples as f64).0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), j| {
+            (lo.min(j), hi.max(j))
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,11 +1,21 @@
-//! Small numerical building blocks shared by the profile, torque and optimizer code:
-//! Chebyshev series (Clenshaw evaluation with derivatives, interpolation), Gauss–Legendre
-//! quadrature and a bracketed 1-D maximizer. All fixed-size, no allocation, `no_std`.
+//! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
+//! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, a bracketed 1-D
+//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 5(4)),
+//! small dense linear algebra (products, Cholesky inverse, matrix exponential) and complex
+//! numbers. All fixed-size, no allocation, `no_std`.
 
+mod complex;
 mod extremum;
 mod gauss;
+mod linalg;
+mod ode;
+mod roots;
 mod series;
 
+pub use complex::Complex;
 pub use extremum::maximize;
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
+pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
+pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, integrate, rk4_step};
+pub use roots::{illinois, newton_bracketed};
 pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

@@ -11,38 +11,31 @@
 //! - [`VaryingTrajectory`], [`VaryingJerkTrajectory`]: rest-to-rest moves of the exact
 //!   varying model J(θ), T_l(θ) without and with a torque-rate limit (issue 7);
 //!   [`VaryingSampledTrajectory`] (feature `alloc`) is either on the sample grid.
-//! - [`OnlineGenerator`]: a control-loop block in the manner of Ruckig's `update`.
+//! - [`SetpointGenerator`]: a control-loop block in the manner of Ruckig's `update`.
 //!
 //! Any start state within the limits works, and any target position with a target speed.
 
-mod axis;
-mod continuous;
-#[cfg(feature = "alloc")]
-mod follow;
-mod kinematics;
-mod online;
-#[cfg(feature = "alloc")]
-mod sampled;
-mod step;
+mod constant;
+mod error;
+mod setpoint;
+mod state;
 mod varying;
-mod varying_jerk;
-#[cfg(feature = "alloc")]
-mod varying_sampled;
-mod varying_trajectory;
 
-pub use axis::{AxisState, OtgAxis, OtgError, OtgLimits, OtgTarget};
-pub use continuous::ContinuousTrajectory;
+pub use constant::axis::{OtgAxis, OtgLimits};
+pub use constant::continuous::ContinuousTrajectory;
 #[cfg(feature = "alloc")]
-pub use follow::{FollowReport, follow_deadbeat, limit_violation};
-pub use online::{OnlineGenerator, Setpoint};
+pub use constant::follow::{FollowReport, follow_deadbeat, limit_violation};
 #[cfg(feature = "alloc")]
-pub use sampled::{Sample, SampledTrajectory};
-pub use step::{step_backward, step_forward};
-pub use varying::{VaryingLimits, rest_to_rest_duration, worst_case_duration};
-pub use varying_jerk::{
+pub use constant::sampled::{Sample, SampledTrajectory};
+pub use constant::step::{step_backward, step_forward};
+pub use error::OtgError;
+pub use setpoint::{Setpoint, SetpointGenerator};
+pub use state::{AxisState, OtgTarget};
+pub use varying::jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
     worst_case_execution,
 };
+pub use varying::phase_plane::{VaryingLimits, rest_to_rest_duration, worst_case_duration};
 #[cfg(feature = "alloc")]
-pub use varying_sampled::{EXTRA_SAMPLES, VaryingSampledTrajectory};
-pub use varying_trajectory::VaryingTrajectory;
+pub use varying::sampled::{EXTRA_SAMPLES, VaryingSampledTrajectory};
+pub use varying::trajectory::VaryingTrajectory;

@@ -10,7 +10,7 @@
 //! use ferrocam::reference;
 //! use ferrocam::sim::{OneMass, Simulation, SimulationConfig};
 //!
-//! let config = SimulationConfig::reference();
+//! let config = reference::simulation();
 //! let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE)?;
 //! let (forward, backward) = (
 //!     Chebyshev::cheb5(Direction::Forward),
@@ -23,7 +23,7 @@
 //! ```
 
 #[cfg(feature = "alloc")]
-mod online;
+mod adaptive;
 mod payload;
 mod plant;
 mod sensor;
@@ -32,9 +32,9 @@ mod simulation;
 
 pub use crate::profile::Phase;
 #[cfg(feature = "alloc")]
-pub use online::{
-    Cause, CycleRecord, Feedforward, OfflineRun, OnlineError, OnlineRun, OnlineSettings, Reduction,
-    Rejection, Trigger, Update, offline_comparison, run_online,
+pub use adaptive::{
+    AdaptiveError, AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, Feedforward, OfflineRun,
+    Reduction, Rejection, Trigger, Update, offline_comparison, run_adaptive,
 };
 pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
@@ -59,9 +59,12 @@ pub enum SimError {
     /// The load cannot carry the motion.
     #[error(transparent)]
     Load(#[from] LoadError),
-    /// The controller or the injection is unusable (unstable loop, non-integer window).
+    /// The controller is unusable (unstable loop).
     #[error(transparent)]
     Freq(#[from] FreqError),
+    /// The injection's frequency gives no whole SDFT window on the sample grid.
+    #[error(transparent)]
+    Window(#[from] crate::estimate::TrackingWindowError),
     /// A duration does not fit into the phase it must lie in.
     #[error("{what} ({duration} s) does not fit into {phase} ({available} s)")]
     DoesNotFit {

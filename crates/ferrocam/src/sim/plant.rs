@@ -6,6 +6,7 @@ use crate::error::check_positive;
 use crate::load::{Load, check_motion};
 use crate::machine::Axis;
 use crate::math::{ceil, sqrt};
+use crate::numerics::rk4_step;
 
 /// Largest phase advance ω_max·h \[rad\] of the fastest coupling mode per RK4 sub-step.
 ///
@@ -81,7 +82,7 @@ impl<L: Load> TwoMass<L> {
         axis.validate()?;
         check_positive("stroke", "> 0 rad", stroke)?;
         check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
-        let (min_inertia, _) = crate::freq::inertia_range(&load, stroke, INERTIA_SCAN);
+        let (min_inertia, _) = crate::load::inertia_range(&load, stroke, INERTIA_SCAN);
         let omega_max = if min_inertia > 0.0 {
             sqrt(axis.stiffness * (1.0 / axis.rotor_inertia + 1.0 / min_inertia))
         } else {
@@ -156,7 +157,7 @@ impl<L: Load> Plant for TwoMass<L> {
     fn step(&mut self, torque: f64) -> f64 {
         let torque = torque.clamp(-self.peak_torque, self.peak_torque);
         for _ in 0..self.substeps {
-            self.x = rk4(&self.x, self.substep, |x| self.derivative(x, torque));
+            self.x = rk4_step(&self.x, self.substep, |x| self.derivative(x, torque));
         }
         torque
     }
@@ -219,7 +220,7 @@ impl<L: Load> Plant for OneMass<L> {
     type Load = L;
     fn step(&mut self, torque: f64) -> f64 {
         let torque = torque.clamp(-self.peak_torque, self.peak_torque);
-        self.x = rk4(&self.x, self.sample_time, |x| self.derivative(x, torque));
+        self.x = rk4_step(&self.x, self.sample_time, |x| self.derivative(x, torque));
         torque
     }
 
@@ -235,24 +236,4 @@ impl<L: Load> Plant for OneMass<L> {
     fn load_mut(&mut self) -> &mut L {
         &mut self.load
     }
-}
-
-/// One classic RK4 step of dx/dt = f(x) with step `h`.
-fn rk4<const N: usize>(x: &[f64; N], h: f64, f: impl Fn(&[f64; N]) -> [f64; N]) -> [f64; N] {
-    let shifted = |base: &[f64; N], k: &[f64; N], a: f64| {
-        let mut out = *base;
-        for (o, ki) in out.iter_mut().zip(k) {
-            *o += a * ki;
-        }
-        out
-    };
-    let k1 = f(x);
-    let k2 = f(&shifted(x, &k1, 0.5 * h));
-    let k3 = f(&shifted(x, &k2, 0.5 * h));
-    let k4 = f(&shifted(x, &k3, h));
-    let mut out = *x;
-    for i in 0..N {
-        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    out
 }

@@ -50,21 +50,6 @@ pub struct SimulationConfig {
     pub measurement: MeasurementConfig,
 }
 
-impl SimulationConfig {
-    /// The reference machine of SPEC §4 with feedforward, ideal sensors, no estimation.
-    #[must_use]
-    pub fn reference() -> Self {
-        Self {
-            axis: crate::reference::axis(),
-            cycle: crate::reference::cycle(),
-            gains: crate::reference::controller(),
-            feedforward: true,
-            estimation: None,
-            measurement: MeasurementConfig::IDEAL,
-        }
-    }
-}
-
 /// One recorded controller sample (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
@@ -201,7 +186,7 @@ impl<P: Plant, L: Load> Simulation<P, L, Chebyshev> {
     /// ```
     /// use ferrocam::reference;
     /// use ferrocam::sim::{OneMass, Simulation, SimulationConfig};
-    /// let config = SimulationConfig::reference();
+    /// let config = reference::simulation();
     /// let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE)?;
     /// let mut sim = Simulation::cheb5(config, plant, reference::load())?;
     /// assert_eq!(sim.run_cycles(1).len(), 1200); // 300 ms at 0.25 ms

@@ -5,7 +5,7 @@
 //! integrating the true model over the sample (adaptive Dormand–Prince, relative
 //! tolerance 1e-10).
 //!
-//! The constant-dynamics closed forms of [`SampledTrajectory`](super::SampledTrajectory)
+//! The constant-dynamics closed forms of [`SampledTrajectory`](crate::otg::SampledTrajectory)
 //! (exact sample, eq. 3.12) do not carry over, so the construction starts from the
 //! continuous plan of [`VaryingJerkTrajectory`] and keeps its phase structure: the torque
 //! rises at u_max to τ_max and holds it until the switch t₁, falls at u_min to τ_min and
@@ -44,11 +44,11 @@
 
 use alloc::vec::Vec;
 
-use super::axis::OtgError;
-use super::sampled::Sample;
-use super::varying::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
-use super::varying_jerk::{VaryingJerkLimits, VaryingJerkTrajectory, integrate_phase};
+use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory, integrate_phase};
+use super::phase_plane::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
 use crate::load::Load;
+use crate::otg::OtgError;
+use crate::otg::Sample;
 
 /// How many samples beyond ⌈T/h⌉ are tried before giving up.
 pub const EXTRA_SAMPLES: usize = 4;

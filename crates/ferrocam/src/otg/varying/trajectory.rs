@@ -2,19 +2,19 @@
 //! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) without torque-rate limit, queryable at
 //! any time: τ_max up to the switch (or the speed limit), the cruise at ω_max held by
 //! τ_c(θ) = (T_l + ½ J' ω_max²)/G, then τ_min into the goal. The phase durations come from
-//! the phase-plane paths of [`rest_to_rest_duration`](super::rest_to_rest_duration); a
+//! the phase-plane paths of [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration); a
 //! query integrates the true model in time (adaptive Dormand–Prince, relative tolerance
 //! 1e-10): forward from the start in the acceleration, in closed form along the cruise, and
 //! backward from the goal in the braking (the model is even in θ̇, so the braking run
 //! backwards is a forward run from rest at the goal). The state is therefore exact at both
 //! ends and continuous to the integration tolerance at the switch.
 
-use super::axis::{AxisState, OtgError};
-use super::varying::{
+use super::jerk::integrate_phase;
+use super::phase_plane::{
     BangPlan, Mirrored, VaryingLimits, cruise_torque, mirror_limits, rest_to_rest_plan,
 };
-use super::varying_jerk::integrate_phase;
 use crate::load::Load;
+use crate::otg::{AxisState, OtgError};
 
 /// A rest-to-rest move of the exact varying model without torque-rate limit.
 #[derive(Debug, Clone, Copy)]
@@ -48,7 +48,7 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     /// ```
     ///
     /// # Errors
-    /// As [`rest_to_rest_duration`](super::rest_to_rest_duration), and
+    /// As [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration), and
     /// [`OtgError::CruiseInfeasible`] if holding the speed limit needs a torque beyond the
     /// limits somewhere on the cruise.
     pub fn new(load: &'a L, limits: &VaryingLimits, from: f64, to: f64) -> Result<Self, OtgError> {

@@ -7,9 +7,10 @@
 //! zero acceleration (full u_min for whole samples, then one partial sample that lands on
 //! zero) ends exactly on the speed limit — the exact approach of eq. (3.12).
 
-use super::axis::{AxisState, OtgAxis};
+use super::axis::OtgAxis;
 use super::kinematics::{Kin, Kstate};
 use crate::math::{ceil, sqrt};
+use crate::otg::AxisState;
 
 /// Speed at which the acceleration first returns to zero from (a, v) with the fastest exact
 /// sampled return (jerk −`j_dn` for whole samples of `h`, then a partial sample).

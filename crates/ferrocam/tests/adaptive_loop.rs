@@ -6,16 +6,16 @@ use ferrocam::load::{SliderCrank, SliderCrankGeometry};
 use ferrocam::profile::Phase;
 use ferrocam::reference;
 use ferrocam::sim::{
-    Cause, EstimationTiming, EventTime, MeasurementConfig, OfflineRun, OnlineRun, OnlineSettings,
-    Payload, Reduction, Sequencer, SimulationConfig, Trigger, TwoMass, offline_comparison,
-    run_online,
+    AdaptiveRun, AdaptiveSettings, Cause, EstimationTiming, EventTime, MeasurementConfig,
+    OfflineRun, Payload, Reduction, Sequencer, SimulationConfig, Trigger, TwoMass,
+    offline_comparison, run_adaptive,
 };
 
 fn config() -> SimulationConfig {
     SimulationConfig {
         estimation: Some(reference::estimation()),
         measurement: MeasurementConfig::REALISTIC,
-        ..SimulationConfig::reference()
+        ..reference::simulation()
     }
 }
 
@@ -49,13 +49,13 @@ fn plant(after: SliderCrank) -> TwoMass<Payload<SliderCrank>> {
     TwoMass::new(&reference::axis(), payload, reference::STROKE).unwrap()
 }
 
-fn online(cycles: u32, change: Option<&EventTime>) -> OnlineRun {
-    run_online(
+fn online(cycles: u32, change: Option<&EventTime>) -> AdaptiveRun {
+    run_adaptive(
         config(),
         &estimator(),
         plant(heavier(0.2)),
         reference::load(),
-        &OnlineSettings::reference(cycles),
+        &AdaptiveSettings::reference(cycles),
         change,
         &mut || 0.0,
     )
@@ -65,7 +65,7 @@ fn online(cycles: u32, change: Option<&EventTime>) -> OnlineRun {
 fn offline(load: SliderCrank) -> OfflineRun {
     let payload = Payload::new(load, load, 0.0032, reference::STROKE).unwrap();
     let plant = TwoMass::new(&reference::axis(), payload, reference::STROKE).unwrap();
-    offline_comparison(config(), plant, load, &OnlineSettings::reference(3)).unwrap()
+    offline_comparison(config(), plant, load, &AdaptiveSettings::reference(3)).unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -165,12 +165,12 @@ fn no_trigger_without_a_change_and_the_schedule_re_estimates() {
         run.cycle(3).unwrap().backward.rms_torque,
     );
     assert!(r4.abs() < 1e-3, "{r4}");
-    let mut settings = OnlineSettings::reference(5);
+    let mut settings = AdaptiveSettings::reference(5);
     settings.trigger = Trigger {
         every: Some(2),
         rms_rise: None,
     };
-    let run = run_online(
+    let run = run_adaptive(
         config(),
         &estimator(),
         plant(reference::load()),
@@ -200,12 +200,12 @@ fn an_overrun_delays_the_new_profiles_by_one_cycle() {
         now += 0.05; // each reading 50 ms after the previous one
         now
     };
-    let run = run_online(
+    let run = run_adaptive(
         config(),
         &estimator(),
         plant(reference::load()),
         reference::load(),
-        &OnlineSettings::reference(4),
+        &AdaptiveSettings::reference(4),
         None,
         &mut slow_clock,
     )
@@ -218,12 +218,12 @@ fn an_overrun_delays_the_new_profiles_by_one_cycle() {
         now += 0.1;
         now
     };
-    let run = run_online(
+    let run = run_adaptive(
         config(),
         &estimator(),
         plant(reference::load()),
         reference::load(),
-        &OnlineSettings::reference(4),
+        &AdaptiveSettings::reference(4),
         None,
         &mut slower,
     )
@@ -237,8 +237,8 @@ fn an_overrun_delays_the_new_profiles_by_one_cycle() {
 
 #[test]
 fn bad_settings_are_rejected() {
-    let run = |config: SimulationConfig, settings: OnlineSettings| {
-        run_online(
+    let run = |config: SimulationConfig, settings: AdaptiveSettings| {
+        run_adaptive(
             config,
             &estimator(),
             plant(reference::load()),
@@ -251,25 +251,25 @@ fn bad_settings_are_rejected() {
         .unwrap_err()
         .to_string()
     };
-    let e = run(config(), OnlineSettings::reference(2));
+    let e = run(config(), AdaptiveSettings::reference(2));
     assert!(e.contains("cycles must be > the estimation cycle"), "{e}");
     let no_estimation = SimulationConfig {
         estimation: None,
         ..config()
     };
-    let e = run(no_estimation, OnlineSettings::reference(3));
+    let e = run(no_estimation, AdaptiveSettings::reference(3));
     assert!(e.contains("estimation movement is needed"), "{e}");
     let mut first = config();
     first.estimation.as_mut().unwrap().cycle = 1;
-    let e = run(first, OnlineSettings::reference(3));
+    let e = run(first, AdaptiveSettings::reference(3));
     assert!(e.contains(">= 2"), "{e}");
-    let mut s = OnlineSettings::reference(3);
+    let mut s = AdaptiveSettings::reference(3);
     s.degree = 4;
     assert!(run(config(), s).contains("degree must be >= 5"));
-    let mut s = OnlineSettings::reference(3);
+    let mut s = AdaptiveSettings::reference(3);
     s.trigger.every = Some(1);
     assert!(run(config(), s).contains(">= 2 cycles"));
-    let mut s = OnlineSettings::reference(3);
+    let mut s = AdaptiveSettings::reference(3);
     s.trigger.rms_rise = Some(-0.1);
     assert!(run(config(), s).contains("rms_rise must be > 0"));
 }

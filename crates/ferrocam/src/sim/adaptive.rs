@@ -1,7 +1,7 @@
 //! On-line motion profile optimization end to end (paper §4.1 Fig. 12–13, §4.5, §5.2
 //! Fig. 24, §6).
 //!
-//! See [`run_online`] and [`offline_comparison`].
+//! See [`run_adaptive`] and [`offline_comparison`].
 
 use alloc::vec::Vec;
 
@@ -30,7 +30,7 @@ pub struct Trigger {
 
 /// Settings of the on-line loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OnlineSettings {
+pub struct AdaptiveSettings {
     /// Cycles to run; more than the first estimation cycle, so that an optimized cycle
     /// follows it.
     pub cycles: u32,
@@ -44,7 +44,7 @@ pub struct OnlineSettings {
     pub trigger: Trigger,
 }
 
-impl OnlineSettings {
+impl AdaptiveSettings {
     /// The paper's loop: degree 7, re-estimation when a movement's RMS torque rises 5 %.
     /// On the reference mechanism a +20 % sledge mass raises the backward RMS torque of the
     /// optimized profile by 6.6 %, while an unchanged machine with the noise preset
@@ -173,7 +173,7 @@ pub struct CycleRecord {
 
 /// Everything an on-line run produced.
 #[derive(Debug, Clone, PartialEq)]
-pub struct OnlineRun {
+pub struct AdaptiveRun {
     /// Every sample.
     pub trace: Vec<Sample>,
     /// One record per cycle.
@@ -184,7 +184,7 @@ pub struct OnlineRun {
     pub payload_changed_in: Option<u32>,
 }
 
-impl OnlineRun {
+impl AdaptiveRun {
     /// The cycle record of 1-based `index`.
     #[must_use]
     pub fn cycle(&self, index: u32) -> Option<&CycleRecord> {
@@ -232,7 +232,7 @@ impl Reduction {
 
 /// Why an on-line run could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum OnlineError {
+pub enum AdaptiveError {
     /// A setting broke its rule.
     #[error(transparent)]
     Invalid(#[from] InvalidValue),
@@ -278,7 +278,7 @@ struct Queued {
 
 /// The state of the loop between samples.
 struct Loop<'a> {
-    settings: &'a OnlineSettings,
+    settings: &'a AdaptiveSettings,
     estimator: InertiaEstimator,
     clock: &'a mut dyn FnMut() -> f64,
     stroke: f64,
@@ -539,10 +539,10 @@ impl Loop<'_> {
 /// ```
 /// use ferrocam::estimate::{EstimatorConfig, FitConfig, RootSelection};
 /// use ferrocam::reference;
-/// use ferrocam::sim::{OnlineSettings, Payload, SimulationConfig, TwoMass, run_online};
+/// use ferrocam::sim::{AdaptiveSettings, Payload, SimulationConfig, TwoMass, run_adaptive};
 /// let config = SimulationConfig {
 ///     estimation: Some(reference::estimation()), // cycle 2, 80 Hz, 5 N·m, ×10
-///     ..SimulationConfig::reference()
+///     ..reference::simulation()
 /// };
 /// let estimator = EstimatorConfig {
 ///     axis: config.axis,
@@ -554,26 +554,26 @@ impl Loop<'_> {
 /// let load = reference::load();
 /// let payload = Payload::new(load, load, config.axis.rotor_inertia, reference::STROKE)?;
 /// let plant = TwoMass::new(&config.axis, payload, reference::STROKE)?;
-/// let settings = OnlineSettings::reference(3);
-/// let run = run_online(config, &estimator, plant, load, &settings, None, &mut || 0.0)?;
+/// let settings = AdaptiveSettings::reference(3);
+/// let run = run_adaptive(config, &estimator, plant, load, &settings, None, &mut || 0.0)?;
 /// let (cheb5, cheb7) = (run.cycle(1).unwrap(), run.cycle(3).unwrap());
 /// assert!(cheb7.forward.rms_torque < 0.65 * cheb5.forward.rms_torque); // about −37 %
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
 /// # Errors
-/// [`OnlineError`] for bad settings (no estimation movement, a first estimation in
+/// [`AdaptiveError`] for bad settings (no estimation movement, a first estimation in
 /// cycle 1, too few cycles, a degree below 5, a trigger period < 2 or a rise ≤ 0), or
 /// whatever [`Simulation::new`] and [`InertiaEstimator::new`] reject.
-pub fn run_online<P, X, N>(
+pub fn run_adaptive<P, X, N>(
     config: SimulationConfig,
     estimator: &EstimatorConfig,
     plant: P,
     nominal: N,
-    settings: &OnlineSettings,
+    settings: &AdaptiveSettings,
     change: Option<&EventTime>,
     clock: &mut dyn FnMut() -> f64,
-) -> Result<OnlineRun, OnlineError>
+) -> Result<AdaptiveRun, AdaptiveError>
 where
     P: Plant<Load = Payload<X>>,
     X: Load,
@@ -661,7 +661,7 @@ where
         return Err(e.into());
     }
     let cycles = cycle_records(&trace, config.axis.sample_time, &state.profiles);
-    Ok(OnlineRun {
+    Ok(AdaptiveRun {
         trace,
         cycles,
         updates: state.updates,
@@ -722,14 +722,14 @@ impl OfflineRun {
 /// feedforward on `truth` and no estimation.
 ///
 /// # Errors
-/// [`OnlineError::Optimize`] if the optimization fails; [`OnlineError::Sim`] as
+/// [`AdaptiveError::Optimize`] if the optimization fails; [`AdaptiveError::Sim`] as
 /// [`Simulation::new`].
 pub fn offline_comparison<P: Plant, L: Load>(
     config: SimulationConfig,
     plant: P,
     truth: L,
-    settings: &OnlineSettings,
-) -> Result<OfflineRun, OnlineError> {
+    settings: &AdaptiveSettings,
+) -> Result<OfflineRun, AdaptiveError> {
     let optimum = crate::optimize::optimize_cycle(
         &truth,
         config.axis.rotor_inertia,

@@ -1,9 +1,10 @@
 //! The control-loop block: one call per sample time, in the manner of Ruckig's `update`.
 
-use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
-use super::continuous::ContinuousTrajectory;
+use super::constant::axis::OtgAxis;
+use super::constant::continuous::ContinuousTrajectory;
+use crate::otg::{AxisState, OtgError, OtgTarget};
 
-/// One output of [`OnlineGenerator::update`].
+/// One output of [`SetpointGenerator::update`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Setpoint {
     /// The state to command for this sample.
@@ -20,9 +21,9 @@ pub struct Setpoint {
 /// Fixed-size, allocation-free, `no_std`.
 ///
 /// ```
-/// use ferrocam::otg::{AxisState, OnlineGenerator, OtgAxis, OtgTarget};
+/// use ferrocam::otg::{AxisState, SetpointGenerator, OtgAxis, OtgTarget};
 /// let axis = OtgAxis::reference();
-/// let mut otg = OnlineGenerator::new(&axis, AxisState::default());
+/// let mut otg = SetpointGenerator::new(&axis, AxisState::default());
 /// let target = OtgTarget { position: 0.05, speed: 0.0 };
 /// let mut cycles = 0;
 /// while !otg.update(&target)?.finished {
@@ -32,7 +33,7 @@ pub struct Setpoint {
 /// # Ok::<(), ferrocam::otg::OtgError>(())
 /// ```
 #[derive(Debug, Clone)]
-pub struct OnlineGenerator {
+pub struct SetpointGenerator {
     axis: OtgAxis,
     state: AxisState,
     target: Option<OtgTarget>,
@@ -40,7 +41,7 @@ pub struct OnlineGenerator {
     time: f64,
 }
 
-impl OnlineGenerator {
+impl SetpointGenerator {
     /// A generator for `axis` whose current setpoint is `start`.
     #[must_use]
     pub fn new(axis: &OtgAxis, start: AxisState) -> Self {
@@ -108,7 +109,7 @@ mod tests {
     #[test]
     fn brakes_from_a_state_that_must_cross_the_speed_limit() {
         let axis = OtgAxis::reference();
-        let mut otg = OnlineGenerator::new(&axis, AxisState::default());
+        let mut otg = SetpointGenerator::new(&axis, AxisState::default());
         otg.reset(AxisState {
             position: 0.0,
             speed: 1.99,

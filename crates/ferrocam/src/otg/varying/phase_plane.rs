@@ -3,7 +3,7 @@
 //! rest to rest. The forward path accelerates with τ_max from the start, the backward path
 //! brakes with τ_min into the goal (thesis §2.6 with the jerk limit removed); where they meet
 //! is the switch, and the speed limit adds a cruise between them (its holding torque
-//! (T_l + ½ J' ω_max²)/G checked against the torque limits). [`super::VaryingTrajectory`]
+//! (T_l + ½ J' ω_max²)/G checked against the torque limits). [`crate::otg::VaryingTrajectory`]
 //! evaluates the move at any time.
 //!
 //! Both paths are integrated in the position with E = ω²/2, for which
@@ -15,10 +15,11 @@
 //! integrated in turn, keeping their accepted steps (fixed size), only until they meet;
 //! switching points are located on them by regula falsi (Illinois) to about 1e-13 rad.
 
-use super::axis::OtgError;
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::load::Load;
 use crate::math::sqrt;
+use crate::numerics::{DormandPrince, dormand_prince_step, illinois};
+use crate::otg::OtgError;
 
 /// Limits and constant part of a varying-dynamics axis without torque-rate limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,56 +36,9 @@ pub struct VaryingLimits {
     pub speed_max: f64,
 }
 
-/// Dormand–Prince 5(4) coefficients.
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
-        0.0,
-        0.0,
-    ],
-    [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
-        0.0,
-    ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-    ],
-];
-const B5: [f64; 7] = [
-    35.0 / 384.0,
-    0.0,
-    500.0 / 1113.0,
-    125.0 / 192.0,
-    -2187.0 / 6784.0,
-    11.0 / 84.0,
-    0.0,
-];
-const B4: [f64; 7] = [
-    5179.0 / 57600.0,
-    0.0,
-    7571.0 / 16695.0,
-    393.0 / 640.0,
-    -92097.0 / 339200.0,
-    187.0 / 2100.0,
-    1.0 / 40.0,
-];
+/// Absolute tolerance of the roots located on the paths and phases (positions \[rad\],
+/// times \[s\]): about ten evaluations each.
+pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 
 /// Relative tolerance of the phase-plane paths (no torque-rate limit): 1e-9 puts the
 /// duration within 3e-10 of the reference and the reference stroke at 44 µs (1e-10: 1.3e-10
@@ -95,137 +49,24 @@ const PATH_RTOL: f64 = 1e-9;
 /// state must meet the goal to 1e-9.
 pub(super) const PHASE_RTOL: f64 = 1e-10;
 
-/// One Dormand–Prince step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y)
-/// given: the fifth-order result, the error estimate relative to `rtol` (≤ 1
-/// accepts) and the slope at the result (the last stage, reused as the next step's first:
-/// "first same as last").
-pub(super) fn dp_step(
-    f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
-    s: f64,
-    y: [f64; 2],
-    h: f64,
-    k1: [f64; 2],
-    rtol: f64,
-) -> ([f64; 2], f64, [f64; 2]) {
-    let mut k = [[0.0; 2]; 7];
-    k[0] = k1;
-    for i in 1..7 {
-        let mut yi = y;
-        for (j, kj) in k.iter().enumerate().take(i) {
-            for d in 0..2 {
-                yi[d] += h * A[i][j] * kj[d];
-            }
-        }
-        k[i] = f(s + C[i] * h, yi);
-    }
-    let mut y5 = y;
-    let mut err = 0.0_f64;
-    for d in 0..2 {
-        let (mut d5, mut d4) = (0.0, 0.0);
-        for i in 0..7 {
-            d5 += B5[i] * k[i][d];
-            d4 += B4[i] * k[i][d];
-        }
-        y5[d] += h * d5;
-        let scale = rtol * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
-        err = err.max((h * (d5 - d4)).abs() / scale);
-    }
-    (y5, err, k[6])
-}
-
-/// Adaptive Dormand–Prince 5(4) integration of y' = f(s, y) at relative tolerance `rtol`,
-/// one accepted step at a time.
-struct Stepper {
-    rtol: f64,
-    s: f64,
-    y: [f64; 2],
-    /// f(s, y).
-    k1: [f64; 2],
-    h: f64,
-    end: f64,
-    span: f64,
-}
-
-impl Stepper {
-    fn new(
-        f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
-        s0: f64,
-        y0: [f64; 2],
-        span: f64,
-        rtol: f64,
-    ) -> Self {
-        Self {
-            rtol,
-            s: s0,
-            y: y0,
-            k1: f(s0, y0),
-            h: span / 16.0,
-            end: s0 + span,
-            span,
-        }
-    }
-
-    fn done(&self) -> bool {
-        self.s >= self.end
-    }
-
-    /// One accepted step (after any rejected ones): the new (s, y, f(s, y)).
-    fn step(
-        &mut self,
-        f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
-    ) -> Result<(f64, [f64; 2], [f64; 2]), OtgError> {
-        loop {
-            // The last step takes the whole rest (also a rest left by rounding).
-            let last = self.s + 1.01 * self.h >= self.end;
-            if last {
-                self.h = self.end - self.s;
-            } else if self.h.is_nan() || self.h <= 1e-14 * self.span {
-                return Err(OtgError::NoPlan);
-            }
-            let (y5, err, k7) = dp_step(f, self.s, self.y, self.h, self.k1, self.rtol);
-            let accepted = err <= 1.0;
-            if accepted {
-                self.s = if last { self.end } else { self.s + self.h };
-                self.y = y5;
-                self.k1 = k7;
-            }
-            self.h *= if err == 0.0 {
-                5.0
-            } else {
-                (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
-            };
-            if accepted {
-                return Ok((self.s, self.y, self.k1));
-            }
-        }
-    }
-}
-
 /// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
 /// Dormand–Prince 5(4) steps at relative tolerance [`PHASE_RTOL`], calling `accept` with every
 /// accepted step as (start, end) of (s, y, f(s, y)); returns y(s0 + span).
 ///
 /// # Errors
-/// Whatever `accept` returns, or [`OtgError::NoPlan`] if the step size collapses.
+/// Whatever `accept` returns, or [`OtgError::Integration`] if the step size collapses.
 pub(super) fn adaptive(
     f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
     s0: f64,
     y0: [f64; 2],
     span: f64,
-    mut accept: impl FnMut(Node, Node) -> Result<(), OtgError>,
+    accept: impl FnMut(Node, Node) -> Result<(), OtgError>,
 ) -> Result<[f64; 2], OtgError> {
-    let mut stepper = Stepper::new(f, s0, y0, span, PHASE_RTOL);
-    let mut prev = (s0, y0, stepper.k1);
-    while !stepper.done() {
-        let next = stepper.step(f)?;
-        accept(prev, next)?;
-        prev = next;
-    }
-    Ok(stepper.y)
+    crate::numerics::integrate(f, s0, y0, span, PHASE_RTOL, accept)
 }
 
 /// A point of an integration: (s, y, f(s, y)).
-pub(super) type Node = (f64, [f64; 2], [f64; 2]);
+pub(super) type Node = crate::numerics::Node<2>;
 
 /// Most accepted steps a path may take (fixed size, no allocation).
 const NODES: usize = 1024;
@@ -239,14 +80,14 @@ struct Curve {
     /// f(σ, y) at each node.
     slope: [[f64; 2]; NODES],
     len: usize,
-    stepper: Stepper,
+    stepper: DormandPrince<2>,
 }
 
 impl Curve {
     fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Self {
-        let stepper = Stepper::new(f, 0.0, [0.0, 0.0], end, PATH_RTOL);
+        let stepper = DormandPrince::new(f, 0.0, [0.0, 0.0], end, PATH_RTOL);
         let mut slope = [[0.0; 2]; NODES];
-        slope[0] = stepper.k1;
+        slope[0] = stepper.slope();
         Self {
             sigma: [0.0; NODES],
             y: [[0.0; 2]; NODES],
@@ -277,13 +118,13 @@ impl Curve {
         if sigma == self.sigma[i] {
             return self.y[i];
         }
-        dp_step(
+        dormand_prince_step(
             f,
             self.sigma[i],
             self.y[i],
             sigma - self.sigma[i],
             self.slope[i],
-            self.stepper.rtol,
+            self.stepper.rtol(),
         )
         .0
     }
@@ -415,7 +256,7 @@ impl<'a, L: Load> PhasePath<'a, L> {
         let c = &self.curve;
         let k = c.y[..c.len].iter().position(|y| y[0] >= e)?;
         let (a, b) = (self.node(k.saturating_sub(1)), self.node(k));
-        Some(bisect(|th| self.at(th)[0] - e, a, b))
+        Some(illinois(|th| self.at(th)[0] - e, a, b, ROOT_TOLERANCE))
     }
 
     /// The node of largest energy between the positions `a` and `b` (either order):
@@ -433,45 +274,6 @@ impl<'a, L: Load> PhasePath<'a, L> {
         let sigma = sqrt((theta - self.model.origin).abs());
         self.curve.at(&|s, y| self.model.rhs(s, y), sigma)
     }
-}
-
-/// Root of a sign change of `g` between `lo` and `hi` (either order): the Illinois variant
-/// of regula falsi, to 1e-13 rad (about ten evaluations).
-pub(super) fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if (hi - lo).abs() <= 1e-13 || g_lo == g_hi {
-            break;
-        }
-        let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-        let gx = g(x);
-        if gx == 0.0 {
-            return x;
-        }
-        if (gx > 0.0) == (g_lo > 0.0) {
-            if (x - lo).abs() <= 1e-14 {
-                return x;
-            }
-            lo = x;
-            g_lo = gx;
-            if side == -1 {
-                g_hi *= 0.5;
-            }
-            side = -1;
-        } else {
-            if (hi - x).abs() <= 1e-14 {
-                return x;
-            }
-            hi = x;
-            g_hi = gx;
-            if side == 1 {
-                g_lo *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 /// The load seen in the mirrored coordinate q = −θ: a move to smaller θ becomes one to
@@ -553,7 +355,7 @@ pub(super) fn rest_to_rest_plan<L: Load>(
     } else {
         increasing(load, limits, from, to)
     };
-    if let Err(OtgError::NoPlan) = planned {
+    if let Err(OtgError::NoPlan | OtgError::Integration(_)) = planned {
         // An integration that collapsed (e.g. at an inertia going to zero) before it
         // evaluated a faulty point: the sampled load check names the position.
         crate::load::check_motion(load, limits.constant_inertia, from, to)?;
@@ -819,7 +621,7 @@ fn increasing<L: Load>(
     let lo = b_limit.unwrap_or(pb);
     let hi = f_limit.unwrap_or(pf);
     let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
-    let switch = bisect(gap, lo, hi);
+    let switch = illinois(gap, lo, hi, ROOT_TOLERANCE);
     check_meeting(&forward, &backward, switch, limits.speed_max)?;
     Ok(BangPlan {
         accel: forward.at(switch)[1],

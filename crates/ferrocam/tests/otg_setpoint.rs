@@ -4,7 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use ferrocam::otg::{AxisState, ContinuousTrajectory, OnlineGenerator, OtgAxis, OtgTarget};
+use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget, SetpointGenerator};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -26,7 +26,7 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn replans_on_a_new_target_without_allocating() {
     let axis = OtgAxis::reference();
-    let mut otg = OnlineGenerator::new(&axis, AxisState::default());
+    let mut otg = SetpointGenerator::new(&axis, AxisState::default());
     let first = OtgTarget {
         position: 0.05,
         speed: 0.0,

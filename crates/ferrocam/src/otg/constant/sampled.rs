@@ -42,7 +42,7 @@
 //! has no such landing, and gives the fraction away by its switching torque rate (or,
 //! after the whole turn, by a dip below the goal speed or a lower acceleration ceiling).
 //! A start that must cross a speed limit first runs the sampled brake pre-phase
-//! (`sampled_brake`; see [`super::ContinuousTrajectory`] for the continuous one): full
+//! (`sampled_brake`; see [`crate::otg::ContinuousTrajectory`] for the continuous one): full
 //! negative torque rate for whole samples, the last one clipped at the torque limit, until
 //! the speed is back within its limit. Its excursion beyond the limit exceeds the
 //! continuous brake's a²/(2 j_dn) by at most h·|a|/2 (the clipped sample). A start that
@@ -82,11 +82,12 @@
 
 use alloc::vec::Vec;
 
-use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
+use super::axis::OtgAxis;
 use super::continuous::plan;
 use super::kinematics::{Kin, Kstate, brake};
 use super::step::{greedy_jerk, jerk_bounds, lowest_speed};
 use crate::math::{ceil, floor};
+use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// One sample of a sampled trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -215,7 +216,7 @@ fn tail(
 }
 
 /// The brake pre-phases on the sample grid. A start that must cross a speed limit (see
-/// [`super::ContinuousTrajectory`]) gets jerk −j_dn, limited to keep a ≥ a_lo, for whole
+/// [`crate::otg::ContinuousTrajectory`]) gets jerk −j_dn, limited to keep a ≥ a_lo, for whole
 /// samples until the acceleration is ≤ 0 and the speed back within v_hi (mirrored for
 /// v_lo), or earlier where one more sample would make the return to zero acceleration
 /// from below pass v_lo. A start that need not cross in continuous time but must on the
@@ -373,7 +374,7 @@ impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
     /// # Errors
-    /// As [`super::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
+    /// As [`crate::otg::ContinuousTrajectory::new`], and [`OtgError::NoSampledPatch`] if no
     /// pair of braking trajectories brackets the goal within the limits in the lengths
     /// searched, up to ceil(T/h) + 4095 samples (see the module documentation) — which
     /// does not prove that none exists.

@@ -14,9 +14,11 @@
 //! machine precision: the cost does not depend on the duration. Both directions (u_pmax and
 //! the mirrored u_pmin, Appendix 7.2) are solved and the faster one is kept.
 
-use super::axis::{AxisState, OtgAxis, OtgError, OtgTarget};
+use super::axis::OtgAxis;
 use super::kinematics::{Kin, Kstate, brake};
 use crate::math::sqrt;
+use crate::numerics::newton_bracketed;
+use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// The maximal path from `x0`: jerk `j_up` to the peak acceleration (phase A), hold at
 /// `a_hi` (B), jerk −`j_dn` down to zero acceleration exactly at `v_hi` (C), cruise (D).
@@ -282,7 +284,16 @@ impl Direction {
             if (g_lo > 0.0) == (g_hi > 0.0) {
                 continue;
             }
-            let t = root(|t| self.gap(t), lo, hi, g_lo, g_hi);
+            let t = newton_bracketed(
+                |t| {
+                    let (g, slope, ..) = self.gap(t);
+                    (g, slope)
+                },
+                lo,
+                hi,
+                g_lo,
+                g_hi,
+            );
             let (_, _, s, ts) = self.gap(t);
             keep(Plan {
                 t_fwd: t,
@@ -293,48 +304,6 @@ impl Direction {
             });
         }
     }
-}
-
-/// Root of `f` (value, slope) in [lo, hi] with f(lo) = `f_lo` and f(hi) = `f_hi` of
-/// opposite signs: Newton's method kept inside the bracket, bisection when a step would
-/// leave it; to machine precision (at most 100 evaluations, about 5 in practice).
-fn root(
-    f: impl Fn(f64) -> (f64, f64, f64, f64),
-    mut lo: f64,
-    mut hi: f64,
-    f_lo: f64,
-    f_hi: f64,
-) -> f64 {
-    let rising = f_hi > f_lo;
-    let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    if !(x > lo && x < hi) {
-        x = 0.5 * (lo + hi);
-    }
-    for _ in 0..100 {
-        let (fx, slope, ..) = f(x);
-        if fx == 0.0 {
-            return x;
-        }
-        if (fx > 0.0) == rising {
-            hi = x;
-        } else {
-            lo = x;
-        }
-        let step = fx / slope;
-        let next = x - step;
-        if step.abs() <= 2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE {
-            return next.clamp(lo, hi);
-        }
-        if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
-            return x;
-        }
-        x = if next > lo && next < hi {
-            next
-        } else {
-            0.5 * (lo + hi)
-        };
-    }
-    x
 }
 
 /// Solves the time-optimal plan from `x0` to `goal` (kinematic, original frame).
@@ -493,14 +462,14 @@ impl ContinuousTrajectory {
     /// the end itself at t = duration.
     #[cfg(feature = "alloc")]
     #[must_use]
-    pub fn sample_grid(&self) -> alloc::vec::Vec<super::Sample> {
+    pub fn sample_grid(&self) -> alloc::vec::Vec<crate::otg::Sample> {
         let h = self.axis.sample_time();
         let inner = crate::math::ceil(self.duration / h) as usize;
         (0..=inner)
             .map(|k| {
                 let t = (k as f64 * h).min(self.duration);
                 let (s, u) = self.at(t);
-                super::Sample {
+                crate::otg::Sample {
                     time: t,
                     torque_rate: if t < self.duration { u } else { 0.0 },
                     torque: s.torque,

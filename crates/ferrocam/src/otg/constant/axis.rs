@@ -2,7 +2,8 @@
 //! ω̇ = (G τ − T_l)/J, with limits on u, τ and ω, and its validation (eq. 2.34).
 
 use super::kinematics::{Kin, Kstate};
-use crate::error::{InvalidValue, Readable, check_finite, check_positive};
+use crate::error::{InvalidValue, check_finite, check_positive};
+use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// Limits of one axis, each with its own minimum and maximum (SPEC §5, eq. 2.33).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,141 +50,6 @@ pub struct OtgAxis {
     load_torque: f64,
     limits: OtgLimits,
     sample_time: f64,
-}
-
-/// Why a time-optimal trajectory cannot be planned.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum OtgError {
-    /// A parameter broke its rule (not finite, not positive, eq. 2.34).
-    #[error(transparent)]
-    Invalid(#[from] InvalidValue),
-    /// A start value lies outside its limits.
-    #[error("start {name} must be within [{min}, {max}] {unit}, got {value}")]
-    StartOutsideLimits {
-        /// `torque` or `speed`.
-        name: &'static str,
-        /// Unit of the value.
-        unit: &'static str,
-        /// The start value.
-        value: f64,
-        /// Lower limit.
-        min: f64,
-        /// Upper limit.
-        max: f64,
-    },
-    /// The target speed lies outside the speed limits.
-    #[error("target speed must be within [{min}, {max}] rad/s, got {speed}")]
-    TargetSpeedUnreachable {
-        /// Target speed [rad/s].
-        speed: f64,
-        /// Lower speed limit [rad/s].
-        min: f64,
-        /// Upper speed limit [rad/s].
-        max: f64,
-    },
-    /// The torque limits cannot hold the load at rest at `theta`.
-    #[error(
-        "at theta = {theta} rad the holding torque T_l/G = {} N·m lies outside the torque limits [{min}, {max}] N·m",
-        Readable(*hold)
-    )]
-    NotHoldable {
-        /// Position \[rad\].
-        theta: f64,
-        /// Holding torque there [N·m].
-        hold: f64,
-        /// Lower torque limit [N·m].
-        min: f64,
-        /// Upper torque limit [N·m].
-        max: f64,
-    },
-    /// The total inertia is not positive at `theta`.
-    #[error("at theta = {theta} rad the total inertia is {inertia} kg·m², it must be > 0")]
-    NonPositiveInertia {
-        /// Position \[rad\].
-        theta: f64,
-        /// Total inertia there [kg·m²].
-        inertia: f64,
-    },
-    /// The load model does not cover the motion or is not finite there (names the position).
-    #[error(transparent)]
-    Load(#[from] crate::load::LoadError),
-    /// The jerk-limited varying-dynamics plan would pass the speed limit, and its braking
-    /// would have to start before a cruise at the speed limit is reached (not constructed).
-    #[error(
-        "the jerk-limited plan under varying dynamics would reach {speed} rad/s, above the speed limit {limit} rad/s, and must brake before it can cruise there (not supported)"
-    )]
-    VaryingCruise {
-        /// Peak speed of the plan without cruise [rad/s].
-        speed: f64,
-        /// The speed limit [rad/s].
-        limit: f64,
-    },
-    /// The varying-dynamics plan would pass the speed limit in either direction (the
-    /// fastest point found, forward or backward, and no admissible plan was found).
-    #[error(
-        "at theta = {theta} rad the varying-dynamics plan would move at {speed} rad/s, beyond the speed limit ±{limit} rad/s"
-    )]
-    SpeedLimitBroken {
-        /// Position \[rad\].
-        theta: f64,
-        /// Speed there [rad/s] (negative: moving backwards).
-        speed: f64,
-        /// The speed limit [rad/s].
-        limit: f64,
-    },
-    /// The jerk-limited plan under varying dynamics has no root of its switch: the
-    /// stopping position jumps over the goal at the switch instant `switch`, because the
-    /// landing stalls on the way (a dip of the speed to zero on a lobed load) for the
-    /// earlier switches; the single-switch structure has no plan there.
-    #[error(
-        "the jerk-limited plan under varying dynamics stops at theta = {stop} rad for the switch at {switch} s and jumps over the goal there (the landing stalls on the way): no single-switch plan"
-    )]
-    StopJumps {
-        /// Switch instant t₁ \[s\].
-        switch: f64,
-        /// Stopping position for that switch \[rad\].
-        stop: f64,
-    },
-    /// Cruising at the speed limit would need a torque or torque rate beyond the limits.
-    #[error(
-        "at theta = {theta} rad the cruise at the speed limit needs torque {torque} N·m and torque rate {torque_rate} N·m/s, beyond the limits"
-    )]
-    CruiseInfeasible {
-        /// Position \[rad\].
-        theta: f64,
-        /// Torque that holds the speed limit there [N·m].
-        torque: f64,
-        /// Its rate along the cruise [N·m/s].
-        torque_rate: f64,
-    },
-    /// No forward/backward match was found (a defect; please report the case).
-    #[error("no forward/backward match found for this case")]
-    NoPlan,
-    /// The sampled construction found no crossing of the forward and braking paths in the
-    /// lengths it searches (this does not prove that no sampled trajectory exists).
-    #[error("the sampled forward/backward construction found no patch for this case")]
-    NoSampledPatch,
-}
-
-/// The state of the axis: position θ \[rad\], speed ω [rad/s], motor torque τ [N·m].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AxisState {
-    /// Position θ \[rad\].
-    pub position: f64,
-    /// Speed ω [rad/s].
-    pub speed: f64,
-    /// Motor torque τ [N·m].
-    pub torque: f64,
-}
-
-/// Where the trajectory ends: position θ_f \[rad\] and speed ω_f [rad/s], with zero
-/// acceleration, i.e. the holding torque τ_f = T_l/G (τ_f = 0 without load torque).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct OtgTarget {
-    /// Target position θ_f \[rad\].
-    pub position: f64,
-    /// Target speed ω_f [rad/s].
-    pub speed: f64,
 }
 
 fn rule(name: &'static str, rule: &'static str, value: f64) -> InvalidValue {

@@ -9,8 +9,8 @@ use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::Phase;
 use ferrocam::reference;
 use ferrocam::sim::{
-    EventTime, MeasurementConfig, OnlineRun, OnlineSettings, Payload, SimulationConfig, TwoMass,
-    run_online,
+    AdaptiveRun, AdaptiveSettings, EventTime, MeasurementConfig, Payload, SimulationConfig,
+    TwoMass, run_adaptive,
 };
 use ferrocam::torque::LoadTorque;
 
@@ -28,7 +28,7 @@ fn estimator() -> EstimatorConfig {
     }
 }
 
-fn demo_run() -> OnlineRun {
+fn demo_run() -> AdaptiveRun {
     let g = reference::geometry();
     let heavier = SliderCrank::new(
         SliderCrankGeometry {
@@ -41,7 +41,7 @@ fn demo_run() -> OnlineRun {
     let config = SimulationConfig {
         estimation: Some(reference::estimation()),
         measurement: MeasurementConfig::REALISTIC,
-        ..SimulationConfig::reference()
+        ..reference::simulation()
     };
     let payload = Payload::new(reference::load(), heavier, 0.0032, reference::STROKE).unwrap();
     let plant = TwoMass::new(&config.axis, payload, reference::STROKE).unwrap();
@@ -50,12 +50,12 @@ fn demo_run() -> OnlineRun {
         phase: Phase::RestB,
         offset: 0.0,
     };
-    run_online(
+    run_adaptive(
         config,
         &estimator(),
         plant,
         reference::load(),
-        &OnlineSettings::reference(6),
+        &AdaptiveSettings::reference(6),
         Some(&change),
         &mut || 0.0,
     )

@@ -34,14 +34,14 @@
 //! in t₁: loads whose torque and inertia vary within the move so much that the speed
 //! has several humps (tests/otg_varying.rs: nine lobes per radian).
 
-use super::axis::AxisState;
-use super::axis::OtgError;
-use super::varying::{
-    CRUISE_CHECKS, Mirrored, PHASE_RTOL, VaryingLimits, adaptive, bisect, cruise_torque, dp_step,
+use super::phase_plane::{
+    CRUISE_CHECKS, Mirrored, PHASE_RTOL, ROOT_TOLERANCE, VaryingLimits, adaptive, cruise_torque,
     rest_to_rest_duration, unmirror,
 };
 use crate::error::InvalidValue;
 use crate::load::Load;
+use crate::numerics::{dormand_prince_step, illinois};
+use crate::otg::{AxisState, OtgError};
 
 /// Limits of a varying-dynamics axis with a torque-rate limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,7 +147,7 @@ pub(super) fn integrate_phase<L: Load>(
         };
         let dt = b.0 - a.0;
         let x = step_peak(dt, [s * a.1[1], s * b.1[1]], [s * a.2[1], s * b.2[1]]);
-        range.include(dp_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0);
+        range.include(dormand_prince_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0);
         Ok(())
     })?;
     Ok((end, range))
@@ -232,7 +232,7 @@ impl<L: Load> Frame<'_, L> {
             (tau1 - self.l.torque_min) / -self.u_min,
             false,
         )?;
-        Ok(self.brake(tau1, tau_goal, bisect(slowest, lo, hi)))
+        Ok(self.brake(tau1, tau_goal, illinois(slowest, lo, hi, ROOT_TOLERANCE)))
     }
 
     /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m].
@@ -574,15 +574,16 @@ impl<L: Load> Frame<'_, L> {
             let d = if accel(0.0) <= 0.0 {
                 0.0
             } else {
-                bisect(accel, 0.0, fall)
+                illinois(accel, 0.0, fall, ROOT_TOLERANCE)
             };
             let (y, _) = self.phase(y1, tau1, self.u_min, d)?;
             Ok((d, y))
         };
-        let t1c = bisect(
+        let t1c = illinois(
             |t: f64| sync_peak(t).map_or(f64::NAN, |(_, y)| y[1] - w),
             0.0,
             t1,
+            ROOT_TOLERANCE,
         );
         let (d, yc) = sync_peak(t1c)?;
         let theta_c1 = yc[0];
@@ -600,7 +601,7 @@ impl<L: Load> Frame<'_, L> {
                 limit: w,
             });
         }
-        let theta_c2 = bisect(over, theta_c1, m.to);
+        let theta_c2 = illinois(over, theta_c1, m.to, ROOT_TOLERANCE);
         let (b, _) = land_from(theta_c2)?;
         self.check_cruise(theta_c1, theta_c2)?;
         let cruise = (theta_c2 - theta_c1) / w;
@@ -682,7 +683,7 @@ fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Resul
             continue;
         }
         if (s > 0.0) != (s_prev > 0.0) {
-            let root = bisect(stop, t_prev, t);
+            let root = illinois(stop, t_prev, t, ROOT_TOLERANCE);
             match frame.candidate(&m, root) {
                 Ok(plan) => {
                     let duration = |p: &Plan| p.0.iter().map(|q| q.1).sum::<f64>();
@@ -725,7 +726,7 @@ pub const EXECUTION_POINTS: usize = 4000;
 
 /// Plans the move with constant kinematic limits from the worst case over the move
 /// (acceleration and deceleration from the torque limits, the largest inertia and the
-/// load torque, see [`worst_case_duration`](super::worst_case_duration); jerk
+/// load torque, see [`worst_case_duration`](crate::otg::worst_case_duration); jerk
 /// G u / J_max) with the exact constant-dynamics planner, then executes it on the true
 /// model: τ = (J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ))/G at [`EXECUTION_POINTS`] + 1 instants, and
 /// the torque rate as the difference quotient between them (the mean over each interval,
@@ -743,11 +744,11 @@ pub fn worst_case_execution<L: Load>(
 ) -> Result<Option<WorstCaseExecution>, OtgError> {
     rest_to_rest_duration(load, &limits.base, from, to)?;
     let b = &limits.base;
-    let (up, down, j_max) = super::varying::worst_case_limits(load, b, from, to);
+    let (up, down, j_max) = super::phase_plane::worst_case_limits(load, b, from, to);
     if up <= 0.0 || down <= 0.0 {
         return Ok(None);
     }
-    let kinematic = super::OtgLimits {
+    let kinematic = crate::otg::OtgLimits {
         torque_rate_min: b.gear * limits.torque_rate_min / j_max,
         torque_rate_max: b.gear * limits.torque_rate_max / j_max,
         torque_min: -down,
@@ -756,16 +757,16 @@ pub fn worst_case_execution<L: Load>(
         speed_max: b.speed_max,
     };
     // The sample time is not used by the continuous planner.
-    let axis = super::OtgAxis::new(1.0, 1.0, 0.0, kinematic, 1e-3)?;
+    let axis = crate::otg::OtgAxis::new(1.0, 1.0, 0.0, kinematic, 1e-3)?;
     let start = AxisState {
         position: from,
         ..AxisState::default()
     };
-    let target = super::OtgTarget {
+    let target = crate::otg::OtgTarget {
         position: to,
         speed: 0.0,
     };
-    let plan = super::ContinuousTrajectory::new(&axis, &start, &target)?;
+    let plan = crate::otg::ContinuousTrajectory::new(&axis, &start, &target)?;
     let duration = plan.duration();
     let torque = |t: f64| {
         let (s, _) = plan.at(t);

@@ -1,0 +1,126 @@
+//! Bracketed root finders of one variable: Newton's method kept inside a bracket, and
+//! regula falsi with the Illinois modification when no derivative is at hand. Both keep a
+//! sign change at all times, so they cannot leave the bracket, and both bound their work.
+
+/// Root of `f` in [lo, hi], where `f` gives (value, slope) and f(lo) = `f_lo`, f(hi) = `f_hi`
+/// have opposite signs: Newton's method kept inside the bracket, bisection when a step would
+/// leave it; to machine precision, at most 100 evaluations (about 5 in practice).
+///
+/// ```
+/// use ferrocam::numerics::newton_bracketed;
+/// let f = |x: f64| (x * x - 2.0, 2.0 * x);
+/// let r = newton_bracketed(f, 0.0, 2.0, -2.0, 2.0);
+/// assert!((r - 2f64.sqrt()).abs() < 1e-15);
+/// ```
+pub fn newton_bracketed(
+    f: impl Fn(f64) -> (f64, f64),
+    mut lo: f64,
+    mut hi: f64,
+    f_lo: f64,
+    f_hi: f64,
+) -> f64 {
+    let rising = f_hi > f_lo;
+    let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    if !(x > lo && x < hi) {
+        x = 0.5 * (lo + hi);
+    }
+    for _ in 0..100 {
+        let (fx, slope) = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx > 0.0) == rising {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let step = fx / slope;
+        let next = x - step;
+        if step.abs() <= 2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE {
+            return next.clamp(lo, hi);
+        }
+        if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
+            return x;
+        }
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    x
+}
+
+/// Root of `g` between `lo` and `hi` (either order; g(lo), g(hi) of opposite signs) by regula falsi with
+/// the Illinois modification (the retained end's value is halved when the same end is kept
+/// twice, which restores superlinear convergence): until the bracket is narrower than
+/// `tolerance`, a step moves less than `tolerance`/10, or 200 evaluations.
+///
+/// ```
+/// use ferrocam::numerics::illinois;
+/// let r = illinois(|x| x.cos() - x, 0.0, 1.0, 1e-13);
+/// assert!((r - 0.739_085_133_215_160_6).abs() < 1e-12);
+/// ```
+pub fn illinois(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, tolerance: f64) -> f64 {
+    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
+    let step_tolerance = 0.1 * tolerance;
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (hi - lo).abs() <= tolerance || g_lo == g_hi {
+            break;
+        }
+        let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        let gx = g(x);
+        if gx == 0.0 {
+            return x;
+        }
+        if (gx > 0.0) == (g_lo > 0.0) {
+            if (x - lo).abs() <= step_tolerance {
+                return x;
+            }
+            lo = x;
+            g_lo = gx;
+            if side == -1 {
+                g_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            if (hi - x).abs() <= step_tolerance {
+                return x;
+            }
+            hi = x;
+            g_hi = gx;
+            if side == 1 {
+                g_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::cell::Cell;
+
+    /// A function that plain regula falsi converges on only linearly (one end sticks):
+    /// Illinois needs few evaluations; Newton with a bad slope falls back to bisection.
+    #[test]
+    fn converge_fast_and_stay_in_the_bracket() {
+        let calls = Cell::new(0);
+        let g = |x: f64| {
+            calls.set(calls.get() + 1);
+            x.powi(10) - 0.5
+        };
+        let r = illinois(g, 0.0, 1.5, 1e-13);
+        assert!((r - 0.5f64.powf(0.1)).abs() < 1e-12, "{r}");
+        assert!(calls.get() < 40, "{}", calls.get());
+        // Newton with a slope of the wrong sign: every step leaves the bracket, bisection
+        // still converges inside it.
+        let r = newton_bracketed(|x| (x - 0.3, -1.0), 0.0, 1.0, -0.3, 0.7);
+        assert!((r - 0.3).abs() < 1e-15, "{r}");
+        // A root at an end.
+        assert!(newton_bracketed(|x| (x, 1.0), 0.0, 1.0, 0.0, 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,22 @@
+//! The start and target states of a move.
+
+/// The state of the axis: position θ \[rad\], speed ω [rad/s], motor torque τ [N·m].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisState {
+    /// Position θ \[rad\].
+    pub position: f64,
+    /// Speed ω [rad/s].
+    pub speed: f64,
+    /// Motor torque τ [N·m].
+    pub torque: f64,
+}
+
+/// Where the trajectory ends: position θ_f \[rad\] and speed ω_f [rad/s], with zero
+/// acceleration, i.e. the holding torque τ_f = T_l/G (τ_f = 0 without load torque).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OtgTarget {
+    /// Target position θ_f \[rad\].
+    pub position: f64,
+    /// Target speed ω_f [rad/s].
+    pub speed: f64,
+}
