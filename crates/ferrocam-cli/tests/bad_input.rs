@@ -193,7 +193,7 @@ fn table_errors_name_the_file_and_line() {
     table_rejected(
         "table_negative",
         &format!("{header}0,0.002\n60,0.004\n120,-0.001\n180,0.002\n"),
-        &["j.csv:4", "inertia_kgm2 must be > 0 kg·m², got -0.001"],
+        &["j.csv:4", "inertia_kgm2 must be >= 0 kg·m², got -0.001"],
     );
     table_rejected(
         "table_no_inertia",

@@ -209,7 +209,7 @@ fn config_load_for_the_single_case() {
     assert!(v["final_error"].as_f64().unwrap() < 1e-9);
     assert!(dir.join("o/otg.csv").exists());
     // Without torque-rate limit: 0.103753028 s analytic (tests/otg_varying.rs), and the
-    // trajectory on the default 0.4 ms grid in the CSV and plots.
+    // trajectory on the config's 0.25 ms grid (`[axis] sample_time`) in the CSV and plots.
     let v = json(&ferrocam(
         &dir,
         &[
@@ -228,16 +228,16 @@ fn config_load_for_the_single_case() {
     ));
     let t = v["duration_s"].as_f64().unwrap();
     assert!((t - 0.103_753_028).abs() < 1e-5 * t, "{t}");
-    // ceil(0.10375 s / 0.4 ms) = 260 intervals.
-    assert_eq!(v["samples"].as_u64(), Some(260));
+    // ceil(0.103753 s / 0.25 ms) = 416 intervals.
+    assert_eq!(v["samples"].as_u64(), Some(416));
     // Torques are ±10 N·m exactly; the speed stays below 20 rad/s (no cruise at 1 rad).
     assert!(v["max_violation"].as_f64().unwrap() <= 0.0);
     // The last sample is the goal at rest, holding T_l(1)/G (spline: the table's value).
     assert!(v["final_error"].as_f64().unwrap() < 1e-9);
     let csv = std::fs::read_to_string(dir.join("free/otg.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 261);
+    assert_eq!(csv.lines().count(), 1 + 417);
     assert!(dir.join("free/otg.svg").exists());
-    // Sampled mode (jerk-limited, default 0.4 ms samples): whole samples, ≥ the continuous
+    // Sampled mode (jerk-limited, 0.4 ms samples): whole samples, ≥ the continuous
     // 0.114824 s and within one sample of it (ceil(0.114824 s / 0.4 ms) = 288 for the
     // analytic pendulum, tests/otg_varying_sampled.rs), at the goal at rest.
     let v = json(&ferrocam(
@@ -253,6 +253,8 @@ fn config_load_for_the_single_case() {
             "20",
             "--torque-rate-limit",
             "1000",
+            "--sample-time",
+            "0.0004",
             "--mode",
             "sampled",
             "--json",
@@ -367,7 +369,8 @@ fn batch_with_a_table_load() {
         (2, "leaves the load's domain"),
         (3, "missing.csv"),
         (4, "holding torque"),
-        (5, "torque_rate is required"),
+        // No load and no constant inertia: nothing to move.
+        (5, "the total inertia is 0 kg·m²"),
     ] {
         assert_eq!(r[i]["ok"], false, "{i}");
         let error = r[i]["error"].as_str().unwrap();
@@ -377,4 +380,63 @@ fn batch_with_a_table_load() {
     // 0.02 s (0.2 rad), cruise 0.6 rad in 0.03 s, brake 0.02 s: 0.07 s.
     let t = r[6]["duration_s"].as_f64().unwrap();
     assert!((t - 0.07).abs() < 1e-9, "{t}");
+}
+
+/// A continuous batch line is answered whatever its duration (only a trajectory file has a
+/// size limit): 1e4 rad at 0.8 rad/s is a 12 500 s move, 12.5 million samples at 1 ms.
+#[test]
+fn batch_answers_a_long_continuous_move() {
+    let dir = scratch("batch-long");
+    let line = r#"{"start": {"position": 0}, "target": {"position": 10000}, "limits": {"torque_rate": 100, "torque": 0.5, "speed": 0.8}, "inertia": 0.1, "gear": 33, "sample_time": 0.001, "mode": "continuous"}"#;
+    std::fs::write(dir.join("long.jsonl"), format!("\u{feff}{line}\r\n")).unwrap();
+    let out = ferrocam(&dir, &["otg", "--batch", "long.jsonl"]);
+    assert!(out.status.success());
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["ok"], true, "{r}");
+    // All limits reached: T = d/v + v/a + a/j with a = 165 rad/s², j = 33 000 rad/s³.
+    let want = 10_000.0 / 0.8 + 0.8 / 165.0 + 165.0 / 33_000.0;
+    let t = r["duration_s"].as_f64().unwrap();
+    assert!((t - want).abs() < 1e-9 * want, "{t} vs {want}");
+    assert_eq!(r["samples"].as_u64(), Some(12_500_010));
+    assert!(r["final_error"].as_f64().unwrap() < 1e-9);
+}
+
+/// A load table may have zero inertia at points (a linkage at a dead centre); only the total
+/// with the constant inertia must stay > 0, and where it does not the position is named.
+#[test]
+fn zero_load_inertia_in_a_table() {
+    let dir = scratch("zero-inertia");
+    let mut text = String::from("theta_deg,inertia_kgm2\n");
+    for deg in 0..=100 {
+        let q = f64::from(deg).to_radians();
+        text += &format!("{deg},{}\n", 0.01 * (1.0 - q.cos()));
+    }
+    std::fs::write(dir.join("zero.csv"), text).unwrap();
+    let config = "[cycle]\nstroke_deg = 90\n[axis]\npeak_torque = 10\n[load]\nkind = \"table\"\npath = \"zero.csv\"\n";
+    std::fs::write(dir.join("zero.toml"), config).unwrap();
+    // J_l(0) = 0: with the rotor (constant part 0.001 kg·m²) the move is planned.
+    let v = json(&ferrocam(
+        &dir,
+        &[
+            "otg",
+            "zero.toml",
+            "--to",
+            "1",
+            "--inertia",
+            "0.001",
+            "--json",
+            "--out",
+            "o",
+        ],
+    ));
+    assert_eq!(v["ok"], true);
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9);
+    // Without it the total inertia is 0 at the start: refused, naming the position.
+    let out = ferrocam(&dir, &["otg", "zero.toml", "--to", "1", "--inertia", "0"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("zero.toml") && err.contains("at theta = 0 rad the total inertia"),
+        "{err}"
+    );
 }

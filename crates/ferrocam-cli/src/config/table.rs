@@ -120,8 +120,8 @@ fn row_problem(reason: TableRowProblem, theta_deg: f64, previous_deg: f64) -> St
             };
             format!("{column} must be finite, got {value}")
         }
-        TableRowProblem::NonPositiveInertia { value } => {
-            format!("{INERTIA} must be > 0 kg·m², got {value}")
+        TableRowProblem::NegativeInertia { value } => {
+            format!("{INERTIA} must be >= 0 kg·m², got {value}")
         }
     }
 }

@@ -39,6 +39,9 @@ impl Load for ConstantLoad {
     fn torque(&self, _theta: f64) -> f64 {
         self.torque
     }
+    fn is_constant(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]
@@ -50,6 +53,7 @@ mod tests {
         let l = ConstantLoad::new(0.01).unwrap().with_torque(1.5).unwrap();
         assert_eq!(l.inertia(-3.0), (0.01, 0.0));
         assert_eq!(l.torque(7.0), 1.5);
+        assert!(l.is_constant());
         assert!(ConstantLoad::new(-1.0).is_err());
         assert!(ConstantLoad::new(f64::NAN).is_err());
     }

@@ -43,6 +43,12 @@ pub trait Load {
     fn domain(&self) -> Option<(f64, f64)> {
         None
     }
+
+    /// Whether inertia and load torque are the same at every position (then J_l' = 0):
+    /// planners take their constant-dynamics paths for such a load. False by default.
+    fn is_constant(&self) -> bool {
+        false
+    }
 }
 
 impl<L: Load + ?Sized> Load for &L {
@@ -54,6 +60,9 @@ impl<L: Load + ?Sized> Load for &L {
     }
     fn domain(&self) -> Option<(f64, f64)> {
         (**self).domain()
+    }
+    fn is_constant(&self) -> bool {
+        (**self).is_constant()
     }
 }
 
@@ -67,6 +76,9 @@ impl<L: Load + ?Sized> Load for alloc::boxed::Box<L> {
     }
     fn domain(&self) -> Option<(f64, f64)> {
         (**self).domain()
+    }
+    fn is_constant(&self) -> bool {
+        (**self).is_constant()
     }
 }
 
@@ -90,9 +102,9 @@ pub enum LoadError {
         /// End of the load's domain \[rad\].
         domain_to: f64,
     },
-    /// The total inertia is not positive, or the load inertia is negative, at `theta`.
+    /// The total inertia (constant part plus load) is not positive at `theta`.
     #[error(
-        "inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {} kg·m² (total {} kg·m²)",
+        "the total inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {} kg·m² (total {} kg·m²)",
         Readable(*load_inertia),
         Readable(*total_inertia)
     )]
@@ -153,9 +165,10 @@ pub enum TableRowProblem {
         /// The value.
         value: f64,
     },
-    /// The inertia is not positive.
-    #[error("inertia must be > 0 kg·m², got {}", Readable(*value))]
-    NonPositiveInertia {
+    /// The inertia is negative (zero is allowed: a linkage at a dead centre can have none;
+    /// the total with the constant inertia is checked over the motion).
+    #[error("inertia must be >= 0 kg·m², got {}", Readable(*value))]
+    NegativeInertia {
         /// The value [kg·m²].
         value: f64,
     },
@@ -166,8 +179,8 @@ pub const CHECK_SAMPLES: usize = 2048;
 
 /// Checks that `load` can carry a motion over `[from, to]` (either order) with rotor inertia
 /// `rotor_inertia` [kg·m²]: the interval lies in the load's domain, and at
-/// [`CHECK_SAMPLES`]` + 1` evenly spaced points J_l is finite and ≥ 0, J_r + J_l > 0 and T_l
-/// is finite.
+/// [`CHECK_SAMPLES`]` + 1` evenly spaced points J_l and T_l are finite and J_r + J_l > 0 (J_l
+/// itself may be 0 at points, as a linkage at a dead centre).
 ///
 /// # Errors
 /// [`LoadError::OutsideDomain`], [`LoadError::NonPositiveInertia`] or
@@ -201,7 +214,7 @@ pub fn check_motion<L: Load + ?Sized>(
             return Err(LoadError::NotFinite { theta });
         }
         let total = rotor_inertia + j;
-        if j < 0.0 || total <= 0.0 {
+        if total <= 0.0 {
             return Err(LoadError::NonPositiveInertia {
                 theta,
                 load_inertia: j,

@@ -51,10 +51,8 @@ impl TableLoad {
                 None if has_torque => return Err(not_finite("load torque", f64::NAN)),
                 _ => {}
             }
-            if p.inertia <= 0.0 {
-                return Err(row(TableRowProblem::NonPositiveInertia {
-                    value: p.inertia,
-                }));
+            if p.inertia < 0.0 {
+                return Err(row(TableRowProblem::NegativeInertia { value: p.inertia }));
             }
             if i > 0 {
                 let previous = points[i - 1].theta;
@@ -286,7 +284,7 @@ mod tests {
             TableLoad::new(&neg),
             Err(LoadError::TableRow {
                 row: 6,
-                reason: TableRowProblem::NonPositiveInertia { .. }
+                reason: TableRowProblem::NegativeInertia { .. }
             })
         ));
         assert_eq!(

@@ -107,6 +107,65 @@ pub enum OtgError {
         /// Its rate along the cruise [N·m/s].
         torque_rate: f64,
     },
+    /// A limit or distance whose magnitude leaves the range in which the planners'
+    /// arithmetic keeps its digits.
+    #[error(
+        "{name} = {} {unit} lies outside the range the planner computes exactly ({}…{} in magnitude): rescale the units or change the limits",
+        Readable(*value),
+        Readable(crate::otg::MIN_MAGNITUDE),
+        Readable(crate::otg::MAX_MAGNITUDE)
+    )]
+    Magnitude {
+        /// What (`speed_max`, `acceleration G·torque_max/J`, `distance`, …).
+        name: &'static str,
+        /// Its unit.
+        unit: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The planner for this case moves from rest to rest only (position-dependent loads, or
+    /// no torque-rate limit), and the start or target is not at rest.
+    #[error(
+        "this planner moves from rest to rest (a position-dependent load or no torque-rate limit): {name} must be {} (at rest, holding the load), got {}",
+        Readable(*required),
+        Readable(*value)
+    )]
+    NotRestToRest {
+        /// `start speed`, `start torque` or `target speed`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The value at rest.
+        required: f64,
+    },
+    /// Sampling the trajectory would take more samples than allowed.
+    #[error(
+        "the trajectory lasts {} s: {} samples at {} s, more than the {limit} samples allowed (use a larger sample time or a shorter move)",
+        Readable(*duration),
+        Readable(*samples),
+        Readable(*sample_time)
+    )]
+    TooManySamples {
+        /// Duration \[s\].
+        duration: f64,
+        /// Sample time \[s\].
+        sample_time: f64,
+        /// Samples it would take.
+        samples: f64,
+        /// The most allowed.
+        limit: usize,
+    },
+    /// A planned trajectory failed its final check (not finite, or not at the target).
+    #[error(
+        "the planned trajectory failed its check: {what} is {} (a defect; please report the case)",
+        Readable(*value)
+    )]
+    Unverified {
+        /// What was checked.
+        what: &'static str,
+        /// The value found.
+        value: f64,
+    },
     /// An adaptive integration of the model stalled (its step size collapsed): the model is
     /// not finite or too stiff where it stood.
     #[error(transparent)]
@@ -114,6 +173,17 @@ pub enum OtgError {
     /// No forward/backward match was found (a defect; please report the case).
     #[error("no forward/backward match found for this case")]
     NoPlan,
+    /// The sampled search used up its work bound before it found a patch (fine grids:
+    /// every tail it tries costs one step per sample).
+    #[error(
+        "the sampled search stopped after {work} sample steps without a patch for this move of at least {samples} samples: use a larger sample time or continuous mode"
+    )]
+    SampledSearchExhausted {
+        /// The shortest length it tried \[samples\].
+        samples: usize,
+        /// Its work bound \[sample steps\].
+        work: usize,
+    },
     /// The sampled construction found no crossing of the forward and braking paths in the
     /// lengths it searches (this does not prove that no sampled trajectory exists).
     #[error("the sampled forward/backward construction found no patch for this case")]

@@ -20,3 +20,19 @@ pub struct OtgTarget {
     /// Target speed ω_f [rad/s].
     pub speed: f64,
 }
+
+/// The state of a trajectory at one instant: a sample of a sampled trajectory, or any
+/// point of a continuous one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time from the start \[s\].
+    pub time: f64,
+    /// Torque rate u held from this sample to the next [N·m/s] (0 on the last sample).
+    pub torque_rate: f64,
+    /// Motor torque τ [N·m].
+    pub torque: f64,
+    /// Position θ \[rad\].
+    pub position: f64,
+    /// Speed ω [rad/s].
+    pub speed: f64,
+}

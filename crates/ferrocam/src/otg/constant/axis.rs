@@ -206,6 +206,11 @@ impl OtgAxis {
     pub(crate) fn torque(&self, acceleration: f64) -> f64 {
         (self.inertia * acceleration + self.load_torque) / self.gear
     }
+    /// Jerk [rad/s³] of torque rate `torque_rate` [N·m/s].
+    #[cfg(feature = "alloc")]
+    pub(crate) fn jerk(&self, torque_rate: f64) -> f64 {
+        self.gear * torque_rate / self.inertia
+    }
     /// Torque rate [N·m/s] for jerk `jerk` [rad/s³].
     pub(crate) fn torque_rate(&self, jerk: f64) -> f64 {
         self.inertia * jerk / self.gear

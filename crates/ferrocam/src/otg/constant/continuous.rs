@@ -18,6 +18,7 @@ use super::axis::OtgAxis;
 use super::kinematics::{Kin, Kstate, brake};
 use crate::math::sqrt;
 use crate::numerics::newton_bracketed;
+use crate::otg::Bounds;
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// The maximal path from `x0`: jerk `j_up` to the peak acceleration (phase A), hold at
@@ -485,6 +486,49 @@ impl ContinuousTrajectory {
         self.phases
             .iter()
             .map(|&(j, len)| (self.axis.torque_rate(j), len))
+    }
+
+    /// Largest violation of the axis limits along the trajectory, each relative to the
+    /// limit it breaks (0 if all hold): the torque rate of every phase of non-zero length,
+    /// the torque at the phase ends (it is linear within a phase) and the speed at the
+    /// phase ends and at its extremum inside a phase (where the acceleration passes zero).
+    /// A brake pre-phase shows here by design: it starts beyond a limit.
+    #[must_use]
+    pub fn limit_violation(&self) -> f64 {
+        let l = self.axis.limits();
+        let over = |v: f64, min: f64, max: f64| Bounds { min, max }.violation(v);
+        let state = |x: &Kstate| {
+            over(self.axis.torque(x.a), l.torque_min, l.torque_max).max(over(
+                x.v,
+                l.speed_min,
+                l.speed_max,
+            ))
+        };
+        let mut worst = state(&self.starts[0]);
+        for (x, &(j, len)) in self.starts.iter().zip(&self.phases) {
+            if len <= 0.0 {
+                continue;
+            }
+            let end = x.advance(j, len);
+            worst = worst
+                .max(over(
+                    self.axis.torque_rate(j),
+                    l.torque_rate_min,
+                    l.torque_rate_max,
+                ))
+                .max(state(&end))
+                .max(
+                    x.inner_speed(j, len)
+                        .map_or(0.0, |v| over(v, l.speed_min, l.speed_max)),
+                );
+        }
+        worst
+    }
+
+    /// The axis the trajectory was planned for.
+    #[must_use]
+    pub fn axis(&self) -> &OtgAxis {
+        &self.axis
     }
 
     /// The state reached by integrating all phases from the start (equals the target up to

@@ -7,7 +7,7 @@
 
 use super::axis::OtgAxis;
 use super::kinematics::Kstate;
-use super::sampled::Sample;
+use crate::otg::Sample;
 
 /// What following a trajectory with the deadbeat controller gave.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -24,13 +24,7 @@ pub struct FollowReport {
 
 /// Relative amount by which `value` leaves [`min`, `max`], 0 inside.
 fn violation(value: f64, min: f64, max: f64) -> f64 {
-    if value > max {
-        (value - max) / max.abs()
-    } else if value < min {
-        (min - value) / min.abs()
-    } else {
-        0.0
-    }
+    crate::otg::Bounds { min, max }.violation(value)
 }
 
 /// Largest violation of the limits of `axis` by the state `x` held with jerk `j` for one
@@ -62,7 +56,7 @@ fn kin(axis: &OtgAxis, s: &Sample) -> Kstate {
 pub fn limit_violation(axis: &OtgAxis, samples: &[Sample]) -> f64 {
     let h = axis.sample_time();
     samples.iter().fold(0.0, |worst: f64, s| {
-        let j = axis.gear() * s.torque_rate / axis.inertia();
+        let j = axis.jerk(s.torque_rate);
         worst.max(sample_violation(axis, &kin(axis, s), j, h))
     })
 }

@@ -52,7 +52,6 @@ impl Kstate {
     /// The speed [rad/s] at the extremum inside a sample of `h` [s] with jerk `j`, where the
     /// acceleration crosses zero; `None` if it does not cross inside (0, `h`). The samples
     /// alone miss it: on a coarse grid it can lie beyond a speed limit both ends keep.
-    #[cfg(feature = "alloc")]
     pub fn inner_speed(&self, j: f64, h: f64) -> Option<f64> {
         let crossing = -self.a / j;
         (crossing > 0.0 && crossing < h).then(|| self.advance(j, crossing).v)

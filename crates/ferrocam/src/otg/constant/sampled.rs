@@ -87,22 +87,7 @@ use super::continuous::plan;
 use super::kinematics::{Kin, Kstate, brake};
 use super::step::{greedy_jerk, jerk_bounds, lowest_speed};
 use crate::math::{ceil, floor};
-use crate::otg::{AxisState, OtgError, OtgTarget};
-
-/// One sample of a sampled trajectory.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time from the start \[s\].
-    pub time: f64,
-    /// Torque rate u held from this sample to the next [N·m/s] (0 on the last sample).
-    pub torque_rate: f64,
-    /// Motor torque τ [N·m].
-    pub torque: f64,
-    /// Position θ \[rad\].
-    pub position: f64,
-    /// Speed ω [rad/s].
-    pub speed: f64,
-}
+use crate::otg::{AxisState, OtgError, OtgTarget, Sample};
 
 /// A time-optimal trajectory on the sample grid: one [`Sample`] per sample time from the
 /// start to the goal, exact on the zero-order-hold dynamics.
@@ -110,6 +95,27 @@ pub struct Sample {
 pub struct SampledTrajectory {
     axis: OtgAxis,
     samples: Vec<Sample>,
+}
+
+/// The most sample steps the search of [`SampledTrajectory::new`] takes over all the paths
+/// and tails it tries (each tail costs one step per sample it covers): a few seconds at
+/// most. The hardest of the 10 000 random cases of the oracle test (a length far past a
+/// blocked interval) takes 1.16·10⁸; fine grids, where a move is ten thousand samples or
+/// more, can exhaust it, and the search then stops with
+/// [`OtgError::SampledSearchExhausted`] (continuous mode, or a larger sample time, plans
+/// them).
+pub const SAMPLED_WORK: usize = 150_000_000;
+
+/// The work left to the search, in sample steps.
+struct Work(core::cell::Cell<usize>);
+
+impl Work {
+    /// Takes one step; false once none is left.
+    fn spend(&self) -> bool {
+        let left = self.0.get();
+        self.0.set(left.saturating_sub(1));
+        left > 0
+    }
 }
 
 /// Runs the maximal sampled path from `y` (in a frame with limits `lim`, where `sign`
@@ -124,6 +130,7 @@ fn land(
     sign: f64,
     h: f64,
     max_steps: usize,
+    work: &Work,
     mut jerks: Option<&mut Vec<f64>>,
 ) -> Option<(usize, f64)> {
     // Landing tolerance: 1e-9 of one sample's change of acceleration and of speed; the
@@ -133,6 +140,9 @@ fn land(
     for n in 0..max_steps {
         if y.a.abs() <= tol_a && (y.v - lim.v_hi).abs() <= tol_v {
             return Some((n, sign * y.p));
+        }
+        if !work.spend() {
+            return None;
         }
         // Above the speed to land on and slowing: synchronise with full torque rate
         // (u_min of eq. 2.73 in the solved frame) until the speed has passed it; from then
@@ -162,6 +172,7 @@ fn braking(
     k: &Kin,
     h: f64,
     max_steps: usize,
+    work: &Work,
     jerks: Option<&mut Vec<f64>>,
 ) -> Option<(usize, f64)> {
     // Mirrored, braking down to vf is the maximal path up to −vf.
@@ -177,9 +188,9 @@ fn braking(
         y.v - y.a * y.a / (2.0 * kb.j_up)
     };
     if turn > kb.v_hi + 1e-9 * h * h * kb.j_dn {
-        land(*x, &Kin { v_hi: vf, ..*k }, 1.0, h, max_steps, jerks)
+        land(*x, &Kin { v_hi: vf, ..*k }, 1.0, h, max_steps, work, jerks)
     } else {
-        land(y, &kb, -1.0, h, max_steps, jerks)
+        land(y, &kb, -1.0, h, max_steps, work, jerks)
     }
 }
 
@@ -196,9 +207,10 @@ fn tail(
     k: &Kin,
     h: f64,
     max_steps: usize,
+    work: &Work,
     mut jerks: Option<&mut Vec<f64>>,
 ) -> Option<(usize, f64)> {
-    let (down, end) = braking(x, v_dip, k, h, max_steps, jerks.as_deref_mut())?;
+    let (down, end) = braking(x, v_dip, k, h, max_steps, work, jerks.as_deref_mut())?;
     if let Some(list) = jerks.as_deref_mut() {
         list.resize(list.len() + hold, 0.0);
     }
@@ -211,7 +223,15 @@ fn tail(
         v: v_dip,
         a: 0.0,
     };
-    let (up, end) = land(from, &Kin { v_hi: vf, ..*k }, 1.0, h, max_steps, jerks)?;
+    let (up, end) = land(
+        from,
+        &Kin { v_hi: vf, ..*k },
+        1.0,
+        h,
+        max_steps,
+        work,
+        jerks,
+    )?;
     Some((down + up, end))
 }
 
@@ -398,6 +418,7 @@ impl SampledTrajectory {
         let h = axis.sample_time();
         let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
+        crate::otg::trajectory::sample_intervals(p.duration(), h)?;
         let (k, x0, goal) = if p.sign > 0.0 {
             (k, x0, goal)
         } else {
@@ -406,6 +427,7 @@ impl SampledTrajectory {
         // Bound on the number of samples of any braking: generous, only a safety net; a
         // tail for a length of n samples may take up to n (a cruise at a low speed).
         let max_steps = 4 * (p.duration() / h) as usize + 64;
+        let work = Work(core::cell::Cell::new(SAMPLED_WORK));
         // Forward maximal path, extended as the search needs it.
         let mut fwd = alloc::vec![x0];
         let mut fwd_jerks = Vec::new();
@@ -429,7 +451,17 @@ impl SampledTrajectory {
             |x: &Kstate, (_, _, v_dip, a_cap, cruise): Spec, i: usize, n: usize| -> f64 {
                 let capped = Kin { a_hi: a_cap, ..k };
                 let rest = if cruise { v_dip } else { goal.v };
-                match tail(x, v_dip, goal.v, 0, &capped, h, max_steps.max(n + 1), None) {
+                match tail(
+                    x,
+                    v_dip,
+                    goal.v,
+                    0,
+                    &capped,
+                    h,
+                    max_steps.max(n + 1),
+                    &work,
+                    None,
+                ) {
                     None => f64::NEG_INFINITY,
                     Some((len, _)) if i + len > n => f64::INFINITY,
                     Some((len, end)) => end + rest * h * (n - i - len) as f64 - goal.p,
@@ -626,12 +658,22 @@ impl SampledTrajectory {
                 let capped = Kin { a_hi: a_cap, ..k };
                 let steps = max_steps.max(n + 1);
                 let hold = if cruise {
-                    tail(&x, v_dip, goal.v, 0, &capped, h, steps, None)
+                    tail(&x, v_dip, goal.v, 0, &capped, h, steps, &work, None)
                         .map_or(0, |(len, _)| n.saturating_sub(jerks.len() + len))
                 } else {
                     0
                 };
-                tail(&x, v_dip, goal.v, hold, &capped, h, steps, Some(&mut jerks));
+                tail(
+                    &x,
+                    v_dip,
+                    goal.v,
+                    hold,
+                    &capped,
+                    h,
+                    steps,
+                    &work,
+                    Some(&mut jerks),
+                );
                 jerks.resize(n, 0.0);
                 jerks
             };
@@ -684,6 +726,12 @@ impl SampledTrajectory {
                 step *= 2;
             }
         }
+        if solved.is_none() && work.0.get() == 0 {
+            return Err(OtgError::SampledSearchExhausted {
+                samples: first,
+                work: SAMPLED_WORK,
+            });
+        }
         let mut jerks = brake_jerks;
         jerks.extend(
             solved
@@ -721,6 +769,38 @@ impl SampledTrajectory {
     #[must_use]
     pub fn duration(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.time)
+    }
+
+    /// The state at time `t` \[s\], between the samples too (exact: the torque rate of each
+    /// sample is held until the next); before 0 the first sample, after the end the last
+    /// one moving on at its speed.
+    #[must_use]
+    pub fn at(&self, t: f64) -> Sample {
+        let samples = &self.samples;
+        let last = samples[samples.len() - 1];
+        if t >= last.time {
+            return Sample {
+                time: t,
+                torque_rate: 0.0,
+                position: last.position + last.speed * (t - last.time),
+                ..last
+            };
+        }
+        let k = samples.partition_point(|s| s.time <= t).saturating_sub(1);
+        let s = &samples[k];
+        let x = Kstate {
+            p: s.position,
+            v: s.speed,
+            a: self.axis.acceleration(s.torque),
+        };
+        let y = x.advance(self.axis.jerk(s.torque_rate), (t - s.time).max(0.0));
+        Sample {
+            time: t.max(0.0),
+            torque_rate: s.torque_rate,
+            torque: self.axis.torque(y.a),
+            position: y.p,
+            speed: y.v,
+        }
     }
 
     /// The axis the trajectory was planned for.

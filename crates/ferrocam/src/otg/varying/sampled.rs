@@ -367,6 +367,7 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let plan = VaryingJerkTrajectory::new(load, limits, from, to)?;
+        crate::otg::trajectory::sample_intervals(plan.duration(), sample_time)?;
         let grid = grid_limits(limits, sample_time);
         if grid == *limits {
             Self::on_grid(load, &grid, &plan, plan.duration(), (from, to), sample_time)
@@ -411,6 +412,7 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let continuous = rest_to_rest_duration(load, limits, from, to)?;
+        crate::otg::trajectory::sample_intervals(continuous, sample_time)?;
         let unlimited = VaryingJerkLimits {
             base: *limits,
             torque_rate_min: f64::NEG_INFINITY,
@@ -500,6 +502,43 @@ impl VaryingSampledTrajectory {
     #[must_use]
     pub fn sample_time(&self) -> f64 {
         self.sample_time
+    }
+
+    /// The state at time `t` \[s\] between the samples too: the true model of `load` with
+    /// `limits` (those it was planned with) integrated from the sample before `t` with the
+    /// sample's torque rate; before 0 the first sample, after the end the last.
+    ///
+    /// # Errors
+    /// As [`VaryingJerkTrajectory::at`].
+    pub fn at<L: Load>(
+        &self,
+        load: &L,
+        limits: &VaryingLimits,
+        t: f64,
+    ) -> Result<Sample, OtgError> {
+        let samples = &self.samples;
+        let last = samples[samples.len() - 1];
+        if t >= last.time {
+            return Ok(Sample { time: t, ..last });
+        }
+        let k = samples.partition_point(|s| s.time <= t).saturating_sub(1);
+        let s = &samples[k];
+        let dt = (t - s.time).max(0.0);
+        let (y, _) = integrate_phase(
+            load,
+            limits,
+            [s.position, s.speed],
+            s.torque,
+            s.torque_rate,
+            dt,
+        )?;
+        Ok(Sample {
+            time: s.time + dt,
+            torque_rate: s.torque_rate,
+            torque: s.torque + s.torque_rate * dt,
+            position: y[0],
+            speed: y[1],
+        })
     }
 
     /// Largest speed magnitude \[rad/s\] met at an accepted integration step (between

@@ -87,6 +87,16 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     /// # Errors
     /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
     pub fn at(&self, t: f64) -> Result<AxisState, OtgError> {
+        Ok(self.at_with_rate(t)?.0)
+    }
+
+    /// [`Self::at`] and the torque rate [N·m/s] there: 0 where the torque is held at a
+    /// limit (it jumps at the switches), along the cruise the rate of its holding torque,
+    /// dτ_c/dθ · ω by a central difference over 1e-6 rad.
+    ///
+    /// # Errors
+    /// As [`Self::at`].
+    pub fn at_with_rate(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
         if self.sign > 0.0 {
             self.at_in(self.load, t)
         } else {
@@ -94,14 +104,19 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
         }
     }
 
-    fn at_in<M: Load>(&self, load: &M, t: f64) -> Result<AxisState, OtgError> {
+    fn at_in<M: Load>(&self, load: &M, t: f64) -> Result<(AxisState, f64), OtgError> {
         let (s, l, p) = (self.sign, &self.limits, &self.plan);
         let t = t.clamp(0.0, p.duration());
+        let mut rate = 0.0;
         let (q, w, tau) = if t < p.accel {
             let (y, _) = integrate_phase(load, l, [s * self.from, 0.0], l.torque_max, 0.0, t)?;
             (y[0], y[1], l.torque_max)
         } else if t < p.accel + p.cruise {
             let q = p.accel_end + l.speed_max * (t - p.accel);
+            const DQ: f64 = 1e-6;
+            let slope =
+                (cruise_torque(load, l, q + DQ) - cruise_torque(load, l, q - DQ)) / (2.0 * DQ);
+            rate = slope * l.speed_max;
             (q, l.speed_max, cruise_torque(load, l, q))
         } else if t < p.duration() {
             let back = p.duration() - t;
@@ -111,10 +126,11 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
             let q = s * self.to;
             (q, 0.0, load.torque(q) / l.gear)
         };
-        Ok(AxisState {
+        let state = AxisState {
             position: s * q,
             speed: s * w,
             torque: s * tau,
-        })
+        };
+        Ok((state, s * rate))
     }
 }
