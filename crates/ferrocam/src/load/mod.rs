@@ -102,9 +102,10 @@ pub enum LoadError {
         /// End of the load's domain \[rad\].
         domain_to: f64,
     },
-    /// The total inertia (constant part plus load) is not positive at `theta`.
+    /// The load inertia is negative, or the total (constant part plus load) not positive, at
+    /// `theta`.
     #[error(
-        "the total inertia must be > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {} kg·m² (total {} kg·m²)",
+        "the load inertia must be >= 0 and the total inertia > 0 everywhere on the motion; at theta = {theta} rad the load inertia is {} kg·m² (total {} kg·m²)",
         Readable(*load_inertia),
         Readable(*total_inertia)
     )]
@@ -179,8 +180,8 @@ pub const CHECK_SAMPLES: usize = 2048;
 
 /// Checks that `load` can carry a motion over `[from, to]` (either order) with rotor inertia
 /// `rotor_inertia` [kg·m²]: the interval lies in the load's domain, and at
-/// [`CHECK_SAMPLES`]` + 1` evenly spaced points J_l and T_l are finite and J_r + J_l > 0 (J_l
-/// itself may be 0 at points, as a linkage at a dead centre).
+/// [`CHECK_SAMPLES`]` + 1` evenly spaced points J_l and T_l are finite, J_l ≥ 0 (it may be 0
+/// at points, as a linkage at a dead centre) and J_r + J_l > 0.
 ///
 /// # Errors
 /// [`LoadError::OutsideDomain`], [`LoadError::NonPositiveInertia`] or
@@ -214,7 +215,7 @@ pub fn check_motion<L: Load + ?Sized>(
             return Err(LoadError::NotFinite { theta });
         }
         let total = rotor_inertia + j;
-        if total <= 0.0 {
+        if j < 0.0 || total <= 0.0 {
             return Err(LoadError::NonPositiveInertia {
                 theta,
                 load_inertia: j,
