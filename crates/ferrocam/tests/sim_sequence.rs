@@ -260,5 +260,8 @@ fn bad_input_is_rejected_with_a_clear_error() {
         }
     }
     let err = TwoMass::new(&base.axis, Negative, reference::STROKE).unwrap_err();
-    assert!(err.to_string().contains("the load inertia is -0.001"), "{err}");
+    assert!(
+        err.to_string().contains("the load inertia is -0.001"),
+        "{err}"
+    );
 }
