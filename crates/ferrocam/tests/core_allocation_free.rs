@@ -47,3 +47,36 @@ fn profiles_torque_and_optimizer_do_not_allocate() {
     });
     assert_eq!(count, 0);
 }
+
+#[test]
+fn delta_robot_per_sample_does_not_allocate() {
+    use ferrocam::robot::delta::{DeltaRobot, PathPoint, PlateMotion};
+    let robot = DeltaRobot::reference();
+    let (count, sum) = allocations_during(|| {
+        let mut sum = 0.0;
+        for k in 0..1000 {
+            let s = f64::from(k) * 1e-3;
+            let position = [0.2 * s, -0.8, -0.1 * s];
+            let motion = PlateMotion {
+                position,
+                velocity: [1.0, 0.5, -0.2],
+                acceleration: [10.0, -3.0, 5.0],
+            };
+            let torque = robot.inverse_dynamics(&motion).unwrap().motor_torque;
+            let theta = robot.inverse_kinematics(position).unwrap();
+            let back = robot.forward_kinematics(theta).unwrap();
+            let path = robot
+                .path_coefficients(&PathPoint {
+                    position,
+                    dp_ds: [0.2, 0.0, -0.1],
+                    d2p_ds2: [0.0; 3],
+                })
+                .unwrap();
+            let jacobian = robot.jacobian(position).unwrap();
+            sum += torque[0] + back[1] + path.a[2] + jacobian.joint_speeds([1.0, 0.0, 0.0])[1];
+        }
+        sum
+    });
+    assert_eq!(count, 0);
+    assert!(sum.is_finite());
+}

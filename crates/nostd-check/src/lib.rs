@@ -72,3 +72,33 @@ pub fn touch_profiles() -> f64 {
     .unwrap_or(0.0);
     position + rms
 }
+
+/// The delta robot's per-sample blocks (kinematics, inverse dynamics, path coefficients)
+/// in a `no_std` build.
+pub fn touch_delta() -> f64 {
+    use ferrocam::robot::delta::{DeltaRobot, PathPoint, PlateMotion};
+    let robot = DeltaRobot::reference();
+    let position = [0.1, -0.8, 0.0];
+    let torque = robot
+        .inverse_dynamics(&PlateMotion {
+            position,
+            velocity: [1.0, 0.0, 0.0],
+            acceleration: [0.0, 5.0, 0.0],
+        })
+        .map(|d| d.motor_torque[0])
+        .unwrap_or(0.0);
+    let path = robot
+        .path_coefficients(&PathPoint {
+            position,
+            dp_ds: [1.0, 0.0, 0.0],
+            d2p_ds2: [0.0; 3],
+        })
+        .map(|k| k.b[1])
+        .unwrap_or(0.0);
+    let back = robot
+        .inverse_kinematics(position)
+        .and_then(|theta| robot.forward_kinematics(theta))
+        .map(|p| p[1])
+        .unwrap_or(0.0);
+    torque + path + back
+}

@@ -1,10 +1,11 @@
 //! Small numerical building blocks shared by the profile, torque and optimizer code:
 //! Chebyshev series (Clenshaw evaluation with derivatives, interpolation), Gauss–Legendre
-//! quadrature and a bracketed 1-D maximizer. All fixed-size, no allocation, `no_std`.
+//! quadrature, a bracketed 1-D maximizer and three-vectors ([`vec3`]). All fixed-size, no allocation, `no_std`.
 
 mod extremum;
 mod gauss;
 mod series;
+pub mod vec3;
 
 pub use extremum::maximize;
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};

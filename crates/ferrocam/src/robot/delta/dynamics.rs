@@ -1,0 +1,255 @@
+//! Rigid-body inverse dynamics and the path coefficients a time-optimal planner needs.
+//!
+//! The model, by the principle of virtual power (equivalent to the Newton–Euler
+//! formulation of Bäckström (2014), eq. (2.5)–(2.17), with that formulation's corrections
+//! listed in [`super`]):
+//!
+//! - upper arm i: inertia I_u about its axis (arm, gearbox and rotor reflected), weight
+//!   m_u g at l_u along the axis–elbow line;
+//! - lower arm i: a rod of mass m_l from E_i to P_i, centre of mass at the middle,
+//!   inertia I_l about it perpendicular to the rod and none about the rod's axis. With
+//!   v = P − E its rotation contributes the kinetic energy ½ (I_l/r2²) |v̇|², so its
+//!   virtual power is m_l (a_c − g)·δv_c + (I_l/r2²) v̈·δv̇;
+//! - plate and payload: mass M, translation only.
+//!
+//! With δṗ = A⁻¹ B δθ̇ the plate's and the rods' plate-end terms reach the joints through
+//! the solution λ of Σ λ_i v_i = Q (the force the plate side needs), so that
+//! τ_i = I_u θ̈_i − m_u g l_u cos q_i + F_E,i · dE_i/dθ_i + λ_i b_i.
+
+use super::error::DeltaError;
+use super::kinematics::{DeltaRobot, Pose, check_finite3};
+use super::params::{DeltaParameters, GRAVITY};
+use crate::numerics::vec3::{Vec3, add, dot, scale, sub};
+
+/// The motion of the plate centre at one instant (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlateMotion {
+    /// Position p \[m\].
+    pub position: Vec3,
+    /// Velocity ṗ \[m/s\].
+    pub velocity: Vec3,
+    /// Acceleration p̈ \[m/s²\].
+    pub acceleration: Vec3,
+}
+
+/// The joints' motion and torques for one [`PlateMotion`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointDynamics {
+    /// Joint angles θ_i \[rad\].
+    pub theta: Vec3,
+    /// Joint speeds θ̇_i \[rad/s\] (motor speed G θ̇_i).
+    pub omega: Vec3,
+    /// Joint accelerations θ̈_i \[rad/s²\].
+    pub alpha: Vec3,
+    /// Torque on each upper arm τ_i, arm side \[N·m\], positive in the sense of θ_i.
+    pub torque: Vec3,
+    /// Motor torque τ_i / G \[N·m\].
+    pub motor_torque: Vec3,
+}
+
+/// A point of a Cartesian path p(s) with its derivatives by the path parameter s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPoint {
+    /// p(s) \[m\].
+    pub position: Vec3,
+    /// p'(s) = dp/ds \[m per unit of s\].
+    pub dp_ds: Vec3,
+    /// p''(s) = d²p/ds² \[m per unit of s²\].
+    pub d2p_ds2: Vec3,
+}
+
+/// The dynamics along a path at one s, per arm i:
+/// motor torque τ_m,i = a_i s̈ + b_i ṡ² + c_i and joint speed θ̇_i = d_i ṡ.
+///
+/// Exact for any ṡ, s̈ at this s: at a fixed pose the inverse dynamics is linear in the
+/// plate acceleration p̈ = p' s̈ + p'' ṡ² and quadratic in the velocity ṗ = p' ṡ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathCoefficients {
+    /// Joint angles θ_i at s \[rad\].
+    pub theta: Vec3,
+    /// a_i: motor torque per unit s̈ \[N·m per unit of s/s²\].
+    pub a: Vec3,
+    /// b_i: motor torque per unit ṡ² \[N·m per unit of (s/s)²\] (centripetal, Coriolis
+    /// and the path's curvature).
+    pub b: Vec3,
+    /// c_i: motor torque at rest, gravity with the payload \[N·m\].
+    pub c: Vec3,
+    /// d_i: joint speed per unit ṡ, arm side \[rad per unit of s\]; the motor turns
+    /// G d_i ṡ.
+    pub d: Vec3,
+    /// The gear ratio G, for [`Self::motor_speed`].
+    pub gear: f64,
+}
+
+impl PathCoefficients {
+    /// Motor torques τ_m,i = a_i s̈ + b_i ṡ² + c_i \[N·m\] for path speed `s_dot` and
+    /// acceleration `s_ddot`.
+    #[must_use]
+    pub fn motor_torque(&self, s_dot: f64, s_ddot: f64) -> Vec3 {
+        core::array::from_fn(|i| self.a[i] * s_ddot + self.b[i] * s_dot * s_dot + self.c[i])
+    }
+
+    /// Joint speeds θ̇_i = d_i ṡ \[rad/s\], arm side.
+    #[must_use]
+    pub fn joint_speed(&self, s_dot: f64) -> Vec3 {
+        scale(s_dot, self.d)
+    }
+
+    /// Motor speeds G d_i ṡ \[rad/s\].
+    #[must_use]
+    pub fn motor_speed(&self, s_dot: f64) -> Vec3 {
+        scale(self.gear * s_dot, self.d)
+    }
+}
+
+/// Joint speeds, accelerations and arm-side torques of one evaluation.
+struct Evaluation {
+    omega: Vec3,
+    alpha: Vec3,
+    torque: Vec3,
+}
+
+impl DeltaRobot {
+    /// Rigid-body inverse dynamics: joint motion and torques for the plate `motion`, with
+    /// gravity and the payload.
+    ///
+    /// # Errors
+    /// A value not finite (named `x`…`z`, `vx`…`vz`, `ax`…`az`), a position out of reach
+    /// ([`DeltaError::Unreachable`]) or closer than
+    /// [`super::MIN_CONDITIONING`] to a singularity ([`DeltaError::Singular`]), or
+    /// results too large to be finite ([`DeltaError::Overflow`]).
+    pub fn inverse_dynamics(&self, motion: &PlateMotion) -> Result<JointDynamics, DeltaError> {
+        let velocity = check_finite3(["vx", "vy", "vz"], motion.velocity)?;
+        let acceleration = check_finite3(["ax", "ay", "az"], motion.acceleration)?;
+        let pose = self.regular(self.pose(motion.position)?)?;
+        let e = self.evaluate(&pose, velocity, acceleration, GRAVITY);
+        let dynamics = JointDynamics {
+            theta: pose.theta,
+            omega: e.omega,
+            alpha: e.alpha,
+            torque: e.torque,
+            motor_torque: scale(1.0 / self.parameters().gear, e.torque),
+        };
+        let values = [dynamics.omega, dynamics.alpha, dynamics.motor_torque];
+        if values.iter().flatten().all(|x| x.is_finite()) {
+            Ok(dynamics)
+        } else {
+            Err(DeltaError::Overflow {
+                position: pose.position,
+            })
+        }
+    }
+
+    /// The path coefficients at one point of a Cartesian path: motor torques
+    /// τ_m,i = a_i s̈ + b_i ṡ² + c_i and joint speeds θ̇_i = d_i ṡ (see
+    /// [`PathCoefficients`]). One pose and three evaluations of the dynamics; no
+    /// allocation.
+    ///
+    /// ```
+    /// use ferrocam::robot::delta::{DeltaRobot, PathPoint, PlateMotion};
+    /// let robot = DeltaRobot::reference();
+    /// // A straight line along x through (0, -0.8, 0), s in metres.
+    /// let point = PathPoint { position: [0.0, -0.8, 0.0], dp_ds: [1.0, 0.0, 0.0], d2p_ds2: [0.0; 3] };
+    /// let k = robot.path_coefficients(&point)?;
+    /// let (s_dot, s_ddot) = (2.0, 30.0);
+    /// let full = robot.inverse_dynamics(&PlateMotion {
+    ///     position: point.position,
+    ///     velocity: [s_dot, 0.0, 0.0],
+    ///     acceleration: [s_ddot, 0.0, 0.0],
+    /// })?;
+    /// for (m, f) in k.motor_torque(s_dot, s_ddot).iter().zip(full.motor_torque) {
+    ///     assert!((m - f).abs() < 1e-12);
+    /// }
+    /// # Ok::<(), ferrocam::robot::delta::DeltaError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Self::inverse_dynamics`], the derivatives named `dx_ds`… and `d2x_ds2`….
+    pub fn path_coefficients(&self, point: &PathPoint) -> Result<PathCoefficients, DeltaError> {
+        let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
+        let second = check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
+        let pose = self.regular(self.pose(point.position)?)?;
+        let gear = self.parameters().gear;
+        let motor = |torque: Vec3| scale(1.0 / gear, torque);
+        let at_rest = self.evaluate(&pose, [0.0; 3], [0.0; 3], GRAVITY);
+        let per_acceleration = self.evaluate(&pose, [0.0; 3], first, 0.0);
+        let per_speed_squared = self.evaluate(&pose, first, second, 0.0);
+        let coefficients = PathCoefficients {
+            theta: pose.theta,
+            a: motor(per_acceleration.torque),
+            b: motor(per_speed_squared.torque),
+            c: motor(at_rest.torque),
+            d: per_speed_squared.omega,
+            gear,
+        };
+        let values = [
+            coefficients.a,
+            coefficients.b,
+            coefficients.c,
+            coefficients.d,
+        ];
+        if values.iter().flatten().all(|x| x.is_finite()) {
+            Ok(coefficients)
+        } else {
+            Err(DeltaError::Overflow {
+                position: pose.position,
+            })
+        }
+    }
+
+    /// The dynamics at `pose` for plate velocity and acceleration, with gravity `gravity`
+    /// along −y (0 for the velocity and acceleration parts of the path coefficients).
+    fn evaluate(
+        &self,
+        pose: &Pose,
+        velocity: Vec3,
+        acceleration: Vec3,
+        gravity: f64,
+    ) -> Evaluation {
+        let DeltaParameters {
+            r2,
+            upper_inertia,
+            upper_mass,
+            upper_com,
+            lower_mass,
+            lower_inertia,
+            plate_mass,
+            payload_mass,
+            ..
+        } = *self.parameters();
+        let g = [0.0, -gravity, 0.0];
+        let rod = lower_inertia / (r2 * r2);
+        let mut omega = [0.0; 3];
+        let mut alpha = [0.0; 3];
+        let mut torque = [0.0; 3];
+        // Q: what the plate side needs, Σ_i λ_i v_i = Q.
+        let mut plate_side = scale(plate_mass + payload_mass, sub(acceleration, g));
+        for i in 0..3 {
+            let (v, b, tangent, crank) =
+                (pose.link[i], pose.lever[i], pose.tangent[i], pose.crank[i]);
+            let w = dot(v, velocity) / b;
+            let link_rate = sub(velocity, scale(w, tangent));
+            // d²E/dθ² = −(E − O).
+            let a = (dot(v, acceleration) + w * w * dot(v, crank) + dot(link_rate, link_rate)) / b;
+            let elbow_acceleration = sub(scale(a, tangent), scale(w * w, crank));
+            let link_acceleration = sub(acceleration, elbow_acceleration);
+            let centre = scale(0.5, add(elbow_acceleration, acceleration));
+            let translation = scale(0.5 * lower_mass, sub(centre, g));
+            let rotation = scale(rod, link_acceleration);
+            plate_side = add(plate_side, add(translation, rotation));
+            let elbow_side = sub(translation, rotation);
+            omega[i] = w;
+            alpha[i] = a;
+            torque[i] = upper_inertia * a - upper_mass * gravity * upper_com * pose.cos_q[i]
+                + dot(elbow_side, tangent);
+        }
+        for ((t, cofactor), lever) in torque.iter_mut().zip(&pose.cofactor).zip(pose.lever) {
+            *t += dot(plate_side, *cofactor) / pose.det * lever;
+        }
+        Evaluation {
+            omega,
+            alpha,
+            torque,
+        }
+    }
+}
