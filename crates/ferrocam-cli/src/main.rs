@@ -30,6 +30,8 @@ enum Command {
     Bode(commands::bode::Args),
     /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
     Otg(commands::otg::Args),
+    /// The delta robot: inverse and forward kinematics, rigid-body dynamics along a path.
+    Delta(commands::delta::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -43,6 +45,7 @@ fn main() -> std::process::ExitCode {
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Otg(args) => commands::otg::run(&args),
+        Command::Delta(args) => commands::delta::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

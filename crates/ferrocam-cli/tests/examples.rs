@@ -31,6 +31,9 @@ fn every_example_config_loads_and_validates() {
         config
             .machine()
             .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+        config
+            .delta_robot()
+            .unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
     }
 }
 

@@ -2,6 +2,7 @@
 
 pub mod bode;
 pub mod check;
+pub mod delta;
 pub mod demo;
 pub mod estimate;
 pub mod online;

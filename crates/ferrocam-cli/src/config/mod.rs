@@ -4,7 +4,9 @@
 //! ([`axis`]), `[load]` ([`load`]), `[optimize]` ([`optimize`]). Every struct denies unknown
 //! keys, so a typo is an error that names the key and the file. Every key has a default —
 //! the built-in reference mechanism (SPEC §4) — so a command reads only the sections it
-//! needs and a config may leave the rest out.
+//! needs and a config may leave the rest out. The exception is `[robot]` ([`robot`]): the
+//! section is optional (the reference delta robot without it), but when present every key
+//! is required.
 //!
 //! Adding a section is local: write `config/<section>.rs` with a
 //! `#[derive(Deserialize)] #[serde(deny_unknown_fields, default)]` struct that implements
@@ -27,6 +29,7 @@ pub mod estimator;
 pub mod load;
 pub mod online;
 pub mod optimize;
+pub mod robot;
 pub mod simulation;
 mod table;
 
@@ -59,6 +62,8 @@ pub struct Config {
     pub simulation: simulation::SimulationSection,
     /// `[online]`: the on-line optimization loop, payload change and re-estimation.
     pub online: online::OnlineSection,
+    /// `[robot]`: a delta robot (all keys required); `None` is the reference robot.
+    pub robot: Option<robot::RobotSection>,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]
@@ -144,6 +149,21 @@ impl Config {
             .build(self.base_dir(), &cycle, &axis)
             .with_context(|| format!("{name}: [load]"))?;
         Ok(Machine { axis, cycle, load })
+    }
+
+    /// The delta robot of `[robot]`, or the built-in reference robot without the section.
+    ///
+    /// # Errors
+    /// The first invalid key, naming the config file and `[robot]`.
+    pub fn delta_robot(&self) -> Result<ferrocam::robot::delta::DeltaRobot> {
+        self.robot.as_ref().map_or_else(
+            || Ok(ferrocam::robot::delta::DeltaRobot::reference()),
+            |section| {
+                section
+                    .to_robot()
+                    .with_context(|| format!("{}: [robot]", self.name()))
+            },
+        )
     }
 
     /// The configured load after a payload change of relative size `fraction` > −1, and
