@@ -172,7 +172,7 @@ t,x,y,z,vx,vy,vz,ax,ay,az
 fn line_rows() -> Vec<[f64; 10]> {
     (0..=100)
         .map(|k| {
-            let t = f64::from(k) * 0.002;
+            let t = f64::from(k) / 500.0;
             [
                 t,
                 -0.2 + 10.0 * t * t,
@@ -308,7 +308,7 @@ fn dynamics_warns_where_the_motor_limits_are_exceeded() {
         let first = v["first_line"].as_u64().unwrap();
         // Comment lines 1-3, the header on line 4, row k on line 5 + k.
         let t = v["first_t_s"].as_f64().unwrap();
-        assert!((t - 0.002 * (first - 5) as f64).abs() < 1e-12);
+        assert!((t - (first - 5) as f64 / 500.0).abs() < 1e-12);
     }
     assert!(
         stderr.contains("warning: axis 2: motor speed exceeds the limit 1800 rpm"),

@@ -201,10 +201,16 @@ impl PoseReport {
     }
 }
 
-fn inverse_kinematics(args: &PointArgs) -> Result<()> {
+/// The robot's name, the robot and the three values of `ik` or `fk`.
+fn point_inputs(args: &PointArgs, what: &str) -> Result<(String, DeltaRobot, [f64; 3])> {
     let (config, values) = split(&args.first, args.second.as_ref());
-    let position = parse_triple(&values, "plate position X,Y,Z [m]")?;
+    let values = parse_triple(&values, what)?;
     let (name, robot) = robot(config.as_deref().map(Path::new))?;
+    Ok((name, robot, values))
+}
+
+fn inverse_kinematics(args: &PointArgs) -> Result<()> {
+    let (name, robot, position) = point_inputs(args, "plate position X,Y,Z [m]")?;
     let theta = robot
         .inverse_kinematics(position)
         .with_context(|| format!("{name}: inverse kinematics"))?;
@@ -225,9 +231,7 @@ fn inverse_kinematics(args: &PointArgs) -> Result<()> {
 }
 
 fn forward_kinematics(args: &PointArgs) -> Result<()> {
-    let (config, values) = split(&args.first, args.second.as_ref());
-    let theta = parse_triple(&values, "joint angles T1,T2,T3 [rad]")?;
-    let (name, robot) = robot(config.as_deref().map(Path::new))?;
+    let (name, robot, theta) = point_inputs(args, "joint angles T1,T2,T3 [rad]")?;
     let position = robot
         .forward_kinematics(theta)
         .with_context(|| format!("{name}: forward kinematics"))?;
@@ -513,12 +517,12 @@ fn dynamics(args: &DynamicsArgs) -> Result<()> {
     out.commit()?;
     for v in &report.violations {
         eprintln!(
-            "warning: axis {}: {} exceeds the limit {} {}: up to {} {}, first at t = {} s ({}:{}), {} of {} rows",
+            "warning: axis {}: {} exceeds the limit {} {}: up to {:.4} {}, first at t = {} s ({}:{}), {} of {} rows",
             v.axis,
             v.quantity.replace('_', " "),
             Readable(v.limit),
             v.unit,
-            Readable(v.peak),
+            v.peak,
             v.unit,
             v.first_t_s,
             report.path,

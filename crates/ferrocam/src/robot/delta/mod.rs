@@ -37,14 +37,16 @@
 //! - eq. (2.5): the angular accelerations of the lower arm are printed as
 //!   θ̈_x = 2 a_top,z / r2 and θ̈_z = −2 a_top,x / r2, which holds only if the centre
 //!   of mass does not accelerate across the arm; from the two end accelerations above them
-//!   they are θ̈_x = (a_top,z − a_bottom,z)/r2 and θ̈_z = −(a_top,x − a_bottom,x)/r2.
+//!   they are θ̈_x = (a_top,z − a_bottom,z)/r2 and θ̈_z = −(a_top,x − a_bottom,x)/r2. As
+//!   printed, the Newton–Euler torques miss the power balance by 3.3 % of the peak power
+//!   on a 0.15 m, 2.5 Hz circle; corrected, they agree with this model to 6·10⁻¹⁶.
 //! - eq. (2.17): τ enters with the sign opposite to θ̈_z (I θ̈_z = … − τ), so the printed
 //!   τ is the torque the arm exerts on the drive; and only the elbow force's component
 //!   across the arm has the lever r1, which for β ≠ 0 needs the frame of the axis–elbow
 //!   line, not of the upper arm.
 //!
-//! The middle rotational axis (eq. 2.8–2.10, a telescopic shaft to the plate) is not
-//! modelled.
+//! Eq. (2.6), (2.7) and (2.11)–(2.16) hold as printed. The middle rotational axis
+//! (eq. 2.8–2.10, a telescopic shaft to the plate) is not modelled.
 
 mod dynamics;
 mod error;

@@ -51,13 +51,12 @@ pub struct DeltaParameters {
 }
 
 impl DeltaParameters {
-    /// The built-in reference robot, an ABB IRB 340 type delta robot. Measured by
-    /// Bäckström (2014): the upper-arm inertia 0.22 kg·m² (§4.3) and the lower arm's mass
-    /// 2 × 0.085 kg and inertia 2 × 0.00961 kg·m² (§4.1). Plausible fill-ins (the
-    /// source gives no geometry or other masses): r0 = 0.2 m, r1 = 0.35 m, r2 = 0.8 m,
-    /// r3 = 0.05 m, β = 0, upper-arm mass 0.6 kg at 0.15 m, plate 0.4 kg, payload 0.5 kg,
-    /// gear 33 (the gear factor of the source's axis model), motor 3 N·m peak, 2000 N·m/s,
-    /// 3000 rpm.
+    /// The built-in reference robot, an ABB IRB 340 type delta robot. From Bäckström
+    /// (2014): the upper-arm inertia 0.22 kg·m² (measured, §4.3), the lower arm's mass
+    /// 2 × 0.085 kg and inertia 2 × 0.00961 kg·m² (measured, §4.1) and the gear 33
+    /// (§4.4). Plausible fill-ins (the source gives no geometry or other masses):
+    /// r0 = 0.2 m, r1 = 0.35 m, r2 = 0.8 m, r3 = 0.05 m, β = 0, upper-arm mass 0.6 kg at
+    /// 0.15 m, plate 0.4 kg, payload 0.5 kg, motor 3 N·m peak, 2000 N·m/s, 3000 rpm.
     #[must_use]
     pub const fn reference() -> Self {
         Self {
@@ -76,7 +75,7 @@ impl DeltaParameters {
             gear: 33.0,
             motor_peak_torque: 3.0,
             motor_torque_rate: 2000.0,
-            motor_max_speed: 3000.0 * core::f64::consts::PI / 30.0,
+            motor_max_speed: 100.0 * core::f64::consts::PI,
         }
     }
 

@@ -85,6 +85,10 @@ fn round_trips_hold_to_1e_12_over_the_workspace() {
             worst.1 = worst.1.max(distance(again, theta));
         }
         assert!(worst.0 < 1e-12 && worst.1 < 1e-12, "{worst:?}");
+        println!(
+            "FK∘IK within {:.1e} m, IK∘FK within {:.1e} rad",
+            worst.0, worst.1
+        );
     }
 }
 
@@ -179,23 +183,29 @@ fn printed_eq_2_3_breaks_the_closure_and_the_corrected_one_is_the_inverse_kinema
     println!("printed eq. (2.3): closure error > 1 cm at {off} of 10000 points, up to {largest} m");
 }
 
-/// ∂FK/∂θ_j by the fourth-order central difference, step 1e-3 rad: truncation
-/// ~h⁴ f⁽⁵⁾/30 ≈ 1e-13 m/rad, rounding ~1e-16 m / 1e-3 rad = 1e-13 m/rad.
+/// ∂FK/∂θ_j by the eighth-order central difference, step 1e-3 rad: truncation
+/// ~h⁸ f⁽⁹⁾ ≈ 1e-13 m/rad near the edge of the workspace, rounding ~1e-16 m / 1e-3 rad
+/// = 1e-13 m/rad.
 fn fk_column(robot: &DeltaRobot, theta: Vec3, j: usize) -> Vec3 {
+    const W: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
     let h = 1e-3;
     let at = |k: f64| {
         let mut t = theta;
         t[j] += k * h;
         robot.forward_kinematics(t).unwrap()
     };
-    let d1 = sub(at(1.0), at(-1.0));
-    let d2 = sub(at(2.0), at(-2.0));
-    scale(1.0 / (12.0 * h), sub(scale(8.0, d1), d2))
+    let mut sum = [0.0; 3];
+    for (k, w) in W.iter().enumerate() {
+        let d = (k + 1) as f64;
+        sum = add(sum, scale(*w, sub(at(d), at(-d))));
+    }
+    scale(1.0 / h, sum)
 }
 
 #[test]
 fn the_jacobian_is_the_derivative_of_the_forward_kinematics() {
     let mut rng = Rng(4);
+    let mut worst = 0.0f64;
     for robot in [DeltaRobot::reference(), bent()] {
         for _ in 0..500 {
             let p = rng.workspace_point();
@@ -207,7 +217,8 @@ fn the_jacobian_is_the_derivative_of_the_forward_kinematics() {
                 let numeric = fk_column(&robot, theta, j);
                 for (row, n) in jacobian.plate_from_joint.iter().zip(numeric) {
                     // Entries are ~0.1–1 m/rad.
-                    assert!((row[j] - n).abs() < 1e-9, "{p:?} column {j}");
+                    assert!((row[j] - n).abs() < 1e-10, "{p:?} column {j}");
+                    worst = worst.max((row[j] - n).abs());
                 }
             }
             // Both directions are inverse to each other.
@@ -216,6 +227,7 @@ fn the_jacobian_is_the_derivative_of_the_forward_kinematics() {
             assert!(distance(round, speeds) < 1e-12);
         }
     }
+    println!("Jacobian within {worst:.1e} m/rad of the differences");
 }
 
 #[test]
