@@ -1,8 +1,8 @@
 //! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
 //! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, a bracketed 1-D
 //! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 5(4)),
-//! small dense linear algebra (products, Cholesky inverse, matrix exponential) and complex
-//! numbers. All fixed-size, no allocation, `no_std`.
+//! small dense linear algebra (products, Cholesky inverse, matrix exponential), complex
+//! numbers and three-vectors ([`vec3`]). All fixed-size, no allocation, `no_std`.
 
 mod complex;
 mod extremum;
@@ -11,6 +11,7 @@ mod linalg;
 mod ode;
 mod roots;
 mod series;
+pub mod vec3;
 
 pub use complex::Complex;
 pub use extremum::maximize;
