@@ -30,6 +30,12 @@ use crate::machine::CycleTimes;
 use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, ProfileError, Reversal};
 use crate::torque::{LoadTorque, TorqueError, TorqueFigures, TorqueProblem};
 
+pub mod constrained;
+pub use constrained::{
+    ConstrainedError, ShortestMovement, Utilisation, WithinLimits, optimize_within,
+    optimize_within_from, shortest_duration, utilisation,
+};
+
 /// Most free coefficients a profile has (degree [`MAX_DEGREE`]).
 pub const MAX_FREE: usize = MAX_DEGREE - 5;
 
@@ -160,21 +166,30 @@ pub fn optimize_from(
 ) -> Result<Optimized, OptimizeError> {
     check_positive("gradient_tolerance", "> 0", options.gradient_tolerance)?;
     let before = problem.figures(start)?;
-    let mut search = Search::new(*problem, *start);
+    let objective = RmsObjective {
+        problem: *problem,
+        direction: start.direction(),
+        free: start.free_coefficients().len(),
+    };
+    let mut search = Search::new(objective, start.free_coefficients());
     let mut converged = search.run(options);
-    let mut after: TorqueFigures = problem.figures(&search.profile)?;
+    let profile_of = |search: &Search<RmsObjective>| {
+        Chebyshev::new(start.direction(), &search.x[..search.n])
+    };
+    let mut profile = profile_of(&search)?;
+    let mut after: TorqueFigures = problem.figures(&profile)?;
     // The working rule was chosen for cheb5; make sure it also integrates the optimum.
     while (search.f - after.rms).abs() > RULE_CHECK * after.rms
-        && search.problem.quadrature_points() < crate::numerics::MAX_GAUSS_POINTS
+        && search.objective.problem.quadrature_points() < crate::numerics::MAX_GAUSS_POINTS
     {
-        let points =
-            (2 * search.problem.quadrature_points()).min(crate::numerics::MAX_GAUSS_POINTS);
-        search.problem = search.problem.with_quadrature_points(points)?;
+        let points = (2 * search.objective.problem.quadrature_points())
+            .min(crate::numerics::MAX_GAUSS_POINTS);
+        search.objective.problem = search.objective.problem.with_quadrature_points(points)?;
         search.restart();
         converged = search.run(options);
-        after = problem.figures(&search.profile)?;
+        profile = profile_of(&search)?;
+        after = problem.figures(&profile)?;
     }
-    let profile = search.profile;
     Ok(Optimized {
         profile,
         rms_before: before.rms,
@@ -227,97 +242,129 @@ struct LinePoint {
     slope: f64,
 }
 
-/// BFGS state, all fixed-size.
-struct Search {
+/// Most variables a [`Search`] handles: the free coefficients and one more (the movement
+/// time of [`constrained::shortest_duration`]).
+const MAX_VARIABLES: usize = MAX_FREE + 1;
+
+/// A vector of [`Search`] variables.
+type Vector = [f64; MAX_VARIABLES];
+/// A matrix of [`Search`] variables.
+type Matrix = [[f64; MAX_VARIABLES]; MAX_VARIABLES];
+
+/// A function [`Search`] minimises: smooth (C¹ at least) in up to [`MAX_VARIABLES`]
+/// variables.
+trait Objective {
+    /// How many variables.
+    fn dimension(&self) -> usize;
+    /// The value at `x` (`dimension()` entries) with its gradient written into `g`;
+    /// +∞ (or NaN) where it is not defined.
+    fn value_and_gradient(&self, x: &[f64], g: &mut [f64]) -> f64;
+    /// A positive definite curvature estimate at `x` into `out[..n][..n]` (the start of
+    /// the inverse Hessian); `false` if there is none.
+    fn curvature(&self, x: &[f64], out: &mut Matrix) -> bool;
+}
+
+/// T_RMS of a [`TorqueProblem`] over the free coefficients of a profile.
+#[derive(Debug, Clone, Copy)]
+struct RmsObjective {
     problem: TorqueProblem,
     direction: Direction,
+    free: usize,
+}
+
+impl Objective for RmsObjective {
+    fn dimension(&self) -> usize {
+        self.free
+    }
+
+    fn value_and_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        match Chebyshev::new(self.direction, &x[..self.free]) {
+            Ok(profile) => self.problem.rms_and_gradient(&profile, g),
+            Err(_) => f64::INFINITY,
+        }
+    }
+
+    fn curvature(&self, x: &[f64], out: &mut Matrix) -> bool {
+        match Chebyshev::new(self.direction, &x[..self.free]) {
+            Ok(profile) => {
+                self.problem.gauss_newton(&profile, out);
+                true
+            }
+            Err(_) => false,
+        }
+    }
+}
+
+/// BFGS state, all fixed-size.
+struct Search<O> {
+    objective: O,
     n: usize,
-    x: [f64; MAX_FREE],
-    g: [f64; MAX_FREE],
+    x: Vector,
+    g: Vector,
     f: f64,
     /// Inverse Hessian approximation.
-    h: [[f64; MAX_FREE]; MAX_FREE],
+    h: Matrix,
     /// Whether `h` still awaits its initial scaling (N&W eq. 6.20).
     fresh: bool,
     iterations: usize,
     evaluations: usize,
-    /// The profile of the current iterate `x`.
-    profile: Chebyshev,
-    /// Trial point of the line search, its gradient and profile (`None` if not finite).
-    xt: [f64; MAX_FREE],
-    gt: [f64; MAX_FREE],
-    trial: Option<Chebyshev>,
+    /// Trial point of the line search and its gradient.
+    xt: Vector,
+    gt: Vector,
 }
 
-impl Search {
-    fn new(problem: TorqueProblem, start: Chebyshev) -> Self {
-        let free = start.free_coefficients();
-        let mut x = [0.0; MAX_FREE];
-        x[..free.len()].copy_from_slice(free);
+impl<O: Objective> Search<O> {
+    fn new(objective: O, start: &[f64]) -> Self {
+        let n = objective.dimension();
+        let mut x = [0.0; MAX_VARIABLES];
+        x[..n].copy_from_slice(&start[..n]);
         let mut search = Self {
-            problem,
-            direction: start.direction(),
-            n: free.len(),
+            objective,
+            n,
             x,
-            g: [0.0; MAX_FREE],
+            g: [0.0; MAX_VARIABLES],
             f: 0.0,
-            h: [[0.0; MAX_FREE]; MAX_FREE],
+            h: [[0.0; MAX_VARIABLES]; MAX_VARIABLES],
             fresh: true,
             iterations: 0,
             evaluations: 0,
-            profile: start,
-            xt: [0.0; MAX_FREE],
-            gt: [0.0; MAX_FREE],
-            trial: None,
+            xt: [0.0; MAX_VARIABLES],
+            gt: [0.0; MAX_VARIABLES],
         };
         search.restart();
         search
     }
 
     /// Re-evaluates at the current point and starts the inverse Hessian afresh from the
-    /// inverse of the Gauss–Newton matrix there (the identity if that is singular).
+    /// inverse of the objective's curvature estimate there (the identity if there is none).
     fn restart(&mut self) {
         let x = self.x;
-        let mut g = [0.0; MAX_FREE];
-        self.f = self.evaluate(&x, &mut g).0;
+        let mut g = [0.0; MAX_VARIABLES];
+        self.f = self.evaluate(&x, &mut g);
         self.g = g;
         self.reset_hessian();
-        let profile = self.profile;
-        let mut gn = [[0.0; MAX_FREE]; MAX_FREE];
-        self.problem.gauss_newton(&profile, &mut gn);
-        if let Some(inverse) = invert_positive_definite(&gn, self.n) {
+        let mut curvature = [[0.0; MAX_VARIABLES]; MAX_VARIABLES];
+        if self.objective.curvature(&x[..self.n], &mut curvature)
+            && let Some(inverse) = invert_positive_definite(&curvature, self.n)
+        {
             self.h = inverse;
             self.fresh = false;
         }
     }
 
     fn reset_hessian(&mut self) {
-        self.h = [[0.0; MAX_FREE]; MAX_FREE];
+        self.h = [[0.0; MAX_VARIABLES]; MAX_VARIABLES];
         for i in 0..self.n {
             self.h[i][i] = 1.0;
         }
         self.fresh = true;
     }
 
-    /// T_RMS and its gradient at free coefficients `x`, with their profile; +∞ and
-    /// `None` if they make no profile or no finite torque.
-    fn evaluate(
-        &mut self,
-        x: &[f64; MAX_FREE],
-        g: &mut [f64; MAX_FREE],
-    ) -> (f64, Option<Chebyshev>) {
+    /// The objective and its gradient at `x`; +∞ where it is not finite.
+    fn evaluate(&mut self, x: &Vector, g: &mut Vector) -> f64 {
         self.evaluations += 1;
-        match Chebyshev::new(self.direction, &x[..self.n]) {
-            Ok(profile) => {
-                let f = self.problem.rms_and_gradient(&profile, &mut g[..self.n]);
-                if f.is_finite() {
-                    (f, Some(profile))
-                } else {
-                    (f64::INFINITY, None)
-                }
-            }
-            Err(_) => (f64::INFINITY, None),
-        }
+        let f = self.objective.value_and_gradient(&x[..self.n], &mut g[..self.n]);
+        if f.is_finite() { f } else { f64::INFINITY }
     }
 
     /// Runs BFGS iterations; true if the gradient test was met.
@@ -329,7 +376,7 @@ impl Search {
                 return true;
             }
             // Search direction p = −H g, steepest descent if that is not downhill.
-            let mut p = [0.0; MAX_FREE];
+            let mut p = [0.0; MAX_VARIABLES];
             for (i, pi) in p.iter_mut().enumerate().take(n) {
                 *pi = -(0..n).map(|j| self.h[i][j] * self.g[j]).sum::<f64>();
             }
@@ -356,7 +403,7 @@ impl Search {
                 // model promised little, stuck otherwise.
                 return -slope <= 1e3 * ROUNDING_DECREASE * self.f;
             };
-            let (mut s, mut y) = ([0.0; MAX_FREE], [0.0; MAX_FREE]);
+            let (mut s, mut y) = ([0.0; MAX_VARIABLES], [0.0; MAX_VARIABLES]);
             for i in 0..n {
                 s[i] = self.xt[i] - self.x[i];
                 y[i] = self.gt[i] - self.g[i];
@@ -364,10 +411,6 @@ impl Search {
             self.update_hessian(&s, &y);
             self.x = self.xt;
             self.g = self.gt;
-            // An accepted step has a finite value, so its profile exists.
-            if let Some(profile) = self.trial {
-                self.profile = profile;
-            }
             self.f = ft;
             self.iterations += 1;
         }
@@ -377,7 +420,7 @@ impl Search {
     /// The BFGS update of the inverse Hessian (N&W eq. 6.17), skipped unless the
     /// curvature condition sᵀy > 0 holds; the first one is preceded by the scaling
     /// H₀ = (sᵀy / yᵀy) I (eq. 6.20).
-    fn update_hessian(&mut self, s: &[f64; MAX_FREE], y: &[f64; MAX_FREE]) {
+    fn update_hessian(&mut self, s: &Vector, y: &Vector) {
         let n = self.n;
         let sy = dot(&s[..n], &y[..n]);
         let yy = dot(&y[..n], &y[..n]);
@@ -392,7 +435,7 @@ impl Search {
             self.fresh = false;
         }
         let rho = 1.0 / sy;
-        let mut hy = [0.0; MAX_FREE];
+        let mut hy = [0.0; MAX_VARIABLES];
         for (i, v) in hy.iter_mut().enumerate().take(n) {
             *v = (0..n).map(|j| self.h[i][j] * y[j]).sum();
         }
@@ -406,16 +449,15 @@ impl Search {
     }
 
     /// Evaluates at x + α p into the trial buffers.
-    fn line_point(&mut self, p: &[f64; MAX_FREE], alpha: f64) -> LinePoint {
-        let mut xt = [0.0; MAX_FREE];
+    fn line_point(&mut self, p: &Vector, alpha: f64) -> LinePoint {
+        let mut xt = [0.0; MAX_VARIABLES];
         for i in 0..self.n {
             xt[i] = self.x[i] + alpha * p[i];
         }
-        let mut gt = [0.0; MAX_FREE];
-        let (f, profile) = self.evaluate(&xt, &mut gt);
+        let mut gt = [0.0; MAX_VARIABLES];
+        let f = self.evaluate(&xt, &mut gt);
         self.xt = xt;
         self.gt = gt;
-        self.trial = profile;
         LinePoint {
             alpha,
             f,
@@ -426,7 +468,7 @@ impl Search {
     /// A step satisfying the strong Wolfe conditions (N&W Alg. 3.5): its value, with the
     /// point and gradient left in `xt`, `gt`; `None` if there is none to be found (at the
     /// optimum to rounding).
-    fn line_search(&mut self, p: &[f64; MAX_FREE], slope0: f64, alpha1: f64) -> Option<f64> {
+    fn line_search(&mut self, p: &Vector, slope0: f64, alpha1: f64) -> Option<f64> {
         let (f0, d0) = (self.f, slope0);
         let mut prev = LinePoint {
             alpha: 0.0,
@@ -457,7 +499,7 @@ impl Search {
     /// safeguarded cubic interpolation.
     fn zoom(
         &mut self,
-        p: &[f64; MAX_FREE],
+        p: &Vector,
         f0: f64,
         d0: f64,
         mut lo: LinePoint,
@@ -525,12 +567,9 @@ fn cubic_step(a: LinePoint, b: LinePoint) -> f64 {
 /// factorisation, or `None` if it is not numerically positive definite.
 // Dense triangular solves read best with explicit indices.
 #[allow(clippy::needless_range_loop)]
-fn invert_positive_definite(
-    a: &[[f64; MAX_FREE]; MAX_FREE],
-    n: usize,
-) -> Option<[[f64; MAX_FREE]; MAX_FREE]> {
+fn invert_positive_definite(a: &Matrix, n: usize) -> Option<Matrix> {
     // a = L Lᵀ.
-    let mut l = [[0.0; MAX_FREE]; MAX_FREE];
+    let mut l = [[0.0; MAX_VARIABLES]; MAX_VARIABLES];
     for i in 0..n {
         for j in 0..=i {
             let sum: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
@@ -546,9 +585,9 @@ fn invert_positive_definite(
         }
     }
     // Columns of a⁻¹ from L Lᵀ x = e_c.
-    let mut inv = [[0.0; MAX_FREE]; MAX_FREE];
+    let mut inv = [[0.0; MAX_VARIABLES]; MAX_VARIABLES];
     for c in 0..n {
-        let mut z = [0.0; MAX_FREE];
+        let mut z = [0.0; MAX_VARIABLES];
         for i in 0..n {
             let e = if i == c { 1.0 } else { 0.0 };
             z[i] = (e - (0..i).map(|k| l[i][k] * z[k]).sum::<f64>()) / l[i][i];

@@ -26,6 +26,7 @@ use crate::numerics::{
     ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
 use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Movement};
+use crate::sizing::Gear;
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -106,9 +107,13 @@ pub struct TorqueProblem {
     duration: f64,
     /// c = Δθ / T_m² [rad/s²].
     scale: f64,
-    /// J(φ) = J_r + J_l [kg·m²].
+    /// Rotor inertia J_r [kg·m²] on the motor side.
+    rotor_inertia: f64,
+    /// The gear between the motor and the load (direct drive unless set).
+    gear: Gear,
+    /// J_l(φ) [kg·m²], on the load side (without the rotor).
     inertia: ChebyshevFit,
-    /// dJ/dφ [kg·m²]; its derivative gives d²J/dφ² for the gradient.
+    /// dJ_l/dφ [kg·m²]; its derivative gives d²J/dφ² for the gradient.
     slope: ChebyshevFit,
     /// T_l(φ) [N·m], zero when neglected.
     load_torque: ChebyshevFit,
@@ -164,7 +169,7 @@ impl TorqueProblem {
                 let theta = half * (phi + 1.0);
                 let (j, dj) = load.inertia(theta);
                 let tl = if include { load.torque(theta) } else { 0.0 };
-                [rotor_inertia + j, half * dj, tl]
+                [j, half * dj, tl]
             },
             FIT_TOLERANCE,
         );
@@ -176,6 +181,8 @@ impl TorqueProblem {
             stroke,
             duration,
             scale: stroke / (duration * duration),
+            rotor_inertia,
+            gear: Gear::DIRECT,
             inertia,
             slope,
             load_torque,
@@ -219,11 +226,34 @@ impl TorqueProblem {
         let [j] = clenshaw::<1>(self.inertia.coefficients(), k.position);
         let [dj] = clenshaw::<1>(self.slope.coefficients(), k.position);
         let [tl] = clenshaw::<1>(self.load_torque.coefficients(), k.position);
-        tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration)
+        self.motor_torque(tl, j, dj, k.velocity, k.acceleration).0
+    }
+
+    /// Motor torque [N·m] from the load-side series values T_l, J_l, dJ_l/dφ and the scaled
+    /// velocity and acceleration φ', φ'', and the factor w/G the load-side torque is
+    /// reflected with ([`Gear::reflection`]):
+    /// T = 2 c G J_r φ'' + (w/G) (T_l + c (dJ_l/dφ φ'² + 2 J_l φ'')).
+    fn motor_torque(&self, tl: f64, j: f64, dj: f64, d1: f64, d2: f64) -> (f64, f64) {
+        let c = self.scale;
+        let load_side = tl + c * (dj * d1 * d1 + 2.0 * j * d2);
+        let w = self.gear.reflection(load_side * d1);
+        (
+            2.0 * c * self.gear.ratio * self.rotor_inertia * d2 + w * load_side,
+            w,
+        )
     }
 
     /// [`TorqueProblem::torque_at`] at [`LANES`] points at once.
     fn torque_lanes(&self, law: &impl MotionLaw, x: &[f64; LANES]) -> [f64; LANES] {
+        self.torque_and_velocity_lanes(law, x).0
+    }
+
+    /// Motor torque [N·m] and scaled velocity φ' of `law` at [`LANES`] scaled times.
+    pub(crate) fn torque_and_velocity_lanes(
+        &self,
+        law: &impl MotionLaw,
+        x: &[f64; LANES],
+    ) -> ([f64; LANES], [f64; LANES]) {
         let (mut phi, mut d1, mut d2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for (l, k) in law.evaluate_lanes(x).iter().enumerate() {
             (phi[l], d1[l], d2[l]) = (k.position, k.velocity, k.acceleration);
@@ -233,26 +263,39 @@ impl TorqueProblem {
         let [tl] = clenshaw_lanes::<1>(self.load_torque.coefficients(), &phi);
         let mut out = [0.0; LANES];
         for l in 0..LANES {
-            out[l] = tl[l] + self.scale * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
+            out[l] = self.motor_torque(tl[l], j[l], dj[l], d1[l], d2[l]).0;
         }
-        out
+        (out, d1)
     }
 
     /// T and the factors of ∂T/∂p_m = a h_m + b h_m' + c h_m'' at [`LANES`] nodes of the
     /// working rule from `first` (padding lanes get weight 0), with T_i, T_i', T_i'' there
     /// left in `basis` for i ≤ n.
     fn node_terms(&self, profile: &Chebyshev, first: usize, basis: &mut Basis) -> NodeTerms {
+        let (nodes, weights) = (self.rule.nodes(), self.rule.weights());
+        let mut x = [0.0; LANES];
+        let mut weight = [0.0; LANES];
+        for l in 0..LANES {
+            if let (Some(&xl), Some(&w)) = (nodes.get(first + l), weights.get(first + l)) {
+                x[l] = xl;
+                weight[l] = w;
+            }
+        }
+        let mut terms = self.terms_at(profile, &x, basis);
+        terms.weight = weight;
+        terms
+    }
+
+    /// T, φ' and the factors of ∂T/∂p_m at the [`LANES`] scaled times `x` (weights 0),
+    /// with T_i, T_i', T_i'' there left in `basis` for i ≤ n.
+    fn terms_at(&self, profile: &Chebyshev, x: &[f64; LANES], basis: &mut Basis) -> NodeTerms {
         let n = profile.degree();
         let p = profile.coefficients();
         let c = self.scale;
-        let (nodes, weights) = (self.rule.nodes(), self.rule.weights());
-        let mut terms = NodeTerms::default();
-        for l in 0..LANES {
-            if let (Some(&x), Some(&w)) = (nodes.get(first + l), weights.get(first + l)) {
-                terms.x[l] = x;
-                terms.weight[l] = w;
-            }
-        }
+        let mut terms = NodeTerms {
+            x: *x,
+            ..NodeTerms::default()
+        };
         let x = terms.x;
         let Basis { t, t1, t2 } = basis;
         t[0] = [1.0; LANES];
@@ -282,11 +325,17 @@ impl TorqueProblem {
         let [j, j_phi] = clenshaw_lanes::<2>(self.inertia.coefficients(), &phi);
         let [dj, ddj] = clenshaw_lanes::<2>(self.slope.coefficients(), &phi);
         let [tl, dtl] = clenshaw_lanes::<2>(self.load_torque.coefficients(), &phi);
+        let rotor = self.gear.ratio * self.rotor_inertia;
         for l in 0..LANES {
-            terms.torque[l] = tl[l] + c * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
-            terms.a[l] = c * (ddj[l] * d1[l] * d1[l] + 2.0 * j_phi[l] * d2[l]) + dtl[l];
-            terms.b[l] = 2.0 * c * dj[l] * d1[l];
-            terms.c[l] = 2.0 * c * j[l];
+            // The reflection factor w/G is constant between the switches of the power
+            // flow, so it only scales the load-side derivatives.
+            let (torque, w) = self.motor_torque(tl[l], j[l], dj[l], d1[l], d2[l]);
+            terms.torque[l] = torque;
+            terms.load_torque[l] = w * tl[l];
+            terms.velocity[l] = d1[l];
+            terms.a[l] = w * (c * (ddj[l] * d1[l] * d1[l] + 2.0 * j_phi[l] * d2[l]) + dtl[l]);
+            terms.b[l] = w * 2.0 * c * dj[l] * d1[l];
+            terms.c[l] = 2.0 * c * (rotor + w * j[l]);
         }
         terms
     }
@@ -341,13 +390,9 @@ impl TorqueProblem {
     /// eq. 11 without the residual terms), written into `out[..d][..d]`, d = n − 5.
     /// Positive definite; the optimizer starts BFGS from its inverse, which takes the
     /// m⁴ growth of ∂T/∂p_m out of the conditioning.
-    pub(crate) fn gauss_newton(
-        &self,
-        profile: &Chebyshev,
-        out: &mut [[f64; MAX_DEGREE - 5]; MAX_DEGREE - 5],
-    ) {
+    pub(crate) fn gauss_newton<const N: usize>(&self, profile: &Chebyshev, out: &mut [[f64; N]; N]) {
         let n = profile.degree();
-        let d = n - 5;
+        let d = (n - 5).min(N);
         for row in out.iter_mut().take(d) {
             row[..d].fill(0.0);
         }
@@ -357,14 +402,8 @@ impl TorqueProblem {
             let terms = self.node_terms(profile, first, &mut basis);
             let mut dt = [[0.0; LANES]; MAX_DEGREE - 5];
             for (k, m) in (6..=n).enumerate() {
-                let corr = &self.corrections[m];
                 for l in 0..LANES {
-                    let (mut h, mut h1, mut h2) = (basis.t[m][l], basis.t1[m][l], basis.t2[m][l]);
-                    for (j, cj) in corr.iter().enumerate() {
-                        h += cj * basis.t[j][l];
-                        h1 += cj * basis.t1[j][l];
-                        h2 += cj * basis.t2[j][l];
-                    }
+                    let [h, h1, h2] = self.free_basis(&basis, m, l);
                     dt[k][l] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
                 }
             }
@@ -455,11 +494,110 @@ impl TorqueProblem {
         self.duration
     }
 
-    /// Stroke Δθ \[rad\].
+    /// Stroke Δθ \[rad\] (on the load side when a gear is set).
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke
     }
+
+    /// The same problem over movement time `duration` T_m \[s\] (the series of the load
+    /// are kept: only c = Δθ/T_m² changes).
+    ///
+    /// # Errors
+    /// [`TorqueError::Invalid`] if `duration` is not finite and > 0.
+    pub fn with_duration(mut self, duration: f64) -> Result<Self, TorqueError> {
+        check_positive("duration", "> 0 s", duration)?;
+        self.duration = duration;
+        self.scale = self.stroke / (duration * duration);
+        Ok(self)
+    }
+
+    /// The same load driven by a motor of rotor inertia `rotor_inertia` J_r [kg·m²]
+    /// through `gear`: the load, its stroke and T_l stay on the load side, the torque is the
+    /// motor's, T = J_r θ̈_m + (w/G) T_load with θ_m = G θ and w from [`Gear::reflection`].
+    /// [`TorqueProblem::new`] is this with [`Gear::DIRECT`].
+    ///
+    /// # Errors
+    /// [`TorqueError::Invalid`] if `rotor_inertia` is not finite and > 0 or `gear` does not
+    /// validate.
+    pub fn with_drive(mut self, rotor_inertia: f64, gear: Gear) -> Result<Self, TorqueError> {
+        check_positive("rotor_inertia", "> 0 kg·m²", rotor_inertia)?;
+        gear.validate()?;
+        self.rotor_inertia = rotor_inertia;
+        self.gear = gear;
+        Ok(self)
+    }
+
+    /// The gear set by [`TorqueProblem::with_drive`].
+    #[must_use]
+    pub fn gear(&self) -> Gear {
+        self.gear
+    }
+
+    /// Rotor inertia J_r [kg·m²].
+    #[must_use]
+    pub fn rotor_inertia(&self) -> f64 {
+        self.rotor_inertia
+    }
+
+    /// Motor speed [rad/s] per unit of scaled velocity φ': θ̇_m = G Δθ φ' / T_m.
+    #[must_use]
+    pub fn speed_scale(&self) -> f64 {
+        self.gear.ratio * self.stroke / self.duration
+    }
+
+    /// Motor torque, its part that scales with 1/T_m² and the scaled velocity φ' at the
+    /// [`LANES`] scaled times `x`, with ∂T/∂p_m and ∂φ'/∂p_m (free coefficients
+    /// p_6..p_n of `profile`, index m − 6) written into `torque_gradient` and
+    /// `velocity_gradient`: the terms of pointwise torque and speed constraints.
+    pub(crate) fn point_terms(
+        &self,
+        profile: &Chebyshev,
+        x: &[f64; LANES],
+        torque_gradient: &mut [[f64; LANES]; MAX_DEGREE - 5],
+        velocity_gradient: &mut [[f64; LANES]; MAX_DEGREE - 5],
+    ) -> PointTerms {
+        let mut basis = Basis::default();
+        let terms = self.terms_at(profile, x, &mut basis);
+        for (k, m) in (6..=profile.degree()).enumerate() {
+            for l in 0..LANES {
+                let [h, h1, h2] = self.free_basis(&basis, m, l);
+                torque_gradient[k][l] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
+                velocity_gradient[k][l] = h1;
+            }
+        }
+        let mut inertial = terms.torque;
+        for (i, t) in inertial.iter_mut().zip(terms.load_torque) {
+            *i -= t;
+        }
+        PointTerms {
+            torque: terms.torque,
+            inertial,
+            velocity: terms.velocity,
+        }
+    }
+
+    /// h_m = ∂φ/∂p_m = T_m + Σ_j c_j(m) T_j and its first two derivatives at lane `l`.
+    fn free_basis(&self, basis: &Basis, m: usize, l: usize) -> [f64; 3] {
+        let (mut h, mut h1, mut h2) = (basis.t[m][l], basis.t1[m][l], basis.t2[m][l]);
+        for (j, cj) in self.corrections[m].iter().enumerate() {
+            h += cj * basis.t[j][l];
+            h1 += cj * basis.t1[j][l];
+            h2 += cj * basis.t2[j][l];
+        }
+        [h, h1, h2]
+    }
+}
+
+/// Motor torque and speed terms at [`LANES`] points ([`TorqueProblem::point_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PointTerms {
+    /// Motor torque T [N·m].
+    pub(crate) torque: [f64; LANES],
+    /// The part of T that scales with 1/T_m² (all but the reflected load torque) [N·m].
+    pub(crate) inertial: [f64; LANES],
+    /// Scaled velocity φ'.
+    pub(crate) velocity: [f64; LANES],
 }
 
 /// Motor torque [N·m] of the one-mass model (eq. 9) at one instant,
@@ -553,12 +691,15 @@ impl Default for Basis {
     }
 }
 
-/// Per node: abscissa, weight, T and the factors of ∂T/∂p_m = a h + b h' + c h''.
+/// Per node: abscissa, weight, T, the reflected load torque (w/G) T_l in it, φ' and the
+/// factors of ∂T/∂p_m = a h + b h' + c h''.
 #[derive(Default)]
 struct NodeTerms {
     x: [f64; LANES],
     weight: [f64; LANES],
     torque: [f64; LANES],
+    load_torque: [f64; LANES],
+    velocity: [f64; LANES],
     a: [f64; LANES],
     b: [f64; LANES],
     c: [f64; LANES],
