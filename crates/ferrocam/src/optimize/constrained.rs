@@ -47,6 +47,10 @@ const MU_START: f64 = 10.0;
 const MU_MAX: f64 = 1e6;
 /// Scaled-time tolerance of a tracked lobe's maximum.
 const LOBE_TOLERANCE: f64 = 1e-9;
+/// A shortest-movement search that ends this close outside the limits is stretched in
+/// time until it meets them, in at most [`REPAIRS`] steps.
+const REPAIRABLE: f64 = 1e-6;
+const REPAIRS: usize = 8;
 /// Loosest inner gradient tolerance (relative), used while the violation is larger.
 const INNER_TOLERANCE: f64 = 1e-4;
 /// The outer loop has settled when its goal (T_RMS or T_m) changes by less than this
@@ -210,6 +214,14 @@ pub fn optimize_within_from(
             reversal: free.reversal,
         });
     }
+    if start.degree() == 5 {
+        // cheb5 has nothing to move.
+        return Err(ConstrainedError::Infeasible {
+            degree: 5,
+            outer: 0,
+            worst: utilisation.worst(),
+        });
+    }
     let goal = Goal::Rms {
         scale: free.rms_after,
     };
@@ -217,6 +229,13 @@ pub fn optimize_within_from(
     x[..free.profile.free_coefficients().len()]
         .copy_from_slice(free.profile.free_coefficients());
     let solved = solve(problem, motor, start.direction(), start.degree(), goal, x, options)?;
+    if !solved.utilisation.within_limits() {
+        return Err(ConstrainedError::Infeasible {
+            degree: start.degree(),
+            outer: solved.outer,
+            worst: solved.utilisation.worst(),
+        });
+    }
     let profile = solved.profile;
     Ok(WithinLimits {
         profile,
@@ -265,22 +284,40 @@ pub fn shortest_duration(
         x,
         options,
     )?;
-    let duration = guess * exp(solved.x[n]);
+    let mut duration = guess * exp(solved.x[n]);
+    let mut reached = solved.utilisation;
+    // A search that stopped just outside the limits: stretch the movement until this
+    // profile meets them (the inertial torque falls with 1/T_m², the speed with 1/T_m).
+    for _ in 0..REPAIRS {
+        if reached.within_limits() || reached.worst() > 1.0 + REPAIRABLE {
+            break;
+        }
+        duration *= crate::math::sqrt(reached.worst()) * (1.0 + FEASIBILITY);
+        reached = utilisation(&problem.with_duration(duration)?, &solved.profile, motor);
+    }
+    if !reached.within_limits() {
+        return Err(ConstrainedError::Infeasible {
+            degree,
+            outer: solved.outer,
+            worst: reached.worst(),
+        });
+    }
     Ok(ShortestMovement {
         duration,
         profile: solved.profile,
-        utilisation: solved.utilisation,
+        utilisation: reached,
         outer_iterations: solved.outer,
     })
 }
 
 /// Torque and speed ratios of `profile` against `motor` along `problem`'s movement: every
-/// local maximum of both on a grid of 16 n Chebyshev–Lobatto points (n the degree, at
-/// least 64) refined by Brent's method to 1e-10 in scaled time.
+/// local maximum of both on a grid of 496 Chebyshev–Lobatto intervals (16 per oscillation
+/// of the highest degree, 31) refined by Brent's method to 1e-10 in scaled time; a
+/// maximum at a classic law's join is found as the bracket's best point.
 #[must_use]
-pub fn utilisation(problem: &TorqueProblem, profile: &Chebyshev, motor: &Motor) -> Utilisation {
+pub fn utilisation<M: MotionLaw>(problem: &TorqueProblem, law: &M, motor: &Motor) -> Utilisation {
     let mut maxima = Maxima::default();
-    local_maxima(problem, profile, motor, &mut maxima);
+    local_maxima(problem, law, motor, &mut maxima);
     utilisation_of(&maxima, motor)
 }
 
@@ -304,7 +341,7 @@ impl Default for Maxima {
 }
 
 /// The torque ratio |T|/T_peak(|θ̇_m|) and the speed ratio |θ̇_m|/ω_max at one scaled time.
-fn ratios(problem: &TorqueProblem, profile: &Chebyshev, motor: &Motor, x: f64) -> (f64, f64) {
+fn ratios<M: MotionLaw>(problem: &TorqueProblem, profile: &M, motor: &Motor, x: f64) -> (f64, f64) {
     let torque = problem.torque_at(profile, x);
     let speed = (problem.speed_scale() * profile.evaluate(x).velocity).abs();
     (
@@ -313,9 +350,11 @@ fn ratios(problem: &TorqueProblem, profile: &Chebyshev, motor: &Motor, x: f64) -
     )
 }
 
-fn local_maxima(problem: &TorqueProblem, profile: &Chebyshev, motor: &Motor, out: &mut Maxima) {
+fn local_maxima<M: MotionLaw>(problem: &TorqueProblem, profile: &M, motor: &Motor, out: &mut Maxima) {
     const MAX_GRID: usize = 16 * MAX_DEGREE;
-    let intervals = (16 * profile.degree()).clamp(64, MAX_GRID);
+    // 16 points per oscillation of a degree-31 polynomial, the highest; a classic law's
+    // lobes are wider.
+    let intervals = MAX_GRID;
     let mut xs = [0.0; MAX_GRID + 1];
     lobatto_points(intervals, &mut xs);
     let xs = &xs[..=intervals];
@@ -621,7 +660,6 @@ fn solve(
         let mut search = Search::new(objective, &x);
         let converged = search.run(&inner) && inner.gradient_tolerance <= options.gradient_tolerance;
         evaluations += search.evaluations;
-        let (search_iterations, search_evals) = (search.iterations, search.evaluations);
         x = search.x;
         let penalized = search.objective;
         let Some((profile, scaled)) = penalized.at(&x) else {
@@ -667,8 +705,6 @@ fn solve(
             evaluations,
         };
         let settled = (goal_value - previous_goal).abs() <= SETTLED * goal_value.abs();
-        #[cfg(feature = "std")]
-        if std::env::var_os("FERROCAM_DEBUG_AL").is_some() { std::eprintln!("DBG outer {outer} mu {:e} viol {violation:e} worst {:e} it {} ev {} conv {converged} goal {goal_value:.12} pts {}", constraints.mu, solved.utilisation.worst()-1.0, search_iterations, search_evals, constraints.len); }
         if worst <= 1.0 + FEASIBILITY && converged && settled {
             return Ok(solved);
         }
@@ -681,15 +717,12 @@ fn solve(
         }
         previous_violation = violation;
     }
-    match best {
-        // Feasible but not settled to the last digit: still a profile within the limits.
-        Some((worst, solved)) if worst <= 1.0 + FEASIBILITY => Ok(solved),
-        best => Err(ConstrainedError::Infeasible {
-            degree,
-            outer: MAX_OUTER,
-            worst: best.map_or(f64::INFINITY, |b| b.0),
-        }),
-    }
+    // Not settled to the last digit: the best point, feasible or not (the callers decide).
+    best.map(|b| b.1).ok_or(ConstrainedError::Infeasible {
+        degree,
+        outer: MAX_OUTER,
+        worst: f64::INFINITY,
+    })
 }
 
 fn utilisation_of(maxima: &Maxima, motor: &Motor) -> Utilisation {
