@@ -30,6 +30,10 @@ enum Command {
     Bode(commands::bode::Args),
     /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
     Otg(commands::otg::Args),
+    /// Motor and gear sizing: cycle figures, cycle-time / RMS trade-off, gear ratio, catalogue.
+    Size(commands::size::Args),
+    /// Cam table and segment list of the whole cycle over a virtual master.
+    Cam(commands::cam::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -43,6 +47,8 @@ fn main() -> std::process::ExitCode {
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Otg(args) => commands::otg::run(&args),
+        Command::Size(args) => commands::size::run(&args),
+        Command::Cam(args) => commands::cam::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! One module per subcommand: its `Args` (clap) and its `run`.
 
 pub mod bode;
+pub mod cam;
 pub mod check;
 pub mod demo;
 pub mod estimate;
@@ -9,3 +10,4 @@ mod online_report;
 pub mod optimize;
 pub mod otg;
 pub mod simulate;
+pub mod size;

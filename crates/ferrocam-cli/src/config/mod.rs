@@ -22,6 +22,7 @@
 pub mod axis;
 pub mod controller;
 pub mod cycle;
+pub mod drive;
 pub mod estimation;
 pub mod estimator;
 pub mod load;
@@ -59,10 +60,33 @@ pub struct Config {
     pub simulation: simulation::SimulationSection,
     /// `[online]`: the on-line optimization loop, payload change and re-estimation.
     pub online: online::OnlineSection,
+    /// `[motor]`: the motor to size (overrides `[axis] rotor_inertia, peak_torque`).
+    pub motor: Option<drive::MotorSection>,
+    /// `[gear]`: the gear between motor and load; with it `[load]` and `stroke_deg` are on
+    /// the load side.
+    pub gear: Option<drive::GearSection>,
+    /// `[units]`: the slave unit of cam tables.
+    pub units: drive::UnitsSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]
     source: Option<PathBuf>,
+}
+
+/// A sizing job a config describes ([`Config::sizing`]).
+pub struct Sizing {
+    /// The load, on the load side.
+    pub load: Box<dyn Load>,
+    /// The cycle, stroke on the load side.
+    pub cycle: CycleTimes,
+    /// The motor.
+    pub motor: ferrocam::sizing::Motor,
+    /// The gear.
+    pub gear: ferrocam::sizing::Gear,
+    /// Chebyshev degree of the optimized profile.
+    pub degree: usize,
+    /// Whether the load torque counts.
+    pub load_torque: ferrocam::torque::LoadTorque,
 }
 
 /// The mechanism a config describes, as validated library values.
@@ -132,18 +156,95 @@ impl Config {
         let name = self.name();
         let axis = self
             .axis
-            .to_axis()
+            .to_axis(self.motor.as_ref())
             .with_context(|| format!("{name}: [axis]"))?;
         let cycle = self
             .cycle
             .to_cycle()
             .and_then(|cycle| cycle.check_sampling(axis.sample_time).map(|()| cycle))
             .with_context(|| format!("{name}: [cycle] with [axis] sample_time"))?;
-        let load = self
-            .load
-            .build(self.base_dir(), &cycle, &axis)
-            .with_context(|| format!("{name}: [load]"))?;
-        Ok(Machine { axis, cycle, load })
+        let Some(gear) = self.gear()? else {
+            let load = self
+                .load
+                .build(self.base_dir(), &cycle, &axis)
+                .with_context(|| format!("{name}: [load]"))?;
+            return Ok(Machine { axis, cycle, load });
+        };
+        // [load] and stroke_deg are on the load side: the other commands see the motor side
+        // through a lossless gear.
+        let load = self.load_side_load(&cycle, &axis)?;
+        let reflected = ferrocam::sizing::Reflected::new(load, gear.ratio)?;
+        let motor_cycle = CycleTimes {
+            stroke: cycle.stroke * gear.ratio,
+            ..cycle
+        };
+        Ok(Machine {
+            axis,
+            cycle: motor_cycle,
+            load: Box::new(reflected),
+        })
+    }
+
+    /// The validated `[gear]`, if any.
+    ///
+    /// # Errors
+    /// A key that breaks its rule, naming the config and the section.
+    pub fn gear(&self) -> Result<Option<ferrocam::sizing::Gear>> {
+        self.gear
+            .as_ref()
+            .map(|g| g.to_gear())
+            .transpose()
+            .with_context(|| format!("{}: [gear]", self.name()))
+    }
+
+    /// `[load]` as given (on the load side when `[gear]` is present), checked over the
+    /// stroke of `cycle` with the rotor inertia of `axis`.
+    fn load_side_load(&self, cycle: &CycleTimes, axis: &Axis) -> Result<Box<dyn Load>> {
+        self.load
+            .build(self.base_dir(), cycle, axis)
+            .with_context(|| format!("{}: [load]", self.name()))
+    }
+
+    /// What `ferrocam size` and `ferrocam cam` need: the load and the cycle on the load
+    /// side, the motor (`[motor]`, or the reference motor of [`drive::reference_motor`] with
+    /// `[axis]`'s rotor inertia and peak torque), the gear (direct drive without `[gear]`),
+    /// the degree and the load-torque switch of `[optimize]`.
+    ///
+    /// # Errors
+    /// The first invalid section or key, naming the config.
+    pub fn sizing(&self) -> Result<Sizing> {
+        let name = self.name();
+        let axis = self
+            .axis
+            .to_axis(self.motor.as_ref())
+            .with_context(|| format!("{name}: [axis]"))?;
+        let section = self.motor.clone().unwrap_or_else(|| drive::MotorSection {
+            rotor_inertia: axis.rotor_inertia,
+            peak_torque: axis.peak_torque,
+            ..drive::reference_motor()
+        });
+        let motor = section
+            .to_motor()
+            .with_context(|| format!("{name}: [motor]"))?;
+        let cycle = self
+            .cycle
+            .to_cycle()
+            .with_context(|| format!("{name}: [cycle]"))?;
+        let gear = self.gear()?.unwrap_or(ferrocam::sizing::Gear::DIRECT);
+        let load = self.load_side_load(&cycle, &axis)?;
+        ferrocam::profile::Chebyshev::with_degree(
+            ferrocam::profile::Direction::Forward,
+            self.optimize.degree,
+        )
+        .with_context(|| format!("{name}: [optimize] degree"))?;
+        Ok(Sizing {
+            load,
+            cycle,
+            motor,
+            gear,
+            degree: self.optimize.degree,
+            load_torque: self.optimize.load_torque(),
+        })
     }
 
     /// The configured load after a payload change of relative size `fraction` > −1, and
