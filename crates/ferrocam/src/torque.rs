@@ -435,25 +435,78 @@ impl TorqueProblem {
     /// [`TorqueError::Overflow`] if the torque's square overflows.
     pub fn figures(&self, law: &impl MotionLaw) -> Result<TorqueFigures, TorqueError> {
         let curve = SeriesCurve { problem: self, law };
+        // A lossy gear leaves a kink where the power flow reverses: split there too.
+        let mut joins = [0.0; MAX_JOINS];
+        let mut count = 0;
+        for &b in law.breakpoints().iter().take(MAX_JOINS) {
+            joins[count] = b;
+            count += 1;
+        }
+        if self.gear.efficiency < 1.0 {
+            count += self.power_reversals(law, &mut joins[count..]);
+        }
+        let breaks = &joins[..count];
         // Usually the working rule and the next larger one agree at once; otherwise (or
         // with segment joins) climb the ladder.
         let quick = |rule: &GaussLegendre| 0.5 * integrate_square(&curve, rule, -1.0, 1.0);
         let mut mean_square = f64::NAN;
-        if law.breakpoints().is_empty() && self.check_rule.len() > self.rule.len() {
+        if breaks.is_empty() && self.check_rule.len() > self.rule.len() {
             let (coarse, fine) = (quick(&self.rule), quick(&self.check_rule));
             if (fine - coarse).abs() <= QUADRATURE_TOLERANCE * fine.abs() {
                 mean_square = fine;
             }
         }
         if mean_square.is_nan() {
-            mean_square = converged_mean_square(&curve, law.breakpoints(), &self.check_rule)?.0;
+            mean_square = converged_mean_square(&curve, breaks, &self.check_rule)?.0;
         }
-        let (peak, x) = true_peak(&curve, law.breakpoints());
+        let (peak, x) = true_peak(&curve, breaks);
         Ok(TorqueFigures {
             rms: sqrt(mean_square),
             peak,
             peak_time: 0.5 * self.duration * (x + 1.0),
         })
+    }
+
+    /// Scaled times where the load-side power T_load φ' changes sign (the reflection
+    /// factor of a lossy gear switches there), into `out`: sign changes on a 256-interval
+    /// Chebyshev–Lobatto grid, each bisected to 1e-14; returns how many.
+    fn power_reversals(&self, law: &impl MotionLaw, out: &mut [f64]) -> usize {
+        const GRID: usize = 256;
+        let power = |x: f64| {
+            let k = law.evaluate(x);
+            let [j] = clenshaw::<1>(self.inertia.coefficients(), k.position);
+            let [dj] = clenshaw::<1>(self.slope.coefficients(), k.position);
+            let [tl] = clenshaw::<1>(self.load_torque.coefficients(), k.position);
+            let load_side = tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration);
+            load_side * k.velocity
+        };
+        let mut xs = [0.0; GRID + 1];
+        lobatto_points(GRID, &mut xs);
+        let mut found = 0;
+        let mut previous = (xs[1], power(xs[1]));
+        // The ends (rest, power 0) are left out.
+        for &x in &xs[2..GRID] {
+            let here = power(x);
+            if found < out.len() && here * previous.1 < 0.0 {
+                let (mut lo, mut hi) = (previous.0, x);
+                let lo_sign = previous.1.signum();
+                for _ in 0..60 {
+                    if hi - lo <= 1e-14 {
+                        break;
+                    }
+                    let mid = 0.5 * (lo + hi);
+                    if power(mid).signum() == lo_sign {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                out[found] = 0.5 * (lo + hi);
+                found += 1;
+            }
+            previous = (x, here);
+        }
+        found
     }
 
     /// Number of points of the working Gauss–Legendre rule.
@@ -840,6 +893,8 @@ fn converged_mean_square(
     })
 }
 
+/// Most segment joins a quadrature splits at (see `segments`).
+const MAX_JOINS: usize = 8;
 /// Grid intervals per segment for the peak search (64 Chebyshev-spaced points).
 const PEAK_GRID: usize = 63;
 /// A local maximum of the grid is refined when the vertex of the parabola through it and
