@@ -10,23 +10,40 @@ const CATALOGUE: &str = include_str!("../../../examples/motors.toml");
 
 fn json(dir: &std::path::Path, args: &[&str]) -> serde_json::Value {
     let out = ferrocam(dir, args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]
 fn size_reports_cycle_gear_pareto_and_motors() {
     let dir = scratch("sizing", "size", &[("motors.toml", CATALOGUE)]);
-    let v = json(&dir, &["size", "--catalog", "motors.toml", "--json", "--out", "out"]);
+    let v = json(
+        &dir,
+        &["size", "--catalog", "motors.toml", "--json", "--out", "out"],
+    );
     let cycle = &v["cycle"];
-    for key in ["rms_torque_nm", "peak_torque_nm", "peak_speed_rpm", "thermal_utilisation"] {
+    for key in [
+        "rms_torque_nm",
+        "peak_torque_nm",
+        "peak_speed_rpm",
+        "thermal_utilisation",
+    ] {
         assert!(cycle[key].as_f64().unwrap() > 0.0, "{key}");
     }
     assert_eq!(cycle["passes"], true);
     // RMS over the cycle ≤ the movements' own (dwells hold no torque here).
-    assert!(cycle["rms_torque_nm"].as_f64().unwrap() < cycle["forward"]["rms_nm"].as_f64().unwrap());
+    assert!(
+        cycle["rms_torque_nm"].as_f64().unwrap() < cycle["forward"]["rms_nm"].as_f64().unwrap()
+    );
     assert!(v["gear"]["optimal_ratio"].as_f64().unwrap() > 0.25);
-    assert!(v["gear"]["rms_torque_nm"].as_f64().unwrap() <= v["gear"]["configured_rms_torque_nm"].as_f64().unwrap());
+    assert!(
+        v["gear"]["rms_torque_nm"].as_f64().unwrap()
+            <= v["gear"]["configured_rms_torque_nm"].as_f64().unwrap()
+    );
     let pareto = v["pareto"].as_array().unwrap();
     assert!(pareto.len() > 40);
     for p in pareto {
@@ -44,7 +61,13 @@ fn size_reports_cycle_gear_pareto_and_motors() {
     );
     assert_eq!(smallest["optimized"], "servo-10");
     assert_eq!(smallest["cheb5"], "servo-56");
-    for file in ["pareto.csv", "pareto.svg", "pareto.png", "operating_points.svg", "report.html"] {
+    for file in [
+        "pareto.csv",
+        "pareto.svg",
+        "pareto.png",
+        "operating_points.svg",
+        "report.html",
+    ] {
         assert!(dir.join("out").join(file).exists(), "{file}");
     }
 }
@@ -53,7 +76,10 @@ fn size_reports_cycle_gear_pareto_and_motors() {
 fn cam_table_has_units_precision_and_reads_back() {
     let config = "[units]\nslave = \"mm\"\nmm_per_deg = 0.5\ndecimals = 4\n";
     let dir = scratch("sizing", "cam", &[("c.toml", config)]);
-    let v = json(&dir, &["cam", "c.toml", "--points", "721", "--json", "--out", "out"]);
+    let v = json(
+        &dir,
+        &["cam", "c.toml", "--points", "721", "--json", "--out", "out"],
+    );
     assert_eq!(v["unit"], "mm");
     let text = std::fs::read_to_string(dir.join("out/cam.csv")).unwrap();
     let mut lines = text.lines();
@@ -81,7 +107,10 @@ fn cam_table_has_units_precision_and_reads_back() {
 
     let counts = "[units]\nslave = \"counts\"\ncounts_per_rev = 1048576\n";
     let dir = scratch("sizing", "cam-counts", &[("c.toml", counts)]);
-    json(&dir, &["cam", "c.toml", "--points", "11", "--json", "--out", "out"]);
+    json(
+        &dir,
+        &["cam", "c.toml", "--points", "11", "--json", "--out", "out"],
+    );
     let text = std::fs::read_to_string(dir.join("out/cam.csv")).unwrap();
     let row = text.lines().nth(3).unwrap();
     assert!(!row.split(',').nth(1).unwrap().contains('.'), "{row}");
@@ -100,13 +129,19 @@ fn bad_cam_arguments_are_clear_errors() {
     assert!(fails(&dir, &["cam", "--points", "1"]).contains("--points must be at least 2"));
     assert!(fails(&dir, &["cam", "--master-range", "0"]).contains("--master-range"));
     let err = fails(&dir, &["cam", "mm.toml"]);
-    assert!(err.contains("mm.toml") && err.contains("mm_per_deg"), "{err}");
+    assert!(
+        err.contains("mm.toml") && err.contains("mm_per_deg"),
+        "{err}"
+    );
     // A unit clap does not know: a usage error (exit code 2) naming it.
     let out = ferrocam(&dir, &["cam", "--units", "inch"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("invalid value 'inch'"));
     let err = fails(&dir, &["cam", "bad-unit.toml"]);
-    assert!(err.contains("bad-unit.toml") && err.contains("slave"), "{err}");
+    assert!(
+        err.contains("bad-unit.toml") && err.contains("slave"),
+        "{err}"
+    );
     let err = fails(&dir, &["size", "--gear", "4..2"]);
     assert!(err.contains("--gear"), "{err}");
 }
@@ -136,15 +171,25 @@ fn bad_section() -> impl Strategy<Value = (String, &'static str)> {
             ("rated_torque", "14.0".to_owned()),
             ("max_speed_rpm", "3000.0".to_owned()),
         ];
-        let mut gear = vec![("ratio", "2.0".to_owned()), ("efficiency", "0.9".to_owned())];
-        let list = if section == "motor" { &mut motor } else { &mut gear };
+        let mut gear = vec![
+            ("ratio", "2.0".to_owned()),
+            ("efficiency", "0.9".to_owned()),
+        ];
+        let list = if section == "motor" {
+            &mut motor
+        } else {
+            &mut gear
+        };
         for entry in list.iter_mut() {
             if entry.0 == key {
                 entry.1.clone_from(&value);
             }
         }
         let body = |items: &[(&str, String)]| {
-            items.iter().map(|(k, v)| format!("{k} = {v}\n")).collect::<String>()
+            items
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}\n"))
+                .collect::<String>()
         };
         (
             format!("[motor]\n{}[gear]\n{}", body(&motor), body(&gear)),

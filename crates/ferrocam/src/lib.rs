@@ -39,5 +39,5 @@ pub mod torque;
 pub use error::InvalidValue;
 pub mod machine;
 pub mod reference;
-pub mod sizing;
 pub mod sim;
+pub mod sizing;

@@ -173,9 +173,8 @@ pub fn optimize_from(
     };
     let mut search = Search::new(objective, start.free_coefficients());
     let mut converged = search.run(options);
-    let profile_of = |search: &Search<RmsObjective>| {
-        Chebyshev::new(start.direction(), &search.x[..search.n])
-    };
+    let profile_of =
+        |search: &Search<RmsObjective>| Chebyshev::new(start.direction(), &search.x[..search.n]);
     let mut profile = profile_of(&search)?;
     let mut after: TorqueFigures = problem.figures(&profile)?;
     // The working rule was chosen for cheb5; make sure it also integrates the optimum.
@@ -363,7 +362,9 @@ impl<O: Objective> Search<O> {
     /// The objective and its gradient at `x`; +∞ where it is not finite.
     fn evaluate(&mut self, x: &Vector, g: &mut Vector) -> f64 {
         self.evaluations += 1;
-        let f = self.objective.value_and_gradient(&x[..self.n], &mut g[..self.n]);
+        let f = self
+            .objective
+            .value_and_gradient(&x[..self.n], &mut g[..self.n]);
         if f.is_finite() { f } else { f64::INFINITY }
     }
 

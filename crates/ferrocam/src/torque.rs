@@ -390,7 +390,11 @@ impl TorqueProblem {
     /// eq. 11 without the residual terms), written into `out[..d][..d]`, d = n − 5.
     /// Positive definite; the optimizer starts BFGS from its inverse, which takes the
     /// m⁴ growth of ∂T/∂p_m out of the conditioning.
-    pub(crate) fn gauss_newton<const N: usize>(&self, profile: &Chebyshev, out: &mut [[f64; N]; N]) {
+    pub(crate) fn gauss_newton<const N: usize>(
+        &self,
+        profile: &Chebyshev,
+        out: &mut [[f64; N]; N],
+    ) {
         let n = profile.degree();
         let d = (n - 5).min(N);
         for row in out.iter_mut().take(d) {
@@ -477,7 +481,8 @@ impl TorqueProblem {
             let [j] = clenshaw::<1>(self.inertia.coefficients(), k.position);
             let [dj] = clenshaw::<1>(self.slope.coefficients(), k.position);
             let [tl] = clenshaw::<1>(self.load_torque.coefficients(), k.position);
-            let load_side = tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration);
+            let load_side =
+                tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration);
             load_side * k.velocity
         };
         let mut xs = [0.0; GRID + 1];

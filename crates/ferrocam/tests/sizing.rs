@@ -54,7 +54,13 @@ fn cycle_rms_with_dwells_and_holding_torque_matches_brute_force() {
     // from the load model directly (the kinks where the power flow reverses leave an
     // O(h²) error, ~1e-11 relative here).
     let cycle = PtpCycle::new(forward, backward, times).unwrap();
-    let edges = [0.0, times.t_ab, times.t_ab + times.t_b, times.t_ab + times.t_b + times.t_ba, times.period()];
+    let edges = [
+        0.0,
+        times.t_ab,
+        times.t_ab + times.t_b,
+        times.t_ab + times.t_b + times.t_ba,
+        times.period(),
+    ];
     let mut sum = 0.0;
     let mut holding_seen = [false; 2];
     for phase in 0..4 {
@@ -114,16 +120,24 @@ fn constrained_cheb7_meets_the_peak_at_the_smallest_rms() {
     let options = OptimizeOptions::default();
     // 51 ms: the unconstrained cheb7 optimum needs 44 N·m (SPEC §4's 21.113 N·m at
     // 73.75 ms, × (73.75/51)²); the shortest cheb7 movement is 49.4 ms.
-    let problem =
-        TorqueProblem::new(&reference::load(), 0.0032, STROKE, 0.051, LoadTorque::Neglect)
-            .unwrap();
+    let problem = TorqueProblem::new(
+        &reference::load(),
+        0.0032,
+        STROKE,
+        0.051,
+        LoadTorque::Neglect,
+    )
+    .unwrap();
     let free = optimize(&problem, Direction::Forward, 7, &options).unwrap();
     assert!(free.peak_after > 43.0, "{}", free.peak_after);
     let within = optimize_within(&problem, &motor, Direction::Forward, 7, &options).unwrap();
     assert!(within.constrained);
     let peak = within.figures.peak;
     assert!(peak <= 42.0 * (1.0 + 1e-9), "{peak}");
-    assert!(peak >= 42.0 * (1.0 - 1e-6), "the limit must be active: {peak}");
+    assert!(
+        peak >= 42.0 * (1.0 - 1e-6),
+        "the limit must be active: {peak}"
+    );
     let (rms, p6, p7) = brute_force_cheb7(&problem, 42.0, (-0.0014, 0.0104));
     let p = within.profile.free_coefficients();
     println!(
@@ -139,8 +153,16 @@ fn constrained_cheb7_meets_the_peak_at_the_smallest_rms() {
     );
     // The scan's grid is 2.4e-7 wide at the last level: its best feasible point can only
     // be worse than the true constrained optimum, by ≲ 1e-7 relative.
-    assert!(within.figures.rms <= rms * (1.0 + 1e-9), "{} > {rms}", within.figures.rms);
-    assert!(within.figures.rms >= rms * (1.0 - 1e-6), "{} << {rms}", within.figures.rms);
+    assert!(
+        within.figures.rms <= rms * (1.0 + 1e-9),
+        "{} > {rms}",
+        within.figures.rms
+    );
+    assert!(
+        within.figures.rms >= rms * (1.0 - 1e-6),
+        "{} << {rms}",
+        within.figures.rms
+    );
     assert!((p[0] - p6).abs() < 1e-5 && (p[1] - p7).abs() < 1e-5);
 
     // At a generous time the limits are not active: the unconstrained optimum, unchanged.
@@ -169,20 +191,33 @@ fn shortest_movements_approach_the_time_optimal_minimum() {
     .unwrap();
     // cheb5 in closed form: without load torque the peak scales with 1/T², so
     // T_min = T √(T_max(T)/42) (the speed, 26 % of the limit, does not bind).
-    let cheb5 = problem.figures(&Chebyshev::cheb5(Direction::Forward)).unwrap();
+    let cheb5 = problem
+        .figures(&Chebyshev::cheb5(Direction::Forward))
+        .unwrap();
     let closed = 0.07375 * (cheb5.peak / 42.0).sqrt();
     let short5 = shortest_duration(&problem, &motor, Direction::Forward, 5, &options).unwrap();
-    assert!((short5.duration / closed - 1.0).abs() < 1e-8, "{} vs {closed}", short5.duration);
+    assert!(
+        (short5.duration / closed - 1.0).abs() < 1e-8,
+        "{} vs {closed}",
+        short5.duration
+    );
     let mut last = short5.duration;
-    let mut report = format!("time-optimal {:.6} ms; cheb5 {:.6} ms", minimum * 1e3, last * 1e3);
+    let mut report = format!(
+        "time-optimal {:.6} ms; cheb5 {:.6} ms",
+        minimum * 1e3,
+        last * 1e3
+    );
     for degree in [7, 11, 15] {
-        let short = shortest_duration(&problem, &motor, Direction::Forward, degree, &options)
-            .unwrap();
+        let short =
+            shortest_duration(&problem, &motor, Direction::Forward, degree, &options).unwrap();
         // Feasible at its time, and a higher degree (which contains the lower) is not slower.
         let at = problem.with_duration(short.duration).unwrap();
         let u = utilisation(&at, &short.profile, &motor);
         assert!(u.within_limits(), "{u:?}");
-        assert!(u.worst() > 1.0 - 1e-7, "at the shortest time a limit binds: {u:?}");
+        assert!(
+            u.worst() > 1.0 - 1e-7,
+            "at the shortest time a limit binds: {u:?}"
+        );
         assert!(short.duration <= last * (1.0 + 1e-9));
         assert!(short.duration >= minimum);
         report += &format!(
@@ -206,8 +241,15 @@ fn gear_ratio_matches_the_inertia_match_closed_form() {
         CycleProblem::new(&load, &times, &motor, Gear::DIRECT, LoadTorque::Neglect).unwrap();
     let choice = optimal_gear_ratio(&problem, &motor, (0.5, 20.0), 7, &options).unwrap();
     let closed = (j_load / j_rotor).sqrt();
-    println!("constant inertia: G* = {:.9}, closed form {closed:.9}", choice.ratio);
-    assert!((choice.ratio - closed).abs() < 1e-6, "{} vs {closed}", choice.ratio);
+    println!(
+        "constant inertia: G* = {:.9}, closed form {closed:.9}",
+        choice.ratio
+    );
+    assert!(
+        (choice.ratio - closed).abs() < 1e-6,
+        "{} vs {closed}",
+        choice.ratio
+    );
 
     let crank = reference::load();
     let problem =
@@ -227,15 +269,25 @@ fn gear_ratio_matches_the_inertia_match_closed_form() {
 fn utilisation_finds_the_true_peak() {
     // Against the optimizer's independent true-peak search (TorqueProblem::figures).
     let motor = reference_motor();
-    let problem = TorqueProblem::new(&reference::load(), 0.0032, STROKE, 0.06, LoadTorque::Neglect)
-        .unwrap();
+    let problem = TorqueProblem::new(
+        &reference::load(),
+        0.0032,
+        STROKE,
+        0.06,
+        LoadTorque::Neglect,
+    )
+    .unwrap();
     for law in [
         Chebyshev::cheb5(Direction::Forward),
         Chebyshev::new(Direction::Forward, &[-0.0014, 0.0104]).unwrap(),
     ] {
         let u = utilisation(&problem, &law, &motor);
         let peak = problem.figures(&law).unwrap().peak;
-        assert!((u.torque * 42.0 - peak).abs() < 1e-9 * peak, "{} vs {peak}", u.torque * 42.0);
+        assert!(
+            (u.torque * 42.0 - peak).abs() < 1e-9 * peak,
+            "{} vs {peak}",
+            u.torque * 42.0
+        );
         // Peak speed against a fine grid of φ'.
         let grid = (0..=100_000)
             .map(|i| law.evaluate(-1.0 + 2e-5 * f64::from(i)).velocity.abs())

@@ -142,7 +142,10 @@ pub fn run(args: &Args) -> Result<()> {
     write_files(&sized, &out)?;
     let written = out.commit()?;
     if args.common.json {
-        print(&format!("{}\n", serde_json::to_string_pretty(&to_json(&sized))?))
+        print(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&to_json(&sized))?
+        ))
     } else {
         let mut text = table(&sized);
         for path in written {

@@ -226,9 +226,16 @@ pub fn optimize_within_from(
         scale: free.rms_after,
     };
     let mut x = [0.0; MAX_VARIABLES];
-    x[..free.profile.free_coefficients().len()]
-        .copy_from_slice(free.profile.free_coefficients());
-    let solved = solve(problem, motor, start.direction(), start.degree(), goal, x, options)?;
+    x[..free.profile.free_coefficients().len()].copy_from_slice(free.profile.free_coefficients());
+    let solved = solve(
+        problem,
+        motor,
+        start.direction(),
+        start.degree(),
+        goal,
+        x,
+        options,
+    )?;
     if !solved.utilisation.within_limits() {
         return Err(ConstrainedError::Infeasible {
             degree: start.degree(),
@@ -350,7 +357,12 @@ fn ratios<M: MotionLaw>(problem: &TorqueProblem, profile: &M, motor: &Motor, x: 
     )
 }
 
-fn local_maxima<M: MotionLaw>(problem: &TorqueProblem, profile: &M, motor: &Motor, out: &mut Maxima) {
+fn local_maxima<M: MotionLaw>(
+    problem: &TorqueProblem,
+    profile: &M,
+    motor: &Motor,
+    out: &mut Maxima,
+) {
     const MAX_GRID: usize = 16 * MAX_DEGREE;
     // 16 points per oscillation of a degree-31 polynomial, the highest; a classic law's
     // lobes are wider.
@@ -376,7 +388,11 @@ fn local_maxima<M: MotionLaw>(problem: &TorqueProblem, profile: &M, motor: &Moto
         let samples = &samples[..xs.len()];
         let top = samples.iter().fold(0.0_f64, |m, v| m.max(*v));
         for j in 0..xs.len() {
-            let prev = if j > 0 { samples[j - 1] } else { f64::NEG_INFINITY };
+            let prev = if j > 0 {
+                samples[j - 1]
+            } else {
+                f64::NEG_INFINITY
+            };
             let next = samples.get(j + 1).copied().unwrap_or(f64::NEG_INFINITY);
             if samples[j] < prev || samples[j] < next || samples[j] < 0.5 * top {
                 continue;
@@ -478,6 +494,7 @@ impl Penalized<'_> {
         // A tracked lobe's constraint is its maximum, located afresh for these variables
         // (its gradient is the gradient at the maximum: envelope theorem).
         let mut at = c.x;
+        #[allow(clippy::needless_range_loop)] // x, kind and at are parallel arrays
         for k in BASE_POINTS..c.len {
             let (lo, hi) = (
                 (c.x[k] - c.half_width).max(-1.0),
@@ -526,7 +543,11 @@ impl Penalized<'_> {
                 if time {
                     grad[n] = -speed / self.motor.max_speed;
                 }
-                each(speed / self.motor.max_speed - 1.0, &grad, c.speed_multiplier[k]);
+                each(
+                    speed / self.motor.max_speed - 1.0,
+                    &grad,
+                    c.speed_multiplier[k],
+                );
             }
         }
     }
@@ -658,7 +679,8 @@ fn solve(
             ..*options
         };
         let mut search = Search::new(objective, &x);
-        let converged = search.run(&inner) && inner.gradient_tolerance <= options.gradient_tolerance;
+        let converged =
+            search.run(&inner) && inner.gradient_tolerance <= options.gradient_tolerance;
         evaluations += search.evaluations;
         x = search.x;
         let penalized = search.objective;
@@ -708,7 +730,10 @@ fn solve(
         if worst <= 1.0 + FEASIBILITY && converged && settled {
             return Ok(solved);
         }
-        if best.as_ref().is_none_or(|(w, _)| worst < *w || worst <= 1.0 + FEASIBILITY) {
+        if best
+            .as_ref()
+            .is_none_or(|(w, _)| worst < *w || worst <= 1.0 + FEASIBILITY)
+        {
             best = Some((worst, solved));
         }
         previous_goal = goal_value;
@@ -727,8 +752,10 @@ fn solve(
 
 fn utilisation_of(maxima: &Maxima, motor: &Motor) -> Utilisation {
     let best = |list: &[(f64, f64)]| {
-        list.iter()
-            .fold((0.0, 0.0), |b: (f64, f64), m| if m.1 > b.1 { *m } else { b })
+        list.iter().fold(
+            (0.0, 0.0),
+            |b: (f64, f64), m| if m.1 > b.1 { *m } else { b },
+        )
     };
     let (torque_at, torque) = best(&maxima.torque[..maxima.torque_len]);
     let (speed_at, speed) = best(&maxima.speed[..maxima.speed_len]);

@@ -84,6 +84,8 @@ pub fn cam_table<F: MotionLaw, B: MotionLaw>(
 }
 
 /// The law of one cam segment.
+// A Chebyshev profile is fixed-size plain data (264 bytes); four segments per cycle.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SegmentLaw {
     /// A Chebyshev profile φ(x) = Σ p_i T_i(x) with x = 2(m − m_0)/(m_1 − m_0) − 1 and
@@ -125,7 +127,13 @@ pub fn cam_segments<F: MotionLaw, B: MotionLaw>(
     check_positive("master_range", "> 0", master_range)?;
     let c = cycle.times();
     let per_master = c.period() / master_range;
-    let edges = [0.0, c.t_ab, c.t_ab + c.t_b, c.t_ab + c.t_b + c.t_ba, c.period()];
+    let edges = [
+        0.0,
+        c.t_ab,
+        c.t_ab + c.t_b,
+        c.t_ab + c.t_b + c.t_ba,
+        c.period(),
+    ];
     let laws = [forward, SegmentLaw::Dwell, backward, SegmentLaw::Dwell];
     let state = |movement: usize, t: f64| -> [f64; 3] {
         let k = match movement {
@@ -179,7 +187,9 @@ mod tests {
         let n = 3601;
         let table = cam_table(&c, n, 360.0).unwrap();
         let h = 360.0 / (n - 1) as f64;
-        let max_acc = table.iter().fold(0.0_f64, |m, p| m.max(p.acceleration.abs()));
+        let max_acc = table
+            .iter()
+            .fold(0.0_f64, |m, p| m.max(p.acceleration.abs()));
         let bound = h * h / 8.0 * max_acc * 1.01;
         let period = c.times().period();
         let mut worst = 0.0_f64;

@@ -218,10 +218,7 @@ pub fn cycle_figures(
     let hold_peak = problem.holding[0].abs().max(problem.holding[1].abs());
     let rms_torque = cycle_rms(&problem.times, [fwd.rms, bwd.rms], problem.holding);
     let peak_torque = fwd.peak.max(bwd.peak).max(hold_peak);
-    let peak_speed = fwd
-        .utilisation
-        .peak_speed
-        .max(bwd.utilisation.peak_speed);
+    let peak_speed = fwd.utilisation.peak_speed.max(bwd.utilisation.peak_speed);
     let curve_utilisation = fwd
         .utilisation
         .torque

@@ -58,7 +58,11 @@ impl Gear {
     pub fn validate(&self) -> Result<(), InvalidValue> {
         check_positive("ratio", "> 0", self.ratio)?;
         if !(self.efficiency > 0.0 && self.efficiency <= 1.0) {
-            return Err(InvalidValue::new("efficiency", "in (0, 1]", self.efficiency));
+            return Err(InvalidValue::new(
+                "efficiency",
+                "in (0, 1]",
+                self.efficiency,
+            ));
         }
         Ok(())
     }
@@ -143,8 +147,8 @@ mod tests {
         let motor_side = Reflected::new(crank, g).unwrap();
         for theta_m in [0.4, 2.0, 7.5] {
             let h = 1e-6;
-            let fd = (motor_side.inertia(theta_m + h).0 - motor_side.inertia(theta_m - h).0)
-                / (2.0 * h);
+            let fd =
+                (motor_side.inertia(theta_m + h).0 - motor_side.inertia(theta_m - h).0) / (2.0 * h);
             let (j, dj) = motor_side.inertia(theta_m);
             assert!((j - crank.inertia(theta_m / g).0 / (g * g)).abs() < 1e-18);
             // Central difference error ~h² J''' ≈ 1e-12 relative here.

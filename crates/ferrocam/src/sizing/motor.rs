@@ -196,7 +196,9 @@ mod tests {
     #[test]
     fn bad_motors_and_curves_are_named() {
         assert_eq!(
-            Motor::new(0.001, 10.0, 12.0, 300.0).unwrap_err().to_string(),
+            Motor::new(0.001, 10.0, 12.0, 300.0)
+                .unwrap_err()
+                .to_string(),
             "rated_torque must be <= peak_torque N·m, got 12"
         );
         assert_eq!(
@@ -208,7 +210,10 @@ mod tests {
             "max_speed"
         );
         let err = TorqueSpeedCurve::new(&[(0.0, 5.0), (0.0, 4.0)]).unwrap_err();
-        assert!(err.to_string().starts_with("torque-speed curve point 1: speed"));
+        assert!(
+            err.to_string()
+                .starts_with("torque-speed curve point 1: speed")
+        );
         assert!(TorqueSpeedCurve::new(&[(0.0, -1.0)]).is_err());
         assert!(TorqueSpeedCurve::new(&[(0.0, 1.0); 17]).is_err());
         let m = Motor::new(0.001, 10.0, 5.0, 300.0).unwrap();

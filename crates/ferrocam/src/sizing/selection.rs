@@ -66,7 +66,10 @@ pub fn optimal_gear_ratio(
     let rms_at = |ratio: f64, start: &mut [Chebyshev; 2]| -> Result<f64, SizingError> {
         let geared = problem.with_drive(motor, Gear::new(ratio, efficiency)?)?;
         let mut rms = [0.0; 2];
-        for (k, d) in [Direction::Forward, Direction::Backward].into_iter().enumerate() {
+        for (k, d) in [Direction::Forward, Direction::Backward]
+            .into_iter()
+            .enumerate()
+        {
             let o = optimize_from(geared.movement(d), &start[k], options)?;
             start[k] = o.profile;
             rms[k] = o.rms_after;

@@ -189,7 +189,13 @@ pub fn tradeoff<L: Load + ?Sized>(
         for &factor in &factors {
             let at = problem.with_times(factor * time_optimal[0], factor * time_optimal[1])?;
             let (_, figures, feasible) = within_limits(&at, motor, &mut best, durations, options)?;
-            points.push(point(Law::Chebyshev(degree), factor, &at, &figures, feasible));
+            points.push(point(
+                Law::Chebyshev(degree),
+                factor,
+                &at,
+                &figures,
+                feasible,
+            ));
         }
         let at = problem.with_times(durations[0], durations[1])?;
         let figures = cycle_figures(&at, &short[0].profile, &short[1].profile, motor)?;
@@ -240,7 +246,10 @@ fn within_limits(
 ) -> Result<([Chebyshev; 2], CycleFigures, bool), SizingError> {
     let mut feasible = true;
     let mut laws = *start;
-    for (k, direction) in [Direction::Forward, Direction::Backward].into_iter().enumerate() {
+    for (k, direction) in [Direction::Forward, Direction::Backward]
+        .into_iter()
+        .enumerate()
+    {
         let movement = problem.movement(direction);
         let reachable = movement.duration() >= shortest[k] * (1.0 + 1e-9);
         let solved = if reachable {
