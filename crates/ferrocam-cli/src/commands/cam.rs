@@ -76,12 +76,11 @@ pub fn run(args: &Args) -> Result<()> {
         for p in &table {
             writeln!(
                 w,
-                "{:.6},{:.decimals$},{:.dd$},{:.dd$}",
-                p.master,
-                p.position * scale,
-                p.velocity * scale,
-                p.acceleration * scale,
-                dd = derivative_decimals,
+                "{},{},{},{}",
+                fixed(p.master, 6),
+                fixed(p.position * scale, decimals),
+                fixed(p.velocity * scale, derivative_decimals),
+                fixed(p.acceleration * scale, derivative_decimals),
             )?;
         }
         Ok(())
@@ -150,5 +149,15 @@ pub fn run(args: &Args) -> Result<()> {
             text.push_str(&format!("wrote {}\n", path.display()));
         }
         print(&text)
+    }
+}
+
+/// `v` with `decimals` decimals, without the sign of a value that rounds to zero
+/// (`-0.000` is float noise at a rest).
+fn fixed(v: f64, decimals: usize) -> String {
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
+        _ => text,
     }
 }
