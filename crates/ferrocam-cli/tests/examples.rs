@@ -11,7 +11,7 @@ fn examples_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
 }
 
-/// Every `*.toml` in `examples/`.
+/// Every `*.toml` in `examples/` (configs, and the motor catalogue).
 fn example_configs() -> Vec<PathBuf> {
     let mut configs: Vec<PathBuf> = std::fs::read_dir(examples_dir())
         .unwrap()
@@ -27,6 +27,13 @@ fn every_example_config_loads_and_validates() {
     let configs = example_configs();
     assert!(configs.len() >= 3, "examples: {configs:?}");
     for path in configs {
+        // The motor catalogue of `ferrocam size --catalog` is not a config.
+        if path.file_name().is_some_and(|n| n == "motors.toml") {
+            let motors = ferrocam_cli::config::drive::read_catalogue(&path)
+                .unwrap_or_else(|e| panic!("{e:#}"));
+            assert!(motors.len() >= 5);
+            continue;
+        }
         let config = Config::from_file(&path).unwrap_or_else(|e| panic!("{e:#}"));
         config
             .machine()
