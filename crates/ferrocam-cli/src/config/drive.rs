@@ -23,7 +23,7 @@ pub struct MotorSection {
     pub peak_torque: f64,
     /// Rated (continuous, S1) torque [N·m].
     pub rated_torque: f64,
-    /// Maximum speed [rpm].
+    /// Maximum speed \[rpm\].
     pub max_speed_rpm: f64,
     /// Peak torque against speed: `[[rpm, N·m], ...]`, speeds increasing, torques ≤
     /// `peak_torque`; flat at `peak_torque` when left out.

@@ -16,7 +16,7 @@ mod tradeoff;
 pub use cam::{CamPoint, CamSegment, MAX_CAM_POINTS, SegmentLaw, cam_segments, cam_table};
 pub use cycle::{CycleFigures, CycleProblem, MovementFigures, Verdict, cycle_figures, cycle_rms};
 pub use gear::{Gear, Reflected};
-pub use motor::{MAX_CURVE_POINTS, Motor, TorqueSpeedCurve};
+pub use motor::{CurveError, MAX_CURVE_POINTS, Motor, TorqueSpeedCurve};
 #[cfg(feature = "alloc")]
 pub use selection::{
     CatalogueMotor, GearChoice, MotorRating, optimal_gear_ratio, rate_motors, smallest_passing,
