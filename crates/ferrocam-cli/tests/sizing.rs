@@ -208,3 +208,59 @@ proptest! {
         prop_assert!(err.contains(key), "{} lacks {}", err, key);
     }
 }
+
+#[test]
+fn the_exported_cam_table_reproduces_the_cycle() {
+    // The default table (3601 points, 0.1° of master, 6 decimals of a degree) read back and
+    // interpolated linearly, against θ(t) of the same optimized cycle from the library:
+    // the error is at most h²/8 max|d²θ/dm²| + 0.5e-6° (the rounding of the last digit).
+    let dir = scratch("sizing", "cam-readback", &[]);
+    json(&dir, &["cam", "--json", "--out", "out"]);
+    let text = std::fs::read_to_string(dir.join("out/cam.csv")).unwrap();
+    let rows: Vec<[f64; 4]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect();
+    assert_eq!(rows.len(), 3601);
+    let config = ferrocam_cli::config::Config::reference();
+    let job = config.sizing().unwrap();
+    let problem = ferrocam::sizing::CycleProblem::new(
+        &job.load,
+        &job.cycle,
+        &job.motor,
+        job.gear,
+        job.load_torque,
+    )
+    .unwrap();
+    let (laws, _, within) = ferrocam::sizing::optimized_cycle(
+        &problem,
+        &job.motor,
+        job.degree,
+        &ferrocam::optimize::OptimizeOptions::default(),
+    )
+    .unwrap();
+    assert!(within);
+    let cycle = ferrocam::profile::PtpCycle::new(laws[0], laws[1], job.cycle).unwrap();
+    let h = 0.1;
+    let max_acc = rows.iter().map(|r| r[3].abs()).fold(0.0, f64::max);
+    let bound = h * h / 8.0 * max_acc + 0.5e-6;
+    let mut worst = 0.0_f64;
+    for j in 0..36_000 {
+        let m = 0.01 * (f64::from(j) + 0.5);
+        let i = ((m / h) as usize).min(rows.len() - 2);
+        let u = (m - rows[i][0]) / h;
+        let read = rows[i][1] * (1.0 - u) + rows[i + 1][1] * u;
+        let exact = cycle
+            .at(m / 360.0 * job.cycle.period())
+            .kinematics
+            .position
+            .to_degrees();
+        worst = worst.max((read - exact).abs());
+    }
+    println!("cam read-back: worst {worst:.3e}° against the bound {bound:.3e}°");
+    assert!(worst <= bound, "{worst} > {bound}");
+}

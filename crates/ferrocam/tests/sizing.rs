@@ -297,3 +297,31 @@ fn utilisation_finds_the_true_peak() {
         assert!((u.peak_speed - grid).abs() < 1e-8 * grid);
     }
 }
+
+#[test]
+fn a_lossless_gear_equals_the_load_reflected_by_hand() {
+    // The load-side problem through G (η = 1) against the same load reflected to the motor
+    // (J/G², J'/G³, T_l/G over the stroke × G) with direct drive: the same motor torque.
+    let load = SliderCrank::new(reference::geometry(), [0.0, -9.81]).unwrap();
+    let g = 3.0;
+    let gear = Gear::new(g, 1.0).unwrap();
+    let geared = TorqueProblem::new(&load, 0.0004, STROKE, 0.07, LoadTorque::Include)
+        .unwrap()
+        .with_drive(0.0004, gear)
+        .unwrap();
+    let by_hand = ferrocam::sizing::Reflected::new(load, g).unwrap();
+    let direct =
+        TorqueProblem::new(&by_hand, 0.0004, STROKE * g, 0.07, LoadTorque::Include).unwrap();
+    let law = Chebyshev::new(Direction::Forward, &[-0.0014, 0.0104]).unwrap();
+    for i in 0..=40 {
+        let x = -1.0 + 0.05 * f64::from(i);
+        let (a, b) = (geared.torque_at(&law, x), direct.torque_at(&law, x));
+        assert!(
+            (a - b).abs() < 1e-10 * (1.0 + b.abs()),
+            "x = {x}: {a} vs {b}"
+        );
+    }
+    let (a, b) = (geared.figures(&law).unwrap(), direct.figures(&law).unwrap());
+    assert!((a.rms - b.rms).abs() < 1e-10 * b.rms && (a.peak - b.peak).abs() < 1e-9 * b.peak);
+    assert!((geared.speed_scale() - direct.speed_scale()).abs() < 1e-12);
+}

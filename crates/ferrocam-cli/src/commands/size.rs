@@ -8,10 +8,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use ferrocam::optimize::OptimizeOptions;
-use ferrocam::profile::{Chebyshev, ClassicShape, Direction};
+use ferrocam::profile::{Chebyshev, ClassicLaw, ClassicShape, Direction};
 use ferrocam::sizing::{
-    CycleFigures, CycleProblem, GearChoice, Law, MotorRating, Tradeoff, classic_cycle,
-    cycle_figures, optimal_gear_ratio, optimized_cycle, rate_motors, smallest_passing, tradeoff,
+    CycleFigures, CycleProblem, GearChoice, Law, MotorRating, OperatingPoint, Tradeoff,
+    classic_cycle, cycle_figures, operating_points, optimal_gear_ratio, optimized_cycle,
+    rate_motors, smallest_passing, tradeoff,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::Config;
@@ -53,7 +54,12 @@ pub struct Sized {
     tradeoff: Tradeoff,
     gear_choice: GearChoice,
     ratings: Vec<MotorRating>,
+    /// (profile, operating points) of the optimum, cheb5 and the modified sine.
+    operating: Vec<(String, Vec<OperatingPoint>)>,
 }
+
+/// Operating points per movement in the plot.
+const OPERATING_POINTS: usize = 200;
 
 /// Parses `A..B` into (A, B) with 0 < A < B.
 fn gear_range(text: &str) -> Result<(f64, f64)> {
@@ -86,7 +92,7 @@ pub fn compute(config: &Config, catalog: Option<&PathBuf>, gear: Option<&str>) -
     let options = OptimizeOptions::default();
     let problem = CycleProblem::new(&job.load, &job.cycle, &job.motor, job.gear, job.load_torque)
         .context("setting up the cycle's torque problem")?;
-    let (_, optimized, optimized_within_limits) =
+    let (laws, optimized, optimized_within_limits) =
         optimized_cycle(&problem, &job.motor, job.degree, &options)
             .context("optimizing the cycle within the motor's limits")?;
     let cheb5 = cycle_figures(
@@ -96,6 +102,31 @@ pub fn compute(config: &Config, catalog: Option<&PathBuf>, gear: Option<&str>) -
         &job.motor,
     )?;
     let modified_sine = classic_cycle(&problem, &job.motor, ClassicShape::ModifiedSine)?;
+    let sine = |d| ClassicLaw::new(ClassicShape::ModifiedSine, d);
+    let operating = vec![
+        (
+            format!("cheb{} optimum", job.degree),
+            operating_points(&problem, &laws[0], &laws[1], OPERATING_POINTS)?,
+        ),
+        (
+            "cheb5".to_owned(),
+            operating_points(
+                &problem,
+                &Chebyshev::cheb5(Direction::Forward),
+                &Chebyshev::cheb5(Direction::Backward),
+                OPERATING_POINTS,
+            )?,
+        ),
+        (
+            "modified sine".to_owned(),
+            operating_points(
+                &problem,
+                &sine(Direction::Forward),
+                &sine(Direction::Backward),
+                OPERATING_POINTS,
+            )?,
+        ),
+    ];
     let mut degrees = TRADEOFF_DEGREES.to_vec();
     if !degrees.contains(&job.degree) {
         degrees.push(job.degree);
@@ -128,6 +159,7 @@ pub fn compute(config: &Config, catalog: Option<&PathBuf>, gear: Option<&str>) -
         tradeoff,
         gear_choice,
         ratings,
+        operating,
     })
 }
 
@@ -325,17 +357,7 @@ const MOTOR_HEADER: [&str; 6] = [
 #[must_use]
 pub fn table(s: &Sized) -> String {
     let mut t = String::new();
-    let m = &s.motor;
-    let _ = writeln!(
-        t,
-        "Motor: J_r = {} kg·m², peak {} N·m, rated {} N·m, {:.0} rpm; gear G = {}, η = {}",
-        m.rotor_inertia,
-        m.peak_torque,
-        m.rated_torque,
-        rpm(m.max_speed),
-        s.gear.ratio,
-        s.gear.efficiency
-    );
+    let _ = writeln!(t, "{}", table_intro(s));
     let line = |t: &mut String, cells: &[String]| {
         let _ = writeln!(
             t,
@@ -359,7 +381,7 @@ pub fn table(s: &Sized) -> String {
     let g = &s.gear_choice;
     let _ = writeln!(
         t,
-        "RMS-optimal gear ratio {:.4}: cycle RMS {:.3} N·m (at the configured {}: {:.3} N·m, {:+.1} %){}",
+        "RMS-optimal gear ratio {:.4}: cycle RMS of the unconstrained optimum {:.3} N·m (at the configured {}: {:.3} N·m, {:+.1} %){}",
         g.ratio,
         g.rms,
         s.gear.ratio,
@@ -450,35 +472,24 @@ fn operating_figure(s: &Sized) -> Figure {
     };
     curve.push((top, m.peak_torque_at(m.max_speed)));
     curve.push((top, 0.0));
-    let operating = |f: &CycleFigures| {
-        vec![
-            (rpm(f.forward.utilisation.peak_speed), f.forward.peak),
-            (rpm(f.backward.utilisation.peak_speed), f.backward.peak),
-            (0.0, f.holding[0].abs().max(f.holding[1].abs())),
-        ]
-    };
+    let mut panel = Panel::new("|torque| [N·m]")
+        .line("peak torque curve", curve)
+        .line(
+            "rated torque",
+            [(0.0, m.rated_torque), (top, m.rated_torque)],
+        );
+    for (name, points) in &s.operating {
+        panel = panel.points(
+            name.clone(),
+            points.iter().map(|p| (rpm(p.speed.abs()), p.torque.abs())),
+        );
+    }
+    let rms = [(0.0, s.optimized.rms_torque), (top, s.optimized.rms_torque)];
     Figure::new(
-        "Operating points against the torque-speed curve",
-        "speed [rpm]",
+        "Operating points (both movements) against the torque-speed curve",
+        "|speed| [rpm]",
     )
-    .panel(
-        Panel::new("torque [N·m]")
-            .line("peak torque curve", curve)
-            .line(
-                "rated torque",
-                [(0.0, m.rated_torque), (top, m.rated_torque)],
-            )
-            .points(
-                format!("cheb{} optimum: peaks", s.degree),
-                operating(&s.optimized),
-            )
-            .points("cheb5: peaks", operating(&s.cheb5))
-            .points("modified sine: peaks", operating(&s.modified_sine))
-            .points(
-                format!("cheb{} optimum: RMS", s.degree),
-                [(0.0, s.optimized.rms_torque)],
-            ),
-    )
+    .panel(panel.line(format!("cycle RMS, cheb{} optimum", s.degree), rms))
 }
 
 fn write_files(s: &Sized, out: &OutDir) -> Result<()> {
@@ -546,7 +557,7 @@ fn write_files(s: &Sized, out: &OutDir) -> Result<()> {
 fn table_intro(s: &Sized) -> String {
     let m = &s.motor;
     format!(
-        "Motor J_r = {} kg·m², peak {} N·m, rated {} N·m, {:.0} rpm; gear G = {}, η = {}.",
+        "Motor: J_r = {} kg·m², peak {} N·m, rated {} N·m, {:.0} rpm; gear G = {}, η = {}",
         m.rotor_inertia,
         m.peak_torque,
         m.rated_torque,

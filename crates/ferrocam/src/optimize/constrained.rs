@@ -799,3 +799,106 @@ fn track(constraints: &mut Constraints, maxima: &Maxima) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sizing::TorqueSpeedCurve;
+    use crate::torque::LoadTorque;
+
+    /// A motor whose curve falls with speed, so that the curve's slope enters the
+    /// constraint gradients.
+    fn sloped_motor() -> Motor {
+        let curve = TorqueSpeedCurve::new(&[(0.0, 42.0), (10.0, 42.0), (80.0, 14.0)]).unwrap();
+        Motor::new(0.0032, 42.0, 14.0, 80.0)
+            .unwrap()
+            .with_curve(curve)
+            .unwrap()
+    }
+
+    #[test]
+    fn penalized_gradient_matches_central_differences() {
+        let motor = sloped_motor();
+        let problem = TorqueProblem::new(
+            &crate::reference::load(),
+            0.0032,
+            crate::reference::STROKE,
+            0.06,
+            LoadTorque::Neglect,
+        )
+        .unwrap();
+        let mut constraints = Constraints {
+            x: [0.0; MAX_POINTS],
+            kind: [0; MAX_POINTS],
+            half_width: 2.0 / 112.0,
+            torque_multiplier: [0.3; MAX_POINTS],
+            speed_multiplier: [0.2; MAX_POINTS],
+            len: BASE_POINTS,
+            mu: 50.0,
+        };
+        lobatto_points(BASE_POINTS - 1, &mut constraints.x);
+        for goal in [Goal::Rms { scale: 20.0 }, Goal::Time { start: 0.06 }] {
+            let objective = Penalized {
+                problem: &problem,
+                motor: &motor,
+                direction: Direction::Forward,
+                free: 2,
+                goal,
+                constraints: &constraints,
+            };
+            let x = [-0.0014, 0.0104, 0.05];
+            let mut g = [0.0; 3];
+            let f = objective.value_and_gradient(&x, &mut g);
+            assert!(f.is_finite());
+            for i in 0..objective.dimension() {
+                let h = if i == 2 { 1e-6 } else { 1e-8 };
+                let (mut up, mut down) = (x, x);
+                up[i] += h;
+                down[i] -= h;
+                let mut scratch = [0.0; 3];
+                let fd = (objective.value_and_gradient(&up, &mut scratch)
+                    - objective.value_and_gradient(&down, &mut scratch))
+                    / (2.0 * h);
+                // Central differences err by ~h² f''' plus rounding ~1e-16 f / h.
+                assert!(
+                    (fd - g[i]).abs() <= 1e-5 * (1.0 + g[i].abs()),
+                    "{goal:?} variable {i}: analytic {} vs {fd}",
+                    g[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_falling_curve_is_met_along_the_whole_movement() {
+        let motor = sloped_motor();
+        let problem = TorqueProblem::new(
+            &crate::reference::load(),
+            0.0032,
+            crate::reference::STROKE,
+            0.06,
+            LoadTorque::Neglect,
+        )
+        .unwrap();
+        let options = OptimizeOptions::default();
+        let free = super::super::optimize(&problem, Direction::Forward, 9, &options).unwrap();
+        let before = utilisation(&problem, &free.profile, &motor);
+        assert!(!before.within_limits(), "{before:?}");
+        let within = optimize_within(&problem, &motor, Direction::Forward, 9, &options).unwrap();
+        let u = within.utilisation;
+        assert!(within.constrained && u.within_limits(), "{u:?}");
+        assert!(u.worst() > 1.0 - 1e-6, "a limit binds: {u:?}");
+        // Independent check on a fine grid of the movement.
+        for i in 0..=20_000 {
+            let x = -1.0 + 1e-4 * f64::from(i);
+            let torque = problem.torque_at(&within.profile, x).abs();
+            let speed = (problem.speed_scale() * within.profile.evaluate(x).velocity).abs();
+            assert!(
+                torque <= motor.peak_torque_at(speed) * (1.0 + 1e-9),
+                "x = {x}"
+            );
+            assert!(speed <= motor.max_speed * (1.0 + 1e-9), "x = {x}");
+        }
+        assert!(within.figures.rms > within.unconstrained_rms);
+    }
+}

@@ -260,3 +260,78 @@ impl<M: MotionLaw> DynLaw for &M {
         utilisation(p, *self, motor)
     }
 }
+
+/// One operating point of the motor: speed and torque at a time of the cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// Time from the start of the cycle \[s\].
+    pub time: f64,
+    /// Motor speed θ̇_m \[rad/s\] (negative on the way back).
+    pub speed: f64,
+    /// Motor torque [N·m].
+    pub torque: f64,
+}
+
+/// Most points per movement of [`operating_points`].
+#[cfg(feature = "alloc")]
+pub const MAX_OPERATING_POINTS: usize = 100_000;
+
+/// The motor's operating points along both movements of `problem`'s cycle, `per_movement`
+/// (2..=[`MAX_OPERATING_POINTS`]) evenly spaced in time over each, the dwells' holding
+/// torque at their start: what to lay over the torque–speed curve.
+///
+/// # Errors
+/// [`crate::InvalidValue`] naming `per_movement` outside its range.
+#[cfg(feature = "alloc")]
+pub fn operating_points(
+    problem: &CycleProblem,
+    forward: &impl MotionLaw,
+    backward: &impl MotionLaw,
+    per_movement: usize,
+) -> Result<alloc::vec::Vec<OperatingPoint>, crate::InvalidValue> {
+    if !(2..=MAX_OPERATING_POINTS).contains(&per_movement) {
+        return Err(crate::InvalidValue::new(
+            "per_movement",
+            "between 2 and 100000",
+            per_movement as f64,
+        ));
+    }
+    let c = &problem.times;
+    let mut out = alloc::vec::Vec::with_capacity(2 * per_movement + 2);
+    let mut movement = |p: &TorqueProblem, law: &dyn Fn(f64) -> (f64, f64), start: f64| {
+        for i in 0..per_movement {
+            let x = -1.0 + 2.0 * i as f64 / (per_movement - 1) as f64;
+            let (torque, velocity) = law(x);
+            out.push(OperatingPoint {
+                time: start + 0.5 * p.duration() * (x + 1.0),
+                speed: p.speed_scale() * velocity,
+                torque,
+            });
+        }
+    };
+    let f = |x: f64| {
+        (
+            problem.forward.torque_at(forward, x),
+            forward.evaluate(x).velocity,
+        )
+    };
+    let b = |x: f64| {
+        (
+            problem.backward.torque_at(backward, x),
+            backward.evaluate(x).velocity,
+        )
+    };
+    movement(&problem.forward, &f, 0.0);
+    movement(&problem.backward, &b, c.t_ab + c.t_b);
+    for (time, torque) in [
+        (c.t_ab, problem.holding[1]),
+        (c.period() - c.t_a, problem.holding[0]),
+    ] {
+        out.push(OperatingPoint {
+            time,
+            speed: 0.0,
+            torque,
+        });
+    }
+    Ok(out)
+}

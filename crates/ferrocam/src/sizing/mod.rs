@@ -14,7 +14,11 @@ mod tradeoff;
 
 #[cfg(feature = "alloc")]
 pub use cam::{CamPoint, CamSegment, MAX_CAM_POINTS, SegmentLaw, cam_segments, cam_table};
-pub use cycle::{CycleFigures, CycleProblem, MovementFigures, Verdict, cycle_figures, cycle_rms};
+pub use cycle::{
+    CycleFigures, CycleProblem, MovementFigures, OperatingPoint, Verdict, cycle_figures, cycle_rms,
+};
+#[cfg(feature = "alloc")]
+pub use cycle::{MAX_OPERATING_POINTS, operating_points};
 pub use gear::{Gear, Reflected};
 pub use motor::{CurveError, MAX_CURVE_POINTS, Motor, TorqueSpeedCurve};
 #[cfg(feature = "alloc")]
