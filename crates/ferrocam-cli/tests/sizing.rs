@@ -264,3 +264,36 @@ fn the_exported_cam_table_reproduces_the_cycle() {
     println!("cam read-back: worst {worst:.3e}° against the bound {bound:.3e}°");
     assert!(worst <= bound, "{worst} > {bound}");
 }
+
+/// A config with one bad `[units]` entry, and the key its error must name.
+fn bad_units() -> impl Strategy<Value = (String, &'static str)> {
+    prop_oneof![
+        (-1e3f64..=0.0).prop_map(|v| (
+            format!("slave = \"mm\"\nmm_per_deg = {v:?}\n"),
+            "mm_per_deg"
+        )),
+        (-1e6f64..=0.0).prop_map(|v| (
+            format!("slave = \"counts\"\ncounts_per_rev = {v:?}\n"),
+            "counts_per_rev"
+        )),
+        Just(("slave = \"mm\"\n".to_owned(), "mm_per_deg")),
+        Just(("slave = \"counts\"\n".to_owned(), "counts_per_rev")),
+        (13usize..1000).prop_map(|d| (format!("decimals = {d}\n"), "decimals")),
+        "[a-z]{1,8}"
+            .prop_filter("a known unit", |u| !["deg", "mm", "counts"]
+                .contains(&u.as_str()))
+            .prop_map(|u| (format!("slave = \"{u}\"\n"), "slave")),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #[test]
+    fn bad_units_name_file_and_key((body, key) in bad_units()) {
+        let config = format!("[units]\n{body}");
+        let dir = scratch("sizing", "bad-units", &[("units.toml", &config)]);
+        let err = fails(&dir, &["cam", "units.toml", "--points", "11", "--out", "out"]);
+        prop_assert!(err.contains("units.toml"), "{}", err);
+        prop_assert!(err.contains(key), "{} lacks {}", err, key);
+    }
+}
