@@ -604,34 +604,43 @@ impl TorqueProblem {
         self.gear.ratio * self.stroke / self.duration
     }
 
-    /// Motor torque, its part that scales with 1/T_m² and the scaled velocity φ' at the
-    /// [`LANES`] scaled times `x`, with ∂T/∂p_m and ∂φ'/∂p_m (free coefficients
-    /// p_6..p_n of `profile`, index m − 6) written into `torque_gradient` and
-    /// `velocity_gradient`: the terms of pointwise torque and speed constraints.
+    /// Motor torque, its part that scales with 1/T_m² and the scaled velocity φ' at each
+    /// scaled time of `x`, with ∂T/∂p_m and ∂φ'/∂p_m (free coefficients p_6..p_n of
+    /// `profile`, index m − 6): `each(i, terms, ∂T/∂p, ∂φ'/∂p)` for point `x[i]`. The terms of
+    /// pointwise torque and speed constraints.
     pub(crate) fn point_terms(
         &self,
         profile: &Chebyshev,
-        x: &[f64; LANES],
-        torque_gradient: &mut [[f64; LANES]; MAX_DEGREE - 5],
-        velocity_gradient: &mut [[f64; LANES]; MAX_DEGREE - 5],
-    ) -> PointTerms {
+        x: &[f64],
+        mut each: impl FnMut(usize, PointTerm, &[f64], &[f64]),
+    ) {
+        let free = profile.degree() - 5;
         let mut basis = Basis::default();
-        let terms = self.terms_at(profile, x, &mut basis);
-        for (k, m) in (6..=profile.degree()).enumerate() {
-            for l in 0..LANES {
-                let [h, h1, h2] = self.free_basis(&basis, m, l);
-                torque_gradient[k][l] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
-                velocity_gradient[k][l] = h1;
+        let mut torque_gradient = [0.0; MAX_DEGREE - 5];
+        let mut velocity_gradient = [0.0; MAX_DEGREE - 5];
+        for first in (0..x.len()).step_by(LANES) {
+            let count = LANES.min(x.len() - first);
+            let mut lane = [x[first]; LANES];
+            lane[..count].copy_from_slice(&x[first..first + count]);
+            let terms = self.terms_at(profile, &lane, &mut basis);
+            for l in 0..count {
+                for (k, m) in (6..=profile.degree()).enumerate() {
+                    let [h, h1, h2] = self.free_basis(&basis, m, l);
+                    torque_gradient[k] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
+                    velocity_gradient[k] = h1;
+                }
+                let term = PointTerm {
+                    torque: terms.torque[l],
+                    inertial: terms.torque[l] - terms.load_torque[l],
+                    velocity: terms.velocity[l],
+                };
+                each(
+                    first + l,
+                    term,
+                    &torque_gradient[..free],
+                    &velocity_gradient[..free],
+                );
             }
-        }
-        let mut inertial = terms.torque;
-        for (i, t) in inertial.iter_mut().zip(terms.load_torque) {
-            *i -= t;
-        }
-        PointTerms {
-            torque: terms.torque,
-            inertial,
-            velocity: terms.velocity,
         }
     }
 
@@ -647,15 +656,15 @@ impl TorqueProblem {
     }
 }
 
-/// Motor torque and speed terms at [`LANES`] points ([`TorqueProblem::point_terms`]).
+/// Motor torque and speed terms at one point ([`TorqueProblem::point_terms`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct PointTerms {
+pub(crate) struct PointTerm {
     /// Motor torque T [N·m].
-    pub(crate) torque: [f64; LANES],
+    pub(crate) torque: f64,
     /// The part of T that scales with 1/T_m² (all but the reflected load torque) [N·m].
-    pub(crate) inertial: [f64; LANES],
+    pub(crate) inertial: f64,
     /// Scaled velocity φ'.
-    pub(crate) velocity: [f64; LANES],
+    pub(crate) velocity: f64,
 }
 
 /// Motor torque [N·m] of the one-mass model (eq. 9) at one instant,

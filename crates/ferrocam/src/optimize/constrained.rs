@@ -18,7 +18,7 @@
 //! converges to the continuous one). After each inner minimisation the multipliers are
 //! updated, λ_k ← max(0, λ_k + μ g_k), and μ grows tenfold when the largest violation did
 //! not fall to a quarter. The result is checked on the continuous movement: every local
-//! maximum of both ratios, located on a grid of 16 n points and refined by Brent's method,
+//! maximum of both ratios, located on a grid of 248 points and refined by Brent's method,
 //! must be within [`FEASIBILITY`] of the limit.
 //!
 //! f is T_RMS (scaled by the unconstrained optimum's) for [`optimize_within`] and
@@ -42,11 +42,15 @@ const BASE_POINTS: usize = 48;
 const MAX_POINTS: usize = 128;
 /// Outer (multiplier) iterations allowed.
 const MAX_OUTER: usize = 40;
+/// Outer iterations at the largest penalty without the violation halving after which the
+/// search gives up (the limits cannot be met at this degree).
+const STALLED: usize = 3;
 /// First penalty parameter, and the largest.
 const MU_START: f64 = 10.0;
 const MU_MAX: f64 = 1e6;
-/// Scaled-time tolerance of a tracked lobe's maximum.
-const LOBE_TOLERANCE: f64 = 1e-9;
+/// Scaled-time tolerance of a lobe's maximum: off by δ, the ratio there is off by
+/// ½ |r''| δ² ≈ 2e-12 for a lobe as sharp as a degree-31 polynomial's (|r''| ≈ 400).
+const LOBE_TOLERANCE: f64 = 1e-7;
 /// A shortest-movement search that ends this close outside the limits is stretched in
 /// time until it meets them, in at most [`REPAIRS`] steps.
 const REPAIRABLE: f64 = 1e-6;
@@ -318,8 +322,8 @@ pub fn shortest_duration(
 }
 
 /// Torque and speed ratios of `profile` against `motor` along `problem`'s movement: every
-/// local maximum of both on a grid of 496 Chebyshev–Lobatto intervals (16 per oscillation
-/// of the highest degree, 31) refined by Brent's method to 1e-10 in scaled time; a
+/// local maximum of both on a grid of 248 Chebyshev–Lobatto intervals (8 per oscillation
+/// of the highest degree, 31) refined by Brent's method to 1e-7 in scaled time; a
 /// maximum at a classic law's join is found as the bracket's best point.
 #[must_use]
 pub fn utilisation<M: MotionLaw>(problem: &TorqueProblem, law: &M, motor: &Motor) -> Utilisation {
@@ -363,9 +367,10 @@ fn local_maxima<M: MotionLaw>(
     motor: &Motor,
     out: &mut Maxima,
 ) {
-    const MAX_GRID: usize = 16 * MAX_DEGREE;
-    // 16 points per oscillation of a degree-31 polynomial, the highest; a classic law's
-    // lobes are wider.
+    const MAX_GRID: usize = 8 * MAX_DEGREE;
+    // In the middle of [−1, 1] (the widest spacing, π/N) this puts 8 points on each
+    // oscillation of a degree-31 polynomial, the highest: every lobe of |T| keeps its
+    // maximum bracketed by a grid point's neighbours. A classic law's lobes are wider.
     let intervals = MAX_GRID;
     let mut xs = [0.0; MAX_GRID + 1];
     lobatto_points(intervals, &mut xs);
@@ -402,7 +407,7 @@ fn local_maxima<M: MotionLaw>(
                 let r = ratios(problem, profile, motor, x);
                 if kind == 0 { r.0 } else { r.1 }
             };
-            let (x, v) = maximize(ratio, lo, hi, 1e-10);
+            let (x, v) = maximize(ratio, lo, hi, LOBE_TOLERANCE);
             let found = if v >= samples[j] {
                 (x, v)
             } else {
@@ -489,8 +494,6 @@ impl Penalized<'_> {
         let n = self.free;
         let time = matches!(self.goal, Goal::Time { .. });
         let scale = problem.speed_scale();
-        let mut dt = [[0.0; LANES]; MAX_DEGREE - 5];
-        let mut dv = [[0.0; LANES]; MAX_DEGREE - 5];
         // A tracked lobe's constraint is its maximum, located afresh for these variables
         // (its gradient is the gradient at the maximum: envelope theorem).
         let mut at = c.x;
@@ -512,44 +515,37 @@ impl Penalized<'_> {
             )
             .0;
         }
-        for first in (0..c.len).step_by(LANES) {
-            let count = LANES.min(c.len - first);
-            let mut lane = [at[first]; LANES];
-            lane[..count].copy_from_slice(&at[first..first + count]);
-            let terms = problem.point_terms(profile, &lane, &mut dt, &mut dv);
-            for l in 0..count {
-                let k = first + l;
-                let omega = scale * terms.velocity[l];
-                let speed = omega.abs();
-                let (limit, slope) = self.motor.curve.torque_at(speed, self.motor.peak_torque);
-                let torque = terms.torque[l];
-                let (st, sw) = (torque.signum(), omega.signum());
-                let mut grad = [0.0; MAX_VARIABLES];
-                // Torque: g = |T|/T_lim(|ω|) − 1.
-                for i in 0..n {
-                    grad[i] = st * dt[i][l] / limit
-                        - torque.abs() * slope / (limit * limit) * sw * scale * dv[i][l];
-                }
-                if time {
-                    // ∂T/∂s = −2 T_inertial, ∂|ω|/∂s = −|ω|.
-                    grad[n] = -2.0 * st * terms.inertial[l] / limit
-                        + torque.abs() * slope / (limit * limit) * speed;
-                }
-                each(torque.abs() / limit - 1.0, &grad, c.torque_multiplier[k]);
-                // Speed: g = |ω|/ω_max − 1.
-                for i in 0..n {
-                    grad[i] = sw * scale * dv[i][l] / self.motor.max_speed;
-                }
-                if time {
-                    grad[n] = -speed / self.motor.max_speed;
-                }
-                each(
-                    speed / self.motor.max_speed - 1.0,
-                    &grad,
-                    c.speed_multiplier[k],
-                );
+        problem.point_terms(profile, &at[..c.len], |k, term, dt, dv| {
+            let omega = scale * term.velocity;
+            let speed = omega.abs();
+            let (limit, slope) = self.motor.curve.torque_at(speed, self.motor.peak_torque);
+            let torque = term.torque;
+            let (st, sw) = (torque.signum(), omega.signum());
+            let mut grad = [0.0; MAX_VARIABLES];
+            // Torque: g = |T|/T_lim(|ω|) − 1.
+            for i in 0..n {
+                grad[i] = st * dt[i] / limit
+                    - torque.abs() * slope / (limit * limit) * sw * scale * dv[i];
             }
-        }
+            if time {
+                // ∂T/∂s = −2 T_inertial, ∂|ω|/∂s = −|ω|.
+                grad[n] = -2.0 * st * term.inertial / limit
+                    + torque.abs() * slope / (limit * limit) * speed;
+            }
+            each(torque.abs() / limit - 1.0, &grad, c.torque_multiplier[k]);
+            // Speed: g = |ω|/ω_max − 1.
+            for i in 0..n {
+                grad[i] = sw * scale * dv[i] / self.motor.max_speed;
+            }
+            if time {
+                grad[n] = -speed / self.motor.max_speed;
+            }
+            each(
+                speed / self.motor.max_speed - 1.0,
+                &grad,
+                c.speed_multiplier[k],
+            );
+        });
     }
 }
 
@@ -661,6 +657,7 @@ fn solve(
     let mut previous_violation = f64::INFINITY;
     let mut previous_goal = f64::NAN;
     let mut best: Option<(f64, Solved)> = None;
+    let mut stalled = 0;
     for outer in 1..=MAX_OUTER {
         let objective = Penalized {
             problem,
@@ -737,6 +734,19 @@ fn solve(
             best = Some((worst, solved));
         }
         previous_goal = goal_value;
+        // At the largest penalty, a violation that no longer falls means no profile of
+        // this degree meets the limits: stop early.
+        if constraints.mu >= MU_MAX
+            && violation > FEASIBILITY
+            && violation > 0.5 * previous_violation
+        {
+            stalled += 1;
+            if stalled >= STALLED {
+                break;
+            }
+        } else {
+            stalled = 0;
+        }
         if violation > FEASIBILITY && violation > 0.25 * previous_violation {
             constraints.mu = (10.0 * constraints.mu).min(MU_MAX);
         }
