@@ -297,3 +297,47 @@ proptest! {
         prop_assert!(err.contains(key), "{} lacks {}", err, key);
     }
 }
+
+#[test]
+fn bad_catalogues_name_file_entry_and_key() {
+    let entry = |name: &str, rated: &str, extra: &str| {
+        format!(
+            "[[motor]]\nname = \"{name}\"\nrotor_inertia = 0.001\npeak_torque = 10.0\n\
+             rated_torque = {rated}\nmax_speed_rpm = 3000.0\n{extra}"
+        )
+    };
+    let negative = entry("a", "3.0", "") + &entry("b", "-3.0", "");
+    let typo = entry("a", "3.0", "rated_torqe = 4.0\n");
+    let curve = entry("a", "3.0", "curve = [[0.0, 10.0], [0.0, 8.0]]\n");
+    let dir = scratch(
+        "sizing",
+        "bad-catalogue",
+        &[
+            ("neg.toml", &negative),
+            ("typo.toml", &typo),
+            ("curve.toml", &curve),
+            ("empty.toml", ""),
+        ],
+    );
+    let err = fails(&dir, &["size", "--catalog", "neg.toml", "--out", "o"]);
+    assert!(
+        err.contains("neg.toml")
+            && err.contains("[[motor]] 2 (\"b\")")
+            && err.contains("rated_torque"),
+        "{err}"
+    );
+    let err = fails(&dir, &["size", "--catalog", "typo.toml", "--out", "o"]);
+    assert!(
+        err.contains("typo.toml") && err.contains("rated_torqe"),
+        "{err}"
+    );
+    let err = fails(&dir, &["size", "--catalog", "curve.toml", "--out", "o"]);
+    assert!(
+        err.contains("curve.toml") && err.contains("curve") && err.contains("point 1"),
+        "{err}"
+    );
+    let err = fails(&dir, &["size", "--catalog", "empty.toml", "--out", "o"]);
+    assert!(err.contains("empty.toml"), "{err}");
+    let err = fails(&dir, &["size", "--catalog", "missing.toml", "--out", "o"]);
+    assert!(err.contains("missing.toml"), "{err}");
+}
