@@ -6,6 +6,10 @@
 //! coefficients zero) unless told otherwise. Everything is fixed-size: no allocation, and
 //! it builds without `std`.
 //!
+//! [`optimize_within`] and [`shortest_duration`] ([`constrained`]) add the motor's torque–
+//! speed curve and speed limit as constraints along the movement, by an augmented
+//! Lagrangian around the same search.
+//!
 //! The problem is unconstrained (the end conditions are built into the profile), but an
 //! optimum may move against its direction somewhere inside the stroke — the mechanism
 //! would reverse. That is not prevented; it is detected and reported in

@@ -11,6 +11,12 @@
 //! and T_RMS = sqrt(½ ∫₋₁¹ T² dx) (eq. 11), the RMS over the movement time. The backward
 //! movement uses t_BA for T_m (eq. 38). The paper neglects T_l; [`LoadTorque`] chooses.
 //!
+//! Through a gear of ratio G (motor angle / load angle; [`TorqueProblem::with_drive`]) the
+//! load, its stroke and T_l stay on the load side and the torque is the motor's:
+//! T = 2 c G J_r φ'' + (w/G) (T_l + c (dJ_l/dφ φ'² + 2 J_l φ'')), with w = 1/η while the
+//! load takes power and w = η while it gives power back ([`crate::sizing::Gear`]); direct
+//! drive (G = η = 1) is the formula above.
+//!
 //! [`TorqueProblem`] is the optimizer's objective. It replaces J, dJ/dφ and T_l once by
 //! Chebyshev series in φ over the stroke (see [`TorqueProblem::new`] for why), integrates
 //! with a fixed Gauss–Legendre rule and returns T_RMS with its analytic gradient.

@@ -13,7 +13,7 @@ use ferrocam::sizing::{
 };
 use ferrocam::torque::{LoadTorque, TorqueProblem};
 
-/// The reference motor: the reference axis (SPEC §4: J_r = 0.0032 kg·m², 42 N·m), 14 N·m
+/// The reference motor: the reference axis (J_r = 0.0032 kg·m², 42 N·m), 14 N·m
 /// rated, 3000 rpm.
 fn reference_motor() -> Motor {
     Motor::new(0.0032, 42.0, 14.0, reference::SPEED_LIMIT).unwrap()
@@ -118,7 +118,7 @@ fn brute_force_cheb7(problem: &TorqueProblem, limit: f64, centre: (f64, f64)) ->
 fn constrained_cheb7_meets_the_peak_at_the_smallest_rms() {
     let motor = reference_motor();
     let options = OptimizeOptions::default();
-    // 51 ms: the unconstrained cheb7 optimum needs 44 N·m (SPEC §4's 21.113 N·m at
+    // 51 ms: the unconstrained cheb7 optimum needs 44 N·m (21.113 N·m at
     // 73.75 ms, × (73.75/51)²); the shortest cheb7 movement is 49.4 ms.
     let problem = TorqueProblem::new(
         &reference::load(),
