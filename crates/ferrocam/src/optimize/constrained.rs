@@ -166,7 +166,7 @@ impl From<TorqueError> for ConstrainedError {
 /// use ferrocam::sizing::Motor;
 /// use ferrocam::torque::{LoadTorque, TorqueProblem};
 /// let problem = TorqueProblem::new(&ferrocam::reference::load(), 0.0032,
-///     ferrocam::reference::STROKE, 0.048, LoadTorque::Neglect)?;
+///     ferrocam::reference::STROKE, 0.051, LoadTorque::Neglect)?;
 /// let motor = Motor::new(0.0032, 42.0, 14.0, 314.0)?;
 /// let best = optimize_within(&problem, &motor, Direction::Forward, 7,
 ///     &OptimizeOptions::default())?;
@@ -658,7 +658,9 @@ fn solve(
     let mut previous_goal = f64::NAN;
     let mut best: Option<(f64, Solved)> = None;
     let mut stalled = 0;
+    let mut done = 0;
     for outer in 1..=MAX_OUTER {
+        done = outer;
         let objective = Penalized {
             problem,
             motor,
@@ -752,12 +754,14 @@ fn solve(
         }
         previous_violation = violation;
     }
-    // Not settled to the last digit: the best point, feasible or not (the callers decide).
-    best.map(|b| b.1).ok_or(ConstrainedError::Infeasible {
-        degree,
-        outer: MAX_OUTER,
-        worst: f64::INFINITY,
-    })
+    // Not settled to the last digit: the best point, feasible or not (the callers decide),
+    // with the outer iterations spent.
+    best.map(|(_, b)| Solved { outer: done, ..b })
+        .ok_or(ConstrainedError::Infeasible {
+            degree,
+            outer: done,
+            worst: f64::INFINITY,
+        })
 }
 
 fn utilisation_of(maxima: &Maxima, motor: &Motor) -> Utilisation {
