@@ -32,6 +32,10 @@ enum Command {
     Otg(commands::otg::Args),
     /// The delta robot: inverse and forward kinematics, rigid-body dynamics along a path.
     Delta(commands::delta::Args),
+    /// Motor and gear sizing: cycle figures, cycle-time / RMS trade-off, gear ratio, catalogue.
+    Size(commands::size::Args),
+    /// Cam table and segment list of the whole cycle over a virtual master.
+    Cam(commands::cam::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -46,6 +50,8 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Otg(args) => commands::otg::run(&args),
         Command::Delta(args) => commands::delta::run(&args),
+        Command::Size(args) => commands::size::run(&args),
+        Command::Cam(args) => commands::cam::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -41,3 +41,4 @@ pub mod machine;
 pub mod reference;
 pub mod robot;
 pub mod sim;
+pub mod sizing;

@@ -11,6 +11,12 @@
 //! and T_RMS = sqrt(½ ∫₋₁¹ T² dx) (eq. 11), the RMS over the movement time. The backward
 //! movement uses t_BA for T_m (eq. 38). The paper neglects T_l; [`LoadTorque`] chooses.
 //!
+//! Through a gear of ratio G (motor angle / load angle; [`TorqueProblem::with_drive`]) the
+//! load, its stroke and T_l stay on the load side and the torque is the motor's:
+//! T = 2 c G J_r φ'' + (w/G) (T_l + c (dJ_l/dφ φ'² + 2 J_l φ'')), with w = 1/η while the
+//! load takes power and w = η while it gives power back ([`crate::sizing::Gear`]); direct
+//! drive (G = η = 1) is the formula above.
+//!
 //! [`TorqueProblem`] is the optimizer's objective. It replaces J, dJ/dφ and T_l once by
 //! Chebyshev series in φ over the stroke (see [`TorqueProblem::new`] for why), integrates
 //! with a fixed Gauss–Legendre rule and returns T_RMS with its analytic gradient.
@@ -26,6 +32,7 @@ use crate::numerics::{
     ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
 use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Movement};
+use crate::sizing::Gear;
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -106,9 +113,13 @@ pub struct TorqueProblem {
     duration: f64,
     /// c = Δθ / T_m² [rad/s²].
     scale: f64,
-    /// J(φ) = J_r + J_l [kg·m²].
+    /// Rotor inertia J_r [kg·m²] on the motor side.
+    rotor_inertia: f64,
+    /// The gear between the motor and the load (direct drive unless set).
+    gear: Gear,
+    /// J_l(φ) [kg·m²], on the load side (without the rotor).
     inertia: ChebyshevFit,
-    /// dJ/dφ [kg·m²]; its derivative gives d²J/dφ² for the gradient.
+    /// dJ_l/dφ [kg·m²]; its derivative gives d²J/dφ² for the gradient.
     slope: ChebyshevFit,
     /// T_l(φ) [N·m], zero when neglected.
     load_torque: ChebyshevFit,
@@ -164,7 +175,7 @@ impl TorqueProblem {
                 let theta = half * (phi + 1.0);
                 let (j, dj) = load.inertia(theta);
                 let tl = if include { load.torque(theta) } else { 0.0 };
-                [rotor_inertia + j, half * dj, tl]
+                [j, half * dj, tl]
             },
             FIT_TOLERANCE,
         );
@@ -176,6 +187,8 @@ impl TorqueProblem {
             stroke,
             duration,
             scale: stroke / (duration * duration),
+            rotor_inertia,
+            gear: Gear::DIRECT,
             inertia,
             slope,
             load_torque,
@@ -219,11 +232,34 @@ impl TorqueProblem {
         let [j] = clenshaw::<1>(self.inertia.coefficients(), k.position);
         let [dj] = clenshaw::<1>(self.slope.coefficients(), k.position);
         let [tl] = clenshaw::<1>(self.load_torque.coefficients(), k.position);
-        tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration)
+        self.motor_torque(tl, j, dj, k.velocity, k.acceleration).0
+    }
+
+    /// Motor torque [N·m] from the load-side series values T_l, J_l, dJ_l/dφ and the scaled
+    /// velocity and acceleration φ', φ'', and the factor w/G the load-side torque is
+    /// reflected with ([`Gear::reflection`]):
+    /// T = 2 c G J_r φ'' + (w/G) (T_l + c (dJ_l/dφ φ'² + 2 J_l φ'')).
+    fn motor_torque(&self, tl: f64, j: f64, dj: f64, d1: f64, d2: f64) -> (f64, f64) {
+        let c = self.scale;
+        let load_side = tl + c * (dj * d1 * d1 + 2.0 * j * d2);
+        let w = self.gear.reflection(load_side * d1);
+        (
+            2.0 * c * self.gear.ratio * self.rotor_inertia * d2 + w * load_side,
+            w,
+        )
     }
 
     /// [`TorqueProblem::torque_at`] at [`LANES`] points at once.
     fn torque_lanes(&self, law: &impl MotionLaw, x: &[f64; LANES]) -> [f64; LANES] {
+        self.torque_and_velocity_lanes(law, x).0
+    }
+
+    /// Motor torque [N·m] and scaled velocity φ' of `law` at [`LANES`] scaled times.
+    pub(crate) fn torque_and_velocity_lanes(
+        &self,
+        law: &impl MotionLaw,
+        x: &[f64; LANES],
+    ) -> ([f64; LANES], [f64; LANES]) {
         let (mut phi, mut d1, mut d2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for (l, k) in law.evaluate_lanes(x).iter().enumerate() {
             (phi[l], d1[l], d2[l]) = (k.position, k.velocity, k.acceleration);
@@ -233,26 +269,39 @@ impl TorqueProblem {
         let [tl] = clenshaw_lanes::<1>(self.load_torque.coefficients(), &phi);
         let mut out = [0.0; LANES];
         for l in 0..LANES {
-            out[l] = tl[l] + self.scale * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
+            out[l] = self.motor_torque(tl[l], j[l], dj[l], d1[l], d2[l]).0;
         }
-        out
+        (out, d1)
     }
 
     /// T and the factors of ∂T/∂p_m = a h_m + b h_m' + c h_m'' at [`LANES`] nodes of the
     /// working rule from `first` (padding lanes get weight 0), with T_i, T_i', T_i'' there
     /// left in `basis` for i ≤ n.
     fn node_terms(&self, profile: &Chebyshev, first: usize, basis: &mut Basis) -> NodeTerms {
+        let (nodes, weights) = (self.rule.nodes(), self.rule.weights());
+        let mut x = [0.0; LANES];
+        let mut weight = [0.0; LANES];
+        for l in 0..LANES {
+            if let (Some(&xl), Some(&w)) = (nodes.get(first + l), weights.get(first + l)) {
+                x[l] = xl;
+                weight[l] = w;
+            }
+        }
+        let mut terms = self.terms_at(profile, &x, basis);
+        terms.weight = weight;
+        terms
+    }
+
+    /// T, φ' and the factors of ∂T/∂p_m at the [`LANES`] scaled times `x` (weights 0),
+    /// with T_i, T_i', T_i'' there left in `basis` for i ≤ n.
+    fn terms_at(&self, profile: &Chebyshev, x: &[f64; LANES], basis: &mut Basis) -> NodeTerms {
         let n = profile.degree();
         let p = profile.coefficients();
         let c = self.scale;
-        let (nodes, weights) = (self.rule.nodes(), self.rule.weights());
-        let mut terms = NodeTerms::default();
-        for l in 0..LANES {
-            if let (Some(&x), Some(&w)) = (nodes.get(first + l), weights.get(first + l)) {
-                terms.x[l] = x;
-                terms.weight[l] = w;
-            }
-        }
+        let mut terms = NodeTerms {
+            x: *x,
+            ..NodeTerms::default()
+        };
         let x = terms.x;
         let Basis { t, t1, t2 } = basis;
         t[0] = [1.0; LANES];
@@ -282,11 +331,17 @@ impl TorqueProblem {
         let [j, j_phi] = clenshaw_lanes::<2>(self.inertia.coefficients(), &phi);
         let [dj, ddj] = clenshaw_lanes::<2>(self.slope.coefficients(), &phi);
         let [tl, dtl] = clenshaw_lanes::<2>(self.load_torque.coefficients(), &phi);
+        let rotor = self.gear.ratio * self.rotor_inertia;
         for l in 0..LANES {
-            terms.torque[l] = tl[l] + c * (dj[l] * d1[l] * d1[l] + 2.0 * j[l] * d2[l]);
-            terms.a[l] = c * (ddj[l] * d1[l] * d1[l] + 2.0 * j_phi[l] * d2[l]) + dtl[l];
-            terms.b[l] = 2.0 * c * dj[l] * d1[l];
-            terms.c[l] = 2.0 * c * j[l];
+            // The reflection factor w/G is constant between the switches of the power
+            // flow, so it only scales the load-side derivatives.
+            let (torque, w) = self.motor_torque(tl[l], j[l], dj[l], d1[l], d2[l]);
+            terms.torque[l] = torque;
+            terms.load_torque[l] = w * tl[l];
+            terms.velocity[l] = d1[l];
+            terms.a[l] = w * (c * (ddj[l] * d1[l] * d1[l] + 2.0 * j_phi[l] * d2[l]) + dtl[l]);
+            terms.b[l] = w * 2.0 * c * dj[l] * d1[l];
+            terms.c[l] = 2.0 * c * (rotor + w * j[l]);
         }
         terms
     }
@@ -341,13 +396,13 @@ impl TorqueProblem {
     /// eq. 11 without the residual terms), written into `out[..d][..d]`, d = n − 5.
     /// Positive definite; the optimizer starts BFGS from its inverse, which takes the
     /// m⁴ growth of ∂T/∂p_m out of the conditioning.
-    pub(crate) fn gauss_newton(
+    pub(crate) fn gauss_newton<const N: usize>(
         &self,
         profile: &Chebyshev,
-        out: &mut [[f64; MAX_DEGREE - 5]; MAX_DEGREE - 5],
+        out: &mut [[f64; N]; N],
     ) {
         let n = profile.degree();
-        let d = n - 5;
+        let d = (n - 5).min(N);
         for row in out.iter_mut().take(d) {
             row[..d].fill(0.0);
         }
@@ -357,14 +412,8 @@ impl TorqueProblem {
             let terms = self.node_terms(profile, first, &mut basis);
             let mut dt = [[0.0; LANES]; MAX_DEGREE - 5];
             for (k, m) in (6..=n).enumerate() {
-                let corr = &self.corrections[m];
                 for l in 0..LANES {
-                    let (mut h, mut h1, mut h2) = (basis.t[m][l], basis.t1[m][l], basis.t2[m][l]);
-                    for (j, cj) in corr.iter().enumerate() {
-                        h += cj * basis.t[j][l];
-                        h1 += cj * basis.t1[j][l];
-                        h2 += cj * basis.t2[j][l];
-                    }
+                    let [h, h1, h2] = self.free_basis(&basis, m, l);
                     dt[k][l] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
                 }
             }
@@ -396,25 +445,79 @@ impl TorqueProblem {
     /// [`TorqueError::Overflow`] if the torque's square overflows.
     pub fn figures(&self, law: &impl MotionLaw) -> Result<TorqueFigures, TorqueError> {
         let curve = SeriesCurve { problem: self, law };
+        // A lossy gear leaves a kink where the power flow reverses: split there too.
+        let mut joins = [0.0; MAX_JOINS];
+        let mut count = 0;
+        for &b in law.breakpoints().iter().take(MAX_JOINS) {
+            joins[count] = b;
+            count += 1;
+        }
+        if self.gear.efficiency < 1.0 {
+            count += self.power_reversals(law, &mut joins[count..]);
+        }
+        let breaks = &joins[..count];
         // Usually the working rule and the next larger one agree at once; otherwise (or
         // with segment joins) climb the ladder.
         let quick = |rule: &GaussLegendre| 0.5 * integrate_square(&curve, rule, -1.0, 1.0);
         let mut mean_square = f64::NAN;
-        if law.breakpoints().is_empty() && self.check_rule.len() > self.rule.len() {
+        if breaks.is_empty() && self.check_rule.len() > self.rule.len() {
             let (coarse, fine) = (quick(&self.rule), quick(&self.check_rule));
             if (fine - coarse).abs() <= QUADRATURE_TOLERANCE * fine.abs() {
                 mean_square = fine;
             }
         }
         if mean_square.is_nan() {
-            mean_square = converged_mean_square(&curve, law.breakpoints(), &self.check_rule)?.0;
+            mean_square = converged_mean_square(&curve, breaks, &self.check_rule)?.0;
         }
-        let (peak, x) = true_peak(&curve, law.breakpoints());
+        let (peak, x) = true_peak(&curve, breaks);
         Ok(TorqueFigures {
             rms: sqrt(mean_square),
             peak,
             peak_time: 0.5 * self.duration * (x + 1.0),
         })
+    }
+
+    /// Scaled times where the load-side power T_load φ' changes sign (the reflection
+    /// factor of a lossy gear switches there), into `out`: sign changes on a 256-interval
+    /// Chebyshev–Lobatto grid, each bisected to 1e-14; returns how many.
+    fn power_reversals(&self, law: &impl MotionLaw, out: &mut [f64]) -> usize {
+        const GRID: usize = 256;
+        let power = |x: f64| {
+            let k = law.evaluate(x);
+            let [j] = clenshaw::<1>(self.inertia.coefficients(), k.position);
+            let [dj] = clenshaw::<1>(self.slope.coefficients(), k.position);
+            let [tl] = clenshaw::<1>(self.load_torque.coefficients(), k.position);
+            let load_side =
+                tl + self.scale * (dj * k.velocity * k.velocity + 2.0 * j * k.acceleration);
+            load_side * k.velocity
+        };
+        let mut xs = [0.0; GRID + 1];
+        lobatto_points(GRID, &mut xs);
+        let mut found = 0;
+        let mut previous = (xs[1], power(xs[1]));
+        // The ends (rest, power 0) are left out.
+        for &x in &xs[2..GRID] {
+            let here = power(x);
+            if found < out.len() && here * previous.1 < 0.0 {
+                let (mut lo, mut hi) = (previous.0, x);
+                let lo_sign = previous.1.signum();
+                for _ in 0..60 {
+                    if hi - lo <= 1e-14 {
+                        break;
+                    }
+                    let mid = 0.5 * (lo + hi);
+                    if power(mid).signum() == lo_sign {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                out[found] = 0.5 * (lo + hi);
+                found += 1;
+            }
+            previous = (x, here);
+        }
+        found
     }
 
     /// Number of points of the working Gauss–Legendre rule.
@@ -455,11 +558,119 @@ impl TorqueProblem {
         self.duration
     }
 
-    /// Stroke Δθ \[rad\].
+    /// Stroke Δθ \[rad\] (on the load side when a gear is set).
     #[must_use]
     pub fn stroke(&self) -> f64 {
         self.stroke
     }
+
+    /// The same problem over movement time `duration` T_m \[s\] (the series of the load
+    /// are kept: only c = Δθ/T_m² changes).
+    ///
+    /// # Errors
+    /// [`TorqueError::Invalid`] if `duration` is not finite and > 0.
+    pub fn with_duration(mut self, duration: f64) -> Result<Self, TorqueError> {
+        check_positive("duration", "> 0 s", duration)?;
+        self.duration = duration;
+        self.scale = self.stroke / (duration * duration);
+        Ok(self)
+    }
+
+    /// The same load driven by a motor of rotor inertia `rotor_inertia` J_r [kg·m²]
+    /// through `gear`: the load, its stroke and T_l stay on the load side, the torque is the
+    /// motor's, T = J_r θ̈_m + (w/G) T_load with θ_m = G θ and w from [`Gear::reflection`].
+    /// [`TorqueProblem::new`] is this with [`Gear::DIRECT`].
+    ///
+    /// # Errors
+    /// [`TorqueError::Invalid`] if `rotor_inertia` is not finite and > 0 or `gear` does not
+    /// validate.
+    pub fn with_drive(mut self, rotor_inertia: f64, gear: Gear) -> Result<Self, TorqueError> {
+        check_positive("rotor_inertia", "> 0 kg·m²", rotor_inertia)?;
+        gear.validate()?;
+        self.rotor_inertia = rotor_inertia;
+        self.gear = gear;
+        Ok(self)
+    }
+
+    /// The gear set by [`TorqueProblem::with_drive`].
+    #[must_use]
+    pub fn gear(&self) -> Gear {
+        self.gear
+    }
+
+    /// Rotor inertia J_r [kg·m²].
+    #[must_use]
+    pub fn rotor_inertia(&self) -> f64 {
+        self.rotor_inertia
+    }
+
+    /// Motor speed [rad/s] per unit of scaled velocity φ': θ̇_m = G Δθ φ' / T_m.
+    #[must_use]
+    pub fn speed_scale(&self) -> f64 {
+        self.gear.ratio * self.stroke / self.duration
+    }
+
+    /// Motor torque, its part that scales with 1/T_m² and the scaled velocity φ' at each
+    /// scaled time of `x`, with ∂T/∂p_m and ∂φ'/∂p_m (free coefficients p_6..p_n of
+    /// `profile`, index m − 6): `each(i, terms, ∂T/∂p, ∂φ'/∂p)` for point `x[i]`. The terms of
+    /// pointwise torque and speed constraints.
+    pub(crate) fn point_terms(
+        &self,
+        profile: &Chebyshev,
+        x: &[f64],
+        mut each: impl FnMut(usize, PointTerm, &[f64], &[f64]),
+    ) {
+        let free = profile.degree() - 5;
+        let mut basis = Basis::default();
+        let mut torque_gradient = [0.0; MAX_DEGREE - 5];
+        let mut velocity_gradient = [0.0; MAX_DEGREE - 5];
+        for first in (0..x.len()).step_by(LANES) {
+            let count = LANES.min(x.len() - first);
+            let mut lane = [x[first]; LANES];
+            lane[..count].copy_from_slice(&x[first..first + count]);
+            let terms = self.terms_at(profile, &lane, &mut basis);
+            for l in 0..count {
+                for (k, m) in (6..=profile.degree()).enumerate() {
+                    let [h, h1, h2] = self.free_basis(&basis, m, l);
+                    torque_gradient[k] = terms.a[l] * h + terms.b[l] * h1 + terms.c[l] * h2;
+                    velocity_gradient[k] = h1;
+                }
+                let term = PointTerm {
+                    torque: terms.torque[l],
+                    inertial: terms.torque[l] - terms.load_torque[l],
+                    velocity: terms.velocity[l],
+                };
+                each(
+                    first + l,
+                    term,
+                    &torque_gradient[..free],
+                    &velocity_gradient[..free],
+                );
+            }
+        }
+    }
+
+    /// h_m = ∂φ/∂p_m = T_m + Σ_j c_j(m) T_j and its first two derivatives at lane `l`.
+    fn free_basis(&self, basis: &Basis, m: usize, l: usize) -> [f64; 3] {
+        let (mut h, mut h1, mut h2) = (basis.t[m][l], basis.t1[m][l], basis.t2[m][l]);
+        for (j, cj) in self.corrections[m].iter().enumerate() {
+            h += cj * basis.t[j][l];
+            h1 += cj * basis.t1[j][l];
+            h2 += cj * basis.t2[j][l];
+        }
+        [h, h1, h2]
+    }
+}
+
+/// Motor torque and speed terms at one point ([`TorqueProblem::point_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PointTerm {
+    /// Motor torque T [N·m].
+    pub(crate) torque: f64,
+    /// The part of T that scales with 1/T_m² (all but the reflected load torque) [N·m].
+    pub(crate) inertial: f64,
+    /// Scaled velocity φ'.
+    pub(crate) velocity: f64,
 }
 
 /// Motor torque [N·m] of the one-mass model (eq. 9) at one instant,
@@ -553,12 +764,15 @@ impl Default for Basis {
     }
 }
 
-/// Per node: abscissa, weight, T and the factors of ∂T/∂p_m = a h + b h' + c h''.
+/// Per node: abscissa, weight, T, the reflected load torque (w/G) T_l in it, φ' and the
+/// factors of ∂T/∂p_m = a h + b h' + c h''.
 #[derive(Default)]
 struct NodeTerms {
     x: [f64; LANES],
     weight: [f64; LANES],
     torque: [f64; LANES],
+    load_torque: [f64; LANES],
+    velocity: [f64; LANES],
     a: [f64; LANES],
     b: [f64; LANES],
     c: [f64; LANES],
@@ -699,6 +913,8 @@ fn converged_mean_square(
     })
 }
 
+/// Most segment joins a quadrature splits at (see `segments`).
+const MAX_JOINS: usize = 8;
 /// Grid intervals per segment for the peak search (64 Chebyshev-spaced points).
 const PEAK_GRID: usize = 63;
 /// A local maximum of the grid is refined when the vertex of the parabola through it and
