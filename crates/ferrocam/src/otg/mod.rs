@@ -43,6 +43,7 @@
 mod constant;
 mod error;
 mod input;
+mod multi;
 mod plan;
 mod setpoint;
 mod state;
@@ -58,6 +59,7 @@ pub use constant::sampled::{SAMPLED_WORK, SampledTrajectory};
 pub use constant::step::{step_backward, step_forward};
 pub use error::OtgError;
 pub use input::{Bounds, Input, Limits, MAX_MAGNITUDE, MIN_MAGNITUDE, Mode};
+pub use multi::{MAX_AXES, MultiError, MultiTrajectory, Sync, plan_multi};
 pub use plan::{WorstCase, plan, worst_case};
 pub use setpoint::{Setpoint, SetpointGenerator};
 pub use state::{AxisState, OtgTarget, Sample};

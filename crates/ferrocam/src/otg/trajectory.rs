@@ -2,6 +2,7 @@
 //! the phase record, the limit check and the end check.
 
 use super::constant::continuous::ContinuousTrajectory;
+use super::multi::SyncedProfile;
 #[cfg(feature = "alloc")]
 use super::constant::sampled::SampledTrajectory;
 use super::varying::jerk::VaryingJerkTrajectory;
@@ -26,6 +27,9 @@ pub enum Planner {
     VaryingJerk,
     /// Position-dependent dynamics (or no torque-rate limit) on the sample grid.
     VaryingSampled,
+    /// Constant dynamics with a torque-rate limit, one axis of a synchronised multi-axis
+    /// move ([`plan_multi`](crate::otg::plan_multi)): a profile of the common duration.
+    Synchronised,
 }
 
 impl Planner {
@@ -38,6 +42,7 @@ impl Planner {
             Self::VaryingContinuous => "varying dynamics, continuous, no torque-rate limit",
             Self::VaryingJerk => "varying dynamics, continuous, torque-rate limit",
             Self::VaryingSampled => "varying dynamics, sampled",
+            Self::Synchronised => "constant dynamics, synchronised to the common duration",
         }
     }
 }
@@ -76,6 +81,7 @@ pub(crate) enum Kind<'a, L: Load> {
     VaryingJerk(VaryingJerkTrajectory<'a, L>),
     #[cfg(feature = "alloc")]
     VaryingSampled(VaryingSampledTrajectory),
+    Synced(SyncedProfile),
 }
 
 /// A planned time-optimal trajectory, whatever planned it: ask it for its duration, its
@@ -145,6 +151,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::VaryingJerk(_) => Planner::VaryingJerk,
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(_) => Planner::VaryingSampled,
+            Kind::Synced(_) => Planner::Synchronised,
         }
     }
 
@@ -165,6 +172,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::VaryingJerk(v) => v.duration(),
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => v.duration(),
+            Kind::Synced(p) => p.duration(),
         }
     }
 
@@ -236,6 +244,10 @@ impl<'a, L: Load> Trajectory<'a, L> {
             }
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => v.at(&self.input.load, &self.input.varying_limits()?, t),
+            Kind::Synced(p) => {
+                let (s, u) = p.at(t);
+                Ok(sample(t, s, u))
+            }
         }
     }
 
@@ -297,6 +309,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
         };
         match &self.kind {
             Kind::Continuous(c) => Ok(c.limit_violation()),
+            Kind::Synced(p) => Ok(p.limit_violation()),
             #[cfg(feature = "alloc")]
             Kind::Sampled(s) => Ok(super::constant::follow::limit_violation(
                 s.axis(),
@@ -354,6 +367,16 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::Sampled(s) => *s.samples().last().ok_or(OtgError::NoPlan)?,
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => *v.samples().last().ok_or(OtgError::NoPlan)?,
+            Kind::Synced(p) => {
+                let e = p.integrated_end();
+                Sample {
+                    time: p.duration(),
+                    torque_rate: 0.0,
+                    torque: e.torque,
+                    position: e.position,
+                    speed: e.speed,
+                }
+            }
             _ => self.at(self.duration())?,
         };
         Ok((end.position - target.position)
@@ -384,6 +407,10 @@ impl<L: Load> Iterator for Phases<'_, '_, L> {
             let phase = match &self.trajectory.kind {
                 Kind::Continuous(c) => {
                     let (u, d) = c.phases().nth(i)?;
+                    rate(u, d)
+                }
+                Kind::Synced(p) => {
+                    let (u, d) = p.phases().nth(i)?;
                     rate(u, d)
                 }
                 Kind::Varying(v) => {

@@ -1,0 +1,143 @@
+//! The fastest change of speed and acceleration of a triple integrator, position ignored:
+//! from (v, a) to (v_t, 0) with the jerk in [−j_dn, j_up] and the acceleration in
+//! [a_lo, a_hi]. It is the building block of every profile of a prescribed duration: a
+//! change to a cruise speed, the cruise, a change to the target speed.
+
+use crate::math::sqrt;
+use crate::otg::constant::kinematics::{Kin, Kstate};
+
+/// Up to three phases of constant jerk, (jerk [rad/s³], duration \[s\]) each: the jerk
+/// limit towards the peak acceleration, a hold at the acceleration limit, the other jerk
+/// limit back to zero acceleration exactly at the target speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Change {
+    pub phases: [(f64, f64); 3],
+}
+
+/// The speed [rad/s] at which the acceleration `a` [rad/s²] reaches zero when it is
+/// brought there as fast as the jerk limits allow (the level of eq. 2.75 of Bäckström 2014
+/// for a > 0, mirrored for a < 0).
+pub(crate) fn natural_speed(v: f64, a: f64, k: &Kin) -> f64 {
+    if a >= 0.0 {
+        v + a * a / (2.0 * k.j_dn)
+    } else {
+        v - a * a / (2.0 * k.j_up)
+    }
+}
+
+impl Change {
+    /// The fastest change from speed `v` and acceleration `a` to speed `target` at zero
+    /// acceleration under the limits `k` (speed limits not involved: `target` and the
+    /// natural speed of (v, a) are assumed within them).
+    pub fn new(v: f64, a: f64, target: f64, k: &Kin) -> Self {
+        if target >= natural_speed(v, a, k) {
+            Self::up(v, a, target, k)
+        } else {
+            let m = Self::up(-v, -a, -target, &k.mirrored());
+            Self {
+                phases: m.phases.map(|(j, t)| (-j, t)),
+            }
+        }
+    }
+
+    /// A change whose peak acceleration is positive: jerk j_up to the peak a_p, hold at
+    /// a_hi if the peak would pass it, jerk −j_dn to zero. Without the hold the two ramps
+    /// gain (a_p² − a²)/(2 j_up) + a_p²/(2 j_dn) in speed, which fixes a_p.
+    fn up(v: f64, a: f64, target: f64, k: &Kin) -> Self {
+        let c = 0.5 / k.j_up + 0.5 / k.j_dn;
+        let peak = sqrt(((target - v + a * a / (2.0 * k.j_up)) / c).max(0.0));
+        if peak <= k.a_hi {
+            return Self {
+                phases: [
+                    (k.j_up, ((peak - a) / k.j_up).max(0.0)),
+                    (0.0, 0.0),
+                    (-k.j_dn, peak / k.j_dn),
+                ],
+            };
+        }
+        let ramp_up = (k.a_hi * k.a_hi - a * a) / (2.0 * k.j_up);
+        let ramp_down = k.a_hi * k.a_hi / (2.0 * k.j_dn);
+        Self {
+            phases: [
+                (k.j_up, ((k.a_hi - a) / k.j_up).max(0.0)),
+                (0.0, ((target - v - ramp_up - ramp_down) / k.a_hi).max(0.0)),
+                (-k.j_dn, k.a_hi / k.j_dn),
+            ],
+        }
+    }
+
+    /// Duration \[s\].
+    pub fn duration(&self) -> f64 {
+        self.phases[0].1 + self.phases[1].1 + self.phases[2].1
+    }
+
+    /// The state after the change from `x`; the speed and acceleration are set to the
+    /// target ones exactly (they are, up to rounding).
+    pub fn end(&self, x: Kstate, target: f64) -> Kstate {
+        let mut end = self
+            .phases
+            .iter()
+            .fold(x, |s, &(j, t)| if t > 0.0 { s.advance(j, t) } else { s });
+        end.v = target;
+        end.a = 0.0;
+        end
+    }
+
+    /// The state `t` \[s\] after the start `x` (beyond the end: the cruise at the end speed).
+    pub fn at(&self, x: Kstate, target: f64, t: f64) -> Kstate {
+        let mut s = x;
+        let mut left = t;
+        for &(j, len) in &self.phases {
+            if left <= len {
+                return s.advance(j, left);
+            }
+            s = s.advance(j, len);
+            left -= len;
+        }
+        let end = self.end(x, target);
+        end.advance(0.0, left)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kin() -> Kin {
+        Kin {
+            a_hi: 2.0,
+            a_lo: -3.0,
+            j_up: 10.0,
+            j_dn: 7.0,
+            v_hi: 5.0,
+            v_lo: -4.0,
+        }
+    }
+
+    /// Every change ends at the target speed with zero acceleration, whichever branch
+    /// (up, down, with and without the hold) it takes, and its phases keep the limits.
+    #[test]
+    fn ends_on_the_target_speed() {
+        let k = kin();
+        for &(v, a, target) in &[
+            (0.0, 0.0, 1.0),
+            (0.0, 0.0, 4.0),
+            (0.0, 1.5, 0.0),
+            (1.0, -2.5, 3.0),
+            (1.0, -2.5, -3.0),
+            (-1.0, 1.0, -3.5),
+            (2.0, 0.0, 2.0),
+        ] {
+            let ch = Change::new(v, a, target, &k);
+            let x = Kstate { p: 0.0, v, a };
+            let mut s = x;
+            for &(j, t) in &ch.phases {
+                assert!(t >= 0.0 && (j == 0.0 || j == k.j_up || j == -k.j_dn));
+                s = s.advance(j, t);
+                assert!(s.a <= k.a_hi + 1e-12 && s.a >= k.a_lo - 1e-12);
+            }
+            // 1e-12: rounding of the closed forms, for speeds of order 1 rad/s.
+            assert!((s.v - target).abs() < 1e-12 && s.a.abs() < 1e-12, "{s:?}");
+        }
+    }
+}

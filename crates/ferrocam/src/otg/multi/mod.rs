@@ -1,0 +1,470 @@
+//! Several axes moved together: all reach their targets at the same instant (time
+//! synchronisation), or additionally stay on the straight line between start and target in
+//! joint space (phase synchronisation), or each alone for comparison.
+//!
+//! A machine with several axes must have them all at their targets at once, or the tool
+//! misses its point: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward
+//! in Time", MSc thesis, Department of Automatic Control, Lund University, 2014
+//! (ISRN LUTFD2/TFRT--5944--SE), §1.2, proposes to step every axis with its full capacity,
+//! compare how far each got as a fraction of its distance and let the slowest govern — which
+//! moves the axes along the straight line in joint space. With constant dynamics that line
+//! is the one-axis problem of a path parameter s ∈ [0, 1] whose limits are the tightest of
+//! the axes' limits divided by their distances ([`Sync::Phase`]). Time synchronisation
+//! ([`Sync::Time`]) instead gives every axis its own time-optimal-shaped profile of the
+//! common duration: the smallest duration every axis can meet exactly, which with non-zero
+//! start or target speeds can be longer than the slowest axis's own minimum, because an
+//! axis with a non-zero target speed cannot meet some durations above its minimum (Ruckig's
+//! blocked intervals: L. Berscheid and T. Kröger, "Jerk-limited real-time trajectory
+//! generation with arbitrary target states", Robotics: Science and Systems, 2021).
+//!
+//! [`plan_multi`] takes a slice of one-axis [`Input`]s (each axis with its own limits, gear,
+//! inertia, load, start and target; one shared [`Mode`]) and a [`Sync`], and returns a
+//! [`MultiTrajectory`]: one [`Trajectory`] per axis with one common duration, so every axis
+//! answers the same questions as a one-axis plan. Up to [`MAX_AXES`] axes; nothing is
+//! allocated for constant dynamics in continuous mode, and the module builds without `std`.
+//!
+//! | sync | load | what plans each axis |
+//! |---|---|---|
+//! | `None` | any | [`plan`](crate::otg::plan), alone; the common duration is the longest |
+//! | `Time` | constant, torque-rate limit | a profile of the common duration ([`Planner::Synchronised`](crate::otg::Planner::Synchronised)) |
+//! | `Phase` | constant, torque-rate limit | the path parameter's time-optimal trajectory, scaled by the axis's distance |
+//! | `Phase` | position-dependent | not here: [`MultiError::Unsupported`] (it needs the path-constrained core, several torque limits as constraints on (s̈, ṡ²) along the path) |
+//! | `Time` | position-dependent, or no torque-rate limit | [`MultiError::Unsupported`] |
+//!
+//! In sampled mode every axis runs on the same controller grid: the common duration is the
+//! smallest whole number of samples every axis can meet (above ⌈T/h⌉ only where that lies
+//! in a blocked interval), and each axis's profile of that duration ends exactly on a
+//! sample; its switching instants stay in continuous time (the sampled one-axis planner's
+//! torque rate held over whole samples is not used for synchronised axes).
+//!
+//! ```
+//! use ferrocam::load::ConstantLoad;
+//! use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgTarget, Sync, plan_multi};
+//! // Three kinematic axes (J = G = 1) from rest to rest, of different lengths and limits.
+//! let axis = |to: f64, v: f64| -> Result<Input<ConstantLoad>, Box<dyn std::error::Error>> {
+//!     Ok(Input {
+//!         load: ConstantLoad::new(1.0)?,
+//!         inertia: 0.0,
+//!         gear: 1.0,
+//!         start: AxisState::default(),
+//!         target: OtgTarget { position: to, speed: 0.0 },
+//!         limits: Limits::symmetric(Some(10.0), 2.0, v),
+//!         mode: Mode::Continuous,
+//!     })
+//! };
+//! let axes = [axis(1.0, 1.0)?, axis(-0.5, 2.0)?, axis(2.0, 3.0)?];
+//! let time = plan_multi(&axes, Sync::Time)?;
+//! let phase = plan_multi(&axes, Sync::Phase)?;
+//! // Both end every axis on its target at one instant; the straight line takes longer.
+//! for traj in time.axes().chain(phase.axes()) {
+//!     assert!(traj.final_error()? < 1e-9 && traj.limit_violation()? == 0.0);
+//! }
+//! assert!(phase.duration() >= time.duration());
+//! assert!(phase.max_line_deviation()? < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod change;
+mod phase;
+mod profile;
+mod timed;
+
+pub(crate) use profile::SyncedProfile;
+
+use crate::load::Load;
+use crate::math::sqrt;
+use crate::otg::trajectory::Kind;
+use crate::otg::{Input, Mode, OtgError, Trajectory, plan};
+use timed::TimedAxis;
+
+/// The most axes [`plan_multi`] takes.
+pub const MAX_AXES: usize = 8;
+
+/// How the axes of a [`plan_multi`] move together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Sync {
+    /// Each axis alone, on its own time-optimal trajectory (for comparison).
+    None,
+    /// All axes reach their targets at the same instant, each on its own profile.
+    #[default]
+    Time,
+    /// All axes stay on the straight line from start to target in joint space.
+    Phase,
+}
+
+impl Sync {
+    /// `none`, `time` or `phase`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Time => "time",
+            Self::Phase => "phase",
+        }
+    }
+}
+
+/// Why a synchronised move cannot be planned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MultiError {
+    /// No axes were given.
+    #[error("no axes given: a multi-axis move needs at least one")]
+    NoAxes,
+    /// More axes than [`MAX_AXES`].
+    #[error("{count} axes given, at most {max} are supported")]
+    TooManyAxes {
+        /// Axes given.
+        count: usize,
+        /// The most supported.
+        max: usize,
+    },
+    /// One axis's input or plan failed (index from 0).
+    #[error("axis {axis}: {source}")]
+    Axis {
+        /// Index of the axis, from 0.
+        axis: usize,
+        /// What failed.
+        source: OtgError,
+    },
+    /// The axes do not share one mode.
+    #[error(
+        "axis {axis}: its mode differs from axis 0's; all axes run in one mode (continuous, or sampled with one sample time)"
+    )]
+    ModeMismatch {
+        /// Index of the axis, from 0.
+        axis: usize,
+    },
+    /// In phase synchronisation, a start or target that does not lie on the straight line:
+    /// its speed (or torque) must be the axis's distance times the path's.
+    #[error(
+        "axis {axis}: {name} is {value}, but phase synchronisation needs {expected} (its distance times the path speed of the longest axis) to stay on the straight line in joint space"
+    )]
+    NotCollinear {
+        /// Index of the axis, from 0.
+        axis: usize,
+        /// `start speed`, `start torque` or `target speed`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The value on the line.
+        expected: f64,
+    },
+    /// A combination not planned here.
+    #[error("{what} is not supported")]
+    Unsupported {
+        /// What was asked.
+        what: &'static str,
+    },
+}
+
+impl MultiError {
+    fn axis(axis: usize) -> impl Fn(OtgError) -> Self {
+        move |source| Self::Axis { axis, source }
+    }
+}
+
+/// The axes of a synchronised move: one [`Trajectory`] per axis, one common duration.
+#[derive(Debug, Clone)]
+pub struct MultiTrajectory<'a, L: Load> {
+    axes: [Option<Trajectory<'a, L>>; MAX_AXES],
+    count: usize,
+    sync: Sync,
+    duration: f64,
+    continuous_duration: f64,
+    own: [f64; MAX_AXES],
+}
+
+impl<'a, L: Load> MultiTrajectory<'a, L> {
+    /// Number of axes.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether there are no axes (never: [`plan_multi`] refuses that).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// How the axes were synchronised.
+    #[must_use]
+    pub fn sync(&self) -> Sync {
+        self.sync
+    }
+
+    /// The trajectory of axis `i` (from 0).
+    #[must_use]
+    pub fn axis(&self, i: usize) -> Option<&Trajectory<'a, L>> {
+        self.axes.get(i)?.as_ref()
+    }
+
+    /// The trajectories, axis 0 first.
+    pub fn axes(&self) -> impl Iterator<Item = &Trajectory<'a, L>> {
+        self.axes.iter().flatten()
+    }
+
+    /// The common duration \[s\]: every axis ends then (with [`Sync::None`] the longest of
+    /// the axes' own durations; the others have ended before). In sampled mode a whole
+    /// number of samples.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The common duration in continuous time \[s\]: [`Self::duration`] in continuous mode,
+    /// the bound the sampled duration is measured against in sampled mode.
+    #[must_use]
+    pub fn continuous_duration(&self) -> f64 {
+        self.continuous_duration
+    }
+
+    /// Each axis's own time-optimal duration \[s\] (what it would take alone, in
+    /// continuous time; with [`Sync::None`] in the mode planned).
+    #[must_use]
+    pub fn axis_durations(&self) -> &[f64] {
+        &self.own[..self.count]
+    }
+
+    /// Largest limit violation over the axes ([`Trajectory::limit_violation`]).
+    ///
+    /// # Errors
+    /// As [`Trajectory::limit_violation`].
+    pub fn limit_violation(&self) -> Result<f64, OtgError> {
+        self.axes()
+            .try_fold(0.0_f64, |w, t| Ok(w.max(t.limit_violation()?)))
+    }
+
+    /// Largest distance of an axis's end from its target ([`Trajectory::final_error`]).
+    ///
+    /// # Errors
+    /// As [`Trajectory::final_error`].
+    pub fn final_error(&self) -> Result<f64, OtgError> {
+        self.axes()
+            .try_fold(0.0_f64, |w, t| Ok(w.max(t.final_error()?)))
+    }
+
+    /// The distance of the joint position at `t` \[s\] from the straight line through the
+    /// start and the target positions, divided by the line's length (0 if every axis
+    /// stays).
+    ///
+    /// # Errors
+    /// As [`Trajectory::at`].
+    pub fn line_deviation(&self, t: f64) -> Result<f64, OtgError> {
+        let (mut along, mut length2, mut offset2) = (0.0, 0.0, 0.0);
+        for traj in self.axes() {
+            let input = traj.input();
+            let delta = input.target.position - input.start.position;
+            let d = traj.at(t)?.position - input.start.position;
+            along += d * delta;
+            length2 += delta * delta;
+            offset2 += d * d;
+        }
+        if length2 == 0.0 {
+            return Ok(0.0);
+        }
+        let perpendicular = (offset2 - along * along / length2).max(0.0);
+        Ok(sqrt(perpendicular / length2))
+    }
+
+    /// The largest [`Self::line_deviation`] at every phase end of every axis and at
+    /// [`CHECK_POINTS_PER_PHASE`](crate::otg::CHECK_POINTS_PER_PHASE) points inside each.
+    ///
+    /// # Errors
+    /// As [`Trajectory::at`].
+    pub fn max_line_deviation(&self) -> Result<f64, OtgError> {
+        let n = crate::otg::CHECK_POINTS_PER_PHASE;
+        let mut worst = 0.0_f64;
+        for traj in self.axes() {
+            let mut from = 0.0;
+            for phase in traj.phases() {
+                for i in 0..=n {
+                    let t = from + phase.duration * i as f64 / n as f64;
+                    worst = worst.max(self.line_deviation(t)?);
+                }
+                from += phase.duration;
+            }
+        }
+        Ok(worst)
+    }
+}
+
+/// The sample time of `mode`, `None` in continuous mode.
+fn sample_time(mode: Mode) -> Option<f64> {
+    match mode {
+        Mode::Continuous => None,
+        #[cfg(feature = "alloc")]
+        Mode::Sampled { sample_time } => Some(sample_time),
+    }
+}
+
+/// Plans the move of every axis in `axes` with the synchronisation `sync`.
+///
+/// Every axis is validated as [`plan`] validates it; with [`Sync::Time`] and
+/// [`Sync::Phase`] each axis needs constant dynamics and a torque-rate limit. The result is
+/// checked before it is returned: every axis ends on its target (to 1e-9 of its move's
+/// scale) at the common duration.
+///
+/// # Errors
+/// [`MultiError`]: no axes or too many, the axes in different modes, one axis's invalid
+/// input or infeasible start ([`MultiError::Axis`] with its index), a start or target off
+/// the straight line in phase mode, or an unsupported combination.
+pub fn plan_multi<L: Load>(
+    axes: &[Input<L>],
+    sync: Sync,
+) -> Result<MultiTrajectory<'_, L>, MultiError> {
+    if axes.is_empty() {
+        return Err(MultiError::NoAxes);
+    }
+    if axes.len() > MAX_AXES {
+        return Err(MultiError::TooManyAxes {
+            count: axes.len(),
+            max: MAX_AXES,
+        });
+    }
+    for (i, input) in axes.iter().enumerate() {
+        input.validate().map_err(MultiError::axis(i))?;
+        if input.mode != axes[0].mode {
+            return Err(MultiError::ModeMismatch { axis: i });
+        }
+    }
+    let mut out = MultiTrajectory {
+        axes: [const { None }; MAX_AXES],
+        count: axes.len(),
+        sync,
+        duration: 0.0,
+        continuous_duration: 0.0,
+        own: [0.0; MAX_AXES],
+    };
+    if sync == Sync::None {
+        for (i, input) in axes.iter().enumerate() {
+            let traj = plan(input).map_err(MultiError::axis(i))?;
+            out.own[i] = traj.duration();
+            out.duration = out.duration.max(traj.duration());
+            let continuous = traj.continuous_duration().map_err(MultiError::axis(i))?;
+            out.continuous_duration = out.continuous_duration.max(continuous);
+            out.axes[i] = Some(traj);
+        }
+        return Ok(out);
+    }
+    for input in axes {
+        if !input.load.is_constant() {
+            return Err(MultiError::Unsupported {
+                what: match sync {
+                    Sync::Phase => "phase synchronisation with a position-dependent load",
+                    _ => "time synchronisation with a position-dependent load",
+                },
+            });
+        }
+        if input.limits.torque_rate.is_none() {
+            return Err(MultiError::Unsupported {
+                what: "synchronisation without a torque-rate limit",
+            });
+        }
+    }
+    let h = sample_time(axes[0].mode);
+    let profiles = match sync {
+        Sync::Phase => phase::plan(axes, h, &mut out)?,
+        _ => time_profiles(axes, h, &mut out)?,
+    };
+    for (i, (input, profile)) in axes.iter().zip(profiles).enumerate() {
+        let Some(profile) = profile else { break };
+        let traj = Trajectory {
+            kind: Kind::Synced(profile),
+            input,
+        };
+        verify(&traj, out.duration).map_err(MultiError::axis(i))?;
+        out.axes[i] = Some(traj);
+    }
+    Ok(out)
+}
+
+/// The axes of `axes` analysed for prescribed durations.
+fn timed_axes<L: Load>(axes: &[Input<L>]) -> Result<[Option<TimedAxis>; MAX_AXES], MultiError> {
+    let mut timed = [None; MAX_AXES];
+    for (i, input) in axes.iter().enumerate() {
+        let axis = input.constant_axis().map_err(MultiError::axis(i))?;
+        timed[i] = Some(
+            TimedAxis::new(&axis, &input.start, &input.target).map_err(MultiError::axis(i))?,
+        );
+    }
+    Ok(timed)
+}
+
+/// The smallest duration ≥ `from` \[s\] that no axis of `timed` blocks, on the grid of `h`
+/// if sampled.
+fn common_duration(timed: &[Option<TimedAxis>], from: f64, h: Option<f64>) -> f64 {
+    let whole = |t: f64| h.map_or(t, |h| crate::math::ceil(t / h) * h);
+    let mut t = whole(from);
+    // Each pass moves past at least one interval, so the passes are bounded.
+    for _ in 0..=MAX_AXES * timed::MAX_BLOCKED {
+        let mut moved = false;
+        for axis in timed.iter().flatten() {
+            for &(a, b) in axis.blocked() {
+                if a < t && t < b {
+                    t = whole(b);
+                    moved = true;
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    t
+}
+
+/// Time synchronisation: each axis's profile of the common duration.
+fn time_profiles<L: Load>(
+    axes: &[Input<L>],
+    h: Option<f64>,
+    out: &mut MultiTrajectory<'_, L>,
+) -> Result<[Option<SyncedProfile>; MAX_AXES], MultiError> {
+    let timed = timed_axes(axes)?;
+    let mut slowest = 0.0_f64;
+    for (i, t) in timed.iter().flatten().enumerate() {
+        out.own[i] = t.min_duration();
+        slowest = slowest.max(t.min_duration());
+    }
+    out.continuous_duration = common_duration(&timed, slowest, None);
+    out.duration = common_duration(&timed, out.continuous_duration, h);
+    let mut profiles = [None; MAX_AXES];
+    for (i, (input, t)) in axes.iter().zip(timed.iter().flatten()).enumerate() {
+        let axis = input.constant_axis().map_err(MultiError::axis(i))?;
+        let phases = t
+            .profile(out.duration)
+            .ok_or(MultiError::axis(i)(OtgError::Unverified {
+                what: "the profile of the common duration",
+                value: out.duration,
+            }))?;
+        profiles[i] = Some(SyncedProfile::new(&axis, t.start(), &phases, t.goal()));
+    }
+    Ok(profiles)
+}
+
+/// The checks of [`plan_multi`] on one axis of a synchronised result: its duration is the
+/// common one, and it ends on its target.
+fn verify<L: Load>(trajectory: &Trajectory<'_, L>, duration: f64) -> Result<(), OtgError> {
+    let own = trajectory.duration();
+    if !(own.is_finite() && (own - duration).abs() <= 1e-12 * duration.max(1e-300)) {
+        return Err(OtgError::Unverified {
+            what: "the duration of the axis against the common one",
+            value: own,
+        });
+    }
+    let input = trajectory.input();
+    let l = &input.limits;
+    let scale = (input.target.position - input.start.position)
+        .abs()
+        .max(l.speed.max - l.speed.min)
+        .max(l.torque.max - l.torque.min)
+        .max(1.0);
+    let error = trajectory.final_error()?;
+    if error.is_nan() || error > 1e-9 * scale {
+        return Err(OtgError::Unverified {
+            what: "the distance of the end from the target",
+            value: error,
+        });
+    }
+    Ok(())
+}
