@@ -251,20 +251,24 @@ impl<'a, L: Load> MultiTrajectory<'a, L> {
     /// # Errors
     /// As [`Trajectory::at`].
     pub fn line_deviation(&self, t: f64) -> Result<f64, OtgError> {
-        let (mut along, mut length2, mut offset2) = (0.0, 0.0, 0.0);
-        for traj in self.axes() {
+        let mut moved = [(0.0, 0.0); MAX_AXES];
+        let (mut along, mut length2) = (0.0, 0.0);
+        for (m, traj) in moved.iter_mut().zip(self.axes()) {
             let input = traj.input();
             let delta = input.target.position - input.start.position;
             let d = traj.at(t)?.position - input.start.position;
+            *m = (d, delta);
             along += d * delta;
             length2 += delta * delta;
-            offset2 += d * d;
         }
         if length2 == 0.0 {
             return Ok(0.0);
         }
-        let perpendicular = (offset2 - along * along / length2).max(0.0);
-        Ok(sqrt(perpendicular / length2))
+        // The part of the displacement across the line, component by component (the
+        // difference of the squares would lose half the digits).
+        let k = along / length2;
+        let across: f64 = moved.iter().map(|&(d, delta)| (d - k * delta) * (d - k * delta)).sum();
+        Ok(sqrt(across / length2))
     }
 
     /// The largest [`Self::line_deviation`] at every phase end of every axis and at
@@ -373,7 +377,7 @@ pub fn plan_multi<L: Load>(
             kind: Kind::Synced(profile),
             input,
         };
-        verify(&traj, out.duration).map_err(MultiError::axis(i))?;
+        verify(&traj).map_err(MultiError::axis(i))?;
         out.axes[i] = Some(traj);
     }
     Ok(out)
@@ -394,7 +398,15 @@ fn timed_axes<L: Load>(axes: &[Input<L>]) -> Result<[Option<TimedAxis>; MAX_AXES
 /// The smallest duration ≥ `from` \[s\] that no axis of `timed` blocks, on the grid of `h`
 /// if sampled.
 fn common_duration(timed: &[Option<TimedAxis>], from: f64, h: Option<f64>) -> f64 {
-    let whole = |t: f64| h.map_or(t, |h| crate::math::ceil(t / h) * h);
+    // A whole number of samples n h, rounded down where n h / h would round above n (a
+    // sampled trajectory of it must have exactly n intervals).
+    let whole = |t: f64| {
+        h.map_or(t, |h| {
+            let n = crate::math::ceil(t / h);
+            let t = n * h;
+            if crate::math::ceil(t / h) > n { t.next_down() } else { t }
+        })
+    };
     let mut t = whole(from);
     // Each pass moves past at least one interval, so the passes are bounded.
     for _ in 0..=MAX_AXES * timed::MAX_BLOCKED {
@@ -437,19 +449,20 @@ fn time_profiles<L: Load>(
                 what: "the profile of the common duration",
                 value: out.duration,
             }))?;
-        profiles[i] = Some(SyncedProfile::new(&axis, t.start(), &phases, t.goal()));
+        let profile = SyncedProfile::new(&axis, t.start(), &phases, t.goal());
+        profiles[i] = Some(profile.fit(out.duration).map_err(MultiError::axis(i))?);
     }
     Ok(profiles)
 }
 
-/// The checks of [`plan_multi`] on one axis of a synchronised result: its duration is the
-/// common one, and it ends on its target.
-fn verify<L: Load>(trajectory: &Trajectory<'_, L>, duration: f64) -> Result<(), OtgError> {
-    let own = trajectory.duration();
-    if !(own.is_finite() && (own - duration).abs() <= 1e-12 * duration.max(1e-300)) {
+/// The checks of [`plan_multi`] on one axis of a synchronised result: a finite duration
+/// (its phases sum to the common one: [`SyncedProfile::fit`]), and the end on its target.
+fn verify<L: Load>(trajectory: &Trajectory<'_, L>) -> Result<(), OtgError> {
+    let duration = trajectory.duration();
+    if !duration.is_finite() {
         return Err(OtgError::Unverified {
-            what: "the duration of the axis against the common one",
-            value: own,
+            what: "the duration",
+            value: duration,
         });
     }
     let input = trajectory.input();

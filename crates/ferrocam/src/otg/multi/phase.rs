@@ -121,7 +121,7 @@ pub(super) fn plan<L: Load>(
         }))?;
     for (i, l) in lines.iter().flatten().enumerate() {
         let d = distance(l);
-        profiles[i] = Some(if d == 0.0 {
+        let profile = if d == 0.0 {
             SyncedProfile::stay(&l.axis, l.start, out.duration)
         } else {
             let start = Kstate {
@@ -130,7 +130,8 @@ pub(super) fn plan<L: Load>(
                 a: d * s_start.torque,
             };
             SyncedProfile::new(&l.axis, start, &phases.map(|(j, t)| (d * j, t)), l.goal)
-        });
+        };
+        profiles[i] = Some(profile.fit(out.duration).map_err(MultiError::axis(i))?);
     }
     Ok(profiles)
 }

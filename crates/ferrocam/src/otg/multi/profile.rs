@@ -3,7 +3,7 @@
 
 use crate::otg::constant::axis::OtgAxis;
 use crate::otg::constant::kinematics::Kstate;
-use crate::otg::{AxisState, Bounds};
+use crate::otg::{AxisState, Bounds, OtgError};
 
 /// The most phases of a [`SyncedProfile`] (a brake pre-phase of two, then the ten of a
 /// one-axis time-optimal path trajectory, or the seven of a profile of prescribed
@@ -50,6 +50,24 @@ impl SyncedProfile {
             end,
             duration,
         }
+    }
+
+    /// The same profile ending at exactly `duration` \[s\], the common duration of a
+    /// synchronised move, which its phases sum to up to rounding (so that every axis has
+    /// the same number of samples on a grid).
+    ///
+    /// # Errors
+    /// [`OtgError::Unverified`] if the phases differ from `duration` by more than 1e-12 of
+    /// it.
+    pub fn fit(mut self, duration: f64) -> Result<Self, OtgError> {
+        if !((self.duration - duration).abs() <= 1e-12 * duration) {
+            return Err(OtgError::Unverified {
+                what: "the duration of the axis against the common one",
+                value: self.duration,
+            });
+        }
+        self.duration = duration;
+        Ok(self)
     }
 
     /// A profile that holds `at` (at rest) for `duration` \[s\].

@@ -282,3 +282,64 @@ impl TimedAxis {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::otg::OtgLimits;
+
+    /// A start moving backwards with a large positive acceleration towards a goal ahead
+    /// at 1.81 rad/s (one of the random oracle cases). The fastest change into the goal
+    /// speed alone takes 2.2118 s and overshoots; 2.2558 s is met by three phases of full
+    /// jerk, −j for 0.19 s, +j for 0.235 s, −j for 1.831 s, with no hold and no cruise
+    /// (checked here by integrating them in closed form: the limits hold, the end is the
+    /// goal). The one-axis planner and Ruckig both give 4.4410 s for this case: the end of
+    /// the blocked interval (3.5027, 4.4410) s, past this shorter profile.
+    #[test]
+    fn a_three_phase_minimum_below_the_blocked_interval() {
+        let limits = OtgLimits {
+            torque_rate_min: -1.9457308441676093,
+            torque_rate_max: 1.9457308441676093,
+            torque_min: -3.6040198847232587,
+            torque_max: 3.8341555570773775,
+            speed_min: -3.9049475854366866,
+            speed_max: 3.105244376085561,
+        };
+        let axis = OtgAxis::new(1.0, 1.0, 0.0, limits, 1.0).unwrap();
+        let start = AxisState {
+            position: -0.12876655759989752,
+            speed: -2.861094360730047,
+            torque: 3.4738374364711,
+        };
+        let target = OtgTarget {
+            position: 0.27267901350816093,
+            speed: 1.8080796411022497,
+        };
+        let t = TimedAxis::new(&axis, &start, &target).unwrap();
+        assert!((t.min_duration() - 2.255_849_157).abs() < 1e-8, "{t:?}");
+        assert_eq!(t.blocked().len(), 2);
+        assert!((t.blocked()[1].1 - 4.441_027_825).abs() < 1e-8);
+        let phases = t.profile(t.min_duration()).unwrap();
+        let used: std::vec::Vec<_> = phases.iter().filter(|p| p.1 > 0.0).collect();
+        assert_eq!(used.len(), 3);
+        let j = limits.torque_rate_max;
+        let (mut p, mut v, mut a) = (start.position, start.speed, start.torque);
+        for &&(jerk, len) in &used {
+            assert_eq!(jerk.abs(), j);
+            // The speed's extremum inside the phase, where the acceleration passes zero.
+            let zero = -a / jerk;
+            if zero > 0.0 && zero < len {
+                let peak = v + a * zero + jerk * zero * zero / 2.0;
+                assert!(peak <= limits.speed_max && peak >= limits.speed_min);
+            }
+            p += v * len + a * len * len / 2.0 + jerk * len * len * len / 6.0;
+            v += a * len + jerk * len * len / 2.0;
+            a += jerk * len;
+            assert!(a <= limits.torque_max + 1e-12 && a >= limits.torque_min - 1e-12);
+            assert!(v <= limits.speed_max && v >= limits.speed_min);
+        }
+        // 1e-12: rounding of the closed forms.
+        assert!((p - target.position).abs() < 1e-12 && (v - target.speed).abs() < 1e-12);
+        assert!(a.abs() < 1e-12);
+    }
+}

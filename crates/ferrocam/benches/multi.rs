@@ -1,0 +1,109 @@
+//! Multi-axis synchronisation: 3-DoF time synchronisation of constant-dynamics axes in
+//! continuous mode on the random set of the oracle test, and rsruckig on the same cases
+//! (`Synchronization::Time`), one case per iteration.
+//!
+//! `cargo bench -p ferrocam --bench multi`
+
+use std::cell::Cell;
+
+use divan::{Bencher, black_box};
+use ferrocam::load::ConstantLoad;
+use ferrocam::otg::{Bounds, Input, Limits, Mode, Sync, plan_multi};
+use rsruckig::prelude::*;
+
+#[path = "../tests/common/otg_cases.rs"]
+mod otg_cases;
+
+fn main() {
+    divan::main();
+}
+
+/// The first 1000 3-DoF cases of the oracle test's set (seed of `tests/otg_multi.rs`).
+fn cases() -> Vec<[otg_cases::Case; 3]> {
+    let mut rng = otg_cases::Rng(0x3D0F_5EED_0001);
+    (0..1000)
+        .map(|_| {
+            [
+                otg_cases::case(&mut rng),
+                otg_cases::case(&mut rng),
+                otg_cases::case(&mut rng),
+            ]
+        })
+        .collect()
+}
+
+fn input(c: &otg_cases::Case) -> Input<ConstantLoad> {
+    let l = c.axis.limits();
+    Input {
+        load: ConstantLoad::new(1.0).unwrap(),
+        inertia: 0.0,
+        gear: 1.0,
+        start: c.start,
+        target: c.target,
+        limits: Limits {
+            torque_rate: Some(Bounds {
+                min: l.torque_rate_min,
+                max: l.torque_rate_max,
+            }),
+            torque: Bounds {
+                min: l.torque_min,
+                max: l.torque_max,
+            },
+            speed: Bounds {
+                min: l.speed_min,
+                max: l.speed_max,
+            },
+        },
+        mode: Mode::Continuous,
+    }
+}
+
+/// `plan_multi` with `Sync::Time`, one 3-DoF case per iteration.
+#[divan::bench(sample_count = 3000, sample_size = 1)]
+fn time_sync_3dof(bencher: Bencher) {
+    let set: Vec<[Input<ConstantLoad>; 3]> = cases().iter().map(|c| c.each_ref().map(input)).collect();
+    let i = Cell::new(0usize);
+    bencher.bench_local(|| {
+        let axes = &set[i.get() % set.len()];
+        i.set(i.get() + 1);
+        plan_multi(black_box(axes), Sync::Time).map(|m| m.duration())
+    });
+}
+
+/// rsruckig's `calculate` on the same cases.
+#[divan::bench(sample_count = 3000, sample_size = 1)]
+fn rsruckig_time_sync_3dof(bencher: Bencher) {
+    let inputs: Vec<InputParameter<3>> = cases()
+        .iter()
+        .map(|cases| {
+            let mut input = InputParameter::new(None);
+            let mut vmin = [0.0; 3];
+            let mut amin = [0.0; 3];
+            for (i, c) in cases.iter().enumerate() {
+                let l = c.axis.limits();
+                input.current_position[i] = c.start.position;
+                input.current_velocity[i] = c.start.speed;
+                input.current_acceleration[i] = c.start.torque;
+                input.target_position[i] = c.target.position;
+                input.target_velocity[i] = c.target.speed;
+                input.max_velocity[i] = l.speed_max;
+                input.max_acceleration[i] = l.torque_max;
+                input.max_jerk[i] = l.torque_rate_max;
+                vmin[i] = l.speed_min;
+                amin[i] = l.torque_min;
+            }
+            input.min_velocity = Some(daov_stack![vmin[0], vmin[1], vmin[2]]);
+            input.min_acceleration = Some(daov_stack![amin[0], amin[1], amin[2]]);
+            input
+        })
+        .collect();
+    let mut otg = Ruckig::<3, ThrowErrorHandler>::new(None, 1e-3);
+    let mut traj = Trajectory::new(None);
+    let mut i = 0usize;
+    bencher.bench_local(|| {
+        let input = &inputs[i % inputs.len()];
+        i += 1;
+        let _ = otg.calculate(black_box(input), &mut traj);
+        traj.get_duration()
+    });
+}
