@@ -10,5 +10,6 @@ pub mod online;
 mod online_report;
 pub mod optimize;
 pub mod otg;
+mod otg_axes;
 pub mod simulate;
 pub mod size;

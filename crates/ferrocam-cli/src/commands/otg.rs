@@ -1,6 +1,7 @@
 //! `ferrocam otg`: time-optimal torque-rate-, torque- and speed-limited trajectories of one
 //! axis, one case from flags or a batch of JSON lines. Every case goes through the library's
-//! one entry point, `ferrocam::otg::plan`; this module only reads and writes.
+//! one entry point, `ferrocam::otg::plan`; this module only reads and writes. Several axes
+//! (`--axes`, and batch lines with `"axes"`) are in [`super::otg_axes`].
 
 use std::io::{BufRead, BufReader, Write as _};
 use std::path::{Path, PathBuf};
@@ -16,6 +17,8 @@ use ferrocam_cli::config::load::LoadSection;
 use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::{Deserialize, Serialize};
+
+use super::otg_axes::{self, MultiOutcome, SyncArg};
 
 /// Sampled (the thesis's construction on the sample grid) or continuous (exact switching).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
@@ -61,9 +64,20 @@ pub struct Args {
     /// cheb7 profile at the configured cycle.
     #[arg(long, conflicts_with_all = CASE_FLAGS, conflicts_with = "batch")]
     stroke: bool,
+    /// Several axes: the `[[axes]]` tables of CONFIG (each with its own start, target,
+    /// limits, inertia, gear and optional `[axes.load]`), moved together as `--sync` says;
+    /// writes otg_axes.csv (a column group per axis) and plots.
+    #[arg(long, requires = "config", conflicts_with_all = ["stroke", "to", "to_deg", "from", "from_deg",
+          "from_speed", "from_torque", "to_speed", "inertia", "gear", "load_torque",
+          "torque_rate_limit", "torque_limit", "speed_limit"])]
+    axes: bool,
+    /// How the axes of `--axes` move together: `time` (all arrive at once, each on its own
+    /// profile), `phase` (on the straight line in joint space) or `none` (each alone).
+    #[arg(long, value_enum, default_value_t = SyncArg::Time, requires = "axes")]
+    sync: SyncArg,
     /// Target position θ_f [rad].
     #[arg(long, allow_hyphen_values = true, conflicts_with = "to_deg",
-          required_unless_present_any = ["batch", "stroke", "to_deg"])]
+          required_unless_present_any = ["batch", "stroke", "to_deg", "axes"])]
     to: Option<f64>,
     /// Target position θ_f [°] (instead of `--to`).
     #[arg(long, allow_hyphen_values = true)]
@@ -267,6 +281,16 @@ pub fn run(args: &Args) -> Result<()> {
     if args.stroke {
         return run_stroke(args);
     }
+    if let (true, Some(config)) = (args.axes, &args.config) {
+        return otg_axes::run(
+            config,
+            args.sync,
+            args.mode,
+            args.sample_time,
+            &args.out,
+            args.json,
+        );
+    }
     let case = case_from_args(args)?;
     let (traj, outcome) = answer(&case)?;
     // Only the trajectory file has a size limit (checked before anything is allocated).
@@ -438,6 +462,24 @@ fn case_from_line(line: &str, base_dir: &Path) -> Result<Case> {
     })
 }
 
+/// The answer to one batch line as JSON: a multi-axis line (with `"axes"`) or a one-axis
+/// one; errors become a failed outcome naming `at` (file and line).
+fn answer_line(line: &str, base_dir: &Path, at: &str) -> serde_json::Value {
+    let multi = serde_json::from_str::<serde_json::Value>(line)
+        .is_ok_and(|v| v.get("axes").is_some());
+    let value = if multi {
+        let o = otg_axes::answer_line(line, base_dir)
+            .unwrap_or_else(|e| MultiOutcome::failed(format!("{at}: {e:#}")));
+        serde_json::to_value(o)
+    } else {
+        let o = case_from_line(line, base_dir)
+            .and_then(|c| Ok(answer(&c)?.1))
+            .unwrap_or_else(|e| Outcome::failed(format!("{at}: {e:#}")));
+        serde_json::to_value(o)
+    };
+    value.unwrap_or_else(|e| serde_json::json!({"ok": false, "error": format!("{at}: {e}")}))
+}
+
 fn run_batch(path: &PathBuf) -> Result<()> {
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
@@ -455,19 +497,14 @@ fn run_batch(path: &PathBuf) -> Result<()> {
             break;
         }
         let outcome = match std::str::from_utf8(&bytes) {
-            Err(_) => Some(Outcome::failed(format!(
+            Err(_) => Some(serde_json::to_value(Outcome::failed(format!(
                 "{}:{number}: the line is not UTF-8 text",
                 path.display()
-            ))),
+            )))?),
             Ok(line) => {
                 // A UTF-8 byte-order mark on the first line, CRLF line ends.
                 let line = line.trim_start_matches('\u{feff}').trim();
-                (!line.is_empty()).then(|| {
-                    match case_from_line(line, base_dir).and_then(|c| Ok(answer(&c)?.1)) {
-                        Ok(o) => o,
-                        Err(e) => Outcome::failed(format!("{}:{number}: {e:#}", path.display())),
-                    }
-                })
+                (!line.is_empty()).then(|| answer_line(line, base_dir, &format!("{}:{number}", path.display())))
             }
         };
         if let Some(outcome) = outcome {

@@ -21,6 +21,7 @@
 //! path = "inertia.csv"
 //! ```
 
+pub mod axes;
 pub mod axis;
 pub mod controller;
 pub mod cycle;
@@ -63,6 +64,8 @@ pub struct Config {
     pub simulation: simulation::SimulationSection,
     /// `[online]`: the on-line optimization loop, payload change and re-estimation.
     pub online: online::OnlineSection,
+    /// `[[axes]]`: the axes of a multi-axis move (`ferrocam otg CONFIG --axes`).
+    pub axes: Vec<axes::AxisEntry>,
     /// `[robot]`: a delta robot (all keys required); `None` is the reference robot.
     pub robot: Option<robot::RobotSection>,
     /// `[motor]`: the motor to size (overrides `[axis] rotor_inertia, peak_torque`).
