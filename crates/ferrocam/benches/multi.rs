@@ -61,7 +61,8 @@ fn input(c: &otg_cases::Case) -> Input<ConstantLoad> {
 /// `plan_multi` with `Sync::Time`, one 3-DoF case per iteration.
 #[divan::bench(sample_count = 3000, sample_size = 1)]
 fn time_sync_3dof(bencher: Bencher) {
-    let set: Vec<[Input<ConstantLoad>; 3]> = cases().iter().map(|c| c.each_ref().map(input)).collect();
+    let set: Vec<[Input<ConstantLoad>; 3]> =
+        cases().iter().map(|c| c.each_ref().map(input)).collect();
     let i = Cell::new(0usize);
     bencher.bench_local(|| {
         let axes = &set[i.get() % set.len()];

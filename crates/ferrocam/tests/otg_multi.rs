@@ -4,8 +4,7 @@
 
 use ferrocam::load::ConstantLoad;
 use ferrocam::otg::{
-    AxisState, Bounds, ContinuousTrajectory, Input, Limits, Mode, OtgTarget, Sync, plan,
-    plan_multi,
+    AxisState, Bounds, ContinuousTrajectory, Input, Limits, Mode, OtgTarget, Sync, plan, plan_multi,
 };
 
 #[path = "common/otg_cases.rs"]
@@ -134,11 +133,19 @@ fn time_sync_durations_equal_ruckig() {
                 .zip(&cases)
                 .zip(allowed)
                 .all(|((t, c), e)| replays(t, c, e));
-            assert!(valid, "case {i}: ours {} below Ruckig's {want} does not replay", multi.duration());
+            assert!(
+                valid,
+                "case {i}: ours {} below Ruckig's {want} does not replay",
+                multi.duration()
+            );
             shorter += 1;
         } else {
             worst = worst.max(rel.abs());
-            assert!(rel <= 1e-9, "case {i}: ours {} above Ruckig's {want}", multi.duration());
+            assert!(
+                rel <= 1e-9,
+                "case {i}: ours {} above Ruckig's {want}",
+                multi.duration()
+            );
         }
         let slowest = multi.axis_durations().iter().copied().fold(0.0, f64::max);
         if multi.duration() > slowest * (1.0 + 1e-9) {
@@ -158,7 +165,10 @@ fn time_sync_durations_equal_ruckig() {
                 let one = [input(c, Mode::Continuous)];
                 let single = plan_multi(&one, Sync::Time).unwrap();
                 assert!((single.duration() - own).abs() <= 1e-12 * own);
-                assert!(replays(single.axis(0).unwrap(), c, allowed[a]), "case {i} axis {a}");
+                assert!(
+                    replays(single.axis(0).unwrap(), c, allowed[a]),
+                    "case {i} axis {a}"
+                );
             }
             assert!(
                 traj.final_error().unwrap() <= 1e-9,
@@ -171,7 +181,10 @@ fn time_sync_durations_equal_ruckig() {
             let l = c.axis.limits();
             let relative = allowed[a] / l.speed_max.min(-l.speed_min);
             let v = traj.limit_violation().unwrap();
-            assert!(v <= relative + 1e-9, "case {i} axis {a}: violation {v} > {relative}");
+            assert!(
+                v <= relative + 1e-9,
+                "case {i} axis {a}: violation {v} > {relative}"
+            );
             assert!(replays(traj, c, allowed[a]), "case {i} axis {a}");
         }
     }
@@ -214,10 +227,21 @@ fn ruckig_line_deviation(traj: &Trajectory<3>, cases: &[Case; 3]) -> f64 {
     for k in 0..=200 {
         let t = traj.get_duration() * f64::from(k) / 200.0;
         let mut p = daov_stack![0.0, 0.0, 0.0];
-        traj.at_time(t, &mut Some(&mut p), &mut None, &mut None, &mut None, &mut None);
+        traj.at_time(
+            t,
+            &mut Some(&mut p),
+            &mut None,
+            &mut None,
+            &mut None,
+            &mut None,
+        );
         let d: Vec<f64> = (0..3).map(|i| p[i] - cases[i].start.position).collect();
         let k = d.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>() / length2;
-        let off2: f64 = d.iter().zip(&delta).map(|(a, b)| (a - k * b) * (a - k * b)).sum();
+        let off2: f64 = d
+            .iter()
+            .zip(&delta)
+            .map(|(a, b)| (a - k * b) * (a - k * b))
+            .sum();
         worst = worst.max((off2 / length2).sqrt());
     }
     worst
@@ -239,7 +263,8 @@ fn phase_sync_is_the_path_problem() {
         let multi = plan_multi(&axes, Sync::Phase).unwrap_or_else(|e| panic!("case {i}: {e}"));
         // The path's limits: an axis of distance Δ bounds ṡ by v_max/Δ for Δ > 0 and by
         // v_min/Δ for Δ < 0 (and the same for s̈, s⃛).
-        let (mut v, mut vn, mut a, mut an, mut j) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX, f64::MAX);
+        let (mut v, mut vn, mut a, mut an, mut j) =
+            (f64::MAX, f64::MAX, f64::MAX, f64::MAX, f64::MAX);
         for c in &cases {
             let l = c.axis.limits();
             let d = c.target.position - c.start.position;
@@ -271,7 +296,11 @@ fn phase_sync_is_the_path_problem() {
         assert!(
             (multi.duration() - want).abs() <= 1e-9 * want,
             "case {i}: {} vs {want} {:?} {:?}",
-            multi.duration(), path.limits, cases.each_ref().map(|c| (c.start.position, c.target.position))
+            multi.duration(),
+            path.limits,
+            cases
+                .each_ref()
+                .map(|c| (c.start.position, c.target.position))
         );
         let line = multi.max_line_deviation().unwrap();
         worst_line = worst_line.max(line);
@@ -305,7 +334,9 @@ fn sampled_time_sync_on_one_grid() {
         let continuous = cases.each_ref().map(|c| input(c, Mode::Continuous));
         let t = plan_multi(&continuous, Sync::Time).unwrap().duration();
         let h = t / rng.uniform(10.0, 300.0);
-        let axes = cases.each_ref().map(|c| input(c, Mode::Sampled { sample_time: h }));
+        let axes = cases
+            .each_ref()
+            .map(|c| input(c, Mode::Sampled { sample_time: h }));
         let multi = plan_multi(&axes, Sync::Time).unwrap_or_else(|e| panic!("case {i}: {e}"));
         let samples = multi.duration() / h;
         assert!((samples - samples.round()).abs() < 1e-9, "{samples}");

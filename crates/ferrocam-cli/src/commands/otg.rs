@@ -465,8 +465,8 @@ fn case_from_line(line: &str, base_dir: &Path) -> Result<Case> {
 /// The answer to one batch line as JSON: a multi-axis line (with `"axes"`) or a one-axis
 /// one; errors become a failed outcome naming `at` (file and line).
 fn answer_line(line: &str, base_dir: &Path, at: &str) -> serde_json::Value {
-    let multi = serde_json::from_str::<serde_json::Value>(line)
-        .is_ok_and(|v| v.get("axes").is_some());
+    let multi =
+        serde_json::from_str::<serde_json::Value>(line).is_ok_and(|v| v.get("axes").is_some());
     let value = if multi {
         let o = otg_axes::answer_line(line, base_dir)
             .unwrap_or_else(|e| MultiOutcome::failed(format!("{at}: {e:#}")));
@@ -504,7 +504,8 @@ fn run_batch(path: &PathBuf) -> Result<()> {
             Ok(line) => {
                 // A UTF-8 byte-order mark on the first line, CRLF line ends.
                 let line = line.trim_start_matches('\u{feff}').trim();
-                (!line.is_empty()).then(|| answer_line(line, base_dir, &format!("{}:{number}", path.display())))
+                (!line.is_empty())
+                    .then(|| answer_line(line, base_dir, &format!("{}:{number}", path.display())))
             }
         };
         if let Some(outcome) = outcome {

@@ -143,8 +143,8 @@ pub fn run(
     );
     let h = sample_time.unwrap_or(config_file.axis.sample_time);
     let base = config.parent().unwrap_or_else(|| Path::new("."));
-    let inputs =
-        inputs(&config_file.axes, base, mode(mode_arg, h)).with_context(|| format!("{name}: [[axes]]"))?;
+    let inputs = inputs(&config_file.axes, base, mode(mode_arg, h))
+        .with_context(|| format!("{name}: [[axes]]"))?;
     let multi = plan_multi(&inputs, sync.into()).with_context(|| format!("{name}: [[axes]]"))?;
     let outcome = MultiOutcome::of(&multi, h)?;
     let n = (multi.duration() / h).ceil();
@@ -186,10 +186,18 @@ pub fn run(
         multi.sync().name()
     );
     let mut figure = Figure::new(title, "time t [s]");
-    for (label, column) in [("u [N·m/s]", 1), ("τ [N·m]", 2), ("ω [rad/s]", 4), ("θ [rad]", 3)] {
+    for (label, column) in [
+        ("u [N·m/s]", 1),
+        ("τ [N·m]", 2),
+        ("ω [rad/s]", 4),
+        ("θ [rad]", 3),
+    ] {
         let mut panel = Panel::new(label);
         for i in 0..multi.len() {
-            let points = rows.iter().map(|r| (r[0], r[4 * i + column])).collect::<Vec<_>>();
+            let points = rows
+                .iter()
+                .map(|r| (r[0], r[4 * i + column]))
+                .collect::<Vec<_>>();
             panel = panel.line(format!("axis {i}"), points);
         }
         figure = figure.panel(panel);
@@ -203,8 +211,15 @@ pub fn run(
     let mut text = String::new();
     writeln!(text, "sync            {}", multi.sync().name())?;
     writeln!(text, "duration        {:.6} ms", multi.duration() * 1e3)?;
-    if let Some(h) = multi.axis(0).and_then(ferrocam::otg::Trajectory::sample_time) {
-        writeln!(text, "samples         {n} of {h} s (continuous {:.6} ms)", multi.continuous_duration() * 1e3)?;
+    if let Some(h) = multi
+        .axis(0)
+        .and_then(ferrocam::otg::Trajectory::sample_time)
+    {
+        writeln!(
+            text,
+            "samples         {n} of {h} s (continuous {:.6} ms)",
+            multi.continuous_duration() * 1e3
+        )?;
     }
     for (i, (traj, own)) in multi.axes().zip(multi.axis_durations()).enumerate() {
         writeln!(
@@ -219,7 +234,11 @@ pub fn run(
         "max violation   {:.3e} (relative to the limit)",
         outcome.max_violation.unwrap_or(0.0)
     )?;
-    writeln!(text, "final error     {:.3e}", outcome.final_error.unwrap_or(0.0))?;
+    writeln!(
+        text,
+        "final error     {:.3e}",
+        outcome.final_error.unwrap_or(0.0)
+    )?;
     writeln!(
         text,
         "line deviation  {:.3e} (of the straight line's length)",

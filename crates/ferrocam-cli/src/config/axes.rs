@@ -117,7 +117,11 @@ impl AxisEntry {
     /// the start.
     pub fn to_input(&self, base_dir: &Path, mode: Mode) -> Result<Input<Box<dyn Load>>> {
         let load: Box<dyn Load> = match &self.load {
-            Some(section) => section.instantiate(base_dir, ferrocam::reference::STROKE)?.0,
+            Some(section) => {
+                section
+                    .instantiate(base_dir, ferrocam::reference::STROKE)?
+                    .0
+            }
             None => Box::new(ConstantLoad::new(0.0)?),
         };
         let hold = load.torque(self.start.position) / self.gear;
@@ -144,7 +148,11 @@ impl AxisEntry {
 ///
 /// # Errors
 /// The first axis whose entry cannot be built.
-pub fn inputs(axes: &[AxisEntry], base_dir: &Path, mode: Mode) -> Result<Vec<Input<Box<dyn Load>>>> {
+pub fn inputs(
+    axes: &[AxisEntry],
+    base_dir: &Path,
+    mode: Mode,
+) -> Result<Vec<Input<Box<dyn Load>>>> {
     axes.iter()
         .enumerate()
         .map(|(i, a)| {

@@ -61,8 +61,26 @@ pub fn newton_bracketed(
 /// let r = illinois(|x| x.cos() - x, 0.0, 1.0, 1e-13);
 /// assert!((r - 0.739_085_133_215_160_6).abs() < 1e-12);
 /// ```
-pub fn illinois(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, tolerance: f64) -> f64 {
-    let (mut g_lo, mut g_hi) = (g(lo), g(hi));
+pub fn illinois(g: impl Fn(f64) -> f64, lo: f64, hi: f64, tolerance: f64) -> f64 {
+    let (g_lo, g_hi) = (g(lo), g(hi));
+    illinois_from(g, lo, hi, g_lo, g_hi, tolerance)
+}
+
+/// [`illinois`] with g(lo) = `g_lo` and g(hi) = `g_hi` already known (of opposite signs).
+///
+/// ```
+/// use ferrocam::numerics::illinois_from;
+/// let r = illinois_from(|x| x * x - 2.0, 0.0, 2.0, -2.0, 2.0, 1e-14);
+/// assert!((r - 2f64.sqrt()).abs() < 1e-13);
+/// ```
+pub fn illinois_from(
+    g: impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    mut g_lo: f64,
+    mut g_hi: f64,
+    tolerance: f64,
+) -> f64 {
     let step_tolerance = 0.1 * tolerance;
     let mut side = 0i8;
     for _ in 0..200 {

@@ -2,9 +2,9 @@
 //! the phase record, the limit check and the end check.
 
 use super::constant::continuous::ContinuousTrajectory;
-use super::multi::SyncedProfile;
 #[cfg(feature = "alloc")]
 use super::constant::sampled::SampledTrajectory;
+use super::multi::SyncedProfile;
 use super::varying::jerk::VaryingJerkTrajectory;
 #[cfg(feature = "alloc")]
 use super::varying::sampled::VaryingSampledTrajectory;

@@ -66,6 +66,60 @@ impl Change {
         }
     }
 
+    /// The change from `x` to speed `target`, with the rates at which its duration and
+    /// its end position change when its start moves along a path of jerk `jerk` (dv/dt = a,
+    /// da/dt = jerk, dp/dt = v): (change, end position, dτ/dt, d(end position)/dt).
+    /// Differentiates the closed forms phase by phase; where the peak acceleration is zero
+    /// the rates are not finite and come back as 0 (the root searches then bisect).
+    pub fn with_slope(x: Kstate, jerk: f64, target: f64, k: &Kin) -> (Self, f64, f64, f64) {
+        if target >= natural_speed(x.v, x.a, k) {
+            Self::up_with_slope(x, jerk, target, k)
+        } else {
+            let (m, end, dt, dp) = Self::up_with_slope(x.neg(), -jerk, -target, &k.mirrored());
+            let change = Self {
+                phases: m.phases.map(|(j, t)| (-j, t)),
+            };
+            (change, -end, dt, -dp)
+        }
+    }
+
+    /// [`Self::with_slope`] of [`Self::up`].
+    fn up_with_slope(x: Kstate, jerk: f64, target: f64, k: &Kin) -> (Self, f64, f64, f64) {
+        let change = Self::up(x.v, x.a, target, k);
+        let (dv, da) = (x.a, jerk);
+        let [(_, t1), (_, t2), (_, t3)] = change.phases;
+        // Rates of the phase durations: the peak a_p² C = target − v + a²/(2 j_up) without
+        // the hold, the hold's length from the speed balance with it.
+        let lift = -dv + x.a * da / k.j_up;
+        let rates = if t2 > 0.0 {
+            [
+                if t1 > 0.0 { -da / k.j_up } else { 0.0 },
+                lift / k.a_hi,
+                0.0,
+            ]
+        } else {
+            let peak = t3 * k.j_dn;
+            let dpeak = lift / (2.0 * (0.5 / k.j_up + 0.5 / k.j_dn) * peak);
+            [
+                if t1 > 0.0 { (dpeak - da) / k.j_up } else { 0.0 },
+                0.0,
+                dpeak / k.j_dn,
+            ]
+        };
+        let (mut s, mut ds) = (x, (dv, da));
+        // The start itself moves at its speed.
+        let (mut d_duration, mut d_position) = (0.0, x.v);
+        for (&(j, t), dt) in change.phases.iter().zip(rates) {
+            let next = s.advance(j, t);
+            d_position += t * ds.0 + t * t / 2.0 * ds.1 + next.v * dt;
+            ds = (ds.0 + t * ds.1 + next.a * dt, ds.1 + j * dt);
+            d_duration += dt;
+            s = next;
+        }
+        let finite = |r: f64| if r.is_finite() { r } else { 0.0 };
+        (change, s.p, finite(d_duration), finite(d_position))
+    }
+
     /// Duration \[s\].
     pub fn duration(&self) -> f64 {
         self.phases[0].1 + self.phases[1].1 + self.phases[2].1
@@ -81,6 +135,18 @@ impl Change {
         end.v = target;
         end.a = 0.0;
         end
+    }
+
+    /// The jerk [rad/s³] `t` \[s\] after the start (0 beyond the end).
+    pub fn jerk_at(&self, t: f64) -> f64 {
+        let mut from = 0.0;
+        for &(j, len) in &self.phases {
+            from += len;
+            if t < from {
+                return j;
+            }
+        }
+        0.0
     }
 
     /// The state `t` \[s\] after the start `x` (beyond the end: the cruise at the end speed).
@@ -138,6 +204,40 @@ mod tests {
             }
             // 1e-12: rounding of the closed forms, for speeds of order 1 rad/s.
             assert!((s.v - target).abs() < 1e-12 && s.a.abs() < 1e-12, "{s:?}");
+        }
+    }
+
+    /// The rates of [`Change::with_slope`] against central differences of the duration and
+    /// the end position along a path of constant jerk, on every branch.
+    #[test]
+    fn slopes_match_central_differences() {
+        let k = kin();
+        let h = 1e-6;
+        for &(v, a, jerk, target) in &[
+            (0.0, 0.5, 10.0, 1.0),
+            (0.0, 0.5, -7.0, 4.0),
+            (0.0, 1.5, 10.0, 0.0),
+            (1.0, -2.5, 10.0, 3.0),
+            (1.0, -2.5, -7.0, -3.0),
+            (-1.0, 1.0, 0.0, -3.5),
+        ] {
+            let x = Kstate { p: 0.3, v, a };
+            let (_, _, dt, dp) = Change::with_slope(x, jerk, target, &k);
+            let at = |s: f64| {
+                let y = x.advance(jerk, s);
+                let c = Change::new(y.v, y.a, target, &k);
+                (c.duration(), c.end(y, target).p)
+            };
+            let ((t0, p0), (t1, p1)) = (at(-h), at(h));
+            // 1e-6: the central difference's error, h² times the third derivatives.
+            assert!(
+                (dt - (t1 - t0) / (2.0 * h)).abs() < 1e-6,
+                "{v} {a} {jerk} {target}: {dt}"
+            );
+            assert!(
+                (dp - (p1 - p0) / (2.0 * h)).abs() < 1e-6,
+                "{v} {a} {jerk} {target}: {dp}"
+            );
         }
     }
 }

@@ -75,7 +75,7 @@ use crate::load::Load;
 use crate::math::sqrt;
 use crate::otg::trajectory::Kind;
 use crate::otg::{Input, Mode, OtgError, Trajectory, plan};
-use timed::TimedAxis;
+use timed::{TIMED_PHASES, TimedAxis};
 
 /// The most axes [`plan_multi`] takes.
 pub const MAX_AXES: usize = 8;
@@ -267,7 +267,10 @@ impl<'a, L: Load> MultiTrajectory<'a, L> {
         // The part of the displacement across the line, component by component (the
         // difference of the squares would lose half the digits).
         let k = along / length2;
-        let across: f64 = moved.iter().map(|&(d, delta)| (d - k * delta) * (d - k * delta)).sum();
+        let across: f64 = moved
+            .iter()
+            .map(|&(d, delta)| (d - k * delta) * (d - k * delta))
+            .sum();
         Ok(sqrt(across / length2))
     }
 
@@ -367,20 +370,27 @@ pub fn plan_multi<L: Load>(
         }
     }
     let h = sample_time(axes[0].mode);
-    let profiles = match sync {
+    match sync {
         Sync::Phase => phase::plan(axes, h, &mut out)?,
         _ => time_profiles(axes, h, &mut out)?,
-    };
-    for (i, (input, profile)) in axes.iter().zip(profiles).enumerate() {
-        let Some(profile) = profile else { break };
-        let traj = Trajectory {
-            kind: Kind::Synced(profile),
-            input,
-        };
-        verify(&traj).map_err(MultiError::axis(i))?;
-        out.axes[i] = Some(traj);
     }
     Ok(out)
+}
+
+/// Sets axis `i` of `out` to `profile` of `input`, checked.
+fn place<'a, L: Load>(
+    out: &mut MultiTrajectory<'a, L>,
+    i: usize,
+    input: &'a Input<L>,
+    profile: SyncedProfile,
+) -> Result<(), MultiError> {
+    let traj = Trajectory {
+        kind: Kind::Synced(profile.fit(out.duration).map_err(MultiError::axis(i))?),
+        input,
+    };
+    verify(&traj).map_err(MultiError::axis(i))?;
+    out.axes[i] = Some(traj);
+    Ok(())
 }
 
 /// The axes of `axes` analysed for prescribed durations.
@@ -388,71 +398,85 @@ fn timed_axes<L: Load>(axes: &[Input<L>]) -> Result<[Option<TimedAxis>; MAX_AXES
     let mut timed = [None; MAX_AXES];
     for (i, input) in axes.iter().enumerate() {
         let axis = input.constant_axis().map_err(MultiError::axis(i))?;
-        timed[i] = Some(
-            TimedAxis::new(&axis, &input.start, &input.target).map_err(MultiError::axis(i))?,
-        );
+        timed[i] =
+            Some(TimedAxis::new(&axis, &input.start, &input.target).map_err(MultiError::axis(i))?);
     }
     Ok(timed)
 }
 
-/// The smallest duration ≥ `from` \[s\] that no axis of `timed` blocks, on the grid of `h`
-/// if sampled.
-fn common_duration(timed: &[Option<TimedAxis>], from: f64, h: Option<f64>) -> f64 {
+/// The most candidate durations [`search`] tries: each one past the previous one's
+/// blocked interval of some axis (the random sets need at most three).
+const MAX_CANDIDATES: usize = 64;
+
+/// The smallest duration ≥ `from` \[s\] every axis of `timed` can meet (a whole number of
+/// samples of `h` if sampled), with each axis's profile of it.
+fn search(
+    timed: &[Option<TimedAxis>],
+    from: f64,
+    h: Option<f64>,
+) -> Result<(f64, [[(f64, f64); TIMED_PHASES]; MAX_AXES]), MultiError> {
     // A whole number of samples n h, rounded down where n h / h would round above n (a
     // sampled trajectory of it must have exactly n intervals).
     let whole = |t: f64| {
         h.map_or(t, |h| {
             let n = crate::math::ceil(t / h);
             let t = n * h;
-            if crate::math::ceil(t / h) > n { t.next_down() } else { t }
+            if crate::math::ceil(t / h) > n {
+                t.next_down()
+            } else {
+                t
+            }
         })
     };
     let mut t = whole(from);
-    // Each pass moves past at least one interval, so the passes are bounded.
-    for _ in 0..=MAX_AXES * timed::MAX_BLOCKED {
-        let mut moved = false;
-        for axis in timed.iter().flatten() {
-            for &(a, b) in axis.blocked() {
-                if a < t && t < b {
-                    t = whole(b);
-                    moved = true;
+    let mut phases = [[(0.0, 0.0); TIMED_PHASES]; MAX_AXES];
+    'candidates: for _ in 0..MAX_CANDIDATES {
+        for (i, axis) in timed.iter().enumerate() {
+            let Some(axis) = axis else { continue };
+            match axis.profile(t) {
+                Ok(p) => phases[i] = p,
+                Err(until) if until > t => {
+                    t = whole(until);
+                    continue 'candidates;
                 }
+                Err(_) => break 'candidates,
             }
         }
-        if !moved {
-            break;
-        }
+        return Ok((t, phases));
     }
-    t
+    Err(MultiError::Axis {
+        axis: 0,
+        source: OtgError::Unverified {
+            what: "the last common duration tried",
+            value: t,
+        },
+    })
 }
 
-/// Time synchronisation: each axis's profile of the common duration.
-fn time_profiles<L: Load>(
-    axes: &[Input<L>],
+/// Time synchronisation: each axis's profile of the common duration, into `out`.
+fn time_profiles<'a, L: Load>(
+    axes: &'a [Input<L>],
     h: Option<f64>,
-    out: &mut MultiTrajectory<'_, L>,
-) -> Result<[Option<SyncedProfile>; MAX_AXES], MultiError> {
+    out: &mut MultiTrajectory<'a, L>,
+) -> Result<(), MultiError> {
     let timed = timed_axes(axes)?;
     let mut slowest = 0.0_f64;
     for (i, t) in timed.iter().flatten().enumerate() {
         out.own[i] = t.min_duration();
         slowest = slowest.max(t.min_duration());
     }
-    out.continuous_duration = common_duration(&timed, slowest, None);
-    out.duration = common_duration(&timed, out.continuous_duration, h);
-    let mut profiles = [None; MAX_AXES];
+    let (continuous, mut phases) = search(&timed, slowest, None)?;
+    out.continuous_duration = continuous;
+    out.duration = continuous;
+    if h.is_some() {
+        (out.duration, phases) = search(&timed, continuous, h)?;
+    }
     for (i, (input, t)) in axes.iter().zip(timed.iter().flatten()).enumerate() {
         let axis = input.constant_axis().map_err(MultiError::axis(i))?;
-        let phases = t
-            .profile(out.duration)
-            .ok_or(MultiError::axis(i)(OtgError::Unverified {
-                what: "the profile of the common duration",
-                value: out.duration,
-            }))?;
-        let profile = SyncedProfile::new(&axis, t.start(), &phases, t.goal());
-        profiles[i] = Some(profile.fit(out.duration).map_err(MultiError::axis(i))?);
+        let profile = SyncedProfile::new(&axis, t.start(), &phases[i], t.goal());
+        place(out, i, input, profile)?;
     }
-    Ok(profiles)
+    Ok(())
 }
 
 /// The checks of [`plan_multi`] on one axis of a synchronised result: a finite duration

@@ -11,7 +11,7 @@
 
 use super::profile::SyncedProfile;
 use super::timed::TimedAxis;
-use super::{MAX_AXES, MultiError, MultiTrajectory, common_duration, timed_axes};
+use super::{MAX_AXES, MultiError, MultiTrajectory, place, search, timed_axes};
 use crate::load::Load;
 use crate::otg::constant::axis::{OtgAxis, OtgLimits};
 use crate::otg::constant::kinematics::{Kin, Kstate};
@@ -30,11 +30,11 @@ struct Line {
 }
 
 /// The phase-synchronised profiles of `axes` (constant dynamics, torque-rate limits).
-pub(super) fn plan<L: Load>(
-    axes: &[Input<L>],
+pub(super) fn plan<'a, L: Load>(
+    axes: &'a [Input<L>],
     h: Option<f64>,
-    out: &mut MultiTrajectory<'_, L>,
-) -> Result<[Option<SyncedProfile>; MAX_AXES], MultiError> {
+    out: &mut MultiTrajectory<'a, L>,
+) -> Result<(), MultiError> {
     // Each axis alone: its own minimum, and the check of its start and target.
     let own = timed_axes(axes)?;
     for (i, t) in own.iter().flatten().enumerate() {
@@ -62,7 +62,10 @@ pub(super) fn plan<L: Load>(
         .max_by(|a, b| distance(a.1).abs().total_cmp(&distance(b.1).abs()))
         .map_or(0, |(i, _)| i);
     let reference = lines[longest].as_ref().map_or(1.0, distance);
-    let path = |l: &Option<Line>| l.as_ref().map_or((0.0, 0.0, 0.0), |l| (l.start.v, l.start.a, l.goal.v));
+    let path = |l: &Option<Line>| {
+        l.as_ref()
+            .map_or((0.0, 0.0, 0.0), |l| (l.start.v, l.start.a, l.goal.v))
+    };
     let (v0, a0, vf) = path(&lines[longest]);
     let (s_v0, s_a0, s_vf) = if reference == 0.0 {
         (0.0, 0.0, 0.0)
@@ -90,12 +93,11 @@ pub(super) fn plan<L: Load>(
             }
         }
     }
-    let mut profiles = [None; MAX_AXES];
     if reference == 0.0 {
-        for (i, l) in lines.iter().flatten().enumerate() {
-            profiles[i] = Some(SyncedProfile::stay(&l.axis, l.start, 0.0));
+        for (i, (l, input)) in lines.iter().flatten().zip(axes).enumerate() {
+            place(out, i, input, SyncedProfile::stay(&l.axis, l.start, 0.0))?;
         }
-        return Ok(profiles);
+        return Ok(());
     }
     let s_axis = path_axis(lines).map_err(MultiError::axis(longest))?;
     let clamp = |x: f64, lo: f64, hi: f64| x.clamp(lo, hi);
@@ -112,14 +114,10 @@ pub(super) fn plan<L: Load>(
     let s = TimedAxis::new(&s_axis, &s_start, &s_target).map_err(MultiError::axis(longest))?;
     let timed = [Some(s)];
     out.continuous_duration = s.min_duration();
-    out.duration = common_duration(&timed, s.min_duration(), h);
-    let phases = s
-        .profile(out.duration)
-        .ok_or(MultiError::axis(longest)(OtgError::Unverified {
-            what: "the path profile of the common duration",
-            value: out.duration,
-        }))?;
-    for (i, l) in lines.iter().flatten().enumerate() {
+    let (duration, phases) = search(&timed, s.min_duration(), h)?;
+    out.duration = duration;
+    let phases = phases[0];
+    for (i, (l, input)) in lines.iter().flatten().zip(axes).enumerate() {
         let d = distance(l);
         let profile = if d == 0.0 {
             SyncedProfile::stay(&l.axis, l.start, out.duration)
@@ -131,9 +129,9 @@ pub(super) fn plan<L: Load>(
             };
             SyncedProfile::new(&l.axis, start, &phases.map(|(j, t)| (d * j, t)), l.goal)
         };
-        profiles[i] = Some(profile.fit(out.duration).map_err(MultiError::axis(i))?);
+        place(out, i, input, profile)?;
     }
-    Ok(profiles)
+    Ok(())
 }
 
 /// The path parameter's axis: J = G = 1 (torque = s̈, torque rate = s⃛) with the tightest of

@@ -25,23 +25,31 @@
 //! continuously, and the profile of duration T is the member whose end is p_f (found by a
 //! bracketed root search in c). Every member has at most seven phases of constant jerk (a
 //! brake pre-phase of at most two before them, as in the one-axis planner).
+//!
+//! The blocked intervals are not listed in advance: a duration is checked where it is
+//! needed (the axis's own minimum, a candidate common duration) by P_min(T) ≤ p_f, and
+//! where that fails the end of its interval is the next root of P_min − p_f along the
+//! minimal path (scanned in sub-intervals, then bracketed). A root pair the scan steps over
+//! (a short feasible stretch inside a blocked interval) makes the duration longer than
+//! necessary, never infeasible: every profile returned is constructed and checked.
 
 use super::change::Change;
-use crate::numerics::illinois;
+use crate::numerics::{illinois_from, newton_bracketed};
 use crate::otg::constant::axis::OtgAxis;
 use crate::otg::constant::kinematics::{Kin, Kstate, brake};
 use crate::otg::{AxisState, OtgError, OtgTarget};
-
-/// The most blocked intervals an axis reports (the random sets never show more than one).
-pub(crate) const MAX_BLOCKED: usize = 4;
 
 /// Phases of a profile: two of the brake, three of the first change, the cruise, three of
 /// the second change.
 pub(crate) const TIMED_PHASES: usize = 9;
 
-/// Sub-intervals per phase of the minimal path on which the sign of P_min − p_f is
-/// sampled to find every root.
-const SUBDIVISIONS: usize = 8;
+/// Sub-intervals per phase of the minimal path in which the end of a blocked interval is
+/// looked for.
+const SUBDIVISIONS: usize = 4;
+
+/// Relative precision of the join instants (and of the cruise speed): far below what the
+/// durations are compared at (1e-9), a few hundred rounding errors.
+const JOIN_PRECISION: f64 = 1e-13;
 
 /// An axis analysed for prescribed durations.
 #[derive(Debug, Clone, Copy)]
@@ -59,11 +67,20 @@ pub(crate) struct TimedAxis {
     x0: Kstate,
     /// The goal, solved frame.
     goal: Kstate,
-    /// The shortest duration it can meet \[s\], brake included.
+    /// The shortest duration it can meet \[s\], brake included, and the extreme profile
+    /// that meets it: (cruise speed v_max or v_min, join instant after the brake).
     t_min: f64,
-    /// Durations it cannot meet, as open intervals \[s\], brake included.
-    blocked: [(f64, f64); MAX_BLOCKED],
-    n_blocked: usize,
+    min_join: (f64, f64),
+}
+
+/// A point of the family joined at time t: duration T, end position P and their rates
+/// dT/dt, dP/dt.
+#[derive(Debug, Clone, Copy)]
+struct Joined {
+    duration: f64,
+    end: f64,
+    d_duration: f64,
+    d_end: f64,
 }
 
 impl TimedAxis {
@@ -93,22 +110,20 @@ impl TimedAxis {
             x0,
             goal: g,
             t_min: 0.0,
-            blocked: [(0.0, 0.0); MAX_BLOCKED],
-            n_blocked: 0,
+            min_join: (0.0, 0.0),
         };
-        let up = axis.max_root();
-        let closed = axis.min_blocks();
-        let mut t = up;
-        for (i, &(a, b)) in axis.blocked().iter().enumerate() {
-            if (t > a || (i == 0 && closed && t >= a)) && t < b {
-                t = b;
+        let (up, join) = axis.max_root();
+        let (t, at) = match axis.min_at(up) {
+            // P_min > p_f at the first duration P_max reaches p_f: it lies in a blocked
+            // interval, whose end is the minimum.
+            (t, gap) if gap > 0.0 => {
+                let (end, join) = axis.block_end(t, gap);
+                (end, (axis.k.v_lo, join))
             }
-        }
+            _ => (up, (axis.k.v_hi, join)),
+        };
         axis.t_min = t + axis.t_brake;
-        for b in &mut axis.blocked[..axis.n_blocked] {
-            b.0 += axis.t_brake;
-            b.1 += axis.t_brake;
-        }
+        axis.min_join = at;
         Ok(axis)
     }
 
@@ -117,155 +132,226 @@ impl TimedAxis {
         self.t_min
     }
 
-    /// The open intervals of durations above [`Self::min_duration`] it cannot meet \[s\].
-    pub fn blocked(&self) -> &[(f64, f64)] {
-        &self.blocked[..self.n_blocked]
-    }
-
-    /// The duration and end position of the family member with cruise speed `c` joined at
-    /// time `t` after the brake: the path `first` towards `c` until `t`, then the fastest
-    /// change into the goal speed.
-    fn joined(&self, first: &Change, c: f64, t: f64) -> (f64, f64) {
+    /// The family member with cruise speed `c` joined at time `t` after the brake: the
+    /// path `first` towards `c` until `t`, then the fastest change into the goal speed.
+    fn joined(&self, first: &Change, c: f64, t: f64) -> Joined {
         let x = first.at(self.x0, c, t);
-        let second = Change::new(x.v, x.a, self.goal.v, &self.k);
-        (t + second.duration(), second.end(x, self.goal.v).p)
+        let (second, end, d_duration, d_end) =
+            Change::with_slope(x, first.jerk_at(t), self.goal.v, &self.k);
+        Joined {
+            duration: t + second.duration(),
+            end,
+            d_duration: 1.0 + d_duration,
+            d_end,
+        }
     }
 
-    /// The shortest duration after the brake with P_max ≥ p_f: along the maximal path the
-    /// end position never falls, so one bracket holds the root.
-    fn max_root(&self) -> f64 {
+    /// The end position of [`Self::joined`], without the rates.
+    fn end_at(&self, first: &Change, c: f64, t: f64) -> f64 {
+        let x = first.at(self.x0, c, t);
+        Change::new(x.v, x.a, self.goal.v, &self.k)
+            .end(x, self.goal.v)
+            .p
+    }
+
+    /// The root in [`lo`, `hi`] of the function `f` (value and slope) with the values
+    /// `f_lo`, `f_hi` of opposite signs there.
+    fn root(f: impl Fn(f64) -> (f64, f64), lo: f64, hi: f64, f_lo: f64, f_hi: f64) -> f64 {
+        newton_bracketed(f, lo, hi, f_lo, f_hi)
+    }
+
+    /// The shortest duration after the brake with P_max ≥ p_f and its join instant: along
+    /// the maximal path the end position never falls, so one bracket holds the root.
+    fn max_root(&self) -> (f64, f64) {
         let c = self.k.v_hi;
         let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
-        let gap = |t: f64| self.joined(&first, c, t).1 - self.goal.p;
-        let g0 = gap(0.0);
+        let gap = |t: f64| {
+            let j = self.joined(&first, c, t);
+            (j.end - self.goal.p, j.d_end)
+        };
+        let start = self.joined(&first, c, 0.0);
+        let g0 = start.end - self.goal.p;
         if g0 >= 0.0 {
-            return self.joined(&first, c, 0.0).0;
+            return (start.duration, 0.0);
         }
         let t1 = first.duration();
-        let g1 = gap(t1);
+        let (g1, _) = gap(t1);
         let t = if g1 >= 0.0 {
-            illinois(gap, 0.0, t1, 4.0 * f64::EPSILON * t1)
+            Self::root(gap, 0.0, t1, g0, g1)
         } else {
             // On the cruise the end position grows with the speed limit.
             t1 - g1 / c
         };
-        self.joined(&first, c, t).0
+        (self.joined(&first, c, t).duration, t)
     }
 
-    /// The durations after the brake where P_min > p_f, from every sign change of
-    /// P_min − p_f along the minimal path; returns whether the first interval starts at the
-    /// shortest duration (and is closed there).
-    fn min_blocks(&mut self) -> bool {
+    /// On the minimal path: the join instant t whose duration is `duration` (after the
+    /// brake, at least the fastest change's), and P_min − p_f there.
+    fn min_at(&self, duration: f64) -> (f64, f64) {
         let c = self.k.v_lo;
         let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
-        let gap = |t: f64| self.joined(&first, c, t).1 - self.goal.p;
-        let duration = |t: f64| self.joined(&first, c, t).0;
-        let mut found = [(0.0, 0.0); MAX_BLOCKED];
-        let mut n = 0;
-        let mut push = |a: f64, b: f64| {
-            if n < MAX_BLOCKED {
-                found[n] = (duration(a), duration(b));
-                n += 1;
-            }
+        let t = self.join_for(&first, c, duration);
+        (t, self.end_at(&first, c, t) - self.goal.p)
+    }
+
+    /// The join instant on the path `first` towards `c` whose duration is `duration`: the
+    /// durations never fall along the path, so one bracket holds it; on the cruise it is
+    /// explicit. 0 if even the fastest change takes longer.
+    fn join_for(&self, first: &Change, c: f64, duration: f64) -> f64 {
+        let late = |t: f64| {
+            let j = self.joined(first, c, t);
+            (j.duration - duration, j.d_duration)
         };
-        let g0 = gap(0.0);
-        let closed = g0 > 0.0;
-        let (mut t_prev, mut g_prev) = (0.0, g0);
-        let mut open = closed.then_some(0.0);
+        let (l0, _) = late(0.0);
+        if l0 >= 0.0 {
+            return 0.0;
+        }
+        let t1 = first.duration();
+        let (l1, _) = late(t1);
+        if l1 <= 0.0 {
+            t1 - l1
+        } else {
+            Self::root(late, 0.0, t1, l0, l1)
+        }
+    }
+
+    /// The end of the blocked interval around the join instant `t0` of the minimal path,
+    /// where P_min − p_f = `g0` > 0: the next root along the path (the cruise at the
+    /// negative lower speed limit lowers the end position for ever). Its duration after
+    /// the brake and its join instant.
+    fn block_end(&self, t0: f64, g0: f64) -> (f64, f64) {
+        let c = self.k.v_lo;
+        let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
+        let gap = |t: f64| {
+            let j = self.joined(&first, c, t);
+            (j.end - self.goal.p, j.d_end)
+        };
+        let (mut t_prev, mut g_prev) = (t0, g0);
+        // With v_f = 0, P_min never rises: one bracket holds the root.
+        let monotone = [(0.0, first.duration())];
+        let pieces: &[(f64, f64)] = if self.goal.v == 0.0 {
+            &monotone
+        } else {
+            &first.phases
+        };
+        let subdivisions = if self.goal.v == 0.0 { 1 } else { SUBDIVISIONS };
         let mut from = 0.0;
-        for &(_, len) in &first.phases {
-            for i in 1..=SUBDIVISIONS {
-                if len <= 0.0 {
-                    break;
+        for &(_, len) in pieces {
+            for i in 1..=subdivisions {
+                let t = from + len * i as f64 / subdivisions as f64;
+                if t <= t_prev {
+                    continue;
                 }
-                let t = from + len * i as f64 / SUBDIVISIONS as f64;
-                let g = gap(t);
-                if (g > 0.0) != (g_prev > 0.0) {
-                    let root = illinois(gap, t_prev, t, 4.0 * f64::EPSILON * t);
-                    match open.take() {
-                        Some(a) => push(a, root),
-                        None => open = Some(root),
-                    }
+                let g = self.end_at(&first, c, t) - self.goal.p;
+                if g <= 0.0 {
+                    let root = Self::root(gap, t_prev, t, g_prev, g);
+                    return (self.joined(&first, c, root).duration, root);
                 }
                 (t_prev, g_prev) = (t, g);
             }
             from += len;
         }
-        if let Some(a) = open {
-            // On the cruise at the (negative) lower speed limit the end position falls.
-            push(a, t_prev - g_prev / c);
-        }
-        self.blocked = found;
-        self.n_blocked = n;
-        closed
+        let root = t_prev - g_prev / c;
+        (self.joined(&first, c, root).duration, root)
     }
 
-    /// The family member of cruise speed `c` lasting `duration` after the brake, in the
-    /// solved frame: its seven phases and its end position; `None` if the fastest change
-    /// into the goal speed takes longer than `duration`.
-    fn member(&self, c: f64, duration: f64) -> Option<([(f64, f64); 7], f64)> {
+    /// The extreme profile of cruise speed `c` joined at `t` after the brake, solved frame:
+    /// its seven phases.
+    fn curve_profile(&self, c: f64, t: f64) -> [(f64, f64); 7] {
         let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
-        let (t1, vf) = (first.duration(), self.goal.v);
-        let second = Change::new(c, 0.0, vf, &self.k);
-        let t2 = second.duration();
-        let [f0, f1, f2] = first.phases;
-        if t1 + t2 <= duration {
-            let cruise = duration - t1 - t2;
-            let mut x = first.end(self.x0, c);
-            x.p += c * cruise;
-            let [s0, s1, s2] = second.phases;
-            let end = second.end(x, vf).p;
-            return Some(([f0, f1, f2, (0.0, cruise), s0, s1, s2], end));
-        }
-        let late = |t: f64| self.joined(&first, c, t).0 - duration;
-        if late(0.0) > 0.0 {
-            return None;
-        }
-        let t = illinois(late, 0.0, t1, 4.0 * f64::EPSILON * t1);
+        let t1 = first.duration();
         let x = first.at(self.x0, c, t);
-        let second = Change::new(x.v, x.a, vf, &self.k);
-        let mut left = t;
+        let second = Change::new(x.v, x.a, self.goal.v, &self.k);
+        let mut left = t.min(t1);
         let cut = first.phases.map(|(j, len)| {
             let part = len.min(left);
             left -= part;
             (j, part)
         });
         let [s0, s1, s2] = second.phases;
-        let end = second.end(x, vf).p;
-        Some(([cut[0], cut[1], cut[2], (0.0, 0.0), s0, s1, s2], end))
+        [cut[0], cut[1], cut[2], (0.0, (t - t1).max(0.0)), s0, s1, s2]
     }
 
-    /// The profile of `duration` \[s\] (brake included), as (jerk [rad/s³], duration \[s\])
-    /// phases in the original frame from the start, or `None` if the axis cannot meet it.
-    pub fn profile(&self, duration: f64) -> Option<[(f64, f64); TIMED_PHASES]> {
+    /// The family member of cruise speed `c` lasting `duration` after the brake, in the
+    /// solved frame: its seven phases, its end position and the join instant (the end of
+    /// the first change where it cruises).
+    fn member(&self, c: f64, duration: f64) -> ([(f64, f64); 7], f64, f64) {
+        let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
+        let (t1, vf) = (first.duration(), self.goal.v);
+        let second = Change::new(c, 0.0, vf, &self.k);
+        let t2 = second.duration();
+        if t1 + t2 <= duration {
+            let cruise = duration - t1 - t2;
+            let mut x = first.end(self.x0, c);
+            x.p += c * cruise;
+            let [f0, f1, f2] = first.phases;
+            let [s0, s1, s2] = second.phases;
+            let end = second.end(x, vf).p;
+            return ([f0, f1, f2, (0.0, cruise), s0, s1, s2], end, t1 + cruise);
+        }
+        let t = self.join_for(&first, c, duration);
+        (self.curve_profile(c, t), self.end_at(&first, c, t), t)
+    }
+
+    /// The profile of `duration` \[s\] (brake included, at least [`Self::min_duration`]),
+    /// as (jerk [rad/s³], duration \[s\]) phases in the original frame from the start; or,
+    /// if the duration lies in a blocked interval, `Err` with the interval's end \[s\].
+    pub fn profile(&self, duration: f64) -> Result<[(f64, f64); TIMED_PHASES], f64> {
+        if duration == self.t_min {
+            let (c, t) = self.min_join;
+            return Ok(self.in_original_frame(self.curve_profile(c, t)));
+        }
         let rest = duration - self.t_brake;
         let (lo, hi) = (self.k.v_lo, self.k.v_hi);
         let scale = (self.goal.p - self.x0.p).abs().max(hi - lo).max(1.0);
-        let gap = |c: f64| {
-            self.member(c, rest)
-                .map_or(f64::NAN, |(_, end)| end - self.goal.p)
-        };
-        let (g_lo, g_hi) = (gap(lo), gap(hi));
-        // A duration on the edge of what the axis can meet (its minimum, the end of a
-        // blocked interval) puts p_f on P_min or P_max up to rounding.
+        // A duration on the edge of what the axis can meet (the end of a blocked interval)
+        // puts p_f on P_min up to rounding.
         let tolerance = 1e-12 * scale;
-        let c = if g_hi.abs() <= tolerance {
-            hi
-        } else if g_lo.abs() <= tolerance {
-            lo
-        } else if g_lo < 0.0 && g_hi > 0.0 {
-            illinois(gap, lo, hi, 1e-15 * (hi - lo))
+        let gap = |c: f64| self.member(c, rest).1 - self.goal.p;
+        // The member cruising at the goal speed always fits (the fastest change into it
+        // is the shortest duration of all): it splits [v_min, v_max] into the half that
+        // brackets p_f, sparing the evaluation of the other end.
+        let (middle, g_middle) = (self.goal.v, gap(self.goal.v));
+        let (a, b, g_a, g_b) = if g_middle <= 0.0 {
+            let (phases, end, _) = self.member(hi, rest);
+            let g_hi = end - self.goal.p;
+            if g_hi.abs() <= tolerance {
+                return Ok(self.in_original_frame(phases));
+            }
+            if g_hi < 0.0 {
+                // Below the shortest duration P_max reaches p_f: only before the minimum.
+                return Err(self.t_min);
+            }
+            (middle, hi, g_middle, g_hi)
         } else {
-            return None;
+            let (phases, end, join) = self.member(lo, rest);
+            let g_lo = end - self.goal.p;
+            if g_lo.abs() <= tolerance {
+                return Ok(self.in_original_frame(phases));
+            }
+            if g_lo > 0.0 {
+                return Err(self.block_end(join, g_lo).0 + self.t_brake);
+            }
+            (lo, middle, g_lo, g_middle)
         };
-        let (phases, _) = self.member(c, rest)?;
+        let phases = if g_a == 0.0 {
+            self.member(a, rest).0
+        } else {
+            let c = illinois_from(gap, a, b, g_a, g_b, JOIN_PRECISION * (hi - lo));
+            self.member(c, rest).0
+        };
+        Ok(self.in_original_frame(phases))
+    }
+
+    /// The brake and `phases` (solved frame) as phases in the original frame.
+    fn in_original_frame(&self, phases: [(f64, f64); 7]) -> [(f64, f64); TIMED_PHASES] {
         let mut out = [(0.0, 0.0); TIMED_PHASES];
         out[0] = self.brake[0];
         out[1] = self.brake[1];
         for (o, (j, len)) in out[2..].iter_mut().zip(phases) {
             *o = (j * self.sign, len);
         }
-        Some(out)
+        out
     }
 
     /// The start state (before the brake), original frame.
@@ -317,8 +403,11 @@ mod tests {
         };
         let t = TimedAxis::new(&axis, &start, &target).unwrap();
         assert!((t.min_duration() - 2.255_849_157).abs() < 1e-8, "{t:?}");
-        assert_eq!(t.blocked().len(), 2);
-        assert!((t.blocked()[1].1 - 4.441_027_825).abs() < 1e-8);
+        // 3 s can be met; 4 s lies in the blocked interval, which ends at 4.4410 s.
+        assert!(t.profile(3.0).is_ok());
+        let end = t.profile(4.0).unwrap_err();
+        assert!((end - 4.441_027_825).abs() < 1e-8, "{end}");
+        assert!(t.profile(end).is_ok());
         let phases = t.profile(t.min_duration()).unwrap();
         let used: std::vec::Vec<_> = phases.iter().filter(|p| p.1 > 0.0).collect();
         assert_eq!(used.len(), 3);
