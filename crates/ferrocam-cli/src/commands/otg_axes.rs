@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use ferrocam::load::Load;
 use ferrocam::otg::{MAX_SAMPLES, Mode, MultiTrajectory, Sync, plan_multi};
 use ferrocam_cli::config::Config;
-use ferrocam_cli::config::axes::{AxisEntry, inputs};
+use ferrocam_cli::config::axes::{entries, inputs};
 use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::{Deserialize, Serialize};
@@ -98,7 +98,7 @@ fn mode(mode: Option<ModeArg>, sample_time: f64) -> Mode {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MultiLine {
-    axes: Vec<AxisEntry>,
+    axes: Vec<serde_json::Value>,
     #[serde(default)]
     sync: SyncArg,
     /// Default continuous.
@@ -117,7 +117,7 @@ pub fn answer_line(line: &str, base_dir: &Path) -> Result<MultiOutcome> {
     let h = m
         .sample_time
         .unwrap_or(ferrocam::reference::axis().sample_time);
-    let inputs = inputs(&m.axes, base_dir, mode(m.mode, h))?;
+    let inputs = inputs(&entries(m.axes)?, base_dir, mode(m.mode, h))?;
     let multi = plan_multi(&inputs, m.sync.into())?;
     MultiOutcome::of(&multi, h)
 }
@@ -143,7 +143,8 @@ pub fn run(
     );
     let h = sample_time.unwrap_or(config_file.axis.sample_time);
     let base = config.parent().unwrap_or_else(|| Path::new("."));
-    let inputs = inputs(&config_file.axes, base, mode(mode_arg, h))
+    let inputs = entries(config_file.axes)
+        .and_then(|axes| inputs(&axes, base, mode(mode_arg, h)))
         .with_context(|| format!("{name}: [[axes]]"))?;
     let multi = plan_multi(&inputs, sync.into()).with_context(|| format!("{name}: [[axes]]"))?;
     let outcome = MultiOutcome::of(&multi, h)?;

@@ -144,6 +144,23 @@ impl AxisEntry {
     }
 }
 
+/// The entries of `[[axes]]` tables (or of a batch line's `"axes"`), each read on its own
+/// so that an error names the axis (from 0) as well as the key.
+///
+/// # Errors
+/// The first entry with a missing, unknown or mistyped key.
+pub fn entries<V>(values: Vec<V>) -> Result<Vec<AxisEntry>>
+where
+    V: serde::Deserializer<'static>,
+    V::Error: Send + Sync + 'static,
+{
+    values
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| AxisEntry::deserialize(v).with_context(|| format!("axis {i}")))
+        .collect()
+}
+
 /// The inputs of every entry of `axes`; errors name the axis (from 0) and the key.
 ///
 /// # Errors

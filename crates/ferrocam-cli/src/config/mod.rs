@@ -64,8 +64,9 @@ pub struct Config {
     pub simulation: simulation::SimulationSection,
     /// `[online]`: the on-line optimization loop, payload change and re-estimation.
     pub online: online::OnlineSection,
-    /// `[[axes]]`: the axes of a multi-axis move (`ferrocam otg CONFIG --axes`).
-    pub axes: Vec<axes::AxisEntry>,
+    /// `[[axes]]`: the axes of a multi-axis move (`ferrocam otg CONFIG --axes`), read one
+    /// by one by [`axes::entries`] so that errors name the axis.
+    pub axes: Vec<toml::Value>,
     /// `[robot]`: a delta robot (all keys required); `None` is the reference robot.
     pub robot: Option<robot::RobotSection>,
     /// `[motor]`: the motor to size (overrides `[axis] rotor_inertia, peak_torque`).

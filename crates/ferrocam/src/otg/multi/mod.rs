@@ -119,12 +119,12 @@ pub enum MultiError {
         max: usize,
     },
     /// One axis's input or plan failed (index from 0).
-    #[error("axis {axis}: {source}")]
+    #[error("axis {axis}: {error}")]
     Axis {
         /// Index of the axis, from 0.
         axis: usize,
         /// What failed.
-        source: OtgError,
+        error: OtgError,
     },
     /// The axes do not share one mode.
     #[error(
@@ -159,7 +159,7 @@ pub enum MultiError {
 
 impl MultiError {
     fn axis(axis: usize) -> impl Fn(OtgError) -> Self {
-        move |source| Self::Axis { axis, source }
+        move |error| Self::Axis { axis, error }
     }
 }
 
@@ -446,7 +446,7 @@ fn search(
     }
     Err(MultiError::Axis {
         axis: 0,
-        source: OtgError::Unverified {
+        error: OtgError::Unverified {
             what: "the last common duration tried",
             value: t,
         },
