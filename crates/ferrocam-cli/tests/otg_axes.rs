@@ -29,7 +29,9 @@ fn example_in_every_synchronisation() {
     let run = |sync: &str, out: &str| {
         json_of(&ferrocam(
             &dir,
-            &["otg", config, "--axes", "--sync", sync, "--json", "--out", out],
+            &[
+                "otg", config, "--axes", "--sync", sync, "--json", "--out", out,
+            ],
         ))
     };
     let time = run("time", "time");
@@ -62,7 +64,10 @@ fn example_in_every_synchronisation() {
     // The CSV: a time column, then four per axis, one row per 0.4 ms sample and the end.
     let csv = std::fs::read_to_string(dir.join("time/otg_axes.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.starts_with("t_s,axis0_torque_rate_nm_per_s"), "{header}");
+    assert!(
+        header.starts_with("t_s,axis0_torque_rate_nm_per_s"),
+        "{header}"
+    );
     assert!(header.ends_with("axis2_speed_rad_per_s"), "{header}");
     assert_eq!(header.split(',').count(), 1 + 3 * 4);
     let samples = time["samples"].as_u64().unwrap();
@@ -115,27 +120,33 @@ fn sampled_mode_ends_on_one_sample() {
 fn bad_axes_are_named() {
     let cases = [
         (
-            axis_toml(0.05, "") + "[[axes]]\ninertia = 0.1\ngear = 33.0\nstart = { position = 0.0 }\nlimits = { torque = 0.5, speed = 2.0 }\n",
+            axis_toml(0.05, "")
+                + "[[axes]]\ninertia = 0.1\ngear = 33.0\nstart = { position = 0.0 }\nlimits = { torque = 0.5, speed = 2.0 }\n",
             "time",
             "axis 1: missing field `target`",
         ),
         (
-            axis_toml(0.05, "") + &axis_toml(0.05, "").replace("speed = 2.0 }", "speed = 2.0, speed_min = 0.5 }"),
+            axis_toml(0.05, "")
+                + &axis_toml(0.05, "").replace("speed = 2.0 }", "speed = 2.0, speed_min = 0.5 }"),
             "time",
             "axis 1: speed_min must be < 0",
         ),
         (
-            axis_toml(0.05, "") + &axis_toml(0.05, "").replace("{ position = 0.0 }\n", "{ position = 0.0, speed = 3.0 }\n"),
+            axis_toml(0.05, "")
+                + &axis_toml(0.05, "")
+                    .replace("{ position = 0.0 }\n", "{ position = 0.0, speed = 3.0 }\n"),
             "time",
             "axis 1: start speed must be within",
         ),
         (
-            axis_toml(0.05, "") + &axis_toml(0.05, "").replace("inertia = 0.1", "inertia = 0.1\ncolour = 3"),
+            axis_toml(0.05, "")
+                + &axis_toml(0.05, "").replace("inertia = 0.1", "inertia = 0.1\ncolour = 3"),
             "time",
             "axis 1: unknown field `colour`",
         ),
         (
-            axis_toml(0.05, "").replace("{ position = 0.0 }\n", "{ position = 0.0, speed = 0.5 }\n")
+            axis_toml(0.05, "")
+                .replace("{ position = 0.0 }\n", "{ position = 0.0, speed = 0.5 }\n")
                 + &axis_toml(0.03, ""),
             "phase",
             "axis 1: start speed is 0, but phase synchronisation needs 0.3",
@@ -145,11 +156,18 @@ fn bad_axes_are_named() {
             "phase",
             "phase synchronisation with a position-dependent load is not supported",
         ),
-        (String::from("[axis]\nsample_time = 0.001\n"), "time", "needs at least one [[axes]] table"),
+        (
+            String::from("[axis]\nsample_time = 0.001\n"),
+            "time",
+            "needs at least one [[axes]] table",
+        ),
     ];
     for (i, (config, sync, needle)) in cases.iter().enumerate() {
         let dir = common::scratch("otg_axes", &format!("bad{i}"), &[("c.toml", config)]);
-        let err = fails(&dir, &["otg", "c.toml", "--axes", "--sync", sync, "--out", "o"]);
+        let err = fails(
+            &dir,
+            &["otg", "c.toml", "--axes", "--sync", sync, "--out", "o"],
+        );
         assert!(err.contains("c.toml") && err.contains(needle), "{i}: {err}");
         assert!(!dir.join("o").exists(), "a failed run left output behind");
     }
@@ -174,10 +192,26 @@ fn batch_lines_name_the_axis_and_key() {
         (&["inertia"], (-1.0).into(), "inertia must be >= 0"),
         (&["gear"], 0.0.into(), "gear must be > 0"),
         (&["limits", "speed"], (-2.0).into(), "speed_min must be < 0"),
-        (&["limits", "torque"], (-0.5).into(), "torque_max must be > torque_min"),
-        (&["limits", "torque_rate"], 0.0.into(), "torque_rate_min must be < 0"),
-        (&["start", "speed"], 5.0.into(), "start speed must be within"),
-        (&["target", "speed"], 5.0.into(), "target speed must be within"),
+        (
+            &["limits", "torque"],
+            (-0.5).into(),
+            "torque_max must be > torque_min",
+        ),
+        (
+            &["limits", "torque_rate"],
+            0.0.into(),
+            "torque_rate_min must be < 0",
+        ),
+        (
+            &["start", "speed"],
+            5.0.into(),
+            "start speed must be within",
+        ),
+        (
+            &["target", "speed"],
+            5.0.into(),
+            "target speed must be within",
+        ),
         (&["start", "position"], "zero".into(), "invalid type"),
     ];
     let mut lines = vec![good.to_string()];

@@ -39,7 +39,12 @@ fn corrupt(input: &mut Input<ConstantLoad>, kind: usize) {
         3 => input.gear = 0.0,
         4 => input.limits.speed.min = 0.5,
         5 => input.limits.torque.max = input.limits.torque.min,
-        6 => input.limits.torque_rate = Some(Bounds { min: -1.0, max: 0.0 }),
+        6 => {
+            input.limits.torque_rate = Some(Bounds {
+                min: -1.0,
+                max: 0.0,
+            })
+        }
         7 => input.start.speed = 1.5,
         8 => input.start.torque = -3.0,
         _ => input.target.speed = -2.0,

@@ -404,6 +404,9 @@ fn timed_axes<L: Load>(axes: &[Input<L>]) -> Result<[Option<TimedAxis>; MAX_AXES
     Ok(timed)
 }
 
+/// The phases of one axis's profile, (jerk [rad/s³], duration \[s\]) each.
+type Phases = [(f64, f64); TIMED_PHASES];
+
 /// The most candidate durations [`search`] tries: each one past the previous one's
 /// blocked interval of some axis (the random sets need at most three).
 const MAX_CANDIDATES: usize = 64;
@@ -414,7 +417,7 @@ fn search(
     timed: &[Option<TimedAxis>],
     from: f64,
     h: Option<f64>,
-) -> Result<(f64, [[(f64, f64); TIMED_PHASES]; MAX_AXES]), MultiError> {
+) -> Result<(f64, [Phases; MAX_AXES]), MultiError> {
     // A whole number of samples n h, rounded down where n h / h would round above n (a
     // sampled trajectory of it must have exactly n intervals).
     let whole = |t: f64| {

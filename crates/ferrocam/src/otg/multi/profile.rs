@@ -60,7 +60,8 @@ impl SyncedProfile {
     /// [`OtgError::Unverified`] if the phases differ from `duration` by more than 1e-12 of
     /// it.
     pub fn fit(mut self, duration: f64) -> Result<Self, OtgError> {
-        if !((self.duration - duration).abs() <= 1e-12 * duration) {
+        let off = (self.duration - duration).abs();
+        if off.is_nan() || off > 1e-12 * duration {
             return Err(OtgError::Unverified {
                 what: "the duration of the axis against the common one",
                 value: self.duration,
