@@ -377,31 +377,36 @@ pub fn plan_multi<L: Load>(
     Ok(out)
 }
 
-/// Sets axis `i` of `out` to `profile` of `input`, checked.
+/// Sets axis `i` of `out` to `profile` of `input`, fitted to the common duration and
+/// checked.
 fn place<'a, L: Load>(
     out: &mut MultiTrajectory<'a, L>,
     i: usize,
     input: &'a Input<L>,
     profile: SyncedProfile,
 ) -> Result<(), MultiError> {
-    let traj = Trajectory {
-        kind: Kind::Synced(profile.fit(out.duration).map_err(MultiError::axis(i))?),
+    let duration = out.duration;
+    let traj = out.axes[i].insert(Trajectory {
+        kind: Kind::Synced(profile),
         input,
-    };
-    verify(&traj).map_err(MultiError::axis(i))?;
-    out.axes[i] = Some(traj);
-    Ok(())
+    });
+    if let Kind::Synced(p) = &mut traj.kind {
+        p.fit(duration).map_err(MultiError::axis(i))?;
+    }
+    verify(traj).map_err(MultiError::axis(i))
 }
 
-/// The axes of `axes` analysed for prescribed durations.
-fn timed_axes<L: Load>(axes: &[Input<L>]) -> Result<[Option<TimedAxis>; MAX_AXES], MultiError> {
-    let mut timed = [None; MAX_AXES];
+/// The axes of `axes` analysed for prescribed durations, into `timed`.
+fn timed_axes<L: Load>(
+    axes: &[Input<L>],
+    timed: &mut [Option<TimedAxis>; MAX_AXES],
+) -> Result<(), MultiError> {
     for (i, input) in axes.iter().enumerate() {
         let axis = input.constant_axis().map_err(MultiError::axis(i))?;
         timed[i] =
             Some(TimedAxis::new(&axis, &input.start, &input.target).map_err(MultiError::axis(i))?);
     }
-    Ok(timed)
+    Ok(())
 }
 
 /// The phases of one axis's profile, (jerk [rad/s³], duration \[s\]) each.
@@ -412,12 +417,13 @@ type Phases = [(f64, f64); TIMED_PHASES];
 const MAX_CANDIDATES: usize = 64;
 
 /// The smallest duration ≥ `from` \[s\] every axis of `timed` can meet (a whole number of
-/// samples of `h` if sampled), with each axis's profile of it.
+/// samples of `h` if sampled), with each axis's profile of it in `phases`.
 fn search(
     timed: &[Option<TimedAxis>],
     from: f64,
     h: Option<f64>,
-) -> Result<(f64, [Phases; MAX_AXES]), MultiError> {
+    phases: &mut [Phases; MAX_AXES],
+) -> Result<f64, MultiError> {
     // A whole number of samples n h, rounded down where n h / h would round above n (a
     // sampled trajectory of it must have exactly n intervals).
     let whole = |t: f64| {
@@ -432,7 +438,6 @@ fn search(
         })
     };
     let mut t = whole(from);
-    let mut phases = [[(0.0, 0.0); TIMED_PHASES]; MAX_AXES];
     'candidates: for _ in 0..MAX_CANDIDATES {
         for (i, axis) in timed.iter().enumerate() {
             let Some(axis) = axis else { continue };
@@ -445,7 +450,7 @@ fn search(
                 Err(_) => break 'candidates,
             }
         }
-        return Ok((t, phases));
+        return Ok(t);
     }
     Err(MultiError::Axis {
         axis: 0,
@@ -462,17 +467,19 @@ fn time_profiles<'a, L: Load>(
     h: Option<f64>,
     out: &mut MultiTrajectory<'a, L>,
 ) -> Result<(), MultiError> {
-    let timed = timed_axes(axes)?;
+    let mut timed = [None; MAX_AXES];
+    timed_axes(axes, &mut timed)?;
     let mut slowest = 0.0_f64;
     for (i, t) in timed.iter().flatten().enumerate() {
         out.own[i] = t.min_duration();
         slowest = slowest.max(t.min_duration());
     }
-    let (continuous, mut phases) = search(&timed, slowest, None)?;
+    let mut phases = [[(0.0, 0.0); TIMED_PHASES]; MAX_AXES];
+    let continuous = search(&timed, slowest, None, &mut phases)?;
     out.continuous_duration = continuous;
     out.duration = continuous;
     if h.is_some() {
-        (out.duration, phases) = search(&timed, continuous, h)?;
+        out.duration = search(&timed, continuous, h, &mut phases)?;
     }
     for (i, (input, t)) in axes.iter().zip(timed.iter().flatten()).enumerate() {
         let axis = input.constant_axis().map_err(MultiError::axis(i))?;

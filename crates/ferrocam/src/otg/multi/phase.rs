@@ -10,7 +10,7 @@
 //! stays; a start or target speed (or start torque) off the line is refused.
 
 use super::profile::SyncedProfile;
-use super::timed::TimedAxis;
+use super::timed::{TIMED_PHASES, TimedAxis};
 use super::{MAX_AXES, MultiError, MultiTrajectory, place, search, timed_axes};
 use crate::load::Load;
 use crate::otg::constant::axis::{OtgAxis, OtgLimits};
@@ -36,7 +36,8 @@ pub(super) fn plan<'a, L: Load>(
     out: &mut MultiTrajectory<'a, L>,
 ) -> Result<(), MultiError> {
     // Each axis alone: its own minimum, and the check of its start and target.
-    let own = timed_axes(axes)?;
+    let mut own = [None; MAX_AXES];
+    timed_axes(axes, &mut own)?;
     for (i, t) in own.iter().flatten().enumerate() {
         out.own[i] = t.min_duration();
     }
@@ -114,9 +115,9 @@ pub(super) fn plan<'a, L: Load>(
     let s = TimedAxis::new(&s_axis, &s_start, &s_target).map_err(MultiError::axis(longest))?;
     let timed = [Some(s)];
     out.continuous_duration = s.min_duration();
-    let (duration, phases) = search(&timed, s.min_duration(), h)?;
-    out.duration = duration;
-    let phases = phases[0];
+    let mut found = [[(0.0, 0.0); TIMED_PHASES]; MAX_AXES];
+    out.duration = search(&timed, s.min_duration(), h, &mut found)?;
+    let phases = found[0];
     for (i, (l, input)) in lines.iter().flatten().zip(axes).enumerate() {
         let d = distance(l);
         let profile = if d == 0.0 {

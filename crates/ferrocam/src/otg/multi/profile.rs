@@ -5,10 +5,9 @@ use crate::otg::constant::axis::OtgAxis;
 use crate::otg::constant::kinematics::Kstate;
 use crate::otg::{AxisState, Bounds, OtgError};
 
-/// The most phases of a [`SyncedProfile`] (a brake pre-phase of two, then the ten of a
-/// one-axis time-optimal path trajectory, or the seven of a profile of prescribed
-/// duration).
-pub(crate) const PROFILE_PHASES: usize = 12;
+/// The most phases of a [`SyncedProfile`]: a brake pre-phase of two, then the seven of a
+/// profile of prescribed duration.
+pub(crate) const PROFILE_PHASES: usize = super::timed::TIMED_PHASES;
 
 /// Phases of constant jerk in kinematic variables from a start state, with the axis that
 /// converts them to torque and torque rate. Allocation-free.
@@ -52,14 +51,14 @@ impl SyncedProfile {
         }
     }
 
-    /// The same profile ending at exactly `duration` \[s\], the common duration of a
+    /// Makes the profile end at exactly `duration` \[s\], the common duration of a
     /// synchronised move, which its phases sum to up to rounding (so that every axis has
     /// the same number of samples on a grid).
     ///
     /// # Errors
     /// [`OtgError::Unverified`] if the phases differ from `duration` by more than 1e-12 of
     /// it.
-    pub fn fit(mut self, duration: f64) -> Result<Self, OtgError> {
+    pub fn fit(&mut self, duration: f64) -> Result<(), OtgError> {
         let off = (self.duration - duration).abs();
         if off.is_nan() || off > 1e-12 * duration {
             return Err(OtgError::Unverified {
@@ -68,7 +67,7 @@ impl SyncedProfile {
             });
         }
         self.duration = duration;
-        Ok(self)
+        Ok(())
     }
 
     /// A profile that holds `at` (at rest) for `duration` \[s\].

@@ -112,8 +112,16 @@ impl TimedAxis {
             t_min: 0.0,
             min_join: (0.0, 0.0),
         };
-        let (up, join) = axis.max_root();
-        let (t, at) = match axis.min_at(up) {
+        let (up, join, t_v, p_v) = axis.max_root();
+        // P_min − v_f T never rises from its value at the fastest change, P_v − v_f T_v:
+        // where that bound is already at p_f, P_min is too (no blocked interval).
+        let bound = p_v + axis.goal.v * (up - t_v) - axis.goal.p;
+        let check = if bound <= 0.0 {
+            (0.0, bound)
+        } else {
+            axis.min_at(up)
+        };
+        let (t, at) = match check {
             // P_min > p_f at the first duration P_max reaches p_f: it lies in a blocked
             // interval, whose end is the minimum.
             (t, gap) if gap > 0.0 => {
@@ -160,9 +168,10 @@ impl TimedAxis {
         newton_bracketed(f, lo, hi, f_lo, f_hi)
     }
 
-    /// The shortest duration after the brake with P_max ≥ p_f and its join instant: along
-    /// the maximal path the end position never falls, so one bracket holds the root.
-    fn max_root(&self) -> (f64, f64) {
+    /// The shortest duration after the brake with P_max ≥ p_f and its join instant (along
+    /// the maximal path the end position never falls, so one bracket holds the root), and
+    /// the duration and end position of the fastest change into the goal speed.
+    fn max_root(&self) -> (f64, f64, f64, f64) {
         let c = self.k.v_hi;
         let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
         let gap = |t: f64| {
@@ -172,7 +181,7 @@ impl TimedAxis {
         let start = self.joined(&first, c, 0.0);
         let g0 = start.end - self.goal.p;
         if g0 >= 0.0 {
-            return (start.duration, 0.0);
+            return (start.duration, 0.0, start.duration, start.end);
         }
         let t1 = first.duration();
         let (g1, _) = gap(t1);
@@ -182,7 +191,12 @@ impl TimedAxis {
             // On the cruise the end position grows with the speed limit.
             t1 - g1 / c
         };
-        (self.joined(&first, c, t).duration, t)
+        (
+            self.joined(&first, c, t).duration,
+            t,
+            start.duration,
+            start.end,
+        )
     }
 
     /// On the minimal path: the join instant t whose duration is `duration` (after the
