@@ -8,7 +8,9 @@ use std::cell::Cell;
 
 use divan::{Bencher, black_box};
 use ferrocam::load::ConstantLoad;
-use ferrocam::otg::{Bounds, Input, Limits, Mode, Sync, plan_multi};
+use ferrocam::otg::{
+    Bounds, Input, Limits, Mode, MultiTrajectory, Sync, plan_multi, plan_multi_into,
+};
 use rsruckig::prelude::*;
 
 #[path = "../tests/common/otg_cases.rs"]
@@ -68,6 +70,22 @@ fn time_sync_3dof(bencher: Bencher) {
         let axes = &set[i.get() % set.len()];
         i.set(i.get() + 1);
         plan_multi(black_box(axes), Sync::Time).map(|m| m.duration())
+    });
+}
+
+/// `plan_multi_into` with `Sync::Time` into one result kept across the iterations (as
+/// rsruckig's `calculate` writes into one trajectory), one 3-DoF case per iteration.
+#[divan::bench(sample_count = 3000, sample_size = 1)]
+fn time_sync_3dof_into(bencher: Bencher) {
+    let set: Vec<[Input<ConstantLoad>; 3]> =
+        cases().iter().map(|c| c.each_ref().map(input)).collect();
+    let mut out = MultiTrajectory::new();
+    let mut i = 0usize;
+    bencher.bench_local(|| {
+        let axes = &set[i % set.len()];
+        i += 1;
+        let _ = plan_multi_into(black_box(axes), Sync::Time, &mut out);
+        out.duration()
     });
 }
 

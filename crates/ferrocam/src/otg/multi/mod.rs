@@ -310,7 +310,8 @@ fn sample_time(mode: Mode) -> Option<f64> {
 /// Every axis is validated as [`plan`] validates it; with [`Sync::Time`] and
 /// [`Sync::Phase`] each axis needs constant dynamics and a torque-rate limit. The result is
 /// checked before it is returned: every axis ends on its target (to 1e-9 of its move's
-/// scale) at the common duration.
+/// scale) at the common duration. [`plan_multi_into`] does the same into a result the
+/// caller keeps (as a control loop would: nothing of its size is moved).
 ///
 /// # Errors
 /// [`MultiError`]: no axes or too many, the axes in different modes, one axis's invalid
@@ -320,6 +321,44 @@ pub fn plan_multi<L: Load>(
     axes: &[Input<L>],
     sync: Sync,
 ) -> Result<MultiTrajectory<'_, L>, MultiError> {
+    let mut out = MultiTrajectory::new();
+    plan_multi_into(axes, sync, &mut out)?;
+    Ok(out)
+}
+
+impl<L: Load> MultiTrajectory<'_, L> {
+    /// A result without axes, to plan into with [`plan_multi_into`].
+    #[must_use]
+    pub const fn new() -> Self {
+        Self {
+            axes: [const { None }; MAX_AXES],
+            count: 0,
+            sync: Sync::Time,
+            duration: 0.0,
+            continuous_duration: 0.0,
+            own: [0.0; MAX_AXES],
+        }
+    }
+}
+
+impl<L: Load> Default for MultiTrajectory<'_, L> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// [`plan_multi`] into `out`, which holds the new plan afterwards (and no axes after an
+/// error).
+///
+/// # Errors
+/// As [`plan_multi`].
+pub fn plan_multi_into<'a, L: Load>(
+    axes: &'a [Input<L>],
+    sync: Sync,
+    out: &mut MultiTrajectory<'a, L>,
+) -> Result<(), MultiError> {
+    out.count = 0;
+    out.axes.iter_mut().for_each(|a| *a = None);
     if axes.is_empty() {
         return Err(MultiError::NoAxes);
     }
@@ -335,24 +374,34 @@ pub fn plan_multi<L: Load>(
             return Err(MultiError::ModeMismatch { axis: i });
         }
     }
-    let mut out = MultiTrajectory {
-        axes: [const { None }; MAX_AXES],
-        count: axes.len(),
-        sync,
-        duration: 0.0,
-        continuous_duration: 0.0,
-        own: [0.0; MAX_AXES],
-    };
+    out.sync = sync;
+    out.duration = 0.0;
+    out.continuous_duration = 0.0;
+    out.own = [0.0; MAX_AXES];
+    let result = plan_axes(axes, sync, out);
+    if result.is_ok() {
+        out.count = axes.len();
+    } else {
+        out.axes.iter_mut().for_each(|a| *a = None);
+    }
+    result
+}
+
+/// The synchronisation of validated `axes` into `out`.
+fn plan_axes<'a, L: Load>(
+    axes: &'a [Input<L>],
+    sync: Sync,
+    out: &mut MultiTrajectory<'a, L>,
+) -> Result<(), MultiError> {
     if sync == Sync::None {
         for (i, input) in axes.iter().enumerate() {
-            let traj = plan(input).map_err(MultiError::axis(i))?;
+            let traj = out.axes[i].insert(plan(input).map_err(MultiError::axis(i))?);
             out.own[i] = traj.duration();
             out.duration = out.duration.max(traj.duration());
             let continuous = traj.continuous_duration().map_err(MultiError::axis(i))?;
             out.continuous_duration = out.continuous_duration.max(continuous);
-            out.axes[i] = Some(traj);
         }
-        return Ok(out);
+        return Ok(());
     }
     for input in axes {
         if !input.load.is_constant() {
@@ -371,10 +420,9 @@ pub fn plan_multi<L: Load>(
     }
     let h = sample_time(axes[0].mode);
     match sync {
-        Sync::Phase => phase::plan(axes, h, &mut out)?,
-        _ => time_profiles(axes, h, &mut out)?,
+        Sync::Phase => phase::plan(axes, h, out),
+        _ => time_profiles(axes, h, out),
     }
-    Ok(out)
 }
 
 /// Sets axis `i` of `out` to `profile` of `input`, fitted to the common duration and
