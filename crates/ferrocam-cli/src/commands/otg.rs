@@ -462,22 +462,21 @@ fn case_from_line(line: &str, base_dir: &Path) -> Result<Case> {
     })
 }
 
-/// The answer to one batch line as JSON: a multi-axis line (with `"axes"`) or a one-axis
-/// one; errors become a failed outcome naming `at` (file and line).
-fn answer_line(line: &str, base_dir: &Path, at: &str) -> serde_json::Value {
+/// The answer to one batch line as a JSON object: a multi-axis line (with `"axes"`) or a
+/// one-axis one; errors become a failed outcome naming `at` (file and line).
+fn answer_line(line: &str, base_dir: &Path, at: &str) -> Result<String> {
     let multi =
         serde_json::from_str::<serde_json::Value>(line).is_ok_and(|v| v.get("axes").is_some());
-    let value = if multi {
+    Ok(if multi {
         let o = otg_axes::answer_line(line, base_dir)
             .unwrap_or_else(|e| MultiOutcome::failed(format!("{at}: {e:#}")));
-        serde_json::to_value(o)
+        serde_json::to_string(&o)?
     } else {
         let o = case_from_line(line, base_dir)
             .and_then(|c| Ok(answer(&c)?.1))
             .unwrap_or_else(|e| Outcome::failed(format!("{at}: {e:#}")));
-        serde_json::to_value(o)
-    };
-    value.unwrap_or_else(|e| serde_json::json!({"ok": false, "error": format!("{at}: {e}")}))
+        serde_json::to_string(&o)?
+    })
 }
 
 fn run_batch(path: &PathBuf) -> Result<()> {
@@ -497,7 +496,7 @@ fn run_batch(path: &PathBuf) -> Result<()> {
             break;
         }
         let outcome = match std::str::from_utf8(&bytes) {
-            Err(_) => Some(serde_json::to_value(Outcome::failed(format!(
+            Err(_) => Some(serde_json::to_string(&Outcome::failed(format!(
                 "{}:{number}: the line is not UTF-8 text",
                 path.display()
             )))?),
@@ -506,11 +505,11 @@ fn run_batch(path: &PathBuf) -> Result<()> {
                 let line = line.trim_start_matches('\u{feff}').trim();
                 (!line.is_empty())
                     .then(|| answer_line(line, base_dir, &format!("{}:{number}", path.display())))
+                    .transpose()?
             }
         };
         if let Some(outcome) = outcome {
-            writeln!(out, "{}", serde_json::to_string(&outcome)?)
-                .context("cannot write to standard output")?;
+            writeln!(out, "{outcome}").context("cannot write to standard output")?;
         }
     }
     out.flush().context("cannot write to standard output")?;
