@@ -257,6 +257,7 @@ fn phase_sync_is_the_path_problem() {
     let mut rng = Rng(0x9A5E_0000_0042);
     let n = 2000;
     let (mut worst_line, mut ruckig_off_line, mut ruckig_longer) = (0.0_f64, 0, 0);
+    let mut ruckig_off_line_symmetric = 0;
     for i in 0..n {
         let cases = rest_to_rest(&mut rng);
         let axes = cases.each_ref().map(|c| input(c, Mode::Continuous));
@@ -314,11 +315,30 @@ fn phase_sync_is_the_path_problem() {
         if theirs.get_duration() > want * (1.0 + 1e-9) {
             ruckig_longer += 1;
         }
+        // The same cases with symmetric limits (the maxima on both sides).
+        let symmetric = cases.each_ref().map(|c| {
+            let l = *c.axis.limits();
+            let axis = ferrocam::otg::OtgAxis::new(
+                1.0,
+                1.0,
+                0.0,
+                ferrocam::otg::OtgLimits::symmetric(l.torque_rate_max, l.torque_max, l.speed_max),
+                1e-3,
+            )
+            .unwrap();
+            Case { axis, ..*c }
+        });
+        let theirs = ruckig(&symmetric, Synchronization::Phase);
+        if ruckig_line_deviation(&theirs, &symmetric) > 1e-6 {
+            ruckig_off_line_symmetric += 1;
+        }
     }
     println!(
         "{n} rest-to-rest cases: worst line deviation {worst_line:e}; Ruckig's phase \
-         synchronisation leaves the line in {ruckig_off_line}, is longer in {ruckig_longer}"
+         synchronisation leaves the line in {ruckig_off_line} (with symmetric limits in \
+         {ruckig_off_line_symmetric}), is longer than ours in {ruckig_longer}"
     );
+    assert_eq!(ruckig_longer, 0);
 }
 
 /// Sampled mode: every axis ends on the same sample; the common duration is the first
