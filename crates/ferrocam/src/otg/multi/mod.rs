@@ -55,11 +55,13 @@
 //! let axes = [axis(1.0, 1.0)?, axis(-0.5, 2.0)?, axis(2.0, 3.0)?];
 //! let time = plan_multi(&axes, Sync::Time)?;
 //! let phase = plan_multi(&axes, Sync::Phase)?;
-//! // Both end every axis on its target at one instant; the straight line takes longer.
+//! // Both end every axis on its target at one instant; the straight line never takes less
+//! // (here the same: axis 2 governs both, to rounding).
 //! for traj in time.axes().chain(phase.axes()) {
 //!     assert!(traj.final_error()? < 1e-9 && traj.limit_violation()? == 0.0);
 //! }
-//! assert!(phase.duration() >= time.duration());
+//! assert!((time.duration() - 2.209_975_124).abs() < 1e-9);
+//! assert!(phase.duration() >= time.duration() * (1.0 - 1e-12));
 //! assert!(phase.max_line_deviation()? < 1e-12);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -403,15 +405,24 @@ fn plan_axes<'a, L: Load>(
         }
         return Ok(());
     }
-    for input in axes {
-        if !input.load.is_constant() {
+    let constant = axes.iter().all(|a| a.load.is_constant());
+    match (sync, constant) {
+        // Phase synchronisation with position-dependent dynamics: the axes' torque limits
+        // along the straight line are constraints on (s̈, ṡ²), for the path-constrained
+        // core (not part of this module).
+        (Sync::Phase, false) => {
             return Err(MultiError::Unsupported {
-                what: match sync {
-                    Sync::Phase => "phase synchronisation with a position-dependent load",
-                    _ => "time synchronisation with a position-dependent load",
-                },
+                what: "phase synchronisation with a position-dependent load",
             });
         }
+        (_, false) => {
+            return Err(MultiError::Unsupported {
+                what: "time synchronisation with a position-dependent load",
+            });
+        }
+        _ => {}
+    }
+    for input in axes {
         if input.limits.torque_rate.is_none() {
             return Err(MultiError::Unsupported {
                 what: "synchronisation without a torque-rate limit",
