@@ -27,12 +27,12 @@
 use crate::error::{InvalidValue, check_positive};
 use crate::load::{Load, LoadError, check_motion};
 use crate::machine::CycleTimes;
+use crate::machine::Gear;
 use crate::math::sqrt;
 use crate::numerics::{
     ChebyshevFit, GaussLegendre, LANES, MAX_GAUSS_POINTS, clenshaw, clenshaw_lanes, lobatto_points,
 };
 use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Movement};
-use crate::sizing::Gear;
 
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

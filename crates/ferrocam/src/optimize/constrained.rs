@@ -28,10 +28,10 @@
 use super::{
     MAX_VARIABLES, Matrix, Objective, OptimizeError, OptimizeOptions, Search, optimize_from,
 };
+use crate::machine::Motor;
 use crate::math::exp;
 use crate::numerics::{LANES, lobatto_points, maximize};
 use crate::profile::{Chebyshev, Direction, MAX_DEGREE, MotionLaw, Reversal};
-use crate::sizing::Motor;
 use crate::torque::{TorqueError, TorqueFigures, TorqueProblem};
 
 /// A result meets the limits when no ratio exceeds 1 by more than this.
@@ -817,7 +817,7 @@ fn track(constraints: &mut Constraints, maxima: &Maxima) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sizing::TorqueSpeedCurve;
+    use crate::machine::TorqueSpeedCurve;
     use crate::torque::LoadTorque;
 
     /// A motor whose curve falls with speed, so that the curve's slope enters the

@@ -38,13 +38,12 @@
 #[cfg(feature = "alloc")]
 mod cam;
 mod cycle;
-mod gear;
-mod motor;
 #[cfg(feature = "alloc")]
 mod selection;
 #[cfg(feature = "alloc")]
 mod tradeoff;
 
+pub use crate::machine::{CurveError, Gear, MAX_CURVE_POINTS, Motor, Reflected, TorqueSpeedCurve};
 #[cfg(feature = "alloc")]
 pub use cam::{CamPoint, CamSegment, MAX_CAM_POINTS, SegmentLaw, cam_segments, cam_table};
 pub use cycle::{
@@ -52,8 +51,6 @@ pub use cycle::{
 };
 #[cfg(feature = "alloc")]
 pub use cycle::{MAX_OPERATING_POINTS, operating_points};
-pub use gear::{Gear, Reflected};
-pub use motor::{CurveError, MAX_CURVE_POINTS, Motor, TorqueSpeedCurve};
 #[cfg(feature = "alloc")]
 pub use selection::{
     CatalogueMotor, GearChoice, MotorRating, optimal_gear_ratio, rate_motors, smallest_passing,

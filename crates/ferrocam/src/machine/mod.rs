@@ -1,4 +1,11 @@
-//! The plain data of a machine axis and its point-to-point cycle, validated once.
+//! The plain data of a machine axis — motor, gear, coupling, drive — and its point-to-point
+//! cycle, validated once.
+
+mod gear;
+mod motor;
+
+pub use gear::{Gear, Reflected};
+pub use motor::{CurveError, MAX_CURVE_POINTS, Motor, TorqueSpeedCurve};
 
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 
