@@ -16,8 +16,8 @@ use super::{CycleFigures, CycleProblem, Gear, Motor, SizingError, cycle_figures}
 
 /// The shortest rest-to-rest movement over `stroke` \[rad\] (load side) of `load` that
 /// `motor` through `gear` allows, from the time-optimal planner (bang-bang torque with a
-/// speed-limited cruise, through [`crate::otg::plan`] without a torque-rate limit). The only call of the planner in this
-/// module.
+/// speed-limited cruise, through [`crate::otg::plan`] without a torque-rate limit). The
+/// only call of the planner in this module.
 ///
 /// Limits: the constant peak torque and the speed limit. A torque–speed curve that lowers
 /// the torque at speed is not modelled by the planner, so with one this is a lower bound.
