@@ -28,6 +28,7 @@ pub mod control;
 pub mod error;
 pub mod estimate;
 pub mod freq;
+pub mod identify;
 pub mod load;
 pub mod math;
 pub mod numerics;

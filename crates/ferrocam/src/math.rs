@@ -50,6 +50,8 @@ unary! {
     round => round;
     /// Cube root.
     cbrt => cbrt;
+    /// Hyperbolic tangent.
+    tanh => tanh;
 }
 
 /// Four-quadrant arctangent of y/x in rad.

@@ -48,6 +48,18 @@ impl Complex {
         Self::new(self.re, -self.im)
     }
 
+    /// e^z = e^re (cos im + j sin im).
+    #[must_use]
+    pub fn exp(self) -> Self {
+        Self::unit(self.im).scale(crate::math::exp(self.re))
+    }
+
+    /// The principal natural logarithm ln|z| + j arg z, arg in (−π, π]; ln 0 = −∞.
+    #[must_use]
+    pub fn ln(self) -> Self {
+        Self::new(crate::math::ln(self.abs()), self.arg())
+    }
+
     /// z · `k` for a real `k`.
     #[must_use]
     pub fn scale(self, k: f64) -> Self {
@@ -122,6 +134,11 @@ mod tests {
         assert!((j - Complex::new(0.0, 1.0)).abs() < 1e-16);
         assert!((Complex::new(-1.0, 0.0).arg() - core::f64::consts::PI).abs() < 1e-16);
         assert_eq!(b.scale(2.0), Complex::new(-3.0, 4.0));
+        // exp and ln are inverse on the principal branch: e^(jπ) = −1, ln(−1) = jπ.
+        let z = Complex::new(0.3, -2.0);
+        assert!((z.exp().ln() - z).abs() < 1e-15);
+        assert!((Complex::new(0.0, core::f64::consts::PI).exp() + Complex::from(1.0)).abs() < 1e-15);
+        assert!((Complex::new(-1.0, 0.0).ln() - Complex::new(0.0, core::f64::consts::PI)).abs() < 1e-15);
         // |z| of huge parts does not overflow.
         assert!((Complex::new(3e200, 4e200).abs() / 5e200 - 1.0).abs() < 1e-15);
     }

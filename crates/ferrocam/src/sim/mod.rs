@@ -1,6 +1,8 @@
-//! The servo-axis simulator: plants (two-mass eq. 1, one-mass eq. 9), measurement realism,
-//! the point-to-point cycle sequencer of §4.2 and the closed loop that ties them to the
-//! cascade controller of [`crate::control`].
+//! The servo-axis simulator: plants (two-mass eq. 1, one-mass eq. 9, optionally with
+//! friction), measurement realism, the point-to-point cycle sequencer of §4.2 and the closed
+//! loop that ties them to the cascade controller of [`crate::control`]; and the
+//! identification experiments ([`Experiment`]: PRBS, sine, constant speed) that
+//! [`crate::identify`] works on.
 //!
 //! A [`Simulation`] advances one controller sample per [`Simulation::step`] without
 //! allocating; [`Simulation::run_cycles`] (feature `alloc`) records a whole trace.
@@ -24,8 +26,11 @@
 
 #[cfg(feature = "alloc")]
 mod adaptive;
+mod experiment;
+mod friction;
 mod payload;
 mod plant;
+mod prbs;
 mod sensor;
 mod sequencer;
 mod simulation;
@@ -36,8 +41,11 @@ pub use adaptive::{
     AdaptiveError, AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, Feedforward, OfflineRun,
     Reduction, Rejection, Trigger, Update, offline_comparison, run_adaptive,
 };
+pub use experiment::{Excitation, Experiment, ExperimentSample};
+pub use friction::Friction;
 pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
+pub use prbs::{MAX_PRBS_BITS, MIN_PRBS_BITS, Prbs};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};
 pub use sequencer::{
     EstimationTiming, EventTime, Flags, Sequencer, Tick, check_slowdown, phase_name,

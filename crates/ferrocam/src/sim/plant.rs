@@ -1,7 +1,9 @@
 //! The plants: the two-mass model of eq. (1) and the one-mass model of eq. (9), both
-//! integrated with fixed-step RK4 at the controller rate.
+//! integrated with fixed-step RK4 at the controller rate, optionally with friction on the
+//! motor shaft ([`Friction`], off by default).
 
 use super::SimError;
+use super::friction::Friction;
 use crate::error::check_positive;
 use crate::load::{Load, check_motion};
 use crate::machine::Axis;
@@ -21,6 +23,17 @@ pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.6;
 
 /// Number of positions at which [`TwoMass::new`] scans the load for its smallest inertia.
 const INERTIA_SCAN: usize = 256;
+
+/// Largest λh per RK4 sub-step for the friction's speed slope λ = (∂T_f/∂θ̇)/J: RK4 is
+/// stable up to λh ≈ 2.79 on a real decay; 1 keeps the smoothed Coulomb step accurate.
+const MAX_FRICTION_DECAY_PER_SUBSTEP: f64 = 1.0;
+
+/// Sub-steps per sample of `sample_time` \[s\] that resolve `friction` on inertia
+/// `inertia` [kg·m²] (1 without friction).
+fn friction_substeps(friction: &Friction, inertia: f64, sample_time: f64) -> u32 {
+    let decay = friction.max_speed_slope() / inertia;
+    ceil(decay * sample_time / MAX_FRICTION_DECAY_PER_SUBSTEP).max(1.0) as u32
+}
 
 /// The state of a plant: rotor and load angle and speed (equal for the one-mass model).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -47,6 +60,8 @@ pub trait Plant {
     /// The load the plant drives, mutable so that a payload change can be applied
     /// (see [`super::Payload`]).
     fn load_mut(&mut self) -> &mut Self::Load;
+    /// Sets the state (rad, rad/s); the one-mass plant takes the motor angle and speed.
+    fn set_state(&mut self, state: PlantState);
 }
 
 /// The two-mass model of eq. (1) (SPEC §6 sign convention):
@@ -68,6 +83,7 @@ pub struct TwoMass<L> {
     peak_torque: f64,
     substep: f64,
     substeps: u32,
+    friction: Option<Friction>,
     x: [f64; 4],
 }
 
@@ -98,10 +114,25 @@ impl<L: Load> TwoMass<L> {
             peak_torque: axis.peak_torque,
             substep: 0.0,
             substeps: 1,
+            friction: None,
             x: [0.0; 4],
         };
         plant.set_substeps(axis.sample_time, substeps as u32);
         Ok(plant)
+    }
+
+    /// The same plant with `friction` on the rotor (J_r θ̈ gains −T_f(θ, θ̇)), with as many
+    /// more RK4 sub-steps as the friction's slope at zero speed needs.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a friction field out of range.
+    pub fn with_friction(mut self, friction: Friction) -> Result<Self, SimError> {
+        friction.validate()?;
+        let sample_time = self.substep * f64::from(self.substeps);
+        let needed = friction_substeps(&friction, self.rotor_inertia, sample_time);
+        self.set_substeps(sample_time, self.substeps.max(needed));
+        self.friction = Some(friction);
+        Ok(self)
     }
 
     /// Overrides the number of RK4 sub-steps per sample of `sample_time` \[s\] (≥ 1), e.g.
@@ -115,16 +146,6 @@ impl<L: Load> TwoMass<L> {
     #[must_use]
     pub fn substeps(&self) -> u32 {
         self.substeps
-    }
-
-    /// Sets the state [θ, θ̇, θ_l, θ̇_l] (rad, rad/s).
-    pub fn set_state(&mut self, state: PlantState) {
-        self.x = [
-            state.motor_angle,
-            state.motor_speed,
-            state.load_angle,
-            state.load_speed,
-        ];
     }
 
     /// The total energy ½J_r θ̇² + ½J_l θ̇_l² + ½k(θ − θ_l)² \[J\] (kinetic plus spring; the
@@ -143,9 +164,10 @@ impl<L: Load> TwoMass<L> {
         let coupling = self.stiffness * (th - thl) + self.damping * (w - wl);
         let (jl, djl) = self.load.inertia(thl);
         let tl = self.load.torque(thl);
+        let friction = self.friction.map_or(0.0, |f| f.torque(th, w));
         [
             w,
-            (torque - coupling) / self.rotor_inertia,
+            (torque - friction - coupling) / self.rotor_inertia,
             wl,
             (coupling - tl - 0.5 * djl * wl * wl) / jl,
         ]
@@ -174,16 +196,29 @@ impl<L: Load> Plant for TwoMass<L> {
     fn load_mut(&mut self) -> &mut L {
         &mut self.load
     }
+
+    /// Sets the state [θ, θ̇, θ_l, θ̇_l] (rad, rad/s).
+    fn set_state(&mut self, state: PlantState) {
+        self.x = [
+            state.motor_angle,
+            state.motor_speed,
+            state.load_angle,
+            state.load_speed,
+        ];
+    }
 }
 
 /// The one-mass model of eq. (9): (J_r + J_l(θ)) θ̈ + ½ J_l'(θ) θ̇² + T_l(θ) = T, one RK4
-/// step per sample (no coupling mode to resolve).
+/// step per sample (no coupling mode to resolve), more with friction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OneMass<L> {
     load: L,
     rotor_inertia: f64,
+    min_inertia: f64,
     peak_torque: f64,
     sample_time: f64,
+    substeps: u32,
+    friction: Option<Friction>,
     x: [f64; 2],
 }
 
@@ -197,21 +232,39 @@ impl<L: Load> OneMass<L> {
         axis.validate()?;
         check_positive("stroke", "> 0 rad", stroke)?;
         check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
+        let (min_load, _) = crate::load::inertia_range(&load, stroke, INERTIA_SCAN);
         Ok(Self {
             load,
             rotor_inertia: axis.rotor_inertia,
+            min_inertia: axis.rotor_inertia + min_load.max(0.0),
             peak_torque: axis.peak_torque,
             sample_time: axis.sample_time,
+            substeps: 1,
+            friction: None,
             x: [0.0; 2],
         })
+    }
+
+    /// The same plant with `friction` on the shaft, with as many RK4 sub-steps per sample
+    /// as the friction's slope at zero speed needs on the smallest total inertia.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a friction field out of range.
+    pub fn with_friction(mut self, friction: Friction) -> Result<Self, SimError> {
+        friction.validate()?;
+        self.substeps = friction_substeps(&friction, self.min_inertia, self.sample_time);
+        self.friction = Some(friction);
+        Ok(self)
     }
 
     fn derivative(&self, x: &[f64; 2], torque: f64) -> [f64; 2] {
         let [th, w] = *x;
         let (jl, djl) = self.load.inertia(th);
+        let friction = self.friction.map_or(0.0, |f| f.torque(th, w));
         [
             w,
-            (torque - self.load.torque(th) - 0.5 * djl * w * w) / (self.rotor_inertia + jl),
+            (torque - friction - self.load.torque(th) - 0.5 * djl * w * w)
+                / (self.rotor_inertia + jl),
         ]
     }
 }
@@ -220,7 +273,10 @@ impl<L: Load> Plant for OneMass<L> {
     type Load = L;
     fn step(&mut self, torque: f64) -> f64 {
         let torque = torque.clamp(-self.peak_torque, self.peak_torque);
-        self.x = rk4_step(&self.x, self.sample_time, |x| self.derivative(x, torque));
+        let h = self.sample_time / f64::from(self.substeps);
+        for _ in 0..self.substeps {
+            self.x = rk4_step(&self.x, h, |x| self.derivative(x, torque));
+        }
         torque
     }
 
@@ -235,5 +291,9 @@ impl<L: Load> Plant for OneMass<L> {
 
     fn load_mut(&mut self) -> &mut L {
         &mut self.load
+    }
+
+    fn set_state(&mut self, state: PlantState) {
+        self.x = [state.motor_angle, state.motor_speed];
     }
 }

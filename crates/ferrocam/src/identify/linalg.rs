@@ -1,0 +1,120 @@
+//! The dense linear algebra identification needs, on [`faer`]: column scaling, Householder
+//! QR in place, and triangular inverses of the small R factors.
+
+use alloc::vec::Vec;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::qr::no_pivoting::factor;
+use faer::{Mat, Par};
+
+/// Scales every column of `m` to unit 2-norm in place and returns the factors s_j = 1/‖col_j‖
+/// (0 for a zero column, which stays zero).
+pub fn scale_columns(m: &mut Mat<f64>, columns: core::ops::Range<usize>) -> Vec<f64> {
+    columns
+        .map(|j| {
+            let col = m.col_as_slice_mut(j);
+            let norm = crate::math::sqrt(col.iter().map(|v| v * v).sum());
+            let s = if norm > 0.0 { 1.0 / norm } else { 0.0 };
+            col.iter_mut().for_each(|v| *v *= s);
+            s
+        })
+        .collect()
+}
+
+/// Householder QR of `m` in place (blocked, sequential): afterwards the upper triangle of
+/// its first min(rows, cols) rows holds R; Q is not kept.
+pub fn qr_in_place(m: &mut Mat<f64>) {
+    let (rows, cols) = m.shape();
+    let block = factor::recommended_block_size::<f64>(rows, cols);
+    let mut q_coeff = Mat::<f64>::zeros(block, rows.min(cols));
+    let mut buffer = MemBuffer::new(factor::qr_in_place_scratch::<f64>(
+        rows,
+        cols,
+        block,
+        Par::Seq,
+        Default::default(),
+    ));
+    factor::qr_in_place(
+        m.as_mut(),
+        q_coeff.as_mut(),
+        Par::Seq,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    );
+}
+
+/// The reciprocal condition estimate min|R_ii| / max|R_ii| of the leading `n`×`n` upper
+/// triangle of `r`, and the index of the smallest diagonal entry.
+pub fn diagonal_rcond(r: &Mat<f64>, n: usize) -> (f64, usize) {
+    let diag = (0..n).map(|i| r[(i, i)].abs());
+    let (mut lo, mut at, mut hi) = (f64::INFINITY, 0, 0.0_f64);
+    for (i, d) in diag.enumerate() {
+        if d < lo || d.is_nan() {
+            lo = d;
+            at = i;
+        }
+        hi = hi.max(d);
+    }
+    let rcond = if hi > 0.0 { lo / hi } else { 0.0 };
+    (if rcond.is_nan() { 0.0 } else { rcond }, at)
+}
+
+/// The inverse of the upper triangle of the leading `n`×`n` block of `r` (row-major,
+/// n×n), by back substitution; the caller has checked the diagonal.
+pub fn upper_inverse(r: &Mat<f64>, n: usize) -> Vec<f64> {
+    let mut inv = alloc::vec![0.0; n * n];
+    for c in 0..n {
+        // Solve R x = e_c; x_i = 0 for i > c.
+        for i in (0..=c).rev() {
+            let e = if i == c { 1.0 } else { 0.0 };
+            let sum: f64 = (i + 1..=c).map(|k| r[(i, k)] * inv[k * n + c]).sum();
+            inv[i * n + c] = (e - sum) / r[(i, i)];
+        }
+    }
+    inv
+}
+
+/// R⁻¹ R⁻ᵀ for the row-major upper-triangular inverse `inv` (n×n), row-major.
+pub fn gram_of_inverse(inv: &[f64], n: usize) -> Vec<f64> {
+    let mut out = alloc::vec![0.0; n * n];
+    for i in 0..n {
+        for j in i..n {
+            // (R⁻¹ R⁻ᵀ)_ij = Σ_k R⁻¹_ik R⁻¹_jk, non-zero for k ≥ max(i, j) = j.
+            let v: f64 = (j..n).map(|k| inv[i * n + k] * inv[j * n + k]).sum();
+            out[i * n + j] = v;
+            out[j * n + i] = v;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn qr_gives_r_with_rtr_equal_ata() {
+        let a = Mat::<f64>::from_fn(7, 3, |i, j| ((i * 3 + j) as f64).sin() + (i == j) as u8 as f64);
+        let mut m = a.clone();
+        qr_in_place(&mut m);
+        for i in 0..3 {
+            for j in 0..3 {
+                let ata: f64 = (0..7).map(|k| a[(k, i)] * a[(k, j)]).sum();
+                let rtr: f64 = (0..=i.min(j)).map(|k| m[(k, i)] * m[(k, j)]).sum();
+                assert!((ata - rtr).abs() < 1e-13, "{i} {j}");
+            }
+        }
+        // (RᵀR)⁻¹ = R⁻¹R⁻ᵀ: times AᵀA is the identity.
+        let inv = upper_inverse(&m, 3);
+        let g = gram_of_inverse(&inv, 3);
+        for i in 0..3 {
+            for j in 0..3 {
+                let p: f64 = (0..3)
+                    .map(|k| g[i * 3 + k] * (0..7).map(|r| a[(r, k)] * a[(r, j)]).sum::<f64>())
+                    .sum();
+                assert!((p - f64::from(u8::from(i == j))).abs() < 1e-12);
+            }
+        }
+        let (rcond, _) = diagonal_rcond(&m, 3);
+        assert!(rcond > 0.0 && rcond <= 1.0);
+    }
+}
