@@ -315,18 +315,22 @@ impl ContinuousTf {
                 ni - d * self.den[i]
             })
             .collect();
-        let poles = self.poles()?;
+        // In the dimensionless x = s h the poles are x_i = p_i h = ln z_i, and the
+        // coefficients do not spread over powers of 1/h: G = N̂(x)/D̂(x) with
+        // D̂_k = D_k h^k, N̂ likewise (both multiplied by hⁿ).
+        let den_x: Vec<f64> = scaled_by_powers(&self.den, sample_time, 0);
+        let strict_x: Vec<f64> = scaled_by_powers(&strict, sample_time, 1);
+        let poles = roots(&den_x)?;
         check_distinct(&poles)?;
-        let slope = derivative(&self.den);
+        let slope = derivative(&den_x);
         let weights: Vec<Complex> = poles
             .iter()
-            .map(|&p| {
-                let residue = evaluate(&strict, p) / evaluate(&slope, p);
-                // r (e^{ph} − 1)/p = r h (e^x − 1)/x with x = ph.
-                residue.scale(sample_time) * expm1_over(p.scale(sample_time))
+            .map(|&x| {
+                // Residue r̂ in x; the sampled system's c = r̂ (e^x − 1)/x.
+                evaluate(&strict_x, x) / evaluate(&slope, x) * expm1_over(x)
             })
             .collect();
-        let zs: Vec<Complex> = poles.iter().map(|p| p.scale(sample_time).exp()).collect();
+        let zs: Vec<Complex> = poles.iter().map(|x| x.exp()).collect();
         let den = from_roots(&zs);
         let mut num = weighted_sum_of_products(&weights, &zs);
         num.insert(0, Complex::default());
@@ -339,6 +343,15 @@ impl ContinuousTf {
             sample_time,
         )
     }
+}
+
+/// c_k h^{k + offset} for the coefficients `c` (highest power first): a polynomial in s
+/// rewritten in x = s h (times h^{deg + offset}), or back with 1/h.
+fn scaled_by_powers(c: &[f64], h: f64, offset: i32) -> Vec<f64> {
+    c.iter()
+        .enumerate()
+        .map(|(k, v)| v * crate::math::powf(h, f64::from(k as i32 + offset)))
+        .collect()
 }
 
 /// (e^x − 1)/x, by its series near 0.
@@ -470,17 +483,17 @@ impl DiscreteTf {
         check_distinct(&zs)?;
         let h = self.sample_time;
         let slope = derivative(&self.den);
-        let poles: Vec<Complex> = zs.iter().map(|z| z.ln().scale(1.0 / h)).collect();
+        // Poles x_i = ln z_i and residues r̂_i = c_i x_i/(z_i − 1) in the dimensionless
+        // x = s h (see `ContinuousTf::c2d`), back to s at the end.
+        let poles: Vec<Complex> = zs.iter().map(|z| z.ln()).collect();
         let residues: Vec<Complex> = zs
             .iter()
-            .map(|&z| {
-                let c = evaluate(&self.num, z) / evaluate(&slope, z);
-                // r = c p/(z − 1) = (c/h) ln(z)/(z − 1).
-                c.scale(1.0 / h) * ln_over(z)
-            })
+            .map(|&z| evaluate(&self.num, z) / evaluate(&slope, z) * ln_over(z))
             .collect();
-        let num = weighted_sum_of_products(&residues, &poles);
-        let den = from_roots(&poles);
-        ContinuousTf::new(real_coefficients(&num)?, real_coefficients(&den)?)
+        let num_x = real_coefficients(&weighted_sum_of_products(&residues, &poles))?;
+        let den_x = real_coefficients(&from_roots(&poles))?;
+        let num = scaled_by_powers(&num_x, 1.0 / h, 1);
+        let den = scaled_by_powers(&den_x, 1.0 / h, 0);
+        ContinuousTf::new(num, den)
     }
 }
