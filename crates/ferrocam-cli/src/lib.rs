@@ -1,5 +1,5 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
-//! ([`config`]), shared arguments ([`args`]), all-or-nothing output files and CSV ([`output`]),
+//! ([`config`]), shared arguments ([`args`]), named CSV columns ([`columns`]), all-or-nothing output files and CSV ([`output`]),
 //! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]) and a progress bar
 //! ([`progress`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod args;
+pub mod columns;
 pub mod config;
 pub mod output;
 pub mod plot;

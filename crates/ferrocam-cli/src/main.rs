@@ -30,6 +30,8 @@ enum Command {
     Bode(commands::bode::Args),
     /// Time-optimal torque-rate-, torque- and speed-limited trajectory of one axis.
     Otg(commands::otg::Args),
+    /// Identify the axis: ARX models, inertia (pendulum, oscillation), friction maps.
+    Identify(commands::identify::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -43,6 +45,7 @@ fn main() -> std::process::ExitCode {
         Command::Bode(args) => commands::bode::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Otg(args) => commands::otg::run(&args),
+        Command::Identify(args) => commands::identify::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

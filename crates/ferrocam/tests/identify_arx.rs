@@ -79,7 +79,11 @@ fn least_squares_is_unbiased_with_white_equation_noise() {
         worst = z.iter().fold(worst, |w, v| w.max(v.abs()));
         assert!(z.iter().all(|v| v.abs() < 3.0), "seed {seed}: {z:?}");
         // σ̂ estimates the noise's σ = 0.01 (relative SE 1/√(2N) = 0.5 %).
-        assert!((fit.residual_sigma / 0.01 - 1.0).abs() < 0.03, "{}", fit.residual_sigma);
+        assert!(
+            (fit.residual_sigma / 0.01 - 1.0).abs() < 0.03,
+            "{}",
+            fit.residual_sigma
+        );
     }
     // Not too good either: a covariance 10× too large would keep every |z| < 0.5.
     assert!(worst > 0.5, "{worst}");
@@ -105,10 +109,19 @@ fn instrumental_variables_remove_the_bias_of_coloured_noise() {
     let z = instrument(&high.model, &second).unwrap();
     let iv = instrumental_variables(&second, &z, 2, H).unwrap();
     let iv_bias = bias_in_standard_errors(&iv);
-    println!("LS order 2 bias [SE]: {ls_bias:.2?}, a = {:?}", ls.model.a());
-    println!("IV order 2 bias [SE]: {iv_bias:.2?}, a = {:?}", iv.model.a());
+    println!(
+        "LS order 2 bias [SE]: {ls_bias:.2?}, a = {:?}",
+        ls.model.a()
+    );
+    println!(
+        "IV order 2 bias [SE]: {iv_bias:.2?}, a = {:?}",
+        iv.model.a()
+    );
     // LS: the a-parameters are off by more than 5 standard errors.
-    assert!(ls_bias[0].abs() > 5.0 && ls_bias[1].abs() > 5.0, "{ls_bias:?}");
+    assert!(
+        ls_bias[0].abs() > 5.0 && ls_bias[1].abs() > 5.0,
+        "{ls_bias:?}"
+    );
     // IV: every parameter within 3 standard errors.
     assert!(iv_bias.iter().all(|v| v.abs() < 3.0), "{iv_bias:?}");
 
@@ -122,8 +135,16 @@ fn instrumental_variables_remove_the_bias_of_coloured_noise() {
         v_ls.cross_outside_95(),
         v_iv.cross_outside_95()
     );
-    assert!(v_ls.cross_rejected(), "LS accepted: {}", v_ls.cross_statistic);
-    assert!(!v_iv.cross_rejected(), "IV rejected: {}", v_iv.cross_statistic);
+    assert!(
+        v_ls.cross_rejected(),
+        "LS accepted: {}",
+        v_ls.cross_statistic
+    );
+    assert!(
+        !v_iv.cross_rejected(),
+        "IV rejected: {}",
+        v_iv.cross_statistic
+    );
     // The true model on the same data is accepted too, with the same coloured residuals.
     assert!(!validate(&truth(), &check).unwrap().cross_rejected());
 }
@@ -146,7 +167,5 @@ fn exact_data_exact_model() {
     let long = truth().step_response(5000);
     let dc = (B[0] + B[1]) / (1.0 - A[0] - A[1]);
     assert!((long[4999] - dc).abs() < 1e-9 * dc.abs());
-    assert!(
-        (truth().transfer_function().dc_gain().unwrap() - dc).abs() < 1e-12 * dc.abs()
-    );
+    assert!((truth().transfer_function().dc_gain().unwrap() - dc).abs() < 1e-12 * dc.abs());
 }

@@ -204,7 +204,10 @@ fn friction_map_on_the_simulated_axis() {
             .iter()
             .map(|s| s.torque_ref - model.torque(start + speed * (s.time + 0.5 * h)))
             .collect();
-        let error: Vec<f64> = steady.iter().map(|s| s.position_ref - s.true_position).collect();
+        let error: Vec<f64> = steady
+            .iter()
+            .map(|s| s.position_ref - s.true_position)
+            .collect();
         (rms_about_mean(&feedback), rms_about_mean(&error))
     };
     for (speed, without) in [(slow_speed, &slow), (fast_speed, &fast)] {
@@ -240,7 +243,10 @@ fn prbs_identification_matches_the_plant() {
     )
     .unwrap();
     let sets = prbs_sets(MeasurementConfig::IDEAL);
-    let d: Vec<IoData> = sets.iter().map(|(u, y)| IoData::new(u, y).unwrap()).collect();
+    let d: Vec<IoData> = sets
+        .iter()
+        .map(|(u, y)| IoData::new(u, y).unwrap())
+        .collect();
     let ls = least_squares(&d[0], 3, h).unwrap();
     let high = least_squares(&d[0], 30, h).unwrap();
     let z = instrument(&high.model, &d[1]).unwrap();
@@ -275,7 +281,10 @@ fn prbs_identification_matches_the_plant() {
 fn prbs_identification_with_the_noise_preset() {
     let h = reference::axis().sample_time;
     let sets = prbs_sets(MeasurementConfig::REALISTIC);
-    let d: Vec<IoData> = sets.iter().map(|(u, y)| IoData::new(u, y).unwrap()).collect();
+    let d: Vec<IoData> = sets
+        .iter()
+        .map(|(u, y)| IoData::new(u, y).unwrap())
+        .collect();
     let high = least_squares(&d[0], 30, h).unwrap();
     let z = instrument(&high.model, &d[1]).unwrap();
     for order in [3, 4] {

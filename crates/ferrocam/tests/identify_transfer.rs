@@ -29,8 +29,14 @@ fn d2c_of_the_thesis_model() {
     assert!(close(den[1], 7774.0, 0.5), "{den:?}");
     assert!(close(den[2], 2.061e6, 0.0005e6), "{den:?}");
     let poles = g.poles().unwrap();
-    assert!(close(poles[0].re, -7499.0, 0.5) && poles[0].im == 0.0, "{poles:?}");
-    assert!(close(poles[1].re, -274.8, 0.05) && poles[1].im == 0.0, "{poles:?}");
+    assert!(
+        close(poles[0].re, -7499.0, 0.5) && poles[0].im == 0.0,
+        "{poles:?}"
+    );
+    assert!(
+        close(poles[1].re, -274.8, 0.05) && poles[1].im == 0.0,
+        "{poles:?}"
+    );
     // The zero and the DC gain, which zero-order hold keeps: G(0) = H(1).
     let zeros = g.zeros().unwrap();
     assert!(close(zeros[0].re, -2.089e6 / 2646.0, 1.0), "{zeros:?}");
@@ -45,8 +51,14 @@ fn c2d_of_the_thesis_continuous_model() {
     let g = ContinuousTf::new(vec![2752.0, 2.100e6], vec![1.0, 7667.0, 2.099e6]).unwrap();
     let h = g.c2d(H).unwrap();
     let (num, den) = (h.numerator(), h.denominator());
-    assert!(close(num[0], 0.1998, 0.00005) && close(num[1], -0.1851, 0.00005), "{num:?}");
-    assert!(close(den[1], -1.4499, 0.00005) && close(den[2], 0.4645, 0.00005), "{den:?}");
+    assert!(
+        close(num[0], 0.1998, 0.00005) && close(num[1], -0.1851, 0.00005),
+        "{num:?}"
+    );
+    assert!(
+        close(den[1], -1.4499, 0.00005) && close(den[2], 0.4645, 0.00005),
+        "{den:?}"
+    );
 }
 
 /// Independent check of c2d: the discrete step response equals the continuous one at the
@@ -80,13 +92,19 @@ fn d2c_refuses_what_it_cannot_map() {
     let at_origin = DiscreteTf::new(vec![1.0], vec![1.0, -0.5, 0.0], H).unwrap();
     assert!(matches!(
         at_origin.d2c(),
-        Err(IdentifyError::NoContinuousPole { reason: "at the origin", .. })
+        Err(IdentifyError::NoContinuousPole {
+            reason: "at the origin",
+            ..
+        })
     ));
     let negative = DiscreteTf::new(vec![1.0], vec![1.0, 0.3], H).unwrap();
     let err = negative.d2c().unwrap_err();
     assert!(err.to_string().contains("negative real axis"), "{err}");
     let repeated = DiscreteTf::new(vec![1.0], vec![1.0, -1.6, 0.64], H).unwrap();
-    assert!(matches!(repeated.d2c(), Err(IdentifyError::RepeatedPole { .. })));
+    assert!(matches!(
+        repeated.d2c(),
+        Err(IdentifyError::RepeatedPole { .. })
+    ));
     assert!(DiscreteTf::new(vec![1.0, 2.0, 3.0], vec![1.0, 0.5], H).is_err());
     assert!(DiscreteTf::new(vec![1.0], vec![0.0, 0.0], H).is_err());
 }
@@ -139,7 +157,11 @@ fn stable_system() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
                     Complex::new(c * angle.cos(), -c * angle.sin()),
                 ]
             } else {
-                vec![Complex::new(a, 0.0), Complex::new(b, 0.0), Complex::new(c, 0.0)]
+                vec![
+                    Complex::new(a, 0.0),
+                    Complex::new(b, 0.0),
+                    Complex::new(c, 0.0),
+                ]
             };
             (num, poles)
         })

@@ -4,6 +4,7 @@ pub mod bode;
 pub mod check;
 pub mod demo;
 pub mod estimate;
+pub mod identify;
 pub mod online;
 mod online_report;
 pub mod optimize;

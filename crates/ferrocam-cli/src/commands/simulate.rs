@@ -1,6 +1,7 @@
 //! `ferrocam simulate [CONFIG] [--cycles N] [--profile cheb5|optimized] [--noise]
 //! [--estimate] [--out DIR] [--json]`: the closed-loop axis over whole point-to-point
-//! cycles.
+//! cycles; with `--excitation prbs|sine|constant-speed`, an identification experiment
+//! instead (see `ferrocam identify`).
 
 use std::fmt::Write as _;
 
@@ -9,8 +10,8 @@ use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::sim::{
-    MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig, TwoMass, phase_name,
-    summarize,
+    Excitation, Experiment, ExperimentSample, MovementSummary, OneMass, Plant, Prbs, Sample,
+    Simulation, SimulationConfig, TwoMass, phase_name, summarize,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
@@ -50,6 +51,64 @@ pub struct Args {
     /// estimation movement with torque injection (settings from `[estimation]`).
     #[arg(long)]
     estimate: bool,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
+}
+
+/// An identification experiment instead of point-to-point cycles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExcitationChoice {
+    /// Open-loop torque T = A·PRBS − K_p (θ − θ_c) − K_d θ̇ (eq. 3.1 of Bäckström (2014),
+    /// with a damping term), for ARX identification.
+    Prbs,
+    /// Position reference θ_c + A sin(2πft) through the controller, for the oscillation
+    /// inertia test.
+    Sine,
+    /// Position reference θ_c + v t through the controller, for the friction map.
+    ConstantSpeed,
+}
+
+/// `--excitation` and its settings (each used by one excitation only).
+#[derive(Debug, Clone, clap::Args)]
+struct ExperimentArgs {
+    /// Run an identification experiment instead of cycles; writes trace.csv with t,
+    /// position_ref_rad, position_rad, speed_rad_s, torque_ref_nm, torque_nm.
+    #[arg(long, value_enum)]
+    excitation: Option<ExcitationChoice>,
+    /// Length of the experiment [s].
+    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    duration: f64,
+    /// Test position (prbs), centre (sine) or start (constant-speed) θ_c [°]. Default: the
+    /// middle of the stroke.
+    #[arg(long, value_name = "DEG")]
+    centre_deg: Option<f64>,
+    /// prbs: amplitude A [N·m].
+    #[arg(long, value_name = "NM", default_value_t = 0.5)]
+    torque_amplitude: f64,
+    /// prbs: samples each bit is held.
+    #[arg(long, value_name = "K", default_value_t = 8)]
+    hold: u32,
+    /// prbs: bits of the shift register (period 2^bits − 1), 2..=20.
+    #[arg(long, value_name = "BITS", default_value_t = 11)]
+    register_bits: u32,
+    /// prbs: seed of the shift register.
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    prbs_seed: u32,
+    /// prbs: position gain K_p of eq. (3.1) [N·m/rad].
+    #[arg(long, value_name = "K", default_value_t = 20.0)]
+    position_gain: f64,
+    /// prbs: speed gain K_d [N·m·s/rad] (damps what K_p alone leaves undamped).
+    #[arg(long, value_name = "K", default_value_t = 0.5)]
+    speed_gain: f64,
+    /// sine: amplitude A [rad].
+    #[arg(long, value_name = "RAD", default_value_t = 0.038)]
+    amplitude: f64,
+    /// sine: frequency f [Hz].
+    #[arg(long, value_name = "HZ", default_value_t = 10.0)]
+    frequency: f64,
+    /// constant-speed: speed v [rad/s] (negative: backward).
+    #[arg(long, value_name = "RAD_S", default_value_t = 0.038)]
+    speed: f64,
 }
 
 /// Columns of `trace.csv` (SI units; speed and torque as measured).
@@ -110,6 +169,13 @@ pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
     let name = config.name();
     let machine = config.machine()?;
+    let friction = config
+        .friction
+        .to_friction()
+        .with_context(|| format!("{name}: [friction]"))?;
+    if let Some(excitation) = args.experiment.excitation {
+        return run_experiment(args, &config, &machine, friction, excitation);
+    }
     let section = &config.simulation;
     let cycles = args.cycles.unwrap_or(section.cycles);
     anyhow::ensure!(
@@ -123,20 +189,20 @@ pub fn run(args: &Args) -> Result<()> {
         profiles(&config, &machine, args.profile).with_context(|| format!("{name}: [optimize]"))?;
     let context = || format!("{name}: [simulation], [controller], [estimation] and [cycle]");
     let trace = match section.plant {
-        PlantKind::TwoMass => simulate(
-            sim_config,
-            TwoMass::new(&machine.axis, load, stroke).with_context(context)?,
-            load,
-            (forward, backward),
-            cycles,
-        ),
-        PlantKind::OneMass => simulate(
-            sim_config,
-            OneMass::new(&machine.axis, load, stroke).with_context(context)?,
-            load,
-            (forward, backward),
-            cycles,
-        ),
+        PlantKind::TwoMass => {
+            let mut plant = TwoMass::new(&machine.axis, load, stroke).with_context(context)?;
+            if let Some(f) = friction {
+                plant = plant.with_friction(f).with_context(context)?;
+            }
+            simulate(sim_config, plant, load, (forward, backward), cycles)
+        }
+        PlantKind::OneMass => {
+            let mut plant = OneMass::new(&machine.axis, load, stroke).with_context(context)?;
+            if let Some(f) = friction {
+                plant = plant.with_friction(f).with_context(context)?;
+            }
+            simulate(sim_config, plant, load, (forward, backward), cycles)
+        }
     }
     .with_context(context)?;
 
@@ -302,4 +368,193 @@ fn plot(out: &OutDir, trace: &[Sample]) -> Result<()> {
             Panel::new("x_est").line("x_est", series(|s| f64::from(u8::from(s.flags.estimation)))),
         )
         .save(out, "trace")
+}
+
+/// Columns of the experiment's `trace.csv` (SI units).
+const EXPERIMENT_COLUMNS: [&str; 6] = [
+    "t",
+    "position_ref_rad",
+    "position_rad",
+    "speed_rad_s",
+    "torque_ref_nm",
+    "torque_nm",
+];
+
+#[derive(Serialize)]
+struct ExperimentReport {
+    excitation: &'static str,
+    samples: usize,
+    duration_s: f64,
+    sample_time: f64,
+    position_min_rad: f64,
+    position_max_rad: f64,
+    speed_rms: f64,
+    torque_rms: f64,
+}
+
+/// Runs `--excitation` on the configured plant and writes `trace.csv`, `trace.svg`/`.png`.
+fn run_experiment(
+    args: &Args,
+    config: &Config,
+    machine: &Machine,
+    friction: Option<ferrocam::sim::Friction>,
+    choice: ExcitationChoice,
+) -> Result<()> {
+    let name = config.name();
+    let e = &args.experiment;
+    let axis = machine.axis;
+    let h = axis.sample_time;
+    anyhow::ensure!(
+        e.duration > 0.0 && e.duration.is_finite(),
+        "--duration must be > 0 s, got {}",
+        e.duration
+    );
+    let samples = (e.duration / h).round();
+    anyhow::ensure!(
+        samples <= MAX_TRACE_SAMPLES as f64,
+        "--duration {} s is {samples} samples, more than the {MAX_TRACE_SAMPLES} a trace may have",
+        e.duration
+    );
+    let samples = samples.max(1.0) as usize;
+    let centre = e
+        .centre_deg
+        .map_or(0.5 * machine.cycle.stroke, f64::to_radians);
+    let (excitation, reach, label) = match choice {
+        ExcitationChoice::Prbs => (
+            Excitation::Prbs {
+                amplitude: e.torque_amplitude,
+                sequence: Prbs::new(e.register_bits, e.hold, e.prbs_seed)
+                    .context("--register-bits, --hold")?,
+                position_gain: e.position_gain,
+                speed_gain: e.speed_gain,
+                test_position: centre,
+            },
+            (centre, centre),
+            "prbs",
+        ),
+        ExcitationChoice::Sine => (
+            Excitation::Sine {
+                amplitude: e.amplitude,
+                frequency: e.frequency,
+                centre,
+            },
+            (centre - e.amplitude, centre + e.amplitude),
+            "sine",
+        ),
+        ExcitationChoice::ConstantSpeed => (
+            Excitation::ConstantSpeed {
+                speed: e.speed,
+                start: centre,
+            },
+            (centre, centre + e.speed * e.duration),
+            "constant-speed",
+        ),
+    };
+    excitation.validate().context("the --excitation settings")?;
+    let load: &dyn Load = &*machine.load;
+    ferrocam::load::check_motion(load, axis.rotor_inertia, reach.0, reach.1)
+        .with_context(|| format!("{name}: [load] over the experiment's positions"))?;
+    let model = config.simulation.feedforward.then_some(load);
+    let measurement = config
+        .simulation
+        .measurement(args.noise)
+        .with_context(|| format!("{name}: [simulation]"))?;
+    let gains = config
+        .controller
+        .to_gains()
+        .with_context(|| format!("{name}: [controller]"))?;
+    let context = || format!("{name}: [axis], [controller], [friction]");
+    let stroke = machine.cycle.stroke;
+    let trace = match config.simulation.plant {
+        PlantKind::TwoMass => {
+            let mut plant = TwoMass::new(&axis, load, stroke).with_context(context)?;
+            if let Some(f) = friction {
+                plant = plant.with_friction(f).with_context(context)?;
+            }
+            Experiment::new(&axis, gains, measurement, excitation, plant, model)
+                .with_context(context)?
+                .run(samples)
+        }
+        PlantKind::OneMass => {
+            let mut plant = OneMass::new(&axis, load, stroke).with_context(context)?;
+            if let Some(f) = friction {
+                plant = plant.with_friction(f).with_context(context)?;
+            }
+            Experiment::new(&axis, gains, measurement, excitation, plant, model)
+                .with_context(context)?
+                .run(samples)
+        }
+    };
+    if let Some(bad) = trace.iter().find(|s| !s.true_position.is_finite()) {
+        anyhow::bail!("the experiment diverged at t = {} s", bad.time);
+    }
+    let out = OutDir::create(&args.common.out)?;
+    out.write_csv(
+        "trace.csv",
+        &EXPERIMENT_COLUMNS,
+        trace.iter().map(|s| {
+            [
+                s.time,
+                s.position_ref,
+                s.position,
+                s.speed,
+                s.torque_ref,
+                s.torque,
+            ]
+        }),
+    )?;
+    let series = |f: fn(&ExperimentSample) -> f64| trace.iter().map(move |s| (s.time, f(s)));
+    Figure::new(format!("Identification experiment: {label}"), "time t [s]")
+        .panel(
+            Panel::new("position [rad]")
+                .line("θ* reference", series(|s| s.position_ref))
+                .line("θ measured", series(|s| s.position)),
+        )
+        .panel(Panel::new("speed θ̇ [rad/s]").line("measured", series(|s| s.speed)))
+        .panel(
+            Panel::new("torque [N·m]")
+                .line("applied", series(|s| s.torque_ref))
+                .line("measured", series(|s| s.torque)),
+        )
+        .save(&out, "trace")?;
+    out.commit()?;
+    let rms = |f: fn(&ExperimentSample) -> f64| {
+        (trace.iter().map(|s| f(s) * f(s)).sum::<f64>() / trace.len() as f64).sqrt()
+    };
+    let report = ExperimentReport {
+        excitation: label,
+        samples: trace.len(),
+        duration_s: trace.len() as f64 * h,
+        sample_time: h,
+        position_min_rad: trace
+            .iter()
+            .map(|s| s.true_position)
+            .fold(f64::INFINITY, f64::min),
+        position_max_rad: trace
+            .iter()
+            .map(|s| s.true_position)
+            .fold(f64::NEG_INFINITY, f64::max),
+        speed_rms: rms(|s| s.speed),
+        torque_rms: rms(|s| s.torque_ref),
+    };
+    if args.common.json {
+        return print(&format!("{}\n", serde_json::to_string(&report)?));
+    }
+    print(&format!(
+        "{name}: {label} experiment, {} samples ({:.4} s) at {} s, {} plant{}\n  position {:.5} to {:.5} rad, speed RMS {:.4} rad/s, torque RMS {:.4} N·m\n  wrote trace.csv, trace.svg, trace.png to {}\n",
+        report.samples,
+        report.duration_s,
+        h,
+        config.simulation.plant.name(),
+        if friction.is_some() {
+            ", with [friction]"
+        } else {
+            ""
+        },
+        report.position_min_rad,
+        report.position_max_rad,
+        report.speed_rms,
+        report.torque_rms,
+        args.common.out.display()
+    ))
 }

@@ -24,6 +24,7 @@ pub mod controller;
 pub mod cycle;
 pub mod estimation;
 pub mod estimator;
+pub mod friction;
 pub mod load;
 pub mod online;
 pub mod optimize;
@@ -59,6 +60,8 @@ pub struct Config {
     pub simulation: simulation::SimulationSection,
     /// `[online]`: the on-line optimization loop, payload change and re-estimation.
     pub online: online::OnlineSection,
+    /// `[friction]`: friction on the simulated motor shaft (off by default).
+    pub friction: friction::FrictionSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]

@@ -189,7 +189,11 @@ impl ArxModel {
     ///
     /// # Errors
     /// [`IdentifyError::Diverged`] naming `what` and the sample.
-    pub fn simulate_on(&self, data: &IoData<'_>, what: &'static str) -> Result<Vec<f64>, IdentifyError> {
+    pub fn simulate_on(
+        &self,
+        data: &IoData<'_>,
+        what: &'static str,
+    ) -> Result<Vec<f64>, IdentifyError> {
         let scale = data.output.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let limit = 1e6 * if scale > 0.0 { scale } else { 1.0 };
         let out = self.simulate(data.input, data.output);
@@ -209,7 +213,9 @@ impl ArxModel {
     #[must_use]
     pub fn step_response(&self, samples: usize) -> Vec<f64> {
         let n = self.order();
-        let input: Vec<f64> = (0..n + samples).map(|k| f64::from(u8::from(k >= n))).collect();
+        let input: Vec<f64> = (0..n + samples)
+            .map(|k| f64::from(u8::from(k >= n)))
+            .collect();
         let mut out = self.simulate(&input, &[]);
         out.drain(..n);
         out
@@ -267,7 +273,10 @@ impl ArxEstimate {
     /// for a covariance, the largest variance.
     #[must_use]
     pub fn covariance_max(&self) -> f64 {
-        self.covariance.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        self.covariance
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -369,7 +378,15 @@ pub fn least_squares(
             covariance[i * p + j] *= sigma2 * scale[i] * scale[j];
         }
     }
-    finish(theta, order, sample_time, Method::LeastSquares, covariance, sigma2, rows)
+    finish(
+        theta,
+        order,
+        sample_time,
+        Method::LeastSquares,
+        covariance,
+        sigma2,
+        rows,
+    )
 }
 
 fn finish(
@@ -404,7 +421,10 @@ fn finish(
 ///
 /// # Errors
 /// [`IdentifyError::Diverged`] if the instrument model is unstable on this input.
-pub fn instrument(instrument_model: &ArxModel, data: &IoData<'_>) -> Result<Vec<f64>, IdentifyError> {
+pub fn instrument(
+    instrument_model: &ArxModel,
+    data: &IoData<'_>,
+) -> Result<Vec<f64>, IdentifyError> {
     instrument_model.simulate_on(data, "instrument data's input")
 }
 
@@ -443,7 +463,12 @@ pub fn instrumental_variables(
     qr_in_place(&mut mq);
     let (rcond, weakest) = diagonal_rcond(&mq, p);
     if !(rcond >= MIN_RCOND) {
-        return Err(singular("instrument cross-product ZᵀΦ", weakest, order, rcond));
+        return Err(singular(
+            "instrument cross-product ZᵀΦ",
+            weakest,
+            order,
+            rcond,
+        ));
     }
     // M = Q_m R_m: θ_s = R_m⁻¹ Q_mᵀ g, and M⁻¹ M⁻ᵀ = R_m⁻¹ R_m⁻ᵀ (Q_m orthogonal).
     let r_inv = upper_inverse(&mq, p);

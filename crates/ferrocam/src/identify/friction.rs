@@ -304,7 +304,8 @@ pub fn friction_map(
             reason: "no position bin of the slow run has enough samples",
         });
     }
-    let coulomb_rms = sqrt(bins.iter().map(|b| b.coulomb * b.coulomb).sum::<f64>() / bins.len() as f64);
+    let coulomb_rms =
+        sqrt(bins.iter().map(|b| b.coulomb * b.coulomb).sum::<f64>() / bins.len() as f64);
     Ok(FrictionMap {
         common_bins: differences.len(),
         bins,

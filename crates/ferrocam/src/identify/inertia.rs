@@ -188,7 +188,11 @@ mod tests {
             let r = pendulum_inertia(&PendulumTest::new(t, n, m, l)).unwrap();
             assert!((r.omega - 2.0 * PI * n / t).abs() < 1e-12);
             let err = (r.inertia_centre - printed).abs() / printed;
-            assert!(err < 0.01, "{t} s: {} vs {printed} ({err})", r.inertia_centre);
+            assert!(
+                err < 0.01,
+                "{t} s: {} vs {printed} ({err})",
+                r.inertia_centre
+            );
             // Steiner: the pivot inertia is the centre one plus m l².
             assert!((r.inertia_pivot - r.inertia_centre - m * l * l).abs() < 1e-15);
         }
@@ -220,9 +224,20 @@ mod tests {
         assert!((r.inertia - j).abs() < 1e-12 && r.variance < 1e-24);
         // |sin| ≥ 0.3 keeps 1 − (2/π) asin 0.3 = 80.6 % of a uniform phase.
         let share = r.samples_used as f64 / 400.0;
-        assert!((share - (1.0 - 2.0 / PI * 0.3f64.asin())).abs() < 0.02, "{share}");
-        let crest = OscillationTest { alpha: 0.99, ..test };
-        assert!(oscillation_inertia(&crest, &time, &torque).unwrap().samples_used < 50);
+        assert!(
+            (share - (1.0 - 2.0 / PI * 0.3f64.asin())).abs() < 0.02,
+            "{share}"
+        );
+        let crest = OscillationTest {
+            alpha: 0.99,
+            ..test
+        };
+        assert!(
+            oscillation_inertia(&crest, &time, &torque)
+                .unwrap()
+                .samples_used
+                < 50
+        );
         let bad = OscillationTest { alpha: 1.0, ..test };
         assert!(oscillation_inertia(&bad, &time, &torque).is_err());
         assert!(matches!(

@@ -93,7 +93,9 @@ mod tests {
 
     #[test]
     fn qr_gives_r_with_rtr_equal_ata() {
-        let a = Mat::<f64>::from_fn(7, 3, |i, j| ((i * 3 + j) as f64).sin() + (i == j) as u8 as f64);
+        let a = Mat::<f64>::from_fn(7, 3, |i, j| {
+            ((i * 3 + j) as f64).sin() + (i == j) as u8 as f64
+        });
         let mut m = a.clone();
         qr_in_place(&mut m);
         for i in 0..3 {

@@ -114,7 +114,11 @@ fn polish(coeffs: &[f64], slope: &[f64], mut x: Complex) -> Complex {
             break;
         }
         // A real root stays real (its conjugate image would be another root).
-        x = if x.im == 0.0 { Complex::new(next.re, 0.0) } else { next };
+        x = if x.im == 0.0 {
+            Complex::new(next.re, 0.0)
+        } else {
+            next
+        };
         value = next_value;
     }
     x
@@ -311,7 +315,11 @@ impl ContinuousTf {
         let offset = self.den.len() - self.num.len();
         let strict: Vec<f64> = (1..=n)
             .map(|i| {
-                let ni = if i >= offset { self.num[i - offset] } else { 0.0 };
+                let ni = if i >= offset {
+                    self.num[i - offset]
+                } else {
+                    0.0
+                };
                 ni - d * self.den[i]
             })
             .collect();

@@ -67,14 +67,20 @@ impl Validation {
     #[must_use]
     pub fn cross_outside_95(&self) -> usize {
         let b = self.cross_bound_95;
-        self.cross_correlation.iter().filter(|r| r.abs() > b).count()
+        self.cross_correlation
+            .iter()
+            .filter(|r| r.abs() > b)
+            .count()
     }
 
     /// Lags τ ≥ 1 at which |r_ε| exceeds the 95 % bound.
     #[must_use]
     pub fn auto_outside_95(&self) -> usize {
         let b = self.bound_95;
-        self.autocorrelation[1..].iter().filter(|r| r.abs() > b).count()
+        self.autocorrelation[1..]
+            .iter()
+            .filter(|r| r.abs() > b)
+            .count()
     }
 
     /// True if the cross-correlation test rejects the model (statistic above the 95 %
@@ -180,12 +186,7 @@ pub fn validate(model: &ArxModel, data: &IoData<'_>) -> Result<Validation, Ident
     let statistic = match cholesky_inverse(&p, LAGS + 1) {
         Some(inv) => {
             mf * (0..=LAGS)
-                .map(|i| {
-                    cross[i]
-                        * (0..=LAGS)
-                            .map(|j| inv[i][j] * cross[j])
-                            .sum::<f64>()
-                })
+                .map(|i| cross[i] * (0..=LAGS).map(|j| inv[i][j] * cross[j]).sum::<f64>())
                 .sum::<f64>()
         }
         // A truncated sum that is not positive definite: the lags taken as independent.
@@ -194,10 +195,14 @@ pub fn validate(model: &ArxModel, data: &IoData<'_>) -> Result<Validation, Ident
     let simulated = model.simulate(data.input(), data.output());
     let y = data.output();
     let y_mean = y.iter().sum::<f64>() / y.len() as f64;
-    let err: f64 = y.iter().zip(&simulated).map(|(a, b)| (a - b) * (a - b)).sum();
+    let err: f64 = y
+        .iter()
+        .zip(&simulated)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum();
     let spread: f64 = y.iter().map(|a| (a - y_mean) * (a - y_mean)).sum();
-    let simulation_fit = (err.is_finite() && spread > 0.0)
-        .then(|| 100.0 * (1.0 - sqrt(err / spread)));
+    let simulation_fit =
+        (err.is_finite() && spread > 0.0).then(|| 100.0 * (1.0 - sqrt(err / spread)));
     Ok(Validation {
         residual_count: m,
         residual_sigma: sqrt(e0 / mf),
@@ -229,7 +234,10 @@ mod tests {
             (10, 2.326_347_874, 23.209),
         ] {
             let q = chi_square_quantile(dof, z);
-            assert!((q - table).abs() < 2e-3 * table, "{dof} {z}: {q} vs {table}");
+            assert!(
+                (q - table).abs() < 2e-3 * table,
+                "{dof} {z}: {q} vs {table}"
+            );
         }
     }
 }

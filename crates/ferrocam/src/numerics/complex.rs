@@ -137,8 +137,12 @@ mod tests {
         // exp and ln are inverse on the principal branch: e^(jπ) = −1, ln(−1) = jπ.
         let z = Complex::new(0.3, -2.0);
         assert!((z.exp().ln() - z).abs() < 1e-15);
-        assert!((Complex::new(0.0, core::f64::consts::PI).exp() + Complex::from(1.0)).abs() < 1e-15);
-        assert!((Complex::new(-1.0, 0.0).ln() - Complex::new(0.0, core::f64::consts::PI)).abs() < 1e-15);
+        assert!(
+            (Complex::new(0.0, core::f64::consts::PI).exp() + Complex::from(1.0)).abs() < 1e-15
+        );
+        assert!(
+            (Complex::new(-1.0, 0.0).ln() - Complex::new(0.0, core::f64::consts::PI)).abs() < 1e-15
+        );
         // |z| of huge parts does not overflow.
         assert!((Complex::new(3e200, 4e200).abs() / 5e200 - 1.0).abs() < 1e-15);
     }

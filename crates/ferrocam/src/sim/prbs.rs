@@ -131,7 +131,10 @@ mod tests {
                 }
             }
             assert_eq!(p.register, start, "{bits} bits");
-            assert!(sum.abs() < 1e-9 * f64::from(period), "{bits} bits: sum {sum}");
+            assert!(
+                sum.abs() < 1e-9 * f64::from(period),
+                "{bits} bits: sum {sum}"
+            );
         }
         // Autocorrelation of the ±1 sequence: L at lag 0, −1 at every other lag.
         let mut p = Prbs::new(7, 1, 5).unwrap();
