@@ -118,12 +118,12 @@ pub fn read_columns(
         };
         if let Some(ti) = time_index {
             let t = value(ti)?;
-            if let Some(&previous) = out.time.last() {
-                if t <= previous {
-                    bail!(
-                        "{name}:{line}: time {t} s is not after the previous row's {previous} s (time must increase)"
-                    );
-                }
+            if let Some(&previous) = out.time.last()
+                && t <= previous
+            {
+                bail!(
+                    "{name}:{line}: time {t} s is not after the previous row's {previous} s (time must increase)"
+                );
             }
             out.time.push(t);
         }

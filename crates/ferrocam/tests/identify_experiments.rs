@@ -18,7 +18,7 @@ use std::f64::consts::PI;
 /// flat to second order: the oscillation and the PRBS run there.
 const THETA_MAX: f64 = 96.14 * PI / 180.0;
 
-fn run<L: Load + Clone>(
+fn run<L: Load>(
     excitation: Excitation,
     measurement: MeasurementConfig,
     friction: Option<Friction>,
@@ -63,7 +63,7 @@ fn oscillation_inertia_on_the_simulated_axis() {
         },
         MeasurementConfig::REALISTIC,
         None,
-        load.clone(),
+        load,
         Some(&load),
         16_000,
     );

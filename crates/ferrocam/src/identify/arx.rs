@@ -25,7 +25,9 @@
 use alloc::vec::Vec;
 use faer::Mat;
 
-use super::linalg::{diagonal_rcond, gram_of_inverse, qr_in_place, scale_columns, upper_inverse};
+use super::linalg::{
+    diagonal_rcond, gram_of_inverse, qr_in_place, scale_columns, triangular_factor, upper_inverse,
+};
 use super::transfer::DiscreteTf;
 use super::{IdentifyError, ParameterName, check_same_length, check_samples};
 use crate::error::check_positive;
@@ -197,7 +199,7 @@ impl ArxModel {
         let scale = data.output.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let limit = 1e6 * if scale > 0.0 { scale } else { 1.0 };
         let out = self.simulate(data.input, data.output);
-        match out.iter().position(|v| !(v.abs() <= limit)) {
+        match out.iter().position(|v| v.is_nan() || v.abs() > limit) {
             Some(index) => Err(IdentifyError::Diverged {
                 order: self.order(),
                 what,
@@ -317,18 +319,13 @@ fn check_size(order: usize, samples: usize, columns: usize) -> Result<usize, Ide
     Ok(rows)
 }
 
-/// Writes the 2n regressor columns of (`y`, `u`) for rows k = n−1 … N−2 into columns
-/// `first..first + 2n` of `m`.
-fn fill_regressors(m: &mut Mat<f64>, first: usize, order: usize, y: &[f64], u: &[f64]) {
-    let rows = m.nrows();
-    for j in 0..order {
-        // Row r is k = r + n − 1; column j holds y_{k−j}.
-        let start = order - 1 - j;
-        m.col_as_slice_mut(first + j)
-            .copy_from_slice(&y[start..start + rows]);
-        m.col_as_slice_mut(first + order + j)
-            .copy_from_slice(&u[start..start + rows]);
-    }
+/// The 2n regressor columns of (`y`, `u`) for rows k = n−1 … N−2 as (signal, offset of
+/// row 0): column j < n holds y_{k−j}, column n + j holds u_{k−j}.
+fn regressors<'a>(order: usize, y: &'a [f64], u: &'a [f64]) -> Vec<(&'a [f64], usize)> {
+    (0..order)
+        .map(|j| (y, order - 1 - j))
+        .chain((0..order).map(|j| (u, order - 1 - j)))
+        .collect()
 }
 
 fn singular(what: &'static str, column: usize, order: usize, rcond: f64) -> IdentifyError {
@@ -355,13 +352,12 @@ pub fn least_squares(
     let rows = check_size(order, data.len(), p + 1)?;
     check_positive("sample_time", "> 0 s", sample_time)?;
     let (u, y) = (data.input, data.output);
-    let mut m = Mat::<f64>::zeros(rows, p + 1);
-    fill_regressors(&mut m, 0, order, y, u);
-    m.col_as_slice_mut(p).copy_from_slice(&y[order..]);
+    let mut columns = regressors(order, y, u);
+    columns.push((y, order));
+    let mut m = triangular_factor(rows, &columns);
     let scale = scale_columns(&mut m, 0..p);
-    qr_in_place(&mut m);
     let (rcond, weakest) = diagonal_rcond(&m, p);
-    if !(rcond >= MIN_RCOND) || scale.contains(&0.0) {
+    if rcond.is_nan() || rcond < MIN_RCOND || scale.contains(&0.0) {
         let column = scale.iter().position(|&s| s == 0.0).unwrap_or(weakest);
         return Err(singular("regression", column, order, rcond));
     }
@@ -447,22 +443,21 @@ pub fn instrumental_variables(
     check_same_length(("instrument", instrument), ("output", data.output))?;
     check_samples("instrument", instrument)?;
     let (u, y) = (data.input, data.output);
-    let mut m = Mat::<f64>::zeros(rows, 2 * p + 1);
-    fill_regressors(&mut m, 0, order, instrument, u);
-    fill_regressors(&mut m, p, order, y, u);
-    m.col_as_slice_mut(2 * p).copy_from_slice(&y[order..]);
+    let mut columns = regressors(order, instrument, u);
+    columns.extend(regressors(order, y, u));
+    columns.push((y, order));
+    let mut m = triangular_factor(rows, &columns);
     let z_scale = scale_columns(&mut m, 0..p);
     let scale = scale_columns(&mut m, p..2 * p);
-    qr_in_place(&mut m);
     let (rcond, weakest) = diagonal_rcond(&m, p);
-    if !(rcond >= MIN_RCOND) || z_scale.contains(&0.0) || scale.contains(&0.0) {
+    if rcond.is_nan() || rcond < MIN_RCOND || z_scale.contains(&0.0) || scale.contains(&0.0) {
         return Err(singular("instrument matrix", weakest, order, rcond));
     }
     // M = QᵀΦ_s (top p rows of the Φ block), g = QᵀY; θ_s = M⁻¹ g by QR of M.
     let mut mq = Mat::<f64>::from_fn(p, p + 1, |i, j| m[(i, p + j)]);
     qr_in_place(&mut mq);
     let (rcond, weakest) = diagonal_rcond(&mq, p);
-    if !(rcond >= MIN_RCOND) {
+    if rcond.is_nan() || rcond < MIN_RCOND {
         return Err(singular(
             "instrument cross-product ZᵀΦ",
             weakest,

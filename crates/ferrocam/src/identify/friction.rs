@@ -249,7 +249,7 @@ pub fn friction_map(
     let min = settings.min_samples.max(1);
     let mut differences = Vec::new();
     if let Some(f) = &fast_bins {
-        if !(f.speed.abs() > slow_bins.speed.abs()) {
+        if f.speed.is_nan() || f.speed.abs() <= slow_bins.speed.abs() {
             return Err(IdentifyError::BadResult {
                 what: "the fast run's mean speed",
                 value: f.speed,

@@ -6,8 +6,9 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::qr::no_pivoting::factor;
 use faer::{Mat, Par};
 
-/// Scales every column of `m` to unit 2-norm in place and returns the factors s_j = 1/‖col_j‖
-/// (0 for a zero column, which stays zero).
+/// Scales every column of `m` in `columns` to unit 2-norm in place and returns the factors
+/// s_j = 1/‖col_j‖ (0 for a zero column, which stays zero). Applied to R of a QR, this is
+/// the R of the column-scaled matrix (its columns have the norms of the matrix's).
 pub fn scale_columns(m: &mut Mat<f64>, columns: core::ops::Range<usize>) -> Vec<f64> {
     columns
         .map(|j| {
@@ -20,8 +21,51 @@ pub fn scale_columns(m: &mut Mat<f64>, columns: core::ops::Range<usize>) -> Vec<
         .collect()
 }
 
+/// Rows per block of [`triangular_factor`]: the block and R stay in cache.
+const BLOCK_ROWS: usize = 512;
+
+/// The R factor (cols × cols, upper triangular) of the `rows` × cols matrix whose column
+/// c holds `columns[c].0[columns[c].1 + r]` in row r, by QR of one block of rows at a time
+/// stacked under the R so far (R of [R; B] is the R of all rows so far): the tall matrix is
+/// never formed, and each step works in cache.
+pub fn triangular_factor(rows: usize, columns: &[(&[f64], usize)]) -> Mat<f64> {
+    let cols = columns.len();
+    let height = cols + BLOCK_ROWS;
+    let mut work = Mat::<f64>::zeros(height, cols);
+    let block = factor::recommended_block_size::<f64>(height, cols);
+    let mut q_coeff = Mat::<f64>::zeros(block, cols);
+    let mut buffer = MemBuffer::new(factor::qr_in_place_scratch::<f64>(
+        height,
+        cols,
+        block,
+        Par::Seq,
+        Default::default(),
+    ));
+    let mut start = 0;
+    while start < rows {
+        let len = BLOCK_ROWS.min(rows - start);
+        for (c, &(signal, offset)) in columns.iter().enumerate() {
+            let col = work.col_as_slice_mut(c);
+            // Below R: the block; the Householder vectors the last step left are cleared.
+            col[c + 1..cols].fill(0.0);
+            col[cols..cols + len].copy_from_slice(&signal[offset + start..offset + start + len]);
+        }
+        let mut top = work.as_mut().subrows_mut(0, cols + len);
+        let q = q_coeff.as_mut().subcols_mut(0, cols.min(cols + len));
+        factor::qr_in_place(
+            top.as_mut(),
+            q,
+            Par::Seq,
+            MemStack::new(&mut buffer),
+            Default::default(),
+        );
+        start += len;
+    }
+    Mat::<f64>::from_fn(cols, cols, |i, j| if i <= j { work[(i, j)] } else { 0.0 })
+}
+
 /// Householder QR of `m` in place (blocked, sequential): afterwards the upper triangle of
-/// its first min(rows, cols) rows holds R; Q is not kept.
+/// its first min(rows, cols) rows holds R; Q is not kept. For small matrices.
 pub fn qr_in_place(m: &mut Mat<f64>) {
     let (rows, cols) = m.shape();
     let block = factor::recommended_block_size::<f64>(rows, cols);
@@ -118,5 +162,17 @@ mod tests {
         }
         let (rcond, _) = diagonal_rcond(&m, 3);
         assert!(rcond > 0.0 && rcond <= 1.0);
+        // Block by block (1200 rows: three blocks) gives the same RᵀR.
+        let y: Vec<f64> = (0..1203).map(|k| (k as f64 * 0.37).sin()).collect();
+        let u: Vec<f64> = (0..1203).map(|k| (k as f64 * 0.11).cos()).collect();
+        let r = triangular_factor(1200, &[(&y, 2), (&y, 1), (&u, 0)]);
+        let col = |c: usize, i: usize| [y[i + 2], y[i + 1], u[i]][c];
+        for i in 0..3 {
+            for j in 0..3 {
+                let ata: f64 = (0..1200).map(|k| col(i, k) * col(j, k)).sum();
+                let rtr: f64 = (0..3).map(|k| r[(k, i)] * r[(k, j)]).sum();
+                assert!((ata - rtr).abs() < 1e-10 * ata.abs().max(1.0), "{i} {j}");
+            }
+        }
     }
 }

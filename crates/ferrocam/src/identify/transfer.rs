@@ -110,7 +110,7 @@ fn polish(coeffs: &[f64], slope: &[f64], mut x: Complex) -> Complex {
         }
         let next = x - evaluate(coeffs, x) / d;
         let next_value = evaluate(coeffs, next).abs();
-        if !(next_value < value) {
+        if next_value.is_nan() || next_value >= value {
             break;
         }
         // A real root stays real (its conjugate image would be another root).

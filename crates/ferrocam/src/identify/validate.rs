@@ -87,7 +87,7 @@ impl Validation {
     /// quantile).
     #[must_use]
     pub fn cross_rejected(&self) -> bool {
-        !(self.cross_statistic <= self.cross_threshold_95)
+        self.cross_statistic.is_nan() || self.cross_statistic > self.cross_threshold_95
     }
 }
 

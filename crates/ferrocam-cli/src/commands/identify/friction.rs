@@ -86,10 +86,10 @@ pub fn run(args: &Args) -> Result<()> {
     if !(args.bin_deg > 0.0 && args.bin_deg.is_finite()) {
         bail!("--bin-deg must be > 0°, got {}", args.bin_deg);
     }
-    if let Some(j) = args.inertia {
-        if !(j > 0.0 && j.is_finite()) {
-            bail!("--inertia must be > 0 kg·m², got {j}");
-        }
+    if let Some(j) = args.inertia
+        && !(j > 0.0 && j.is_finite())
+    {
+        bail!("--inertia must be > 0 kg·m², got {j}");
     }
     let slow = read(&args.slow, args)?;
     let fast = args.fast.as_deref().map(|p| read(p, args)).transpose()?;
