@@ -271,7 +271,7 @@ impl ArxEstimate {
             .collect()
     }
 
-    /// The largest entry of the covariance matrix (the thesis's Tables 4.1 and 4.3 list it):
+    /// The largest entry of the covariance matrix (Tables 4.1 and 4.3 of Bäckström (2014) list it):
     /// for a covariance, the largest variance.
     #[must_use]
     pub fn covariance_max(&self) -> f64 {

@@ -1,6 +1,6 @@
 //! The friction map of §4.4 of Bäckström (2014) (reference in [`crate::identify`]): the
 //! motor torque of runs at constant speed, averaged over narrow position bins (0.109° in
-//! the thesis), at a slow and a fast speed in one direction.
+//! Bäckström (2014)), at a slow and a fast speed in one direction.
 //!
 //! At constant speed ω the torque is the friction T_f = c(θ) + v ω (the load torque and
 //! the inertial terms vanish on a horizontal axis at steady speed): the mean per bin at
@@ -19,7 +19,7 @@ use super::{IdentifyError, check_same_length, check_samples};
 use crate::error::{InvalidValue, check_positive};
 use crate::math::{floor, sqrt};
 
-/// The thesis's bin width, 0.109° \[rad\].
+/// The bin width of Bäckström (2014), §4.4,, 0.109° \[rad\].
 pub const DEFAULT_BIN_WIDTH: f64 = 0.109 * core::f64::consts::PI / 180.0;
 
 /// The most bins a map may have.

@@ -15,7 +15,7 @@ use crate::error::{InvalidValue, check_non_negative, check_positive};
 use crate::math::sin;
 use core::f64::consts::PI;
 
-/// Standard gravity [m/s²] (the thesis uses 9.81).
+/// Standard gravity [m/s²] (Bäckström (2014) uses 9.81).
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// A body swinging freely about a pivot, timed over a number of oscillations.
@@ -105,7 +105,7 @@ pub struct OscillationTest {
 pub struct OscillationInertia {
     /// Mean of I_k = −τ_k / (A ω² sin ωt_k) over the selected samples [kg·m²] (eq. 2.26).
     pub inertia: f64,
-    /// Sample variance of the I_k [(kg·m²)²], as the thesis's §4.3 table.
+    /// Sample variance of the I_k [(kg·m²)²], as the §4.3 table of Bäckström (2014).
     pub variance: f64,
     /// Samples selected by |sin ωt| ≥ α.
     pub samples_used: usize,

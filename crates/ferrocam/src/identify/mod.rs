@@ -24,7 +24,7 @@
 //! An ARX model of order n predicts
 //! y_{k+1} = a_1 y_k + … + a_n y_{k−n+1} + b_1 u_k + … + b_n u_{k−n+1},
 //! i.e. H(z) = (b_1 z^{n−1} + … + b_n) / (z^n − a_1 z^{n−1} − … − a_n). Tables 4.2 and 4.4
-//! of the thesis list the coefficients of these polynomials lowest power first, the
+//! of Bäckström (2014) list the coefficients of these polynomials lowest power first, the
 //! denominator's with their signs in the polynomial: its order-2 IV model
 //! a = (0.4596, −1.4453), b = (−0.1770, 0.1915) is a_1 = 1.4453, a_2 = −0.4596,
 //! b_1 = 0.1915, b_2 = −0.1770 here, H(z) = (0.1915 z − 0.1770) / (z² − 1.4453 z + 0.4596).

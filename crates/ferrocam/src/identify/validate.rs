@@ -24,7 +24,7 @@ use super::arx::{ArxModel, IoData};
 use crate::math::sqrt;
 use crate::numerics::cholesky_inverse;
 
-/// Highest lag of the correlations (the thesis's Figs. 4.4–4.7 show 0 … 25).
+/// Highest lag of the correlations (Figs. 4.4–4.7 of Bäckström (2014) show 0 … 25).
 pub const LAGS: usize = 25;
 
 /// z of the two-sided 95 % normal interval.

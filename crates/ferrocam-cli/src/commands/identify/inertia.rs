@@ -1,5 +1,5 @@
 //! `ferrocam identify pendulum` and `ferrocam identify oscillation`: inertia from the swing
-//! of a pendulum (eq. 2.20–2.23 of the thesis) and from the torque of a sinusoidal
+//! of a pendulum (eq. 2.20–2.23 of Bäckström (2014)) and from the torque of a sinusoidal
 //! oscillation (eq. 2.24–2.27).
 
 use std::path::PathBuf;
