@@ -36,6 +36,8 @@ enum Command {
     Size(commands::size::Args),
     /// Cam table and segment list of the whole cycle over a virtual master.
     Cam(commands::cam::Args),
+    /// Identify the axis: ARX models, inertia (pendulum, oscillation), friction maps.
+    Identify(commands::identify::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -52,6 +54,7 @@ fn main() -> std::process::ExitCode {
         Command::Delta(args) => commands::delta::run(&args),
         Command::Size(args) => commands::size::run(&args),
         Command::Cam(args) => commands::cam::run(&args),
+        Command::Identify(args) => commands::identify::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -6,6 +6,7 @@ pub mod check;
 pub mod delta;
 pub mod demo;
 pub mod estimate;
+pub mod identify;
 pub mod online;
 mod online_report;
 pub mod optimize;

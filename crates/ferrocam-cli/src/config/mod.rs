@@ -27,6 +27,7 @@ pub mod cycle;
 pub mod drive;
 pub mod estimation;
 pub mod estimator;
+pub mod friction;
 pub mod load;
 pub mod online;
 pub mod optimize;
@@ -72,6 +73,8 @@ pub struct Config {
     pub gear: Option<drive::GearSection>,
     /// `[units]`: the slave unit of cam tables.
     pub units: drive::UnitsSection,
+    /// `[friction]`: friction on the simulated motor shaft (off by default).
+    pub friction: friction::FrictionSection,
     /// Where the config came from (`None` for the built-in reference); relative paths in
     /// the config are resolved against its directory.
     #[serde(skip)]
