@@ -6,6 +6,11 @@
 /// have opposite signs: Newton's method kept inside the bracket, bisection when a step would
 /// leave it; to machine precision, at most 100 evaluations (about 5 in practice).
 ///
+/// Near a simple root Newton's steps shrink quadratically, δₙ₊₁ ≈ K δₙ², so after a step δ
+/// that followed one of δ' the error left is about K δ² ≈ δ³/δ'². Once that is below a
+/// quarter ulp of x (and δ below √ε |x|) the step is taken without a further evaluation:
+/// it only confirmed the digits already there.
+///
 /// ```
 /// use ferrocam::numerics::newton_bracketed;
 /// let f = |x: f64| (x * x - 2.0, 2.0 * x);
@@ -24,6 +29,9 @@ pub fn newton_bracketed(
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
+    // The last Newton step's size; 0 before the first and after a bisection (then the
+    // quadratic estimate below does not apply).
+    let mut moved = 0.0_f64;
     for _ in 0..100 {
         let (fx, slope) = f(x);
         if fx == 0.0 {
@@ -36,16 +44,20 @@ pub fn newton_bracketed(
         }
         let step = fx / slope;
         let next = x - step;
-        if step.abs() <= 2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE {
+        let (size, scale) = (step.abs(), x.abs());
+        if size <= 2.0 * f64::EPSILON * scale + f64::MIN_POSITIVE
+            || (size <= 1.5e-8 * scale
+                && size * size * size <= 0.25 * f64::EPSILON * scale * moved * moved)
+        {
             return next.clamp(lo, hi);
         }
         if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
             return x;
         }
-        x = if next > lo && next < hi {
-            next
+        (x, moved) = if next > lo && next < hi {
+            (next, size)
         } else {
-            0.5 * (lo + hi)
+            (0.5 * (lo + hi), 0.0)
         };
     }
     x
@@ -120,6 +132,16 @@ mod tests {
         // still converges inside it.
         let r = newton_bracketed(|x| (x - 0.3, -1.0), 0.0, 1.0, -0.3, 0.7);
         assert!((r - 0.3).abs() < 1e-15, "{r}");
+        // Quadratic convergence is confirmed by the step sizes, not by one more evaluation:
+        // √2 to the last ulp in 5 evaluations from this bracket (6 with the confirmation).
+        let calls = Cell::new(0);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            (x * x - 2.0, 2.0 * x)
+        };
+        let r = newton_bracketed(f, 0.0, 2.0, -2.0, 2.0);
+        assert!((r - 2f64.sqrt()).abs() <= f64::EPSILON, "{r}");
+        assert_eq!(calls.get(), 5);
         // A root at an end.
         assert!(newton_bracketed(|x| (x, 1.0), 0.0, 1.0, 0.0, 1.0).abs() < 1e-15);
     }

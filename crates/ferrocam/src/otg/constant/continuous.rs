@@ -20,6 +20,47 @@ use crate::math::sqrt;
 use crate::numerics::newton_bracketed;
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
+/// The jerk bounds of one direction with the ratios the construction uses, worked out once
+/// per direction so that the searches multiply instead of divide.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rates {
+    /// Largest jerk j_up [rad/s³] (> 0).
+    pub j_up: f64,
+    /// Magnitude of the smallest jerk j_dn [rad/s³] (> 0).
+    pub j_dn: f64,
+    /// 1/j_up, 1/j_dn [s³/rad].
+    inv_up: f64,
+    inv_dn: f64,
+    /// k = 1 + j_up/j_dn: while the jerk is j_up the level W = v + a²/(2 j_dn) grows k times
+    /// as fast as the speed, dW/dt = k a (eq. 2.75).
+    k: f64,
+    /// 2 j_up/k = 2 j_up j_dn/(j_up + j_dn): the peak acceleration a* of a path that starts
+    /// at rest and turns to zero acceleration at speed v has a*² = (2 j_up/k) v (eq. 2.46).
+    peak_gain: f64,
+}
+
+impl Rates {
+    fn new(j_up: f64, j_dn: f64) -> Self {
+        let (inv_up, inv_dn) = (1.0 / j_up, 1.0 / j_dn);
+        let k = 1.0 + j_up * inv_dn;
+        Self {
+            j_up,
+            j_dn,
+            inv_up,
+            inv_dn,
+            k,
+            peak_gain: 2.0 * j_up / k,
+        }
+    }
+
+    /// The synchronisation level W = v + a²/(2 j_dn): the speed at which a phase of jerk
+    /// −j_dn started in `x` passes zero acceleration (eq. 2.75).
+    #[inline]
+    fn level(&self, x: &Kstate) -> f64 {
+        x.v + 0.5 * x.a * x.a * self.inv_dn
+    }
+}
+
 /// The maximal path from `x0`: jerk `j_up` to the peak acceleration (phase A), hold at
 /// `a_hi` (B), jerk −`j_dn` down to zero acceleration exactly at `v_hi` (C), cruise (D).
 #[derive(Debug, Clone, Copy)]
@@ -33,37 +74,40 @@ pub(crate) struct MaxPath {
     pub xb: Kstate,
     pub xc: Kstate,
     pub xd: Kstate,
+    /// 1/a of the hold (phase B) [s²/rad]; infinite if the path holds at zero.
+    inv_hold: f64,
 }
 
 impl MaxPath {
-    pub fn new(x0: Kstate, a_hi: f64, j_up: f64, j_dn: f64, v_hi: f64) -> Self {
+    fn new(x0: Kstate, a_hi: f64, r: &Rates, v_hi: f64) -> Self {
         // Peak acceleration a* where braking with j_dn ends exactly at v_hi (eq. 2.39, 2.46).
-        let c = 0.5 / j_up + 0.5 / j_dn;
-        let a_star = sqrt(((v_hi - x0.v + x0.a * x0.a / (2.0 * j_up)) / c).max(0.0));
+        let a_star = sqrt(((v_hi - x0.v + 0.5 * x0.a * x0.a * r.inv_up) * r.peak_gain).max(0.0));
         let a_pk = a_star.min(a_hi).max(x0.a);
-        let t_a = (a_pk - x0.a) / j_up;
-        let xb = x0.advance(j_up, t_a);
+        let t_a = (a_pk - x0.a) * r.inv_up;
+        let xb = x0.advance(r.j_up, t_a);
+        let inv_hold = 1.0 / a_pk;
         let t_b = if a_star > a_hi && a_pk > 0.0 {
-            ((v_hi - a_pk * a_pk / (2.0 * j_dn) - xb.v) / a_pk).max(0.0)
+            ((v_hi - r.level(&xb)) * inv_hold).max(0.0)
         } else {
             0.0
         };
         let xc = xb.advance(0.0, t_b);
-        let t_c = xc.a.max(0.0) / j_dn;
-        let mut xd = xc.advance(-j_dn, t_c);
+        let t_c = xc.a.max(0.0) * r.inv_dn;
+        let mut xd = xc.advance(-r.j_dn, t_c);
         // Exact in arithmetic; remove the rounding so that the cruise is clean.
         xd.a = 0.0;
         xd.v = v_hi;
         Self {
             x0,
-            j_up,
-            j_dn,
+            j_up: r.j_up,
+            j_dn: r.j_dn,
             t_a,
             t_b,
             t_c,
             xb,
             xc,
             xd,
+            inv_hold,
         }
     }
 
@@ -71,19 +115,20 @@ impl MaxPath {
     /// from the goal this is the arrival family used when the synchronisation starts with
     /// a negative acceleration: then the speed only falls after the switch and the backward
     /// path need not turn towards the speed limit.
-    pub fn unbounded(x0: Kstate, a_hi: f64, j_up: f64, j_dn: f64) -> Self {
-        let t_a = ((a_hi - x0.a) / j_up).max(0.0);
-        let xb = x0.advance(j_up, t_a);
+    fn unbounded(x0: Kstate, a_hi: f64, r: &Rates) -> Self {
+        let t_a = ((a_hi - x0.a) * r.inv_up).max(0.0);
+        let xb = x0.advance(r.j_up, t_a);
         Self {
             x0,
-            j_up,
-            j_dn,
+            j_up: r.j_up,
+            j_dn: r.j_dn,
             t_a,
             t_b: f64::INFINITY,
             t_c: 0.0,
             xb,
             xc: xb,
             xd: xb,
+            inv_hold: 1.0 / xb.a,
         }
     }
 
@@ -105,43 +150,33 @@ impl MaxPath {
         }
     }
 
-    /// Jerk of the path at time `t`.
-    pub fn jerk_at(&self, t: f64) -> f64 {
-        if t < self.t_a {
-            self.j_up
-        } else if t < self.t_a + self.t_b {
-            0.0
-        } else if t < self.t_cruise() {
-            -self.j_dn
+    /// State and jerk at time `t` in phases A and B (0 ≤ `t` ≤ t_a + t_b).
+    #[inline]
+    fn rising_at(&self, t: f64) -> (Kstate, f64) {
+        if t <= self.t_a {
+            (self.x0.advance(self.j_up, t), self.j_up)
         } else {
-            0.0
+            (self.xb.advance(0.0, t - self.t_a), 0.0)
         }
-    }
-
-    /// The synchronisation level W = v + a²/(2 j_dn): the speed at which a phase of jerk
-    /// −j_dn started in `x` passes zero acceleration (eq. 2.75).
-    pub fn level(&self, x: &Kstate) -> f64 {
-        x.v + x.a * x.a / (2.0 * self.j_dn)
     }
 
     /// Time in phase A at which the level is `w`; `rising` picks the branch after the
     /// acceleration has passed zero.
-    fn phase_a_time_at_level(&self, w: f64, rising: bool) -> f64 {
+    fn phase_a_time_at_level(&self, w: f64, rising: bool, r: &Rates) -> f64 {
         // W(t) = W(0) + k (a0 t + j t²/2), k = 1 + j_up/j_dn.
-        let k = 1.0 + self.j_up / self.j_dn;
         let a0 = self.x0.a;
-        let disc = (a0 * a0 + 2.0 * self.j_up * (w - self.level(&self.x0)) / k).max(0.0);
+        let disc = (a0 * a0 + (w - r.level(&self.x0)) * r.peak_gain).max(0.0);
         let root = sqrt(disc);
-        let t = if rising { -a0 + root } else { -a0 - root } / self.j_up;
+        let t = if rising { -a0 + root } else { -a0 - root } * r.inv_up;
         t.clamp(0.0, self.t_a)
     }
 
     /// Time at which the level first reaches `w` after the acceleration is ≥ 0 (phases A, B).
-    pub fn rising_time_at_level(&self, w: f64) -> f64 {
-        if w <= self.level(&self.xb) || self.t_b == 0.0 {
-            self.phase_a_time_at_level(w, true)
+    fn rising_time_at_level(&self, w: f64, r: &Rates) -> f64 {
+        if w <= r.level(&self.xb) || self.t_b == 0.0 {
+            self.phase_a_time_at_level(w, true, r)
         } else {
-            self.t_a + ((w - self.level(&self.xb)) / self.xb.a).clamp(0.0, self.t_b)
+            self.t_a + ((w - r.level(&self.xb)) * self.inv_hold).clamp(0.0, self.t_b)
         }
     }
 }
@@ -169,16 +204,17 @@ impl Plan {
 
 /// Forward and backward maximal paths for one direction, in the solved frame.
 struct Direction {
+    rates: Rates,
     fwd: MaxPath,
     bwd: MaxPath,
     /// The backward path without the turn to the speed limit, for the matches.
     arrive: MaxPath,
     vf: f64,
-    j_dn: f64,
 }
 
 impl Direction {
     fn new(x0: Kstate, goal: Kstate, k: &Kin) -> Self {
+        let rates = Rates::new(k.j_up, k.j_dn);
         // Backward in time: (p, v, a) → (−p, v, −a) turns the arrival at the goal into a
         // maximal path with the acceleration bound −a_lo (§2.7).
         let tilde = Kstate {
@@ -187,104 +223,116 @@ impl Direction {
             a: -goal.a,
         };
         Self {
-            fwd: MaxPath::new(x0, k.a_hi, k.j_up, k.j_dn, k.v_hi),
-            bwd: MaxPath::new(tilde, -k.a_lo, k.j_up, k.j_dn, k.v_hi),
-            arrive: MaxPath::unbounded(tilde, -k.a_lo, k.j_up, k.j_dn),
+            fwd: MaxPath::new(x0, k.a_hi, &rates, k.v_hi),
+            bwd: MaxPath::new(tilde, -k.a_lo, &rates, k.v_hi),
+            arrive: MaxPath::unbounded(tilde, -k.a_lo, &rates),
             vf: goal.v,
-            j_dn: k.j_dn,
+            rates,
         }
     }
 
     /// Position gap between the backward path and the end of the synchronisation started
-    /// at forward time `t`, its slope d/dt, the backward time and the synchronisation time.
+    /// at forward time `t` (in phases A, B of the forward path), its slope d/dt, the
+    /// backward time and the synchronisation time.
+    #[inline]
     fn gap(&self, t: f64) -> (f64, f64, f64, f64) {
-        let xf = self.fwd.at(t);
-        let w = self.fwd.level(&xf).max(self.vf);
-        let s = self.arrive.rising_time_at_level(w);
-        let xb = self.arrive.at(s);
+        let r = &self.rates;
+        let (xf, j_f) = self.fwd.rising_at(t);
+        let w = r.level(&xf).max(self.vf);
+        let s = self.arrive.rising_time_at_level(w, r);
+        let (xb, j_b) = self.arrive.rising_at(s);
         // Eq. (2.72) with the backward torque: a_B = −ã.
-        let t_sync = (xf.a + xb.a) / self.j_dn;
-        let end = xf.advance(-self.j_dn, t_sync);
-        // Slope: the levels stay equal, ds/dt = W'(t)/V'(s) with W' = a (1 + j/j_dn); the
-        // synchronisation ends with the backward speed, so it enters only through t_sync.
-        let (j_f, j_b) = (self.fwd.jerk_at(t), self.arrive.jerk_at(s));
-        let ds = xf.a * (1.0 + j_f / self.j_dn) / (xb.a * (1.0 + j_b / self.j_dn));
-        let dts = (j_f + j_b * ds) / self.j_dn;
+        let t_sync = (xf.a + xb.a) * r.inv_dn;
+        let end = xf.advance(-r.j_dn, t_sync);
+        // Slope: the levels stay equal, ds/dt = W'(t)/V'(s) with W' = a (1 + j/j_dn) (k
+        // while the jerk is j_up, 1 on the hold); the synchronisation ends with the
+        // backward speed, so it enters only through t_sync.
+        let gain = |j: f64| if j > 0.0 { r.k } else { 1.0 };
+        let ds = xf.a * gain(j_f) / (xb.a * gain(j_b));
+        let dts = (j_f + j_b * ds) * r.inv_dn;
         let slope = -xb.v * ds - (xf.v + t_sync * (xf.a + t_sync * j_f / 2.0)) - xb.v * dts;
         (-xb.p - end.p, slope, s, t_sync)
     }
 
+    /// Adds the fastest plan of this direction to `best` if it beats it; the pieces whose
+    /// shortest plan cannot are not searched.
     fn solve(&self, sign: f64, best: &mut Option<Plan>) {
-        let mut keep = |plan: Plan| {
-            // A synchronisation needs the backward torque below the forward one (eq. 2.73).
-            if plan.t_sync >= -1e-12 * (1.0 + plan.duration())
-                && best.is_none_or(|b| plan.duration() < b.duration())
-            {
-                *best = Some(Plan {
-                    t_sync: plan.t_sync.max(0.0),
-                    ..plan
-                });
-            }
-        };
+        let r = &self.rates;
         let fwd = &self.fwd;
         let t_cr = fwd.t_a + fwd.t_b;
         let gap_cruise = -self.bwd.xd.p - fwd.xd.p;
         if gap_cruise >= 0.0 {
-            keep(Plan {
-                t_fwd: fwd.t_cruise() + gap_cruise / fwd.xd.v,
-                t_sync: 0.0,
-                t_bwd: self.bwd.t_cruise(),
-                sign,
-                cruise: true,
-            });
+            keep(
+                best,
+                Plan {
+                    t_fwd: fwd.t_cruise() + gap_cruise / fwd.xd.v,
+                    t_sync: 0.0,
+                    t_bwd: self.bwd.t_cruise(),
+                    sign,
+                    cruise: true,
+                },
+            );
         }
-        // Pieces of forward time on which the gap is smooth and the level ≥ v_f.
+        // Two pieces of forward time on which the gap is smooth and the level ≥ v_f: while
+        // the acceleration is negative the level falls (and may exceed v_hi: the speed
+        // falls from the switch on, so only the level has to match); from where it is
+        // ≥ 0 on the level rises until the forward path turns to the speed limit at t_cr.
         let vf = self.vf;
-        let w0 = fwd.level(&fwd.x0);
-        let mut pieces = [(0.0, -1.0); 2];
+        let w0 = r.level(&fwd.x0);
         let (t_m, w_m) = if fwd.x0.a < 0.0 {
-            let t_m = (-fwd.x0.a / fwd.j_up).min(fwd.t_a);
-            (t_m, fwd.level(&fwd.at(t_m)))
+            let t_m = (-fwd.x0.a * r.inv_up).min(fwd.t_a);
+            (t_m, r.level(&fwd.at(t_m)))
         } else {
             (0.0, w0)
         };
-        // While the acceleration is negative the level falls (and may exceed v_hi: the
-        // speed falls from the switch on, so only the level has to match).
-        if t_m > 0.0 && w0 >= vf {
-            let begin = 0.0;
-            let end = if w_m >= vf {
-                t_m
-            } else {
-                fwd.phase_a_time_at_level(vf, false)
-            };
-            pieces[0] = (begin, end);
-        }
-        let start = if w_m >= vf {
+        let rise = if w_m >= vf {
             t_m
         } else {
-            fwd.rising_time_at_level(vf)
+            fwd.rising_time_at_level(vf, r)
         };
-        pieces[1] = (start, t_cr);
-        for (lo, hi) in pieces {
-            if hi < lo {
-                continue;
-            }
-            let (g_lo, _, s_lo, ts_lo) = self.gap(lo);
-            if g_lo == 0.0 {
-                keep(Plan {
-                    t_fwd: lo,
-                    t_sync: ts_lo,
-                    t_bwd: s_lo,
-                    sign,
-                    cruise: false,
-                });
-                continue;
-            }
-            let (g_hi, ..) = self.gap(hi);
-            if (g_lo > 0.0) == (g_hi > 0.0) {
-                continue;
-            }
-            let t = newton_bracketed(
+        let at_rise = self.gap(rise);
+        if t_m > 0.0 && w0 >= vf {
+            let (end, at_end) = if w_m >= vf {
+                (t_m, at_rise)
+            } else {
+                let end = fwd.phase_a_time_at_level(vf, false, r);
+                (end, self.gap(end))
+            };
+            // The level falls: the backward time is at least its value at the end.
+            let bound = at_end.2;
+            self.search(sign, (0.0, self.gap(0.0)), (end, at_end.0), bound, best);
+        }
+        if rise <= t_cr {
+            // The level rises with t, and with it the backward time and the
+            // synchronisation (both accelerations grow): the plan at `rise` is the
+            // piece's shortest. At t_cr the synchronisation is the two turns to the
+            // speed limit without cruise: the gap there is the cruise gap.
+            let bound = rise + at_rise.3 + at_rise.2;
+            self.search(sign, (rise, at_rise), (t_cr, gap_cruise), bound, best);
+        }
+    }
+
+    /// The root of the gap between forward times `lo` and `hi` (with the gap's values
+    /// there), if the gap changes sign, as a plan into `best`; not searched if `bound`, a
+    /// lower bound on the duration of any plan on the piece, does not beat `best`.
+    fn search(
+        &self,
+        sign: f64,
+        (lo, at_lo): (f64, (f64, f64, f64, f64)),
+        (hi, g_hi): (f64, f64),
+        bound: f64,
+        best: &mut Option<Plan>,
+    ) {
+        if best.is_some_and(|b| bound >= b.duration()) {
+            return;
+        }
+        let (g_lo, _, s_lo, ts_lo) = at_lo;
+        let t = if g_lo == 0.0 {
+            lo
+        } else if (g_lo > 0.0) == (g_hi > 0.0) {
+            return;
+        } else {
+            newton_bracketed(
                 |t| {
                     let (g, slope, ..) = self.gap(t);
                     (g, slope)
@@ -293,25 +341,64 @@ impl Direction {
                 hi,
                 g_lo,
                 g_hi,
-            );
+            )
+        };
+        let (s, ts) = if t == lo {
+            (s_lo, ts_lo)
+        } else {
             let (_, _, s, ts) = self.gap(t);
-            keep(Plan {
+            (s, ts)
+        };
+        keep(
+            best,
+            Plan {
                 t_fwd: t,
                 t_sync: ts,
                 t_bwd: s,
                 sign,
                 cruise: false,
-            });
-        }
+            },
+        );
+    }
+}
+
+/// Replaces `best` by `plan` if that is faster and valid.
+fn keep(best: &mut Option<Plan>, plan: Plan) {
+    // A synchronisation needs the backward torque below the forward one (eq. 2.73).
+    if plan.t_sync >= -1e-12 * (1.0 + plan.duration())
+        && best.is_none_or(|b| plan.duration() < b.duration())
+    {
+        *best = Some(Plan {
+            t_sync: plan.t_sync.max(0.0),
+            ..plan
+        });
     }
 }
 
 /// Solves the time-optimal plan from `x0` to `goal` (kinematic, original frame).
 pub(crate) fn plan(x0: Kstate, goal: Kstate, k: &Kin) -> Option<Plan> {
+    solved(x0, goal, k).map(|(plan, _)| plan)
+}
+
+/// [`plan`] with the paths of the direction it takes.
+fn solved(x0: Kstate, goal: Kstate, k: &Kin) -> Option<(Plan, Direction)> {
+    let up = Direction::new(x0, goal, k);
+    let down = Direction::new(x0.neg(), goal.neg(), &k.mirrored());
+    // The direction that first pushes towards where the goal lies (past the distance
+    // the speed change itself covers) is solved first: its plan is usually the faster,
+    // and it then spares the other direction most of its search.
+    let change = if goal.v > x0.v { k.a_hi } else { k.a_lo };
+    let ahead = goal.p - x0.p > (goal.v * goal.v - x0.v * x0.v) / (2.0 * change);
     let mut best = None;
-    Direction::new(x0, goal, k).solve(1.0, &mut best);
-    Direction::new(x0.neg(), goal.neg(), &k.mirrored()).solve(-1.0, &mut best);
-    best
+    let order = if ahead {
+        [(1.0, &up), (-1.0, &down)]
+    } else {
+        [(-1.0, &down), (1.0, &up)]
+    };
+    for (sign, d) in order {
+        d.solve(sign, &mut best);
+    }
+    best.map(|plan: Plan| (plan, if plan.sign > 0.0 { up } else { down }))
 }
 
 /// Largest number of constant-jerk segments of a trajectory: two of the brake pre-phase,
@@ -367,34 +454,19 @@ impl ContinuousTrajectory {
         let (x0, goal) = axis.check(start, target)?;
         let k = axis.kin();
         let (brake, braked_start) = braked(x0, &k);
-        let plan = plan(braked_start, goal, &k).ok_or(OtgError::NoPlan)?;
-        Ok(Self::from_plan(
-            axis,
-            x0,
-            &brake,
-            braked_start,
-            &plan,
-            goal,
-            &k,
-        ))
+        let (plan, direction) = solved(braked_start, goal, &k).ok_or(OtgError::NoPlan)?;
+        Ok(Self::from_plan(axis, x0, &brake, &plan, &direction, goal))
     }
 
-    /// The trajectory from `start`: `brake`, then `plan` from `x0`, the state after it.
+    /// The trajectory from `start`: `brake`, then `plan` along the paths of `d`.
     fn from_plan(
         axis: &OtgAxis,
         start: Kstate,
         brake: &[(f64, f64); 2],
-        x0: Kstate,
         plan: &Plan,
+        d: &Direction,
         goal: Kstate,
-        k: &Kin,
     ) -> Self {
-        let (k, x, g) = if plan.sign > 0.0 {
-            (*k, x0, goal)
-        } else {
-            (k.mirrored(), x0.neg(), goal.neg())
-        };
-        let d = Direction::new(x, g, &k);
         let (f, b) = (&d.fwd, if plan.cruise { &d.bwd } else { &d.arrive });
         let t = plan.t_fwd;
         let s = plan.t_bwd;
@@ -406,7 +478,7 @@ impl ContinuousTrajectory {
             (0.0, part(f.t_a, f.t_b, t)),
             (-f.j_dn, part(f.t_a + f.t_b, f.t_c, t)),
             (0.0, (t - f.t_cruise()).max(0.0)),
-            (-k.j_dn, plan.t_sync),
+            (-d.rates.j_dn, plan.t_sync),
             (-b.j_dn, (s - b.t_a - b.t_b).max(0.0)),
             (0.0, part(b.t_a, b.t_b, s)),
             (b.j_up, part(0.0, b.t_a, s)),
