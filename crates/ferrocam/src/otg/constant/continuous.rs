@@ -21,7 +21,7 @@ use crate::numerics::newton_bracketed;
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// The jerk bounds of one direction with the ratios the construction uses, worked out once
-/// per direction so that the searches multiply instead of divide.
+/// per plan for both directions so that the searches multiply instead of divide.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Rates {
     /// Largest jerk j_up [rad/s³] (> 0).
@@ -37,20 +37,40 @@ pub(crate) struct Rates {
     /// 2 j_up/k = 2 j_up j_dn/(j_up + j_dn): the peak acceleration a* of a path that starts
     /// at rest and turns to zero acceleration at speed v has a*² = (2 j_up/k) v (eq. 2.46).
     peak_gain: f64,
+    /// 1/a_hi and 1/(−a_lo) [s²/rad]: the holds of the forward and the backward path.
+    inv_a_hi: f64,
+    inv_a_lo: f64,
 }
 
 impl Rates {
-    fn new(j_up: f64, j_dn: f64) -> Self {
-        let (inv_up, inv_dn) = (1.0 / j_up, 1.0 / j_dn);
-        let k = 1.0 + j_up * inv_dn;
-        Self {
-            j_up,
-            j_dn,
+    /// The rates of the direction u_pmax first (§2.6) and of the mirrored one (Appendix
+    /// 7.2, [`Kin::mirrored`]): the same five reciprocals serve both.
+    fn both(k: &Kin) -> (Self, Self) {
+        let sum = k.j_up + k.j_dn;
+        let (inv_up, inv_dn, inv_sum) = (1.0 / k.j_up, 1.0 / k.j_dn, 1.0 / sum);
+        let (inv_a_hi, inv_a_lo) = (1.0 / k.a_hi, -1.0 / k.a_lo);
+        let peak_gain = 2.0 * k.j_up * k.j_dn * inv_sum;
+        let up = Self {
+            j_up: k.j_up,
+            j_dn: k.j_dn,
             inv_up,
             inv_dn,
-            k,
-            peak_gain: 2.0 * j_up / k,
-        }
+            k: sum * inv_dn,
+            peak_gain,
+            inv_a_hi,
+            inv_a_lo,
+        };
+        let down = Self {
+            j_up: k.j_dn,
+            j_dn: k.j_up,
+            inv_up: inv_dn,
+            inv_dn: inv_up,
+            k: sum * inv_up,
+            peak_gain,
+            inv_a_hi: inv_a_lo,
+            inv_a_lo: inv_a_hi,
+        };
+        (up, down)
     }
 
     /// The synchronisation level W = v + a²/(2 j_dn): the speed at which a phase of jerk
@@ -74,18 +94,20 @@ pub(crate) struct MaxPath {
     pub xb: Kstate,
     pub xc: Kstate,
     pub xd: Kstate,
-    /// 1/a of the hold (phase B) [s²/rad]; infinite if the path holds at zero.
+    /// 1/a of the hold (phase B) [s²/rad].
     inv_hold: f64,
 }
 
 impl MaxPath {
-    fn new(x0: Kstate, a_hi: f64, r: &Rates, v_hi: f64) -> Self {
+    /// The path with the hold at `a_hi` (and its reciprocal `inv_a_hi`).
+    fn new(x0: Kstate, (a_hi, inv_a_hi): (f64, f64), r: &Rates, v_hi: f64) -> Self {
         // Peak acceleration a* where braking with j_dn ends exactly at v_hi (eq. 2.39, 2.46).
         let a_star = sqrt(((v_hi - x0.v + 0.5 * x0.a * x0.a * r.inv_up) * r.peak_gain).max(0.0));
         let a_pk = a_star.min(a_hi).max(x0.a);
         let t_a = (a_pk - x0.a) * r.inv_up;
         let xb = x0.advance(r.j_up, t_a);
-        let inv_hold = 1.0 / a_pk;
+        // A hold is at a_hi (x0.a ≤ a_hi: the start lies within the limits).
+        let inv_hold = inv_a_hi;
         let t_b = if a_star > a_hi && a_pk > 0.0 {
             ((v_hi - r.level(&xb)) * inv_hold).max(0.0)
         } else {
@@ -115,7 +137,7 @@ impl MaxPath {
     /// from the goal this is the arrival family used when the synchronisation starts with
     /// a negative acceleration: then the speed only falls after the switch and the backward
     /// path need not turn towards the speed limit.
-    fn unbounded(x0: Kstate, a_hi: f64, r: &Rates) -> Self {
+    fn unbounded(x0: Kstate, (a_hi, inv_a_hi): (f64, f64), r: &Rates) -> Self {
         let t_a = ((a_hi - x0.a) * r.inv_up).max(0.0);
         let xb = x0.advance(r.j_up, t_a);
         Self {
@@ -128,7 +150,7 @@ impl MaxPath {
             xb,
             xc: xb,
             xd: xb,
-            inv_hold: 1.0 / xb.a,
+            inv_hold: inv_a_hi,
         }
     }
 
@@ -213,8 +235,7 @@ struct Direction {
 }
 
 impl Direction {
-    fn new(x0: Kstate, goal: Kstate, k: &Kin) -> Self {
-        let rates = Rates::new(k.j_up, k.j_dn);
+    fn new(x0: Kstate, goal: Kstate, k: &Kin, rates: Rates) -> Self {
         // Backward in time: (p, v, a) → (−p, v, −a) turns the arrival at the goal into a
         // maximal path with the acceleration bound −a_lo (§2.7).
         let tilde = Kstate {
@@ -223,9 +244,9 @@ impl Direction {
             a: -goal.a,
         };
         Self {
-            fwd: MaxPath::new(x0, k.a_hi, &rates, k.v_hi),
-            bwd: MaxPath::new(tilde, -k.a_lo, &rates, k.v_hi),
-            arrive: MaxPath::unbounded(tilde, -k.a_lo, &rates),
+            fwd: MaxPath::new(x0, (k.a_hi, rates.inv_a_hi), &rates, k.v_hi),
+            bwd: MaxPath::new(tilde, (-k.a_lo, rates.inv_a_lo), &rates, k.v_hi),
+            arrive: MaxPath::unbounded(tilde, (-k.a_lo, rates.inv_a_lo), &rates),
             vf: goal.v,
             rates,
         }
@@ -382,8 +403,9 @@ pub(crate) fn plan(x0: Kstate, goal: Kstate, k: &Kin) -> Option<Plan> {
 
 /// [`plan`] with the paths of the direction it takes.
 fn solved(x0: Kstate, goal: Kstate, k: &Kin) -> Option<(Plan, Direction)> {
-    let up = Direction::new(x0, goal, k);
-    let down = Direction::new(x0.neg(), goal.neg(), &k.mirrored());
+    let (up_rates, down_rates) = Rates::both(k);
+    let up = Direction::new(x0, goal, k, up_rates);
+    let down = Direction::new(x0.neg(), goal.neg(), &k.mirrored(), down_rates);
     // The direction that first pushes towards where the goal lies (past the distance
     // the speed change itself covers) is solved first: its plan is usually the faster,
     // and it then spares the other direction most of its search.
