@@ -329,7 +329,21 @@ impl Direction {
             // piece's shortest. At t_cr the synchronisation is the two turns to the
             // speed limit without cruise: the gap there is the cruise gap.
             let bound = rise + at_rise.3 + at_rise.2;
-            self.search(sign, (rise, at_rise), (t_cr, gap_cruise), bound, best);
+            if best.is_some_and(|b| bound >= b.duration()) {
+                return;
+            }
+            // Where both paths hold their accelerations the root has a closed form; below
+            // that the search runs on what is left.
+            let mut hi = (t_cr, gap_cruise);
+            if let Some(holds) = Holds::new(self, rise) {
+                let g = holds.gap(holds.tau_lo);
+                if g != 0.0 && (g > 0.0) != (gap_cruise > 0.0) {
+                    keep(best, holds.plan(gap_cruise, sign, fwd.t_a, self.arrive.t_a));
+                    return;
+                }
+                hi = (fwd.t_a + holds.tau_lo, g);
+            }
+            self.search(sign, (rise, at_rise), hi, bound, best);
         }
     }
 
@@ -380,6 +394,85 @@ impl Direction {
                 cruise: false,
             },
         );
+    }
+}
+
+/// The gap where both paths hold: the forward one at A = a_hi from its hold start (p, v)
+/// for τ = t − t_a, the backward one at B = −a_lo from (p̃, ṽ) for σ. Equal levels
+/// v + A τ + A²/(2 j_dn) = ṽ + B σ + B²/(2 j_dn) make σ = α + β τ linear, the
+/// synchronisation (A + B)/j_dn constant (eq. 2.72), and the gap a quadratic in τ.
+struct Holds {
+    /// The quadratic's coefficients c0, c1, c2 (c2 < 0).
+    c: [f64; 3],
+    alpha: f64,
+    beta: f64,
+    t_sync: f64,
+    /// Where the region begins (both paths in their holds, and at least `rise`) and ends.
+    tau_lo: f64,
+    tau_hi: f64,
+}
+
+impl Holds {
+    /// The region of `d` from forward time `rise` on, if the forward path holds there.
+    fn new(d: &Direction, rise: f64) -> Option<Self> {
+        let (f, b, r) = (&d.fwd, &d.arrive, &d.rates);
+        if f.t_b <= 0.0 {
+            return None;
+        }
+        let (fx, bx) = (&f.xb, &b.xb);
+        let (w_f, w_b) = (r.level(fx), r.level(bx));
+        let (alpha, beta) = ((w_f - w_b) * b.inv_hold, fx.a * b.inv_hold);
+        let tau_lo = (rise - f.t_a).max((w_b - w_f) * f.inv_hold).max(0.0);
+        if tau_lo > f.t_b {
+            return None;
+        }
+        let ts = (fx.a + bx.a) * r.inv_dn;
+        // −(p̃ + ṽ σ + B σ²/2) − (p_f + v_f ts + A ts²/2 − j_dn ts³/6) with
+        // p_f = p + v τ + A τ²/2, v_f = v + A τ.
+        let end0 = fx.p + ts * (fx.v + ts * (fx.a / 2.0 - ts * r.j_dn / 6.0));
+        let back0 = bx.p + alpha * (bx.v + alpha * bx.a / 2.0);
+        let c = [
+            -back0 - end0,
+            -beta * (bx.v + bx.a * alpha) - fx.v - fx.a * ts,
+            -(bx.a * beta * beta + fx.a) / 2.0,
+        ];
+        Some(Self {
+            c,
+            alpha,
+            beta,
+            t_sync: ts,
+            tau_lo,
+            tau_hi: f.t_b,
+        })
+    }
+
+    fn gap(&self, tau: f64) -> f64 {
+        self.c[0] + tau * (self.c[1] + tau * self.c[2])
+    }
+
+    /// The plan at the root in [τ_lo, τ_hi], where the gap changes sign (`g_hi` at τ_hi):
+    /// the root of the quadratic there, in the cancellation-free form, polished by one
+    /// Newton step on the quadratic. `t_a`, `s_a`: where the holds begin.
+    fn plan(&self, g_hi: f64, sign: f64, t_a: f64, s_a: f64) -> Plan {
+        let [c0, c1, c2] = self.c;
+        let root = sqrt((c1 * c1 - 4.0 * c2 * c0).max(0.0));
+        let q = -0.5 * (c1 + if c1 >= 0.0 { root } else { -root });
+        let (r1, r2) = (q / c2, c0 / q);
+        let (lo, hi) = (self.tau_lo, self.tau_hi);
+        // The root inside; the other one lies outside (one sign change).
+        let inside = |r: f64| r >= lo && r <= hi;
+        let mut tau = if inside(r1) || !inside(r2) { r1 } else { r2 };
+        if !tau.is_finite() || g_hi == 0.0 {
+            tau = hi;
+        }
+        tau = (tau - self.gap(tau) / (c1 + 2.0 * c2 * tau)).clamp(lo, hi);
+        Plan {
+            t_fwd: t_a + tau,
+            t_sync: self.t_sync,
+            t_bwd: s_a + self.alpha + self.beta * tau,
+            sign,
+            cruise: false,
+        }
     }
 }
 
