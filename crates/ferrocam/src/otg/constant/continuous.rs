@@ -17,7 +17,7 @@
 use super::axis::OtgAxis;
 use super::kinematics::{Kin, Kstate, brake};
 use crate::math::sqrt;
-use crate::numerics::newton_bracketed;
+use crate::numerics::{illinois, newton_bracketed};
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// The jerk bounds of one direction with the ratios the construction uses, worked out once
@@ -321,7 +321,9 @@ impl Direction {
             };
             // The level falls: the backward time is at least its value at the end.
             let bound = at_end.2;
-            self.search(sign, (0.0, self.gap(0.0)), (end, at_end.0), bound, best);
+            if best.is_none_or(|b| bound < b.duration()) {
+                self.falling(sign, end, at_end, bound, best);
+            }
         }
         if rise <= t_cr {
             // The level rises with t, and with it the backward time and the
@@ -344,6 +346,75 @@ impl Direction {
                 hi = (fwd.t_a + holds.tau_lo, g);
             }
             self.search(sign, (rise, at_rise), hi, bound, best);
+        }
+    }
+
+    /// The piece [0, `end`] of falling level (acceleration < 0), `at_end` the gap there.
+    ///
+    /// Here the gap need not be monotone: it can cross zero up to three times (the
+    /// up-down-up profiles whose acceleration keeps its sign have two extrema in it). The
+    /// piece is cut into [`FALLING_PARTS`] parts, each searched as [`Self::part`] does.
+    fn falling(
+        &self,
+        sign: f64,
+        end: f64,
+        at_end: (f64, f64, f64, f64),
+        bound: f64,
+        best: &mut Option<Plan>,
+    ) {
+        let mut from = (0.0, self.gap(0.0));
+        for i in 1..=FALLING_PARTS {
+            let to = if i == FALLING_PARTS {
+                (end, at_end)
+            } else {
+                let t = end * i as f64 / FALLING_PARTS as f64;
+                (t, self.gap(t))
+            };
+            self.part(sign, from, to, bound, best);
+            from = to;
+        }
+    }
+
+    /// One part of the falling piece: searched if the gap changes sign; if not, but it
+    /// leaves the part's end away from zero after entering it towards zero, the extremum
+    /// between (a root of the slope) splits the part in two. A start where the gap is
+    /// stationary (as when the start holds the acceleration limit: the synchronisation is
+    /// then empty and its slope zero) counts as towards zero.
+    fn part(
+        &self,
+        sign: f64,
+        (lo, at_lo): (f64, (f64, f64, f64, f64)),
+        (hi, at_hi): (f64, (f64, f64, f64, f64)),
+        bound: f64,
+        best: &mut Option<Plan>,
+    ) {
+        // The level falls, so the backward time is at least its value at `hi`.
+        let bound = bound.max(lo + at_hi.2);
+        if best.is_some_and(|b| bound >= b.duration()) {
+            return;
+        }
+        let (g_lo, g_hi) = (at_lo.0, at_hi.0);
+        let toward = |slope: f64| (g_lo > 0.0) == (slope < 0.0) && slope != 0.0;
+        let dip = (g_lo > 0.0) == (g_hi > 0.0)
+            && g_lo != 0.0
+            && toward(-at_hi.1)
+            && (toward(at_lo.1) || at_lo.1.abs() <= 1e-9 * at_hi.1.abs());
+        if dip {
+            // The slope changes sign on (lo, hi); if it is zero at lo, from just inside.
+            let from = if toward(at_lo.1) {
+                lo
+            } else {
+                lo + 1e-9 * (hi - lo)
+            };
+            if !toward(self.gap(from).1) {
+                return;
+            }
+            let t_x = illinois(|t| self.gap(t).1, from, hi, 1e-9 * (hi - lo));
+            let at_x = self.gap(t_x);
+            self.search(sign, (lo, at_lo), (t_x, at_x.0), bound, best);
+            self.search(sign, (t_x, at_x), (hi, g_hi), bound, best);
+        } else {
+            self.search(sign, (lo, at_lo), (hi, g_hi), bound, best);
         }
     }
 
@@ -475,6 +546,10 @@ impl Holds {
         }
     }
 }
+
+/// The parts the falling piece is searched in (three roots at most; four parts, each
+/// with at most one extremum in the cases seen, find them all).
+const FALLING_PARTS: usize = 4;
 
 /// Replaces `best` by `plan` if that is faster and valid.
 fn keep(best: &mut Option<Plan>, plan: Plan) {
