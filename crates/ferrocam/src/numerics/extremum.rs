@@ -82,6 +82,61 @@ pub fn maximize(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, x_tolerance: f64)
     (x, -fx)
 }
 
+/// A stationary point of `f` in [lo, hi], where `f` gives (value, slope) and the slopes at
+/// the ends (`at_lo`, `at_hi`: value and slope there) have opposite signs. Each step goes to
+/// the extremum of the cubic that matches value and slope at both ends of the bracket
+/// (J. Nocedal, S. J. Wright, "Numerical Optimization", 2nd ed., Springer 2006, eq. 3.59),
+/// bisection where that is not strictly inside; the end with the slope of the same sign
+/// moves there. Until the bracket or a step is narrower than `tolerance`, a slope is exactly
+/// zero (the point is returned: a caller's `f` can stop the search so), or 100 evaluations.
+///
+/// ```
+/// use ferrocam::numerics::stationary_bracketed;
+/// let f = |x: f64| (x.cos(), -x.sin());
+/// let x = stationary_bracketed(f, 2.0, 4.0, f(2.0), f(4.0), 1e-12);
+/// assert!((x - std::f64::consts::PI).abs() < 1e-12);
+/// ```
+pub fn stationary_bracketed(
+    f: impl Fn(f64) -> (f64, f64),
+    mut lo: f64,
+    mut hi: f64,
+    mut at_lo: (f64, f64),
+    mut at_hi: (f64, f64),
+    tolerance: f64,
+) -> f64 {
+    let lo_rising = at_lo.1 > 0.0;
+    let mut x = lo;
+    for _ in 0..100 {
+        if hi - lo <= tolerance {
+            break;
+        }
+        // The formula is for a minimum: a maximum is the minimum of −f.
+        let m = if lo_rising { -1.0 } else { 1.0 };
+        let ((g_a, d_a), (g_b, d_b)) = ((m * at_lo.0, m * at_lo.1), (m * at_hi.0, m * at_hi.1));
+        let d1 = d_a + d_b - 3.0 * (g_a - g_b) / (lo - hi);
+        // d_a d_b < 0, so the root is real; hi > lo.
+        let d2 = crate::math::sqrt(d1 * d1 - d_a * d_b);
+        let cubic = hi - (hi - lo) * (d_b + d2 - d1) / (d_b - d_a + 2.0 * d2);
+        let next = if cubic > lo && cubic < hi {
+            cubic
+        } else {
+            0.5 * (lo + hi)
+        };
+        let step = (next - x).abs();
+        x = next;
+        let at = f(x);
+        if at.1 == 0.0 || step <= tolerance {
+            return x;
+        }
+        if (at.1 > 0.0) == lo_rising {
+            (lo, at_lo) = (x, at);
+        } else {
+            (hi, at_hi) = (x, at);
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,5 +148,28 @@ mod tests {
         // Increasing function: the maximum is at the upper end.
         let (x, _) = maximize(|x| x, 0.0, 1.0, 1e-12);
         assert!(x > 1.0 - 1e-10);
+    }
+
+    /// A quartic whose minimum sits far from the bracket's middle: cubic steps reach it to
+    /// 1e-12 in a handful of evaluations, and stay inside the bracket.
+    #[test]
+    fn stationary_point_by_cubic_steps() {
+        let calls = core::cell::Cell::new(0);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            let y = x - 0.1;
+            (y.powi(4) + y * y, 4.0 * y.powi(3) + 2.0 * y)
+        };
+        let x = stationary_bracketed(f, -1.0, 3.0, f(-1.0), f(3.0), 1e-12);
+        assert!((x - 0.1).abs() < 1e-12, "{x}");
+        assert!(calls.get() <= 2 + 7, "{}", calls.get());
+        // The same for the maximum of −f.
+        calls.set(0);
+        let g = |x: f64| {
+            let (v, d) = f(x);
+            (-v, -d)
+        };
+        let x = stationary_bracketed(g, -1.0, 3.0, g(-1.0), g(3.0), 1e-12);
+        assert!((x - 0.1).abs() < 1e-12 && calls.get() <= 2 + 7, "{x}");
     }
 }

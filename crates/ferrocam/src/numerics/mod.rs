@@ -1,6 +1,6 @@
 //! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
-//! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, a bracketed 1-D
-//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 5(4)),
+//! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, bracketed 1-D
+//! extremum finders, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 5(4)),
 //! small dense linear algebra (products, Cholesky inverse, matrix exponential) and complex
 //! numbers. All fixed-size, no allocation, `no_std`.
 
@@ -13,7 +13,7 @@ mod roots;
 mod series;
 
 pub use complex::Complex;
-pub use extremum::maximize;
+pub use extremum::{maximize, stationary_bracketed};
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
 pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
 pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, integrate, rk4_step};

@@ -17,7 +17,7 @@
 use super::axis::OtgAxis;
 use super::kinematics::{Kin, Kstate, brake};
 use crate::math::sqrt;
-use crate::numerics::{illinois, newton_bracketed};
+use crate::numerics::{newton_bracketed, stationary_bracketed};
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
 /// The jerk bounds of one direction with the ratios the construction uses, worked out once
@@ -395,22 +395,51 @@ impl Direction {
         }
         let (g_lo, g_hi) = (at_lo.0, at_hi.0);
         let toward = |slope: f64| (g_lo > 0.0) == (slope < 0.0) && slope != 0.0;
+        // Unless the gap is too far from zero for the slopes to bring it there: with the
+        // slope monotone on each side of the extremum, the gap changes by at most
+        // |slope at the end| × width on that side (twice that is required at both ends).
+        let width = hi - lo;
+        let far =
+            g_lo.abs() > 2.0 * at_lo.1.abs() * width && g_hi.abs() > 2.0 * at_hi.1.abs() * width;
         let dip = (g_lo > 0.0) == (g_hi > 0.0)
             && g_lo != 0.0
+            && !far
             && toward(-at_hi.1)
             && (toward(at_lo.1) || at_lo.1.abs() <= 1e-9 * at_hi.1.abs());
         if dip {
             // The slope changes sign on (lo, hi); if it is zero at lo, from just inside.
             let from = if toward(at_lo.1) {
-                lo
+                (lo, at_lo)
             } else {
-                lo + 1e-9 * (hi - lo)
+                let from = lo + 1e-9 * (hi - lo);
+                let at = self.gap(from);
+                if !toward(at.1) {
+                    return;
+                }
+                (from, at)
             };
-            if !toward(self.gap(from).1) {
-                return;
-            }
-            let t_x = illinois(|t| self.gap(t).1, from, hi, 1e-9 * (hi - lo));
-            let at_x = self.gap(t_x);
+            // Any point of the search where the gap has crossed zero splits the part at
+            // once (a zero slope ends the search there). Otherwise the extremum to 1e-9 of
+            // the part: the gap there is then within ~1e-18 of the part's curvature scale
+            // of its extreme value, so only a tangency closer than that could be missed.
+            let crossed = core::cell::Cell::new(None);
+            let t_x = stationary_bracketed(
+                |t| {
+                    let at = self.gap(t);
+                    if (at.0 > 0.0) != (g_lo > 0.0) {
+                        crossed.set(Some(at));
+                        (at.0, 0.0)
+                    } else {
+                        (at.0, at.1)
+                    }
+                },
+                from.0,
+                hi,
+                (from.1.0, from.1.1),
+                (g_hi, at_hi.1),
+                1e-9 * (hi - lo),
+            );
+            let at_x = crossed.get().unwrap_or_else(|| self.gap(t_x));
             self.search(sign, (lo, at_lo), (t_x, at_x.0), bound, best);
             self.search(sign, (t_x, at_x), (hi, g_hi), bound, best);
         } else {
