@@ -313,17 +313,12 @@ impl Direction {
         };
         let at_rise = self.gap(rise);
         if t_m > 0.0 && w0 >= vf {
-            let (end, at_end) = if w_m >= vf {
-                (t_m, at_rise)
+            let end = if w_m >= vf {
+                (t_m, Some(at_rise))
             } else {
-                let end = fwd.phase_a_time_at_level(vf, false, r);
-                (end, self.gap(end))
+                (fwd.phase_a_time_at_level(vf, false, r), None)
             };
-            // The level falls: the backward time is at least its value at the end.
-            let bound = at_end.2;
-            if best.is_none_or(|b| bound < b.duration()) {
-                self.falling(sign, end, at_end, bound, best);
-            }
+            self.falling(sign, end, best);
         }
         if rise <= t_cr {
             // The level rises with t, and with it the backward time and the
@@ -349,28 +344,43 @@ impl Direction {
         }
     }
 
-    /// The piece [0, `end`] of falling level (acceleration < 0), `at_end` the gap there.
+    /// The piece [0, `end`] of falling level (acceleration < 0), with the gap at `end` if
+    /// known.
     ///
     /// Here the gap need not be monotone: it can cross zero up to three times (the
     /// up-down-up profiles whose acceleration keeps its sign have two extrema in it). The
-    /// piece is cut into [`FALLING_PARTS`] parts, each searched as [`Self::part`] does.
+    /// piece is cut into [`FALLING_PARTS`] parts, each searched as [`Self::part`] does, in
+    /// order, until the first plan. That plan is the piece's fastest, and a part whose
+    /// start cannot beat `best` ends the search: on the piece the plans (t_sync ≥ 0) form
+    /// an initial segment of it — with the backward path on its hold always (its
+    /// acceleration −a_lo is at least the forward one's magnitude), on its ramp for all t
+    /// or none (equal levels fix a_f² − ã² to a constant there) — and on them the duration
+    /// T = t + s + t_sync grows: dT/dt = k (a_f + ã)/ã = k j_dn t_sync/ã ≥ 0.
     fn falling(
         &self,
         sign: f64,
-        end: f64,
-        at_end: (f64, f64, f64, f64),
-        bound: f64,
+        (end, at_end): (f64, Option<(f64, f64, f64, f64)>),
         best: &mut Option<Plan>,
     ) {
         let mut from = (0.0, self.gap(0.0));
+        let found = best.map(|b| b.duration());
         for i in 1..=FALLING_PARTS {
+            let (lo, at_lo) = from;
+            let duration = lo + at_lo.2 + at_lo.3;
+            if at_lo.3 < -1e-12 * (1.0 + duration) || best.is_some_and(|b| duration >= b.duration())
+            {
+                return;
+            }
             let to = if i == FALLING_PARTS {
-                (end, at_end)
+                (end, at_end.unwrap_or_else(|| self.gap(end)))
             } else {
                 let t = end * i as f64 / FALLING_PARTS as f64;
                 (t, self.gap(t))
             };
-            self.part(sign, from, to, bound, best);
+            self.part(sign, from, to, duration, best);
+            if best.map(|b| b.duration()) != found {
+                return;
+            }
             from = to;
         }
     }
