@@ -91,12 +91,13 @@ enum Verdict {
     /// Ruckig slower; ours is feasible and inside the perturbed-limit bracket: Ruckig's
     /// profile is valid but not time-optimal.
     RuckigSlower,
-    /// Ours slower than Ruckig and inside the bracket: Ruckig's is faster only because it
-    /// is infeasible or off by more than the tolerance (not seen so far).
-    OursSlowerInBracket,
+    /// Ours slower than Ruckig: a defect of ours (none now; 60 in the campaign's 10⁶ cases
+    /// before the falling piece was searched part by part).
+    OursSlower,
     /// Ruckig fails on the case; ours is feasible and inside the perturbed-limit bracket.
     RuckigFailed,
-    /// Anything else: ours outside the bracket or infeasible (a defect), or no bracket.
+    /// Ruckig slower or failing, but ours outside the bracket or infeasible (a defect), or
+    /// no bracket.
     Unresolved,
 }
 
@@ -124,11 +125,15 @@ fn judge(c: &Case) -> (Verdict, f64, f64) {
     let above_loose = loose.is_some_and(|lo| t >= lo - slack);
     let below_tight = tight.is_none_or(|hi| t <= hi + slack);
     let in_bracket = above_loose && below_tight;
-    let verdict = match (feasible && in_bracket, theirs.is_nan(), t < theirs) {
-        (true, true, _) => Verdict::RuckigFailed,
-        (true, false, true) => Verdict::RuckigSlower,
-        (true, false, false) => Verdict::OursSlowerInBracket,
-        _ => Verdict::Unresolved,
+    let resolved = feasible && in_bracket;
+    let verdict = if t > theirs {
+        Verdict::OursSlower
+    } else if !resolved {
+        Verdict::Unresolved
+    } else if theirs.is_nan() {
+        Verdict::RuckigFailed
+    } else {
+        Verdict::RuckigSlower
     };
     (verdict, t, theirs)
 }
@@ -202,12 +207,12 @@ fn start_peak_on_the_speed_limit() {
         let theirs = ruckig_scaled(&c, 1.0).unwrap();
         println!("ours {t}, rsruckig {theirs}, with limits × (1 ± 1e-9) {loose} {tight}");
         assert!(theirs >= t - tolerance(t), "{theirs} {t}");
-        assert_ne!(judge(&c).0, Verdict::Unresolved);
+        assert_eq!(judge(&c).0, Verdict::RuckigSlower);
     }
 }
 
-/// Cases the campaign found where an earlier version of the planner was slower than
-/// Ruckig (by up to 2.4×): up-down-up profiles whose acceleration keeps its sign, the
+/// Cases the campaign found where the planner as it was before was slower than Ruckig (60
+/// of 10⁶, by up to 3.7×): up-down-up profiles whose acceleration keeps its sign, the
 /// switch inside the start's first ramp, where the gap crosses zero two or three times.
 /// Each now agrees with rsruckig to 1e-9 relative and replays within the limits.
 #[test]
@@ -357,8 +362,8 @@ const CLASSES: [&str; 6] = [
 ];
 
 /// 10⁶ cases (or `OTG_CAMPAIGN_CASES`): every case agrees with Ruckig or is one where
-/// Ruckig is slower and ours is feasible and inside the perturbed-limit bracket; none is
-/// unresolved and none has ours slower. Prints the counts per class.
+/// Ruckig is slower or fails and ours is feasible and inside the perturbed-limit bracket;
+/// none is unresolved and none has ours slower. Prints the counts per class.
 #[test]
 #[ignore = "campaign of 10⁶ cases, ~10 s in release"]
 fn campaign_against_ruckig() {
@@ -367,8 +372,7 @@ fn campaign_against_ruckig() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
     let mut rng = Rng(0xD15A_6EED_2026);
-    // Per class: cases, agree, Ruckig slower, ours slower in the bracket, Ruckig failed,
-    // unresolved.
+    // Per class: cases, agree, Ruckig slower, ours slower, Ruckig failed, unresolved.
     let mut counts = [[0usize; 6]; 6];
     let mut worst_gain = (0.0_f64, 0.0_f64, 0.0_f64);
     for _ in 0..n {
@@ -377,7 +381,7 @@ fn campaign_against_ruckig() {
         let column = match verdict {
             Verdict::Agree => 1,
             Verdict::RuckigSlower => 2,
-            Verdict::OursSlowerInBracket => 3,
+            Verdict::OursSlower => 3,
             Verdict::RuckigFailed => 4,
             Verdict::Unresolved => 5,
         };
