@@ -604,6 +604,7 @@ fn keep(best: &mut Option<Plan>, plan: Plan) {
 }
 
 /// Solves the time-optimal plan from `x0` to `goal` (kinematic, original frame).
+#[cfg(feature = "alloc")]
 pub(crate) fn plan(x0: Kstate, goal: Kstate, k: &Kin) -> Option<Plan> {
     solved(x0, goal, k).map(|(plan, _)| plan)
 }
