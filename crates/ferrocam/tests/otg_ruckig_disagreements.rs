@@ -14,7 +14,8 @@
 //! cargo test --release -p ferrocam --test otg_ruckig_disagreements -- --ignored --nocapture
 //! ```
 //!
-//! with `OTG_CAMPAIGN_CASES=N` for another count than 10⁶.
+//! with `OTG_CAMPAIGN_CASES=N` for another count than 10⁶ and `OTG_CAMPAIGN_SEED=S` (an
+//! integer) for another set of cases.
 
 use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget};
 use rsruckig::prelude::*;
@@ -371,7 +372,11 @@ fn campaign_against_ruckig() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
-    let mut rng = Rng(0xD15A_6EED_2026);
+    let seed = std::env::var("OTG_CAMPAIGN_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0xD15A_6EED_2026_u64);
+    let mut rng = Rng(seed);
     // Per class: cases, agree, Ruckig slower, ours slower, Ruckig failed, unresolved.
     let mut counts = [[0usize; 6]; 6];
     let mut worst_gain = (0.0_f64, 0.0_f64, 0.0_f64);
