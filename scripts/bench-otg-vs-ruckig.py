@@ -7,8 +7,8 @@ C++ library compiled) if that version is not importable, and
 rounds, it times the first N cases of the oracle test's random set (kinematic 1-DoF
 axis, see crates/ferrocam/tests/common/otg_cases.rs):
 
-- ferrocam `ContinuousTrajectory::new` and rsruckig `calculate`, alternating case by
-  case in one process (`otg_timing time`), each call between two `Instant::now()`;
+- ferrocam `ContinuousTrajectory::new` on every case, then rsruckig `calculate` on every
+  case, in one process (`otg_timing time`), each call between two `Instant::now()`;
 - Ruckig C++ `update()` after `reset()`, its own `OutputParameter.calculation_duration`
   (a steady clock around the calculation inside the C++ library).
 
@@ -152,7 +152,7 @@ def main():
     print(f"{'planner':28} {'median':>8} {'p99':>8}")
     labels = {
         "ferrocam": "ferrocam ContinuousTrajectory",
-        "rsruckig": f"rsruckig calculate",
+        "rsruckig": "rsruckig calculate",
         "ruckig": f"Ruckig C++ {RUCKIG_VERSION} update",
     }
     stats = {}

@@ -42,13 +42,20 @@ fn ferrocam_duration(c: &otg_cases::Case) -> f64 {
     .map_or(f64::NAN, |t| t.duration())
 }
 
+const USAGE: &str = "usage: otg_timing cases N | time N ROUNDS | count N ferrocam|rsruckig|none";
+
+/// Prints the usage and exits with status 2.
+fn usage() -> ! {
+    eprintln!("{USAGE}");
+    std::process::exit(2)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: otg_timing cases N | time N ROUNDS | count N ferrocam|rsruckig|none";
     let number = |i: usize| -> usize {
         args.get(i)
             .and_then(|s| s.parse().ok())
-            .unwrap_or_else(|| panic!("{usage}"))
+            .unwrap_or_else(|| usage())
     };
     let mode = args.first().map(String::as_str).unwrap_or("");
     let set = cases(number(1));
@@ -113,10 +120,10 @@ fn main() {
                     }
                 }
                 Some("none") => {}
-                _ => panic!("{usage}"),
+                _ => usage(),
             }
             println!("{sum}");
         }
-        _ => panic!("{usage}"),
+        _ => usage(),
     }
 }
