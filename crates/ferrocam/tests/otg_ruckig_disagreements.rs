@@ -139,7 +139,7 @@ fn judge(c: &Case) -> (Verdict, f64, f64) {
     (verdict, t, theirs)
 }
 
-/// The case of the brief with ferrocam's kinematic axis (J = G = 1): the start's fastest
+/// A case where Ruckig is slow, on the kinematic axis (J = G = 1): the start's fastest
 /// return to zero acceleration ends exactly on the lower speed limit, v₀ − a₀²/(2 j) = −v_max.
 /// Ruckig 0.19.4 (C++) answers 9.706 s there and 5.179 s with v_max × (1 ± 1e-9).
 fn peak_on_speed_limit() -> Case {
