@@ -390,6 +390,414 @@ fn bracket(
     None
 }
 
+/// Two tails that bracket the goal position at the last sample, with their errors.
+type Pair = (Spec, f64, Spec, f64);
+
+/// The lock-to-first search of one sampled move, in the solved frame (§3.7; the module
+/// documentation describes its steps): the forward path it extends as it needs, and what
+/// every step shares.
+struct Search {
+    k: Kin,
+    h: f64,
+    x0: Kstate,
+    goal: Kstate,
+    /// Bound on the number of samples of any braking: generous, only a safety net; a tail
+    /// for a length of n samples may take up to n (a cruise at a low speed).
+    max_steps: usize,
+    work: Work,
+    /// The forward sample where the continuous plan switches.
+    estimate: usize,
+    /// The limits the patch is checked against.
+    checked: Kin,
+    /// Forward path: the maximal path after `fwd_dip` samples of the minimal one.
+    fwd: Vec<Kstate>,
+    fwd_jerks: Vec<f64>,
+    fwd_dip: usize,
+}
+
+impl Search {
+    fn new(p: &super::continuous::Plan, k: Kin, h: f64, x0: Kstate, goal: Kstate) -> Self {
+        let (k, x0, goal) = if p.sign > 0.0 {
+            (k, x0, goal)
+        } else {
+            (k.mirrored(), x0.neg(), goal.neg())
+        };
+        // The speed limits the patch is checked against: a start the brake pre-phase left
+        // beyond one (it stops a sample early rather than pass the other limit) keeps the
+        // brake's excursion, x0's turning speed (eq. 2.75) plus h·|a|/2 for the sampling.
+        let turn_hi = x0.v + x0.a.max(0.0) * x0.a / (2.0 * k.j_dn);
+        let turn_lo = x0.v - x0.a.min(0.0) * x0.a / (2.0 * k.j_up);
+        let sampling = h * x0.a.abs() / 2.0;
+        let checked = Kin {
+            v_hi: if turn_hi > k.v_hi {
+                turn_hi + sampling
+            } else {
+                k.v_hi
+            },
+            v_lo: if turn_lo < k.v_lo {
+                turn_lo - sampling
+            } else {
+                k.v_lo
+            },
+            ..k
+        };
+        Self {
+            k,
+            h,
+            x0,
+            goal,
+            max_steps: 4 * (p.duration() / h) as usize + 64,
+            work: Work(core::cell::Cell::new(SAMPLED_WORK)),
+            estimate: floor(p.t_fwd / h).max(0.0) as usize,
+            checked,
+            fwd: alloc::vec![x0],
+            fwd_jerks: Vec::new(),
+            fwd_dip: 0,
+        }
+    }
+
+    /// Forward sample `i`, extending the path as needed.
+    fn forward(&mut self, i: usize) -> Kstate {
+        while self.fwd.len() <= i {
+            let x = self.fwd[self.fwd.len() - 1];
+            let j = greedy_jerk(&x, &self.k, self.h);
+            self.fwd_jerks.push(j);
+            self.fwd.push(x.advance(j, self.h));
+        }
+        self.fwd[i]
+    }
+
+    /// Starts the forward path with `dip` samples of the minimal path (u_pmin, the exact
+    /// greedy step towards the lower limits).
+    fn set_dip(&mut self, dip: usize) {
+        if dip == self.fwd_dip {
+            return;
+        }
+        self.fwd.truncate(1);
+        self.fwd_jerks.clear();
+        let km = self.k.mirrored();
+        for _ in 0..dip {
+            let x = self.fwd[self.fwd.len() - 1];
+            let j = -greedy_jerk(&x.neg(), &km, self.h);
+            self.fwd_jerks.push(j);
+            self.fwd.push(x.advance(j, self.h));
+        }
+        self.fwd_dip = dip;
+    }
+
+    /// Position error at sample n of: forward to `x` at sample i, the tail of a spec
+    /// (i, j, v_dip, a_cap, cruise) — dip to v_dip, land on the goal speed with the
+    /// acceleration ceiling a_cap —, then the goal speed (or v_dip for a cruise): −∞ if
+    /// the tail cannot end on the goal speed yet, +∞ if it needs more than n samples.
+    fn error_tail(
+        &self,
+        x: &Kstate,
+        (_, _, v_dip, a_cap, cruise): Spec,
+        i: usize,
+        n: usize,
+    ) -> f64 {
+        let capped = Kin {
+            a_hi: a_cap,
+            ..self.k
+        };
+        let rest = if cruise { v_dip } else { self.goal.v };
+        let steps = self.max_steps.max(n + 1);
+        match tail(
+            x,
+            v_dip,
+            self.goal.v,
+            0,
+            &capped,
+            self.h,
+            steps,
+            &self.work,
+            None,
+        ) {
+            None => f64::NEG_INFINITY,
+            Some((len, _)) if i + len > n => f64::INFINITY,
+            Some((len, end)) => end + rest * self.h * (n - i - len) as f64 - self.goal.p,
+        }
+    }
+
+    /// [`Self::error_tail`] of the plain braking.
+    fn error_at(&self, x: &Kstate, i: usize, n: usize) -> f64 {
+        self.error_tail(x, (i, None, self.goal.v, self.k.a_hi, false), i, n)
+    }
+
+    /// Where the tails start: the continuous estimate, or where the forward path is the
+    /// minimal path throughout (the turn of a length past a blocked interval), where the
+    /// estimate says nothing, the last sample whose braking fits in n samples (bisected).
+    fn anchor(&mut self, dip: usize, n: usize) -> usize {
+        if dip + 1 < n {
+            return self.estimate;
+        }
+        let (mut fits, mut long) = (0, n - 1);
+        while long - fits > 1 {
+            let mid = fits + (long - fits) / 2;
+            let x = self.forward(mid);
+            if self.error_at(&x, mid, n) < f64::INFINITY {
+                fits = mid;
+            } else {
+                long = mid;
+            }
+        }
+        fits
+    }
+
+    /// The tail families from the forward samples: earlier starts leave the tail more
+    /// samples, so the candidates go back from `anchor` to the start; the first family that
+    /// brackets the goal gives the pair.
+    fn tails(&mut self, families: &[Family], anchor: usize, n: usize) -> Option<Pair> {
+        let (k, h, goal) = (self.k, self.h, self.goal);
+        let mut tried = None;
+        for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
+            let i = anchor.min(n - 1).saturating_sub(back);
+            if tried.replace(i) == Some(i) {
+                break;
+            }
+            let x = self.forward(i);
+            if self.error_at(&x, i, n) <= 0.0 {
+                continue;
+            }
+            for &family in families {
+                let (lo, hi) = match family {
+                    Family::Cap => (0.0, k.a_hi),
+                    Family::Dip | Family::Cruise => (k.v_lo, goal.v),
+                    Family::Turn => jerk_bounds(&x, &k, h),
+                };
+                let spec = |q: f64| match family {
+                    Family::Dip => (i, None, q, k.a_hi, false),
+                    Family::Cap => (i, None, goal.v, q, false),
+                    Family::Cruise => (i, None, q, k.a_hi, true),
+                    Family::Turn => (i, Some(q), goal.v, k.a_hi, false),
+                };
+                if let Some(((q_a, e_a), (q_b, e_b))) = bracket(
+                    |q| match family {
+                        Family::Turn => self.error_at(&x.advance(q, h), i + 1, n),
+                        _ => self.error_tail(&x, spec(q), i, n),
+                    },
+                    lo,
+                    hi,
+                ) {
+                    return Some((spec(q_a), e_a, spec(q_b), e_b));
+                }
+            }
+        }
+        None
+    }
+
+    /// The switch inside the last forward sample i whose braking does not overshoot at
+    /// sample n. Family Z(j): forward to i, torque rate j over sample i, then the braking;
+    /// its error at sample n grows with j. Bisect j for a pair that brackets the goal
+    /// position (lock to first interpolates between them).
+    fn switch_pair(&mut self, dip: usize, n: usize) -> (usize, Option<Pair>) {
+        let mut i = self.estimate.max(dip).min(n - 1);
+        while i > 0 {
+            let x = self.forward(i);
+            if self.error_at(&x, i, n) <= 0.0 {
+                break;
+            }
+            i -= 1;
+        }
+        while i + 1 < n {
+            let x = self.forward(i + 1);
+            if self.error_at(&x, i + 1, n) > 0.0 {
+                break;
+            }
+            i += 1;
+        }
+        self.forward(i + 1);
+        let (k, h, goal) = (self.k, self.h, self.goal);
+        let x = self.fwd[i];
+        let (mut lo, mut hi) = jerk_bounds(&x, &k, h);
+        let mut under = None;
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let e = self.error_at(&x.advance(mid, h), i + 1, n);
+            if e <= 0.0 {
+                lo = mid;
+                if e > f64::NEG_INFINITY {
+                    under = Some((mid, e));
+                    if e >= -1e-13 * (1.0 + goal.p.abs()) {
+                        let spec = (i, Some(mid), goal.v, k.a_hi, false);
+                        return (i, Some((spec, e, spec, e)));
+                    }
+                }
+            } else {
+                hi = mid;
+                if let Some((j_under, e_under)) = under
+                    && e < f64::INFINITY
+                {
+                    let pair = (
+                        (i, Some(j_under), goal.v, k.a_hi, false),
+                        e_under,
+                        (i, Some(mid), goal.v, k.a_hi, false),
+                        e,
+                    );
+                    return (i, Some(pair));
+                }
+            }
+        }
+        (i, None)
+    }
+
+    /// Last resort, where the error is not monotone in the torque rate: the torque rate of
+    /// samples i − 3 to i + 1 on a grid, and the finite errors nearest the goal from below
+    /// and from above — lock to first needs no more than two trajectories of n samples that
+    /// bracket the goal.
+    fn grid_pair(&mut self, i: usize, n: usize) -> Option<Pair> {
+        let (mut below, mut above) = (None::<(Spec, f64)>, None::<(Spec, f64)>);
+        for s in i.saturating_sub(3)..(i + 2).min(n) {
+            let x = self.forward(s);
+            let (j_lo, j_hi) = jerk_bounds(&x, &self.k, self.h);
+            for g in 0..=GRID {
+                let j = j_lo + (j_hi - j_lo) * g as f64 / GRID as f64;
+                let e = self.error_at(&x.advance(j, self.h), s + 1, n);
+                let spec = (s, Some(j), self.goal.v, self.k.a_hi, false);
+                let side = if e <= 0.0 { &mut below } else { &mut above };
+                if e.is_finite() && side.is_none_or(|(_, near)| e.abs() < near.abs()) {
+                    *side = Some((spec, e));
+                }
+            }
+        }
+        below
+            .zip(above)
+            .map(|((spec_a, e_a), (spec_b, e_b))| (spec_a, e_a, spec_b, e_b))
+    }
+
+    /// The jerks of n samples: forward to sample i, the torque rate j over it if given,
+    /// then the tail of the spec, padded with the goal speed.
+    fn make(&self, (i, j, v_dip, a_cap, cruise): Spec, n: usize) -> Vec<f64> {
+        let mut jerks = self.fwd_jerks[..i].to_vec();
+        let mut x = self.fwd[i];
+        if let Some(j) = j {
+            jerks.push(j);
+            x = x.advance(j, self.h);
+        }
+        let capped = Kin {
+            a_hi: a_cap,
+            ..self.k
+        };
+        let steps = self.max_steps.max(n + 1);
+        let hold = if cruise {
+            tail(
+                &x,
+                v_dip,
+                self.goal.v,
+                0,
+                &capped,
+                self.h,
+                steps,
+                &self.work,
+                None,
+            )
+            .map_or(0, |(len, _)| n.saturating_sub(jerks.len() + len))
+        } else {
+            0
+        };
+        let (v_goal, h) = (self.goal.v, self.h);
+        tail(
+            &x,
+            v_dip,
+            v_goal,
+            hold,
+            &capped,
+            h,
+            steps,
+            &self.work,
+            Some(&mut jerks),
+        );
+        jerks.resize(n, 0.0);
+        jerks
+    }
+
+    /// One length n with a forward path that starts with `dip` samples of the minimal path:
+    /// where every tail from the maximal path misses the goal, slowing down at the start
+    /// gives the fractional sample away instead. The lock-to-first patch of n samples, if
+    /// one keeps the limits.
+    fn attempt_dip(&mut self, dip: usize, n: usize) -> Option<Vec<f64>> {
+        self.set_dip(dip);
+        let anchor = self.anchor(dip, n);
+        let (i, pair) = self.switch_pair(dip, n);
+        // Every braking arrives too early (the goal speed is near the cruise speed, or the
+        // landing on it from below is already the maximal path): give the fractional sample
+        // away, either by dipping below the goal speed (parameter v_dip) or by landing on it
+        // from below with a lower acceleration ceiling (parameter a_cap). Where the goal
+        // speed is reached long before sample n (a duration past a blocked interval,
+        // Ruckig's term): the time is spent cruising at v_dip below the goal speed, down to
+        // the far speed limit (going back where v_dip < 0).
+        let families: &[Family] = if dip + 1 >= n {
+            &[Family::Turn, Family::Dip, Family::Cap]
+        } else {
+            &[Family::Dip, Family::Cap]
+        };
+        let (spec_a, e_a, spec_b, e_b) = pair
+            .or_else(|| self.tails(families, anchor, n))
+            .or_else(|| self.grid_pair(i, n))
+            .or_else(|| self.tails(&[Family::Cruise], anchor, n))?;
+        let (early, late) = (self.make(spec_a, n), self.make(spec_b, n));
+        // The interpolation constant from the exact ends of the two trajectories.
+        let (x0, goal, h) = (self.x0, self.goal, self.h);
+        let end = |jerks: &[f64]| jerks.iter().fold(x0, |x, &j| x.advance(j, h)).p - goal.p;
+        let (e_a, e_b) = if e_a == e_b {
+            (e_a, e_b)
+        } else {
+            (end(&early), end(&late))
+        };
+        let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
+        let jerks: Vec<f64> = (0..n)
+            .map(|step| lambda * early[step] + (1.0 - lambda) * late[step])
+            .collect();
+        // The interpolation keeps the limits at the samples; between them the speed peaks
+        // where the acceleration crosses zero, which a coarse sample can put beyond the
+        // speed limit. The tails of longer lengths are not always within the limits either.
+        // Every candidate is checked; a failed one, another length.
+        within_limits(x0, &jerks, &self.checked, h).then_some(jerks)
+    }
+
+    /// A length n, first with the maximal forward path, then with the dips.
+    fn attempt(&mut self, n: usize) -> Option<Vec<f64>> {
+        DIPS.iter()
+            .take_while(|&&dip| dip < n)
+            .find_map(|&dip| self.attempt_dip(dip, n))
+    }
+
+    /// A far length n: the maximal forward path, then the turn (a minimal forward path of
+    /// n − 1 samples, from which the tails start at the last sample whose braking fits).
+    fn far(&mut self, n: usize) -> Option<Vec<f64>> {
+        self.attempt_dip(0, n)
+            .or_else(|| self.attempt_dip(n - 1, n))
+    }
+
+    /// The jerks of the shortest length found from `first` = ⌈T/h⌉: the lengths up to
+    /// `first` + 7 one by one; beyond, where the feasible lengths can be blocked for many
+    /// samples, probes at `first` + 15, + 31, … + 4095, and from the first that succeeds a
+    /// bisection back to the shortest success after the last failure.
+    fn solve(&mut self, first: usize) -> Option<Vec<f64>> {
+        if let Some(jerks) = (first..first + 8).find_map(|n| self.attempt(n)) {
+            return Some(jerks);
+        }
+        let (mut failed, mut step) = (first + 7, 8);
+        while step <= FAR_SAMPLES {
+            let n = failed + step;
+            if let Some(jerks) = self.far(n) {
+                let mut best = (n, jerks);
+                while best.0 - failed > 1 {
+                    let mid = failed + (best.0 - failed) / 2;
+                    match self.far(mid) {
+                        Some(jerks) => best = (mid, jerks),
+                        None => failed = mid,
+                    }
+                }
+                return Some(best.1);
+            }
+            failed = n;
+            step *= 2;
+        }
+        None
+    }
+}
+
 impl SampledTrajectory {
     /// The sampled time-optimal trajectory of `axis` from `start` to `target`.
     ///
@@ -419,314 +827,10 @@ impl SampledTrajectory {
         let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
         crate::otg::trajectory::sample_intervals(p.duration(), h)?;
-        let (k, x0, goal) = if p.sign > 0.0 {
-            (k, x0, goal)
-        } else {
-            (k.mirrored(), x0.neg(), goal.neg())
-        };
-        // Bound on the number of samples of any braking: generous, only a safety net; a
-        // tail for a length of n samples may take up to n (a cruise at a low speed).
-        let max_steps = 4 * (p.duration() / h) as usize + 64;
-        let work = Work(core::cell::Cell::new(SAMPLED_WORK));
-        // Forward maximal path, extended as the search needs it.
-        let mut fwd = alloc::vec![x0];
-        let mut fwd_jerks = Vec::new();
-        // The number of minimal-path samples the forward path currently starts with.
-        let mut fwd_dip = 0;
-        let forward = |i: usize, fwd: &mut Vec<Kstate>, jerks: &mut Vec<f64>| -> Kstate {
-            while fwd.len() <= i {
-                let x = fwd[fwd.len() - 1];
-                let j = greedy_jerk(&x, &k, h);
-                jerks.push(j);
-                fwd.push(x.advance(j, h));
-            }
-            fwd[i]
-        };
-        // Position error at sample n of: forward to `x` at sample i, braking, then the goal
-        // speed — −∞ if the braking cannot end on the goal speed yet, +∞ if it needs more
-        // than n samples.
-        // The tail of a spec (i, j, v_dip, a_cap) from `x`: dip to v_dip, land on the goal
-        // speed with the acceleration ceiling a_cap.
-        let error_tail =
-            |x: &Kstate, (_, _, v_dip, a_cap, cruise): Spec, i: usize, n: usize| -> f64 {
-                let capped = Kin { a_hi: a_cap, ..k };
-                let rest = if cruise { v_dip } else { goal.v };
-                match tail(
-                    x,
-                    v_dip,
-                    goal.v,
-                    0,
-                    &capped,
-                    h,
-                    max_steps.max(n + 1),
-                    &work,
-                    None,
-                ) {
-                    None => f64::NEG_INFINITY,
-                    Some((len, _)) if i + len > n => f64::INFINITY,
-                    Some((len, end)) => end + rest * h * (n - i - len) as f64 - goal.p,
-                }
-            };
-        let error_at =
-            |x: &Kstate, i: usize, n: usize| error_tail(x, (i, None, goal.v, k.a_hi, false), i, n);
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
-        let estimate = floor(p.t_fwd / h).max(0.0) as usize;
-        // The speed limits the patch is checked against: a start the brake pre-phase left
-        // beyond one (it stops a sample early rather than pass the other limit) keeps the
-        // brake's excursion, x0's turning speed (eq. 2.75) plus h·|a|/2 for the sampling.
-        let turn_hi = x0.v + x0.a.max(0.0) * x0.a / (2.0 * k.j_dn);
-        let turn_lo = x0.v - x0.a.min(0.0) * x0.a / (2.0 * k.j_up);
-        let sampling = h * x0.a.abs() / 2.0;
-        let checked = Kin {
-            v_hi: if turn_hi > k.v_hi {
-                turn_hi + sampling
-            } else {
-                k.v_hi
-            },
-            v_lo: if turn_lo < k.v_lo {
-                turn_lo - sampling
-            } else {
-                k.v_lo
-            },
-            ..k
-        };
-        // One length n: the lock-to-first patch of n samples, if one keeps the limits.
-        // One length n with a forward path that starts with `dip` samples of the minimal
-        // path (u_pmin, the exact greedy step towards the lower limits): where every tail
-        // from the maximal path misses the goal, slowing down at the start gives the
-        // fractional sample away instead.
-        let mut attempt_dip = |dip: usize, n: usize| -> Option<Vec<f64>> {
-            if dip != fwd_dip {
-                fwd.truncate(1);
-                fwd_jerks.clear();
-                let km = k.mirrored();
-                for _ in 0..dip {
-                    let x = fwd[fwd.len() - 1];
-                    let j = -greedy_jerk(&x.neg(), &km, h);
-                    fwd_jerks.push(j);
-                    fwd.push(x.advance(j, h));
-                }
-                fwd_dip = dip;
-            }
-            // The tail families from the forward samples: earlier starts leave the tail more
-            // samples, so the candidates go back from the estimate to the start; the first
-            // family that brackets the goal gives the pair.
-            // Where the forward path is the minimal path throughout (the turn of a length past
-            // a blocked interval), the continuous estimate says nothing: the tails start from
-            // the last sample whose braking fits in n samples (bisected).
-            let anchor = if dip + 1 >= n {
-                let (mut fits, mut long) = (0, n - 1);
-                while long - fits > 1 {
-                    let mid = fits + (long - fits) / 2;
-                    if error_at(&forward(mid, &mut fwd, &mut fwd_jerks), mid, n) < f64::INFINITY {
-                        fits = mid;
-                    } else {
-                        long = mid;
-                    }
-                }
-                fits
-            } else {
-                estimate
-            };
-            let tails = |families: &[Family], fwd: &mut Vec<Kstate>, fwd_jerks: &mut Vec<f64>| {
-                let mut tried = None;
-                for back in [0, 1, 2, 4, 8, 16, 32, 64, 128, usize::MAX] {
-                    let i = anchor.min(n - 1).saturating_sub(back);
-                    if tried.replace(i) == Some(i) {
-                        break;
-                    }
-                    let x = forward(i, fwd, fwd_jerks);
-                    if error_at(&x, i, n) <= 0.0 {
-                        continue;
-                    }
-                    for &family in families {
-                        let (lo, hi) = match family {
-                            Family::Cap => (0.0, k.a_hi),
-                            Family::Dip | Family::Cruise => (k.v_lo, goal.v),
-                            Family::Turn => jerk_bounds(&x, &k, h),
-                        };
-                        let spec = |q: f64| match family {
-                            Family::Dip => (i, None, q, k.a_hi, false),
-                            Family::Cap => (i, None, goal.v, q, false),
-                            Family::Cruise => (i, None, q, k.a_hi, true),
-                            Family::Turn => (i, Some(q), goal.v, k.a_hi, false),
-                        };
-                        if let Some(((q_a, e_a), (q_b, e_b))) = bracket(
-                            |q| match family {
-                                Family::Turn => error_at(&x.advance(q, h), i + 1, n),
-                                _ => error_tail(&x, spec(q), i, n),
-                            },
-                            lo,
-                            hi,
-                        ) {
-                            return Some((spec(q_a), e_a, spec(q_b), e_b));
-                        }
-                    }
-                }
-                None
-            };
-            let found = 'search: {
-                // The last forward sample i whose braking does not overshoot at sample n.
-                let mut i = estimate.max(dip).min(n - 1);
-                while i > 0 && error_at(&forward(i, &mut fwd, &mut fwd_jerks), i, n) > 0.0 {
-                    i -= 1;
-                }
-                while i + 1 < n
-                    && error_at(&forward(i + 1, &mut fwd, &mut fwd_jerks), i + 1, n) <= 0.0
-                {
-                    i += 1;
-                }
-                forward(i + 1, &mut fwd, &mut fwd_jerks);
-                // The switch lies inside sample i. Family Z(j): forward to i, torque rate j
-                // over sample i, then the braking; its error at sample n grows with j. Bisect j
-                // for a pair that brackets the goal position, then interpolate (lock to first).
-                let (j_lo, j_hi) = jerk_bounds(&fwd[i], &k, h);
-                let (mut lo, mut hi) = (j_lo, j_hi);
-                let mut under = None;
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    let e = error_at(&fwd[i].advance(mid, h), i + 1, n);
-                    if e <= 0.0 {
-                        lo = mid;
-                        if e > f64::NEG_INFINITY {
-                            under = Some((mid, e));
-                            if e >= -1e-13 * (1.0 + goal.p.abs()) {
-                                let spec = (i, Some(mid), goal.v, k.a_hi, false);
-                                break 'search Some((spec, e, spec, e));
-                            }
-                        }
-                    } else {
-                        hi = mid;
-                        if let Some((j_under, e_under)) = under
-                            && e < f64::INFINITY
-                        {
-                            break 'search Some((
-                                (i, Some(j_under), goal.v, k.a_hi, false),
-                                e_under,
-                                (i, Some(mid), goal.v, k.a_hi, false),
-                                e,
-                            ));
-                        }
-                    }
-                }
-                // Every braking arrives too early (the goal speed is near the cruise speed, or
-                // the landing on it from below is already the maximal path): give the fractional
-                // sample away, either by dipping below the goal speed (parameter v_dip) or by
-                // landing on it from below with a lower acceleration ceiling (parameter a_cap).
-                let families: &[Family] = if dip + 1 >= n {
-                    &[Family::Turn, Family::Dip, Family::Cap]
-                } else {
-                    &[Family::Dip, Family::Cap]
-                };
-                if let Some(found) = tails(families, &mut fwd, &mut fwd_jerks) {
-                    break 'search Some(found);
-                }
-                // Last resort, where the error is not monotone in the torque rate: the torque
-                // rate of samples i − 3 to i + 1 on a grid, and the finite errors nearest the
-                // goal from below and from above — lock to first needs no more than two
-                // trajectories of n samples that bracket the goal.
-                let (mut below, mut above) = (None::<(Spec, f64)>, None::<(Spec, f64)>);
-                for s in i.saturating_sub(3)..(i + 2).min(n) {
-                    let x = forward(s, &mut fwd, &mut fwd_jerks);
-                    let (j_lo, j_hi) = jerk_bounds(&x, &k, h);
-                    for g in 0..=GRID {
-                        let j = j_lo + (j_hi - j_lo) * g as f64 / GRID as f64;
-                        let e = error_at(&x.advance(j, h), s + 1, n);
-                        let spec = (s, Some(j), goal.v, k.a_hi, false);
-                        let side = if e <= 0.0 { &mut below } else { &mut above };
-                        if e.is_finite() && side.is_none_or(|(_, near)| e.abs() < near.abs()) {
-                            *side = Some((spec, e));
-                        }
-                    }
-                }
-                if let Some(((spec_a, e_a), (spec_b, e_b))) = below.zip(above) {
-                    break 'search Some((spec_a, e_a, spec_b, e_b));
-                }
-                // Where the goal speed is reached long before sample n (a duration past a
-                // blocked interval, Ruckig's term): the time is spent cruising at v_dip below
-                // the goal speed, down to the far speed limit (going back where v_dip < 0).
-                tails(&[Family::Cruise], &mut fwd, &mut fwd_jerks)
-            };
-            let (spec_a, e_a, spec_b, e_b) = found?;
-            let make = |(i, j, v_dip, a_cap, cruise): Spec| -> Vec<f64> {
-                let mut jerks = fwd_jerks[..i].to_vec();
-                let mut x = fwd[i];
-                if let Some(j) = j {
-                    jerks.push(j);
-                    x = x.advance(j, h);
-                }
-                let capped = Kin { a_hi: a_cap, ..k };
-                let steps = max_steps.max(n + 1);
-                let hold = if cruise {
-                    tail(&x, v_dip, goal.v, 0, &capped, h, steps, &work, None)
-                        .map_or(0, |(len, _)| n.saturating_sub(jerks.len() + len))
-                } else {
-                    0
-                };
-                tail(
-                    &x,
-                    v_dip,
-                    goal.v,
-                    hold,
-                    &capped,
-                    h,
-                    steps,
-                    &work,
-                    Some(&mut jerks),
-                );
-                jerks.resize(n, 0.0);
-                jerks
-            };
-            let (early, late) = (make(spec_a), make(spec_b));
-            // The interpolation constant from the exact ends of the two trajectories.
-            let end = |jerks: &[f64]| jerks.iter().fold(x0, |x, &j| x.advance(j, h)).p - goal.p;
-            let (e_a, e_b) = if e_a == e_b {
-                (e_a, e_b)
-            } else {
-                (end(&early), end(&late))
-            };
-            let lambda = if e_b > e_a { e_b / (e_b - e_a) } else { 1.0 };
-            let jerks: Vec<f64> = (0..n)
-                .map(|step| lambda * early[step] + (1.0 - lambda) * late[step])
-                .collect();
-            // The interpolation keeps the limits at the samples; between them the speed
-            // peaks where the acceleration crosses zero, which a coarse sample can put
-            // beyond the speed limit. The tails of longer lengths are not always within
-            // the limits either. Every candidate is checked; a failed one, another length.
-            within_limits(x0, &jerks, &checked, h).then_some(jerks)
-        };
-        // Lengths ceil(T/h) .. + 7 one by one; beyond, where the feasible lengths can be
-        // blocked for many samples, probes at + 15, + 31, ... + 4095, and from the first
-        // that succeeds a bisection back to the shortest success after the last failure.
-        // Each length first with the maximal forward path, then with the dips; the far
-        // ones with the maximal path, then the turn (a minimal forward path of n − 1
-        // samples, from which the tails start at the last sample whose braking fits).
-        let mut attempt = |n: usize| {
-            DIPS.iter()
-                .take_while(|&&dip| dip < n)
-                .find_map(|&dip| attempt_dip(dip, n))
-        };
-        let mut solved = (first..first + 8).find_map(&mut attempt);
-        let mut far = |n: usize| attempt_dip(0, n).or_else(|| attempt_dip(n - 1, n));
-        let (mut failed, mut step) = (first + 7, 8);
-        while solved.is_none() && step <= FAR_SAMPLES {
-            let n = failed + step;
-            if let Some(jerks) = far(n) {
-                let mut best = (n, jerks);
-                while best.0 - failed > 1 {
-                    let mid = failed + (best.0 - failed) / 2;
-                    match far(mid) {
-                        Some(jerks) => best = (mid, jerks),
-                        None => failed = mid,
-                    }
-                }
-                solved = Some(best.1);
-            } else {
-                failed = n;
-                step *= 2;
-            }
-        }
-        if solved.is_none() && work.0.get() == 0 {
+        let mut search = Search::new(&p, k, h, x0, goal);
+        let solved = search.solve(first);
+        if solved.is_none() && search.work.0.get() == 0 {
             return Err(OtgError::SampledSearchExhausted {
                 samples: first,
                 work: SAMPLED_WORK,
