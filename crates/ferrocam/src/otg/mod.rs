@@ -43,6 +43,8 @@
 mod constant;
 mod error;
 mod input;
+#[cfg(feature = "alloc")]
+pub mod path;
 mod plan;
 mod setpoint;
 mod state;

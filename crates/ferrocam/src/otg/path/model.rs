@@ -1,0 +1,440 @@
+//! What a path is planned from: per constraint the coefficients a(s), b(s), c(s), d(s)
+//! and the limits; the window of feasible path accelerations and the maximum-velocity
+//! curve at one point.
+
+use core::cell::Cell;
+
+use super::PathError;
+use crate::error::{InvalidValue, check_finite, check_positive};
+use crate::otg::Bounds;
+
+/// The coefficients of one constraint at a point s of the path: its value
+/// a s̈ + b ṡ² + c (a motor torque, say) and its speed d ṡ (the axis speed).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathRow {
+    /// a(s): value per unit path acceleration s̈.
+    pub a: f64,
+    /// b(s): value per unit ṡ² (centripetal, Coriolis and curvature terms).
+    pub b: f64,
+    /// c(s): value at rest (gravity, load torque).
+    pub c: f64,
+    /// d(s): speed per unit path speed ṡ.
+    pub d: f64,
+}
+
+impl PathRow {
+    /// a s̈ + b ṡ² + c for path speed `s_dot` and acceleration `s_ddot`.
+    #[must_use]
+    pub fn value(&self, s_dot: f64, s_ddot: f64) -> f64 {
+        self.a * s_ddot + self.b * s_dot * s_dot + self.c
+    }
+}
+
+/// The limits of one constraint, constant along the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathLimit {
+    /// min ≤ a s̈ + b ṡ² + c ≤ max (a motor torque [N·m], say); min < max.
+    pub torque: Bounds,
+    /// min ≤ d ṡ ≤ max (an axis speed), min < 0 < max.
+    pub speed: Bounds,
+    /// min ≤ d/dt (a s̈ + b ṡ² + c) ≤ max, min < 0 < max; `None` for no rate limit
+    /// (the value may jump).
+    pub torque_rate: Option<Bounds>,
+}
+
+impl PathLimit {
+    /// Checks that the bounds are finite with torque min < max, speed and rate min < 0 < max.
+    ///
+    /// # Errors
+    /// [`InvalidValue`] naming the first bound that breaks its rule.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        check_finite("torque_min", self.torque.min)?;
+        check_finite("torque_max", self.torque.max)?;
+        if self.torque.max <= self.torque.min {
+            return Err(InvalidValue::new(
+                "torque_max",
+                "> torque_min",
+                self.torque.max,
+            ));
+        }
+        let below = |name, v: f64| {
+            if v.is_finite() && v < 0.0 {
+                Ok(())
+            } else {
+                Err(InvalidValue::new(name, "< 0 and finite", v))
+            }
+        };
+        below("speed_min", self.speed.min)?;
+        check_positive("speed_max", "> 0 and finite", self.speed.max)?;
+        if let Some(r) = self.torque_rate {
+            below("torque_rate_min", r.min)?;
+            check_positive("torque_rate_max", "> 0 and finite", r.max)?;
+        }
+        Ok(())
+    }
+}
+
+/// A path s ∈ [0, S] with K constraints: the coefficients of each at any s and their
+/// limits. The motor torques of a robot along a Cartesian path, or the axes of a line in
+/// joint space ([`joint_line`](super::joint_line)), are such constraints.
+pub trait PathDynamics<const K: usize> {
+    /// What an evaluation off the model's domain reports.
+    type Error: core::fmt::Debug + core::fmt::Display + Clone;
+    /// The length S of the path parameter, > 0.
+    fn length(&self) -> f64;
+    /// The limits of the K constraints.
+    fn limits(&self) -> [PathLimit; K];
+    /// The coefficients of the K constraints at `s` ∈ [0, S].
+    ///
+    /// # Errors
+    /// Where the model cannot be evaluated (the planner reports `s` with it).
+    fn rows(&self, s: f64) -> Result<[PathRow; K], Self::Error>;
+}
+
+/// A [`PathDynamics`] from a closure: `rows(s)` gives the coefficients.
+#[derive(Debug, Clone, Copy)]
+pub struct PathFn<F, const K: usize> {
+    /// The length S.
+    pub length: f64,
+    /// The limits.
+    pub limits: [PathLimit; K],
+    /// The coefficients at s.
+    pub rows: F,
+}
+
+impl<F, E, const K: usize> PathDynamics<K> for PathFn<F, K>
+where
+    F: Fn(f64) -> Result<[PathRow; K], E>,
+    E: core::fmt::Debug + core::fmt::Display + Clone,
+{
+    type Error = E;
+    fn length(&self) -> f64 {
+        self.length
+    }
+    fn limits(&self) -> [PathLimit; K] {
+        self.limits
+    }
+    fn rows(&self, s: f64) -> Result<[PathRow; K], E> {
+        (self.rows)(s)
+    }
+}
+
+/// Which limit governs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// The upper value limit (torque max).
+    TorqueMax,
+    /// The lower value limit (torque min).
+    TorqueMin,
+    /// The upper speed limit.
+    SpeedMax,
+    /// The lower speed limit.
+    SpeedMin,
+}
+
+impl Limit {
+    /// `torque max`, `torque min`, `speed max`, `speed min`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::TorqueMax => "torque max",
+            Self::TorqueMin => "torque min",
+            Self::SpeedMax => "speed max",
+            Self::SpeedMin => "speed min",
+        }
+    }
+}
+
+/// A limit of one constraint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Binding {
+    /// The constraint, 0-based.
+    pub constraint: usize,
+    /// Which of its limits.
+    pub limit: Limit,
+}
+
+/// What sets the maximum-velocity curve at a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum CeilingBy {
+    /// No limit (the path speed is unbounded there).
+    None,
+    /// The lower acceleration bound of constraint `lower` meets the upper bound of
+    /// constraint `upper`: both at a torque limit.
+    Pair { lower: Binding, upper: Binding },
+    /// A constraint whose a = 0 there: b ṡ² + c at its limit.
+    Row(Binding),
+    /// A speed limit.
+    Speed(Binding),
+}
+
+impl CeilingBy {
+    /// The limit to report: the speed or zero-inertia row, or the upper bound of a pair.
+    pub(super) fn binding(self) -> Option<Binding> {
+        match self {
+            Self::None => None,
+            Self::Pair { upper, .. } => Some(upper),
+            Self::Row(b) | Self::Speed(b) => Some(b),
+        }
+    }
+}
+
+/// The accelerations one constraint allows at speed² x: s̈ ∈ [p_lo + q x, p_hi + q x]
+/// (a ≠ 0), with the limits they come from.
+fn row_bounds(row: &PathRow, limit: &PathLimit) -> ((f64, Binding), (f64, Binding), f64) {
+    let q = -row.b / row.a;
+    let (lo, hi) = (limit.torque.min - row.c, limit.torque.max - row.c);
+    let max = (Limit::TorqueMax, hi / row.a);
+    let min = (Limit::TorqueMin, lo / row.a);
+    let (lower, upper) = if row.a > 0.0 { (min, max) } else { (max, min) };
+    let bind = |limit| Binding {
+        constraint: 0,
+        limit,
+    };
+    ((lower.1, bind(lower.0)), (upper.1, bind(upper.0)), q)
+}
+
+/// The window of path accelerations [α, β] at speed² `x` and the limits that set its
+/// ends (the thesis's rule: the slowest constraint governs). Rows with a = 0 do not bound
+/// the acceleration (they bound x, see [`ceiling`]).
+pub(super) fn window<const K: usize>(
+    rows: &[PathRow; K],
+    limits: &[PathLimit; K],
+    x: f64,
+) -> (f64, f64, Option<Binding>, Option<Binding>) {
+    let (mut alpha, mut beta) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut by_alpha, mut by_beta) = (None, None);
+    for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
+        if row.a == 0.0 {
+            continue;
+        }
+        let ((p_lo, mut b_lo), (p_hi, mut b_hi), q) = row_bounds(row, limit);
+        b_lo.constraint = k;
+        b_hi.constraint = k;
+        let (lo, hi) = (p_lo + q * x, p_hi + q * x);
+        if lo > alpha {
+            alpha = lo;
+            by_alpha = Some(b_lo);
+        }
+        if hi < beta {
+            beta = hi;
+            by_beta = Some(b_hi);
+        }
+    }
+    (alpha, beta, by_alpha, by_beta)
+}
+
+/// The maximum-velocity curve at one point: the largest x = ṡ² at which some path
+/// acceleration keeps every constraint (the 2-variable linear programme in (s̈, x),
+/// solved by its K² pairs of acceleration bounds), and the speed limits; with what sets it.
+pub(super) fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; K]) -> (f64, CeilingBy) {
+    let mut best = (f64::INFINITY, CeilingBy::None);
+    let mut offer = |x: f64, by: CeilingBy| {
+        if x < best.0 {
+            best = (x, by);
+        }
+    };
+    let mut bounds = [((0.0, None), (0.0, None), 0.0); K];
+    for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
+        let bind = |limit| Binding {
+            constraint: k,
+            limit,
+        };
+        if row.d > 0.0 {
+            let v = limit.speed.max / row.d;
+            offer(v * v, CeilingBy::Speed(bind(Limit::SpeedMax)));
+        } else if row.d < 0.0 {
+            let v = limit.speed.min / row.d;
+            offer(v * v, CeilingBy::Speed(bind(Limit::SpeedMin)));
+        }
+        if row.a == 0.0 {
+            if row.b > 0.0 {
+                offer((limit.torque.max - row.c) / row.b, CeilingBy::Row(bind(Limit::TorqueMax)));
+            } else if row.b < 0.0 {
+                offer((limit.torque.min - row.c) / row.b, CeilingBy::Row(bind(Limit::TorqueMin)));
+            }
+            continue;
+        }
+        let ((p_lo, mut b_lo), (p_hi, mut b_hi), q) = row_bounds(row, limit);
+        b_lo.constraint = k;
+        b_hi.constraint = k;
+        bounds[k] = ((p_lo, Some(b_lo)), (p_hi, Some(b_hi)), q);
+    }
+    for (i, &((p_lo, lower), _, q_i)) in bounds.iter().enumerate() {
+        let Some(lower) = lower else { continue };
+        for (j, &(_, (p_hi, upper), q_j)) in bounds.iter().enumerate() {
+            let Some(upper) = upper else { continue };
+            // p_lo + q_i x ≤ p_hi + q_j x.
+            let coefficient = q_i - q_j;
+            if i != j && coefficient > 0.0 {
+                offer((p_hi - p_lo) / coefficient, CeilingBy::Pair { lower, upper });
+            }
+        }
+    }
+    best
+}
+
+/// The ceiling value that `by` alone sets at these rows (∞ for [`CeilingBy::None`]).
+pub(super) fn ceiling_of<const K: usize>(
+    rows: &[PathRow; K],
+    limits: &[PathLimit; K],
+    by: CeilingBy,
+) -> f64 {
+    let bound = |b: Binding| {
+        let (row, limit) = (&rows[b.constraint], &limits[b.constraint]);
+        match b.limit {
+            Limit::TorqueMax => limit.torque.max - row.c,
+            Limit::TorqueMin => limit.torque.min - row.c,
+            Limit::SpeedMax => limit.speed.max,
+            Limit::SpeedMin => limit.speed.min,
+        }
+    };
+    match by {
+        CeilingBy::None => f64::INFINITY,
+        CeilingBy::Speed(b) => {
+            let v = bound(b) / rows[b.constraint].d;
+            v * v
+        }
+        CeilingBy::Row(b) => bound(b) / rows[b.constraint].b,
+        CeilingBy::Pair { lower, upper } => {
+            let (ri, rj) = (&rows[lower.constraint], &rows[upper.constraint]);
+            let coefficient = -ri.b / ri.a + rj.b / rj.a;
+            (bound(upper) / rj.a - bound(lower) / ri.a) / coefficient
+        }
+    }
+}
+
+/// Most evaluations of the dynamics one plan may make.
+pub const MAX_EVALUATIONS: usize = 1_000_000;
+
+/// The dynamics with the check of every evaluation (finite, holdable at rest), a cache of
+/// the last point, a count bounded by [`MAX_EVALUATIONS`] and the first fault met (the
+/// integrators see NaN after it and stop).
+pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
+    dynamics: &'a D,
+    pub(super) limits: [PathLimit; K],
+    pub(super) length: f64,
+    cache: Cell<Option<(f64, [PathRow; K])>>,
+    fault: Cell<Option<PathError<D::Error>>>,
+    count: Cell<usize>,
+}
+
+impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
+    /// Checks the limits and the length.
+    pub(super) fn new(dynamics: &'a D) -> Result<Self, PathError<D::Error>> {
+        let length = check_positive("path length", "> 0 and finite", dynamics.length())?;
+        let limits = dynamics.limits();
+        for limit in &limits {
+            limit.validate()?;
+        }
+        Ok(Self {
+            dynamics,
+            limits,
+            length,
+            cache: Cell::new(None),
+            fault: Cell::new(None),
+            count: Cell::new(0),
+        })
+    }
+
+    /// Evaluations made so far.
+    pub(super) fn evaluations(&self) -> usize {
+        self.count.get()
+    }
+
+    fn record(&self, e: PathError<D::Error>) {
+        let old = self.fault.take();
+        self.fault.set(Some(old.unwrap_or(e)));
+    }
+
+    /// The checked rows at `s` (clamped to [0, S]); `None` once a fault is met.
+    pub(super) fn rows(&self, s: f64) -> Option<[PathRow; K]> {
+        let s = s.clamp(0.0, self.length);
+        if let Some((at, rows)) = self.cache.get()
+            && at == s
+        {
+            return Some(rows);
+        }
+        if self.has_fault() {
+            return None;
+        }
+        let n = self.count.get() + 1;
+        self.count.set(n);
+        if n > MAX_EVALUATIONS {
+            self.record(PathError::WorkLimit {
+                what: "evaluations of the dynamics",
+                limit: MAX_EVALUATIONS,
+            });
+            return None;
+        }
+        let rows = match self.dynamics.rows(s) {
+            Ok(rows) => rows,
+            Err(error) => {
+                self.record(PathError::Dynamics { s, error });
+                return None;
+            }
+        };
+        for (k, (row, limit)) in rows.iter().zip(&self.limits).enumerate() {
+            if !(row.a.is_finite() && row.b.is_finite() && row.c.is_finite() && row.d.is_finite())
+            {
+                self.record(PathError::NotFinite {
+                    s,
+                    constraint: k + 1,
+                });
+                return None;
+            }
+            if !(limit.torque.min < row.c && row.c < limit.torque.max) {
+                self.record(PathError::NotHoldable {
+                    s,
+                    constraint: k + 1,
+                    hold: row.c,
+                    min: limit.torque.min,
+                    max: limit.torque.max,
+                });
+                return None;
+            }
+        }
+        self.cache.set(Some((s, rows)));
+        Some(rows)
+    }
+
+    fn has_fault(&self) -> bool {
+        let f = self.fault.take();
+        let has = f.is_some();
+        self.fault.set(f);
+        has
+    }
+
+    /// The first fault met, as an error.
+    pub(super) fn check(&self) -> Result<(), PathError<D::Error>> {
+        match self.fault.take() {
+            None => Ok(()),
+            Some(e) => {
+                self.fault.set(Some(e.clone()));
+                Err(e)
+            }
+        }
+    }
+
+    /// [α, β] at (s, x) and what sets them (NaN after a fault).
+    pub(super) fn window(&self, s: f64, x: f64) -> (f64, f64, Option<Binding>, Option<Binding>) {
+        match self.rows(s) {
+            Some(rows) => window(&rows, &self.limits, x),
+            None => (f64::NAN, f64::NAN, None, None),
+        }
+    }
+
+    /// The maximum-velocity curve at `s` (NaN after a fault).
+    pub(super) fn ceiling(&self, s: f64) -> (f64, CeilingBy) {
+        match self.rows(s) {
+            Some(rows) => ceiling(&rows, &self.limits),
+            None => (f64::NAN, CeilingBy::None),
+        }
+    }
+
+    /// The ceiling `by` alone sets at `s`.
+    pub(super) fn ceiling_of(&self, s: f64, by: CeilingBy) -> f64 {
+        self.rows(s)
+            .map_or(f64::NAN, |rows| ceiling_of(&rows, &self.limits, by))
+    }
+}

@@ -1,0 +1,554 @@
+//! The phase-plane sweeps. With x = ṡ² and u = s̈ (dx/ds = 2u), every constraint bounds u
+//! linearly in x: u ∈ [α(s, x), β(s, x)], the slowest constraint governing at each point.
+//!
+//! 1. Backward from rest at the end, the *controllable bound* B(s): the largest x at s
+//!    from which the end can still be reached. It follows the braking curve dx/ds = 2α
+//!    backward; where that meets the maximum-velocity curve (MVC) it slides along the MVC
+//!    for as long as the MVC falls (going backward) no faster than full braking allows
+//!    (MVC' ≥ 2α), and leaves it by the braking curve where that fails — the tangent,
+//!    singular (zero-inertia) and velocity-limit switching points of Pham (2014) and of
+//!    Shiller and Lu (1992) are the points where B leaves the MVC.
+//! 2. Forward from rest at the start, the profile F(s): the accelerating curve
+//!    dx/ds = 2β until it meets B, then B for as long as following it is feasible (on
+//!    braking curves always; on the MVC while MVC' ≤ 2β, a cruise along a speed limit),
+//!    then the accelerating curve again.
+//!
+//! F is the time-optimal profile: no feasible profile lies above it (the continuous form of
+//! the reachability argument of TOPP-RA). Curves are integrated by adaptive
+//! Dormand–Prince 5(4) steps; where a curve meets its bound is located on the cubic
+//! Hermite interpolant of its step by the Illinois method; the ends of slides are roots of
+//! the slide conditions, marched in steps of S/[`SLIDE_STEPS`] and refined the same way.
+
+use alloc::vec::Vec;
+
+use super::PathError;
+use super::model::{Binding, CeilingBy, Evaluator, PathDynamics};
+use super::trajectory::Motion;
+use crate::math::sqrt;
+use crate::numerics::{DormandPrince, illinois};
+
+/// A point of a profile: path parameter s, x = ṡ², the path acceleration u = s̈ applied
+/// from it (dx/ds = 2u) and the limit that sets u.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Node {
+    pub(super) s: f64,
+    pub(super) x: f64,
+    pub(super) u: f64,
+    pub(super) by: Option<Binding>,
+    pub(super) motion: Motion,
+    /// Time of the interval from this node to the next (larger s), where the integration
+    /// gave it; NaN where the trajectory integrates it on the interpolant.
+    pub(super) dt_next: f64,
+}
+
+/// x and dx/ds at `s` on the cubic Hermite interpolant between `n0` and `n1` (s₀ < s₁).
+pub(super) fn hermite(n0: &Node, n1: &Node, s: f64) -> (f64, f64) {
+    let h = n1.s - n0.s;
+    let t = (s - n0.s) / h;
+    let (m0, m1) = (2.0 * n0.u * h, 2.0 * n1.u * h);
+    let (t2, t3) = (t * t, t * t * t);
+    let x = (2.0 * t3 - 3.0 * t2 + 1.0) * n0.x
+        + (t3 - 2.0 * t2 + t) * m0
+        + (-2.0 * t3 + 3.0 * t2) * n1.x
+        + (t3 - t2) * m1;
+    let dx = ((6.0 * t2 - 6.0 * t) * n0.x
+        + (3.0 * t2 - 4.0 * t + 1.0) * m0
+        + (-6.0 * t2 + 6.0 * t) * n1.x
+        + (3.0 * t2 - 2.0 * t) * m1)
+        / h;
+    (x, dx)
+}
+
+/// Relative tolerance of the curve integration: the duration to about 1e-9 and the
+/// Hermite interpolant between steps to about 1e-9.
+const CURVE_RTOL: f64 = 1e-9;
+
+/// Root tolerance of the meeting and leaving points, relative to S.
+const ROOT_TOLERANCE: f64 = 1e-13;
+
+/// Steps per path length of the march along a slide of the MVC.
+pub(super) const SLIDE_STEPS: f64 = 32.0;
+
+/// Step of the one-sided differences of the MVC's slope, relative to S.
+const SLOPE_STEP: f64 = 1e-6;
+
+/// Most pieces (curves and slides) of one sweep.
+pub const MAX_PIECES: usize = 256;
+
+/// Most nodes of one profile.
+pub const MAX_NODES: usize = 200_000;
+
+/// A curve that meets its bound within this distance of its start (relative to S) is a
+/// graze at its own starting point, not a meeting.
+const GRAZE: f64 = 1e-9;
+
+/// Relative slack of a curve's meeting with its bound (rounding at tangent points).
+const EVENT_RTOL: f64 = 1e-12;
+
+/// Which extreme acceleration a curve applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Extreme {
+    /// β, forward.
+    Accelerate,
+    /// α, backward.
+    Brake,
+}
+
+/// A piece of the controllable bound B.
+enum Piece {
+    /// A braking curve, nodes in increasing s.
+    Curve(Vec<Node>),
+    /// The MVC over [from, to].
+    Slide { from: f64, to: f64 },
+}
+
+impl Piece {
+    fn span(&self) -> (f64, f64) {
+        match self {
+            Self::Curve(n) => (n[0].s, n[n.len() - 1].s),
+            Self::Slide { from, to } => (*from, *to),
+        }
+    }
+}
+
+/// The controllable bound B(s), pieces in increasing s covering [0, S].
+pub(super) struct Bound {
+    pieces: Vec<Piece>,
+}
+
+/// Value and slope on a node list (increasing s) at `s`.
+fn on_nodes(nodes: &[Node], s: f64) -> (f64, f64) {
+    let i = nodes
+        .partition_point(|n| n.s <= s)
+        .clamp(1, nodes.len().max(2) - 1);
+    if nodes.len() == 1 {
+        return (nodes[0].x, 2.0 * nodes[0].u);
+    }
+    hermite(&nodes[i - 1], &nodes[i], s)
+}
+
+impl Bound {
+    fn piece_at(&self, s: f64) -> usize {
+        self.pieces
+            .partition_point(|p| p.span().1 < s)
+            .min(self.pieces.len() - 1)
+    }
+
+    /// B(s).
+    fn at<D: PathDynamics<K>, const K: usize>(&self, ev: &Evaluator<'_, D, K>, s: f64) -> f64 {
+        match &self.pieces[self.piece_at(s)] {
+            Piece::Curve(nodes) => on_nodes(nodes, s).0,
+            Piece::Slide { .. } => ev.ceiling(s).0,
+        }
+    }
+}
+
+/// One-sided second-order slope of the MVC at `s`, from the side `dir` (−1 left, +1
+/// right; the other side where this one leaves [0, S]).
+fn ceiling_slope<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    s: f64,
+    dir: f64,
+) -> f64 {
+    let length = ev.length;
+    let mut h = dir * SLOPE_STEP * length;
+    if !(0.0..=length).contains(&(s + 2.0 * h)) {
+        h = -h;
+    }
+    let f0 = ev.ceiling(s).0;
+    let f1 = ev.ceiling(s + h).0;
+    let f2 = ev.ceiling(s + 2.0 * h).0;
+    (-3.0 * f0 + 4.0 * f1 - f2) / (2.0 * h)
+}
+
+/// Slope of the ceiling set by `by` alone at `s` (central difference, or one-sided at
+/// the ends of the path).
+fn binding_slope<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    s: f64,
+    by: CeilingBy,
+) -> f64 {
+    let h = SLOPE_STEP * ev.length;
+    let (a, b) = ((s - h).max(0.0), (s + h).min(ev.length));
+    (ev.ceiling_of(b, by) - ev.ceiling_of(a, by)) / (b - a)
+}
+
+/// Integrates the extreme curve from (`s0`, `x0`) towards `end`, appending its nodes in
+/// the order met (the first is the start), until it passes above `bound`: then the last
+/// node is the meeting point (x on the bound) and its s is returned.
+///
+/// The state is [x, t] with t the time along the curve. From rest (x0 = 0) the curve is
+/// parameterised by σ = √|s − s0|, in which both x ≈ 2|u₀| σ² and dt/dσ = 2σ/√x are
+/// regular (otherwise by σ = |s − s0|); each node's `dt_next` is the time of the interval
+/// it bounds on the side of larger s.
+fn curve<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    s0: f64,
+    x0: f64,
+    end: f64,
+    extreme: Extreme,
+    bound: &impl Fn(f64) -> f64,
+    nodes: &mut Vec<Node>,
+) -> Result<Option<f64>, PathError<D::Error>> {
+    let dir = if end > s0 { 1.0 } else { -1.0 };
+    let from_rest = x0 <= 0.0;
+    let span = if from_rest {
+        sqrt((end - s0).abs())
+    } else {
+        (end - s0).abs()
+    };
+    // s(σ) and ds/dσ (magnitude).
+    let at = move |sigma: f64| {
+        let d = if from_rest { sigma * sigma } else { sigma };
+        (s0 + dir * d).clamp(0.0, ev.length)
+    };
+    let stretch = move |sigma: f64| if from_rest { 2.0 * sigma } else { 1.0 };
+    let accel = |s: f64, x: f64| {
+        let (alpha, beta, by_a, by_b) = ev.window(s, x.max(0.0));
+        match extreme {
+            Extreme::Accelerate => (beta, by_b),
+            Extreme::Brake => (alpha, by_a),
+        }
+    };
+    let f = |sigma: f64, y: [f64; 2]| {
+        let u = accel(at(sigma), y[0]).0;
+        let ds = stretch(sigma);
+        // dx/dσ = 2u ds/dσ along the direction of travel; dt/dσ = |ds/dσ|/√x, at rest the
+        // limit 2/√(2|u|) of 2σ/√x.
+        let dt = if y[0] > 0.0 && (sigma > 0.0 || !from_rest) {
+            ds / sqrt(y[0])
+        } else {
+            2.0 / sqrt(2.0 * u.abs())
+        };
+        [dir * 2.0 * u * ds, dt]
+    };
+    let push = |nodes: &mut Vec<Node>, node: Node| {
+        if nodes.len() >= MAX_NODES {
+            return Err(PathError::WorkLimit {
+                what: "profile nodes",
+                limit: MAX_NODES,
+            });
+        }
+        nodes.push(node);
+        Ok(())
+    };
+    let motion = match extreme {
+        Extreme::Accelerate => Motion::Accelerate,
+        Extreme::Brake => Motion::Brake,
+    };
+    // The time of the interval just integrated, on the side of larger s.
+    let set_dt = |nodes: &mut Vec<Node>, dt: f64| {
+        let n = nodes.len();
+        if dir > 0.0 {
+            nodes[n - 2].dt_next = dt;
+        } else {
+            nodes[n - 1].dt_next = dt;
+        }
+    };
+    let (u0, by0) = accel(s0, x0);
+    push(nodes, Node { s: s0, x: x0, u: u0, by: by0, motion, dt_next: f64::NAN })?;
+    if span == 0.0 {
+        return Ok(None);
+    }
+    // The time starts at an offset of the order of the curve's duration, so that the
+    // relative error control holds it to an absolute tolerance (subtracted again below).
+    let offset = if from_rest {
+        sqrt(2.0 * (end - s0).abs() / u0.abs())
+    } else {
+        (end - s0).abs() / sqrt(x0)
+    };
+    let offset = if offset.is_finite() && offset > 0.0 { offset } else { 1.0 };
+    let mut stepper = DormandPrince::new(&f, 0.0, [x0, offset], span, CURVE_RTOL);
+    let mut prev = (0.0, [x0, offset], stepper.slope());
+    while !stepper.done() {
+        let (sigma, y, k) = match stepper.step(&f) {
+            Ok(step) => step,
+            Err(e) => {
+                ev.check()?;
+                return Err(PathError::Stalled {
+                    s: at(e.at),
+                    step: e.step,
+                });
+            }
+        };
+        ev.check()?;
+        let (s, x) = (at(sigma), y[0]);
+        let limit = bound(s);
+        ev.check()?;
+        if x > limit * (1.0 + EVENT_RTOL) && sigma > GRAZE * span {
+            // Meeting inside the step: on the cubic Hermite interpolants in σ.
+            let (sa, ya, ka) = prev;
+            let h = sigma - sa;
+            let interpolant = |c: usize| {
+                (
+                    Node { s: 0.0, x: ya[c], u: 0.5 * ka[c] * h, by: None, motion, dt_next: 0.0 },
+                    Node { s: 1.0, x: y[c], u: 0.5 * k[c] * h, by: None, motion, dt_next: 0.0 },
+                )
+            };
+            let (xa, xb) = interpolant(0);
+            let gap = |sg: f64| hermite(&xa, &xb, (sg - sa) / h).0 - bound(at(sg));
+            let lo = sa.max(GRAZE * span).min(sigma);
+            let root = if gap(lo) > 0.0 {
+                lo
+            } else {
+                illinois(gap, lo, sigma, ROOT_TOLERANCE * span)
+            };
+            ev.check()?;
+            let (ta, tb) = interpolant(1);
+            let t_hit = hermite(&ta, &tb, (root - sa) / h).0;
+            let s_hit = at(root);
+            let x_hit = bound(s_hit);
+            let (u, by) = accel(s_hit, x_hit);
+            push(nodes, Node { s: s_hit, x: x_hit, u, by, motion, dt_next: f64::NAN })?;
+            set_dt(nodes, t_hit - ya[1]);
+            ev.check()?;
+            return Ok(Some(s_hit));
+        }
+        let (u, by) = accel(s, x);
+        push(nodes, Node { s, x: x.max(0.0), u, by, motion, dt_next: f64::NAN })?;
+        set_dt(nodes, y[1] - prev.1[1]);
+        prev = (sigma, y, k);
+    }
+    Ok(None)
+}
+
+/// From `from` towards `to` along the MVC, the first point where `keeps` turns negative
+/// (NaN counts as negative); `to` if it never does.
+fn slide_end<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    from: f64,
+    to: f64,
+    keeps: &impl Fn(f64) -> f64,
+) -> Result<f64, PathError<D::Error>> {
+    let fails = |v: f64| v.is_nan() || v < 0.0;
+    if fails(keeps(from)) {
+        ev.check()?;
+        return Ok(from);
+    }
+    let step = ev.length / SLIDE_STEPS;
+    let dir = if to > from { 1.0 } else { -1.0 };
+    let mut prev = from;
+    loop {
+        let next = if (to - prev).abs() <= step {
+            to
+        } else {
+            prev + dir * step
+        };
+        if fails(keeps(next)) {
+            ev.check()?;
+            return Ok(illinois(keeps, prev, next, ROOT_TOLERANCE * ev.length));
+        }
+        if next == to {
+            return Ok(to);
+        }
+        prev = next;
+    }
+}
+
+/// The controllable bound B by the backward sweep.
+pub(super) fn backward<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+) -> Result<Bound, PathError<D::Error>> {
+    let length = ev.length;
+    let ceiling = |s: f64| ev.ceiling(s).0;
+    // Sliding backward needs the MVC's left slope ≥ 2α on it.
+    let keeps = |s: f64| {
+        let x = ev.ceiling(s).0;
+        let alpha = ev.window(s, x).0;
+        ceiling_slope(ev, s, -1.0) - 2.0 * alpha
+    };
+    let mut pieces = Vec::new();
+    let (mut s, mut x) = (length, 0.0);
+    for _ in 0..MAX_PIECES {
+        let mut nodes = Vec::new();
+        let hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+        nodes.reverse();
+        pieces.push(Piece::Curve(nodes));
+        let Some(s_hit) = hit else {
+            pieces.reverse();
+            return Ok(Bound { pieces });
+        };
+        let s_leave = slide_end(ev, s_hit, 0.0, &keeps)?;
+        pieces.push(Piece::Slide {
+            from: s_leave,
+            to: s_hit,
+        });
+        if s_leave <= 0.0 {
+            pieces.reverse();
+            return Ok(Bound { pieces });
+        }
+        s = s_leave;
+        x = ceiling(s_leave);
+        ev.check()?;
+    }
+    Err(PathError::WorkLimit {
+        what: "pieces of the backward sweep",
+        limit: MAX_PIECES,
+    })
+}
+
+/// The profile by the forward sweep under the controllable bound `bound`.
+pub(super) fn forward<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    bound: &Bound,
+) -> Result<Vec<Node>, PathError<D::Error>> {
+    let length = ev.length;
+    let mut out = Vec::new();
+    let (mut s, mut x) = (0.0, 0.0);
+    let below = |s: f64| bound.at(ev, s);
+    for _ in 0..MAX_PIECES {
+        let Some(s_hit) = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)? else {
+            let end = out[out.len() - 1];
+            return Err(PathError::Unverified {
+                s: end.s,
+                what: "the speed² where the forward sweep reaches the end without meeting the braking curve",
+                value: end.x,
+            });
+        };
+        match follow(ev, bound, s_hit, &mut out)? {
+            None => return Ok(out),
+            Some(s_leave) => {
+                s = s_leave;
+                x = ev.ceiling(s_leave).0;
+                ev.check()?;
+            }
+        }
+    }
+    Err(PathError::WorkLimit {
+        what: "pieces of the forward sweep",
+        limit: MAX_PIECES,
+    })
+}
+
+/// Follows B from `from`, appending nodes, to the end (`None`) or to the point on a slide
+/// where following stops being feasible (returned).
+fn follow<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    bound: &Bound,
+    from: f64,
+    out: &mut Vec<Node>,
+) -> Result<Option<f64>, PathError<D::Error>> {
+    // Following the MVC forward needs its right slope ≤ 2β on it.
+    let keeps = |s: f64| {
+        let x = ev.ceiling(s).0;
+        let beta = ev.window(s, x).1;
+        2.0 * beta - ceiling_slope(ev, s, 1.0)
+    };
+    for piece in &bound.pieces[bound.piece_at(from)..] {
+        let (a, b) = piece.span();
+        let start = from.max(a);
+        match piece {
+            Piece::Curve(nodes) => {
+                if start < b {
+                    let (x, _) = on_nodes(nodes, start);
+                    let (alpha, _, by, _) = ev.window(start, x);
+                    out.push(Node { s: start, x, u: alpha, by, motion: Motion::Brake, dt_next: f64::NAN });
+                    out.extend(nodes.iter().filter(|n| n.s > start));
+                }
+            }
+            Piece::Slide { to, .. } => {
+                let end = slide_end(ev, start, *to, &keeps)?;
+                sample_slide(ev, start, end, out)?;
+                if end < *to {
+                    return Ok(Some(end));
+                }
+            }
+        }
+        if out.len() > MAX_NODES {
+            return Err(PathError::WorkLimit {
+                what: "profile nodes",
+                limit: MAX_NODES,
+            });
+        }
+    }
+    ev.check()?;
+    Ok(None)
+}
+
+/// Relative tolerance of the Hermite interpolant along a slide.
+const SLIDE_RTOL: f64 = 1e-10;
+
+/// Deepest bisection of a slide interval.
+const SLIDE_DEPTH: usize = 12;
+
+/// Nodes along the MVC over [a, b] (a < b): initial points every S/16, a node pair at
+/// each change of the limit that sets the MVC (located by the Illinois method on the two
+/// limits' curves), and bisection until the Hermite interpolant meets the MVC at the
+/// middle of every interval within [`SLIDE_RTOL`].
+fn sample_slide<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    a: f64,
+    b: f64,
+    out: &mut Vec<Node>,
+) -> Result<(), PathError<D::Error>> {
+    if b <= a {
+        return Ok(());
+    }
+    let node = |s: f64, by: CeilingBy| Node {
+        s,
+        x: ev.ceiling_of(s, by),
+        u: 0.5 * binding_slope(ev, s, by),
+        by: by.binding(),
+        motion: Motion::Slide,
+        dt_next: f64::NAN,
+    };
+    let n = ((b - a) / (ev.length / 16.0)).ceil().max(1.0) as usize;
+    let mut prev_s = a;
+    let mut prev_by = ev.ceiling(a).1;
+    let mut left = node(a, prev_by);
+    for i in 1..=n {
+        let s = if i == n { b } else { a + (b - a) * i as f64 / n as f64 };
+        let by = ev.ceiling(s).1;
+        ev.check()?;
+        if by != prev_by {
+            let gap = |t: f64| ev.ceiling_of(t, prev_by) - ev.ceiling_of(t, by);
+            let kink = illinois(gap, prev_s, s, ROOT_TOLERANCE * ev.length);
+            let right = node(kink, prev_by);
+            refine(ev, &left, &right, prev_by, 0, out)?;
+            left = node(kink, by);
+        }
+        let right = node(s, by);
+        refine(ev, &left, &right, by, 0, out)?;
+        left = right;
+        (prev_s, prev_by) = (s, by);
+    }
+    out.push(left);
+    ev.check()
+}
+
+/// Appends `left` and the nodes strictly between it and `right` along the ceiling `by`.
+fn refine<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    left: &Node,
+    right: &Node,
+    by: CeilingBy,
+    depth: usize,
+    out: &mut Vec<Node>,
+) -> Result<(), PathError<D::Error>> {
+    if out.len() >= MAX_NODES {
+        return Err(PathError::WorkLimit {
+            what: "profile nodes",
+            limit: MAX_NODES,
+        });
+    }
+    if right.s <= left.s {
+        return Ok(());
+    }
+    let mid = 0.5 * (left.s + right.s);
+    let x = ev.ceiling_of(mid, by);
+    let (guess, _) = hermite(left, right, mid);
+    if depth >= SLIDE_DEPTH || (guess - x).abs() <= SLIDE_RTOL * x.abs().max(left.x).max(right.x) {
+        out.push(*left);
+        return Ok(());
+    }
+    let middle = Node {
+        s: mid,
+        x,
+        u: 0.5 * binding_slope(ev, mid, by),
+        by: by.binding(),
+        motion: Motion::Slide,
+        dt_next: f64::NAN,
+    };
+    refine(ev, left, &middle, by, depth + 1, out)?;
+    refine(ev, &middle, right, by, depth + 1, out)
+}
