@@ -52,11 +52,13 @@
 
 mod error;
 mod model;
+mod smooth;
 mod sweep;
 mod trajectory;
 
 pub use error::PathError;
 pub use model::{Binding, Limit, MAX_EVALUATIONS, PathDynamics, PathFn, PathLimit, PathRow};
+pub use smooth::{MAX_SMOOTHING_ITERATIONS, RateCheck, SMOOTHING_CHECKS, check_rate_limited, plan_path_rate_limited};
 pub use sweep::{MAX_NODES, MAX_PIECES};
 pub use trajectory::{Motion, PathSample, PathTrajectory, Stretch};
 
@@ -73,7 +75,15 @@ use sweep::Node;
 pub fn plan_path<D: PathDynamics<K>, const K: usize>(
     dynamics: &D,
 ) -> Result<PathTrajectory, PathError<D::Error>> {
-    let ev = Evaluator::new(dynamics)?;
+    plan_with(dynamics, dynamics.limits())
+}
+
+/// [`plan_path`] with `limits` instead of the dynamics' own.
+fn plan_with<D: PathDynamics<K>, const K: usize>(
+    dynamics: &D,
+    limits: [PathLimit; K],
+) -> Result<PathTrajectory, PathError<D::Error>> {
+    let ev = Evaluator::with_limits(dynamics, limits)?;
     let nodes = profile(&ev)?;
     let trajectory = PathTrajectory::new(nodes, ev.length, ev.evaluations());
     let duration = trajectory.duration();

@@ -320,10 +320,12 @@ pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
 }
 
 impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
-    /// Checks the limits and the length.
-    pub(super) fn new(dynamics: &'a D) -> Result<Self, PathError<D::Error>> {
+    /// Checks `limits` and the length.
+    pub(super) fn with_limits(
+        dynamics: &'a D,
+        limits: [PathLimit; K],
+    ) -> Result<Self, PathError<D::Error>> {
         let length = check_positive("path length", "> 0 and finite", dynamics.length())?;
-        let limits = dynamics.limits();
         for limit in &limits {
             limit.validate()?;
         }

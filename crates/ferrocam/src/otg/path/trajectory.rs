@@ -1,5 +1,6 @@
 //! The parameterised path s(t): the profile's nodes with their times, queried at any time.
 
+use alloc::vec;
 use alloc::vec::Vec;
 
 use super::model::Binding;
@@ -270,6 +271,22 @@ impl PathTrajectory {
             s_ddot: (v1 - v0) / w,
             s_dddot: (a1 - a0) / w,
         }
+    }
+
+    /// Where s̈ of the profile jumps, and by how much: (s, Δs̈) at the start (from rest),
+    /// at every switch and at the end (to rest).
+    #[must_use]
+    pub fn jumps(&self) -> Vec<(f64, f64)> {
+        let n = self.nodes.len();
+        let mut out = vec![(0.0, self.nodes[0].u)];
+        for i in 1..n {
+            let (a, b) = (&self.nodes[i - 1], &self.nodes[i]);
+            if a.s == b.s && a.u != b.u {
+                out.push((b.s, b.u - a.u));
+            }
+        }
+        out.push((self.length, -self.nodes[n - 1].u));
+        out
     }
 
     /// The times where s̈ of the profile jumps (switches, the start and the end), and with

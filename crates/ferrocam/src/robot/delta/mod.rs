@@ -52,6 +52,10 @@ mod dynamics;
 mod error;
 mod kinematics;
 mod params;
+#[cfg(feature = "alloc")]
+mod path;
+#[cfg(feature = "alloc")]
+mod plan;
 #[cfg(test)]
 mod tests;
 
@@ -59,3 +63,10 @@ pub use dynamics::{JointDynamics, PathCoefficients, PathPoint, PlateMotion};
 pub use error::{DeltaError, Reach, Singularity, Triple};
 pub use kinematics::{ARM_DIRECTIONS, Conditioning, DeltaRobot, Jacobian, MIN_CONDITIONING};
 pub use params::{DeltaParameters, GRAVITY};
+#[cfg(feature = "alloc")]
+pub use path::{BlendedPath, JointLinePath, LinePath, MAX_WAYPOINTS, PlatePath};
+#[cfg(feature = "alloc")]
+pub use plan::{
+    DEFAULT_MIN_CONDITIONING, DeltaMove, EXECUTION_POINTS, MotorConstraints, MoveOptions, MoveSample,
+    PATH_CHECKS, PlanError, WorstCaseMove, check_path, plan_move, worst_case_move,
+};
