@@ -81,3 +81,68 @@ fn one_axis_matches_the_phase_plane_planner_and_the_fine_grid() {
         assert!(e1 < 1e-6 && e2 < 1e-6);
     }
 }
+
+/// Two pendulum axes on a line in joint space: axis 1 from 0 to 2 rad (G = 1), axis 2
+/// from 0.5 to −0.5 rad (G = 2, |τ| ≤ 6 N·m).
+fn two_axes() -> [ferrocam::otg::Input<Pendulum>; 2] {
+    use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgTarget};
+    let axis = |from: f64, to: f64, gear: f64, torque: f64| Input {
+        load: Pendulum,
+        inertia: 0.0,
+        gear,
+        start: AxisState {
+            position: from,
+            speed: 0.0,
+            torque: Pendulum.torque(from) / gear,
+        },
+        target: OtgTarget { position: to, speed: 0.0 },
+        limits: Limits::symmetric(None, torque, 20.0),
+        mode: Mode::Continuous,
+    };
+    [axis(0.0, 2.0, 1.0, 10.0), axis(0.5, -0.5, 2.0, 6.0)]
+}
+
+#[test]
+fn joint_line_matches_the_fine_grid_and_beats_the_worst_case_inertia() {
+    use ferrocam::otg::path::joint_line;
+    let inputs = two_axes();
+    let line = joint_line(&inputs).unwrap();
+    let planned = plan_path(&line).unwrap();
+    // The reference's rows straight from the pendulum, not through the adapter.
+    let rows = |s: f64| -> [PathRow; 2] {
+        core::array::from_fn(|i| {
+            let input = &inputs[i];
+            let delta = input.target.position - input.start.position;
+            let q = input.start.position + s * delta;
+            let (j, dj) = (0.01 * (2.0 + q.cos()), -0.01 * q.sin());
+            PathRow {
+                a: j * delta / input.gear,
+                b: 0.5 * dj * delta * delta / input.gear,
+                c: 1.5 * q.sin() / input.gear,
+                d: delta,
+            }
+        })
+    };
+    let limits = [limit(10.0, 20.0), limit(6.0, 20.0)];
+    let (reference, spread) = path_reference::extrapolated(&rows, &limits, 1.0, 20_000);
+    let d = planned.duration();
+    let rel = (d - reference).abs() / reference;
+    println!("joint line {d} s, fine grid {reference} s (±{spread:e}), relative {rel:e}");
+    assert!(rel < 1e-6);
+    // Each axis with its worst-case inertia J_max = 0.03 kg·m² and its largest holding
+    // torque taken off its limits (what a planner with constant limits must assume).
+    let worst = PathFn {
+        length: 1.0,
+        limits: [limit(10.0 - 1.5, 20.0), limit(6.0 - 0.75 * 0.5f64.sin(), 20.0)],
+        rows: |_s: f64| {
+            Ok::<_, Infallible>(core::array::from_fn::<_, 2, _>(|i| {
+                let input = &inputs[i];
+                let delta = input.target.position - input.start.position;
+                PathRow { a: 0.03 * delta / input.gear, b: 0.0, c: 0.0, d: delta }
+            }))
+        },
+    };
+    let w = plan_path(&worst).unwrap().duration();
+    println!("worst-case inertia {w} s: the varying dynamics are {:.1} % faster", 100.0 * (w - d) / w);
+    assert!(w > d);
+}

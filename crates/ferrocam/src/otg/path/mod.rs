@@ -17,7 +17,7 @@
 //! parameterization algorithm", IEEE Transactions on Robotics 30(6), 2014, and Z. Shiller
 //! and H.-H. Lu, "Computation of path constrained time optimal motions with dynamic
 //! singularities", ASME Journal of Dynamic Systems, Measurement, and Control 114(1), 1992;
-//! the construction is described in [`sweep`]'s terms in `docs/path-planning.md`.
+//! `docs/path-planning.md` describes the construction.
 //!
 //! With a torque-rate limit on the constraints, [`plan_path_rate_limited`] smooths the
 //! profile with a moving average in time whose window and torque and speed margins are
@@ -51,12 +51,14 @@
 //! ```
 
 mod error;
+mod joint_line;
 mod model;
 mod smooth;
 mod sweep;
 mod trajectory;
 
 pub use error::PathError;
+pub use joint_line::{JointLine, joint_line};
 pub use model::{Binding, Limit, MAX_EVALUATIONS, PathDynamics, PathFn, PathLimit, PathRow};
 pub use smooth::{MAX_SMOOTHING_ITERATIONS, RateCheck, SMOOTHING_CHECKS, check_rate_limited, plan_path_rate_limited};
 pub use sweep::{MAX_NODES, MAX_PIECES};
