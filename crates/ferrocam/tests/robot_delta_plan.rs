@@ -37,3 +37,17 @@ fn reference_line_matches_the_fine_grid() {
     let rate = plan_move(&robot, &line, &MoveOptions { torque_rate: true, ..MoveOptions::default() }).unwrap();
     println!("rate-limited {} s (window {} s)", rate.duration(), rate.trajectory().window());
 }
+
+#[test]
+fn the_standard_cycle() {
+    use ferrocam::robot::delta::{Gate, max_payload, plan_cycle};
+    let robot = DeltaRobot::reference();
+    let gate = Gate::standard();
+    let cycle = plan_cycle(&robot, &gate, &MoveOptions::default()).unwrap();
+    println!("cycle {} s (there {} s, back {} s)", cycle.cycle_time(), cycle.there.duration(), cycle.back.duration());
+    for st in cycle.there.stretches() {
+        println!("  {st:?}");
+    }
+    let m = max_payload(&robot, &gate, &MoveOptions::default()).unwrap();
+    println!("max payload {m} kg");
+}

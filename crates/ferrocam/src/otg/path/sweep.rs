@@ -69,6 +69,16 @@ const ROOT_TOLERANCE: f64 = 1e-13;
 /// Steps per path length of the march along a slide of the MVC.
 pub(super) const SLIDE_STEPS: f64 = 32.0;
 
+/// The first nudge past a point where a curve leaving the MVC meets it again at once,
+/// relative to S (growing tenfold per retry up to [`MAX_NUDGE`]).
+const NUDGE: f64 = 1e-9;
+
+/// The largest nudge, relative to S.
+const MAX_NUDGE: f64 = 1e-3;
+
+/// Where the slide conditions take the window: this fraction below the MVC.
+const BELOW: f64 = 1e-6;
+
 /// Step of the one-sided differences of the MVC's slope, relative to S.
 const SLOPE_STEP: f64 = 1e-6;
 
@@ -203,8 +213,11 @@ fn curve<D: PathDynamics<K>, const K: usize>(
         (s0 + dir * d).clamp(0.0, ev.length)
     };
     let stretch = move |sigma: f64| if from_rest { 2.0 * sigma } else { 1.0 };
+    // Above the MVC the window is empty and, near a zero-inertia point, its ends move
+    // steeply with x: evaluated at most on the MVC, the curve's slope stays regular there.
     let accel = |s: f64, x: f64| {
-        let (alpha, beta, by_a, by_b) = ev.window(s, x.max(0.0));
+        let x = x.max(0.0).min(ev.ceiling(s).0);
+        let (alpha, beta, by_a, by_b) = ev.window(s, x);
         match extreme {
             Extreme::Accelerate => (beta, by_b),
             Extreme::Brake => (alpha, by_a),
@@ -351,17 +364,36 @@ pub(super) fn backward<D: PathDynamics<K>, const K: usize>(
 ) -> Result<Bound, PathError<D::Error>> {
     let length = ev.length;
     let ceiling = |s: f64| ev.ceiling(s).0;
-    // Sliding backward needs the MVC's left slope ≥ 2α on it.
+    // Sliding backward needs the MVC's left slope ≥ 2α just below it (at a zero-inertia
+    // point the window opens steeply below the MVC, where it is a point).
     let keeps = |s: f64| {
         let x = ev.ceiling(s).0;
-        let alpha = ev.window(s, x).0;
+        let alpha = ev.window(s, x * (1.0 - BELOW)).0;
         ceiling_slope(ev, s, -1.0) - 2.0 * alpha
     };
     let mut pieces = Vec::new();
     let (mut s, mut x) = (length, 0.0);
     for _ in 0..MAX_PIECES {
         let mut nodes = Vec::new();
-        let hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+        let mut hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+        // A curve leaving the MVC that meets it again at once left on the wrong side of a
+        // zero-inertia point (where α on the MVC jumps): start it a little further on.
+        let mut nudge = NUDGE * length;
+        while let Some(s_hit) = hit
+            && x > 0.0
+            && s - s_hit < NUDGE * length
+        {
+            if nudge > MAX_NUDGE * length || s - nudge <= 0.0 {
+                return Err(PathError::Stalled { s, step: nudge });
+            }
+            let from = s - nudge;
+            pieces.push(Piece::Slide { from, to: s });
+            (s, x) = (from, ceiling(from));
+            ev.check()?;
+            nodes.clear();
+            hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+            nudge *= 10.0;
+        }
         nodes.reverse();
         pieces.push(Piece::Curve(nodes));
         let Some(s_hit) = hit else {
@@ -397,7 +429,26 @@ pub(super) fn forward<D: PathDynamics<K>, const K: usize>(
     let (mut s, mut x) = (0.0, 0.0);
     let below = |s: f64| bound.at(ev, s);
     for _ in 0..MAX_PIECES {
-        let Some(s_hit) = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)? else {
+        let mark = out.len();
+        let mut hit = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)?;
+        // As in the backward sweep: a curve that meets B at once is nudged on along it.
+        let mut nudge = NUDGE * length;
+        while let Some(s_hit) = hit
+            && x > 0.0
+            && s_hit - s < NUDGE * length
+        {
+            if nudge > MAX_NUDGE * length || s + nudge >= length {
+                return Err(PathError::Stalled { s, step: nudge });
+            }
+            out.truncate(mark);
+            let to = s + nudge;
+            sample_slide(ev, s, to, &mut out)?;
+            (s, x) = (to, ev.ceiling(to).0);
+            ev.check()?;
+            hit = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)?;
+            nudge *= 10.0;
+        }
+        let Some(s_hit) = hit else {
             let end = out[out.len() - 1];
             return Err(PathError::Unverified {
                 s: end.s,
@@ -431,7 +482,7 @@ fn follow<D: PathDynamics<K>, const K: usize>(
     // Following the MVC forward needs its right slope ≤ 2β on it.
     let keeps = |s: f64| {
         let x = ev.ceiling(s).0;
-        let beta = ev.window(s, x).1;
+        let beta = ev.window(s, x * (1.0 - BELOW)).1;
         2.0 * beta - ceiling_slope(ev, s, 1.0)
     };
     for piece in &bound.pieces[bound.piece_at(from)..] {

@@ -53,6 +53,8 @@ mod error;
 mod kinematics;
 mod params;
 #[cfg(feature = "alloc")]
+mod cycle;
+#[cfg(feature = "alloc")]
 mod path;
 #[cfg(feature = "alloc")]
 mod plan;
@@ -63,6 +65,8 @@ pub use dynamics::{JointDynamics, PathCoefficients, PathPoint, PlateMotion};
 pub use error::{DeltaError, Reach, Singularity, Triple};
 pub use kinematics::{ARM_DIRECTIONS, Conditioning, DeltaRobot, Jacobian, MIN_CONDITIONING};
 pub use params::{DeltaParameters, GRAVITY};
+#[cfg(feature = "alloc")]
+pub use cycle::{Cycle, Gate, MAX_PAYLOAD_POINTS, PayloadPoint, cycle_times, max_payload, plan_cycle};
 #[cfg(feature = "alloc")]
 pub use path::{BlendedPath, JointLinePath, LinePath, MAX_WAYPOINTS, PlatePath};
 #[cfg(feature = "alloc")]
