@@ -1,10 +1,14 @@
-//! Time-optimal moves of the delta robot against an independent fine-grid phase plane,
-//! replays of the torque-rate-limited plans on the true dynamics, and bad inputs.
+//! Time-optimal moves of the delta robot against an independent fine-grid phase plane
+//! (tests/common/path_reference.rs), replays of the plans on the true inverse dynamics,
+//! the worst-case and joint-line plans, the cycle, and bad inputs.
 
 use ferrocam::otg::path::{PathDynamics, PathRow};
 use ferrocam::robot::delta::{
-    DeltaRobot, LinePath, MotorConstraints, MoveOptions, plan_move, worst_case_move,
+    BlendedPath, DeltaParameters, DeltaRobot, Gate, JointLinePath, LinePath, MotorConstraints,
+    MoveOptions, PlanError, PlateMotion, PlatePath, max_payload, plan_cycle, plan_move,
+    worst_case_move,
 };
+use proptest::prelude::*;
 
 #[path = "common/path_reference.rs"]
 mod path_reference;
@@ -13,41 +17,206 @@ mod path_reference;
 const FROM: [f64; 3] = [-0.15, -0.75, 0.0];
 const TO: [f64; 3] = [0.15, -0.75, 0.0];
 
-#[test]
-fn reference_line_matches_the_fine_grid() {
-    let robot = DeltaRobot::reference();
-    let line = LinePath::new(FROM, TO).unwrap();
-    let planned = plan_move(&robot, &line, &MoveOptions::default()).unwrap();
-    let c = MotorConstraints::new(&robot, &line, false);
+fn rate_limited() -> MoveOptions {
+    MoveOptions {
+        torque_rate: true,
+        ..MoveOptions::default()
+    }
+}
+
+/// The planned duration against the fine grid (Richardson on 8000 and 16 000 intervals).
+fn against_fine_grid<P: PlatePath + Clone>(robot: &DeltaRobot, path: &P) -> (f64, f64) {
+    let planned = plan_move(robot, path, &MoveOptions::default()).unwrap();
+    let c = MotorConstraints::new(robot, path, false);
     let rows = |s: f64| -> [PathRow; 3] { c.rows(s).unwrap() };
     let (reference, spread) = path_reference::extrapolated(&rows, &c.limits(), c.length(), 8000);
     let d = planned.duration();
+    let rel = (d - reference).abs() / reference;
     println!(
-        "duration {d} s, fine grid {reference} s (±{spread:e}), relative {:e}; {} nodes, {} evaluations",
-        (d - reference).abs() / reference,
+        "{d} s, fine grid {reference} s (±{spread:e}), relative {rel:e}; {} nodes, {} evaluations",
         planned.trajectory().node_count(),
         planned.trajectory().evaluations()
     );
-    for st in planned.stretches() {
+    (d, rel)
+}
+
+#[test]
+fn the_reference_line_matches_the_fine_grid_and_axis_1_binds() {
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new(FROM, TO).unwrap();
+    let (d, rel) = against_fine_grid(&robot, &line);
+    assert!(rel < 1e-6, "{rel}");
+    // Measured: 0.100208237 s.
+    assert!((d - 0.100_208_24).abs() < 1e-7, "{d}");
+    let planned = plan_move(&robot, &line, &MoveOptions::default()).unwrap();
+    let stretches = planned.stretches();
+    for st in &stretches {
         println!("  {st:?}");
     }
-    assert!((d - reference).abs() < 1e-6 * reference);
+    // Motor 1 throughout: its torque limit accelerating, its speed limit, its torque
+    // limit braking.
+    assert_eq!(stretches.len(), 3);
+    assert!(stretches.iter().all(|s| s.binding.is_some_and(|b| b.constraint == 0)));
+}
+
+#[test]
+fn the_gate_through_its_zero_inertia_points_matches_the_fine_grid() {
+    let robot = DeltaRobot::reference();
+    let (there, back) = Gate::standard().paths().unwrap();
+    for path in [there, back] {
+        let (_, rel) = against_fine_grid(&robot, &path);
+        assert!(rel < 1e-6, "{rel}");
+    }
+}
+
+/// Replays a plan on the true inverse dynamics at `n` instants: the largest motor torque,
+/// speed and torque rate (difference quotient) over their limits.
+fn replay<P: PlatePath + Clone>(robot: &DeltaRobot, path: &P, options: &MoveOptions, n: usize) -> (f64, [f64; 3]) {
+    let planned = plan_move(robot, path, options).unwrap();
+    let p = robot.parameters();
+    let dt = planned.duration() / n as f64;
+    let mut worst = [0.0_f64; 3];
+    let mut prev: Option<[f64; 3]> = None;
+    for i in 0..=n {
+        let st = planned.at(i as f64 * dt).unwrap();
+        let full = robot
+            .inverse_dynamics(&PlateMotion {
+                position: st.position,
+                velocity: st.velocity,
+                acceleration: st.acceleration,
+            })
+            .unwrap();
+        for k in 0..3 {
+            let tau = full.motor_torque[k];
+            worst[0] = worst[0].max(tau.abs() / p.motor_peak_torque);
+            worst[1] = worst[1].max((p.gear * full.omega[k]).abs() / p.motor_max_speed);
+            if let Some(prev) = prev {
+                worst[2] = worst[2].max((tau - prev[k]).abs() / dt / p.motor_torque_rate);
+            }
+        }
+        prev = Some(full.motor_torque);
+    }
+    (planned.duration(), worst)
+}
+
+#[test]
+fn rate_limited_moves_keep_every_limit_on_the_true_dynamics() {
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new(FROM, TO).unwrap();
+    let (there, _) = Gate::standard().paths().unwrap();
+    let free = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
+    let (d, worst) = replay(&robot, &line, &rate_limited(), 20_000);
+    println!("line: {d} s ({:+.2} % on {free} s), torque {:.12}, speed {:.12}, rate {:.12}", 100.0 * (d / free - 1.0), worst[0], worst[1], worst[2]);
+    assert!(worst.iter().all(|&w| w <= 1.0 + 1e-9), "{worst:?}");
+    assert!(d > free && d < 1.05 * free);
+    let (d, worst) = replay(&robot, &there, &rate_limited(), 20_000);
+    println!("gate: {d} s, torque {:.12}, speed {:.12}, rate {:.12}", worst[0], worst[1], worst[2]);
+    assert!(worst.iter().all(|&w| w <= 1.0 + 1e-9), "{worst:?}");
+    // Without the rate limit the torque jumps: the rate is unbounded, torque and speed
+    // are kept to the profile's interpolation (1e-6).
+    let (_, worst) = replay(&robot, &line, &MoveOptions::default(), 20_000);
+    println!("without rate limit: torque {:.12}, speed {:.12}, rate {:.1}", worst[0], worst[1], worst[2]);
+    assert!(worst[0] <= 1.0 + 1e-5 && worst[1] <= 1.0 + 1e-5 && worst[2] > 10.0);
+}
+
+#[test]
+fn the_worst_case_plan_is_slower_and_breaks_limits_with_a_rate_limit() {
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new(FROM, TO).unwrap();
+    let free = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
     let worst = worst_case_move(&robot, &line, &MoveOptions::default()).unwrap();
-    println!("worst case {worst:?}");
-    let rate = plan_move(&robot, &line, &MoveOptions { torque_rate: true, ..MoveOptions::default() }).unwrap();
-    println!("rate-limited {} s (window {} s)", rate.duration(), rate.trajectory().window());
+    println!("worst case without rate limit: {worst:?}, optimum {free} s");
+    assert!(worst.duration > free);
+    assert!(worst.torque_ratio <= 1.0 + 1e-9 && worst.speed_ratio <= 1.0);
+    let rate = plan_move(&robot, &line, &rate_limited()).unwrap().duration();
+    let worst = worst_case_move(&robot, &line, &rate_limited()).unwrap();
+    println!("worst case with rate limit: {worst:?}, ours {rate} s ({:.1} % shorter)", 100.0 * (1.0 - rate / worst.duration));
+    assert!(worst.duration > rate);
+}
+
+#[test]
+fn the_joint_line_is_slower_here_and_leaves_the_straight_line() {
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new(FROM, TO).unwrap();
+    let joint = JointLinePath::new(&robot, FROM, TO).unwrap();
+    let cartesian = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
+    let (d, rel) = against_fine_grid(&robot, &joint);
+    assert!(rel < 1e-6);
+    let mut off = 0.0_f64;
+    for i in 0..=1000 {
+        let p = joint.point(f64::from(i) / 1000.0).unwrap().position;
+        off = off.max(((p[1] - FROM[1]).powi(2) + (p[2] - FROM[2]).powi(2)).sqrt());
+    }
+    println!("joint line {d} s against the Cartesian line {cartesian} s; the plate leaves the line by up to {:.2} mm", 1e3 * off);
+    assert!(off > 1e-3);
 }
 
 #[test]
 fn the_standard_cycle() {
-    use ferrocam::robot::delta::{Gate, max_payload, plan_cycle};
     let robot = DeltaRobot::reference();
     let gate = Gate::standard();
     let cycle = plan_cycle(&robot, &gate, &MoveOptions::default()).unwrap();
-    println!("cycle {} s (there {} s, back {} s)", cycle.cycle_time(), cycle.there.duration(), cycle.back.duration());
-    for st in cycle.there.stretches() {
-        println!("  {st:?}");
-    }
+    let empty = DeltaRobot::new(DeltaParameters { payload_mass: 0.0, ..DeltaParameters::reference() }).unwrap();
+    let light = plan_cycle(&empty, &gate, &MoveOptions::default()).unwrap();
     let m = max_payload(&robot, &gate, &MoveOptions::default()).unwrap();
-    println!("max payload {m} kg");
+    println!("cycle {} s at 0.5 kg, {} s at 0 kg; the motors hold up to {m} kg", cycle.cycle_time(), light.cycle_time());
+    assert!(light.cycle_time() < cycle.cycle_time());
+    assert!(m > 0.5 && m < 200.0);
+    // Just above the largest payload the path check names where the motors give up.
+    let heavy = DeltaRobot::new(DeltaParameters { payload_mass: m * 1.001, ..DeltaParameters::reference() }).unwrap();
+    let err = plan_cycle(&heavy, &gate, &MoveOptions::default()).unwrap_err();
+    assert!(matches!(err, PlanError::NotHoldable { .. }), "{err}");
+    println!("{err}");
+}
+
+#[test]
+fn bad_moves_name_the_point_and_the_arm() {
+    let robot = DeltaRobot::reference();
+    // Out of reach: the error names the end point and the arm.
+    let far = LinePath::new(FROM, [0.0, -1.3, 0.0]).unwrap();
+    let err = plan_move(&robot, &far, &MoveOptions::default()).unwrap_err().to_string();
+    assert!(err.starts_with("the end point: arm 1 cannot reach"), "{err}");
+    // Reachable ends, but the line passes outside the workspace: named by s and position.
+    let across = LinePath::new([0.55, -0.75, 0.0], [0.55, -0.75, 0.5]).unwrap();
+    let err = plan_move(&robot, &across, &MoveOptions::default()).unwrap_err().to_string();
+    println!("{err}");
+    assert!(err.contains("at s = ") || err.starts_with("the "), "{err}");
+    // Motors too weak for the payload.
+    let weak = DeltaRobot::new(DeltaParameters { motor_peak_torque: 0.02, ..DeltaParameters::reference() }).unwrap();
+    let err = plan_move(&weak, &LinePath::new(FROM, TO).unwrap(), &MoveOptions::default()).unwrap_err();
+    println!("{err}");
+    assert!(matches!(err, PlanError::NotHoldable { arm: 1.., .. }), "{err}");
+    assert!(LinePath::new(FROM, FROM).is_err());
+    assert!(BlendedPath::new(&[FROM, TO, FROM], 0.01).is_err(), "reversal");
+    assert!(BlendedPath::new(&[FROM, [0.0, -0.7, 0.0], TO], 0.5).is_err(), "blend too long");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// Random lines, most of them partly outside the workspace: every plan either
+    /// succeeds with a finite duration that keeps the torque and speed limits at its
+    /// samples, or fails with a typed error — never a panic.
+    #[test]
+    fn random_lines_plan_or_fail_cleanly(
+        a in prop::array::uniform3(-0.7f64..0.7), b in prop::array::uniform3(-0.7f64..0.7),
+    ) {
+        let robot = DeltaRobot::reference();
+        let from = [a[0], -0.95 + 0.4 * a[1], a[2]];
+        let to = [b[0], -0.95 + 0.4 * b[1], b[2]];
+        let Ok(line) = LinePath::new(from, to) else { return Ok(()) };
+        match plan_move(&robot, &line, &MoveOptions::default()) {
+            Ok(m) => {
+                prop_assert!(m.duration().is_finite() && m.duration() > 0.0);
+                let p = robot.parameters();
+                for i in 0..=50 {
+                    let st = m.at(m.duration() * f64::from(i) / 50.0).unwrap();
+                    for k in 0..3 {
+                        prop_assert!(st.motor_torque[k].abs() <= p.motor_peak_torque * (1.0 + 1e-6));
+                        prop_assert!(st.motor_speed[k].abs() <= p.motor_max_speed * (1.0 + 1e-6));
+                    }
+                }
+            }
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
 }

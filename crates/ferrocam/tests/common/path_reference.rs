@@ -70,9 +70,11 @@ pub fn duration<const K: usize>(
     let h = length / n as f64;
     // Rows at s = i h/2.
     let half: Vec<[PathRow; K]> = (0..=2 * n).map(|i| rows(i as f64 * 0.5 * h)).collect();
-    let top: Vec<f64> = (0..=n).map(|i| ceiling(&half[2 * i], limits)).collect();
+    // The curves' slopes taken at most on the maximum-velocity curve (above it the window
+    // is empty), with the ceiling at the midpoints too.
+    let top_half: Vec<f64> = half.iter().map(|r| ceiling(r, limits)).collect();
     let slope = |j: usize, x: f64, upper: bool| {
-        let (a, b) = window(&half[j], limits, x.max(0.0));
+        let (a, b) = window(&half[j], limits, x.max(0.0).min(top_half[j]));
         2.0 * if upper { b } else { a }
     };
     // RK4 from grid point i to i + dir, rows at 2i, 2i + dir, 2i + 2 dir.
@@ -90,7 +92,7 @@ pub fn duration<const K: usize>(
     };
     let mut bound = vec![0.0; n + 1];
     for i in (0..n).rev() {
-        bound[i] = step(i + 1, bound[i + 1], false).min(top[i]);
+        bound[i] = step(i + 1, bound[i + 1], false).min(top_half[2 * i]);
     }
     let mut x = vec![0.0; n + 1];
     for i in 0..n {

@@ -3,7 +3,8 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use super::model::Binding;
+use super::PathError;
+use super::model::{Binding, PathDynamics};
 use super::sweep::{Node, hermite};
 use crate::math::sqrt;
 use crate::numerics::{GaussLegendre, newton_bracketed};
@@ -210,10 +211,7 @@ impl PathTrajectory {
         if t >= self.core {
             return (self.length, 0.0, 0.0, 0.0, self.moments[n - 1] + self.length * (t - self.core));
         }
-        let mut i = self.times.partition_point(|&ti| ti <= t).clamp(1, n - 1) - 1;
-        while i + 1 < n - 1 && self.nodes[i + 1].s <= self.nodes[i].s {
-            i += 1;
-        }
+        let i = self.interval_at(t);
         let (n0, n1) = (&self.nodes[i], &self.nodes[i + 1]);
         let (t0, t1) = (self.times[i], self.times[i + 1]);
         // Measured from the end whose speed is not zero (the other may be a rest point).
@@ -245,6 +243,48 @@ impl PathTrajectory {
             + (6.0 * tau - 2.0) * m1)
             / (h * h);
         (s, sqrt(x.max(0.0)), 0.5 * dx, 0.5 * d2x, elapsed(s).1)
+    }
+
+    /// [`Self::at`] with ṡ kept to the maximum-velocity curve and s̈ taken from the dynamics where the profile accelerates or brakes
+    /// at a limit (β(s, ṡ²) or α(s, ṡ²) at the interpolated state, rather than the slope of
+    /// the interpolant between the profile's nodes, which is good to ~1e-6): the limit
+    /// that governs is then met to rounding. Smoothed trajectories are returned as by
+    /// [`Self::at`].
+    ///
+    /// # Errors
+    /// As the dynamics at that point.
+    pub fn at_on<D: PathDynamics<K>, const K: usize>(
+        &self,
+        dynamics: &D,
+        t: f64,
+    ) -> Result<PathSample, PathError<D::Error>> {
+        let mut p = self.at(t);
+        if self.window > 0.0 || p.time <= 0.0 || p.time >= self.core {
+            return Ok(p);
+        }
+        let motion = self.nodes[self.interval_at(p.time)].motion;
+        let rows = dynamics
+            .rows(p.s)
+            .map_err(|error| PathError::Dynamics { s: p.s, error })?;
+        let limits = dynamics.limits();
+        // ṡ² at most on the MVC (the interpolant may pass it by ~1e-9 near a slide).
+        let x = (p.s_dot * p.s_dot).min(super::model::ceiling(&rows, &limits).0);
+        p.s_dot = sqrt(x);
+        if motion != Motion::Slide {
+            let (alpha, beta, _, _) = super::model::window(&rows, &limits, x);
+            p.s_ddot = if motion == Motion::Accelerate { beta } else { alpha };
+        }
+        Ok(p)
+    }
+
+    /// The interval (index of its first node) the profile is in at time `t` of the profile.
+    fn interval_at(&self, t: f64) -> usize {
+        let n = self.nodes.len();
+        let mut i = self.times.partition_point(|&ti| ti <= t).clamp(1, n - 1) - 1;
+        while i + 1 < n - 1 && self.nodes[i + 1].s <= self.nodes[i].s {
+            i += 1;
+        }
+        i
     }
 
     /// The state at time `t` \[s\] (clamped to [0, duration]).

@@ -266,8 +266,14 @@ impl<P: PlatePath> DeltaMove<P> {
     /// # Errors
     /// As the dynamics (not met while planning).
     pub fn at(&self, t: f64) -> Result<MoveSample, DeltaError> {
-        let p = self.trajectory.at(t);
         let c = MotorConstraints::new(&self.robot, &self.path, false);
+        let p = self.trajectory.at_on(&c, t).map_err(|e| match e {
+            PathError::Dynamics { error, .. } => error,
+            other => DeltaError::Invalid(InvalidValue::new("trajectory query", "a state the dynamics accept", match other {
+                PathError::NotHoldable { s, .. } | PathError::NotFinite { s, .. } => s,
+                _ => f64::NAN,
+            })),
+        })?;
         let (point, k) = c.coefficients(p.s)?;
         Ok(MoveSample {
             time: p.time,
