@@ -33,6 +33,17 @@ enum Command {
     /// torques, peaks against the motor limits.
     #[command(override_usage = "ferrocam delta dynamics [CONFIG] PATH.csv [--out DIR] [--json]")]
     Dynamics(DynamicsArgs),
+    /// Time-optimal straight-line move of the plate under the motors' peak torque, speed
+    /// and (optionally) torque rate: duration, what limits where, a trajectory CSV and plots.
+    #[command(
+        name = "move",
+        override_usage = "ferrocam delta move [CONFIG] --from X,Y,Z --to X,Y,Z [--torque-rate-limit] [--worst-case] [--joint-line] [--out DIR] [--json]"
+    )]
+    Move(super::delta_plan::MoveArgs),
+    /// The pick-and-place cycle (25 mm up, 305 mm across, 25 mm down and back): cycle time,
+    /// against payload, the motor torque feedforward per axis as CSV, plots.
+    #[command(override_usage = "ferrocam delta cycle [CONFIG] [--payload-range A..B] [--out DIR] [--json]")]
+    Cycle(super::delta_plan::CycleArgs),
 }
 
 /// `[CONFIG] VALUES [--json]`.
@@ -80,6 +91,8 @@ pub fn run(args: &Args) -> Result<()> {
         Command::Ik(a) => inverse_kinematics(a),
         Command::Fk(a) => forward_kinematics(a),
         Command::Dynamics(a) => dynamics(a),
+        Command::Move(a) => super::delta_plan::run_move(a),
+        Command::Cycle(a) => super::delta_plan::run_cycle(a),
     }
 }
 

@@ -4,6 +4,7 @@ pub mod bode;
 pub mod cam;
 pub mod check;
 pub mod delta;
+mod delta_plan;
 pub mod demo;
 pub mod estimate;
 pub mod online;
