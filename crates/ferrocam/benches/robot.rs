@@ -80,3 +80,33 @@ fn path_coefficients(bencher: Bencher) {
     let mut next = cycle(&points);
     bencher.bench_local(|| robot.path_coefficients(&black_box(next())));
 }
+
+/// One time-optimal straight-line move of the reference robot, (−0.15, −0.75, 0) →
+/// (0.15, −0.75, 0) m, without torque-rate limit (target ≤ 200 µs) …
+#[divan::bench(sample_count = 100, sample_size = 1)]
+fn line_move(bencher: Bencher) {
+    use ferrocam::robot::delta::{LinePath, MoveOptions, plan_move};
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new([-0.15, -0.75, 0.0], [0.15, -0.75, 0.0]).unwrap();
+    bencher.bench_local(|| plan_move(&robot, black_box(&line), &MoveOptions::default()).unwrap().duration());
+}
+
+/// … and with it (target ≤ 2 ms).
+#[divan::bench(sample_count = 50, sample_size = 1)]
+fn line_move_rate_limited(bencher: Bencher) {
+    use ferrocam::robot::delta::{LinePath, MoveOptions, plan_move};
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new([-0.15, -0.75, 0.0], [0.15, -0.75, 0.0]).unwrap();
+    let options = MoveOptions { torque_rate: true, ..MoveOptions::default() };
+    bencher.bench_local(|| plan_move(&robot, black_box(&line), &options).unwrap().duration());
+}
+
+/// The path check alone (1025 points of workspace check and holding torques), part of
+/// every move above.
+#[divan::bench(sample_count = 100, sample_size = 1)]
+fn line_path_check(bencher: Bencher) {
+    use ferrocam::robot::delta::{LinePath, check_path};
+    let robot = DeltaRobot::reference();
+    let line = LinePath::new([-0.15, -0.75, 0.0], [0.15, -0.75, 0.0]).unwrap();
+    bencher.bench_local(|| check_path(&robot, black_box(&line), 1e-3).unwrap());
+}

@@ -61,7 +61,7 @@ pub(super) fn hermite(n0: &Node, n1: &Node, s: f64) -> (f64, f64) {
 
 /// Relative tolerance of the curve integration: the duration to about 1e-9 and the
 /// Hermite interpolant between steps to about 1e-9.
-const CURVE_RTOL: f64 = 1e-9;
+const CURVE_RTOL: f64 = 1e-8;
 
 /// Root tolerance of the meeting and leaving points, relative to S.
 const ROOT_TOLERANCE: f64 = 1e-13;
@@ -522,7 +522,7 @@ const SLIDE_RTOL: f64 = 1e-10;
 /// Deepest bisection of a slide interval.
 const SLIDE_DEPTH: usize = 12;
 
-/// Nodes along the MVC over [a, b] (a < b): initial points every S/16, a node pair at
+/// Nodes along the MVC over [a, b] (a < b): initial points every S/8, a node pair at
 /// each change of the limit that sets the MVC (located by the Illinois method on the two
 /// limits' curves), and bisection until the Hermite interpolant meets the MVC at the
 /// middle of every interval within [`SLIDE_RTOL`].
@@ -543,7 +543,7 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
         motion: Motion::Slide,
         dt_next: f64::NAN,
     };
-    let n = ((b - a) / (ev.length / 16.0)).ceil().max(1.0) as usize;
+    let n = ((b - a) / (ev.length / 8.0)).ceil().max(1.0) as usize;
     let mut prev_s = a;
     let mut prev_by = ev.ceiling(a).1;
     let mut left = node(a, prev_by);

@@ -270,10 +270,14 @@ impl PathTrajectory {
         // ṡ² at most on the MVC (the interpolant may pass it by ~1e-9 near a slide).
         let x = (p.s_dot * p.s_dot).min(super::model::ceiling(&rows, &limits).0);
         p.s_dot = sqrt(x);
-        if motion != Motion::Slide {
-            let (alpha, beta, _, _) = super::model::window(&rows, &limits, x);
-            p.s_ddot = if motion == Motion::Accelerate { beta } else { alpha };
-        }
+        let (alpha, beta, _, _) = super::model::window(&rows, &limits, x);
+        p.s_ddot = match motion {
+            Motion::Accelerate => beta,
+            Motion::Brake => alpha,
+            // Along a speed limit the slope of the interpolant, kept within the window
+            // (it meets an end of the window where the slide ends).
+            Motion::Slide => p.s_ddot.clamp(alpha.min(beta), beta.max(alpha)),
+        };
         Ok(p)
     }
 

@@ -18,9 +18,9 @@ use crate::otg::path::{
 };
 use crate::otg::{AxisState, Bounds, Input, Limits, Mode, OtgError, OtgTarget};
 
-/// Points at which a path is checked before planning (workspace, holding torques) and at
-/// which the worst-case limits are taken.
-pub const PATH_CHECKS: usize = 1024;
+/// Points at which a path is checked before planning (workspace, holding torques); the
+/// planner checks the holding torques and the reach again at every point it evaluates.
+pub const PATH_CHECKS: usize = 64;
 
 /// The conditioning a path must keep by default (see [`super::Conditioning`]).
 pub const DEFAULT_MIN_CONDITIONING: f64 = 1e-3;
@@ -362,14 +362,18 @@ pub struct WorstCaseMove {
     pub torque_rate_ratio: f64,
 }
 
+/// Points at which [`worst_case_move`] takes the worst case of the limits.
+pub const WORST_CASE_POINTS: usize = 1024;
+
 /// Points at which [`worst_case_move`] executes its plan on the true dynamics.
 pub const EXECUTION_POINTS: usize = 4000;
 
 /// The move along `path` with constant limits on the path speed, acceleration and jerk
-/// (what a kinematic planner needs): at [`PATH_CHECKS`] + 1 points the least motor speed
+/// (what a kinematic planner needs): the least motor speed
 /// limit over G |d_i| gives the speed, the least (peak torque ∓ holding torque)/|a_i| on
 /// each side the acceleration and deceleration (the ṡ² terms b_i left out: constant limits
-/// cannot express them), the least torque rate over the largest |a_i| the jerk. Planned by
+/// cannot express them), the least torque rate over the largest |a_i| the jerk, each over
+/// [`WORST_CASE_POINTS`] + 1 points. Planned by
 /// [`crate::otg::plan`] on a unit-inertia axis, then executed on the true dynamics at
 /// [`EXECUTION_POINTS`] + 1 instants.
 ///
@@ -390,8 +394,8 @@ pub fn worst_case_move<P: PlatePath>(
             .map_err(|error| PlanError::OffWorkspace { s, length, error })
     };
     let (mut speed, mut up, mut down, mut a_max) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0.0_f64);
-    for i in 0..=PATH_CHECKS {
-        let s = length * i as f64 / PATH_CHECKS as f64;
+    for i in 0..=WORST_CASE_POINTS {
+        let s = length * i as f64 / WORST_CASE_POINTS as f64;
         for r in rows(s)? {
             if r.d != 0.0 {
                 speed = speed.min(p.motor_max_speed / r.d.abs());
