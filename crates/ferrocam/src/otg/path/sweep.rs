@@ -25,7 +25,7 @@ use super::PathError;
 use super::model::{Binding, CeilingBy, Evaluator, PathDynamics};
 use super::trajectory::Motion;
 use crate::math::sqrt;
-use crate::numerics::{DormandPrince, illinois};
+use crate::numerics::DormandPrince;
 
 /// A point of a profile: path parameter s, x = ṡ², the path acceleration u = s̈ applied
 /// from it (dx/ds = 2u) and the limit that sets u.
@@ -44,6 +44,10 @@ pub(super) struct Node {
 /// x and dx/ds at `s` on the cubic Hermite interpolant between `n0` and `n1` (s₀ < s₁).
 pub(super) fn hermite(n0: &Node, n1: &Node, s: f64) -> (f64, f64) {
     let h = n1.s - n0.s;
+    if h <= 0.0 {
+        // A zero-length interval (a meeting at a node): its end.
+        return (n1.x, 2.0 * n1.u);
+    }
     let t = (s - n0.s) / h;
     let (m0, m1) = (2.0 * n0.u * h, 2.0 * n1.u * h);
     let (t2, t3) = (t * t, t * t * t);
@@ -94,6 +98,19 @@ const GRAZE: f64 = 1e-9;
 
 /// Relative slack of a curve's meeting with its bound (rounding at tangent points).
 const EVENT_RTOL: f64 = 1e-12;
+
+/// The Illinois root of `g` between `lo` and `hi`, kept within them: where `g` is not
+/// finite there (a zero-inertia point) the method's answer may not be, and the middle of
+/// the bracket is taken instead.
+fn root(g: impl Fn(f64) -> f64, lo: f64, hi: f64, tolerance: f64) -> f64 {
+    let guarded = |x: f64| if x.is_finite() { g(x) } else { f64::NAN };
+    let r = crate::numerics::illinois(guarded, lo, hi, tolerance);
+    if r.is_finite() && r >= lo.min(hi) && r <= lo.max(hi) {
+        r
+    } else {
+        0.5 * (lo + hi)
+    }
+}
 
 /// Which extreme acceleration a curve applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -304,7 +321,7 @@ fn curve<D: PathDynamics<K>, const K: usize>(
             let root = if gap(lo) > 0.0 {
                 lo
             } else {
-                illinois(gap, lo, sigma, ROOT_TOLERANCE * span)
+                root(gap, lo, sigma, ROOT_TOLERANCE * span)
             };
             ev.check()?;
             let (ta, tb) = interpolant(1);
@@ -349,7 +366,7 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
         };
         if fails(keeps(next)) {
             ev.check()?;
-            return Ok(illinois(keeps, prev, next, ROOT_TOLERANCE * ev.length));
+            return Ok(root(keeps, prev, next, ROOT_TOLERANCE * ev.length));
         }
         if next == to {
             return Ok(to);
@@ -535,14 +552,7 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
     if b <= a {
         return Ok(());
     }
-    let node = |s: f64, by: CeilingBy| Node {
-        s,
-        x: ev.ceiling_of(s, by),
-        u: 0.5 * binding_slope(ev, s, by),
-        by: by.binding(),
-        motion: Motion::Slide,
-        dt_next: f64::NAN,
-    };
+    let node = |s: f64, by: CeilingBy| slide_node(ev, s, by);
     let n = ((b - a) / (ev.length / 8.0)).ceil().max(1.0) as usize;
     let mut prev_s = a;
     let mut prev_by = ev.ceiling(a).1;
@@ -553,7 +563,7 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
         ev.check()?;
         if by != prev_by {
             let gap = |t: f64| ev.ceiling_of(t, prev_by) - ev.ceiling_of(t, by);
-            let kink = illinois(gap, prev_s, s, ROOT_TOLERANCE * ev.length);
+            let kink = root(gap, prev_s, s, ROOT_TOLERANCE * ev.length);
             let right = node(kink, prev_by);
             refine(ev, &left, &right, prev_by, 0, out)?;
             left = node(kink, by);
@@ -565,6 +575,29 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
     }
     out.push(left);
     ev.check()
+}
+
+/// A node on the MVC at `s` from the limit `by`, its slope by central difference; where
+/// that limit's own formula is not finite (a pair of rows through a zero-inertia point)
+/// the MVC itself and its one-sided slope.
+fn slide_node<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    s: f64,
+    by: CeilingBy,
+) -> Node {
+    let (mut x, mut slope) = (ev.ceiling_of(s, by), binding_slope(ev, s, by));
+    if !(x.is_finite() && slope.is_finite()) {
+        x = ev.ceiling(s).0;
+        slope = ceiling_slope(ev, s, 1.0);
+    }
+    Node {
+        s,
+        x,
+        u: 0.5 * slope,
+        by: by.binding(),
+        motion: Motion::Slide,
+        dt_next: f64::NAN,
+    }
 }
 
 /// Appends `left` and the nodes strictly between it and `right` along the ceiling `by`.
@@ -586,20 +619,13 @@ fn refine<D: PathDynamics<K>, const K: usize>(
         return Ok(());
     }
     let mid = 0.5 * (left.s + right.s);
-    let x = ev.ceiling_of(mid, by);
+    let x = slide_node(ev, mid, by).x;
     let (guess, _) = hermite(left, right, mid);
     if depth >= SLIDE_DEPTH || (guess - x).abs() <= SLIDE_RTOL * x.abs().max(left.x).max(right.x) {
         out.push(*left);
         return Ok(());
     }
-    let middle = Node {
-        s: mid,
-        x,
-        u: 0.5 * binding_slope(ev, mid, by),
-        by: by.binding(),
-        motion: Motion::Slide,
-        dt_next: f64::NAN,
-    };
+    let middle = slide_node(ev, mid, by);
     refine(ev, left, &middle, by, depth + 1, out)?;
     refine(ev, &middle, right, by, depth + 1, out)
 }
