@@ -466,23 +466,57 @@ fn move_reports_duration_binding_and_comparisons() {
     let dir = scratch("move", &[]);
     let v = json(
         &dir,
-        &["delta", "move", "--from", "-0.15,-0.75,0", "--to", "0.15,-0.75,0", "--worst-case", "--joint-line", "--out", "out", "--json"],
+        &[
+            "delta",
+            "move",
+            "--from",
+            "-0.15,-0.75,0",
+            "--to",
+            "0.15,-0.75,0",
+            "--worst-case",
+            "--joint-line",
+            "--out",
+            "out",
+            "--json",
+        ],
     );
     let d = v["duration_s"].as_f64().unwrap();
     // The library's plan of the same line (tests/robot_delta_plan.rs: 0.1002082 s).
     assert!((d - 0.100_208_24).abs() < 1e-6, "{d}");
     assert!(v["worst_case_duration_s"].as_f64().unwrap() > d);
     assert!(v["joint_line_duration_s"].as_f64().unwrap() > d);
-    let peaks: Vec<f64> = v["peak_motor_torque_nm"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let peaks: Vec<f64> = v["peak_motor_torque_nm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     assert_eq!(peaks.len(), 3);
     assert!(peaks.iter().all(|&t| t <= 3.0 * (1.0 + 1e-9)) && peaks[0] > 2.99);
     let binding = v["binding"].as_array().unwrap();
     assert_eq!(binding[0]["motor"], 1);
     assert_eq!(binding[1]["limit"], "speed");
     let csv = std::fs::read_to_string(dir.join("out/move.csv")).unwrap();
-    assert_eq!(csv.lines().count(), v["samples"].as_u64().unwrap() as usize + 1);
+    assert_eq!(
+        csv.lines().count(),
+        v["samples"].as_u64().unwrap() as usize + 1
+    );
     assert!(dir.join("out/move.png").exists());
-    let v = json(&dir, &["delta", "move", "--from", "-0.15,-0.75,0", "--to", "0.15,-0.75,0", "--torque-rate-limit", "--out", "out2", "--json"]);
+    let v = json(
+        &dir,
+        &[
+            "delta",
+            "move",
+            "--from",
+            "-0.15,-0.75,0",
+            "--to",
+            "0.15,-0.75,0",
+            "--torque-rate-limit",
+            "--out",
+            "out2",
+            "--json",
+        ],
+    );
     assert!(v["duration_s"].as_f64().unwrap() > d);
     assert!(v["worst_case_duration_s"].is_null());
 }
@@ -490,12 +524,31 @@ fn move_reports_duration_binding_and_comparisons() {
 #[test]
 fn cycle_sweeps_the_payload_and_writes_the_feedforward() {
     let dir = scratch("cycle", &[]);
-    let v = json(&dir, &["delta", "cycle", "--payload-range", "0..2", "--points", "3", "--out", "out", "--json"]);
+    let v = json(
+        &dir,
+        &[
+            "delta",
+            "cycle",
+            "--payload-range",
+            "0..2",
+            "--points",
+            "3",
+            "--out",
+            "out",
+            "--json",
+        ],
+    );
     let t = v["cycle_time_s"].as_f64().unwrap();
     let sweep = v["sweep"].as_array().unwrap();
     assert_eq!(sweep.len(), 3);
-    let times: Vec<f64> = sweep.iter().map(|p| p["cycle_time_s"].as_f64().unwrap()).collect();
-    assert!(times[0] < t && t < times[1] && times[1] < times[2], "{times:?} {t}");
+    let times: Vec<f64> = sweep
+        .iter()
+        .map(|p| p["cycle_time_s"].as_f64().unwrap())
+        .collect();
+    assert!(
+        times[0] < t && t < times[1] && times[1] < times[2],
+        "{times:?} {t}"
+    );
     let csv = std::fs::read_to_string(dir.join("out/cycle.csv")).unwrap();
     assert!(csv.starts_with("t,s,s_dot,s_ddot,x,y,z"));
     assert!(csv.lines().next().unwrap().contains("motor_torque3"));
@@ -504,14 +557,79 @@ fn cycle_sweeps_the_payload_and_writes_the_feedforward() {
 
 #[test]
 fn bad_moves_and_configs_are_named() {
-    let dir = scratch("bad_move", &[("weak.toml", &robot_toml(Some(("motor_peak_torque", "motor_peak_torque = 0.02")), None)), ("gap.toml", &robot_toml(None, Some("gear"))), ("extra.toml", &format!("{}\nwheels = 4\n", robot_toml(None, None)))]);
+    let dir = scratch(
+        "bad_move",
+        &[
+            (
+                "weak.toml",
+                &robot_toml(
+                    Some(("motor_peak_torque", "motor_peak_torque = 0.02")),
+                    None,
+                ),
+            ),
+            ("gap.toml", &robot_toml(None, Some("gear"))),
+            (
+                "extra.toml",
+                &format!("{}\nwheels = 4\n", robot_toml(None, None)),
+            ),
+        ],
+    );
     let cases: [(&[&str], &str); 6] = [
-        (&["delta", "move", "--from", "0,-1.3,0", "--to", "0,-0.8,0"], "the start point: arm 1 cannot reach"),
-        (&["delta", "move", "--from", "0.55,-0.75,0", "--to", "0.55,-0.75,0.5"], "arm 2 cannot reach"),
-        (&["delta", "move", "weak.toml", "--from", "-0.15,-0.75,0", "--to", "0.15,-0.75,0"], "motor 1 cannot hold the plate and payload at s = 0 m"),
-        (&["delta", "move", "gap.toml", "--from", "-0.15,-0.75,0", "--to", "0.15,-0.75,0"], "gear"),
-        (&["delta", "move", "extra.toml", "--from", "-0.15,-0.75,0", "--to", "0.15,-0.75,0"], "wheels"),
-        (&["delta", "move", "--from", "1,2", "--to", "0,-0.8,0"], "--from `1,2`: expected three numbers"),
+        (
+            &["delta", "move", "--from", "0,-1.3,0", "--to", "0,-0.8,0"],
+            "the start point: arm 1 cannot reach",
+        ),
+        (
+            &[
+                "delta",
+                "move",
+                "--from",
+                "0.55,-0.75,0",
+                "--to",
+                "0.55,-0.75,0.5",
+            ],
+            "arm 2 cannot reach",
+        ),
+        (
+            &[
+                "delta",
+                "move",
+                "weak.toml",
+                "--from",
+                "-0.15,-0.75,0",
+                "--to",
+                "0.15,-0.75,0",
+            ],
+            "motor 1 cannot hold the plate and payload at s = 0 m",
+        ),
+        (
+            &[
+                "delta",
+                "move",
+                "gap.toml",
+                "--from",
+                "-0.15,-0.75,0",
+                "--to",
+                "0.15,-0.75,0",
+            ],
+            "gear",
+        ),
+        (
+            &[
+                "delta",
+                "move",
+                "extra.toml",
+                "--from",
+                "-0.15,-0.75,0",
+                "--to",
+                "0.15,-0.75,0",
+            ],
+            "wheels",
+        ),
+        (
+            &["delta", "move", "--from", "1,2", "--to", "0,-0.8,0"],
+            "--from `1,2`: expected three numbers",
+        ),
     ];
     for (args, message) in cases {
         let err = fails(&dir, args);

@@ -88,7 +88,11 @@ fn line_move(bencher: Bencher) {
     use ferrocam::robot::delta::{LinePath, MoveOptions, plan_move};
     let robot = DeltaRobot::reference();
     let line = LinePath::new([-0.15, -0.75, 0.0], [0.15, -0.75, 0.0]).unwrap();
-    bencher.bench_local(|| plan_move(&robot, black_box(&line), &MoveOptions::default()).unwrap().duration());
+    bencher.bench_local(|| {
+        plan_move(&robot, black_box(&line), &MoveOptions::default())
+            .unwrap()
+            .duration()
+    });
 }
 
 /// … and with it (target ≤ 2 ms).
@@ -97,8 +101,15 @@ fn line_move_rate_limited(bencher: Bencher) {
     use ferrocam::robot::delta::{LinePath, MoveOptions, plan_move};
     let robot = DeltaRobot::reference();
     let line = LinePath::new([-0.15, -0.75, 0.0], [0.15, -0.75, 0.0]).unwrap();
-    let options = MoveOptions { torque_rate: true, ..MoveOptions::default() };
-    bencher.bench_local(|| plan_move(&robot, black_box(&line), &options).unwrap().duration());
+    let options = MoveOptions {
+        torque_rate: true,
+        ..MoveOptions::default()
+    };
+    bencher.bench_local(|| {
+        plan_move(&robot, black_box(&line), &options)
+            .unwrap()
+            .duration()
+    });
 }
 
 /// The path check alone (1025 points of workspace check and holding torques), part of

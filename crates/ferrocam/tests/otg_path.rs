@@ -27,10 +27,22 @@ fn constant_inertia_is_bang_bang_or_trapezoid() {
         let path = PathFn {
             length: 1.0,
             limits: [limit(4.0, speed)],
-            rows: |_s: f64| Ok::<_, Infallible>([PathRow { a: 2.0, b: 0.0, c: 0.0, d: 1.0 }]),
+            rows: |_s: f64| {
+                Ok::<_, Infallible>([PathRow {
+                    a: 2.0,
+                    b: 0.0,
+                    c: 0.0,
+                    d: 1.0,
+                }])
+            },
         };
         let t = plan_path(&path).unwrap();
-        println!("{speed}: {} ({} nodes, {} evaluations)", t.duration(), t.node_count(), t.evaluations());
+        println!(
+            "{speed}: {} ({} nodes, {} evaluations)",
+            t.duration(),
+            t.node_count(),
+            t.evaluations()
+        );
         assert!((t.duration() - expected).abs() < 1e-9, "{}", t.duration());
         for k in 0..=20 {
             let time = t.duration() * k as f64 / 20.0;
@@ -55,7 +67,12 @@ fn constant_inertia_is_bang_bang_or_trapezoid() {
 /// b = J'/(2G), c = T_l/G, d = 1.
 fn pendulum_rows(s: f64) -> [PathRow; 1] {
     let (j, dj) = Pendulum.inertia(s);
-    [PathRow { a: j, b: 0.5 * dj, c: Pendulum.torque(s), d: 1.0 }]
+    [PathRow {
+        a: j,
+        b: 0.5 * dj,
+        c: Pendulum.torque(s),
+        d: 1.0,
+    }]
 }
 
 #[test]
@@ -69,14 +86,18 @@ fn one_axis_matches_the_phase_plane_planner_and_the_fine_grid() {
         };
         let t = plan_path(&path).unwrap();
         let one_axis = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, length).unwrap();
-        let (reference, spread) = path_reference::extrapolated(&pendulum_rows, &limits, length, 20_000);
+        let (reference, spread) =
+            path_reference::extrapolated(&pendulum_rows, &limits, length, 20_000);
         println!(
             "{length}: {} s, one-axis {one_axis} s, fine grid {reference} s (±{spread:e}); {} nodes, {} evaluations",
             t.duration(),
             t.node_count(),
             t.evaluations()
         );
-        let (e1, e2) = ((t.duration() - one_axis).abs() / one_axis, (t.duration() - reference).abs() / reference);
+        let (e1, e2) = (
+            (t.duration() - one_axis).abs() / one_axis,
+            (t.duration() - reference).abs() / reference,
+        );
         println!("  relative to the one-axis planner {e1:e}, to the fine grid {e2:e}");
         assert!(e1 < 1e-6 && e2 < 1e-6);
     }
@@ -95,7 +116,10 @@ fn two_axes() -> [ferrocam::otg::Input<Pendulum>; 2] {
             speed: 0.0,
             torque: Pendulum.torque(from) / gear,
         },
-        target: OtgTarget { position: to, speed: 0.0 },
+        target: OtgTarget {
+            position: to,
+            speed: 0.0,
+        },
         limits: Limits::symmetric(None, torque, 20.0),
         mode: Mode::Continuous,
     };
@@ -133,16 +157,27 @@ fn joint_line_matches_the_fine_grid_and_beats_the_worst_case_inertia() {
     // torque taken off its limits (what a planner with constant limits must assume).
     let worst = PathFn {
         length: 1.0,
-        limits: [limit(10.0 - 1.5, 20.0), limit(6.0 - 0.75 * 0.5f64.sin(), 20.0)],
+        limits: [
+            limit(10.0 - 1.5, 20.0),
+            limit(6.0 - 0.75 * 0.5f64.sin(), 20.0),
+        ],
         rows: |_s: f64| {
             Ok::<_, Infallible>(core::array::from_fn::<_, 2, _>(|i| {
                 let input = &inputs[i];
                 let delta = input.target.position - input.start.position;
-                PathRow { a: 0.03 * delta / input.gear, b: 0.0, c: 0.0, d: delta }
+                PathRow {
+                    a: 0.03 * delta / input.gear,
+                    b: 0.0,
+                    c: 0.0,
+                    d: delta,
+                }
             }))
         },
     };
     let w = plan_path(&worst).unwrap().duration();
-    println!("worst-case inertia {w} s: the varying dynamics are {:.1} % faster", 100.0 * (w - d) / w);
+    println!(
+        "worst-case inertia {w} s: the varying dynamics are {:.1} % faster",
+        100.0 * (w - d) / w
+    );
     assert!(w > d);
 }

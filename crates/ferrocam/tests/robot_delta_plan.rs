@@ -56,7 +56,11 @@ fn the_reference_line_matches_the_fine_grid_and_axis_1_binds() {
     // Motor 1 throughout: its torque limit accelerating, its speed limit, its torque
     // limit braking.
     assert_eq!(stretches.len(), 3);
-    assert!(stretches.iter().all(|s| s.binding.is_some_and(|b| b.constraint == 0)));
+    assert!(
+        stretches
+            .iter()
+            .all(|s| s.binding.is_some_and(|b| b.constraint == 0))
+    );
 }
 
 #[test]
@@ -71,7 +75,12 @@ fn the_gate_through_its_zero_inertia_points_matches_the_fine_grid() {
 
 /// Replays a plan on the true inverse dynamics at `n` instants: the largest motor torque,
 /// speed and torque rate (difference quotient) over their limits.
-fn replay<P: PlatePath + Clone>(robot: &DeltaRobot, path: &P, options: &MoveOptions, n: usize) -> (f64, [f64; 3]) {
+fn replay<P: PlatePath + Clone>(
+    robot: &DeltaRobot,
+    path: &P,
+    options: &MoveOptions,
+    n: usize,
+) -> (f64, [f64; 3]) {
     let planned = plan_move(robot, path, options).unwrap();
     let p = robot.parameters();
     let dt = planned.duration() / n as f64;
@@ -104,18 +113,32 @@ fn rate_limited_moves_keep_every_limit_on_the_true_dynamics() {
     let robot = DeltaRobot::reference();
     let line = LinePath::new(FROM, TO).unwrap();
     let (there, _) = Gate::standard().paths().unwrap();
-    let free = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
+    let free = plan_move(&robot, &line, &MoveOptions::default())
+        .unwrap()
+        .duration();
     let (d, worst) = replay(&robot, &line, &rate_limited(), 20_000);
-    println!("line: {d} s ({:+.2} % on {free} s), torque {:.12}, speed {:.12}, rate {:.12}", 100.0 * (d / free - 1.0), worst[0], worst[1], worst[2]);
+    println!(
+        "line: {d} s ({:+.2} % on {free} s), torque {:.12}, speed {:.12}, rate {:.12}",
+        100.0 * (d / free - 1.0),
+        worst[0],
+        worst[1],
+        worst[2]
+    );
     assert!(worst.iter().all(|&w| w <= 1.0 + 1e-9), "{worst:?}");
     assert!(d > free && d < 1.05 * free);
     let (d, worst) = replay(&robot, &there, &rate_limited(), 20_000);
-    println!("gate: {d} s, torque {:.12}, speed {:.12}, rate {:.12}", worst[0], worst[1], worst[2]);
+    println!(
+        "gate: {d} s, torque {:.12}, speed {:.12}, rate {:.12}",
+        worst[0], worst[1], worst[2]
+    );
     assert!(worst.iter().all(|&w| w <= 1.0 + 1e-9), "{worst:?}");
     // Without the rate limit the torque jumps: the rate is unbounded, torque and speed
     // are kept to the profile's interpolation (1e-6).
     let (_, worst) = replay(&robot, &line, &MoveOptions::default(), 20_000);
-    println!("without rate limit: torque {:.12}, speed {:.12}, rate {:.1}", worst[0], worst[1], worst[2]);
+    println!(
+        "without rate limit: torque {:.12}, speed {:.12}, rate {:.1}",
+        worst[0], worst[1], worst[2]
+    );
     assert!(worst[0] <= 1.0 + 1e-5 && worst[1] <= 1.0 + 1e-5 && worst[2] > 10.0);
 }
 
@@ -123,14 +146,21 @@ fn rate_limited_moves_keep_every_limit_on_the_true_dynamics() {
 fn the_worst_case_plan_is_slower_and_breaks_limits_with_a_rate_limit() {
     let robot = DeltaRobot::reference();
     let line = LinePath::new(FROM, TO).unwrap();
-    let free = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
+    let free = plan_move(&robot, &line, &MoveOptions::default())
+        .unwrap()
+        .duration();
     let worst = worst_case_move(&robot, &line, &MoveOptions::default()).unwrap();
     println!("worst case without rate limit: {worst:?}, optimum {free} s");
     assert!(worst.duration > free);
     assert!(worst.torque_ratio <= 1.0 + 1e-9 && worst.speed_ratio <= 1.0);
-    let rate = plan_move(&robot, &line, &rate_limited()).unwrap().duration();
+    let rate = plan_move(&robot, &line, &rate_limited())
+        .unwrap()
+        .duration();
     let worst = worst_case_move(&robot, &line, &rate_limited()).unwrap();
-    println!("worst case with rate limit: {worst:?}, ours {rate} s ({:.1} % shorter)", 100.0 * (1.0 - rate / worst.duration));
+    println!(
+        "worst case with rate limit: {worst:?}, ours {rate} s ({:.1} % shorter)",
+        100.0 * (1.0 - rate / worst.duration)
+    );
     assert!(worst.duration > rate);
 }
 
@@ -139,7 +169,9 @@ fn the_joint_line_is_slower_here_and_leaves_the_straight_line() {
     let robot = DeltaRobot::reference();
     let line = LinePath::new(FROM, TO).unwrap();
     let joint = JointLinePath::new(&robot, FROM, TO).unwrap();
-    let cartesian = plan_move(&robot, &line, &MoveOptions::default()).unwrap().duration();
+    let cartesian = plan_move(&robot, &line, &MoveOptions::default())
+        .unwrap()
+        .duration();
     let (d, rel) = against_fine_grid(&robot, &joint);
     assert!(rel < 1e-6);
     let mut off = 0.0_f64;
@@ -147,7 +179,10 @@ fn the_joint_line_is_slower_here_and_leaves_the_straight_line() {
         let p = joint.point(f64::from(i) / 1000.0).unwrap().position;
         off = off.max(((p[1] - FROM[1]).powi(2) + (p[2] - FROM[2]).powi(2)).sqrt());
     }
-    println!("joint line {d} s against the Cartesian line {cartesian} s; the plate leaves the line by up to {:.2} mm", 1e3 * off);
+    println!(
+        "joint line {d} s against the Cartesian line {cartesian} s; the plate leaves the line by up to {:.2} mm",
+        1e3 * off
+    );
     assert!(off > 1e-3);
 }
 
@@ -156,14 +191,26 @@ fn the_standard_cycle() {
     let robot = DeltaRobot::reference();
     let gate = Gate::standard();
     let cycle = plan_cycle(&robot, &gate, &MoveOptions::default()).unwrap();
-    let empty = DeltaRobot::new(DeltaParameters { payload_mass: 0.0, ..DeltaParameters::reference() }).unwrap();
+    let empty = DeltaRobot::new(DeltaParameters {
+        payload_mass: 0.0,
+        ..DeltaParameters::reference()
+    })
+    .unwrap();
     let light = plan_cycle(&empty, &gate, &MoveOptions::default()).unwrap();
     let m = max_payload(&robot, &gate, &MoveOptions::default()).unwrap();
-    println!("cycle {} s at 0.5 kg, {} s at 0 kg; the motors hold up to {m} kg", cycle.cycle_time(), light.cycle_time());
+    println!(
+        "cycle {} s at 0.5 kg, {} s at 0 kg; the motors hold up to {m} kg",
+        cycle.cycle_time(),
+        light.cycle_time()
+    );
     assert!(light.cycle_time() < cycle.cycle_time());
     assert!(m > 0.5 && m < 200.0);
     // Just above the largest payload the path check names where the motors give up.
-    let heavy = DeltaRobot::new(DeltaParameters { payload_mass: m * 1.001, ..DeltaParameters::reference() }).unwrap();
+    let heavy = DeltaRobot::new(DeltaParameters {
+        payload_mass: m * 1.001,
+        ..DeltaParameters::reference()
+    })
+    .unwrap();
     let err = plan_cycle(&heavy, &gate, &MoveOptions::default()).unwrap_err();
     assert!(matches!(err, PlanError::NotHoldable { .. }), "{err}");
     println!("{err}");
@@ -174,21 +221,46 @@ fn bad_moves_name_the_point_and_the_arm() {
     let robot = DeltaRobot::reference();
     // Out of reach: the error names the end point and the arm.
     let far = LinePath::new(FROM, [0.0, -1.3, 0.0]).unwrap();
-    let err = plan_move(&robot, &far, &MoveOptions::default()).unwrap_err().to_string();
-    assert!(err.starts_with("the end point: arm 1 cannot reach"), "{err}");
+    let err = plan_move(&robot, &far, &MoveOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("the end point: arm 1 cannot reach"),
+        "{err}"
+    );
     // Reachable ends, but the line passes outside the workspace: named by s and position.
     let across = LinePath::new([0.55, -0.75, 0.0], [0.55, -0.75, 0.5]).unwrap();
-    let err = plan_move(&robot, &across, &MoveOptions::default()).unwrap_err().to_string();
+    let err = plan_move(&robot, &across, &MoveOptions::default())
+        .unwrap_err()
+        .to_string();
     println!("{err}");
     assert!(err.contains("at s = ") || err.starts_with("the "), "{err}");
     // Motors too weak for the payload.
-    let weak = DeltaRobot::new(DeltaParameters { motor_peak_torque: 0.02, ..DeltaParameters::reference() }).unwrap();
-    let err = plan_move(&weak, &LinePath::new(FROM, TO).unwrap(), &MoveOptions::default()).unwrap_err();
+    let weak = DeltaRobot::new(DeltaParameters {
+        motor_peak_torque: 0.02,
+        ..DeltaParameters::reference()
+    })
+    .unwrap();
+    let err = plan_move(
+        &weak,
+        &LinePath::new(FROM, TO).unwrap(),
+        &MoveOptions::default(),
+    )
+    .unwrap_err();
     println!("{err}");
-    assert!(matches!(err, PlanError::NotHoldable { arm: 1.., .. }), "{err}");
+    assert!(
+        matches!(err, PlanError::NotHoldable { arm: 1.., .. }),
+        "{err}"
+    );
     assert!(LinePath::new(FROM, FROM).is_err());
-    assert!(BlendedPath::new(&[FROM, TO, FROM], 0.01).is_err(), "reversal");
-    assert!(BlendedPath::new(&[FROM, [0.0, -0.7, 0.0], TO], 0.5).is_err(), "blend too long");
+    assert!(
+        BlendedPath::new(&[FROM, TO, FROM], 0.01).is_err(),
+        "reversal"
+    );
+    assert!(
+        BlendedPath::new(&[FROM, [0.0, -0.7, 0.0], TO], 0.5).is_err(),
+        "blend too long"
+    );
 }
 
 proptest! {

@@ -42,7 +42,9 @@ enum Command {
     Move(super::delta_plan::MoveArgs),
     /// The pick-and-place cycle (25 mm up, 305 mm across, 25 mm down and back): cycle time,
     /// against payload, the motor torque feedforward per axis as CSV, plots.
-    #[command(override_usage = "ferrocam delta cycle [CONFIG] [--payload-range A..B] [--out DIR] [--json]")]
+    #[command(
+        override_usage = "ferrocam delta cycle [CONFIG] [--payload-range A..B] [--out DIR] [--json]"
+    )]
     Cycle(super::delta_plan::CycleArgs),
 }
 

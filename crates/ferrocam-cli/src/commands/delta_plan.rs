@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use ferrocam::otg::path::{Limit, Motion};
 use ferrocam::robot::delta::{
-    DeltaMove, DeltaParameters, DeltaRobot, Gate, JointLinePath, LinePath, MoveOptions,
-    MoveSample, PlatePath, cycle_times, max_payload, plan_cycle, plan_move, worst_case_move,
+    DeltaMove, DeltaParameters, DeltaRobot, Gate, JointLinePath, LinePath, MoveOptions, MoveSample,
+    PlatePath, cycle_times, max_payload, plan_cycle, plan_move, worst_case_move,
 };
 use ferrocam_cli::config::Config;
 use ferrocam_cli::output::{OutDir, print};
@@ -143,9 +143,29 @@ fn peaks(samples: &[MoveSample]) -> ([f64; 3], [f64; 3]) {
 /// The samples as CSV rows: t, s, ṡ, s̈, plate position, velocity, acceleration, joint
 /// angles, motor speeds (rpm), motor torques.
 const MOVE_HEADER: [&str; 23] = [
-    "t", "s", "s_dot", "s_ddot", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "theta1",
-    "theta2", "theta3", "motor_speed1_rpm", "motor_speed2_rpm", "motor_speed3_rpm",
-    "motor_torque1", "motor_torque2", "motor_torque3", "plate_speed",
+    "t",
+    "s",
+    "s_dot",
+    "s_ddot",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "ax",
+    "ay",
+    "az",
+    "theta1",
+    "theta2",
+    "theta3",
+    "motor_speed1_rpm",
+    "motor_speed2_rpm",
+    "motor_speed3_rpm",
+    "motor_torque1",
+    "motor_torque2",
+    "motor_torque3",
+    "plate_speed",
 ];
 
 fn move_row(s: &MoveSample, t0: f64) -> Vec<f64> {
@@ -165,15 +185,29 @@ fn motor_figure(title: &str, samples: &[MoveSample], p: &DeltaParameters) -> Fig
     let mut torque = Panel::new("motor torque [N·m]");
     let mut speed = Panel::new("motor speed [rpm]");
     for k in 0..3 {
-        torque = torque.line(format!("motor {}", k + 1), samples.iter().map(|s| (s.time, s.motor_torque[k])));
-        speed = speed.line(format!("motor {}", k + 1), samples.iter().map(|s| (s.time, rpm(s.motor_speed[k]))));
+        torque = torque.line(
+            format!("motor {}", k + 1),
+            samples.iter().map(|s| (s.time, s.motor_torque[k])),
+        );
+        speed = speed.line(
+            format!("motor {}", k + 1),
+            samples.iter().map(|s| (s.time, rpm(s.motor_speed[k]))),
+        );
     }
     let d = samples.last().map_or(0.0, |s| s.time);
     torque = torque
-        .line("peak torque", [(0.0, p.motor_peak_torque), (d, p.motor_peak_torque)])
-        .line("-peak torque", [(0.0, -p.motor_peak_torque), (d, -p.motor_peak_torque)]);
+        .line(
+            "peak torque",
+            [(0.0, p.motor_peak_torque), (d, p.motor_peak_torque)],
+        )
+        .line(
+            "-peak torque",
+            [(0.0, -p.motor_peak_torque), (d, -p.motor_peak_torque)],
+        );
     let max = rpm(p.motor_max_speed);
-    speed = speed.line("speed limit", [(0.0, max), (d, max)]).line("-speed limit", [(0.0, -max), (d, -max)]);
+    speed = speed
+        .line("speed limit", [(0.0, max), (d, max)])
+        .line("-speed limit", [(0.0, -max), (d, -max)]);
     Figure::new(title, "time t [s]").panel(torque).panel(speed)
 }
 
@@ -257,15 +291,37 @@ pub fn run_move(args: &MoveArgs) -> Result<()> {
         out: args.out.display().to_string(),
     };
     let out = OutDir::create(&args.out)?;
-    out.write_csv("move.csv", &MOVE_HEADER, samples.iter().map(|s| move_row(s, 0.0)))?;
-    motor_figure("delta move: motor torque and speed", &samples, robot.parameters()).save(&out, "move")?;
+    out.write_csv(
+        "move.csv",
+        &MOVE_HEADER,
+        samples.iter().map(|s| move_row(s, 0.0)),
+    )?;
+    motor_figure(
+        "delta move: motor torque and speed",
+        &samples,
+        robot.parameters(),
+    )
+    .save(&out, "move")?;
     out.commit()?;
     if args.json {
         return print(&format!("{}\n", serde_json::to_string(&report)?));
     }
     let mut s = String::new();
-    let _ = writeln!(s, "delta move ({}), {}", report.robot, if args.torque_rate_limit { "torque, speed and torque-rate limits" } else { "torque and speed limits" });
-    let _ = writeln!(s, "  from ({:.4}, {:.4}, {:.4}) m to ({:.4}, {:.4}, {:.4}) m: {:.6} s", from[0], from[1], from[2], to[0], to[1], to[2], report.duration_s);
+    let _ = writeln!(
+        s,
+        "delta move ({}), {}",
+        report.robot,
+        if args.torque_rate_limit {
+            "torque, speed and torque-rate limits"
+        } else {
+            "torque and speed limits"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "  from ({:.4}, {:.4}, {:.4}) m to ({:.4}, {:.4}, {:.4}) m: {:.6} s",
+        from[0], from[1], from[2], to[0], to[1], to[2], report.duration_s
+    );
     let _ = writeln!(s, "  motor  peak torque [N·m]  peak speed [rpm]");
     for k in 0..3 {
         let _ = writeln!(s, "  {}      {:<19.4} {:.1}", k + 1, torque[k], speed[k]);
@@ -276,13 +332,29 @@ pub fn run_move(args: &MoveArgs) -> Result<()> {
             (Some(m), Some(l)) => format!("motor {m} {l}"),
             _ => "nothing".into(),
         };
-        let _ = writeln!(s, "    s {:.4} .. {:.4} m, t {:.4} .. {:.4} s: {} ({})", b.from_s_m, b.to_s_m, b.from_t_s, b.to_t_s, b.motion, who);
+        let _ = writeln!(
+            s,
+            "    s {:.4} .. {:.4} m, t {:.4} .. {:.4} s: {} ({})",
+            b.from_s_m, b.to_s_m, b.from_t_s, b.to_t_s, b.motion, who
+        );
     }
     if let Some(w) = worst {
-        let _ = writeln!(s, "  worst-case constant limits: {:.6} s ({:+.1} %); on the true dynamics torque {:.3}, speed {:.3}, torque rate {:.3} of the limits", w.duration, 100.0 * (w.duration / report.duration_s - 1.0), w.torque_ratio, w.speed_ratio, w.torque_rate_ratio);
+        let _ = writeln!(
+            s,
+            "  worst-case constant limits: {:.6} s ({:+.1} %); on the true dynamics torque {:.3}, speed {:.3}, torque rate {:.3} of the limits",
+            w.duration,
+            100.0 * (w.duration / report.duration_s - 1.0),
+            w.torque_ratio,
+            w.speed_ratio,
+            w.torque_rate_ratio
+        );
     }
     if let Some((d, off)) = joint {
-        let _ = writeln!(s, "  straight line in joint space: {d:.6} s ({:+.1} %), the plate up to {off:.2} mm off the line", 100.0 * (d / report.duration_s - 1.0));
+        let _ = writeln!(
+            s,
+            "  straight line in joint space: {d:.6} s ({:+.1} %), the plate up to {off:.2} mm off the line",
+            100.0 * (d / report.duration_s - 1.0)
+        );
     }
     let _ = writeln!(s, "  wrote move.csv, move.svg, move.png to {}", report.out);
     print(&s)
@@ -311,7 +383,12 @@ struct CycleReport {
 
 /// `A..B` in kg.
 fn payload_range(text: &str) -> Result<(f64, f64)> {
-    let parse = |p: &str| p.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0);
+    let parse = |p: &str| {
+        p.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v >= 0.0)
+    };
     match text.split_once("..").map(|(a, b)| (parse(a), parse(b))) {
         Some((Some(a), Some(b))) if a <= b => Ok((a, b)),
         _ => bail!("--payload-range `{text}`: expected A..B with 0 <= A <= B in kg, e.g. 0..10"),
@@ -335,10 +412,18 @@ pub fn run_cycle(args: &CycleArgs) -> Result<()> {
         Some(r) => payload_range(r)?,
         None => (0.0, 0.9 * max),
     };
-    let payloads: Vec<f64> = (0..args.points).map(|i| a + (b - a) * i as f64 / (args.points - 1) as f64).collect();
+    let payloads: Vec<f64> = (0..args.points)
+        .map(|i| a + (b - a) * i as f64 / (args.points - 1) as f64)
+        .collect();
     let sweep = cycle_times(&robot, &gate, &options, &payloads).context("the payload sweep")?;
-    let there = cycle.there.samples(args.sample_time).context("--sample-time")?;
-    let back = cycle.back.samples(args.sample_time).context("--sample-time")?;
+    let there = cycle
+        .there
+        .samples(args.sample_time)
+        .context("--sample-time")?;
+    let back = cycle
+        .back
+        .samples(args.sample_time)
+        .context("--sample-time")?;
     let report = CycleReport {
         robot: name,
         torque_rate_limit: args.torque_rate_limit,
@@ -349,37 +434,70 @@ pub fn run_cycle(args: &CycleArgs) -> Result<()> {
         max_payload_kg: max,
         sweep: sweep
             .iter()
-            .map(|p| SweepPoint { payload_kg: p.payload, cycle_time_s: p.cycle_time, there_s: p.there, back_s: p.back })
+            .map(|p| SweepPoint {
+                payload_kg: p.payload,
+                cycle_time_s: p.cycle_time,
+                there_s: p.there,
+                back_s: p.back,
+            })
             .collect(),
         out: args.out.display().to_string(),
     };
     let out = OutDir::create(&args.out)?;
     let t_back = cycle.there.duration();
-    let rows = there.iter().map(|s| move_row(s, 0.0)).chain(back.iter().map(|s| move_row(s, t_back)));
+    let rows = there
+        .iter()
+        .map(|s| move_row(s, 0.0))
+        .chain(back.iter().map(|s| move_row(s, t_back)));
     out.write_csv("cycle.csv", &MOVE_HEADER, rows)?;
     out.write_csv(
         "cycle_payload.csv",
         &["payload_kg", "cycle_time_s", "there_s", "back_s"],
-        sweep.iter().map(|p| [p.payload, p.cycle_time, p.there, p.back]),
+        sweep
+            .iter()
+            .map(|p| [p.payload, p.cycle_time, p.there, p.back]),
     )?;
     let mut all: Vec<MoveSample> = there.clone();
-    all.extend(back.iter().map(|s| MoveSample { time: s.time + t_back, ..*s }));
-    motor_figure("pick-and-place cycle: motor torque feedforward and speed", &all, robot.parameters()).save(&out, "cycle")?;
+    all.extend(back.iter().map(|s| MoveSample {
+        time: s.time + t_back,
+        ..*s
+    }));
+    motor_figure(
+        "pick-and-place cycle: motor torque feedforward and speed",
+        &all,
+        robot.parameters(),
+    )
+    .save(&out, "cycle")?;
     Figure::new("pick-and-place cycle time against payload", "payload [kg]")
-        .panel(Panel::new("cycle time [s]").line("25 / 305 / 25 mm, there and back", sweep.iter().map(|p| (p.payload, p.cycle_time))))
+        .panel(Panel::new("cycle time [s]").line(
+            "25 / 305 / 25 mm, there and back",
+            sweep.iter().map(|p| (p.payload, p.cycle_time)),
+        ))
         .save(&out, "cycle_payload")?;
     out.commit()?;
     if args.json {
         return print(&format!("{}\n", serde_json::to_string(&report)?));
     }
     let mut s = String::new();
-    let _ = writeln!(s, "delta pick-and-place cycle ({}): 25 mm up, 305 mm across, 25 mm down and back, corners blended over 20 mm", report.robot);
-    let _ = writeln!(s, "  at {} kg payload: {:.6} s (there {:.6} s, back {:.6} s)", report.payload_kg, report.cycle_time_s, report.there_s, report.back_s);
+    let _ = writeln!(
+        s,
+        "delta pick-and-place cycle ({}): 25 mm up, 305 mm across, 25 mm down and back, corners blended over 20 mm",
+        report.robot
+    );
+    let _ = writeln!(
+        s,
+        "  at {} kg payload: {:.6} s (there {:.6} s, back {:.6} s)",
+        report.payload_kg, report.cycle_time_s, report.there_s, report.back_s
+    );
     let _ = writeln!(s, "  the motors hold up to {:.3} kg on the gate", max);
     let _ = writeln!(s, "  payload [kg]  cycle time [s]");
     for p in &report.sweep {
         let _ = writeln!(s, "  {:<13.3} {:.6}", p.payload_kg, p.cycle_time_s);
     }
-    let _ = writeln!(s, "  wrote cycle.csv (feedforward), cycle_payload.csv, cycle.svg/png, cycle_payload.svg/png to {}", report.out);
+    let _ = writeln!(
+        s,
+        "  wrote cycle.csv (feedforward), cycle_payload.csv, cycle.svg/png, cycle_payload.svg/png to {}",
+        report.out
+    );
     print(&s)
 }

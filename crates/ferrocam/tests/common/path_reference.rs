@@ -34,7 +34,11 @@ fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; K]) -> f64 
     let mut top = f64::INFINITY;
     for (r, l) in rows.iter().zip(limits) {
         if r.d != 0.0 {
-            let v = if r.d > 0.0 { l.speed.max / r.d } else { l.speed.min / r.d };
+            let v = if r.d > 0.0 {
+                l.speed.max / r.d
+            } else {
+                l.speed.min / r.d
+            };
             top = top.min(v * v);
         }
     }
@@ -52,7 +56,11 @@ fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; K]) -> f64 
     let mut lo = 0.0;
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if feasible(mid) { lo = mid } else { hi = mid }
+        if feasible(mid) {
+            lo = mid
+        } else {
+            hi = mid
+        }
         if hi - lo <= 1e-15 * hi {
             break;
         }
@@ -98,7 +106,9 @@ pub fn duration<const K: usize>(
     for i in 0..n {
         x[i + 1] = step(i, x[i], true).min(bound[i + 1]).max(0.0);
     }
-    (0..n).map(|i| 2.0 * h / (x[i].sqrt() + x[i + 1].sqrt())).sum()
+    (0..n)
+        .map(|i| 2.0 * h / (x[i].sqrt() + x[i + 1].sqrt()))
+        .sum()
 }
 
 /// Richardson extrapolation of [`duration`] on n and 2n intervals (the grid is O(h²)),

@@ -54,7 +54,9 @@ pub enum PathError<E> {
         step: f64,
     },
     /// A bounded search used up its work.
-    #[error("the path parameterisation used up its bound of {limit} {what} (a path this irregular is not supported)")]
+    #[error(
+        "the path parameterisation used up its bound of {limit} {what} (a path this irregular is not supported)"
+    )]
     WorkLimit {
         /// What was counted.
         what: &'static str,

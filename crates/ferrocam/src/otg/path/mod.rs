@@ -60,7 +60,10 @@ mod trajectory;
 pub use error::PathError;
 pub use joint_line::{JointLine, joint_line};
 pub use model::{Binding, Limit, MAX_EVALUATIONS, PathDynamics, PathFn, PathLimit, PathRow};
-pub use smooth::{MAX_SMOOTHING_ITERATIONS, RateCheck, SMOOTHING_CHECKS, check_rate_limited, plan_path_rate_limited};
+pub use smooth::{
+    MAX_SMOOTHING_ITERATIONS, RateCheck, SMOOTHING_CHECKS, check_rate_limited,
+    plan_path_rate_limited,
+};
 pub use sweep::{MAX_NODES, MAX_PIECES};
 pub use trajectory::{Motion, PathSample, PathTrajectory, Stretch};
 

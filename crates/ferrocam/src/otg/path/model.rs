@@ -227,7 +227,10 @@ pub(super) fn window<const K: usize>(
 /// The maximum-velocity curve at one point: the largest x = ṡ² at which some path
 /// acceleration keeps every constraint (the 2-variable linear programme in (s̈, x),
 /// solved by its K² pairs of acceleration bounds), and the speed limits; with what sets it.
-pub(super) fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; K]) -> (f64, CeilingBy) {
+pub(super) fn ceiling<const K: usize>(
+    rows: &[PathRow; K],
+    limits: &[PathLimit; K],
+) -> (f64, CeilingBy) {
     let mut best = (f64::INFINITY, CeilingBy::None);
     let mut offer = |x: f64, by: CeilingBy| {
         if x < best.0 {
@@ -249,9 +252,15 @@ pub(super) fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; 
         }
         if row.a == 0.0 {
             if row.b > 0.0 {
-                offer((limit.torque.max - row.c) / row.b, CeilingBy::Row(bind(Limit::TorqueMax)));
+                offer(
+                    (limit.torque.max - row.c) / row.b,
+                    CeilingBy::Row(bind(Limit::TorqueMax)),
+                );
             } else if row.b < 0.0 {
-                offer((limit.torque.min - row.c) / row.b, CeilingBy::Row(bind(Limit::TorqueMin)));
+                offer(
+                    (limit.torque.min - row.c) / row.b,
+                    CeilingBy::Row(bind(Limit::TorqueMin)),
+                );
             }
             continue;
         }
@@ -267,7 +276,10 @@ pub(super) fn ceiling<const K: usize>(rows: &[PathRow; K], limits: &[PathLimit; 
             // p_lo + q_i x ≤ p_hi + q_j x.
             let coefficient = q_i - q_j;
             if i != j && coefficient > 0.0 {
-                offer((p_hi - p_lo) / coefficient, CeilingBy::Pair { lower, upper });
+                offer(
+                    (p_hi - p_lo) / coefficient,
+                    CeilingBy::Pair { lower, upper },
+                );
             }
         }
     }
@@ -377,8 +389,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             }
         };
         for (k, (row, limit)) in rows.iter().zip(&self.limits).enumerate() {
-            if !(row.a.is_finite() && row.b.is_finite() && row.c.is_finite() && row.d.is_finite())
-            {
+            if !(row.a.is_finite() && row.b.is_finite() && row.c.is_finite() && row.d.is_finite()) {
                 self.record(PathError::NotFinite {
                     s,
                     constraint: k + 1,

@@ -211,5 +211,9 @@ fn first_window<D: PathDynamics<K>, const K: usize>(
             w = w.max((row.a * jump).abs() / rate.max.min(-rate.min));
         }
     }
-    Ok(if w > 0.0 { w } else { 1e-6 * profile.duration() })
+    Ok(if w > 0.0 {
+        w
+    } else {
+        1e-6 * profile.duration()
+    })
 }

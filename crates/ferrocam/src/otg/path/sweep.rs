@@ -276,7 +276,17 @@ fn curve<D: PathDynamics<K>, const K: usize>(
         }
     };
     let (u0, by0) = accel(s0, x0);
-    push(nodes, Node { s: s0, x: x0, u: u0, by: by0, motion, dt_next: f64::NAN })?;
+    push(
+        nodes,
+        Node {
+            s: s0,
+            x: x0,
+            u: u0,
+            by: by0,
+            motion,
+            dt_next: f64::NAN,
+        },
+    )?;
     if span == 0.0 {
         return Ok(None);
     }
@@ -287,7 +297,11 @@ fn curve<D: PathDynamics<K>, const K: usize>(
     } else {
         (end - s0).abs() / sqrt(x0)
     };
-    let offset = if offset.is_finite() && offset > 0.0 { offset } else { 1.0 };
+    let offset = if offset.is_finite() && offset > 0.0 {
+        offset
+    } else {
+        1.0
+    };
     let mut stepper = DormandPrince::new(&f, 0.0, [x0, offset], span, CURVE_RTOL);
     let mut prev = (0.0, [x0, offset], stepper.slope());
     while !stepper.done() {
@@ -311,8 +325,22 @@ fn curve<D: PathDynamics<K>, const K: usize>(
             let h = sigma - sa;
             let interpolant = |c: usize| {
                 (
-                    Node { s: 0.0, x: ya[c], u: 0.5 * ka[c] * h, by: None, motion, dt_next: 0.0 },
-                    Node { s: 1.0, x: y[c], u: 0.5 * k[c] * h, by: None, motion, dt_next: 0.0 },
+                    Node {
+                        s: 0.0,
+                        x: ya[c],
+                        u: 0.5 * ka[c] * h,
+                        by: None,
+                        motion,
+                        dt_next: 0.0,
+                    },
+                    Node {
+                        s: 1.0,
+                        x: y[c],
+                        u: 0.5 * k[c] * h,
+                        by: None,
+                        motion,
+                        dt_next: 0.0,
+                    },
                 )
             };
             let (xa, xb) = interpolant(0);
@@ -329,13 +357,33 @@ fn curve<D: PathDynamics<K>, const K: usize>(
             let s_hit = at(root);
             let x_hit = bound(s_hit);
             let (u, by) = accel(s_hit, x_hit);
-            push(nodes, Node { s: s_hit, x: x_hit, u, by, motion, dt_next: f64::NAN })?;
+            push(
+                nodes,
+                Node {
+                    s: s_hit,
+                    x: x_hit,
+                    u,
+                    by,
+                    motion,
+                    dt_next: f64::NAN,
+                },
+            )?;
             set_dt(nodes, t_hit - ya[1]);
             ev.check()?;
             return Ok(Some(s_hit));
         }
         let (u, by) = accel(s, x);
-        push(nodes, Node { s, x: x.max(0.0), u, by, motion, dt_next: f64::NAN })?;
+        push(
+            nodes,
+            Node {
+                s,
+                x: x.max(0.0),
+                u,
+                by,
+                motion,
+                dt_next: f64::NAN,
+            },
+        )?;
         set_dt(nodes, y[1] - prev.1[1]);
         prev = (sigma, y, k);
     }
@@ -510,7 +558,14 @@ fn follow<D: PathDynamics<K>, const K: usize>(
                 if start < b {
                     let (x, _) = on_nodes(nodes, start);
                     let (alpha, _, by, _) = ev.window(start, x);
-                    out.push(Node { s: start, x, u: alpha, by, motion: Motion::Brake, dt_next: f64::NAN });
+                    out.push(Node {
+                        s: start,
+                        x,
+                        u: alpha,
+                        by,
+                        motion: Motion::Brake,
+                        dt_next: f64::NAN,
+                    });
                     out.extend(nodes.iter().filter(|n| n.s > start));
                 }
             }
@@ -558,7 +613,11 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
     let mut prev_by = ev.ceiling(a).1;
     let mut left = node(a, prev_by);
     for i in 1..=n {
-        let s = if i == n { b } else { a + (b - a) * i as f64 / n as f64 };
+        let s = if i == n {
+            b
+        } else {
+            a + (b - a) * i as f64 / n as f64
+        };
         let by = ev.ceiling(s).1;
         ev.check()?;
         if by != prev_by {

@@ -88,7 +88,11 @@ impl PathTrajectory {
                 let (dt, dm) = integral(&quadrature, &w[0], &w[1], w[0].s, w[1].s);
                 // The integrated time where the sweep gave it, and ∫ s dt as s₀ dt plus
                 // the interpolant's ∫ (s − s₀) dt.
-                let r = if w[0].dt_next.is_finite() && dt > 0.0 { w[0].dt_next / dt } else { 1.0 };
+                let r = if w[0].dt_next.is_finite() && dt > 0.0 {
+                    w[0].dt_next / dt
+                } else {
+                    1.0
+                };
                 t += r * dt;
                 m += w[0].s * r * dt + r * dm;
                 scale.push(r);
@@ -157,9 +161,13 @@ impl PathTrajectory {
     #[must_use]
     pub fn speed_squared_at(&self, s: f64) -> f64 {
         let i = self.interval_of_s(s);
-        hermite(&self.nodes[i], &self.nodes[i + 1], s.clamp(self.nodes[i].s, self.nodes[i + 1].s))
-            .0
-            .max(0.0)
+        hermite(
+            &self.nodes[i],
+            &self.nodes[i + 1],
+            s.clamp(self.nodes[i].s, self.nodes[i + 1].s),
+        )
+        .0
+        .max(0.0)
     }
 
     /// The stretches of the profile, merged where the same limit governs (times of the
@@ -192,7 +200,11 @@ impl PathTrajectory {
     /// The interval (index of its first node, of positive length) containing `s`.
     fn interval_of_s(&self, s: f64) -> usize {
         let n = self.nodes.len();
-        let mut i = self.nodes.partition_point(|node| node.s <= s).clamp(1, n - 1) - 1;
+        let mut i = self
+            .nodes
+            .partition_point(|node| node.s <= s)
+            .clamp(1, n - 1)
+            - 1;
         while i + 1 < n - 1 && self.nodes[i + 1].s <= self.nodes[i].s {
             i += 1;
         }
@@ -209,7 +221,13 @@ impl PathTrajectory {
             return (0.0, 0.0, 0.0, 0.0, 0.0);
         }
         if t >= self.core {
-            return (self.length, 0.0, 0.0, 0.0, self.moments[n - 1] + self.length * (t - self.core));
+            return (
+                self.length,
+                0.0,
+                0.0,
+                0.0,
+                self.moments[n - 1] + self.length * (t - self.core),
+            );
         }
         let i = self.interval_at(t);
         let (n0, n1) = (&self.nodes[i], &self.nodes[i + 1]);
@@ -341,7 +359,8 @@ impl PathTrajectory {
         for i in 0..self.nodes.len() {
             let jump = i == 0
                 || i + 1 == self.nodes.len()
-                || (self.nodes[i].s == self.nodes[i - 1].s && self.nodes[i].u != self.nodes[i - 1].u);
+                || (self.nodes[i].s == self.nodes[i - 1].s
+                    && self.nodes[i].u != self.nodes[i - 1].u);
             if jump {
                 out.push(self.times[i]);
                 if self.window > 0.0 {

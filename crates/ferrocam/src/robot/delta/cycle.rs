@@ -56,7 +56,11 @@ impl Gate {
         check_positive("down", "> 0 m", self.down)?;
         check_finite("direction y", self.direction[1])?;
         if self.direction[1] != 0.0 {
-            return Err(InvalidValue::new("direction y", "0 (horizontal)", self.direction[1]));
+            return Err(InvalidValue::new(
+                "direction y",
+                "0 (horizontal)",
+                self.direction[1],
+            ));
         }
         let n = crate::math::hypot(self.direction[0], self.direction[2]);
         check_positive("direction length", "> 0", n)?;
@@ -73,7 +77,10 @@ impl Gate {
     pub fn paths(&self) -> Result<(BlendedPath, BlendedPath), InvalidValue> {
         let w = self.waypoints()?;
         let back = [w[3], w[2], w[1], w[0]];
-        Ok((BlendedPath::new(&w, self.blend)?, BlendedPath::new(&back, self.blend)?))
+        Ok((
+            BlendedPath::new(&w, self.blend)?,
+            BlendedPath::new(&back, self.blend)?,
+        ))
     }
 }
 
@@ -98,7 +105,11 @@ impl Cycle {
 ///
 /// # Errors
 /// As [`plan_move`] for either way.
-pub fn plan_cycle(robot: &DeltaRobot, gate: &Gate, options: &MoveOptions) -> Result<Cycle, PlanError> {
+pub fn plan_cycle(
+    robot: &DeltaRobot,
+    gate: &Gate,
+    options: &MoveOptions,
+) -> Result<Cycle, PlanError> {
     let (there, back) = gate.paths()?;
     Ok(Cycle {
         there: plan_move(robot, &there, options)?,
@@ -116,7 +127,11 @@ const PAYLOAD_STEPS: usize = 60;
 /// # Errors
 /// As [`check_path`] for a failure other than holding (the gate leaves the workspace),
 /// or [`PlanError::NotHoldable`] if not even the plate without payload can be held.
-pub fn max_payload(robot: &DeltaRobot, gate: &Gate, options: &MoveOptions) -> Result<f64, PlanError> {
+pub fn max_payload(
+    robot: &DeltaRobot,
+    gate: &Gate,
+    options: &MoveOptions,
+) -> Result<f64, PlanError> {
     let (there, _) = gate.paths()?;
     let with = |m: f64| -> Result<bool, PlanError> {
         let robot = DeltaRobot::new(DeltaParameters {
@@ -125,7 +140,10 @@ pub fn max_payload(robot: &DeltaRobot, gate: &Gate, options: &MoveOptions) -> Re
         })
         .map_err(|e| match e {
             super::DeltaError::Invalid(v) => PlanError::Invalid(v),
-            other => PlanError::EndPoint { which: "start", error: other },
+            other => PlanError::EndPoint {
+                which: "start",
+                error: other,
+            },
         })?;
         match check_path(&robot, &there, options.min_conditioning) {
             Ok(()) => Ok(true),
@@ -135,8 +153,14 @@ pub fn max_payload(robot: &DeltaRobot, gate: &Gate, options: &MoveOptions) -> Re
     };
     if !with(0.0)? {
         return check_path(
-            &DeltaRobot::new(DeltaParameters { payload_mass: 0.0, ..*robot.parameters() })
-                .map_err(|e| PlanError::EndPoint { which: "start", error: e })?,
+            &DeltaRobot::new(DeltaParameters {
+                payload_mass: 0.0,
+                ..*robot.parameters()
+            })
+            .map_err(|e| PlanError::EndPoint {
+                which: "start",
+                error: e,
+            })?,
             &there,
             options.min_conditioning,
         )
@@ -147,7 +171,9 @@ pub fn max_payload(robot: &DeltaRobot, gate: &Gate, options: &MoveOptions) -> Re
         lo = hi;
         hi *= 2.0;
         if hi > 1e9 {
-            return Err(InvalidValue::new("payload the motors hold", "finite (< 1e9 kg)", hi).into());
+            return Err(
+                InvalidValue::new("payload the motors hold", "finite (< 1e9 kg)", hi).into(),
+            );
         }
     }
     for _ in 0..PAYLOAD_STEPS {
@@ -192,7 +218,9 @@ pub fn cycle_times(
     payloads: &[f64],
 ) -> Result<Vec<PayloadPoint>, PlanError> {
     if payloads.len() > MAX_PAYLOAD_POINTS {
-        return Err(InvalidValue::new("payload points", "at most 1000", payloads.len() as f64).into());
+        return Err(
+            InvalidValue::new("payload points", "at most 1000", payloads.len() as f64).into(),
+        );
     }
     payloads
         .iter()
@@ -202,7 +230,10 @@ pub fn cycle_times(
                 payload_mass: payload,
                 ..*robot.parameters()
             })
-            .map_err(|e| PlanError::EndPoint { which: "start", error: e })?;
+            .map_err(|e| PlanError::EndPoint {
+                which: "start",
+                error: e,
+            })?;
             let c = plan_cycle(&robot, gate, options)?;
             Ok(PayloadPoint {
                 payload,

@@ -48,12 +48,12 @@
 //! Eq. (2.6), (2.7) and (2.11)–(2.16) hold as printed. The middle rotational axis
 //! (eq. 2.8–2.10, a telescopic shaft to the plate) is not modelled.
 
+#[cfg(feature = "alloc")]
+mod cycle;
 mod dynamics;
 mod error;
 mod kinematics;
 mod params;
-#[cfg(feature = "alloc")]
-mod cycle;
 #[cfg(feature = "alloc")]
 mod path;
 #[cfg(feature = "alloc")]
@@ -61,16 +61,19 @@ mod plan;
 #[cfg(test)]
 mod tests;
 
+#[cfg(feature = "alloc")]
+pub use cycle::{
+    Cycle, Gate, MAX_PAYLOAD_POINTS, PayloadPoint, cycle_times, max_payload, plan_cycle,
+};
 pub use dynamics::{JointDynamics, PathCoefficients, PathPoint, PlateMotion};
 pub use error::{DeltaError, Reach, Singularity, Triple};
 pub use kinematics::{ARM_DIRECTIONS, Conditioning, DeltaRobot, Jacobian, MIN_CONDITIONING};
 pub use params::{DeltaParameters, GRAVITY};
 #[cfg(feature = "alloc")]
-pub use cycle::{Cycle, Gate, MAX_PAYLOAD_POINTS, PayloadPoint, cycle_times, max_payload, plan_cycle};
-#[cfg(feature = "alloc")]
 pub use path::{BlendedPath, JointLinePath, LinePath, MAX_WAYPOINTS, PlatePath};
 #[cfg(feature = "alloc")]
 pub use plan::{
-    DEFAULT_MIN_CONDITIONING, DeltaMove, EXECUTION_POINTS, MotorConstraints, MoveOptions, MoveSample,
-    PATH_CHECKS, PlanError, WORST_CASE_POINTS, WorstCaseMove, check_path, plan_move, worst_case_move,
+    DEFAULT_MIN_CONDITIONING, DeltaMove, EXECUTION_POINTS, MotorConstraints, MoveOptions,
+    MoveSample, PATH_CHECKS, PlanError, WORST_CASE_POINTS, WorstCaseMove, check_path, plan_move,
+    worst_case_move,
 };

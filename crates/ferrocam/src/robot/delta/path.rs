@@ -48,8 +48,12 @@ impl LinePath {
         }
         let d = sub(to, from);
         let length = norm(d);
-        if !(length > 0.0) {
-            return Err(InvalidValue::new("move length", "> 0 m (the end points differ)", length));
+        if length.is_nan() || length <= 0.0 {
+            return Err(InvalidValue::new(
+                "move length",
+                "> 0 m (the end points differ)",
+                length,
+            ));
         }
         Ok(Self {
             from,
@@ -127,15 +131,25 @@ impl BlendedPath {
         for w in waypoints.windows(2) {
             let d = sub(w[1], w[0]);
             let l = norm(d);
-            if !(l > 0.0) {
-                return Err(InvalidValue::new("line length", "> 0 m (consecutive waypoints differ)", l));
+            if l.is_nan() || l <= 0.0 {
+                return Err(InvalidValue::new(
+                    "line length",
+                    "> 0 m (consecutive waypoints differ)",
+                    l,
+                ));
             }
             dirs.push(scale(1.0 / l, d));
             lens.push(l);
         }
         // The blend distance at each inner corner (0 where the path goes straight on).
         let corner: Vec<f64> = (1..n - 1)
-            .map(|i| if dot(dirs[i - 1], dirs[i]) >= 1.0 - 1e-15 { 0.0 } else { blend })
+            .map(|i| {
+                if dot(dirs[i - 1], dirs[i]) >= 1.0 - 1e-15 {
+                    0.0
+                } else {
+                    blend
+                }
+            })
             .collect();
         for i in 0..n - 1 {
             let before = if i > 0 { corner[i - 1] } else { 0.0 };
@@ -148,7 +162,11 @@ impl BlendedPath {
                 ));
             }
             if dot(dirs[i], dirs[(i + 1).min(n - 2)]) <= -1.0 + 1e-12 {
-                return Err(InvalidValue::new("corner turn", "less than 180° (the path may not reverse)", 180.0));
+                return Err(InvalidValue::new(
+                    "corner turn",
+                    "less than 180° (the path may not reverse)",
+                    180.0,
+                ));
             }
         }
         let mut path = Self {
@@ -173,7 +191,17 @@ impl BlendedPath {
             if after > 0.0 {
                 let c = waypoints[i + 1];
                 let (t1, t2, d) = (dirs[i], dirs[i + 1], after);
-                path.push(2.0 * d, Piece::Blend { coefficients: quintic(sub(c, scale(d, t1)), scale(2.0 * d, t1), add(c, scale(d, t2)), scale(2.0 * d, t2)) });
+                path.push(
+                    2.0 * d,
+                    Piece::Blend {
+                        coefficients: quintic(
+                            sub(c, scale(d, t1)),
+                            scale(2.0 * d, t1),
+                            add(c, scale(d, t2)),
+                            scale(2.0 * d, t2),
+                        ),
+                    },
+                );
             }
         }
         Ok(path)
@@ -193,7 +221,14 @@ fn quintic(p0: Vec3, v0: Vec3, p1: Vec3, v1: Vec3) -> [Vec3; 6] {
     let d = sub(p1, p0);
     // q = p0 + v0 (u − 6u³ + 8u⁴ − 3u⁵) + v1 (−4u³ + 7u⁴ − 3u⁵) + d (10u³ − 15u⁴ + 6u⁵).
     let combo = |a: f64, b: f64, c: f64| add(add(scale(a, v0), scale(b, v1)), scale(c, d));
-    [p0, v0, [0.0; 3], combo(-6.0, -4.0, 10.0), combo(8.0, 7.0, -15.0), combo(-3.0, -3.0, 6.0)]
+    [
+        p0,
+        v0,
+        [0.0; 3],
+        combo(-6.0, -4.0, 10.0),
+        combo(8.0, 7.0, -15.0),
+        combo(-3.0, -3.0, 6.0),
+    ]
 }
 
 impl PlatePath for BlendedPath {
@@ -262,7 +297,9 @@ impl JointLinePath {
         let q1 = robot.inverse_kinematics(to)?;
         let delta = sub(q1, q0);
         if norm(delta) == 0.0 {
-            return Err(InvalidValue::new("move length", "> 0 (the end points differ)", 0.0).into());
+            return Err(
+                InvalidValue::new("move length", "> 0 (the end points differ)", 0.0).into(),
+            );
         }
         Ok(Self {
             robot: *robot,

@@ -149,7 +149,9 @@ pub fn check_path<P: PlatePath>(
     let length = crate::error::check_positive("path length", "> 0", path.length())?;
     let limit = robot.parameters().motor_peak_torque;
     for (which, s) in [("start", 0.0), ("end", length)] {
-        let point = path.point(s).map_err(|error| PlanError::EndPoint { which, error })?;
+        let point = path
+            .point(s)
+            .map_err(|error| PlanError::EndPoint { which, error })?;
         robot
             .check_workspace(point.position, min_conditioning)
             .map_err(|error| PlanError::EndPoint { which, error })?;
@@ -269,10 +271,14 @@ impl<P: PlatePath> DeltaMove<P> {
         let c = MotorConstraints::new(&self.robot, &self.path, false);
         let p = self.trajectory.at_on(&c, t).map_err(|e| match e {
             PathError::Dynamics { error, .. } => error,
-            other => DeltaError::Invalid(InvalidValue::new("trajectory query", "a state the dynamics accept", match other {
-                PathError::NotHoldable { s, .. } | PathError::NotFinite { s, .. } => s,
-                _ => f64::NAN,
-            })),
+            other => DeltaError::Invalid(InvalidValue::new(
+                "trajectory query",
+                "a state the dynamics accept",
+                match other {
+                    PathError::NotHoldable { s, .. } | PathError::NotFinite { s, .. } => s,
+                    _ => f64::NAN,
+                },
+            )),
         })?;
         let (point, k) = c.coefficients(p.s)?;
         Ok(MoveSample {
@@ -282,7 +288,10 @@ impl<P: PlatePath> DeltaMove<P> {
             s_ddot: p.s_ddot,
             position: point.position,
             velocity: scale(p.s_dot, point.dp_ds),
-            acceleration: add(scale(p.s_ddot, point.dp_ds), scale(p.s_dot * p.s_dot, point.d2p_ds2)),
+            acceleration: add(
+                scale(p.s_ddot, point.dp_ds),
+                scale(p.s_dot * p.s_dot, point.d2p_ds2),
+            ),
             theta: k.theta,
             motor_speed: k.motor_speed(p.s_dot),
             motor_torque: k.motor_torque(p.s_dot, p.s_ddot),
@@ -298,14 +307,23 @@ impl<P: PlatePath> DeltaMove<P> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let d = self.duration();
         let n = crate::math::ceil(d / sample_time);
-        if !(n < crate::otg::MAX_SAMPLES as f64) {
-            return Err(InvalidValue::new("sample_time", "large enough for at most 2 000 000 samples", sample_time).into());
+        if n.is_nan() || n >= crate::otg::MAX_SAMPLES as f64 {
+            return Err(InvalidValue::new(
+                "sample_time",
+                "large enough for at most 2 000 000 samples",
+                sample_time,
+            )
+            .into());
         }
         let n = n as usize;
         (0..=n)
             .map(|i| {
                 self.at((i as f64 * sample_time).min(d))
-                    .map_err(|error| PlanError::OffWorkspace { s: f64::NAN, length: self.path.length(), error })
+                    .map_err(|error| PlanError::OffWorkspace {
+                        s: f64::NAN,
+                        length: self.path.length(),
+                        error,
+                    })
             })
             .collect()
     }
@@ -393,7 +411,8 @@ pub fn worst_case_move<P: PlatePath>(
             .rows(s)
             .map_err(|error| PlanError::OffWorkspace { s, length, error })
     };
-    let (mut speed, mut up, mut down, mut a_max) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0.0_f64);
+    let (mut speed, mut up, mut down, mut a_max) =
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0.0_f64);
     for i in 0..=WORST_CASE_POINTS {
         let s = length * i as f64 / WORST_CASE_POINTS as f64;
         for r in rows(s)? {
@@ -425,7 +444,10 @@ pub fn worst_case_move<P: PlatePath>(
         },
         limits: Limits {
             torque_rate: jerk.map(Bounds::symmetric),
-            torque: Bounds { min: -down, max: up },
+            torque: Bounds {
+                min: -down,
+                max: up,
+            },
             speed: Bounds::symmetric(speed),
         },
         mode: Mode::Continuous,
@@ -438,8 +460,18 @@ pub fn worst_case_move<P: PlatePath>(
     for i in 0..=EXECUTION_POINTS {
         let st = plan.at(i as f64 * dt)?;
         let k = robot
-            .path_coefficients(&path.point(st.position).map_err(|error| PlanError::OffWorkspace { s: st.position, length, error })?)
-            .map_err(|error| PlanError::OffWorkspace { s: st.position, length, error })?;
+            .path_coefficients(&path.point(st.position).map_err(|error| {
+                PlanError::OffWorkspace {
+                    s: st.position,
+                    length,
+                    error,
+                }
+            })?)
+            .map_err(|error| PlanError::OffWorkspace {
+                s: st.position,
+                length,
+                error,
+            })?;
         // The unit-inertia axis's torque is the path acceleration.
         let tau = k.motor_torque(st.speed, st.torque);
         for (j, t) in tau.iter().enumerate() {
