@@ -7,7 +7,7 @@ use alloc::vec::Vec;
 use super::kinematics::DeltaRobot;
 use super::params::DeltaParameters;
 use super::path::BlendedPath;
-use super::plan::{DeltaMove, MoveOptions, PlanError, check_path, plan_move};
+use super::plan::{DeltaMove, MoveOptions, PlanError, WORST_CASE_POINTS, check_path_at, plan_move};
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::numerics::vec3::{Vec3, add, scale};
 
@@ -121,7 +121,8 @@ pub fn plan_cycle(
 const PAYLOAD_STEPS: usize = 60;
 
 /// The largest payload \[kg\] the motors can still hold at rest everywhere on the gate
-/// ([`check_path`]: holding torque below the peak torque), to 1e-9 relative, found by
+/// (holding torque below the peak torque at 1025 points, the check of
+/// [`check_path`](super::check_path) on a finer grid), to 1e-9 relative, found by
 /// bisection.
 ///
 /// # Errors
@@ -145,14 +146,14 @@ pub fn max_payload(
                 error: other,
             },
         })?;
-        match check_path(&robot, &there, options.min_conditioning) {
+        match check_path_at(&robot, &there, options.min_conditioning, WORST_CASE_POINTS) {
             Ok(()) => Ok(true),
             Err(PlanError::NotHoldable { .. }) => Ok(false),
             Err(e) => Err(e),
         }
     };
     if !with(0.0)? {
-        return check_path(
+        return check_path_at(
             &DeltaRobot::new(DeltaParameters {
                 payload_mass: 0.0,
                 ..*robot.parameters()
@@ -163,6 +164,7 @@ pub fn max_payload(
             })?,
             &there,
             options.min_conditioning,
+            WORST_CASE_POINTS,
         )
         .map(|()| 0.0);
     }

@@ -145,6 +145,16 @@ pub fn check_path<P: PlatePath>(
     path: &P,
     min_conditioning: f64,
 ) -> Result<(), PlanError> {
+    check_path_at(robot, path, min_conditioning, PATH_CHECKS)
+}
+
+/// [`check_path`] at `points` + 1 points.
+pub(super) fn check_path_at<P: PlatePath>(
+    robot: &DeltaRobot,
+    path: &P,
+    min_conditioning: f64,
+    points: usize,
+) -> Result<(), PlanError> {
     crate::error::check_positive("min_conditioning", "> 0", min_conditioning)?;
     let length = crate::error::check_positive("path length", "> 0", path.length())?;
     let limit = robot.parameters().motor_peak_torque;
@@ -156,8 +166,8 @@ pub fn check_path<P: PlatePath>(
             .check_workspace(point.position, min_conditioning)
             .map_err(|error| PlanError::EndPoint { which, error })?;
     }
-    for i in 0..=PATH_CHECKS {
-        let s = length * i as f64 / PATH_CHECKS as f64;
+    for i in 0..=points {
+        let s = length * i as f64 / points as f64;
         let off = |error| PlanError::OffWorkspace { s, length, error };
         let point = path.point(s).map_err(off)?;
         robot
