@@ -117,6 +117,21 @@ pub fn plan_cycle(
     })
 }
 
+/// `robot` carrying `payload` \[kg\].
+fn with_payload(robot: &DeltaRobot, payload: f64) -> Result<DeltaRobot, PlanError> {
+    DeltaRobot::new(DeltaParameters {
+        payload_mass: payload,
+        ..*robot.parameters()
+    })
+    .map_err(|e| match e {
+        super::DeltaError::Invalid(v) => PlanError::Invalid(v),
+        other => PlanError::EndPoint {
+            which: "start",
+            error: other,
+        },
+    })
+}
+
 /// Bisection steps of [`max_payload`].
 const PAYLOAD_STEPS: usize = 60;
 
@@ -135,17 +150,7 @@ pub fn max_payload(
 ) -> Result<f64, PlanError> {
     let (there, _) = gate.paths()?;
     let with = |m: f64| -> Result<bool, PlanError> {
-        let robot = DeltaRobot::new(DeltaParameters {
-            payload_mass: m,
-            ..*robot.parameters()
-        })
-        .map_err(|e| match e {
-            super::DeltaError::Invalid(v) => PlanError::Invalid(v),
-            other => PlanError::EndPoint {
-                which: "start",
-                error: other,
-            },
-        })?;
+        let robot = with_payload(robot, m)?;
         match check_path_at(&robot, &there, options.min_conditioning, WORST_CASE_POINTS) {
             Ok(()) => Ok(true),
             Err(PlanError::NotHoldable { .. }) => Ok(false),
@@ -154,14 +159,7 @@ pub fn max_payload(
     };
     if !with(0.0)? {
         return check_path_at(
-            &DeltaRobot::new(DeltaParameters {
-                payload_mass: 0.0,
-                ..*robot.parameters()
-            })
-            .map_err(|e| PlanError::EndPoint {
-                which: "start",
-                error: e,
-            })?,
+            &with_payload(robot, 0.0)?,
             &there,
             options.min_conditioning,
             WORST_CASE_POINTS,
@@ -228,14 +226,7 @@ pub fn cycle_times(
         .iter()
         .map(|&payload| {
             crate::error::check_non_negative("payload", ">= 0 kg", payload)?;
-            let robot = DeltaRobot::new(DeltaParameters {
-                payload_mass: payload,
-                ..*robot.parameters()
-            })
-            .map_err(|e| PlanError::EndPoint {
-                which: "start",
-                error: e,
-            })?;
+            let robot = with_payload(robot, payload)?;
             let c = plan_cycle(&robot, gate, options)?;
             Ok(PayloadPoint {
                 payload,
