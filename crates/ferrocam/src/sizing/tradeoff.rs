@@ -16,7 +16,7 @@ use super::{CycleFigures, CycleProblem, Gear, Motor, SizingError, cycle_figures}
 
 /// The shortest rest-to-rest movement over `stroke` \[rad\] (load side) of `load` that
 /// `motor` through `gear` allows, from the time-optimal planner (bang-bang torque with a
-/// speed-limited cruise, [`rest_to_rest_duration`]). The only call of the planner in this
+/// speed-limited cruise, [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration)). The only call of the planner in this
 /// module.
 ///
 /// Limits: the constant peak torque and the speed limit. A torque–speed curve that lowers

@@ -141,7 +141,7 @@ const PAYLOAD_STEPS: usize = 60;
 /// bisection.
 ///
 /// # Errors
-/// As [`check_path`] for a failure other than holding (the gate leaves the workspace),
+/// As [`check_path`](super::check_path) for a failure other than holding (the gate leaves the workspace),
 /// or [`PlanError::NotHoldable`] if not even the plate without payload can be held.
 pub fn max_payload(
     robot: &DeltaRobot,
