@@ -1,5 +1,7 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
-//! ([`config`]), shared arguments ([`args`]), all-or-nothing output files and CSV ([`output`]),
+//! ([`config`]), shared arguments ([`args`]), input files as people have them ([`input`]),
+//! all-or-nothing output files and CSV ([`output`]), warnings for stderr and JSON
+//! ([`warnings`]),
 //! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]) and a progress bar
 //! ([`progress`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
@@ -28,7 +30,9 @@
 
 pub mod args;
 pub mod config;
+pub mod input;
 pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod warnings;

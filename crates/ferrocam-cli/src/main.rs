@@ -34,15 +34,19 @@ enum Command {
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Demo(args) => commands::demo::run(&args),
-        Command::Online(args) => commands::online::run(&args),
-        Command::Check(args) => commands::check::run(&args),
-        Command::Optimize(args) => commands::optimize::run(&args),
-        Command::Estimate(args) => commands::estimate::run(&args),
-        Command::Bode(args) => commands::bode::run(&args),
-        Command::Simulate(args) => commands::simulate::run(&args),
-        Command::Otg(args) => commands::otg::run(&args),
+    if let Err(err) = ferrocam_cli::output::remove_temporaries_on_signal() {
+        eprintln!("warning: {err:#}");
+    }
+    silence_stdout_panics();
+    // `println!` panics when stdout cannot be written (a full disk, a closed pipe); the
+    // unwinding removes the unfinished output files, and the run ends as any error does.
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli)));
+    let result = match result {
+        Ok(result) => result,
+        Err(payload) => match stdout_failure(panic_text(&*payload)) {
+            Some(reason) => Err(anyhow::anyhow!("cannot write to stdout: {reason}")),
+            None => std::panic::resume_unwind(payload),
+        },
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -51,4 +55,41 @@ fn main() -> std::process::ExitCode {
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Demo(args) => commands::demo::run(&args),
+        Command::Online(args) => commands::online::run(&args),
+        Command::Check(args) => commands::check::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
+        Command::Estimate(args) => commands::estimate::run(&args),
+        Command::Bode(args) => commands::bode::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Otg(args) => commands::otg::run(&args),
+    }
+}
+
+/// The text of a panic's payload, if it has one.
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> Option<&str> {
+    payload
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| payload.downcast_ref::<&str>().copied())
+}
+
+/// The reason of the standard library's "failed printing to stdout: REASON" panic.
+fn stdout_failure(text: Option<&str>) -> Option<&str> {
+    text?.strip_prefix("failed printing to stdout: ")
+}
+
+/// Keeps the default panic message for every panic but the stdout one, which `main`
+/// reports as an error.
+fn silence_stdout_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if stdout_failure(panic_text(info.payload())).is_none() {
+            default(info);
+        }
+    }));
 }

@@ -5,6 +5,10 @@
 //! [`OutDir::commit`] renames them into place. A run that fails before committing — in a
 //! computation, in rendering, on a full disk — leaves no file behind, neither a
 //! half-written one nor a temporary one (dropping an uncommitted `OutDir` removes them).
+//! An interrupted run (Ctrl-C, `kill`) removes them too, once [`remove_temporaries_on_signal`]
+//! is installed, and two runs writing into the same directory take turns: an `OutDir`
+//! holds an exclusive lock on its directory (where the platform has one) from
+//! [`OutDir::create`] until it is dropped, so their files cannot mix.
 //!
 //! ```
 //! # fn main() -> anyhow::Result<()> {
@@ -24,8 +28,49 @@ use std::cell::RefCell;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, PoisonError};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
+
+/// The temporaries of this process that exist now (written or being written, not yet
+/// renamed or removed): what an interrupt removes.
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn temporaries() -> MutexGuard<'static, Vec<PathBuf>> {
+    TEMPORARIES.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+fn forget_temporary(path: &Path) {
+    temporaries().retain(|p| p != path);
+}
+
+/// Installs a handler for SIGINT, SIGTERM and SIGHUP (Ctrl-C on Windows) that removes the
+/// temporaries of every [`OutDir`] of this process and exits with code 130 after one line
+/// on stderr. The handler holds the registry while it removes them and exits, so no new
+/// temporary appears behind it and a commit in progress completes first.
+///
+/// # Errors
+/// If a handler is already installed or the platform refuses one.
+pub fn remove_temporaries_on_signal() -> Result<()> {
+    ctrlc::set_handler(|| {
+        let pending = temporaries();
+        for path in pending.iter() {
+            let _ = std::fs::remove_file(path);
+        }
+        let removed = match pending.len() {
+            0 => String::new(),
+            1 => "; removed 1 unfinished output file".to_owned(),
+            n => format!("; removed {n} unfinished output files"),
+        };
+        eprintln!("error: interrupted{removed}");
+        std::process::exit(130);
+    })
+    .context("cannot install the interrupt handler")
+}
+
+/// How long [`OutDir::create`] waits for another run to release the directory.
+const LOCK_WAIT: Duration = Duration::from_secs(30);
 
 /// The directory a command writes into (`--out DIR`), with the files staged so far.
 #[derive(Debug)]
@@ -33,19 +78,25 @@ pub struct OutDir {
     dir: PathBuf,
     /// (temporary, final) paths of the files written but not yet committed.
     staged: RefCell<Vec<(PathBuf, PathBuf)>>,
+    /// The directory, opened and locked for as long as this exists (`None` where the
+    /// platform cannot lock a directory).
+    _lock: Option<File>,
 }
 
 impl OutDir {
-    /// Creates `dir` and its parents if needed.
+    /// Creates `dir` and its parents if needed and locks it against other `ferrocam` runs,
+    /// waiting up to 30 s for one that holds it.
     ///
     /// # Errors
-    /// If the directory cannot be created; the message names it.
+    /// If the directory cannot be created, or another run still holds it after 30 s; the
+    /// message names it.
     pub fn create(dir: &Path) -> Result<Self> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create output directory {}", dir.display()))?;
         Ok(Self {
             dir: dir.to_path_buf(),
             staged: RefCell::new(Vec::new()),
+            _lock: lock_directory(dir)?,
         })
     }
 
@@ -70,6 +121,7 @@ impl OutDir {
     pub fn write_via(&self, name: &str, produce: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
         let path = self.file(name);
         let temp = temp_path(&path);
+        temporaries().push(temp.clone());
         match produce(&temp) {
             Ok(()) => {
                 self.staged.borrow_mut().push((temp, path));
@@ -78,6 +130,7 @@ impl OutDir {
             Err(err) => {
                 // Best effort: `produce` may have failed before creating the file.
                 let _ = std::fs::remove_file(&temp);
+                forget_temporary(&temp);
                 Err(err.context(format!("cannot write {}", path.display())))
             }
         }
@@ -147,9 +200,12 @@ impl OutDir {
                     path.display()
                 );
             }
+            // An interrupt waits for the renames: all files appear, or none.
+            let mut pending = temporaries();
             for (temp, path) in &staged {
                 std::fs::rename(temp, path)
                     .with_context(|| format!("cannot write {}", path.display()))?;
+                pending.retain(|p| p != temp);
             }
             Ok(staged.iter().map(|(_, path)| path.clone()).collect())
         })();
@@ -165,7 +221,8 @@ impl Drop for OutDir {
     fn drop(&mut self) {
         for (temp, _) in self.staged.get_mut().drain(..) {
             // Best effort; a file already moved into place is no longer at `temp`.
-            let _ = std::fs::remove_file(temp);
+            let _ = std::fs::remove_file(&temp);
+            forget_temporary(&temp);
         }
     }
 }
@@ -182,15 +239,46 @@ pub fn print(text: &str) -> Result<()> {
         .context("cannot write to stdout")
 }
 
-/// `v` in the shortest text that reads back to the same `f64`: whole numbers without a
-/// fraction (`1`, flags and counts), others as Rust's `Debug` writes them, which unlike
-/// `Display` switches to an exponent for tiny and huge values (`1.8e-14`).
-fn csv_number(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{v}")
-    } else {
-        format!("{v:?}")
+/// Locks `dir` for this run, waiting up to [`LOCK_WAIT`] for another run that holds it.
+#[cfg(unix)]
+fn lock_directory(dir: &Path) -> Result<Option<File>> {
+    let name = dir.display();
+    let handle = File::open(dir).with_context(|| format!("cannot open output directory {name}"))?;
+    let start = Instant::now();
+    loop {
+        match handle.try_lock() {
+            Ok(()) => return Ok(Some(handle)),
+            Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < LOCK_WAIT => {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => anyhow::bail!(
+                "output directory {name} is still being written by another ferrocam run after {} s; wait for it or choose another --out",
+                LOCK_WAIT.as_secs()
+            ),
+            // A file system without locks (some network mounts): write unlocked.
+            Err(std::fs::TryLockError::Error(_)) => return Ok(None),
+        }
     }
+}
+
+/// Directories cannot be opened as files here: no lock.
+#[cfg(not(unix))]
+fn lock_directory(_dir: &Path) -> Result<Option<File>> {
+    Ok(None)
+}
+
+/// `v` as a CSV field: whole numbers without a fraction (`1`, flags and counts), others
+/// rounded to 15 significant digits — the most a decimal keeps through an `f64` — and then
+/// written in the shortest form that reads back to that, so that a time of 9 × 0.25 ms is
+/// `0.00225`, not the `0.0022500000000000003` its binary product spells out, and tiny or
+/// huge values take an exponent (`1.8e-14`, `1e300`). The rounding moves a value by at most
+/// 5·10⁻¹⁶ of itself.
+pub fn csv_number(v: f64) -> String {
+    if !v.is_finite() || (v.fract() == 0.0 && v.abs() < 1e15) {
+        return format!("{v}");
+    }
+    let rounded: f64 = format!("{v:.14e}").parse().unwrap_or(v);
+    format!("{rounded:?}")
 }
 
 /// `dir/.name.tmp-PID.ext`: hidden, unique per process, same extension as `path`.
@@ -275,15 +363,51 @@ mod tests {
     }
 
     #[test]
-    fn csv_numbers_read_back_exactly() {
+    fn a_second_run_waits_for_the_directory() {
+        let dir = scratch("lock");
+        let first = OutDir::create(&dir).unwrap();
+        first.write_csv("a.csv", &["x"], [[1.0]]).unwrap();
+        let waiting = {
+            let dir = dir.clone();
+            std::thread::spawn(move || {
+                let start = Instant::now();
+                let second = OutDir::create(&dir).unwrap();
+                second.write_csv("a.csv", &["x"], [[2.0]]).unwrap();
+                second.commit().unwrap();
+                start.elapsed()
+            })
+        };
+        std::thread::sleep(Duration::from_millis(300));
+        first.commit().unwrap();
+        let waited = waiting.join().unwrap();
+        assert!(waited >= Duration::from_millis(250), "{waited:?}");
+        // The second run's file replaced the first's, whole.
+        assert_eq!(
+            std::fs::read_to_string(dir.join("a.csv")).unwrap(),
+            "x\n2\n"
+        );
+        assert_eq!(names(&dir), ["a.csv"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn csv_numbers_carry_no_binary_noise() {
         let dir = scratch("exact");
         let out = OutDir::create(&dir).unwrap();
-        let x = 0.1 + 0.2;
-        out.write_csv("t.csv", &["x", "y", "z"], [[x, -1e-300, 2.0]])
-            .unwrap();
+        let (x, t) = (0.1 + 0.2, 9.0 * 0.25e-3);
+        out.write_csv(
+            "t.csv",
+            &["x", "t", "y", "z", "w"],
+            [[x, t, -1e-300, 2.0, 1.0 / 3.0]],
+        )
+        .unwrap();
         out.commit().unwrap();
         let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
-        assert_eq!(text.lines().nth(1), Some("0.30000000000000004,-1e-300,2"));
+        // Binary noise in the 16th digit is gone; 15 digits are kept.
+        assert_eq!(
+            text.lines().nth(1),
+            Some("0.3,0.00225,-1e-300,2,0.333333333333333")
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -272,7 +272,7 @@ fn bad_traces_name_the_row_and_value() {
         "t,theta,speed",
         &no_torque,
         &[
-            "no column `torque` (--torque-column)",
+            "no column `torque_nm` or `torque` (--torque-column)",
             "the header has: t, theta, speed",
         ],
     );

@@ -61,7 +61,7 @@ fn simulate_writes_the_trace_and_reports_movements() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,theta_ref,theta,theta_load,speed,torque,torque_inj,x_ab,x_b,x_ba,x_a,x_est"
+        "t_s,theta_ref_rad,theta_rad,theta_load_rad,speed_rad_s,torque_nm,torque_inj_nm,x_ab,x_b,x_ba,x_a,x_est"
     );
     assert_eq!(lines.count(), v["samples"].as_u64().unwrap() as usize);
     assert!(csv.lines().any(|l| l.ends_with(",1")), "x_est never set");

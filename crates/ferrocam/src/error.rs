@@ -31,6 +31,85 @@ impl core::fmt::Display for Readable {
     }
 }
 
+/// A computed figure for a message, to four significant digits: `2.4e16`, `3.217e7`,
+/// `0.0123` (an estimate or a bound, where more digits would be noise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approx(pub f64);
+
+impl core::fmt::Display for Approx {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() {
+            return write!(f, "{v}");
+        }
+        let magnitude = v.abs();
+        if (1e-3..1e6).contains(&magnitude) {
+            // Four significant digits in fixed notation, trailing zeros dropped.
+            let digits = (3 - crate::math::floor(crate::math::log10(magnitude)) as i32).max(0);
+            return write_trimmed(f, v, digits as usize);
+        }
+        write_exponent(f, v)
+    }
+}
+
+/// Writes `v` with `decimals` decimals, without trailing zeros (or a trailing point).
+fn write_trimmed(f: &mut core::fmt::Formatter<'_>, v: f64, decimals: usize) -> core::fmt::Result {
+    let mut buffer = Buffer::default();
+    let _ = core::fmt::write(&mut buffer, format_args!("{v:.decimals$}"));
+    let mut text = buffer.as_str();
+    if text.contains('.') {
+        text = text.trim_end_matches('0').trim_end_matches('.');
+    }
+    f.write_str(text)
+}
+
+/// Writes `v` as `d.ddde±x` without trailing zeros in the mantissa.
+fn write_exponent(f: &mut core::fmt::Formatter<'_>, v: f64) -> core::fmt::Result {
+    let mut buffer = Buffer::default();
+    let _ = core::fmt::write(&mut buffer, format_args!("{v:.3e}"));
+    let text = buffer.as_str();
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((text, "0"));
+    let mantissa = if mantissa.contains('.') {
+        mantissa.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        mantissa
+    };
+    write!(f, "{mantissa}e{exponent}")
+}
+
+/// A small stack buffer for formatting without allocation (`no_std`).
+struct Buffer {
+    bytes: [u8; 40],
+    len: usize,
+}
+
+impl Default for Buffer {
+    fn default() -> Self {
+        Self {
+            bytes: [0; 40],
+            len: 0,
+        }
+    }
+}
+
+impl Buffer {
+    fn as_str(&self) -> &str {
+        core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl core::fmt::Write for Buffer {
+    fn write_str(&mut self, s: &str) -> core::fmt::Result {
+        let end = self.len + s.len();
+        if end > self.bytes.len() {
+            return Err(core::fmt::Error);
+        }
+        self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
 impl InvalidValue {
     /// A value `value` named `name` that broke `rule`.
     #[must_use]
@@ -83,6 +162,41 @@ pub fn check_non_negative(
     }
 }
 
+/// `value` must be ≤ `max` (checked after the sign rule: the bound of magnitudes for which
+/// the arithmetic still means something); `rule` is the message, e.g. `"<= 1e6 s"`.
+///
+/// # Errors
+/// [`InvalidValue`] naming `name` if `value` is above `max` or NaN.
+pub fn check_at_most(
+    name: &'static str,
+    rule: &'static str,
+    value: f64,
+    max: f64,
+) -> Result<f64, InvalidValue> {
+    if value <= max {
+        Ok(value)
+    } else {
+        Err(InvalidValue::new(name, rule, value))
+    }
+}
+
+/// `value` must be ≥ `min` (see [`check_at_most`]).
+///
+/// # Errors
+/// [`InvalidValue`] naming `name` if `value` is below `min` or NaN.
+pub fn check_at_least(
+    name: &'static str,
+    rule: &'static str,
+    value: f64,
+    min: f64,
+) -> Result<f64, InvalidValue> {
+    if value >= min {
+        Ok(value)
+    } else {
+        Err(InvalidValue::new(name, rule, value))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,6 +216,18 @@ mod tests {
             assert_eq!(Readable(v).to_string(), text);
         }
         assert_eq!(Readable(f64::NAN).to_string(), "NaN");
+        for (v, text) in [
+            (2.4000000000009504e16, "2.4e16"),
+            (32172089.65, "3.217e7"),
+            (230008971.0, "2.3e8"),
+            (13406.0, "13406"),
+            (0.0123456, "0.01235"),
+            (600.0, "600"),
+            (-1.5e-9, "-1.5e-9"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(Approx(v).to_string(), text);
+        }
         assert!(check_positive("t_ab", "> 0 s", f64::NAN).is_err());
         assert!(check_finite("x", f64::INFINITY).is_err());
         assert_eq!(check_non_negative("t_b", ">= 0 s", 0.0), Ok(0.0));

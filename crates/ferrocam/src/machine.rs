@@ -1,6 +1,8 @@
 //! The plain data of a machine axis and its point-to-point cycle, validated once.
 
-use crate::error::{InvalidValue, check_non_negative, check_positive};
+use crate::error::{
+    InvalidValue, check_at_least, check_at_most, check_non_negative, check_positive,
+};
 
 /// The servo axis: motor, coupling and drive (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,13 +24,25 @@ impl Axis {
     ///
     /// # Errors
     /// [`InvalidValue`] naming the first field that is not finite or out of range:
-    /// J_r, peak torque, t_s and k must be > 0, b ≥ 0.
+    /// J_r, peak torque, t_s and k must be > 0, b ≥ 0, and each within the magnitudes
+    /// for which the arithmetic means something — wide enough for any servo axis from a
+    /// micro drive to a press, narrow enough that torques J θ̈ and the simulator's sample
+    /// counts stay far from overflow and underflow: J_r 1e-9 to 1e4 kg·m², peak torque
+    /// 1e-6 to 1e7 N·m, t_s 1 µs to 1 s, k ≤ 1e12 N·m/rad, b ≤ 1e9 N·m·s/rad.
     pub fn validate(&self) -> Result<(), InvalidValue> {
         check_positive("rotor_inertia", "> 0 kg·m²", self.rotor_inertia)?;
+        check_at_least("rotor_inertia", ">= 1e-9 kg·m²", self.rotor_inertia, 1e-9)?;
+        check_at_most("rotor_inertia", "<= 1e4 kg·m²", self.rotor_inertia, 1e4)?;
         check_positive("peak_torque", "> 0 N·m", self.peak_torque)?;
+        check_at_least("peak_torque", ">= 1e-6 N·m", self.peak_torque, 1e-6)?;
+        check_at_most("peak_torque", "<= 1e7 N·m", self.peak_torque, 1e7)?;
         check_positive("sample_time", "> 0 s", self.sample_time)?;
+        check_at_least("sample_time", ">= 1e-6 s", self.sample_time, 1e-6)?;
+        check_at_most("sample_time", "<= 1 s", self.sample_time, 1.0)?;
         check_positive("stiffness", "> 0 N·m/rad", self.stiffness)?;
+        check_at_most("stiffness", "<= 1e12 N·m/rad", self.stiffness, 1e12)?;
         check_non_negative("damping", ">= 0 N·m·s/rad", self.damping)?;
+        check_at_most("damping", "<= 1e9 N·m·s/rad", self.damping, 1e9)?;
         Ok(())
     }
 }
@@ -53,16 +67,24 @@ pub struct CycleTimes {
 }
 
 impl CycleTimes {
-    /// Checks every field: stroke, t_ab and t_ba > 0; rests ≥ 0; all finite.
+    /// Checks every field: stroke, t_ab and t_ba > 0; rests ≥ 0; all finite and within
+    /// the magnitudes the arithmetic is meaningful for: stroke 1e-6 to 2e4 rad, times up to
+    /// 1e6 s (the lower bound of a movement time is [`CycleTimes::check_sampling`]'s).
     ///
     /// # Errors
     /// [`InvalidValue`] naming the first offending field.
     pub fn validate(&self) -> Result<(), InvalidValue> {
         check_positive("stroke", "> 0 rad", self.stroke)?;
+        check_at_least("stroke", ">= 1e-6 rad", self.stroke, 1e-6)?;
+        check_at_most("stroke", "<= 2e4 rad", self.stroke, 2e4)?;
         check_positive("t_ab", "> 0 s", self.t_ab)?;
+        check_at_most("t_ab", "<= 1e6 s", self.t_ab, 1e6)?;
         check_non_negative("t_b", ">= 0 s", self.t_b)?;
+        check_at_most("t_b", "<= 1e6 s", self.t_b, 1e6)?;
         check_positive("t_ba", "> 0 s", self.t_ba)?;
+        check_at_most("t_ba", "<= 1e6 s", self.t_ba, 1e6)?;
         check_non_negative("t_a", ">= 0 s", self.t_a)?;
+        check_at_most("t_a", "<= 1e6 s", self.t_a, 1e6)?;
         Ok(())
     }
 

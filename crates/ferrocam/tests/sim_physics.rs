@@ -159,6 +159,7 @@ fn forward_torques<P: Plant>(plant: P) -> Vec<f64> {
     let config = reference::simulation();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
     sim.run_cycles(1)
+        .unwrap()
         .iter()
         .filter(|s| s.phase == Phase::Forward)
         .map(|s| s.torque)
@@ -198,7 +199,7 @@ fn reference_cycle_on_the_two_mass_plant() {
     let config = reference::simulation();
     let plant = TwoMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
-    let trace = sim.run_cycles(1);
+    let trace = sim.run_cycles(1).unwrap();
     let moves = summarize(&trace, config.axis.sample_time);
     assert_eq!(moves.len(), 2);
     let (fwd, bwd) = (moves[0], moves[1]);
@@ -292,7 +293,7 @@ fn feedforward_carries_gravity_with_the_right_sign() {
     let error_with = |model: ferrocam::load::SliderCrank| {
         let plant = TwoMass::new(&config.axis, vertical, reference::STROKE).unwrap();
         let mut sim = Simulation::cheb5(config, plant, model).unwrap();
-        summarize(&sim.run_cycles(1), config.axis.sample_time)[0].max_tracking_error
+        summarize(&sim.run_cycles(1).unwrap(), config.axis.sample_time)[0].max_tracking_error
     };
     let (aware, blind) = (error_with(vertical), error_with(reference::load()));
     eprintln!(
@@ -309,7 +310,7 @@ fn exact_feedforward_on_the_one_mass_plant_is_the_objective() {
     let config = reference::simulation();
     let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE).unwrap();
     let mut sim = Simulation::cheb5(config, plant, reference::load()).unwrap();
-    let forward = summarize(&sim.run_cycles(1), config.axis.sample_time)[0];
+    let forward = summarize(&sim.run_cycles(1).unwrap(), config.axis.sample_time)[0];
     eprintln!("{forward:?}");
     // The sampled RMS over 295 held samples against the integral: the midpoint rule's
     // error, (t_s/T)²/24 relative of the curvature, is far below 1e-4.

@@ -30,7 +30,7 @@ fn simulation(
 #[test]
 fn estimation_cycle_timing() {
     let mut sim = simulation(estimating_config()).unwrap();
-    let trace = sim.run_cycles(3);
+    let trace = sim.run_cycles(3).unwrap();
     for s in &trace {
         let f = s.flags;
         let n = [f.forward, f.rest_b, f.backward, f.rest_a];
@@ -122,8 +122,8 @@ fn noisy_measurements_are_seeded() {
         measurement: MeasurementConfig::REALISTIC,
         ..estimating_config()
     };
-    let a = simulation(config).unwrap().run_cycles(1);
-    let b = simulation(config).unwrap().run_cycles(1);
+    let a = simulation(config).unwrap().run_cycles(1).unwrap();
+    let b = simulation(config).unwrap().run_cycles(1).unwrap();
     assert_eq!(a, b);
     let per_count = 2.0 * std::f64::consts::PI / f64::from(1u32 << 20);
     let noise: Vec<f64> = a.iter().map(|s| s.torque_measured - s.torque).collect();
@@ -198,12 +198,12 @@ fn payload_change_takes_effect_at_the_event() {
 #[test]
 fn profiles_switch_at_the_cycle_start() {
     let mut sim = simulation(reference::simulation()).unwrap();
-    sim.run_cycles(1);
+    sim.run_cycles(1).unwrap();
     sim.set_profiles(
         Chebyshev::cheb5(Direction::Forward),
         Chebyshev::cheb5(Direction::Backward),
     );
-    let trace = sim.run_cycles(2);
+    let trace = sim.run_cycles(2).unwrap();
     assert_eq!(trace.len(), 1200);
     assert_eq!(trace[0].cycle, 2);
     assert_eq!(trace[0].theta_ref, 0.0);

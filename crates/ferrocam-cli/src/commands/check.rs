@@ -3,8 +3,11 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
+use ferrocam::error::{Approx, Readable};
 use ferrocam::freq;
 use ferrocam_cli::config::Config;
+
+use super::{online, optimize, simulate};
 
 /// Positions at which the load is scanned for its inertia range.
 const INERTIA_SCAN: usize = 1000;
@@ -16,9 +19,11 @@ pub struct Args {
     pub config: Option<PathBuf>,
 }
 
-/// Loads and validates the config, including the stability of the controller on the
-/// axis along the whole stroke, then prints the axis, the cycle, the gains and the load
-/// inertia range over the stroke.
+/// Loads and validates the config for every command — the mechanism, the controller's
+/// stability on the axis along the whole stroke, `[optimize]` as `optimize` uses it, the
+/// simulation of `[simulation]` as `simulate` runs it, the on-line loop of `[online]` with
+/// `[estimation]` and `[estimator]` as `online` runs it (and the run sizes of both) — then
+/// prints the axis, the cycle, the gains and the load inertia range over the stroke.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
@@ -26,27 +31,33 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let gains = config.simulation_config(&machine, false, false)?.gains;
     freq::check_stable_along(&axis, &*machine.load, cycle.stroke, gains)
         .with_context(|| format!("{}: [controller] on [axis] and [load]", config.name()))?;
+    optimize::Job::new(&config, None, None)?;
+    simulate::Job::new(&config, None, simulate::ProfileChoice::Cheb5, false, false)?;
+    online::Job::new(&config, false, None, None, None)?;
     let (j_min, j_max) = ferrocam::load::inertia_range(&*machine.load, cycle.stroke, INERTIA_SCAN);
+    let r = |v: f64| Readable(v).to_string();
     ferrocam_cli::output::print(&format!(
-        "{}: valid\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
+        "{}: valid for optimize, simulate, online, estimate and bode\n  cycle: stroke {:.2}°, t_ab {} s, t_b {} s, t_ba {} s, t_a {} s (period {} s)\n  \
          axis: J_r {} kg·m², peak {} N·m, t_s {} s, k {} N·m/rad, b {} N·m·s/rad\n  \
          controller: K_pp {} 1/s, K_ps {} N·m·s/rad, K_is {} 1/s — stable along the stroke, \
          continuous and sampled at t_s\n  \
-         load inertia J_l over the stroke: {j_min:.6} .. {j_max:.6} kg·m²\n",
+         load inertia J_l over the stroke: {} .. {} kg·m²\n",
         config.name(),
         cycle.stroke.to_degrees(),
-        cycle.t_ab,
-        cycle.t_b,
-        cycle.t_ba,
-        cycle.t_a,
-        cycle.period(),
-        axis.rotor_inertia,
-        axis.peak_torque,
-        axis.sample_time,
-        axis.stiffness,
-        axis.damping,
-        gains.position_gain,
-        gains.speed_gain,
-        gains.integral_gain
+        r(cycle.t_ab),
+        r(cycle.t_b),
+        r(cycle.t_ba),
+        r(cycle.t_a),
+        r(cycle.period()),
+        r(axis.rotor_inertia),
+        r(axis.peak_torque),
+        r(axis.sample_time),
+        r(axis.stiffness),
+        r(axis.damping),
+        r(gains.position_gain),
+        r(gains.speed_gain),
+        r(gains.integral_gain),
+        Approx(j_min),
+        Approx(j_max),
     ))
 }

@@ -15,6 +15,6 @@ pub struct Args {}
 /// Runs the on-line experiment on the reference mechanism, prints the tables and writes
 /// `ferrocam-out/report.html`.
 pub fn run(_args: &Args) -> anyhow::Result<()> {
-    let job = online::Job::new(&Config::reference(), true, None, None)?;
+    let job = online::Job::new(&Config::reference(), true, None, None, None)?;
     online::execute(&job, Path::new("ferrocam-out"), false)
 }

@@ -2,16 +2,20 @@
 //! trace — the discrete estimates Ĵ_l(n), the fitted polynomial Ĵ_l(φ) and plots against
 //! the configured load.
 
+use std::f64::consts::PI;
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use ferrocam::error::Approx;
 use ferrocam::estimate::{EstimationRun, Measurement, estimate_trace};
 use ferrocam::load::{Load, PolynomialLoad};
 use ferrocam::sim::check_slowdown;
 use ferrocam_cli::config::Config;
-use ferrocam_cli::output::OutDir;
+use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
+use ferrocam_cli::warnings::Warnings;
 
 /// Arguments of `ferrocam estimate`.
 #[derive(Debug, clap::Args)]
@@ -34,31 +38,42 @@ pub struct Args {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Name of the time column (s).
-    #[arg(long, value_name = "NAME", default_value = "t")]
-    pub time_column: String,
-    /// Name of the motor position column [rad from A].
-    #[arg(long, value_name = "NAME", default_value = "theta")]
-    pub position_column: String,
-    /// Name of the motor speed column (rad/s).
-    #[arg(long, value_name = "NAME", default_value = "speed")]
-    pub speed_column: String,
-    /// Name of the motor torque column (N·m).
-    #[arg(long, value_name = "NAME", default_value = "torque")]
-    pub torque_column: String,
+    /// Name of the time column \[s\]. Default: `t_s`, or `t` (older traces).
+    #[arg(long, value_name = "NAME")]
+    pub time_column: Option<String>,
+    /// Name of the motor position column, the angle from A: in rad, or in degrees if the
+    /// name ends in `_deg`. Default: `theta_rad`, `theta_deg` or `theta` (rad).
+    #[arg(long, value_name = "NAME")]
+    pub position_column: Option<String>,
+    /// Name of the motor speed column: in rad/s, or in °/s if the name ends in `_deg_s`.
+    /// Default: `speed_rad_s`, `speed_deg_s` or `speed` (rad/s).
+    #[arg(long, value_name = "NAME")]
+    pub speed_column: Option<String>,
+    /// Name of the motor torque column \[N·m\]. Default: `torque_nm` or `torque`.
+    #[arg(long, value_name = "NAME")]
+    pub torque_column: Option<String>,
     /// Name of the x_est column (0/1). Default: `x_est` if the trace has it, otherwise the
     /// whole trace is one estimation interval.
     #[arg(long, value_name = "NAME")]
     pub estimating_column: Option<String>,
 }
 
-/// Runs the estimator over the trace and writes `estimates.csv`, `fit.csv` and the plots
-/// `estimate_time` and `estimate_theta` (SVG and PNG) into `--out`.
+/// The sections `estimate` reads.
+const SECTIONS: [&str; 5] = ["cycle", "axis", "load", "estimation", "estimator"];
+
+/// How far a trace's position may leave the stroke, as a fraction of it: the tracking
+/// error and the injected ripple, as [`ferrocam::estimate::FIT_PHI_LIMIT`] allows.
+const STROKE_MARGIN: f64 = 0.5 * (ferrocam::estimate::FIT_PHI_LIMIT - 1.0);
+
+/// Runs the estimator over the trace and writes `estimates.csv`, `fit.csv`, the fit as a
+/// load table `fit_load.csv` and as a config `fit.toml`, and the plots `estimate_time` and
+/// `estimate_theta` (SVG and PNG) into `--out`.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
+    config.note_unused("estimate", &SECTIONS, &[]);
     let machine = config.machine()?;
     let movement = &config.estimation;
-    // The slow-down sets the fit's memory N_BA (eq. 26).
+    // The slow-down sets the fit's memory N_BA (eq. 26 of Vanbecelaere et al., 2022).
     check_slowdown(movement.slowdown)
         .with_context(|| format!("{}: [estimation]", config.name()))?;
     let (frequency, source) = match args.frequency {
@@ -75,24 +90,50 @@ pub fn run(args: &Args) -> Result<()> {
             movement.slowdown,
         )
         .with_context(|| format!("{}: {source}", config.name()))?;
-    let trace = read_trace(&args.trace, args, machine.axis.sample_time)?;
+    let stroke = machine.cycle.stroke;
+    let trace = read_trace(&args.trace, args, machine.axis.sample_time, stroke)?;
     let run = estimate_trace(&estimator, &trace.measurements)?;
+    let name = args.trace.display();
     let Some(last) = run.fits.last() else {
         bail!(
-            "{}: no estimate: the trace has {} rows, {} of them with x_est; an estimation interval needs more than two windows of N = {} samples",
-            args.trace.display(),
+            "{name}: no estimate: the trace has {} rows, {} of them with x_est; an estimation interval needs more than two windows of N = {} samples, with the torque injected at {frequency} Hz",
             trace.measurements.len(),
             trace.measurements.iter().filter(|m| m.estimating).count(),
             run.window
         );
     };
+    last.validate(machine.axis.rotor_inertia, stroke)
+        .with_context(|| {
+            format!(
+                "{name}: the estimate is not usable (is the torque injected at {frequency} Hz while x_est is 1, and [axis] the axis that recorded the trace?); nothing written"
+            )
+        })?;
     let reference = machine.load.as_ref();
     let fit = &last.load;
-    let stroke = machine.cycle.stroke;
     let error = ferrocam::estimate::fit_error(fit, reference, stroke);
+    let mut warnings = Warnings::default();
+    if error > super::online::FIT_WARNING {
+        warnings.push(format!(
+            "the fit is {:.1} % (RMS) off the configured load ({} [load]); if that load is the machine's, the trace or [axis] do not match it",
+            100.0 * error,
+            config.name()
+        ));
+    }
+    let fit_config = config.with_polynomial_load(fit.coefficients())?;
     let out = OutDir::create(&args.out)?;
     write_outputs(&out, &trace.times, &run, fit, reference, stroke)?;
+    out.write_with("fit.toml", |w| {
+        writeln!(
+            w,
+            "# The load inertia fitted by `ferrocam estimate` from {name}: [load] is the\n\
+             # polynomial J_l(phi), phi = 2 theta / stroke - 1 over [cycle] stroke_deg; the other\n\
+             # sections are the config the estimate used. Read it with any command, e.g.\n\
+             # `ferrocam optimize fit.toml`.\n"
+        )?;
+        Ok(w.write_all(fit_config.as_bytes())?)
+    })?;
     out.commit()?;
+    warnings.emit();
     let summary = Summary {
         coefficients: fit.coefficients().to_vec(),
         phi_domain: [-1.0, 1.0],
@@ -102,13 +143,13 @@ pub fn run(args: &Args) -> Result<()> {
         window: run.window,
         intervals: run.fits.len(),
         stroke_rad: stroke,
+        warnings,
     };
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        print(&format!("{}\n", serde_json::to_string(&summary)?))
     } else {
-        print!("{}", summary.table(&config.name(), &args.out));
+        print(&summary.table(&config.name(), &args.out))
     }
-    Ok(())
 }
 
 /// The `--json` object.
@@ -130,6 +171,8 @@ struct Summary {
     intervals: usize,
     /// Stroke Δθ (rad).
     stroke_rad: f64,
+    /// Warnings (also on stderr).
+    warnings: Warnings,
 }
 
 impl Summary {
@@ -152,7 +195,7 @@ impl Summary {
         }
         let _ = writeln!(
             s,
-            "  wrote estimates.csv, fit.csv, estimate_time.svg/png, estimate_theta.svg/png to {}",
+            "  wrote estimates.csv, fit.csv, fit_load.csv, fit.toml, estimate_time.svg/png, estimate_theta.svg/png to {}",
             out.display()
         );
         s
@@ -192,13 +235,13 @@ fn write_outputs(
     out.write_csv(
         "estimates.csv",
         &[
-            "t",
-            "theta_delayed",
-            "modulus",
-            "modulus_avg",
-            "j_l1",
-            "j_l2",
-            "j_l",
+            "t_s",
+            "theta_delayed_rad",
+            "modulus_rad_s_per_nm",
+            "modulus_avg_rad_s_per_nm",
+            "j_l1_kgm2",
+            "j_l2_kgm2",
+            "j_l_kgm2",
             "x_th",
             "x_sel",
             "fitted",
@@ -208,7 +251,17 @@ fn write_outputs(
     let grid: Vec<[f64; 3]> = stroke_grid(stroke)
         .map(|theta| [theta, fit.inertia(theta).0, reference.inertia(theta).0])
         .collect();
-    out.write_csv("fit.csv", &["theta", "j_l_fit", "j_l_reference"], &grid)?;
+    out.write_csv(
+        "fit.csv",
+        &["theta_rad", "j_l_fit_kgm2", "j_l_reference_kgm2"],
+        &grid,
+    )?;
+    // The fit as a load table (`[load] kind = "table"`), every 0.1 % of the stroke.
+    out.write_csv(
+        "fit_load.csv",
+        &["theta_deg", "inertia_kgm2"],
+        grid.iter().step_by(2).map(|r| [r[0].to_degrees(), r[1]]),
+    )?;
     let estimated = || {
         times
             .iter()
@@ -251,39 +304,91 @@ struct Trace {
     measurements: Vec<Measurement>,
 }
 
-/// Reads and checks `path`: named columns present, every value a finite number, time
-/// strictly increasing in steps of `sample_time` (within 1 %: a gap or a jitter larger than
-/// that would shift the DFT), x_est 0 or 1.
-fn read_trace(path: &Path, args: &Args, sample_time: f64) -> Result<Trace> {
-    let name = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("cannot read trace {name}"))?;
-    let header = reader
-        .headers()
-        .with_context(|| format!("{name}: cannot read the header row"))?
-        .clone();
-    let column = |wanted: &str, flag: &str| -> Result<usize> {
-        header.iter().position(|h| h == wanted).with_context(|| {
-            format!(
-                "{name}: no column `{wanted}` ({flag}); the header has: {}",
-                header.iter().collect::<Vec<_>>().join(", ")
-            )
-        })
+/// A column of the trace: its index and the factor to SI units.
+struct Column {
+    index: usize,
+    scale: f64,
+}
+
+/// The column `given` (with `flag`), or the first of `defaults` the header has; a name
+/// ending in one of `degree_suffixes` is in degrees and converted to rad.
+fn column(
+    header: &[String],
+    name: &str,
+    given: Option<&str>,
+    flag: &str,
+    defaults: &[&str],
+    degree_suffix: &str,
+) -> Result<Column> {
+    let found = match given {
+        Some(wanted) => header.iter().position(|h| h == wanted),
+        None => defaults
+            .iter()
+            .find_map(|d| header.iter().position(|h| h == d)),
     };
-    let time = column(&args.time_column, "--time-column")?;
-    let position = column(&args.position_column, "--position-column")?;
-    let speed = column(&args.speed_column, "--speed-column")?;
-    let torque = column(&args.torque_column, "--torque-column")?;
+    let index = found.with_context(|| {
+        format!(
+            "{name}:1: no column {} ({flag}); the header has: {}",
+            given.map_or_else(
+                || defaults
+                    .iter()
+                    .map(|d| format!("`{d}`"))
+                    .collect::<Vec<_>>()
+                    .join(" or "),
+                |g| format!("`{g}`")
+            ),
+            header.join(", ")
+        )
+    })?;
+    let degrees = !degree_suffix.is_empty() && header[index].ends_with(degree_suffix);
+    Ok(Column {
+        index,
+        scale: if degrees { PI / 180.0 } else { 1.0 },
+    })
+}
+
+/// Reads and checks `path`: named columns present and named once, every value a finite
+/// number, time strictly increasing in steps of `sample_time` (within 1 %: a gap or a
+/// jitter larger than that would shift the DFT), the position within the stroke
+/// `[0, stroke]` (to a margin), x_est 0 or 1.
+fn read_trace(path: &Path, args: &Args, sample_time: f64, stroke: f64) -> Result<Trace> {
+    let name = path.display().to_string();
+    let mut reader = ferrocam_cli::input::csv_reader(path, "trace", false)?;
+    let header = ferrocam_cli::input::csv_header(&mut reader, &name)?;
+    let pick = |given: &Option<String>, flag, defaults: &[&str], deg| {
+        column(&header, &name, given.as_deref(), flag, defaults, deg)
+    };
+    let time = pick(&args.time_column, "--time-column", &["t_s", "t"], "")?;
+    let position = pick(
+        &args.position_column,
+        "--position-column",
+        &["theta_rad", "theta_deg", "theta"],
+        "_deg",
+    )?;
+    let speed = pick(
+        &args.speed_column,
+        "--speed-column",
+        &["speed_rad_s", "speed_deg_s", "speed"],
+        "_deg_s",
+    )?;
+    let torque = pick(
+        &args.torque_column,
+        "--torque-column",
+        &["torque_nm", "torque"],
+        "",
+    )?;
     let estimating = match &args.estimating_column {
-        Some(c) => Some(column(c, "--estimating-column")?),
+        Some(c) => Some(pick(&Some(c.clone()), "--estimating-column", &[], "")?.index),
         None => header.iter().position(|h| h == "x_est"),
     };
+    let margin = STROKE_MARGIN * stroke;
     let mut times = Vec::new();
     let mut measurements = Vec::new();
     for record in reader.records() {
-        let record = record.with_context(|| format!("{name}: malformed row"))?;
+        let record = record.map_err(|err| {
+            let line = err.position().map_or(0, csv::Position::line);
+            anyhow::anyhow!("{name}:{line}: malformed row: {err}")
+        })?;
         // The header is line 1.
         let line = record.position().map_or(0, csv::Position::line);
         let value = |index: usize| -> Result<f64> {
@@ -299,7 +404,7 @@ fn read_trace(path: &Path, args: &Args, sample_time: f64) -> Result<Trace> {
             }
             Ok(v)
         };
-        let t = value(time)?;
+        let t = value(time.index)?;
         if let Some(&previous) = times.last() {
             let step: f64 = t - previous;
             if step <= 0.0 {
@@ -309,7 +414,8 @@ fn read_trace(path: &Path, args: &Args, sample_time: f64) -> Result<Trace> {
             }
             if (step - sample_time).abs() > 0.01 * sample_time {
                 bail!(
-                    "{name}:{line}: time step {step} s from the previous row, expected the sample time {sample_time} s ([axis] sample_time): a gap or a different sampling"
+                    "{name}:{line}: time step {} s from the previous row, expected the sample time {sample_time} s ([axis] sample_time): a gap or a different sampling",
+                    Approx(step)
                 );
             }
         }
@@ -324,11 +430,21 @@ fn read_trace(path: &Path, args: &Args, sample_time: f64) -> Result<Trace> {
                 ),
             },
         };
+        let theta = value(position.index)? * position.scale;
+        if !(-margin..=stroke + margin).contains(&theta) {
+            bail!(
+                "{name}:{line}: position `{}` = {} rad is outside the stroke 0 to {} rad ([cycle] stroke_deg) by more than {} %: the trace must hold the motor angle from A (in rad; a column in degrees is named `*_deg`)",
+                &header[position.index],
+                Approx(theta),
+                Approx(stroke),
+                100.0 * STROKE_MARGIN
+            );
+        }
         times.push(t);
         measurements.push(Measurement {
-            position: value(position)?,
-            speed: value(speed)?,
-            torque: value(torque)?,
+            position: theta,
+            speed: value(speed.index)? * speed.scale,
+            torque: value(torque.index)?,
             estimating,
         });
     }

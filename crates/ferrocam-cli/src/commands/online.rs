@@ -13,13 +13,14 @@ use ferrocam::load::Load;
 use ferrocam::profile::Phase;
 use ferrocam::sim::{
     AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, EventTime, MovementSummary, OfflineRun,
-    OneMass, Payload, Plant, Reduction, Rejection, SimError, SimulationConfig, TwoMass, Update,
-    offline_comparison, phase_name, run_adaptive,
+    OneMass, Payload, Plant, Reduction, Rejection, SimError, Simulation, SimulationConfig, TwoMass,
+    Update, offline_comparison, phase_name, run_adaptive,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
 use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
 use super::online_report;
@@ -71,7 +72,21 @@ pub struct Args {
     /// Default `[online] mass_change`@`mass_change_cycle` (0.2@4).
     #[arg(long, value_name = "F@CYCLE", value_parser = parse_mass_change)]
     mass_change: Option<MassChange>,
+    /// Chebyshev degree of the optimized profiles, 5 to 31 (default `[online] degree`, else
+    /// `[optimize] degree`, 7).
+    #[arg(long, value_name = "N")]
+    degree: Option<usize>,
 }
+
+/// The sections `online` (and `demo`) read.
+pub const SECTIONS: [&str; 9] = ferrocam_cli::config::SECTIONS;
+
+/// Keys of the sections read that the on-line loop does not use, and why.
+pub const IGNORED: [(&str, &str, &str); 3] = [
+    ("simulation", "cycles", "it runs [online] cycles"),
+    ("simulation", "noise", "it uses [online] noise"),
+    ("optimize", "direction", "it optimizes both movements"),
+];
 
 /// The payload change of a job.
 pub struct Change {
@@ -115,6 +130,7 @@ impl Job {
         reference: bool,
         cycles: Option<u32>,
         mass_change: Option<MassChange>,
+        degree: Option<usize>,
     ) -> Result<Self> {
         let name = config.name();
         let machine = config.machine()?;
@@ -140,14 +156,16 @@ impl Job {
             estimation.cycle + 1,
             estimation.cycle
         );
+        let (degree, degree_source) = match (degree, section.degree) {
+            (Some(d), _) => (d, "--degree".to_owned()),
+            (None, Some(d)) => (d, format!("{name}: [online] degree")),
+            (None, None) => (config.optimize.degree, format!("{name}: [optimize] degree")),
+        };
+        ferrocam::profile::Chebyshev::with_degree(ferrocam::profile::Direction::Forward, degree)
+            .context(degree_source)?;
         let settings = section
-            .settings(cycles, config.optimize.load_torque())
+            .settings(cycles, degree, config.optimize.load_torque())
             .with_context(|| format!("{name}: [online]"))?;
-        ferrocam::profile::Chebyshev::with_degree(
-            ferrocam::profile::Direction::Forward,
-            settings.degree,
-        )
-        .with_context(|| format!("{name}: [online] degree"))?;
         let estimator = config
             .estimator
             .to_config(
@@ -187,7 +205,7 @@ impl Job {
                 load,
             })
         };
-        Ok(Self {
+        let job = Self {
             name,
             reference,
             machine,
@@ -196,6 +214,30 @@ impl Job {
             settings,
             plant: config.simulation.plant,
             change,
+        };
+        job.check_size()?;
+        Ok(job)
+    }
+
+    /// Builds the closed loop of the run (plant, stability, estimation timing) and checks
+    /// its size against the simulator's budget, without running it.
+    fn check_size(&self) -> Result<()> {
+        let (axis, stroke) = (self.machine.axis, self.machine.cycle.stroke);
+        let load: &dyn Load = &*self.machine.load;
+        let cycles = self.settings.cycles;
+        let result = match self.plant {
+            PlantKind::TwoMass => TwoMass::new(&axis, load, stroke)
+                .and_then(|p| Simulation::cheb5(self.simulation, p, load))
+                .and_then(|sim| sim.check_run(cycles)),
+            PlantKind::OneMass => OneMass::new(&axis, load, stroke)
+                .and_then(|p| Simulation::cheb5(self.simulation, p, load))
+                .and_then(|sim| sim.check_run(cycles)),
+        };
+        result.map(|_| ()).with_context(|| {
+            format!(
+                "{}: [simulation], [controller], [estimation] and [cycle]",
+                self.name
+            )
         })
     }
 
@@ -732,6 +774,7 @@ struct Json<'a> {
     solve_time_s: Option<f64>,
     updates: Vec<UpdateJson>,
     mass_change: Option<ChangeJson>,
+    warnings: &'a Warnings,
 }
 
 fn pair_json(p: &(Reduction, Reduction)) -> PairJson {
@@ -758,7 +801,7 @@ fn movement_json<'a>(m: &MovementSummary, free: &'a [f64]) -> MovementJson<'a> {
 ///
 /// # Errors
 /// If serialization fails.
-pub fn json(job: &Job, outcome: &Outcome) -> Result<String> {
+pub fn json(job: &Job, outcome: &Outcome, warnings: &Warnings) -> Result<String> {
     let t1 = outcome.table1();
     let first = outcome.run.updates.first();
     let change_table = outcome.change_table();
@@ -819,6 +862,7 @@ pub fn json(job: &Job, outcome: &Outcome) -> Result<String> {
                 backward: t.comparison.gap.1,
             }),
         }),
+        warnings,
     };
     // NaN (an update without a fit) is not JSON: serde_json writes null for it.
     Ok(serde_json::to_string(&record)?)
@@ -830,25 +874,96 @@ pub fn json(job: &Job, outcome: &Outcome) -> Result<String> {
 /// If the job cannot run or the report cannot be written.
 pub fn execute(job: &Job, out: &std::path::Path, as_json: bool) -> Result<()> {
     let outcome = solve(job)?;
-    for warning in fit_warnings(job, &outcome.run) {
-        eprintln!("warning: {warning}");
-    }
+    check_figures(&outcome).with_context(|| format!("{}: the on-line run", job.name))?;
+    let mut warnings = Warnings::default();
+    warnings.extend(saturation_warnings(job, &outcome));
+    warnings.extend(fit_warnings(job, &outcome.run));
+    warnings.extend(update_warnings(&outcome.run));
     let text = text(job, &outcome);
     let dir = OutDir::create(out)?;
     online_report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
     dir.commit()?;
+    warnings.emit();
     if as_json {
-        return print(&format!("{}\n", json(job, &outcome)?));
+        return print(&format!("{}\n", json(job, &outcome, &warnings)?));
     }
     let report = out.join("report.html");
     print(&format!("{text}\n  wrote {}\n", report.display()))
+}
+
+/// Every movement's figures must be finite numbers before they are reported.
+fn check_figures(outcome: &Outcome) -> Result<()> {
+    let runs = [&outcome.offline.cheb5, &outcome.offline.optimized]
+        .into_iter()
+        .chain(outcome.run.cycles.iter())
+        .chain(
+            outcome
+                .offline_changed
+                .iter()
+                .flat_map(|o| [&o.cheb5, &o.optimized]),
+        );
+    for c in runs {
+        for m in [&c.forward, &c.backward] {
+            anyhow::ensure!(
+                m.rms_torque.is_finite() && m.max_torque.is_finite() && m.rms_torque > 0.0,
+                "the {} movement of cycle {} has T_RMS = {} N·m, T_max = {} N·m: not a usable figure",
+                phase_name(m.phase),
+                m.cycle,
+                m.rms_torque,
+                m.max_torque
+            );
+        }
+    }
+    Ok(())
+}
+
+/// One warning per on-line cycle in which the drive saturated.
+fn saturation_warnings(job: &Job, outcome: &Outcome) -> Vec<String> {
+    let peak = job.machine.axis.peak_torque;
+    outcome
+        .run
+        .cycles
+        .iter()
+        .flat_map(|c| [(c.index, &c.forward), (c.index, &c.backward)])
+        .filter(|(_, m)| m.saturated_samples > 0)
+        .map(|(cycle, m)| {
+            format!(
+                "the drive saturated at its peak torque of {peak} N·m in {} samples of the {} movement of cycle {cycle} ([axis] peak_torque)",
+                m.saturated_samples,
+                phase_name(m.phase)
+            )
+        })
+        .collect()
+}
+
+/// Estimates that were not applied and solves that overran the rest in A.
+fn update_warnings(run: &AdaptiveRun) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for u in &run.updates {
+        if u.rejected.is_some() {
+            warnings.push(format!(
+                "the estimation of cycle {} was not applied: {}",
+                u.cycle,
+                outcome_text(u)
+            ));
+        }
+        if u.overrun {
+            warnings.push(format!(
+                "the solve after the estimation of cycle {} took {:.2} ms, longer than t_A = {:.2} ms: its profiles start one cycle late",
+                u.cycle,
+                u.solve_time * 1e3,
+                u.available_time * 1e3
+            ));
+        }
+    }
+    warnings
 }
 
 /// A fit this far from the plant's true load ([`ferrocam::estimate::fit_error`]) is
 /// reported: twice the 3 % the paper found on its machine and the 2.6 % of the reference
 /// demo, so the noise preset never raises it, while a model the estimator does not
 /// describe (a one-mass plant: 34 %) always does.
-const FIT_WARNING: f64 = 0.06;
+pub const FIT_WARNING: f64 = 0.06;
 
 /// Warnings for fits that were applied although they are far from the plant's load — the
 /// estimator's conversion (eq. 15–16) assumes the two-mass plant, so a mismatch between
@@ -877,11 +992,13 @@ fn fit_warnings(job: &Job, run: &AdaptiveRun) -> Vec<String> {
 /// `ferrocam online`.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
+    config.note_unused("online", &SECTIONS, &IGNORED);
     let job = Job::new(
         &config,
         args.common.config.is_none(),
         args.cycles,
         args.mass_change,
+        args.degree,
     )?;
     execute(&job, &args.common.out, args.common.json)
 }

@@ -14,6 +14,7 @@ use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::{Config, Machine};
 use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
+use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
 /// Arguments of `ferrocam optimize`.
@@ -122,6 +123,21 @@ pub fn solve(job: &Job) -> Result<Vec<MovementResult>> {
             let optimized = optimize(&problem, direction, job.degree, &OptimizeOptions::default())
                 .with_context(|| format!("optimizing the {} movement", name(direction)))?;
             let solve_time_s = start.elapsed().as_secs_f64();
+            let figures = [
+                optimized.rms_before,
+                optimized.rms_after,
+                optimized.peak_before,
+                optimized.peak_after,
+            ];
+            anyhow::ensure!(
+                figures.iter().all(|v| v.is_finite()),
+                "the {} torque is not a finite number (T_RMS {} → {} N·m, T_max {} → {} N·m): the cycle times, stroke and load give torques beyond what f64 carries",
+                name(direction),
+                figures[0],
+                figures[1],
+                figures[2],
+                figures[3]
+            );
             let baselines = BASELINES
                 .iter()
                 .map(|&(shape, label)| {
@@ -222,38 +238,60 @@ pub fn table(job: &Job, results: &[MovementResult]) -> String {
                 percent(peak, third.peak)
             );
         }
-        if let Some(rev) = o.reversal {
-            let t = 0.5 * duration * (rev.x + 1.0);
-            let _ = writeln!(
-                s,
-                "  WARNING: the optimum is not monotonic: the axis reverses at t = {:.3} ms \
-                 (θ̇ = {:.4} rad/s against the movement); use a lower degree or check the load",
-                t * 1e3,
-                rev.velocity * cycle.stroke / duration
-            );
-        }
-        if !o.converged {
-            let _ = writeln!(
-                s,
-                "  WARNING: the search stopped before converging; the optimum is approximate"
-            );
-        }
-        let limit = job.machine.axis.peak_torque;
-        let over: Vec<String> = [("cheb5", o.peak_before), (optimum.as_str(), o.peak_after)]
-            .iter()
-            .filter(|(_, peak)| *peak > limit)
-            .map(|(label, peak)| format!("{label} ({peak:.1} N·m)"))
-            .collect();
-        if !over.is_empty() {
-            let _ = writeln!(
-                s,
-                "  note: T_max of {} exceeds [axis] peak_torque = {limit} N·m; the drive would saturate",
-                over.join(" and ")
-            );
+        for warning in movement_warnings(job, r) {
+            let _ = writeln!(s, "  WARNING: {warning}");
         }
         s.push('\n');
     }
     s
+}
+
+/// The warnings of one movement: a reversing optimum, a search that did not converge, a
+/// peak beyond the drive's.
+fn movement_warnings(job: &Job, r: &MovementResult) -> Vec<String> {
+    let o = &r.optimized;
+    let cycle = &job.machine.cycle;
+    let duration = r.problem.duration();
+    let dir = name(r.direction);
+    let mut warnings = Vec::new();
+    if let Some(rev) = o.reversal {
+        let t = 0.5 * duration * (rev.x + 1.0);
+        warnings.push(format!(
+            "the {dir} optimum is not monotonic: the axis reverses at t = {:.3} ms \
+             (θ̇ = {:.4} rad/s against the movement); use a lower degree or check the load",
+            t * 1e3,
+            rev.velocity * cycle.stroke / duration
+        ));
+    }
+    if !o.converged {
+        warnings.push(format!(
+            "the {dir} search stopped before converging; the optimum is approximate"
+        ));
+    }
+    let limit = job.machine.axis.peak_torque;
+    let optimum = format!("cheb{} optimized", job.degree);
+    let over: Vec<String> = [("cheb5", o.peak_before), (optimum.as_str(), o.peak_after)]
+        .iter()
+        .filter(|(_, peak)| *peak > limit)
+        .map(|(label, peak)| format!("{label} ({peak:.1} N·m)"))
+        .collect();
+    if !over.is_empty() {
+        warnings.push(format!(
+            "{dir}: T_max of {} exceeds [axis] peak_torque = {limit} N·m; the drive would saturate",
+            over.join(" and ")
+        ));
+    }
+    warnings
+}
+
+/// Every warning of the run, movement by movement.
+#[must_use]
+pub fn warnings(job: &Job, results: &[MovementResult]) -> Warnings {
+    let mut all = Warnings::default();
+    for r in results {
+        all.extend(movement_warnings(job, r));
+    }
+    all
 }
 
 fn capitalized(word: &str) -> String {
@@ -278,9 +316,10 @@ struct MovementJson<'a> {
     solve_time_s: f64,
 }
 
-/// `{"forward": {...}, "backward": {...}}` with the movements that were optimized.
+/// `{"forward": {...}, "backward": {...}, "warnings": [...]}` with the movements that were
+/// optimized.
 #[must_use]
-pub fn json(results: &[MovementResult]) -> serde_json::Value {
+pub fn json(results: &[MovementResult], warnings: &Warnings) -> serde_json::Value {
     let map = results
         .iter()
         .map(|r| {
@@ -301,6 +340,10 @@ pub fn json(results: &[MovementResult]) -> serde_json::Value {
                 serde_json::to_value(record).unwrap_or_default(),
             )
         })
+        .chain([(
+            "warnings".to_owned(),
+            serde_json::to_value(warnings).unwrap_or_default(),
+        )])
         .collect();
     serde_json::Value::Object(map)
 }
@@ -383,21 +426,16 @@ pub fn write_outputs(job: &Job, results: &[MovementResult], out: &OutDir) -> Res
 /// Optimizes, then prints the table or the JSON and writes the outputs.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
+    config.note_unused("optimize", &["cycle", "axis", "load", "optimize"], &[]);
     let job = Job::new(&config, args.degree, args.direction)?;
     let results = solve(&job)?;
     let out = OutDir::create(&args.common.out)?;
     write_outputs(&job, &results, &out)?;
     out.commit()?;
+    let warnings = warnings(&job, &results);
+    warnings.emit();
     if args.common.json {
-        for r in &results {
-            if r.optimized.reversal.is_some() {
-                eprintln!(
-                    "warning: the {} optimum is not monotonic (the axis reverses)",
-                    name(r.direction)
-                );
-            }
-        }
-        print(&format!("{}\n", json(&results)))
+        print(&format!("{}\n", json(&results, &warnings)))
     } else {
         print(&format!(
             "{}Cam tables and plots written to {}\n",
@@ -425,7 +463,7 @@ mod tests {
         });
         let text = table(&job, &results);
         assert!(
-            text.contains("WARNING: the optimum is not monotonic"),
+            text.contains("WARNING: the forward optimum is not monotonic"),
             "{text}"
         );
         // x = 0 is mid-movement: t = 36.875 ms.

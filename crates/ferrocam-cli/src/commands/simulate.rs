@@ -9,8 +9,8 @@ use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::sim::{
-    MovementSummary, OneMass, Plant, Sample, Simulation, SimulationConfig, TwoMass, phase_name,
-    summarize,
+    MovementSummary, OneMass, Plant, Sample, SimError, Simulation, SimulationConfig, TwoMass,
+    phase_name, summarize,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
@@ -19,6 +19,7 @@ use ferrocam_cli::config::{Config, Machine};
 use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::progress::Progress;
+use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
 /// Which profiles the movements use.
@@ -54,13 +55,13 @@ pub struct Args {
 
 /// Columns of `trace.csv` (SI units; speed and torque as measured).
 const COLUMNS: [&str; 12] = [
-    "t",
-    "theta_ref",
-    "theta",
-    "theta_load",
-    "speed",
-    "torque",
-    "torque_inj",
+    "t_s",
+    "theta_ref_rad",
+    "theta_rad",
+    "theta_load_rad",
+    "speed_rad_s",
+    "torque_nm",
+    "torque_inj_nm",
     "x_ab",
     "x_b",
     "x_ba",
@@ -103,72 +104,161 @@ struct Report {
     samples: usize,
     duration_s: f64,
     movements: Vec<MovementJson>,
+    warnings: Warnings,
+}
+
+/// What to simulate: the validated settings, checked against the run budget.
+pub struct Job {
+    name: String,
+    machine: Machine,
+    simulation: SimulationConfig,
+    plant: PlantKind,
+    cycles: u32,
+    profiles: (Chebyshev, Chebyshev),
+}
+
+impl Job {
+    /// The run `config` describes with the command-line overrides; builds the plant and
+    /// the closed loop (stability, estimation timing) and checks the run's size, without
+    /// running it.
+    ///
+    /// # Errors
+    /// The first invalid value, naming the config, section and key or the option.
+    pub fn new(
+        config: &Config,
+        cycles: Option<u32>,
+        profile: ProfileChoice,
+        estimate: bool,
+        noise: bool,
+    ) -> Result<Self> {
+        let name = config.name();
+        let machine = config.machine()?;
+        let section = &config.simulation;
+        let cycles = cycles.unwrap_or(section.cycles);
+        anyhow::ensure!(
+            cycles >= 1,
+            "{name}: the number of cycles ([simulation] cycles or --cycles) must be >= 1, got {cycles}"
+        );
+        anyhow::ensure!(
+            !estimate || (1..=cycles).contains(&section.estimation_cycle),
+            "{name}: --estimate: [simulation] estimation_cycle = {} is not one of the {cycles} cycles simulated",
+            section.estimation_cycle
+        );
+        let simulation = config.simulation_config(&machine, estimate, noise)?;
+        let profiles =
+            profiles(config, &machine, profile).with_context(|| format!("{name}: [optimize]"))?;
+        let job = Self {
+            name,
+            machine,
+            simulation,
+            plant: section.plant,
+            cycles,
+            profiles,
+        };
+        job.with_simulation(|sim| sim.check_run(job.cycles).map(|_| ()))?;
+        Ok(job)
+    }
+
+    /// Calls `f` with the closed loop at its start, on the configured plant.
+    fn with_simulation<T>(&self, f: impl FnOnce(&mut dyn Run) -> Result<T, SimError>) -> Result<T> {
+        let context = || {
+            format!(
+                "{}: [simulation], [controller], [estimation] and [cycle]",
+                self.name
+            )
+        };
+        let (axis, load, stroke) = (
+            &self.machine.axis,
+            &*self.machine.load,
+            self.machine.cycle.stroke,
+        );
+        let (forward, backward) = self.profiles;
+        let result = match self.plant {
+            PlantKind::TwoMass => TwoMass::new(axis, load, stroke)
+                .and_then(|p| Simulation::new(self.simulation, p, load, forward, backward))
+                .and_then(|mut sim| f(&mut sim)),
+            PlantKind::OneMass => OneMass::new(axis, load, stroke)
+                .and_then(|p| Simulation::new(self.simulation, p, load, forward, backward))
+                .and_then(|mut sim| f(&mut sim)),
+        };
+        result.with_context(context)
+    }
+}
+
+/// A closed loop of either plant, as the command drives it.
+trait Run {
+    /// Runs to the end of cycle `cycles`, calling `each` per sample.
+    fn run(&mut self, cycles: u32, each: &mut dyn FnMut(&Sample));
+    /// [`Simulation::check_run`].
+    fn check_run(&self, cycles: u32) -> Result<u64, SimError>;
+}
+
+impl<P: Plant, L: Load> Run for Simulation<P, L, Chebyshev> {
+    fn run(&mut self, cycles: u32, each: &mut dyn FnMut(&Sample)) {
+        self.run_cycles_with(cycles, |_, s| each(s));
+    }
+    fn check_run(&self, cycles: u32) -> Result<u64, SimError> {
+        Simulation::check_run(self, cycles)
+    }
 }
 
 /// Runs the simulation, writes `trace.csv` and `trace.svg`/`.png`, prints the movements.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
-    let name = config.name();
-    let machine = config.machine()?;
-    let section = &config.simulation;
-    let cycles = args.cycles.unwrap_or(section.cycles);
-    anyhow::ensure!(
-        cycles >= 1,
-        "{name}: the number of cycles must be >= 1, got {cycles}"
-    );
-    let sim_config = config.simulation_config(&machine, args.estimate, args.noise)?;
-    let load: &dyn Load = &*machine.load;
-    let stroke = machine.cycle.stroke;
-    let (forward, backward) =
-        profiles(&config, &machine, args.profile).with_context(|| format!("{name}: [optimize]"))?;
-    let context = || format!("{name}: [simulation], [controller], [estimation] and [cycle]");
-    let trace = match section.plant {
-        PlantKind::TwoMass => simulate(
-            sim_config,
-            TwoMass::new(&machine.axis, load, stroke).with_context(context)?,
-            load,
-            (forward, backward),
-            cycles,
-        ),
-        PlantKind::OneMass => simulate(
-            sim_config,
-            OneMass::new(&machine.axis, load, stroke).with_context(context)?,
-            load,
-            (forward, backward),
-            cycles,
-        ),
+    let mut used = vec!["cycle", "axis", "load", "controller", "simulation"];
+    if args.estimate {
+        used.push("estimation");
     }
-    .with_context(context)?;
-
+    if args.profile == ProfileChoice::Optimized {
+        used.push("optimize");
+    }
+    config.note_unused("simulate", &used, &[]);
+    let job = Job::new(
+        &config,
+        args.cycles,
+        args.profile,
+        args.estimate,
+        args.noise,
+    )?;
+    let trace = simulate(&job)?;
+    let sample_time = job.machine.axis.sample_time;
+    let moves = summarize(&trace, sample_time);
+    let mut warnings = Warnings::default();
+    let peak = job.machine.axis.peak_torque;
+    for m in moves.iter().filter(|m| m.saturated_samples > 0) {
+        warnings.push(format!(
+            "the drive saturated at its peak torque of {peak} N·m in {} samples of the {} movement of cycle {} ([axis] peak_torque)",
+            m.saturated_samples,
+            phase_name(m.phase),
+            m.cycle
+        ));
+    }
     let out = OutDir::create(&args.common.out)?;
     out.write_csv("trace.csv", &COLUMNS, trace.iter().map(row))?;
     plot(&out, &trace)?;
     out.commit()?;
-    let moves = summarize(&trace, machine.axis.sample_time);
-    let duration = trace.len() as f64 * machine.axis.sample_time;
+    warnings.emit();
+    let duration = trace.len() as f64 * sample_time;
+    let name = &job.name;
     if args.common.json {
         let report = Report {
             samples: trace.len(),
             duration_s: duration,
             movements: moves.iter().map(MovementJson::from).collect(),
+            warnings,
         };
         return print(&format!("{}\n", serde_json::to_string(&report)?));
     }
     let mut text = String::new();
     writeln!(
         text,
-        "{name}: {cycles} cycles, {} samples ({duration:.4} s), {} plant{}{}",
+        "{name}: {} cycles, {} samples ({duration:.4} s), {} plant{}",
+        job.cycles,
         trace.len(),
-        section.plant.name(),
-        if args.estimate {
-            ", estimation movement in cycle "
-        } else {
-            ""
-        },
-        if args.estimate {
-            section.estimation_cycle.to_string()
-        } else {
-            String::new()
+        job.plant.name(),
+        match job.simulation.estimation {
+            Some(e) => format!(", estimation movement in cycle {}", e.cycle),
+            None => String::new(),
         },
     )?;
     writeln!(
@@ -232,36 +322,26 @@ fn profiles(
     Ok((forward, backward))
 }
 
-/// The most samples a trace may have (it is kept in memory and written to `trace.csv`):
-/// 4·10⁶ samples are 1000 s of machine time at 0.25 ms.
-const MAX_TRACE_SAMPLES: u64 = 4_000_000;
-
-/// Runs `cycles` cycles on `plant` with feedforward model `model`, with a progress bar.
-fn simulate<P: Plant>(
-    config: SimulationConfig,
-    plant: P,
-    model: &dyn Load,
-    (forward, backward): (Chebyshev, Chebyshev),
-    cycles: u32,
-) -> Result<Vec<Sample>> {
-    let mut sim = Simulation::new(config, plant, model, forward, backward)?;
-    let nominal: u64 = (1..=cycles)
-        .map(|c| sim.sequencer().nominal_cycle_samples(c))
-        .sum();
-    anyhow::ensure!(
-        nominal <= MAX_TRACE_SAMPLES,
-        "{cycles} cycles are {nominal} samples, more than the {MAX_TRACE_SAMPLES} a trace may have (use fewer --cycles)"
-    );
-    let progress = Progress::new(nominal, "simulating");
-    let mut trace = Vec::with_capacity(nominal as usize);
-    sim.run_cycles_with(cycles, |_, s| {
-        trace.push(*s);
-        if s.index % PROGRESS_STEP == PROGRESS_STEP - 1 {
-            progress.inc(PROGRESS_STEP);
-        }
-    });
-    progress.finish();
-    Ok(trace)
+/// Runs the job with a progress bar and records every sample; the run's size was checked
+/// by [`Job::new`]. A state that stops being finite ends the run with an error.
+fn simulate(job: &Job) -> Result<Vec<Sample>> {
+    job.with_simulation(|sim| {
+        let bound = sim.check_run(job.cycles)?;
+        let progress = Progress::new(bound, "simulating");
+        let mut trace = Vec::with_capacity(bound as usize);
+        let mut diverged = None;
+        sim.run(job.cycles, &mut |s| {
+            if diverged.is_none() {
+                diverged = ferrocam::sim::divergence(s);
+            }
+            trace.push(*s);
+            if s.index % PROGRESS_STEP == PROGRESS_STEP - 1 {
+                progress.inc(PROGRESS_STEP);
+            }
+        });
+        progress.finish();
+        diverged.map_or(Ok(trace), Err)
+    })
 }
 
 fn row(s: &Sample) -> [f64; 12] {

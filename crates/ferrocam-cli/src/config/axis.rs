@@ -5,7 +5,7 @@ use ferrocam::reference;
 use serde::Deserialize;
 
 /// `[axis]` keys; defaults are the reference axis (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AxisSection {
     /// Rotor inertia J_r [kg·m²]. Default 0.0032.

@@ -5,7 +5,7 @@ use ferrocam::reference;
 use serde::Deserialize;
 
 /// `[controller]` keys; defaults are the reference gains (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSection {
     /// Position gain K_pp [1/s]. Default 20.

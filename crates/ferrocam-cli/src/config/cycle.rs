@@ -1,12 +1,12 @@
 //! `[cycle]`: the point-to-point cycle A → B → A (paper §2.2, Fig. 5).
 
-use ferrocam::error::check_positive;
+use ferrocam::error::{check_at_least, check_at_most, check_positive};
 use ferrocam::machine::CycleTimes;
 use ferrocam::reference;
 use serde::Deserialize;
 
 /// `[cycle]` keys; defaults are the reference cycle (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CycleSection {
     /// Stroke Δθ from A to B, motor angle [°]. Default 173.8.
@@ -43,6 +43,8 @@ impl CycleSection {
     pub fn to_cycle(&self) -> Result<CycleTimes, ferrocam::InvalidValue> {
         // Checked in degrees here so that the message quotes the value as written.
         check_positive("stroke_deg", "> 0°", self.stroke_deg)?;
+        check_at_least("stroke_deg", ">= 1e-4°", self.stroke_deg, 1e-4)?;
+        check_at_most("stroke_deg", "<= 1e6°", self.stroke_deg, 1e6)?;
         let cycle = CycleTimes {
             stroke: self.stroke_deg.to_radians(),
             t_ab: self.t_ab,

@@ -4,7 +4,7 @@ use ferrocam::reference;
 use serde::Deserialize;
 
 /// `[estimation]` keys; defaults are the reference settings (SPEC §4: 80 Hz, 5 N·m, ×10).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimationSection {
     /// Tracking frequency f of the injected torque \[Hz\]; N = 1/(f t_s) must be an integer.

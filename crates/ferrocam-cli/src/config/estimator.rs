@@ -12,7 +12,7 @@ use ferrocam::machine::{Axis, CycleTimes};
 use serde::Deserialize;
 
 /// Which root of eq. (16) the estimator takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Selection {
     /// `lower` if the configured load stays below the switching inertia J_ls at the tracking
@@ -25,7 +25,7 @@ pub enum Selection {
 }
 
 /// `[estimator]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimatorSection {
     /// Degree of the fitted polynomial Ĵ_l(φ), 1 to 15. Default 5.
@@ -39,6 +39,7 @@ pub struct EstimatorSection {
     pub start_on_upper: bool,
     /// Forgetting factor λ of the fit, in (0, 1]. Default 1 − 1/N_BA with
     /// N_BA = slow-down · t_ba / t_s (eq. 26).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub forgetting_factor: Option<f64>,
     /// δ of the fit's initial covariance δ·I, > 0. Default 1e4.
     pub initial_variance: f64,

@@ -20,7 +20,7 @@ use ferrocam::reference;
 use serde::Deserialize;
 
 /// The `[load]` section: one variant per `kind`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum LoadSection {
     /// The built-in reference slider-crank, mounted horizontally (SPEC §4). A struct
@@ -53,7 +53,7 @@ pub enum LoadSection {
 }
 
 /// `kind = "slider-crank"` keys; each defaults to the reference mechanism (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SliderCrankSection {
     /// Crank radius r \[m\]. Default 0.05.
@@ -72,6 +72,7 @@ pub struct SliderCrankSection {
     pub crank_inertia: f64,
     /// Offset e of the sledge guide from the crank pivot \[m\]. Default: the offset that makes
     /// the dead-centre-to-dead-centre stroke equal `[cycle] stroke_deg`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub offset: Option<f64>,
     /// Gravity [m/s²] in the mechanism frame (x along the guide, y across it). Default
     /// `[0.0, 0.0]` (horizontal mounting); a vertical guide with the sledge above the crank

@@ -38,7 +38,7 @@ use ferrocam::machine::{Axis, CycleTimes};
 use serde::Deserialize;
 
 /// A whole configuration file. Missing sections take their defaults.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     /// `[cycle]`: stroke and movement/rest times.
@@ -63,7 +63,23 @@ pub struct Config {
     /// the config are resolved against its directory.
     #[serde(skip)]
     source: Option<PathBuf>,
+    /// The sections the file spells out, each with its keys (empty for the reference).
+    #[serde(skip)]
+    written: Vec<(String, Vec<String>)>,
 }
+
+/// Every section of a config, in the order of the file format's documentation.
+pub const SECTIONS: [&str; 9] = [
+    "cycle",
+    "axis",
+    "load",
+    "optimize",
+    "controller",
+    "estimation",
+    "simulation",
+    "estimator",
+    "online",
+];
 
 /// The mechanism a config describes, as validated library values.
 pub struct Machine {
@@ -97,12 +113,80 @@ impl Config {
     /// If the file cannot be read or does not match the schema; the message names the path
     /// and, for schema errors, the line and key.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read config file {}", path.display()))?;
+        let text = crate::input::read_text(path, "config file", crate::input::MAX_CONFIG_BYTES)?;
         let mut config: Self = toml::from_str(&text)
             .with_context(|| format!("invalid config file {}", path.display()))?;
+        let table: toml::Table = toml::from_str(&text)
+            .with_context(|| format!("invalid config file {}", path.display()))?;
+        config.written = table
+            .iter()
+            .map(|(section, value)| {
+                let keys = value
+                    .as_table()
+                    .map(|t| t.keys().cloned().collect())
+                    .unwrap_or_default();
+                (section.clone(), keys)
+            })
+            .collect();
         config.source = Some(path.to_path_buf());
         Ok(config)
+    }
+
+    /// Notes for what the file spells out but `command` does not read: each section not in
+    /// `used`, and each `(section, key)` of `ignored` — e.g. `[simulation] cycles` for
+    /// `online`, which runs `[online] cycles` — with `why` said after it.
+    #[must_use]
+    pub fn unused(
+        &self,
+        command: &str,
+        used: &[&str],
+        ignored: &[(&str, &str, &str)],
+    ) -> Vec<String> {
+        let name = self.name();
+        let mut notes = Vec::new();
+        for (section, keys) in &self.written {
+            if !used.contains(&section.as_str()) {
+                notes.push(format!(
+                    "{name}: [{section}] is ignored by `ferrocam {command}` (it reads {})",
+                    used.iter()
+                        .map(|s| format!("[{s}]"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+                continue;
+            }
+            for (s, key, why) in ignored {
+                if s == section && keys.iter().any(|k| k == key) {
+                    notes.push(format!(
+                        "{name}: [{section}] {key} is ignored by `ferrocam {command}` ({why})"
+                    ));
+                }
+            }
+        }
+        notes
+    }
+
+    /// Prints [`Config::unused`] on stderr as notes.
+    pub fn note_unused(&self, command: &str, used: &[&str], ignored: &[(&str, &str, &str)]) {
+        for note in self.unused(command, used, ignored) {
+            eprintln!("note: {note}");
+        }
+    }
+
+    /// This config as TOML with `[load]` replaced by the polynomial J_l(φ) = Σ a_i φ^i of
+    /// `coefficients` [kg·m²] over the stroke: a whole config that every command reads,
+    /// e.g. what `ferrocam estimate` fitted.
+    ///
+    /// # Errors
+    /// If the config cannot be written as TOML.
+    pub fn with_polynomial_load(&self, coefficients: &[f64]) -> Result<String> {
+        let config = Self {
+            load: load::LoadSection::Polynomial {
+                coefficients: coefficients.to_vec(),
+            },
+            ..self.clone()
+        };
+        toml::to_string(&config).context("cannot write the config as TOML")
     }
 
     /// How error messages name this config: its path, or `built-in reference`.

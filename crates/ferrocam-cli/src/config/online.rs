@@ -10,7 +10,7 @@ use ferrocam::torque::LoadTorque;
 use serde::Deserialize;
 
 /// A phase of the cycle as the config names it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PhaseName {
     /// The forward movement A → B.
@@ -35,14 +35,16 @@ impl From<PhaseName> for Phase {
 }
 
 /// `[online]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OnlineSection {
     /// Cycles to run (also `--cycles`), more than `[simulation] estimation_cycle`.
     /// Default 6: cheb5, estimation, optimized, payload change, re-estimation, re-optimized.
     pub cycles: u32,
-    /// Degree of the optimized profiles, ≥ 5. Default 7 (the paper's cheb7).
-    pub degree: usize,
+    /// Degree of the optimized profiles, 5 to 31 (also `--degree`). Default: `[optimize]
+    /// degree` (7, cheb7).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub degree: Option<usize>,
     /// Measurement realism on (encoder, noise: the parts of `[simulation]`). Default true.
     pub noise: bool,
     /// Relative payload change F (also `--mass-change F@CYCLE`): the sledge mass × (1 + F)
@@ -69,7 +71,7 @@ impl Default for OnlineSection {
         let reference = AdaptiveSettings::reference(6);
         Self {
             cycles: reference.cycles,
-            degree: reference.degree,
+            degree: None,
             noise: true,
             mass_change: 0.2,
             mass_change_cycle: 4,
@@ -82,11 +84,17 @@ impl Default for OnlineSection {
 }
 
 impl OnlineSection {
-    /// The loop settings for `cycles` cycles; `load_torque` from `[optimize]`.
+    /// The loop settings for `cycles` cycles of profiles of `degree`; `load_torque` from
+    /// `[optimize]`.
     ///
     /// # Errors
     /// A negative or non-finite `rms_rise`, or `every` = 1.
-    pub fn settings(&self, cycles: u32, load_torque: LoadTorque) -> Result<AdaptiveSettings> {
+    pub fn settings(
+        &self,
+        cycles: u32,
+        degree: usize,
+        load_torque: LoadTorque,
+    ) -> Result<AdaptiveSettings> {
         ensure!(
             self.rms_rise.is_finite() && self.rms_rise >= 0.0,
             "key `rms_rise` must be >= 0 (0: no trigger), got {}",
@@ -98,7 +106,7 @@ impl OnlineSection {
         );
         Ok(AdaptiveSettings {
             cycles,
-            degree: self.degree,
+            degree,
             load_torque,
             options: OptimizeOptions::default(),
             trigger: Trigger {

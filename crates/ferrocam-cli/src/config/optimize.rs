@@ -5,7 +5,7 @@ use ferrocam::torque::LoadTorque;
 use serde::Deserialize;
 
 /// Which movements to optimize.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Directions {
     /// A → B only.
@@ -17,7 +17,7 @@ pub enum Directions {
 }
 
 /// `[optimize]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizeSection {
     /// Degree n of the Chebyshev profile, ≥ 5 (5 = cheb5, nothing free). Default 7.

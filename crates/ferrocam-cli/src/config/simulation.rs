@@ -5,7 +5,7 @@ use ferrocam::sim::MeasurementConfig;
 use serde::Deserialize;
 
 /// Which plant model to simulate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PlantKind {
     /// The two-mass model of eq. (1) (rotor, coupling k and b, load).
@@ -26,7 +26,7 @@ impl PlantKind {
 }
 
 /// `[simulation]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulationSection {
     /// `"two-mass"` or `"one-mass"`. Default `"two-mass"`.

@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use ferrocam::load::{LoadError, TableLoad, TablePoint, TableRowProblem};
 
 const THETA: &str = "theta_deg";
@@ -29,20 +29,12 @@ struct Row {
 /// each message starts with `path:line:` where a line is to blame.
 pub fn read(path: &Path) -> Result<TableLoad> {
     let name = path.display();
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot read load table {name}"))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(file);
-    let header = reader
-        .headers()
-        .with_context(|| format!("{name}: cannot read the header"))?
-        .clone();
+    let mut reader = crate::input::csv_reader(path, "load table", true)?;
+    let header = crate::input::csv_header(&mut reader, &name.to_string())?;
     let column = |wanted: &str| header.iter().position(|h| h == wanted);
     if let Some(unknown) = header
         .iter()
-        .find(|h| ![THETA, INERTIA, TORQUE].contains(h))
+        .find(|h| ![THETA, INERTIA, TORQUE].contains(&h.as_str()))
     {
         bail!(
             "{name}:1: unknown column `{unknown}` (expected {THETA}, {INERTIA} and optionally {TORQUE})"

@@ -110,6 +110,10 @@ pub struct Estimate {
     pub fitted: bool,
 }
 
+/// The largest |φ| of an estimate that goes into the fit: the stroke, φ ∈ [−1, 1], and
+/// 5 % beyond each end for the tracking error and the injected ripple.
+pub const FIT_PHI_LIMIT: f64 = 1.05;
+
 impl Estimate {
     const IDLE: Self = Self {
         position: f64::NAN,
@@ -243,7 +247,10 @@ impl<const W: usize> InertiaEstimator<W> {
             f64::NAN
         };
         let phi = 2.0 * position / self.config.stroke - 1.0;
-        let fitted = self.fit.update(phi, inertia);
+        // The polynomial describes the stroke: a position beyond it (a trace in other
+        // units, another movement) would be extrapolated by the Chebyshev regressors,
+        // which grow like (2|φ|)ⁿ there, and dominate the fit.
+        let fitted = phi.abs() <= FIT_PHI_LIMIT && self.fit.update(phi, inertia);
         Estimate {
             position,
             modulus,

@@ -30,11 +30,14 @@ mod window;
 pub use accuracy::{FIT_ERROR_POINTS, fit_error};
 pub use conversion::{InertiaRoots, ModulusToInertia};
 pub use estimator::{
-    DEFAULT_WINDOW_CAPACITY, Estimate, EstimateError, EstimatorConfig, InertiaEstimator,
-    Measurement,
+    DEFAULT_WINDOW_CAPACITY, Estimate, EstimateError, EstimatorConfig, FIT_PHI_LIMIT,
+    InertiaEstimator, Measurement,
 };
 #[cfg(feature = "alloc")]
-pub use offline::{EstimationRun, IntervalFit, estimate_trace};
+pub use offline::{
+    EstimationRun, FitRejected, IntervalFit, MIN_COVERAGE, MIN_SAMPLES_PER_COEFFICIENT,
+    estimate_trace,
+};
 pub use rls::{
     DEFAULT_FIT_DEGREE, DEFAULT_INITIAL_VARIANCE, FitConfig, MAX_FIT_DEGREE, PolynomialFit,
 };

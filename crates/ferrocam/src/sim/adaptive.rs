@@ -9,7 +9,9 @@ use super::SimError;
 use super::payload::Payload;
 use super::plant::Plant;
 use super::sequencer::EventTime;
-use super::simulation::{MovementSummary, Sample, Simulation, SimulationConfig, summarize};
+use super::simulation::{
+    MovementSummary, Sample, Simulation, SimulationConfig, check_budget, divergence, summarize,
+};
 use crate::error::InvalidValue;
 use crate::estimate::{EstimateError, EstimatorConfig, InertiaEstimator, Measurement, fit_error};
 use crate::load::{Load, LoadError, PolynomialLoad, check_motion};
@@ -421,7 +423,7 @@ impl Loop<'_> {
     {
         let cause = self.next.take().map_or(Cause::First, |(_, c)| c);
         if let Some(every) = self.settings.trigger.every {
-            self.next = Some((cycle + every, Cause::Schedule));
+            self.next = Some((cycle.saturating_add(every), Cause::Schedule));
         }
         let payload = sim.plant_mut().load_mut();
         let payload_changed = payload.is_changed();
@@ -645,20 +647,28 @@ where
         payload_changed_in: None,
         error: None,
     };
-    let nominal_samples: u64 = (1..=settings.cycles)
-        .map(|c| sim.sequencer().nominal_cycle_samples(c))
-        .sum();
-    let mut trace = Vec::with_capacity(nominal_samples as usize);
-    let mut each = |sim: &mut Simulation<P, Feedforward<N>, Chebyshev>, s: &Sample| {
-        trace.push(*s);
-        state.sample(sim, s);
-    };
-    match change {
-        None => sim.run_cycles_with(settings.cycles, &mut each),
-        Some(event) => sim.run_cycles_with_payload_change(settings.cycles, event, &mut each)?,
-    }
-    if let Some(e) = state.error {
-        return Err(e.into());
+    // The first estimation is known now; re-estimations are checked cycle by cycle.
+    let bound = sim.check_run(settings.cycles)?;
+    let mut trace = Vec::with_capacity(bound as usize);
+    let (per_sample, sample_time) = (sim.plant().substeps_per_sample(), config.axis.sample_time);
+    for cycle in 1..=settings.cycles {
+        let samples = trace.len() as f64 + sim.sequencer().run_samples_bound(cycle, cycle);
+        check_budget(samples, per_sample, sample_time)?;
+        let mut diverged = None;
+        let mut each = |sim: &mut Simulation<P, Feedforward<N>, Chebyshev>, s: &Sample| {
+            if diverged.is_none() {
+                diverged = divergence(s);
+            }
+            trace.push(*s);
+            state.sample(sim, s);
+        };
+        match change {
+            None => sim.run_cycles_with(cycle, &mut each),
+            Some(event) => sim.run_cycles_with_payload_change(cycle, event, &mut each)?,
+        }
+        if let Some(e) = diverged.or_else(|| state.error.take()) {
+            return Err(e.into());
+        }
     }
     let cycles = cycle_records(&trace, config.axis.sample_time, &state.profiles);
     Ok(AdaptiveRun {
@@ -749,7 +759,7 @@ pub fn offline_comparison<P: Plant, L: Load>(
     let mut sim = Simulation::new(config, plant, truth, cheb5.0, cheb5.1)?;
     let (forward, backward) = (optimum.forward.profile, optimum.backward.profile);
     sim.set_profiles(forward, backward);
-    let trace = sim.run_cycles(2);
+    let trace = sim.run_cycles(2)?;
     let records = cycle_records(
         &trace,
         config.axis.sample_time,

@@ -17,7 +17,7 @@
 //!     Chebyshev::cheb5(Direction::Backward),
 //! );
 //! let mut sim = Simulation::new(config, plant, reference::load(), forward, backward)?;
-//! let trace = sim.run_cycles(1);
+//! let trace = sim.run_cycles(1)?;
 //! assert_eq!(trace.len(), 1200); // 300 ms at 0.25 ms
 //! # Ok::<(), ferrocam::sim::SimError>(())
 //! ```
@@ -37,16 +37,19 @@ pub use adaptive::{
     Reduction, Rejection, Trigger, Update, offline_comparison, run_adaptive,
 };
 pub use payload::Payload;
-pub use plant::{MAX_PHASE_PER_SUBSTEP, OneMass, Plant, PlantState, TwoMass};
+pub use plant::{MAX_PHASE_PER_SUBSTEP, MAX_SUBSTEPS, OneMass, Plant, PlantState, TwoMass};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};
 pub use sequencer::{
     EstimationTiming, EventTime, Flags, Sequencer, Tick, check_slowdown, phase_name,
 };
-pub use simulation::{EstimationSettings, Sample, Simulation, SimulationConfig};
+pub use simulation::{
+    EstimationSettings, MAX_RUN_SAMPLES, MAX_RUN_SUBSTEPS, Sample, Simulation, SimulationConfig,
+    divergence,
+};
 #[cfg(feature = "alloc")]
 pub use simulation::{MovementSummary, summarize};
 
-use crate::error::InvalidValue;
+use crate::error::{Approx, InvalidValue, Readable};
 use crate::freq::FreqError;
 use crate::load::LoadError;
 
@@ -65,6 +68,65 @@ pub enum SimError {
     /// The injection's frequency gives no whole SDFT window on the sample grid.
     #[error(transparent)]
     Window(#[from] crate::estimate::TrackingWindowError),
+    /// The run would record more samples than [`MAX_RUN_SAMPLES`].
+    #[error(
+        "the run would take {} samples, more than the {limit} a run may have (at t_s = {sample_time} s: {} s of machine time); use fewer cycles, shorter movement, rest or settling times, a smaller slow-down, or a longer sample time",
+        Approx(*samples),
+        Approx(*limit as f64 * *sample_time)
+    )]
+    TooLong {
+        /// The samples the run would take (an upper bound; may be infinite).
+        samples: f64,
+        /// [`MAX_RUN_SAMPLES`].
+        limit: u64,
+        /// The sample time \[s\].
+        sample_time: f64,
+    },
+    /// The run would integrate more RK4 sub-steps than [`MAX_RUN_SUBSTEPS`].
+    #[error(
+        "the run would integrate {} RK4 sub-steps ({per_sample} per sample for the two-mass coupling), more than the {limit} a run may take; use fewer or shorter cycles, a softer coupling (stiffness), or the one-mass plant",
+        Approx(*substeps)
+    )]
+    TooMuchWork {
+        /// Sub-steps the run would take.
+        substeps: f64,
+        /// Sub-steps per sample.
+        per_sample: u32,
+        /// [`MAX_RUN_SUBSTEPS`].
+        limit: u64,
+    },
+    /// The two-mass coupling is so stiff (or the rotor so light) that resolving its
+    /// resonance would take more than [`MAX_SUBSTEPS`] RK4 sub-steps per sample.
+    #[error(
+        "the coupling resonance sqrt(k (1/J_r + 1/J_l,min)) = {} rad/s needs {} RK4 sub-steps per sample of {sample_time} s, more than the {limit} allowed (resonance x sample time <= {}); use a softer coupling (stiffness), a heavier rotor, a shorter sample time, or the one-mass plant for a rigid coupling",
+        Approx(*resonance),
+        Approx(*substeps),
+        Approx(f64::from(*limit) * MAX_PHASE_PER_SUBSTEP)
+    )]
+    TooStiff {
+        /// ω_max \[rad/s\].
+        resonance: f64,
+        /// The sub-steps it would need per sample.
+        substeps: f64,
+        /// The sample time \[s\].
+        sample_time: f64,
+        /// [`MAX_SUBSTEPS`].
+        limit: u32,
+    },
+    /// The simulated state or torque stopped being a finite number.
+    #[error(
+        "the simulation diverged at t = {} s ({what} = {}): the loop is numerically unstable for these values; check the axis, the gains and the load",
+        Readable(*time),
+        Readable(*value)
+    )]
+    Diverged {
+        /// When \[s\].
+        time: f64,
+        /// Which quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// A duration does not fit into the phase it must lie in.
     #[error("{what} ({duration} s) does not fit into {phase} ({available} s)")]
     DoesNotFit {

@@ -19,6 +19,12 @@ use crate::numerics::rk4_step;
 /// sub-step per sample; a stiffer coupling or a slower controller gets more.
 pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.6;
 
+/// The most RK4 sub-steps per sample [`TwoMass::new`] accepts: ω_max t_s ≤ 600, a
+/// resonance 600 times faster than the sample rate. Beyond it the coupling is rigid for
+/// the controller, the one-mass plant describes it, and the two-mass run would take more
+/// than a thousand times the reference axis's work per sample.
+pub const MAX_SUBSTEPS: u32 = 1000;
+
 /// Number of positions at which [`TwoMass::new`] scans the load for its smallest inertia.
 const INERTIA_SCAN: usize = 256;
 
@@ -47,6 +53,11 @@ pub trait Plant {
     /// The load the plant drives, mutable so that a payload change can be applied
     /// (see [`super::Payload`]).
     fn load_mut(&mut self) -> &mut Self::Load;
+    /// Integration steps per sample, the measure of a sample's work for the run budget
+    /// ([`super::MAX_RUN_SUBSTEPS`]). One unless the plant subdivides the sample.
+    fn substeps_per_sample(&self) -> u32 {
+        1
+    }
 }
 
 /// The two-mass model of eq. (1) (SPEC §6 sign convention):
@@ -77,7 +88,8 @@ impl<L: Load> TwoMass<L> {
     ///
     /// # Errors
     /// [`SimError`] for a bad axis or stroke, or a load that is not defined or not
-    /// positive on the stroke.
+    /// positive on the stroke; [`SimError::TooStiff`] if the coupling needs more than
+    /// [`MAX_SUBSTEPS`] sub-steps per sample.
     pub fn new(axis: &Axis, load: L, stroke: f64) -> Result<Self, SimError> {
         axis.validate()?;
         check_positive("stroke", "> 0 rad", stroke)?;
@@ -90,6 +102,15 @@ impl<L: Load> TwoMass<L> {
             sqrt(axis.stiffness / axis.rotor_inertia)
         };
         let substeps = ceil(omega_max * axis.sample_time / MAX_PHASE_PER_SUBSTEP).max(1.0);
+        // Also catches a non-finite resonance (J_r + J_l,min underflowing to nothing).
+        if !(substeps.is_finite() && substeps <= f64::from(MAX_SUBSTEPS)) {
+            return Err(SimError::TooStiff {
+                resonance: omega_max,
+                substeps,
+                sample_time: axis.sample_time,
+                limit: MAX_SUBSTEPS,
+            });
+        }
         let mut plant = Self {
             load,
             rotor_inertia: axis.rotor_inertia,
@@ -173,6 +194,10 @@ impl<L: Load> Plant for TwoMass<L> {
 
     fn load_mut(&mut self) -> &mut L {
         &mut self.load
+    }
+
+    fn substeps_per_sample(&self) -> u32 {
+        self.substeps
     }
 }
 

@@ -201,6 +201,31 @@ impl Sequencer {
         to_samples(total, self.sample_time)
     }
 
+    /// An upper bound of the samples from the start of 1-based cycle `from` to the end of
+    /// cycle `to` (0 if `to < from`): the nominal cycles, plus the longest settling time of
+    /// the estimation cycle if it lies in the range. In `f64`, so that absurd inputs
+    /// (10⁹ cycles of 10¹² s) give a figure to refuse instead of an overflow; computed
+    /// without a loop over the cycles.
+    #[must_use]
+    pub fn run_samples_bound(&self, from: u32, to: u32) -> f64 {
+        if to < from {
+            return 0.0;
+        }
+        let ts = self.sample_time;
+        let t = &self.times;
+        let normal = ceil_samples(t.t_ab, ts)
+            + ceil_samples(t.t_b, ts)
+            + ceil_samples(t.t_ba, ts)
+            + ceil_samples(t.t_a, ts);
+        let mut total = f64::from(to - from + 1) * normal;
+        if let Some(est) = self.estimation.filter(|e| (from..=to).contains(&e.cycle)) {
+            total += ceil_samples((est.slowdown - 1.0) * t.t_ba, ts)
+                + f64::from(est.max_settle_samples)
+                + 1.0;
+        }
+        total
+    }
+
     /// Length of the current cycle [samples]: nominal, plus the settling time once known;
     /// `u64::MAX` while an estimation cycle is still settling.
     fn current_cycle_samples(&self) -> u64 {
@@ -390,7 +415,12 @@ impl Sequencer {
 /// Whole samples in `duration` \[s\] at `sample_time` \[s\], rounding up; a duration on the
 /// grid (within 1e-9 samples) is not rounded up further.
 fn to_samples(duration: f64, sample_time: f64) -> u64 {
-    crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
+    ceil_samples(duration, sample_time) as u64
+}
+
+/// [`to_samples`] as `f64`, for the bounds (no saturation, no overflow).
+fn ceil_samples(duration: f64, sample_time: f64) -> f64 {
+    crate::math::ceil(duration / sample_time - GRID_SLACK)
 }
 
 /// The slow-down factor of an estimation movement must be finite and ≥ 1.

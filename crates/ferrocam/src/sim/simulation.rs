@@ -12,6 +12,63 @@ use crate::load::{Load, check_motion};
 use crate::machine::{Axis, CycleTimes};
 use crate::profile::{Chebyshev, Direction, MotionLaw, Phase};
 
+/// The most samples a recorded run ([`Simulation::run_cycles`], the on-line loop) may
+/// have: 10⁶ samples are 250 s of machine time at 0.25 ms and about 130 MB of trace.
+pub const MAX_RUN_SAMPLES: u64 = 1_000_000;
+
+/// The most RK4 sub-steps (samples × sub-steps per sample) a recorded run may integrate:
+/// 5·10⁷, a few seconds of work in a release build.
+pub const MAX_RUN_SUBSTEPS: u64 = 50_000_000;
+
+/// Checks a run of `samples` samples (an upper bound, in `f64` so that it cannot overflow)
+/// of a plant taking `per_sample` sub-steps per sample against the budget.
+///
+/// # Errors
+/// [`SimError::TooLong`] or [`SimError::TooMuchWork`], with the figure and the limit.
+pub(crate) fn check_budget(
+    samples: f64,
+    per_sample: u32,
+    sample_time: f64,
+) -> Result<(), SimError> {
+    let (max_samples, max_substeps) = (MAX_RUN_SAMPLES as f64, MAX_RUN_SUBSTEPS as f64);
+    if !(samples.is_finite() && samples <= max_samples) {
+        return Err(SimError::TooLong {
+            samples,
+            limit: MAX_RUN_SAMPLES,
+            sample_time,
+        });
+    }
+    let substeps = samples * f64::from(per_sample);
+    if substeps > max_substeps {
+        return Err(SimError::TooMuchWork {
+            substeps,
+            per_sample,
+            limit: MAX_RUN_SUBSTEPS,
+        });
+    }
+    Ok(())
+}
+
+/// The first quantity of `s` that is not a finite number, as [`SimError::Diverged`]: what a
+/// caller of [`Simulation::run_cycles_with`] checks per sample (the recorded runs do).
+pub fn divergence(s: &Sample) -> Option<SimError> {
+    [
+        ("the motor angle", s.theta),
+        ("the load angle", s.theta_load),
+        ("the motor speed", s.speed),
+        ("the measured speed", s.speed_measured),
+        ("the motor torque", s.torque),
+        ("the measured torque", s.torque_measured),
+    ]
+    .into_iter()
+    .find(|(_, v)| !v.is_finite())
+    .map(|(what, value)| SimError::Diverged {
+        time: s.time,
+        what,
+        value,
+    })
+}
+
 /// The estimation movement: which cycle, how slow, and the injected torque.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationSettings {
@@ -189,7 +246,7 @@ impl<P: Plant, L: Load> Simulation<P, L, Chebyshev> {
     /// let config = reference::simulation();
     /// let plant = OneMass::new(&config.axis, reference::load(), reference::STROKE)?;
     /// let mut sim = Simulation::cheb5(config, plant, reference::load())?;
-    /// assert_eq!(sim.run_cycles(1).len(), 1200); // 300 ms at 0.25 ms
+    /// assert_eq!(sim.run_cycles(1)?.len(), 1200); // 300 ms at 0.25 ms
     /// # Ok::<(), ferrocam::sim::SimError>(())
     /// ```
     ///
@@ -315,15 +372,48 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
         }
     }
 
+    /// Checks that running from here to the end of cycle `cycles` stays within
+    /// [`MAX_RUN_SAMPLES`] and [`MAX_RUN_SUBSTEPS`], and returns the bound of its samples
+    /// (nominal cycles plus the longest settling time of an estimation cycle).
+    ///
+    /// # Errors
+    /// [`SimError::TooLong`] or [`SimError::TooMuchWork`], with the figure and the limit.
+    pub fn check_run(&self, cycles: u32) -> Result<u64, SimError> {
+        let samples = self
+            .sequencer
+            .run_samples_bound(self.sequencer.upcoming_cycle(), cycles);
+        check_budget(
+            samples,
+            self.plant.substeps_per_sample(),
+            self.sequencer.sample_time(),
+        )?;
+        // Within the budget, so exact and small.
+        Ok(samples as u64)
+    }
+
     /// Runs up to the end of cycle `cycles` and records every sample.
+    ///
+    /// # Errors
+    /// [`SimError::TooLong`] or [`SimError::TooMuchWork`] before any step if the run
+    /// exceeds the budget ([`Simulation::check_run`]); [`SimError::Diverged`] at the end
+    /// of the first cycle in which the state stopped being finite.
     #[cfg(feature = "alloc")]
-    pub fn run_cycles(&mut self, cycles: u32) -> alloc::vec::Vec<Sample> {
-        let nominal: u64 = (self.cycle..=cycles)
-            .map(|c| self.sequencer.nominal_cycle_samples(c))
-            .sum();
-        let mut trace = alloc::vec::Vec::with_capacity(nominal as usize);
-        self.run_cycles_with(cycles, |_, s| trace.push(*s));
-        trace
+    pub fn run_cycles(&mut self, cycles: u32) -> Result<alloc::vec::Vec<Sample>, SimError> {
+        let bound = self.check_run(cycles)?;
+        let mut trace = alloc::vec::Vec::with_capacity(bound as usize);
+        let mut diverged = None;
+        for cycle in self.sequencer.upcoming_cycle()..=cycles {
+            self.run_cycles_with(cycle, |_, s| {
+                if diverged.is_none() {
+                    diverged = divergence(s);
+                }
+                trace.push(*s);
+            });
+            if let Some(e) = diverged {
+                return Err(e);
+            }
+        }
+        Ok(trace)
     }
 }
 
