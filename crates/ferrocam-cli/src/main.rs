@@ -33,7 +33,18 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version go to stdout with exit 0, as clap prints them.
+        Err(err) if !err.use_stderr() => err.exit(),
+        // A usage error is an error like any other: one line, exit 1.
+        Err(err) => {
+            let text = err.to_string();
+            let first = text.lines().next().unwrap_or("error: invalid arguments");
+            eprintln!("{first} (see `ferrocam --help`)");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
     if let Err(err) = ferrocam_cli::output::remove_temporaries_on_signal() {
         eprintln!("warning: {err:#}");
     }

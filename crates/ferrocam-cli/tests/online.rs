@@ -68,8 +68,21 @@ fn demo_prints_table_1_and_the_mass_change_and_writes_the_report() {
         percent(red("offline_vs_cycle1", "backward", "rms_reduction")),
     );
     assert!(text.contains(&row), "`{row}` missing in:\n{text}");
-    // A good fit (ε ≈ 2.6 %) raises no warning.
-    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+    // A good fit (ε ≈ 2.6 %) raises no fit warning; cheb5's backward movement saturates
+    // the drive in cycle 1, and that is said, on stderr and in the JSON.
+    let warned = stderr(&out);
+    assert!(!warned.contains("off the plant's load"), "{warned}");
+    assert!(
+        warned.contains("warning: the drive saturated at its peak torque of 42 N·m")
+            && warned.contains("backward B→A movement of cycle 1"),
+        "{warned}"
+    );
+    assert!(
+        v["warnings"][0]
+            .as_str()
+            .is_some_and(|w| w.contains("saturated")),
+        "{v}"
+    );
 }
 
 /// An estimate the estimator's two-mass conversion cannot get right (a one-mass plant) is
