@@ -6,7 +6,7 @@ use std::path::PathBuf;
 /// `[CONFIG] [--out DIR] [--json]`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct CommonArgs {
-    /// TOML configuration (see README "Configuration"); without it, the built-in reference
+    /// TOML configuration (every key: docs/configuration.md); without it, the built-in reference
     /// mechanism.
     pub config: Option<PathBuf>,
     /// Directory for the output files (CSV, SVG, PNG), created if needed.

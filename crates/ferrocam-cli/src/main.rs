@@ -14,7 +14,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The paper's on-line optimization experiment on the built-in reference mechanism.
+    /// The on-line optimization experiment of Vanbecelaere et al. (2022) on the built-in reference mechanism.
     Demo(commands::demo::Args),
     /// On-line optimization: cheb5, estimation, optimized cycles, payload change, report.
     Online(commands::online::Args),

@@ -144,10 +144,47 @@ impl Panel {
     ) -> Self {
         self.series.push(Series {
             name: name.into(),
-            points: points.into_iter().collect(),
+            points: thin(points.into_iter().collect(), mark),
             mark,
         });
         self
+    }
+}
+
+/// The most points a series keeps: ten per pixel column of the figure's width, far more
+/// than the eye resolves, while a 10⁶-sample trace would make an SVG of tens of MB.
+const MAX_POINTS: usize = 10 * WIDTH as usize;
+
+/// `points` reduced to at most about [`MAX_POINTS`]: a line keeps the first, smallest,
+/// largest and last point of each run of consecutive points (so peaks stay drawn), dots
+/// keep every k-th point.
+fn thin(points: Vec<(f64, f64)>, mark: Mark) -> Vec<(f64, f64)> {
+    if points.len() <= MAX_POINTS {
+        return points;
+    }
+    match mark {
+        Mark::Points => {
+            let step = points.len().div_ceil(MAX_POINTS);
+            points.into_iter().step_by(step).collect()
+        }
+        Mark::Line => {
+            let chunk = points.len().div_ceil(MAX_POINTS / 4);
+            let mut kept = Vec::with_capacity(MAX_POINTS + 4);
+            for run in points.chunks(chunk) {
+                let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+                let (lo, hi) = (
+                    run.iter().enumerate().min_by(|a, b| by_y(&a.1, &b.1)),
+                    run.iter().enumerate().max_by(|a, b| by_y(&a.1, &b.1)),
+                );
+                let mut picks = vec![0, run.len() - 1];
+                picks.extend(lo.map(|(i, _)| i));
+                picks.extend(hi.map(|(i, _)| i));
+                picks.sort_unstable();
+                picks.dedup();
+                kept.extend(picks.into_iter().map(|i| run[i]));
+            }
+            kept
+        }
     }
 }
 
@@ -474,6 +511,24 @@ fn plot_error(err: impl std::fmt::Debug) -> anyhow::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_series_are_thinned_but_keep_their_peaks() {
+        let n = 1_000_000;
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let x = f64::from(i);
+                (x, (x * 1e-4).sin() + if i == 123_457 { 5.0 } else { 0.0 })
+            })
+            .collect();
+        let thinned = thin(points.clone(), Mark::Line);
+        assert!(thinned.len() <= MAX_POINTS + 4, "{}", thinned.len());
+        assert!(thinned.contains(&points[123_457]));
+        assert_eq!(thinned.first(), points.first());
+        assert_eq!(thinned.last(), points.last());
+        assert!(thinned.windows(2).all(|w| w[0].0 < w[1].0));
+        assert!(thin(points, Mark::Points).len() <= MAX_POINTS);
+    }
 
     #[test]
     fn the_embedded_font_parses() {

@@ -34,7 +34,7 @@ fn demo_prints_table_1_and_the_mass_change_and_writes_the_report() {
     let text = stdout(&out);
     for needle in [
         "Table 1 — optimized cycle 3 vs cycle 1",
-        "paper on-line",
+        "published on-line",
         "−35.2 %",
         "Mass change — sledge mass +20.0 % in cycle 4, rest in B",
         "re-estimated in cycle 5; optimized cycle 6",
@@ -162,8 +162,8 @@ fn no_mass_change_and_a_table_load() {
     let text = stdout(&out);
     assert!(text.contains("load inertia +10.0 % in cycle 3"), "{text}");
     assert!(
-        !text.contains("paper on-line"),
-        "the paper's figures only beside the reference"
+        !text.contains("published on-line"),
+        "the published figures only beside the reference"
     );
     // The change hits cycle 3, the first optimized one: no clean Table 1 cycle. Its
     // backward movement already carries the new load and becomes the baseline; the forward

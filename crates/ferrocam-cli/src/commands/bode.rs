@@ -1,5 +1,5 @@
 //! `ferrocam bode [CONFIG] [--out DIR] [--json]`: the frequency responses of the axis under
-//! the cascade controller (paper §3.2, Fig. 11) and the tracking-frequency advisor.
+//! the cascade controller (§3.2, Fig. 11 of Vanbecelaere et al. (2022)) and the tracking-frequency advisor.
 
 use std::fmt::Write as _;
 

@@ -1,7 +1,7 @@
 //! `ferrocam online [CONFIG] [--cycles N] [--mass-change F@CYCLE] [--out DIR] [--json]`:
-//! on-line motion profile optimization end to end (paper §4–5): cheb5, estimation,
+//! on-line motion profile optimization end to end (§4–5 of Vanbecelaere et al. (2022)): cheb5, estimation,
 //! optimized cycles, a payload change and the re-optimization, against the off-line
-//! optimum on the true load. Prints the paper's Table 1 and the mass-change table, writes
+//! optimum on the true load. Prints Table 1 of that work and the mass-change table, writes
 //! `report.html`.
 
 use std::fmt::Write as _;
@@ -104,7 +104,7 @@ pub struct Change {
 pub struct Job {
     /// Where the config came from.
     pub name: String,
-    /// Whether the config is the built-in reference (then the paper's figures are shown).
+    /// Whether the config is the built-in reference (then the published figures are shown).
     pub reference: bool,
     /// The mechanism.
     pub machine: Machine,
@@ -451,7 +451,7 @@ pub fn percent2(change: f64) -> String {
     format!("{:+.2} %", 100.0 * change).replace('-', "−")
 }
 
-/// The paper's Table 1 (its own pick-and-place unit; not our mechanism): on-line A→B,
+/// Table 1 of Vanbecelaere et al. (2022) (their own pick-and-place unit; not our mechanism): on-line A→B,
 /// B→A and off-line A→B, (T_RMS, T_max).
 pub const PAPER_TABLE1: [(f64, f64); 3] = [(-0.352, -0.449), (-0.282, -0.161), (-0.386, -0.436)];
 
@@ -504,7 +504,7 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
     let noise = job.simulation.measurement;
     let _ = writeln!(
         s,
-        "On-line motion profile optimization (paper §4–5) — {}",
+        "On-line motion profile optimization (Vanbecelaere et al., 2022, §4–5) — {}",
         job.name
     );
     let _ = writeln!(
@@ -608,17 +608,17 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
                 "Table 1 — optimized cycle {} vs cycle 1 (computed in this run{})",
                 t.cycle,
                 if job.reference {
-                    "; the paper's figures are for its own machine"
+                    "; the published figures are Vanbecelaere et al.'s (2022), for their own machine"
                 } else {
                     ""
                 }
             );
-            let paper = job.reference;
+            let published = job.reference;
             let _ = writeln!(
                 s,
                 "           on-line            off-line (true J_l){}",
-                if paper {
-                    "   paper on-line      paper off-line"
+                if published {
+                    "   published on-line  published off-line"
                 } else {
                     ""
                 }
@@ -626,7 +626,7 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             let _ = writeln!(
                 s,
                 "           A→B       B→A      A→B       B→A{}",
-                if paper {
+                if published {
                     "        A→B       B→A      A→B"
                 } else {
                     ""
@@ -635,7 +635,7 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             for (m, label) in METRICS.iter().enumerate() {
                 let [a, b, c, d] = t.cells(m);
                 let _ = write!(s, "  {label}  {a:>8}  {b:>8}  {c:>8}  {d:>8}");
-                if paper {
+                if published {
                     let [e, f, g] = PAPER_TABLE1.map(|p| percent([p.0, p.1][m]));
                     let _ = write!(s, "     {e:>8}  {f:>8}  {g:>8}");
                 }
@@ -960,7 +960,7 @@ fn update_warnings(run: &AdaptiveRun) -> Vec<String> {
 }
 
 /// A fit this far from the plant's true load ([`ferrocam::estimate::fit_error`]) is
-/// reported: twice the 3 % the paper found on its machine and the 2.6 % of the reference
+/// reported: twice the 3 % Vanbecelaere et al. (2022) found on their machine and the 2.6 % of the reference
 /// demo, so the noise preset never raises it, while a model the estimator does not
 /// describe (a one-mass plant: 34 %) always does.
 pub const FIT_WARNING: f64 = 0.06;

@@ -1,5 +1,5 @@
 //! The HTML report of `ferrocam online` / `ferrocam demo`: the tables and the figures of
-//! paper Fig. 18–19 and 25 for this run.
+//! Fig. 18–19 and 25 of Vanbecelaere et al. (2022) for this run.
 
 use anyhow::Result;
 use ferrocam::load::Load;
@@ -12,6 +12,9 @@ use super::online::{Job, METRICS, Outcome, PAPER_TABLE1, cause_text, outcome_tex
 /// Points along the stroke for the inertia figure.
 const STROKE_POINTS: u32 = 400;
 
+/// The work whose experiment the report repeats, in full.
+pub const REFERENCE: &str = "F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte, K. Stockman, \"On-line motion profile optimization for reciprocating mechanisms\", Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833";
+
 /// The report: summary, tables, figures.
 ///
 /// # Errors
@@ -19,7 +22,7 @@ const STROKE_POINTS: u32 = 400;
 pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
     let mut r = Report::new("ferrocam — on-line motion profile optimization");
     r.paragraph(&format!(
-        "{} — paper §4–5 (Table 1, Fig. 18, 19, 25).",
+        "{} — the experiment of §4–5 (Table 1, Fig. 18, 19, 25) of {REFERENCE}.",
         job.name
     ));
     if let Some(line) = text.lines().nth(1) {
@@ -42,9 +45,9 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
             ];
             if job.reference {
                 header.extend([
-                    "paper on-line A→B",
-                    "paper on-line B→A",
-                    "paper off-line A→B",
+                    "published on-line A→B",
+                    "published on-line B→A",
+                    "published off-line A→B",
                 ]);
             }
             let rows: Vec<Vec<String>> = METRICS
@@ -65,7 +68,7 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
                 t.cycle,
                 t.gap_text(),
                 if job.reference {
-                    " The paper's columns are its own pick-and-place unit (paper Table 1), shown for comparison only."
+                    " The published columns are Table 1 of Vanbecelaere et al. (2022), for their own pick-and-place unit, shown for comparison only."
                 } else {
                     ""
                 }
@@ -75,7 +78,7 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
     }
 
     if let Some(change) = &job.change {
-        r.heading("Mass change (paper §5.2)");
+        r.heading("Mass change (§5.2 of Vanbecelaere et al. (2022))");
         r.paragraph(&format!(
             "{} {} in cycle {}, {}.",
             change.what,
@@ -208,13 +211,15 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
         &updates,
     );
 
-    r.heading("Estimated and true inertia (paper Fig. 18, 25)");
+    r.heading("Estimated and true inertia (Fig. 18, 25 of Vanbecelaere et al., 2022)");
     r.figure(&inertia_figure(job, outcome))?;
-    r.heading("Position setpoint and motor torque per cycle (paper Fig. 19)");
+    r.heading(
+        "Position setpoint and motor torque per cycle (Fig. 19 of Vanbecelaere et al., 2022)",
+    );
     r.figure(&per_cycle_figure(outcome))?;
     r.heading("The whole run");
     r.figure(&run_figure(outcome))?;
-    r.heading("Free coefficients per cycle (paper Fig. 25)");
+    r.heading("Free coefficients per cycle (Fig. 25 of Vanbecelaere et al., 2022)");
     r.figure(&coefficient_figure(outcome))?;
     Ok(r)
 }

@@ -1,5 +1,5 @@
 //! `ferrocam optimize`: energy-optimal Chebyshev profiles for the configured mechanism
-//! (paper §2.3: minimum RMS motor torque, eq. 9–11 forward, eq. 38 backward), compared with
+//! (§2.3 of Vanbecelaere et al. (2022): minimum RMS motor torque, eq. 9–11 forward, eq. 38 backward), compared with
 //! cheb5 and the classic laws; cam tables and plots into `--out`.
 
 use std::fmt::Write as _;

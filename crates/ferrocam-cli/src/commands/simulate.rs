@@ -25,7 +25,7 @@ use serde::Serialize;
 /// Which profiles the movements use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ProfileChoice {
-    /// The quintic cheb5 profile forward and backward (paper §2.2).
+    /// The quintic cheb5 profile forward and backward (§2.2 of Vanbecelaere et al. (2022)).
     Cheb5,
     /// The energy-optimal profiles of `[optimize]` (degree, direction) for the configured
     /// load, load torque included; a direction not optimized keeps cheb5.

@@ -4,7 +4,7 @@ use ferrocam::machine::Axis;
 use ferrocam::reference;
 use serde::Deserialize;
 
-/// `[axis]` keys; defaults are the reference axis (SPEC §4).
+/// `[axis]` keys; defaults are the reference axis (the built-in reference mechanism).
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AxisSection {

@@ -1,10 +1,10 @@
-//! `[controller]`: the cascade P/PI controller (paper eq. 17).
+//! `[controller]`: the cascade P/PI controller (eq. (17) of Vanbecelaere et al. (2022)).
 
 use ferrocam::control::ControllerGains;
 use ferrocam::reference;
 use serde::Deserialize;
 
-/// `[controller]` keys; defaults are the reference gains (SPEC §4).
+/// `[controller]` keys; defaults are the reference gains (the built-in reference mechanism).
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSection {

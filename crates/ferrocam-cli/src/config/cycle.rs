@@ -1,11 +1,11 @@
-//! `[cycle]`: the point-to-point cycle A → B → A (paper §2.2, Fig. 5).
+//! `[cycle]`: the point-to-point cycle A → B → A (§2.2, Fig. 5 of Vanbecelaere et al. (2022)).
 
 use ferrocam::error::{check_at_least, check_at_most, check_positive};
 use ferrocam::machine::CycleTimes;
 use ferrocam::reference;
 use serde::Deserialize;
 
-/// `[cycle]` keys; defaults are the reference cycle (SPEC §4).
+/// `[cycle]` keys; defaults are the reference cycle (the built-in reference mechanism).
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CycleSection {

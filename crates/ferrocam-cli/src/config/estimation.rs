@@ -1,9 +1,9 @@
-//! `[estimation]`: the slowed estimation movement with torque injection (paper §3.2, §4.2).
+//! `[estimation]`: the slowed estimation movement with torque injection (§3.2 and §4.2 of Vanbecelaere et al. (2022)).
 
 use ferrocam::reference;
 use serde::Deserialize;
 
-/// `[estimation]` keys; defaults are the reference settings (SPEC §4: 80 Hz, 5 N·m, ×10).
+/// `[estimation]` keys; defaults are the reference settings (the built-in reference mechanism: 80 Hz, 5 N·m, ×10).
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimationSection {

@@ -1,4 +1,4 @@
-//! `[estimator]`: the on-line inertia estimator's own settings (paper §4.3–4.4, eq. 26–27).
+//! `[estimator]`: the on-line inertia estimator's own settings (§4.3–4.4, eq. 26–27 of Vanbecelaere et al. (2022)).
 //! The tracking frequency and the slow-down of the estimation movement belong to the
 //! movement, not to the estimator, and come in from the caller.
 

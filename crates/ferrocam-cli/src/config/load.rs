@@ -2,7 +2,7 @@
 //!
 //! | kind | keys |
 //! |---|---|
-//! | `reference` (default) | none: the built-in slider-crank of SPEC §4 |
+//! | `reference` (default) | none: the built-in reference slider-crank |
 //! | `table` | `path`: CSV `theta_deg,inertia_kgm2[,load_torque_nm]`, relative to the config |
 //! | `polynomial` | `coefficients`: J_l(φ) = Σ a_i φ^i [kg·m²], φ = 2θ/Δθ − 1 |
 //! | `constant` | `inertia` [kg·m²], `torque` [N·m] (default 0) |
@@ -23,7 +23,7 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum LoadSection {
-    /// The built-in reference slider-crank, mounted horizontally (SPEC §4). A struct
+    /// The built-in reference slider-crank, mounted horizontally (the built-in reference mechanism). A struct
     /// variant without fields, so that serde rejects any other key beside `kind`.
     Reference {},
     /// A table exported from CAD or a multibody tool, spline-interpolated.
@@ -34,7 +34,7 @@ pub enum LoadSection {
         path: PathBuf,
     },
     /// A power series in the scaled position φ = 2θ/Δθ − 1 over the stroke (the form the
-    /// on-line estimator fits, paper eq. 24–25).
+    /// on-line estimator fits, eq. 24–25 of Vanbecelaere et al. (2022)).
     Polynomial {
         /// a_0, a_1, ... of J_l(φ) = Σ a_i φ^i [kg·m²], at most 16.
         coefficients: Vec<f64>,
@@ -52,7 +52,7 @@ pub enum LoadSection {
     SliderCrank(SliderCrankSection),
 }
 
-/// `kind = "slider-crank"` keys; each defaults to the reference mechanism (SPEC §4).
+/// `kind = "slider-crank"` keys; each defaults to the reference mechanism (the built-in reference mechanism).
 #[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SliderCrankSection {

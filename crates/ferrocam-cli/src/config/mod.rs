@@ -3,7 +3,7 @@
 //! One typed struct per section, each in its own module: `[cycle]` ([`cycle`]), `[axis]`
 //! ([`axis`]), `[load]` ([`load`]), `[optimize]` ([`optimize`]). Every struct denies unknown
 //! keys, so a typo is an error that names the key and the file. Every key has a default —
-//! the built-in reference mechanism (SPEC §4) — so a command reads only the sections it
+//! the built-in reference mechanism (the built-in reference mechanism) — so a command reads only the sections it
 //! needs and a config may leave the rest out.
 //!
 //! Adding a section is local: write `config/<section>.rs` with a

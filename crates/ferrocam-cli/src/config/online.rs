@@ -1,4 +1,4 @@
-//! `[online]`: the on-line optimization loop (paper §4.1, Fig. 13) with a payload change
+//! `[online]`: the on-line optimization loop (§4.1, Fig. 13 of Vanbecelaere et al. (2022)) with a payload change
 //! (§5.2) and re-estimation (§6). The estimation movement comes from `[estimation]`, its
 //! cycle and settling from `[simulation]`, the estimator from `[estimator]`.
 
@@ -49,12 +49,12 @@ pub struct OnlineSection {
     pub noise: bool,
     /// Relative payload change F (also `--mass-change F@CYCLE`): the sledge mass × (1 + F)
     /// for a slider-crank (`reference`, `slider-crank`), the whole load × (1 + F) for other
-    /// loads. 0 = no change. Default 0.2 (paper §5.2: +20 %).
+    /// loads. 0 = no change. Default 0.2 (§5.2 of Vanbecelaere et al. (2022): +20 %).
     pub mass_change: f64,
     /// Cycle of the payload change. Default 4.
     pub mass_change_cycle: u32,
     /// Phase of that cycle: `"forward"`, `"rest-b"`, `"backward"`, `"rest-a"`. Default
-    /// `"rest-b"` (just after the forward movement, as in paper Fig. 24).
+    /// `"rest-b"` (just after the forward movement, as in Fig. 24 of Vanbecelaere et al. (2022)).
     pub mass_change_phase: PhaseName,
     /// Time into that phase \[s\]. Default 0.
     pub mass_change_offset: f64,

@@ -1,4 +1,4 @@
-//! `[optimize]`: the energy-optimal profile search (paper §2.3).
+//! `[optimize]`: the energy-optimal profile search (§2.3 of Vanbecelaere et al. (2022)).
 
 use ferrocam::profile::Direction;
 use ferrocam::torque::LoadTorque;
@@ -25,7 +25,7 @@ pub struct OptimizeSection {
     /// `"forward"`, `"backward"` or `"both"`. Default `"both"`.
     pub direction: Directions,
     /// Whether the objective includes the load torque T_l(θ) of eq. (9). Default `true`;
-    /// `false` is the paper's eq. (10), which neglects it (no difference without T_l).
+    /// `false` is eq. (10) of Vanbecelaere et al. (2022), which neglects it (no difference without T_l).
     pub include_load_torque: bool,
 }
 

@@ -66,7 +66,10 @@ pub const COMMANDS: &[CommandSpec] = &[
         trace: false,
         flags: &[
             ("--degree", Kind::Int),
-            ("--direction", Kind::Choice(&["forward", "backward", "both"])),
+            (
+                "--direction",
+                Kind::Choice(&["forward", "backward", "both"]),
+            ),
             ("--json", Kind::Switch),
         ],
     },
@@ -132,7 +135,11 @@ pub const KEYS: &[(&str, &str, Kind)] = &[
     ("estimation", "frequency", Kind::Float),
     ("estimation", "amplitude", Kind::Float),
     ("estimation", "slowdown", Kind::Float),
-    ("simulation", "plant", Kind::Choice(&["two-mass", "one-mass"])),
+    (
+        "simulation",
+        "plant",
+        Kind::Choice(&["two-mass", "one-mass"]),
+    ),
     ("simulation", "cycles", Kind::Int),
     ("simulation", "feedforward", Kind::Bool),
     ("simulation", "estimation_cycle", Kind::Int),
@@ -236,7 +243,12 @@ fn toml_value(kind: Kind) -> BoxedStrategy<String> {
             .prop_map(|n| format!("\"{n}\""))
             .boxed(),
         Kind::Floats => proptest::collection::vec(extreme_float(), 0..20)
-            .prop_map(|v| format!("[{}]", v.into_iter().map(toml_float).collect::<Vec<_>>().join(", ")))
+            .prop_map(|v| {
+                format!(
+                    "[{}]",
+                    v.into_iter().map(toml_float).collect::<Vec<_>>().join(", ")
+                )
+            })
             .boxed(),
         Kind::Switch | Kind::MassChange => Just(String::new()).boxed(),
     };
@@ -329,7 +341,8 @@ fn load_section() -> BoxedStrategy<String> {
     prop_oneof![
         Just("[load]\nkind = \"reference\"\n".to_owned()),
         Just("[load]\nkind = \"table\"\npath = \"j.csv\"\n".to_owned()),
-        toml_value(Kind::Floats).prop_map(|c| format!("[load]\nkind = \"polynomial\"\ncoefficients = {c}\n")),
+        toml_value(Kind::Floats)
+            .prop_map(|c| format!("[load]\nkind = \"polynomial\"\ncoefficients = {c}\n")),
         (toml_value(Kind::Float), toml_value(Kind::Float)).prop_map(|(j, t)| format!(
             "[load]\nkind = \"constant\"\ninertia = {j}\ntorque = {t}\n"
         )),
@@ -369,7 +382,10 @@ fn config_text() -> impl Strategy<Value = Vec<u8>> {
             for (i, value) in keys {
                 let (section, key, _) = KEYS[i];
                 let line = format!("{key} = {value}\n");
-                match sections.iter_mut().find(|(s, text)| *s == section && !text.contains(&format!("{key} ="))) {
+                match sections
+                    .iter_mut()
+                    .find(|(s, text)| *s == section && !text.contains(&format!("{key} =")))
+                {
                     Some((_, text)) => text.push_str(&line),
                     None => sections.push((section, line)),
                 }
@@ -410,7 +426,8 @@ fn trace() -> impl Strategy<Value = Vec<u8>> {
             let load = ferrocam::reference::load();
             let stroke = ferrocam::reference::STROKE;
             let omega = 2.0 * std::f64::consts::PI * 80.0;
-            let (rest, movement): (usize, usize) = (100, if mutation == "short" { 60 } else { 1200 });
+            let (rest, movement): (usize, usize) =
+                (100, if mutation == "short" { 60 } else { 1200 });
             let mut text = String::new();
             if bom {
                 text.push('\u{feff}');
@@ -500,7 +517,9 @@ pub fn case(commands: Vec<usize>) -> impl Strategy<Value = Case> {
                 .filter(|_| !spec.flags.is_empty())
                 .map(|(index, _)| {
                     let f = index.index(spec.flags.len());
-                    flag_value(spec.flags[f].1).prop_map(move |v| (f, v)).boxed()
+                    flag_value(spec.flags[f].1)
+                        .prop_map(move |v| (f, v))
+                        .boxed()
                 })
                 .collect();
             (Just((c, config, table, trace, with_config)), flags)
