@@ -437,7 +437,7 @@ fn read_trace(path: &Path, args: &Args, sample_time: f64, stroke: f64) -> Result
                 &header[position.index],
                 Approx(theta),
                 Approx(stroke),
-                100.0 * STROKE_MARGIN
+                Approx(100.0 * STROKE_MARGIN)
             );
         }
         times.push(t);

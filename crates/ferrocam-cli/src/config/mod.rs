@@ -144,17 +144,24 @@ impl Config {
     ) -> Vec<String> {
         let name = self.name();
         let mut notes = Vec::new();
+        let unused: Vec<String> = self
+            .written
+            .iter()
+            .filter(|(section, _)| !used.contains(&section.as_str()))
+            .map(|(section, _)| format!("[{section}]"))
+            .collect();
+        if !unused.is_empty() {
+            notes.push(format!(
+                "{name}: {} {} ignored by `ferrocam {command}` (it reads {})",
+                unused.join(", "),
+                if unused.len() == 1 { "is" } else { "are" },
+                used.iter()
+                    .map(|s| format!("[{s}]"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
         for (section, keys) in &self.written {
-            if !used.contains(&section.as_str()) {
-                notes.push(format!(
-                    "{name}: [{section}] is ignored by `ferrocam {command}` (it reads {})",
-                    used.iter()
-                        .map(|s| format!("[{s}]"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ));
-                continue;
-            }
             for (s, key, why) in ignored {
                 if s == section && keys.iter().any(|k| k == key) {
                     notes.push(format!(
@@ -174,8 +181,9 @@ impl Config {
     }
 
     /// This config as TOML with `[load]` replaced by the polynomial J_l(φ) = Σ a_i φ^i of
-    /// `coefficients` [kg·m²] over the stroke: a whole config that every command reads,
-    /// e.g. what `ferrocam estimate` fitted.
+    /// `coefficients` [kg·m²] over the stroke, e.g. what `ferrocam estimate` fitted: a
+    /// config every command reads, with `[cycle]`, `[axis]`, `[load]` and the sections that
+    /// differ from their defaults.
     ///
     /// # Errors
     /// If the config cannot be written as TOML.
@@ -186,7 +194,15 @@ impl Config {
             },
             ..self.clone()
         };
-        toml::to_string(&config).context("cannot write the config as TOML")
+        let table = |c: &Self| toml::Table::try_from(c).context("cannot write the config as TOML");
+        let (mut written, defaults) = (table(&config)?, table(&Self::reference())?);
+        // Only what differs from the defaults, besides the mechanism itself, so that a
+        // command reading it is told of no section it ignores without cause.
+        written.retain(|section, value| {
+            let section: &str = section.as_ref();
+            ["cycle", "axis", "load"].contains(&section) || defaults.get(section) != Some(value)
+        });
+        toml::to_string(&written).context("cannot write the config as TOML")
     }
 
     /// How error messages name this config: its path, or `built-in reference`.

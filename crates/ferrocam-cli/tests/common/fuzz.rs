@@ -536,9 +536,16 @@ pub fn case(commands: Vec<usize>) -> impl Strategy<Value = Case> {
                 }
                 args.push("c.toml".into());
             }
+            let mut seen = Vec::new();
             for (f, value) in flags {
-                args.push(spec.flags[f].0.to_owned());
-                args.extend(value);
+                // Each flag once (clap refuses repeats, which says nothing new), its value
+                // attached so that a negative number is not read as a flag.
+                if seen.contains(&f) {
+                    continue;
+                }
+                seen.push(f);
+                let flag = spec.flags[f].0;
+                args.push(value.map_or_else(|| flag.to_owned(), |v| format!("{flag}={v}")));
             }
             if spec.name != "check" {
                 args.extend(["--out".to_owned(), "out".to_owned()]);
