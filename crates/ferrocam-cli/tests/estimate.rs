@@ -299,3 +299,107 @@ fn bad_traces_name_the_row_and_value() {
     // No output is left behind by a failed run.
     assert!(!dir.join("out").exists());
 }
+
+/// The fit comes out as a config and a load table that the other commands read as they
+/// are.
+#[test]
+fn the_fit_is_a_config_and_a_load_table() {
+    let dir = scratch("fit_outputs");
+    write_trace(&dir, "trace.csv", HEADER, &synthetic_trace(80.0, 5.0));
+    succeeds(&dir, &["estimate", "trace.csv", "--json", "--out", "out"]);
+    let json = succeeds(
+        &dir,
+        &[
+            "optimize",
+            "out/fit.toml",
+            "--direction",
+            "forward",
+            "--json",
+            "--out",
+            "o",
+        ],
+    );
+    // Optimized on a fit 2.5 % from the reference load: close to its cheb7 optimum
+    // (13.398 N·m) — the fit is not the load, so not to the last digit.
+    let rms = json["forward"]["rms_after"].as_f64().unwrap();
+    assert!((rms - 13.398).abs() < 0.3, "{json}");
+    let fit_toml = std::fs::read_to_string(dir.join("out/fit.toml")).unwrap();
+    assert!(fit_toml.contains("kind = \"polynomial\""), "{fit_toml}");
+    std::fs::write(
+        dir.join("table.toml"),
+        "[load]\nkind = \"table\"\npath = \"out/fit_load.csv\"\n",
+    )
+    .unwrap();
+    let out = ferrocam(&dir, &["check", "table.toml"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A trace recorded without the torque injection gives moduli that mean nothing: the fit
+/// goes negative, and the run refuses it instead of writing it.
+#[test]
+fn a_trace_without_injection_is_refused() {
+    let dir = scratch("no_injection");
+    let rows: Vec<String> = synthetic_trace(80.0, 5.0)
+        .iter()
+        .map(|r| {
+            // The speed without the injected response, the torque of a slow movement.
+            let v: Vec<&str> = r.split(',').collect();
+            let t: f64 = v[0].parse().unwrap();
+            format!(
+                "{},{},{},{}",
+                v[0],
+                v[2],
+                0.01 * (7.0 * t).sin(),
+                0.3 + 0.05 * (3.0 * t).cos()
+            )
+        })
+        .collect();
+    write_trace(
+        &dir,
+        "silent.csv",
+        "t_s,theta_rad,speed_rad_s,torque_nm",
+        &rows,
+    );
+    fails(
+        &dir,
+        &["estimate", "silent.csv", "--out", "out"],
+        &["silent.csv: the estimate is not usable", "nothing written"],
+    );
+    assert!(!dir.join("out").exists());
+    // A trace in degrees given as radians leaves the stroke, named with its line.
+    let degrees: Vec<String> = synthetic_trace(80.0, 5.0)
+        .iter()
+        .map(|r| {
+            let v: Vec<&str> = r.split(',').collect();
+            let theta: f64 = v[2].parse().unwrap();
+            format!("{},{},{},{}", v[0], theta.to_degrees(), v[4], v[5])
+        })
+        .collect();
+    write_trace(
+        &dir,
+        "deg.csv",
+        "t_s,theta_rad,speed_rad_s,torque_nm",
+        &degrees,
+    );
+    fails(
+        &dir,
+        &["estimate", "deg.csv", "--out", "out"],
+        &["deg.csv:2: position `theta_rad` = 173.8 rad is outside the stroke"],
+    );
+    // Named `theta_deg`, the same numbers are read in degrees and estimate fine.
+    write_trace(
+        &dir,
+        "deg.csv",
+        "t_s,theta_deg,speed_rad_s,torque_nm",
+        &degrees,
+    );
+    let json = succeeds(&dir, &["estimate", "deg.csv", "--json", "--out", "out"]);
+    assert!(
+        json["rms_error_vs_reference"].as_f64().unwrap() < 0.03,
+        "{json}"
+    );
+}

@@ -251,3 +251,36 @@ fn the_report_renders_in_headless_chromium() {
     let png = std::fs::read(dir.join("report.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+/// The optimized profiles take `[optimize] degree` unless `[online] degree` or `--degree`
+/// says otherwise.
+#[test]
+fn online_takes_the_degree_of_optimize() {
+    let dir = scratch("degree");
+    std::fs::write(dir.join("d.toml"), "[optimize]\ndegree = 9\n").unwrap();
+    let args = [
+        "online",
+        "d.toml",
+        "--cycles",
+        "3",
+        "--mass-change",
+        "0@1",
+        "--json",
+    ];
+    let degree_of_cycle_3 = |extra: &[&str]| {
+        let mut all = args.to_vec();
+        all.extend_from_slice(extra);
+        all.extend(["--out", "o"]);
+        let out = ferrocam(&dir, &all);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // cheb_n has n − 5 free coefficients.
+        v["cycles"][2]["forward"]["free_coefficients"]
+            .as_array()
+            .unwrap()
+            .len()
+            + 5
+    };
+    assert_eq!(degree_of_cycle_3(&[]), 9);
+    assert_eq!(degree_of_cycle_3(&["--degree", "6"]), 6);
+}

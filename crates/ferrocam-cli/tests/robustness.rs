@@ -100,3 +100,275 @@ fn campaign() {
     }
     assert!(defects.is_empty(), "{} defects", defects.len());
 }
+
+/// Runs `args` in a fresh directory holding `files` and returns (verdict, stderr, stdout,
+/// seconds).
+fn run_case(
+    test: &str,
+    files: &[(&str, &str)],
+    args: &[&str],
+) -> (std::process::Output, f64, PathBuf) {
+    let dir = common::scratch("robustness", test, files);
+    let start = std::time::Instant::now();
+    let out = common::ferrocam(&dir, args);
+    (out, start.elapsed().as_secs_f64(), dir)
+}
+
+/// The inputs that panicked, aborted, hung or printed NaN before: each ends now in one
+/// clear error, quickly, naming the figure and the limit.
+#[test]
+fn the_known_bad_inputs_end_in_a_clear_error() {
+    let cases: &[(&str, &str, &[&str], &str)] = &[
+        (
+            "huge_t_ab",
+            "[cycle]\nt_ab = 1e308\n",
+            &["online", "c.toml"],
+            "t_ab must be <= 1e6 s, got 1e308",
+        ),
+        (
+            "long_t_ab",
+            "[cycle]\nt_ab = 1e5\n",
+            &["online", "c.toml"],
+            "more than the 1000000 a run may have",
+        ),
+        (
+            "slowdown",
+            "[estimation]\nslowdown = 1e6\n",
+            &["online", "c.toml"],
+            "more than the 1000000 a run may have",
+        ),
+        (
+            "cycles",
+            "",
+            &["online", "--cycles", "4294967295"],
+            "the run would take 5.154e12 samples",
+        ),
+        (
+            "stiff",
+            "[axis]\nstiffness = 1e12\n",
+            &["online", "c.toml"],
+            "needs 13406 RK4 sub-steps per sample",
+        ),
+        (
+            "light_rotor",
+            "[axis]\nrotor_inertia = 1e-12\n",
+            &["simulate", "c.toml"],
+            "rotor_inertia must be >= 1e-9 kg·m², got 1e-12",
+        ),
+        (
+            "light_rotor_check",
+            "[axis]\nrotor_inertia = 1e-8\n",
+            &["check", "c.toml"],
+            "fastest mode (stiffness k and damping b on 1/J_r + 1/J_l,min) at 3.999e7 rad/s",
+        ),
+        (
+            "degree",
+            "[optimize]\ndegree = 1000\n",
+            &["check", "c.toml"],
+            "[optimize] degree",
+        ),
+        (
+            "forgetting",
+            "[estimator]\nforgetting_factor = nan\n",
+            &["check", "c.toml"],
+            "forgetting_factor must be in (0, 1], got NaN",
+        ),
+        (
+            "online_cycles",
+            "[online]\ncycles = 0\n",
+            &["check", "c.toml"],
+            "[online] cycles must be >= 3",
+        ),
+        (
+            "estimate_beyond",
+            "",
+            &["simulate", "--cycles", "1", "--estimate"],
+            "--estimate: [simulation] estimation_cycle = 2 is not one of the 1 cycles",
+        ),
+        (
+            "sim_cycles",
+            "",
+            &["simulate", "--cycles", "4294967295"],
+            "more than the 1000000 a run may have",
+        ),
+        (
+            "bad_flag",
+            "",
+            &["optimize", "--direction", "sideways"],
+            "invalid value 'sideways'",
+        ),
+    ];
+    for (test, config, args, needle) in cases {
+        let mut args = args.to_vec();
+        args.extend(["--out", "out"]);
+        if args[0] == "check" {
+            args.truncate(args.len() - 2);
+        }
+        let (out, seconds, dir) = run_case(test, &[("c.toml", config)], &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{test}: {stderr}");
+        let errors: Vec<&str> = stderr
+            .lines()
+            .filter(|l| l.starts_with("error: "))
+            .collect();
+        assert_eq!(errors.len(), 1, "{test}: {stderr}");
+        assert!(
+            errors[0].contains(needle),
+            "{test}: `{needle}` missing in {stderr}"
+        );
+        // Refused before any work (a debug build on a shared machine: generous).
+        assert!(seconds < 20.0, "{test}: {seconds} s");
+        assert!(!dir.join("out").exists(), "{test}: output written");
+    }
+}
+
+#[test]
+fn a_fifo_is_refused_instead_of_read() {
+    let dir = common::scratch("robustness", "fifo", &[]);
+    let status = std::process::Command::new("mkfifo")
+        .arg(dir.join("c.toml"))
+        .status();
+    if !status.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: no mkfifo here");
+        return;
+    }
+    let stderr = common::fails(&dir, &["check", "c.toml"]);
+    assert!(stderr.contains("not a regular file"), "{stderr}");
+}
+
+#[test]
+fn a_full_stdout_is_an_error_not_a_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("skipped: no /dev/full here");
+        return;
+    };
+    let dir = common::scratch("robustness", "full", &[]);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ferrocam"))
+        .args(["optimize", "--out", "out"])
+        .current_dir(&dir)
+        .stdout(full)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("error: cannot write to stdout") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn input_files_as_people_have_them() {
+    // A load table with a byte-order mark and CRLF line ends reads like a plain one.
+    let rows = "theta_deg,inertia_kgm2\n0,0.002\n60,0.004\n120,0.005\n180,0.002\n";
+    let crlf = format!("\u{feff}{}", rows.replace('\n', "\r\n"));
+    let config = "\u{feff}[load]\r\nkind = \"table\"\r\npath = \"j.csv\"\r\n";
+    let (out, _, _) = run_case(
+        "bom_crlf",
+        &[("c.toml", config), ("j.csv", &crlf)],
+        &["check", "c.toml"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A duplicate column is refused, naming both.
+    let dup =
+        "theta_deg,inertia_kgm2,inertia_kgm2\n0,0.002,1\n60,0.004,1\n120,0.005,1\n180,0.002,1\n";
+    let (out, _, _) = run_case(
+        "dup_column",
+        &[
+            ("c.toml", "[load]\nkind = \"table\"\npath = \"j.csv\"\n"),
+            ("j.csv", dup),
+        ],
+        &["check", "c.toml"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("j.csv:1: duplicate column `inertia_kgm2` (columns 2 and 3)"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn what_a_command_ignores_is_said() {
+    let config = "[online]\ncycles = 7\n[simulation]\ncycles = 2\n";
+    let (out, _, _) = run_case(
+        "ignored",
+        &[("c.toml", config)],
+        &[
+            "optimize",
+            "c.toml",
+            "--direction",
+            "forward",
+            "--out",
+            "out",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("note: c.toml: [online], [simulation] are ignored by `ferrocam optimize`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn simulate_warns_when_the_drive_saturates() {
+    let (out, _, _) = run_case(
+        "saturation",
+        &[],
+        &["simulate", "--cycles", "1", "--json", "--out", "out"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // cheb5 backward needs about 63 N·m of the drive's 42 N·m.
+    assert!(
+        stderr.contains("warning: the drive saturated at its peak torque of 42 N·m in 41 samples of the backward B→A movement of cycle 1"),
+        "{stderr}"
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["warnings"].as_array().map(Vec::len), Some(1), "{json}");
+}
+
+/// SIGTERM in the middle of writing the output removes the hidden temporaries and exits
+/// with 130; nothing half-written appears.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_leaves_no_temporary() {
+    let dir = common::scratch("robustness", "interrupt", &[]);
+    for delay_ms in [200_u64, 600, 1200] {
+        let _ = std::fs::remove_dir_all(dir.join("out"));
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ferrocam"))
+            .args(["simulate", "--cycles", "40", "--out", "out"])
+            .current_dir(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        let _ = std::process::Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status();
+        let status = child.wait().unwrap();
+        let names: Vec<String> = std::fs::read_dir(dir.join("out"))
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            names.iter().all(|n| !n.contains(".tmp-")),
+            "after {delay_ms} ms: {names:?}"
+        );
+        // Either it finished first (all three files) or it was interrupted (none).
+        if status.code() == Some(130) {
+            assert!(names.is_empty(), "{names:?}");
+        } else {
+            assert!(status.success(), "{status:?}");
+            assert_eq!(names.len(), 3, "{names:?}");
+        }
+    }
+}

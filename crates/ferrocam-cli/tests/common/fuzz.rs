@@ -178,7 +178,7 @@ pub const KEYS: &[(&str, &str, Kind)] = &[
 /// and the reference values scaled by a random factor.
 fn extreme_float() -> impl Strategy<Value = f64> {
     prop_oneof![
-        select(vec![
+        6 => select(vec![
             0.0,
             -0.0,
             -1.0,
@@ -194,8 +194,8 @@ fn extreme_float() -> impl Strategy<Value = f64> {
             f64::INFINITY,
             f64::NEG_INFINITY,
         ]),
-        -10.0..10.0_f64,
-        (-12..12_i32, 1.0..10.0_f64).prop_map(|(e, m)| m * 10f64.powi(e)),
+        2 => -10.0..10.0_f64,
+        2 => (-12..12_i32, 1.0..10.0_f64).prop_map(|(e, m)| m * 10f64.powi(e)),
     ]
 }
 
@@ -371,7 +371,7 @@ fn config_text() -> impl Strategy<Value = Vec<u8>> {
     (
         proptest::collection::vec(
             (0..KEYS.len()).prop_flat_map(|i| toml_value(KEYS[i].2).prop_map(move |v| (i, v))),
-            0..4,
+            1..3,
         ),
         proptest::option::of(load_section()),
         any::<bool>(),

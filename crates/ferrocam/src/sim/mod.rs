@@ -95,16 +95,17 @@ pub enum SimError {
         /// [`MAX_RUN_SUBSTEPS`].
         limit: u64,
     },
-    /// The two-mass coupling is so stiff (or the rotor so light) that resolving its
-    /// resonance would take more than [`MAX_SUBSTEPS`] RK4 sub-steps per sample.
+    /// The two-mass coupling is so stiff or so damped (or the rotor so light) that
+    /// resolving its fastest mode would take more than [`MAX_SUBSTEPS`] RK4 sub-steps per
+    /// sample.
     #[error(
-        "the coupling resonance sqrt(k (1/J_r + 1/J_l,min)) = {} rad/s needs {} RK4 sub-steps per sample of {sample_time} s, more than the {limit} allowed (resonance x sample time <= {}); use a softer coupling (stiffness), a heavier rotor, a shorter sample time, or the one-mass plant for a rigid coupling",
+        "the coupling's fastest mode (stiffness k and damping b on 1/J_r + 1/J_l,min) at {} rad/s needs {} RK4 sub-steps per sample of {sample_time} s, more than the {limit} allowed (rate x sample time <= {}); use a softer or less damped coupling, a heavier rotor, a shorter sample time, or the one-mass plant for a rigid coupling",
         Approx(*resonance),
         Approx(*substeps),
         Approx(f64::from(*limit) * MAX_PHASE_PER_SUBSTEP)
     )]
     TooStiff {
-        /// ω_max \[rad/s\].
+        /// The fastest mode's rate |λ|max \[1/s\].
         resonance: f64,
         /// The sub-steps it would need per sample.
         substeps: f64,

@@ -66,9 +66,10 @@ pub trait Plant {
 /// J_l(θ_l) θ̈_l + ½ J_l'(θ_l) θ̇_l² + T_l(θ_l) = k(θ − θ_l) + b(θ̇ − θ̇_l).
 ///
 /// Each sample t_s is split into n equal RK4 sub-steps with
-/// n = ⌈ω_max t_s / [`MAX_PHASE_PER_SUBSTEP`]⌉, where
-/// ω_max = √(k (1/J_r + 1/J_l,min)) is the coupling resonance at the smallest load inertia
-/// on the stroke (the fastest mode). The torque is held over the sample (zero-order hold,
+/// n = ⌈ω_max t_s / [`MAX_PHASE_PER_SUBSTEP`]⌉, where ω_max is the fastest mode of the
+/// coupling at the smallest load inertia on the stroke: the resonance √(k (1/J_r + 1/J_l,min))
+/// while the coupling oscillates, the faster real root when its damping b is so high
+/// (a very light rotor) that it does not. The torque is held over the sample (zero-order hold,
 /// like a drive).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoMass<L> {
@@ -95,12 +96,14 @@ impl<L: Load> TwoMass<L> {
         check_positive("stroke", "> 0 rad", stroke)?;
         check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
         let (min_inertia, _) = crate::load::inertia_range(&load, stroke, INERTIA_SCAN);
-        let omega_max = if min_inertia > 0.0 {
-            sqrt(axis.stiffness * (1.0 / axis.rotor_inertia + 1.0 / min_inertia))
-        } else {
-            // A massless load node: the coupling acts on the rotor alone.
-            sqrt(axis.stiffness / axis.rotor_inertia)
-        };
+        // 1/J_r + 1/J_l,min; a massless load node leaves the coupling on the rotor alone.
+        let mobility = 1.0 / axis.rotor_inertia
+            + if min_inertia > 0.0 {
+                1.0 / min_inertia
+            } else {
+                0.0
+            };
+        let omega_max = fastest_mode(axis.stiffness, axis.damping, mobility);
         let substeps = ceil(omega_max * axis.sample_time / MAX_PHASE_PER_SUBSTEP).max(1.0);
         // Also catches a non-finite resonance (J_r + J_l,min underflowing to nothing).
         if !(substeps.is_finite() && substeps <= f64::from(MAX_SUBSTEPS)) {
@@ -198,6 +201,19 @@ impl<L: Load> Plant for TwoMass<L> {
 
     fn substeps_per_sample(&self) -> u32 {
         self.substeps
+    }
+}
+
+/// |λ|max \[1/s\] of the coupling mode ẍ + b m ẋ + k m x = 0 (x = θ − θ_l, m = `mobility`
+/// = 1/J_r + 1/J_l): √(k m) while it oscillates, (b m + √(b²m² − 4 k m))/2 once the
+/// damping makes it real — then the faster real root, which RK4 must resolve as well.
+fn fastest_mode(stiffness: f64, damping: f64, mobility: f64) -> f64 {
+    let (km, bm) = (stiffness * mobility, damping * mobility);
+    let discriminant = bm * bm - 4.0 * km;
+    if discriminant > 0.0 {
+        0.5 * (bm + sqrt(discriminant))
+    } else {
+        sqrt(km)
     }
 }
 
