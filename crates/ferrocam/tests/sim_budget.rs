@@ -123,10 +123,10 @@ proptest! {
         let estimation = config.estimation.as_mut().unwrap();
         estimation.slowdown = slowdown;
         estimation.max_settle_time = settle;
-        if let Ok(sim) = simulation(config) {
-            if let Ok(bound) = sim.check_run(cycles) {
-                prop_assert!(bound <= MAX_RUN_SAMPLES);
-            }
+        if let Ok(sim) = simulation(config)
+            && let Ok(bound) = sim.check_run(cycles)
+        {
+            prop_assert!(bound <= MAX_RUN_SAMPLES);
         }
     }
 }

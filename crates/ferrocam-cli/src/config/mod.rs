@@ -199,7 +199,6 @@ impl Config {
         // Only what differs from the defaults, besides the mechanism itself, so that a
         // command reading it is told of no section it ignores without cause.
         written.retain(|section, value| {
-            let section: &str = section.as_ref();
             ["cycle", "axis", "load"].contains(&section) || defaults.get(section) != Some(value)
         });
         toml::to_string(&written).context("cannot write the config as TOML")

@@ -79,7 +79,7 @@ impl IntervalFit {
             });
         }
         let fraction = (self.covered.1.min(stroke) - self.covered.0.max(0.0)) / stroke;
-        if !(fraction >= MIN_COVERAGE) {
+        if fraction.is_nan() || fraction < MIN_COVERAGE {
             return Err(FitRejected::Coverage {
                 covered: self.covered,
                 fraction: fraction.max(0.0),
