@@ -239,6 +239,18 @@ pub fn print(text: &str) -> Result<()> {
         .context("cannot write to stdout")
 }
 
+/// `v` for a human table: `decimals` decimals, or an exponent with three where fixed
+/// notation would spell out more than seven digits before the point (`1.235e18`), padded
+/// to `width`.
+#[must_use]
+pub fn table_number(v: f64, decimals: usize, width: usize) -> String {
+    if v.is_finite() && v.abs() >= 1e7 {
+        format!("{v:>width$.3e}")
+    } else {
+        format!("{v:>width$.decimals$}")
+    }
+}
+
 /// Locks `dir` for this run, waiting up to [`LOCK_WAIT`] for another run that holds it.
 #[cfg(unix)]
 fn lock_directory(dir: &Path) -> Result<Option<File>> {
@@ -388,6 +400,14 @@ mod tests {
         );
         assert_eq!(names(&dir), ["a.csv"]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn table_numbers_switch_to_an_exponent_when_huge() {
+        assert_eq!(table_number(13.3981, 3, 8), "  13.398");
+        assert_eq!(table_number(1.2345e18, 3, 10), "  1.234e18");
+        assert_eq!(table_number(-9_999_999.0, 1, 0), "-9999999.0");
+        assert_eq!(table_number(-1.5e7, 1, 0), "-1.500e7");
     }
 
     #[test]

@@ -31,12 +31,6 @@ impl Warnings {
     pub fn as_slice(&self) -> &[String] {
         &self.0
     }
-
-    /// Whether there is none.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
 }
 
 impl Extend<String> for Warnings {

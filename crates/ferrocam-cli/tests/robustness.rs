@@ -81,9 +81,15 @@ fn campaign() {
     let strategy = case(all_commands());
     let mut counts: BTreeMap<(&str, &str), usize> = BTreeMap::new();
     let mut defects = Vec::new();
+    let mut slowest = (0.0, Vec::new());
     for _ in 0..cases {
         let c = strategy.new_tree(&mut runner).unwrap().current();
+        let start = std::time::Instant::now();
         let verdict = judge(&bin, &dir, &c, limit);
+        let seconds = start.elapsed().as_secs_f64();
+        if seconds > slowest.0 {
+            slowest = (seconds, c.args.clone());
+        }
         *counts
             .entry((c.args[0].as_str().to_owned().leak(), verdict.class()))
             .or_default() += 1;
@@ -95,6 +101,7 @@ fn campaign() {
     for ((command, class), n) in &counts {
         println!("  {command:10} {class:20} {n}");
     }
+    println!("slowest run: {:.2} s for {:?}", slowest.0, slowest.1);
     for d in defects.iter().take(40) {
         println!("DEFECT {d}");
     }

@@ -12,7 +12,7 @@ use ferrocam::torque::{LoadTorque, TorqueFigures, TorqueProblem};
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::{Config, Machine};
-use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::output::{OutDir, print, table_number};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
@@ -231,7 +231,9 @@ pub fn table(job: &Job, results: &[MovementResult]) -> String {
         for (label, rms, peak) in rows {
             let _ = writeln!(
                 s,
-                "  {label:<18} {rms:>12.3} {peak:>12.3} {:>13} {:>11} {:>13} {:>11}",
+                "  {label:<18} {} {} {:>13} {:>11} {:>13} {:>11}",
+                table_number(rms, 3, 12),
+                table_number(peak, 3, 12),
                 percent(rms, cheb5.rms),
                 percent(rms, third.rms),
                 percent(peak, cheb5.peak),

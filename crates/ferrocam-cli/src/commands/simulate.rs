@@ -16,7 +16,7 @@ use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
-use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::output::{OutDir, print, table_number};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::progress::Progress;
 use ferrocam_cli::warnings::Warnings;
@@ -268,14 +268,14 @@ pub fn run(args: &Args) -> Result<()> {
     for m in &moves {
         writeln!(
             text,
-            "  {:5}  {:14}  {:9.2}  {:11.3}  {:11.3}  {:16.3}  {:16.3}  {:9}",
+            "  {:5}  {:14}  {}  {}  {}  {}  {}  {:9}",
             m.cycle,
             phase_name(m.phase),
-            m.duration * 1e3,
-            m.rms_torque,
-            m.max_torque,
-            m.max_tracking_error * 1e3,
-            m.final_tracking_error * 1e3,
+            table_number(m.duration * 1e3, 2, 9),
+            table_number(m.rms_torque, 3, 11),
+            table_number(m.max_torque, 3, 11),
+            table_number(m.max_tracking_error * 1e3, 3, 16),
+            table_number(m.final_tracking_error * 1e3, 3, 16),
             m.saturated_samples,
         )?;
     }
