@@ -370,12 +370,13 @@ fn an_interrupted_run_leaves_no_temporary() {
             names.iter().all(|n| !n.contains(".tmp-")),
             "after {delay_ms} ms: {names:?}"
         );
-        // Either it finished first (all three files) or it was interrupted (none).
-        if status.code() == Some(130) {
-            assert!(names.is_empty(), "{names:?}");
-        } else {
-            assert!(status.success(), "{status:?}");
+        // Either it finished first (all three files) or it was interrupted (none; exit
+        // 130 once the handler is installed, which takes milliseconds after the start).
+        if status.success() {
             assert_eq!(names.len(), 3, "{names:?}");
+        } else {
+            assert!(names.is_empty(), "{status:?}: {names:?}");
+            assert!(matches!(status.code(), Some(130) | None), "{status:?}");
         }
     }
 }

@@ -51,7 +51,7 @@ impl Axis {
 pub const MIN_SAMPLES_PER_MOVEMENT: u32 = 10;
 
 /// A point-to-point cycle: A→B in `t_ab`, rest in B for `t_b`, B→A in `t_ba`, rest in A
-/// for `t_a` (paper §4.2, Fig. 12).
+/// for `t_a` (Vanbecelaere et al. 2022, §4.2, Fig. 12).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CycleTimes {
     /// Stroke Δθ from A to B \[rad\], > 0.

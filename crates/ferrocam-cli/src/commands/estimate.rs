@@ -58,6 +58,10 @@ pub struct Args {
     pub estimating_column: Option<String>,
 }
 
+/// The most rows a trace may have: 2·10⁶, 500 s at 0.25 ms (about 250 MB in memory with
+/// the estimates).
+const MAX_TRACE_ROWS: usize = 2_000_000;
+
 /// The sections `estimate` reads.
 const SECTIONS: [&str; 5] = ["cycle", "axis", "load", "estimation", "estimator"];
 
@@ -385,6 +389,11 @@ fn read_trace(path: &Path, args: &Args, sample_time: f64, stroke: f64) -> Result
     let mut times = Vec::new();
     let mut measurements = Vec::new();
     for record in reader.records() {
+        anyhow::ensure!(
+            times.len() < MAX_TRACE_ROWS,
+            "{name}: more than the {MAX_TRACE_ROWS} rows a trace may have (at [axis] sample_time = {sample_time} s: {} s); cut it to the estimation movements",
+            Approx(MAX_TRACE_ROWS as f64 * sample_time)
+        );
         let record = record.map_err(|err| {
             let line = err.position().map_or(0, csv::Position::line);
             anyhow::anyhow!("{name}:{line}: malformed row: {err}")

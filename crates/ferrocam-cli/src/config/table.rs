@@ -14,6 +14,9 @@ const THETA: &str = "theta_deg";
 const INERTIA: &str = "inertia_kgm2";
 const TORQUE: &str = "load_torque_nm";
 
+/// The most rows a load table may have: 10⁶, a row every 0.0002° over a half turn.
+const MAX_ROWS: usize = 1_000_000;
+
 /// One parsed row with the file line it came from.
 struct Row {
     line: u64,
@@ -48,6 +51,10 @@ pub fn read(path: &Path) -> Result<TableLoad> {
 
     let mut rows = Vec::new();
     for record in reader.records() {
+        anyhow::ensure!(
+            rows.len() < MAX_ROWS,
+            "{name}: more than the {MAX_ROWS} rows a load table may have (the spline needs no more; thin the table)"
+        );
         let record = record.map_err(|err| {
             let line = err.position().map_or(0, csv::Position::line);
             anyhow!("{name}:{line}: {}", csv_problem(&err))

@@ -1,5 +1,5 @@
 //! The per-sample inertia estimator: two sliding DFTs → modulus → both roots → selection →
-//! recursive polynomial fit (paper Fig. 8 and 12).
+//! recursive polynomial fit (Vanbecelaere et al. 2022, Fig. 8 and 12).
 
 use super::conversion::{InertiaRoots, ModulusToInertia};
 use super::rls::{FitConfig, PolynomialFit};
@@ -91,7 +91,7 @@ pub struct Measurement {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
     /// Position θ(n − (N−1)/2) \[rad\]: the centre of the DFT window, to which the modulus
-    /// belongs (the paper's N/2 delay; for even N the mean of the two middle samples).
+    /// belongs (the N/2 delay of Vanbecelaere et al. 2022; for even N the mean of the two middle samples).
     pub position: f64,
     /// M = |X₁\[θ̇\]|/|X₁\[T\]| (eq. 14) [(rad/s)/(N·m)], NaN until the first window is full.
     pub modulus: f64,
@@ -138,7 +138,7 @@ impl Estimate {
 /// modulus is converted to both roots; after two windows the selected root, at the
 /// delayed position, updates the fit. On the falling edge of x_est the fit is finished:
 /// it becomes [`last_fit`](Self::last_fit), its samples are forgotten and its parameters
-/// seed the next interval's fit (paper §4.4), so a payload change is captured from the first
+/// seed the next interval's fit (Vanbecelaere et al. 2022, §4.4), so a payload change is captured from the first
 /// estimation movement after it.
 ///
 /// ```
@@ -240,7 +240,7 @@ impl<const W: usize> InertiaEstimator<W> {
         let choice = self.selector.step(modulus, roots);
         let half = n - 1;
         let position = 0.5 * (self.positions.get(half / 2) + self.positions.get(half.div_ceil(2)));
-        // Two whole windows before the first estimate (paper §4.3).
+        // Two whole windows before the first estimate (Vanbecelaere et al. 2022, §4.3).
         let inertia = if self.torque.pushed() > 2 * n {
             choice.inertia
         } else {

@@ -1,4 +1,4 @@
-//! On-line inertia estimation (paper §3, §4.3–4.4, §5.1; SPEC §3).
+//! On-line inertia estimation (Vanbecelaere et al. 2022, §3, §4.3–4.4, §5.1).
 //!
 //! A torque A·sin(2πft) is injected during the slowed estimation movement (x_est high).
 //! Per controller sample the [`InertiaEstimator`]
@@ -16,6 +16,11 @@
 //! [`estimate_trace`] (feature `alloc`) runs it over a recorded trace.
 //!
 //! Units: kg·m², rad, rad/s, N·m, s, Hz; M in (rad/s)/(N·m).
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 
 mod accuracy;
 mod conversion;

@@ -1,4 +1,4 @@
-//! On-line motion profile optimization end to end (paper §4.1 Fig. 12–13, §4.5, §5.2
+//! On-line motion profile optimization end to end (Vanbecelaere et al. 2022, §4.1 Fig. 12–13, §4.5, §5.2
 //! Fig. 24, §6).
 //!
 //! See [`run_adaptive`] and [`offline_comparison`].
@@ -26,7 +26,7 @@ pub struct Trigger {
     pub every: Option<u32>,
     /// Estimate in the next cycle when the measured RMS torque of a full-speed movement
     /// exceeds (1 + `rms_rise`) times its value in the first cycle that ran the latest
-    /// optimized profiles (> 0; paper §6); `None`: no such trigger.
+    /// optimized profiles (> 0; Vanbecelaere et al. 2022, §6); `None`: no such trigger.
     pub rms_rise: Option<f64>,
 }
 
@@ -36,7 +36,7 @@ pub struct AdaptiveSettings {
     /// Cycles to run; more than the first estimation cycle, so that an optimized cycle
     /// follows it.
     pub cycles: u32,
-    /// Degree of the optimized Chebyshev profiles (paper: 7).
+    /// Degree of the optimized Chebyshev profiles (Vanbecelaere et al. 2022: 7).
     pub degree: usize,
     /// Whether the objective includes the load torque (the estimate carries none).
     pub load_torque: LoadTorque,
@@ -47,7 +47,7 @@ pub struct AdaptiveSettings {
 }
 
 impl AdaptiveSettings {
-    /// The paper's loop: degree 7, re-estimation when a movement's RMS torque rises 5 %.
+    /// The loop of Vanbecelaere et al. 2022: degree 7, re-estimation when a movement's RMS torque rises 5 %.
     /// On the reference mechanism a +20 % sledge mass raises the backward RMS torque of the
     /// optimized profile by 6.6 %, while an unchanged machine with the noise preset
     /// scatters by less than 0.1 % from cycle to cycle (`tests/online_loop.rs`).
@@ -99,7 +99,7 @@ impl<N: Load> Load for Feedforward<N> {
 /// Why an estimation took place.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Cause {
-    /// The first estimation (paper Fig. 13: cycle 2).
+    /// The first estimation (Vanbecelaere et al. 2022, Fig. 13: cycle 2).
     First,
     /// The fixed schedule ([`Trigger::every`]).
     Schedule,
@@ -505,8 +505,8 @@ impl Loop<'_> {
 
 /// Runs the on-line loop.
 ///
-/// It runs the closed loop cycle after cycle and does what the paper's
-/// controller does:
+/// It runs the closed loop cycle after cycle and does what the controller of
+/// Vanbecelaere et al. 2022 does:
 ///
 /// 1. cycle 1 at full speed with cheb5 both ways; the feedforward uses the nominal load
 ///    (what the machine builder knows);

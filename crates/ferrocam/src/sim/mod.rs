@@ -5,6 +5,11 @@
 //! A [`Simulation`] advances one controller sample per [`Simulation::step`] without
 //! allocating; [`Simulation::run_cycles`] (feature `alloc`) records a whole trace.
 //!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
+//!
 //! ```
 //! use ferrocam::profile::{Chebyshev, Direction};
 //! use ferrocam::reference;

@@ -1,6 +1,6 @@
 use crate::load::{Load, LoadError, check_motion};
 
-/// A load that changes once during a run (a payload picked up, paper §5.2): `before` until
+/// A load that changes once during a run (a payload picked up, Vanbecelaere et al. 2022, §5.2): `before` until
 /// [`Payload::change`] is called, `after` from then on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Payload<L> {

@@ -60,7 +60,7 @@ pub trait Plant {
     }
 }
 
-/// The two-mass model of eq. (1) (SPEC §6 sign convention):
+/// The two-mass model of eq. (1) (T_l positive where the motor must supply it):
 ///
 /// J_r θ̈ = T − b(θ̇ − θ̇_l) − k(θ − θ_l),
 /// J_l(θ_l) θ̈_l + ½ J_l'(θ_l) θ̇_l² + T_l(θ_l) = k(θ − θ_l) + b(θ̇ − θ̇_l).

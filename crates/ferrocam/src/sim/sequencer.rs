@@ -1,4 +1,4 @@
-//! The point-to-point cycle sequencer of §4.2 of the on-line optimization paper: the
+//! The point-to-point cycle sequencer of §4.2 of Vanbecelaere et al. 2022: the
 //! booleans x_AB, x_B, x_BA, x_A and x_est, the reference θ* of eq. (22), and the slowed
 //! estimation movement (real-time block: no allocation).
 
@@ -32,12 +32,12 @@ pub struct Flags {
 /// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
 /// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
 /// estimation cycle: the full t_A (at least the one sample at which x_est fell) follows the
-/// fall of x_est, as the on-line optimizer runs there (paper §4.5).
+/// fall of x_est, as the on-line optimizer runs there (Vanbecelaere et al. 2022, §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
-    /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
+    /// The 1-based cycle whose backward movement is the estimation movement (Vanbecelaere et al. 2022: 2).
     pub cycle: u32,
-    /// Slow-down factor of that movement (≥ 1; paper: 10).
+    /// Slow-down factor of that movement (≥ 1; Vanbecelaere et al. 2022: 10).
     pub slowdown: f64,
     /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) \[samples\].
     pub window: u32,

@@ -73,13 +73,13 @@ pub fn divergence(s: &Sample) -> Option<SimError> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationSettings {
     /// 1-based cycle whose backward movement is slowed down and carries the injection
-    /// (paper: 2).
+    /// (Vanbecelaere et al. 2022: 2).
     pub cycle: u32,
     /// Tracking frequency f \[Hz\]; N = 1/(f t_s) must be an integer.
     pub frequency: f64,
     /// Injection amplitude A [N·m].
     pub amplitude: f64,
-    /// Slow-down factor of the estimation movement (≥ 1; paper: 10).
+    /// Slow-down factor of the estimation movement (≥ 1; Vanbecelaere et al. 2022: 10).
     pub slowdown: f64,
     /// Settling tolerance \[rad\] on the tracking error θ* − θ averaged over one injection
     /// period; x_est falls after the first such period within it (see
@@ -237,7 +237,7 @@ impl<P: Plant, L: Load, M: MotionLaw> Simulation<P, L, M> {
 }
 
 impl<P: Plant, L: Load> Simulation<P, L, Chebyshev> {
-    /// [`Simulation::new`] with the paper's starting profiles, cheb5 both ways (cycle 1 of
+    /// [`Simulation::new`] with the starting profiles of Vanbecelaere et al. 2022, cheb5 both ways (cycle 1 of
     /// the on-line loop, before any estimate or optimization).
     ///
     /// ```
@@ -425,7 +425,7 @@ where
     X: Load,
 {
     /// As [`Simulation::run_cycles_with`], switching the plant's payload at `change`
-    /// (paper §5.2: the sledge mass +20 % after the forward movement of cycle 2); the plant
+    /// (Vanbecelaere et al. 2022, §5.2: the sledge mass +20 % after the forward movement of cycle 2); the plant
     /// carries the new load from the sample at `change` on.
     ///
     /// # Errors
