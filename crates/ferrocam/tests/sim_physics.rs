@@ -357,7 +357,8 @@ fn sampled_stability_limit_matches_the_simulated_loop() {
             let mut gains = reference::controller();
             gains.speed_gain = kps;
             let mut wide = axis;
-            wide.peak_torque = 1e12;
+            // As good as unlimited: the largest peak torque an axis may have.
+            wide.peak_torque = 1e7;
             let load = ConstantLoad::new(jl).unwrap();
             let mut plant = TwoMass::new(&wide, load, 1.0).unwrap();
             let mut controller = Controller::new(
