@@ -37,7 +37,13 @@ fn json_has_exactly_the_documented_fields_and_the_spec_figures() {
     assert!(out.status.success(), "{}", stderr(&out));
     let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let top: Vec<&String> = value.as_object().unwrap().keys().collect();
-    assert_eq!(top, ["backward", "forward"]);
+    // The movements and the warnings (cheb5's backward peak exceeds the drive's 42 N·m).
+    assert_eq!(top, ["backward", "forward", "warnings"]);
+    assert_eq!(
+        value["warnings"].as_array().map(Vec::len),
+        Some(1),
+        "{value}"
+    );
     for movement in ["forward", "backward"] {
         let record = value[movement].as_object().unwrap();
         let mut keys: Vec<&str> = record.keys().map(String::as_str).collect();
@@ -89,7 +95,7 @@ fn one_direction_gives_one_record() {
     assert!(out.status.success(), "{}", stderr(&out));
     let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let keys: Vec<&String> = value.as_object().unwrap().keys().collect();
-    assert_eq!(keys, ["backward"]);
+    assert_eq!(keys, ["backward", "warnings"]);
     assert_eq!(
         value["backward"]["free_coefficients"]
             .as_array()

@@ -171,13 +171,20 @@ fn bad_simulation_input_is_named() {
             "too_many_cycles",
             "",
             &["simulate", "--cycles", "100000000"],
-            &["config.toml", "100000000 cycles are", "use fewer --cycles"],
+            &[
+                "config.toml",
+                "the run would take 1.2e11 samples, more than the 1000000",
+                "use fewer cycles",
+            ],
         ),
         (
             "zero_cycles",
             "[simulation]\ncycles = 0\n",
             &["simulate"],
-            &["config.toml", "cycles must be >= 1"],
+            &[
+                "config.toml",
+                "[simulation] cycles or --cycles) must be >= 1, got 0",
+            ],
         ),
         (
             "noise",
