@@ -8,7 +8,7 @@ use crate::math::sqrt;
 pub const FIT_ERROR_POINTS: usize = 2000;
 
 /// ε = RMS(Ĵ_l − J_l) / mean(J_l), evenly weighted over the stroke [0, `stroke`] \[rad\]
-/// (the normalized RMS error of paper §4.4, Fig. 18: about 0.03 on the paper's machine).
+/// (the normalized RMS error of Vanbecelaere et al. 2022, §4.4, Fig. 18: about 0.03 on their machine).
 ///
 /// ```
 /// use ferrocam::estimate::fit_error;

@@ -1,5 +1,6 @@
-//! Modulus → load inertia: both roots of the inverted eq. (15), i.e. eq. (16) in the form
-//! SPEC §3 verified. The modulus itself and the switching point (J_ls, M_s) of eq. (23) are
+//! Modulus → load inertia: both roots of the inverted eq. (15) of Vanbecelaere et al. 2022,
+//! i.e. their eq. (16) with its A corrected (the round trip J_l → M → J_l is tested). The
+//! modulus itself and the switching point (J_ls, M_s) of eq. (23) are
 //! [`crate::freq::modulus`] and [`crate::freq::switching_inertia`].
 
 use crate::machine::Axis;
@@ -22,9 +23,9 @@ pub struct InertiaRoots {
 /// root per call.
 ///
 /// Eq. (15) squared and cleared of fractions is a quadratic a J_l² + b_q J_l + c = 0
-/// (SPEC §3) with a = M²α − ω⁴, b_q = 2ω²(M²β + k), c = γ(M²J_r²ω² − 1). Its roots are
+/// with a = M²α − ω⁴, b_q = 2ω²(M²β + k), c = γ(M²J_r²ω² − 1). Its roots are
 /// taken in the cancellation-free form (q = −(b_q + sgn(b_q)√Δ)/2, roots q/a and c/q), and
-/// J_l1 is the root (−b_q + √Δ)/(2a) — the paper's (A + √B)/C.
+/// J_l1 is the root (−b_q + √Δ)/(2a) — the (A + √B)/C of Vanbecelaere et al. 2022.
 ///
 /// Conditioning: near J_ls, dM/dJ_l → 0, so a relative error ε of M moves the root by
 /// about ε/(2x) relative, x = |J_l − J_ls|/J_ls. With M exact to rounding (ε ≈ 10⁻¹⁶) the
@@ -162,7 +163,7 @@ mod tests {
         }
     }
 
-    /// The paper's closed form (A ± √B)/C of eq. (16), with A as SPEC §3 corrects it, gives
+    /// The closed form (A ± √B)/C of eq. (16) of Vanbecelaere et al. 2022, with A corrected, gives
     /// the same numbers, lower = +√B.
     #[test]
     fn roots_agree_with_the_papers_closed_form() {
@@ -191,7 +192,7 @@ mod tests {
         }
     }
 
-    /// SPEC §4: the reference stroke's inertia range [kg·m²].
+    /// The built-in mechanism: the reference stroke's inertia range [kg·m²].
     const J_MIN: f64 = 0.001384;
     const J_MAX: f64 = 0.008867;
 

@@ -1,5 +1,5 @@
 //! Recursive least-squares fit of J_l as a polynomial in the scaled position φ
-//! (paper §4.4, eq. 24–26).
+//! (Vanbecelaere et al. 2022, §4.4, eq. 24–26).
 
 use crate::error::{InvalidValue, check_positive};
 use crate::load::{MAX_POLYNOMIAL_DEGREE, PolynomialLoad};
@@ -9,7 +9,7 @@ use crate::numerics::clenshaw;
 pub const MAX_FIT_DEGREE: usize = MAX_POLYNOMIAL_DEGREE;
 const CAP: usize = MAX_FIT_DEGREE + 1;
 
-/// Default polynomial degree (the paper's trade-off, eq. 24).
+/// Default polynomial degree (the trade-off of Vanbecelaere et al. 2022, eq. 24).
 pub const DEFAULT_FIT_DEGREE: usize = 5;
 
 /// Default initial covariance P₀ = δ·I: the previous cycle's parameters enter each new fit
@@ -94,7 +94,7 @@ pub struct PolynomialFit {
 }
 
 impl PolynomialFit {
-    /// A fit with all parameters zero (no initial guess needed, as in the paper).
+    /// A fit with all parameters zero (no initial guess needed, as in Vanbecelaere et al. 2022).
     ///
     /// # Errors
     /// [`InvalidValue`] if `config` is invalid.

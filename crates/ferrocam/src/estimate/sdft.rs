@@ -60,7 +60,7 @@ pub fn tracking_window(frequency: f64, sample_time: f64) -> Result<u32, Tracking
 /// Tracks the first DFT bin (h = 1) of the last `N` samples of a signal, one sample at a
 /// time, in O(1) work and fixed-size state (`W ≥ N` is the capacity).
 ///
-/// The paper's eq. (12), in the form SPEC §3 verified, is the classic sliding DFT
+/// Eq. (12) of Vanbecelaere et al. 2022 is the classic sliding DFT
 /// X(n) = e^{+j2π/N} [X(n−1) + x(n) − x(n−N)]: a resonator whose pole sits on the unit
 /// circle, so rounding errors are never damped and the result drifts over a long run.
 /// This tracker uses instead

@@ -1,4 +1,4 @@
-//! Root selection: which solution of eq. (16) is the load inertia (paper §4.3, §5.1, eq. 27).
+//! Root selection: which solution of eq. (16) is the load inertia (Vanbecelaere et al. 2022, §4.3, §5.1, eq. 27).
 
 use super::conversion::InertiaRoots;
 use super::sdft::WindowLengthError;
@@ -7,7 +7,7 @@ use crate::error::InvalidValue;
 use crate::freq::switching_inertia;
 use crate::machine::Axis;
 
-/// Default threshold factor p of M_th = p·M_s (the paper found 2.2 by trial).
+/// Default threshold factor p of M_th = p·M_s (Vanbecelaere et al. 2022 found 2.2 by trial).
 pub const DEFAULT_THRESHOLD_FACTOR: f64 = 2.2;
 
 /// How the estimator chooses between J_l1 and J_l2.
@@ -26,7 +26,7 @@ pub enum RootSelection {
     ///   J_ls, so the estimate moves to the other root;
     /// - x_sel = false selects J_l1, true selects J_l2.
     ///
-    /// The paper says x_sel becomes true at the falling edge and false at the rising edge;
+    /// Vanbecelaere et al. 2022 say x_sel becomes true at the falling edge and false at the rising edge;
     /// read literally that selects J_l2 after *every* passage, which is wrong after the
     /// second crossing of a stroke whose inertia rises through J_ls and falls back. The
     /// toggle is right for any number of crossings. What it assumes: each passage through
@@ -236,8 +236,8 @@ mod tests {
     #[test]
     fn picks_lower_when_the_range_stays_below_the_switching_point() {
         let m = model();
-        // Reference stroke max 0.008867 kg·m² (SPEC §4); J_ls = 0.016733 at 80 Hz and
-        // 0.004185 at 160 Hz (SPEC §3).
+        // Reference stroke max 0.008867 kg·m² (the built-in mechanism); J_ls = 0.016733 at 80 Hz and
+        // 0.004185 at 160 Hz.
         assert_eq!(
             RootSelection::for_inertia_range(&m, 2.0 * PI * 80.0, 0.008867),
             RootSelection::Lower
@@ -258,7 +258,7 @@ mod tests {
 
     /// A stroke J(t) rising from 0.0014 through J_ls = 0.004185 to 0.0089 and back (160 Hz):
     /// fed the exact modulus of eq. (15), the selector returns the true J outside the band
-    /// on both sides of both crossings, NaN inside it. The paper's literal rule (x_sel true
+    /// on both sides of both crossings, NaN inside it. The literal rule of Vanbecelaere et al. 2022 (x_sel true
     /// after each falling edge) would return J_l2 after the second crossing.
     #[test]
     fn follows_a_stroke_that_crosses_the_switching_point_twice() {
