@@ -11,6 +11,7 @@ use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::Config;
 use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel, Scale};
+use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
 /// Arguments of `ferrocam bode`.
@@ -32,6 +33,7 @@ struct Report {
     bandwidth_hz: f64,
     dpr: f64,
     candidates: Vec<CandidateJson>,
+    warnings: Warnings,
 }
 
 #[derive(Serialize)]
@@ -60,6 +62,11 @@ impl From<&Candidate> for CandidateJson {
 /// candidates.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
+    config.note_unused(
+        "bode",
+        &["cycle", "axis", "load", "controller", "estimation"],
+        &[],
+    );
     let name = config.name();
     let machine = config.machine()?;
     let gains = config
@@ -94,15 +101,29 @@ pub fn run(args: &Args) -> Result<()> {
         input.movement_time,
     );
 
+    anyhow::ensure!(
+        bandwidth.is_finite() && dpr.is_finite(),
+        "{name}: the bandwidth ({bandwidth} Hz) or the DPR ({dpr}) is not a finite number for these [axis], [controller] and [estimation] values"
+    );
+    let mut warnings = Warnings::default();
+    if dpr < freq::MIN_DPR {
+        warnings.push(format!(
+            "the injection gives DPR = {dpr:.4} at J_l,max, below the guideline {}: the estimate will be noisy; raise [estimation] amplitude or choose a frequency from the candidates",
+            freq::MIN_DPR
+        ));
+    }
+
     let out = OutDir::create(&args.common.out)?;
     write_plots(&out, &low, &high)?;
     out.commit()?;
+    warnings.emit();
 
     if args.common.json {
         let report = Report {
             bandwidth_hz: bandwidth,
             dpr,
             candidates: candidates.iter().map(CandidateJson::from).collect(),
+            warnings,
         };
         return print(&format!("{}\n", serde_json::to_string(&report)?));
     }

@@ -115,6 +115,8 @@ pub struct Job {
     plant: PlantKind,
     cycles: u32,
     profiles: (Chebyshev, Chebyshev),
+    /// Warnings from preparing the run (the optimized profiles).
+    warnings: Vec<String>,
 }
 
 impl Job {
@@ -145,7 +147,7 @@ impl Job {
             section.estimation_cycle
         );
         let simulation = config.simulation_config(&machine, estimate, noise)?;
-        let profiles =
+        let (profiles, warnings) =
             profiles(config, &machine, profile).with_context(|| format!("{name}: [optimize]"))?;
         let job = Self {
             name,
@@ -154,6 +156,7 @@ impl Job {
             plant: section.plant,
             cycles,
             profiles,
+            warnings,
         };
         job.with_simulation(|sim| sim.check_run(job.cycles).map(|_| ()))?;
         Ok(job)
@@ -224,6 +227,7 @@ pub fn run(args: &Args) -> Result<()> {
     let sample_time = job.machine.axis.sample_time;
     let moves = summarize(&trace, sample_time);
     let mut warnings = Warnings::default();
+    warnings.extend(job.warnings.iter().cloned());
     let peak = job.machine.axis.peak_torque;
     for m in moves.iter().filter(|m| m.saturated_samples > 0) {
         warnings.push(format!(
@@ -287,18 +291,19 @@ pub fn run(args: &Args) -> Result<()> {
     print(&text)
 }
 
-/// The forward and backward profiles for `choice`.
+/// The forward and backward profiles for `choice`, with warnings for an optimum that
+/// reverses inside the stroke or whose search did not converge.
 fn profiles(
     config: &Config,
     machine: &Machine,
     choice: ProfileChoice,
-) -> Result<(Chebyshev, Chebyshev)> {
+) -> Result<((Chebyshev, Chebyshev), Vec<String>)> {
     let cheb5 = (
         Chebyshev::cheb5(Direction::Forward),
         Chebyshev::cheb5(Direction::Backward),
     );
     if choice == ProfileChoice::Cheb5 {
-        return Ok(cheb5);
+        return Ok((cheb5, Vec::new()));
     }
     let best = optimize_cycle(
         &*machine.load,
@@ -319,7 +324,23 @@ fn profiles(
     } else {
         best.backward.profile
     };
-    Ok((forward, backward))
+    let mut warnings = Vec::new();
+    for (name, optimum, used) in [
+        ("forward", &best.forward, direction != Directions::Backward),
+        ("backward", &best.backward, direction != Directions::Forward),
+    ] {
+        if used && optimum.reversal.is_some() {
+            warnings.push(format!(
+                "the optimized {name} profile is not monotonic: the axis reverses inside the stroke ([optimize] degree)"
+            ));
+        }
+        if used && !optimum.converged {
+            warnings.push(format!(
+                "the {name} optimization stopped before converging; the profile is approximate"
+            ));
+        }
+    }
+    Ok(((forward, backward), warnings))
 }
 
 /// Runs the job with a progress bar and records every sample; the run's size was checked

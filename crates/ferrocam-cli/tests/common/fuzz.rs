@@ -669,8 +669,11 @@ pub fn judge(binary: &Path, dir: &Path, case: &Case, limit: Duration) -> Verdict
             }
             if case.args.iter().any(|a| a == "--json") {
                 for line in stdout.lines() {
-                    if serde_json::from_str::<serde_json::Value>(line).is_err() {
+                    let Ok(value) = serde_json::from_str::<serde_json::Value>(line) else {
                         return Verdict::WrongResult(format!("not JSON: {line}"));
+                    };
+                    if let Some(key) = null_figure(&value) {
+                        return Verdict::WrongResult(format!("`{key}` is null (NaN) in: {line}"));
                     }
                 }
             }
@@ -686,6 +689,43 @@ pub fn judge(binary: &Path, dir: &Path, case: &Case, limit: Duration) -> Verdict
         }
         101 => Verdict::Panic(last_lines(&stderr)),
         other => Verdict::Exit(other),
+    }
+}
+
+/// Fields that are null when there is nothing to report (no optimized cycle, no change,
+/// an estimation without a fit); any other null is a NaN serde_json could not write.
+const OPTIONAL_FIELDS: &[&str] = &[
+    "optimized_cycle",
+    "online_vs_cycle1",
+    "online_over_offline_rms",
+    "estimate",
+    "solve_time_s",
+    "applied_from",
+    "mass_change",
+    "estimation_cycle",
+    "online_vs_cheb5",
+    "offline_vs_cheb5",
+    "normalized_rms_error",
+];
+
+/// The first key whose value is null without being optional.
+fn null_figure(value: &serde_json::Value) -> Option<String> {
+    match value {
+        serde_json::Value::Object(map) => map.iter().find_map(|(key, v)| {
+            if v.is_null() {
+                (!OPTIONAL_FIELDS.contains(&key.as_str())).then(|| key.clone())
+            } else {
+                null_figure(v)
+            }
+        }),
+        serde_json::Value::Array(items) => items.iter().find_map(|v| {
+            if v.is_null() {
+                Some("an array element".to_owned())
+            } else {
+                null_figure(v)
+            }
+        }),
+        _ => None,
     }
 }
 
