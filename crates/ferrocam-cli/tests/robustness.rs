@@ -380,3 +380,21 @@ fn an_interrupted_run_leaves_no_temporary() {
         }
     }
 }
+
+#[test]
+fn bode_warns_below_the_dpr_guideline() {
+    // DPR scales with the amplitude: 5 N·m give 0.0567, 1 N·m a fifth of it.
+    let (out, _, _) = run_case(
+        "dpr",
+        &[("c.toml", "[estimation]\namplitude = 1.0\n")],
+        &["bode", "c.toml", "--json", "--out", "out"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: the injection gives DPR = 0.0113"),
+        "{stderr}"
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["warnings"].as_array().map(Vec::len), Some(1), "{json}");
+}
