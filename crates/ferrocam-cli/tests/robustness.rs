@@ -94,7 +94,11 @@ fn campaign() {
             .entry((c.args[0].as_str().to_owned().leak(), verdict.class()))
             .or_default() += 1;
         if verdict.is_defect() {
-            defects.push(format!("{verdict:?} for {:?}", c.args));
+            let config = String::from_utf8_lossy(&c.files[0].1).replace('\n', "; ");
+            defects.push(format!(
+                "{verdict:?} for {:?} with c.toml: {config}",
+                c.args
+            ));
         }
     }
     println!("{cases} cases with {}:", bin.display());

@@ -114,9 +114,11 @@ pub fn run(args: &Args) -> Result<()> {
         })?;
     let reference = machine.load.as_ref();
     let fit = &last.load;
-    let error = ferrocam::estimate::fit_error(fit, reference, stroke);
+    // None where the configured load has no inertia to compare with.
+    let error =
+        Some(ferrocam::estimate::fit_error(fit, reference, stroke)).filter(|e| e.is_finite());
     let mut warnings = Warnings::default();
-    if error > super::online::FIT_WARNING {
+    if let Some(error) = error.filter(|&e| e > super::online::FIT_WARNING) {
         warnings.push(format!(
             "the fit is {:.1} % (RMS) off the configured load ({} [load]); if that load is the machine's, the trace or [axis] do not match it",
             100.0 * error,
@@ -165,8 +167,9 @@ struct Summary {
     phi_domain: [f64; 2],
     /// Discrete estimates that went into that fit.
     samples_used: usize,
-    /// ε = RMS(Ĵ_l − J_l)/mean(J_l) over the stroke against the configured load.
-    rms_error_vs_reference: f64,
+    /// ε = RMS(Ĵ_l − J_l)/mean(J_l) over the stroke against the configured load (null
+    /// where that load's mean inertia is 0).
+    rms_error_vs_reference: Option<f64>,
     /// Tracking frequency (Hz).
     frequency: f64,
     /// Window N (samples).
@@ -188,11 +191,16 @@ impl Summary {
             self.frequency, self.window, self.intervals
         );
         let _ = writeln!(s, "  samples used     {}", self.samples_used);
-        let _ = writeln!(
-            s,
-            "  error vs load    ε = RMS(Ĵ_l − J_l)/mean(J_l) = {:.4}",
-            self.rms_error_vs_reference
-        );
+        let _ = match self.rms_error_vs_reference {
+            Some(e) => writeln!(
+                s,
+                "  error vs load    ε = RMS(Ĵ_l − J_l)/mean(J_l) = {e:.4}"
+            ),
+            None => writeln!(
+                s,
+                "  error vs load    — (the configured load has no inertia to compare with)"
+            ),
+        };
         let _ = writeln!(s, "  Ĵ_l(φ) = Σ a_i φ^i [kg·m²], φ = 2θ/Δθ − 1:");
         for (i, a) in self.coefficients.iter().enumerate() {
             let _ = writeln!(s, "    a_{i} = {a:+.6e}");

@@ -978,7 +978,7 @@ fn fit_warnings(job: &Job, run: &AdaptiveRun) -> Vec<String> {
     };
     run.updates
         .iter()
-        .filter(|u| u.fit_error > FIT_WARNING)
+        .filter(|u| u.fit_error.is_finite() && u.fit_error > FIT_WARNING)
         .map(|u| {
             format!(
                 "the inertia estimated in cycle {} is {:.1} % (RMS) off the plant's load{hint}",

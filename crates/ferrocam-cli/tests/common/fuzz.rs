@@ -706,6 +706,7 @@ const OPTIONAL_FIELDS: &[&str] = &[
     "online_vs_cheb5",
     "offline_vs_cheb5",
     "normalized_rms_error",
+    "rms_error_vs_reference",
 ];
 
 /// The first key whose value is null without being optional.

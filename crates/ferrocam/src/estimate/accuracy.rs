@@ -9,6 +9,7 @@ pub const FIT_ERROR_POINTS: usize = 2000;
 
 /// ε = RMS(Ĵ_l − J_l) / mean(J_l), evenly weighted over the stroke [0, `stroke`] \[rad\]
 /// (the normalized RMS error of Vanbecelaere et al. 2022, §4.4, Fig. 18: about 0.03 on their machine).
+/// NaN where the truth has no inertia to compare with (its mean J_l is not > 0).
 ///
 /// ```
 /// use ferrocam::estimate::fit_error;
@@ -29,5 +30,9 @@ pub fn fit_error<E: Load + ?Sized, T: Load + ?Sized>(estimate: &E, truth: &T, st
         sum += j;
     }
     let n = (FIT_ERROR_POINTS + 1) as f64;
-    sqrt(sq / n) / (sum / n)
+    if sum > 0.0 {
+        sqrt(sq / n) / (sum / n)
+    } else {
+        f64::NAN
+    }
 }

@@ -45,7 +45,7 @@ pub use payload::Payload;
 pub use plant::{MAX_PHASE_PER_SUBSTEP, MAX_SUBSTEPS, OneMass, Plant, PlantState, TwoMass};
 pub use sensor::{MeasurementConfig, Sensor, SplitMix64};
 pub use sequencer::{
-    EstimationTiming, EventTime, Flags, Sequencer, Tick, check_slowdown, phase_name,
+    EstimationTiming, EventTime, Flags, MAX_SLOWDOWN, Sequencer, Tick, check_slowdown, phase_name,
 };
 pub use simulation::{
     EstimationSettings, MAX_RUN_SAMPLES, MAX_RUN_SUBSTEPS, Sample, Simulation, SimulationConfig,

@@ -423,15 +423,23 @@ fn ceil_samples(duration: f64, sample_time: f64) -> f64 {
     crate::math::ceil(duration / sample_time - GRID_SLACK)
 }
 
-/// The slow-down factor of an estimation movement must be finite and ≥ 1.
+/// The largest slow-down factor of an estimation movement: 10⁴ (the reference uses 10);
+/// beyond it the movement's own frequency, 1/(2 · slow-down · t_BA), underflows the
+/// frequency responses.
+pub const MAX_SLOWDOWN: f64 = 1e4;
+
+/// The slow-down factor of an estimation movement must be finite, ≥ 1 and ≤
+/// [`MAX_SLOWDOWN`].
 ///
 /// # Errors
 /// [`InvalidValue`] naming `slowdown`.
 pub fn check_slowdown(slowdown: f64) -> Result<f64, InvalidValue> {
-    if slowdown.is_finite() && slowdown >= 1.0 {
-        Ok(slowdown)
-    } else {
+    if !(slowdown.is_finite() && slowdown >= 1.0) {
         Err(InvalidValue::new("slowdown", ">= 1", slowdown))
+    } else if slowdown > MAX_SLOWDOWN {
+        Err(InvalidValue::new("slowdown", "<= 1e4", slowdown))
+    } else {
+        Ok(slowdown)
     }
 }
 
