@@ -403,3 +403,30 @@ fn a_trace_without_injection_is_refused() {
         "{json}"
     );
 }
+
+/// Against a configured load without inertia there is no ε: the JSON says null, the
+/// table says why, and no "inf %" warning appears.
+#[test]
+fn no_error_figure_against_a_load_without_inertia() {
+    let dir = scratch("zero_load");
+    write_trace(&dir, "trace.csv", HEADER, &synthetic_trace(80.0, 5.0));
+    std::fs::write(
+        dir.join("z.toml"),
+        "[load]\nkind = \"constant\"\ninertia = 0.0\n",
+    )
+    .unwrap();
+    let json = succeeds(
+        &dir,
+        &[
+            "estimate",
+            "trace.csv",
+            "--config",
+            "z.toml",
+            "--json",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(json["rms_error_vs_reference"].is_null(), "{json}");
+    assert_eq!(json["warnings"], serde_json::json!([]), "{json}");
+}

@@ -146,6 +146,12 @@ fn the_known_bad_inputs_end_in_a_clear_error() {
             "slowdown",
             "[estimation]\nslowdown = 1e6\n",
             &["online", "c.toml"],
+            "slowdown must be <= 1e4, got 1000000",
+        ),
+        (
+            "long_slowdown",
+            "[estimation]\nslowdown = 1e4\n",
+            &["online", "c.toml"],
             "more than the 1000000 a run may have",
         ),
         (

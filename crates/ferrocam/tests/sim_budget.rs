@@ -52,9 +52,12 @@ fn absurd_runs_are_refused_with_the_figure() {
         e.to_string().contains("the run would take 4e8 samples"),
         "{e}"
     );
-    // A slow-down of 10⁶ makes the estimation movement 57 500 s long.
+    // A slow-down of 10⁶ is beyond the accepted 10⁴; 10⁴ makes the estimation movement
+    // 575 s long: 2.3·10⁶ samples.
     let mut config = estimating();
     config.estimation.as_mut().unwrap().slowdown = 1e6;
+    assert!(matches!(simulation(config), Err(SimError::Invalid(_))));
+    config.estimation.as_mut().unwrap().slowdown = 1e4;
     let e = simulation(config).unwrap().check_run(3).unwrap_err();
     assert!(matches!(e, SimError::TooLong { .. }), "{e}");
     // A longest settling time of 10⁹ s.
@@ -129,4 +132,15 @@ proptest! {
             prop_assert!(bound <= MAX_RUN_SAMPLES);
         }
     }
+}
+
+#[test]
+fn a_slowdown_beyond_1e4_is_refused() {
+    use ferrocam::sim::check_slowdown;
+    assert_eq!(check_slowdown(10.0), Ok(10.0));
+    assert_eq!(
+        check_slowdown(1e300).unwrap_err().to_string(),
+        "slowdown must be <= 1e4, got 1e300"
+    );
+    assert!(check_slowdown(0.5).is_err() && check_slowdown(f64::NAN).is_err());
 }
