@@ -259,7 +259,14 @@ fn dynamics_writes_the_library_figures_and_reports_the_peaks() {
         for part in [j.theta, j.omega, j.alpha, j.torque, j.motor_torque] {
             want.extend(part);
         }
-        assert_eq!(v, want);
+        // The CSV carries 15 significant digits: a relative rounding of at most 5e-15.
+        assert_eq!(v.len(), want.len());
+        for (got, want) in v.iter().zip(&want) {
+            assert!(
+                (got - want).abs() <= 1e-14 * want.abs(),
+                "CSV {got} vs library {want}"
+            );
+        }
         for (peak, torque) in peak.iter_mut().zip(j.motor_torque) {
             *peak = peak.max(torque.abs());
         }

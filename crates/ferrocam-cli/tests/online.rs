@@ -34,7 +34,7 @@ fn demo_prints_table_1_and_the_mass_change_and_writes_the_report() {
     let text = stdout(&out);
     for needle in [
         "Table 1 — optimized cycle 3 vs cycle 1",
-        "paper on-line",
+        "published on-line",
         "−35.2 %",
         "Mass change — sledge mass +20.0 % in cycle 4, rest in B",
         "re-estimated in cycle 5; optimized cycle 6",
@@ -68,8 +68,21 @@ fn demo_prints_table_1_and_the_mass_change_and_writes_the_report() {
         percent(red("offline_vs_cycle1", "backward", "rms_reduction")),
     );
     assert!(text.contains(&row), "`{row}` missing in:\n{text}");
-    // A good fit (ε ≈ 2.6 %) raises no warning.
-    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+    // A good fit (ε ≈ 2.6 %) raises no fit warning; cheb5's backward movement saturates
+    // the drive in cycle 1, and that is said, on stderr and in the JSON.
+    let warned = stderr(&out);
+    assert!(!warned.contains("off the plant's load"), "{warned}");
+    assert!(
+        warned.contains("warning: the drive saturated at its peak torque of 42 N·m")
+            && warned.contains("backward B→A movement of cycle 1"),
+        "{warned}"
+    );
+    assert!(
+        v["warnings"][0]
+            .as_str()
+            .is_some_and(|w| w.contains("saturated")),
+        "{v}"
+    );
 }
 
 /// An estimate the estimator's two-mass conversion cannot get right (a one-mass plant) is
@@ -149,8 +162,8 @@ fn no_mass_change_and_a_table_load() {
     let text = stdout(&out);
     assert!(text.contains("load inertia +10.0 % in cycle 3"), "{text}");
     assert!(
-        !text.contains("paper on-line"),
-        "the paper's figures only beside the reference"
+        !text.contains("published on-line"),
+        "the published figures only beside the reference"
     );
     // The change hits cycle 3, the first optimized one: no clean Table 1 cycle. Its
     // backward movement already carries the new load and becomes the baseline; the forward
@@ -237,4 +250,37 @@ fn the_report_renders_in_headless_chromium() {
     assert!(render.status.success(), "{}", stderr(&render));
     let png = std::fs::read(dir.join("report.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+}
+
+/// The optimized profiles take `[optimize] degree` unless `[online] degree` or `--degree`
+/// says otherwise.
+#[test]
+fn online_takes_the_degree_of_optimize() {
+    let dir = scratch("degree");
+    std::fs::write(dir.join("d.toml"), "[optimize]\ndegree = 9\n").unwrap();
+    let args = [
+        "online",
+        "d.toml",
+        "--cycles",
+        "3",
+        "--mass-change",
+        "0@1",
+        "--json",
+    ];
+    let degree_of_cycle_3 = |extra: &[&str]| {
+        let mut all = args.to_vec();
+        all.extend_from_slice(extra);
+        all.extend(["--out", "o"]);
+        let out = ferrocam(&dir, &all);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // cheb_n has n − 5 free coefficients.
+        v["cycles"][2]["forward"]["free_coefficients"]
+            .as_array()
+            .unwrap()
+            .len()
+            + 5
+    };
+    assert_eq!(degree_of_cycle_3(&[]), 9);
+    assert_eq!(degree_of_cycle_3(&["--degree", "6"]), 6);
 }

@@ -7,7 +7,7 @@ use ferrocam::sim::Friction;
 use serde::Deserialize;
 
 /// `[friction]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FrictionSection {
     /// Mean Coulomb torque c₀ [N·m]. Default 0.

@@ -31,7 +31,7 @@ use ferrocam::robot::delta::{DeltaError, DeltaParameters, DeltaRobot};
 use serde::Deserialize;
 
 /// `[robot]` keys, all required.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSection {
     /// Distance from the base centre to each upper-arm axis \[m\].

@@ -7,12 +7,15 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use ferrocam::load::{LoadError, TableLoad, TablePoint, TableRowProblem};
 
 const THETA: &str = "theta_deg";
 const INERTIA: &str = "inertia_kgm2";
 const TORQUE: &str = "load_torque_nm";
+
+/// The most rows a load table may have: 10⁶, a row every 0.0002° over a half turn.
+const MAX_ROWS: usize = 1_000_000;
 
 /// One parsed row with the file line it came from.
 struct Row {
@@ -29,20 +32,12 @@ struct Row {
 /// each message starts with `path:line:` where a line is to blame.
 pub fn read(path: &Path) -> Result<TableLoad> {
     let name = path.display();
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot read load table {name}"))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(file);
-    let header = reader
-        .headers()
-        .with_context(|| format!("{name}: cannot read the header"))?
-        .clone();
+    let mut reader = crate::input::csv_reader(path, "load table", true)?;
+    let header = crate::input::csv_header(&mut reader, &name.to_string())?;
     let column = |wanted: &str| header.iter().position(|h| h == wanted);
     if let Some(unknown) = header
         .iter()
-        .find(|h| ![THETA, INERTIA, TORQUE].contains(h))
+        .find(|h| ![THETA, INERTIA, TORQUE].contains(&h.as_str()))
     {
         bail!(
             "{name}:1: unknown column `{unknown}` (expected {THETA}, {INERTIA} and optionally {TORQUE})"
@@ -56,6 +51,10 @@ pub fn read(path: &Path) -> Result<TableLoad> {
 
     let mut rows = Vec::new();
     for record in reader.records() {
+        anyhow::ensure!(
+            rows.len() < MAX_ROWS,
+            "{name}: more than the {MAX_ROWS} rows a load table may have (the spline needs no more; thin the table)"
+        );
         let record = record.map_err(|err| {
             let line = err.position().map_or(0, csv::Position::line);
             anyhow!("{name}:{line}: {}", csv_problem(&err))

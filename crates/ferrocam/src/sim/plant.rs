@@ -21,6 +21,12 @@ use crate::numerics::rk4_step;
 /// sub-step per sample; a stiffer coupling or a slower controller gets more.
 pub const MAX_PHASE_PER_SUBSTEP: f64 = 0.6;
 
+/// The most RK4 sub-steps per sample [`TwoMass::new`] accepts: ω_max t_s ≤ 600, a
+/// resonance 600 times faster than the sample rate. Beyond it the coupling is rigid for
+/// the controller, the one-mass plant describes it, and the two-mass run would take more
+/// than a thousand times the reference axis's work per sample.
+pub const MAX_SUBSTEPS: u32 = 1000;
+
 /// Number of positions at which [`TwoMass::new`] scans the load for its smallest inertia.
 const INERTIA_SCAN: usize = 256;
 
@@ -62,17 +68,23 @@ pub trait Plant {
     fn load_mut(&mut self) -> &mut Self::Load;
     /// Sets the state (rad, rad/s); the one-mass plant takes the motor angle and speed.
     fn set_state(&mut self, state: PlantState);
+    /// Integration steps per sample, the measure of a sample's work for the run budget
+    /// ([`super::MAX_RUN_SUBSTEPS`]). One unless the plant subdivides the sample.
+    fn substeps_per_sample(&self) -> u32 {
+        1
+    }
 }
 
-/// The two-mass model of eq. (1) (SPEC §6 sign convention):
+/// The two-mass model of eq. (1) (T_l positive where the motor must supply it):
 ///
 /// J_r θ̈ = T − b(θ̇ − θ̇_l) − k(θ − θ_l),
 /// J_l(θ_l) θ̈_l + ½ J_l'(θ_l) θ̇_l² + T_l(θ_l) = k(θ − θ_l) + b(θ̇ − θ̇_l).
 ///
 /// Each sample t_s is split into n equal RK4 sub-steps with
-/// n = ⌈ω_max t_s / [`MAX_PHASE_PER_SUBSTEP`]⌉, where
-/// ω_max = √(k (1/J_r + 1/J_l,min)) is the coupling resonance at the smallest load inertia
-/// on the stroke (the fastest mode). The torque is held over the sample (zero-order hold,
+/// n = ⌈ω_max t_s / [`MAX_PHASE_PER_SUBSTEP`]⌉, where ω_max is the fastest mode of the
+/// coupling at the smallest load inertia on the stroke: the resonance √(k (1/J_r + 1/J_l,min))
+/// while the coupling oscillates, the faster real root when its damping b is so high
+/// (a very light rotor) that it does not. The torque is held over the sample (zero-order hold,
 /// like a drive).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoMass<L> {
@@ -93,19 +105,31 @@ impl<L: Load> TwoMass<L> {
     ///
     /// # Errors
     /// [`SimError`] for a bad axis or stroke, or a load that is not defined or not
-    /// positive on the stroke.
+    /// positive on the stroke; [`SimError::TooStiff`] if the coupling needs more than
+    /// [`MAX_SUBSTEPS`] sub-steps per sample.
     pub fn new(axis: &Axis, load: L, stroke: f64) -> Result<Self, SimError> {
         axis.validate()?;
         check_positive("stroke", "> 0 rad", stroke)?;
         check_motion(&load, axis.rotor_inertia, 0.0, stroke)?;
         let (min_inertia, _) = crate::load::inertia_range(&load, stroke, INERTIA_SCAN);
-        let omega_max = if min_inertia > 0.0 {
-            sqrt(axis.stiffness * (1.0 / axis.rotor_inertia + 1.0 / min_inertia))
-        } else {
-            // A massless load node: the coupling acts on the rotor alone.
-            sqrt(axis.stiffness / axis.rotor_inertia)
-        };
+        // 1/J_r + 1/J_l,min; a massless load node leaves the coupling on the rotor alone.
+        let mobility = 1.0 / axis.rotor_inertia
+            + if min_inertia > 0.0 {
+                1.0 / min_inertia
+            } else {
+                0.0
+            };
+        let omega_max = fastest_mode(axis.stiffness, axis.damping, mobility);
         let substeps = ceil(omega_max * axis.sample_time / MAX_PHASE_PER_SUBSTEP).max(1.0);
+        // Also catches a non-finite resonance (J_r + J_l,min underflowing to nothing).
+        if !(substeps.is_finite() && substeps <= f64::from(MAX_SUBSTEPS)) {
+            return Err(SimError::TooStiff {
+                resonance: omega_max,
+                substeps,
+                sample_time: axis.sample_time,
+                limit: MAX_SUBSTEPS,
+            });
+        }
         let mut plant = Self {
             load,
             rotor_inertia: axis.rotor_inertia,
@@ -205,6 +229,23 @@ impl<L: Load> Plant for TwoMass<L> {
             state.load_angle,
             state.load_speed,
         ];
+    }
+
+    fn substeps_per_sample(&self) -> u32 {
+        self.substeps
+    }
+}
+
+/// |λ|max \[1/s\] of the coupling mode ẍ + b m ẋ + k m x = 0 (x = θ − θ_l, m = `mobility`
+/// = 1/J_r + 1/J_l): √(k m) while it oscillates, (b m + √(b²m² − 4 k m))/2 once the
+/// damping makes it real — then the faster real root, which RK4 must resolve as well.
+fn fastest_mode(stiffness: f64, damping: f64, mobility: f64) -> f64 {
+    let (km, bm) = (stiffness * mobility, damping * mobility);
+    let discriminant = bm * bm - 4.0 * km;
+    if discriminant > 0.0 {
+        0.5 * (bm + sqrt(discriminant))
+    } else {
+        sqrt(km)
     }
 }
 

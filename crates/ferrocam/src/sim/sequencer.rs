@@ -1,4 +1,4 @@
-//! The point-to-point cycle sequencer of §4.2 of the on-line optimization paper: the
+//! The point-to-point cycle sequencer of §4.2 of Vanbecelaere et al. 2022: the
 //! booleans x_AB, x_B, x_BA, x_A and x_est, the reference θ* of eq. (22), and the slowed
 //! estimation movement (real-time block: no allocation).
 
@@ -32,12 +32,12 @@ pub struct Flags {
 /// whose mean has a magnitude ≤ `settle_tolerance`, or after `max_settle_samples` at the
 /// latest (then [`Tick::settle_timed_out`] is set). The settling time extends the rest in A of the
 /// estimation cycle: the full t_A (at least the one sample at which x_est fell) follows the
-/// fall of x_est, as the on-line optimizer runs there (paper §4.5).
+/// fall of x_est, as the on-line optimizer runs there (Vanbecelaere et al. 2022, §4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimationTiming {
-    /// The 1-based cycle whose backward movement is the estimation movement (paper: 2).
+    /// The 1-based cycle whose backward movement is the estimation movement (Vanbecelaere et al. 2022: 2).
     pub cycle: u32,
-    /// Slow-down factor of that movement (≥ 1; paper: 10).
+    /// Slow-down factor of that movement (≥ 1; Vanbecelaere et al. 2022: 10).
     pub slowdown: f64,
     /// The lead of x_est before x_BA: the SDFT window N = 1/(f t_s) \[samples\].
     pub window: u32,
@@ -199,6 +199,31 @@ impl Sequencer {
     pub fn nominal_cycle_samples(&self, cycle: u32) -> u64 {
         let total: f64 = self.phase_durations(cycle).iter().sum();
         to_samples(total, self.sample_time)
+    }
+
+    /// An upper bound of the samples from the start of 1-based cycle `from` to the end of
+    /// cycle `to` (0 if `to < from`): the nominal cycles, plus the longest settling time of
+    /// the estimation cycle if it lies in the range. In `f64`, so that absurd inputs
+    /// (10⁹ cycles of 10¹² s) give a figure to refuse instead of an overflow; computed
+    /// without a loop over the cycles.
+    #[must_use]
+    pub fn run_samples_bound(&self, from: u32, to: u32) -> f64 {
+        if to < from {
+            return 0.0;
+        }
+        let ts = self.sample_time;
+        let t = &self.times;
+        let normal = ceil_samples(t.t_ab, ts)
+            + ceil_samples(t.t_b, ts)
+            + ceil_samples(t.t_ba, ts)
+            + ceil_samples(t.t_a, ts);
+        let mut total = f64::from(to - from + 1) * normal;
+        if let Some(est) = self.estimation.filter(|e| (from..=to).contains(&e.cycle)) {
+            total += ceil_samples((est.slowdown - 1.0) * t.t_ba, ts)
+                + f64::from(est.max_settle_samples)
+                + 1.0;
+        }
+        total
     }
 
     /// Length of the current cycle [samples]: nominal, plus the settling time once known;
@@ -390,18 +415,31 @@ impl Sequencer {
 /// Whole samples in `duration` \[s\] at `sample_time` \[s\], rounding up; a duration on the
 /// grid (within 1e-9 samples) is not rounded up further.
 fn to_samples(duration: f64, sample_time: f64) -> u64 {
-    crate::math::ceil(duration / sample_time - GRID_SLACK) as u64
+    ceil_samples(duration, sample_time) as u64
 }
 
-/// The slow-down factor of an estimation movement must be finite and ≥ 1.
+/// [`to_samples`] as `f64`, for the bounds (no saturation, no overflow).
+fn ceil_samples(duration: f64, sample_time: f64) -> f64 {
+    crate::math::ceil(duration / sample_time - GRID_SLACK)
+}
+
+/// The largest slow-down factor of an estimation movement: 10⁴ (the reference uses 10);
+/// beyond it the movement's own frequency, 1/(2 · slow-down · t_BA), underflows the
+/// frequency responses.
+pub const MAX_SLOWDOWN: f64 = 1e4;
+
+/// The slow-down factor of an estimation movement must be finite, ≥ 1 and ≤
+/// [`MAX_SLOWDOWN`].
 ///
 /// # Errors
 /// [`InvalidValue`] naming `slowdown`.
 pub fn check_slowdown(slowdown: f64) -> Result<f64, InvalidValue> {
-    if slowdown.is_finite() && slowdown >= 1.0 {
-        Ok(slowdown)
-    } else {
+    if !(slowdown.is_finite() && slowdown >= 1.0) {
         Err(InvalidValue::new("slowdown", ">= 1", slowdown))
+    } else if slowdown > MAX_SLOWDOWN {
+        Err(InvalidValue::new("slowdown", "<= 1e4", slowdown))
+    } else {
+        Ok(slowdown)
     }
 }
 
