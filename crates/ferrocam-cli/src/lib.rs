@@ -1,5 +1,7 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
-//! ([`config`]), shared arguments ([`args`]), all-or-nothing output files and CSV ([`output`]),
+//! ([`config`]), shared arguments ([`args`]), input files as people have them ([`input`]),
+//! named CSV columns ([`columns`]), all-or-nothing output files and CSV ([`output`]),
+//! warnings for stderr and JSON ([`warnings`]),
 //! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]) and a progress bar
 //! ([`progress`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
@@ -27,8 +29,11 @@
 #![warn(missing_docs)]
 
 pub mod args;
+pub mod columns;
 pub mod config;
+pub mod input;
 pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod warnings;

@@ -61,7 +61,7 @@ fn simulate_writes_the_trace_and_reports_movements() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,theta_ref,theta,theta_load,speed,torque,torque_inj,x_ab,x_b,x_ba,x_a,x_est"
+        "t_s,theta_ref_rad,theta_rad,theta_load_rad,speed_rad_s,torque_nm,torque_inj_nm,x_ab,x_b,x_ba,x_a,x_est"
     );
     assert_eq!(lines.count(), v["samples"].as_u64().unwrap() as usize);
     assert!(csv.lines().any(|l| l.ends_with(",1")), "x_est never set");
@@ -171,13 +171,20 @@ fn bad_simulation_input_is_named() {
             "too_many_cycles",
             "",
             &["simulate", "--cycles", "100000000"],
-            &["config.toml", "100000000 cycles are", "use fewer --cycles"],
+            &[
+                "config.toml",
+                "the run would take 1.2e11 samples, more than the 1000000",
+                "use fewer cycles",
+            ],
         ),
         (
             "zero_cycles",
             "[simulation]\ncycles = 0\n",
             &["simulate"],
-            &["config.toml", "cycles must be >= 1"],
+            &[
+                "config.toml",
+                "[simulation] cycles or --cycles) must be >= 1, got 0",
+            ],
         ),
         (
             "noise",

@@ -133,9 +133,9 @@ fn bad_cam_arguments_are_clear_errors() {
         err.contains("mm.toml") && err.contains("mm_per_deg"),
         "{err}"
     );
-    // A unit clap does not know: a usage error (exit code 2) naming it.
+    // A unit clap does not know: a one-line usage error (exit code 1) naming it.
     let out = ferrocam(&dir, &["cam", "--units", "inch"]);
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("invalid value 'inch'"));
     let err = fails(&dir, &["cam", "bad-unit.toml"]);
     assert!(

@@ -2,7 +2,7 @@
 //!
 //! | kind | keys |
 //! |---|---|
-//! | `reference` (default) | none: the built-in slider-crank of SPEC §4 |
+//! | `reference` (default) | none: the built-in reference slider-crank |
 //! | `table` | `path`: CSV `theta_deg,inertia_kgm2[,load_torque_nm]`, relative to the config |
 //! | `polynomial` | `coefficients`: J_l(φ) = Σ a_i φ^i [kg·m²], φ = 2θ/Δθ − 1 |
 //! | `constant` | `inertia` [kg·m²], `torque` [N·m] (default 0) |
@@ -20,10 +20,10 @@ use ferrocam::reference;
 use serde::Deserialize;
 
 /// The `[load]` section: one variant per `kind`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum LoadSection {
-    /// The built-in reference slider-crank, mounted horizontally (SPEC §4). A struct
+    /// The built-in reference slider-crank, mounted horizontally (the built-in reference mechanism). A struct
     /// variant without fields, so that serde rejects any other key beside `kind`.
     Reference {},
     /// A table exported from CAD or a multibody tool, spline-interpolated.
@@ -34,7 +34,7 @@ pub enum LoadSection {
         path: PathBuf,
     },
     /// A power series in the scaled position φ = 2θ/Δθ − 1 over the stroke (the form the
-    /// on-line estimator fits, paper eq. 24–25).
+    /// on-line estimator fits, eq. 24–25 of Vanbecelaere et al. (2022)).
     Polynomial {
         /// a_0, a_1, ... of J_l(φ) = Σ a_i φ^i [kg·m²], at most 16.
         coefficients: Vec<f64>,
@@ -52,8 +52,8 @@ pub enum LoadSection {
     SliderCrank(SliderCrankSection),
 }
 
-/// `kind = "slider-crank"` keys; each defaults to the reference mechanism (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+/// `kind = "slider-crank"` keys; each defaults to the reference mechanism (the built-in reference mechanism).
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SliderCrankSection {
     /// Crank radius r \[m\]. Default 0.05.
@@ -72,6 +72,7 @@ pub struct SliderCrankSection {
     pub crank_inertia: f64,
     /// Offset e of the sledge guide from the crank pivot \[m\]. Default: the offset that makes
     /// the dead-centre-to-dead-centre stroke equal `[cycle] stroke_deg`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub offset: Option<f64>,
     /// Gravity [m/s²] in the mechanism frame (x along the guide, y across it). Default
     /// `[0.0, 0.0]` (horizontal mounting); a vertical guide with the sledge above the crank

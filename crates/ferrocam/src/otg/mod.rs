@@ -44,6 +44,8 @@ mod constant;
 mod error;
 mod input;
 mod multi;
+#[cfg(feature = "alloc")]
+pub mod path;
 mod plan;
 mod setpoint;
 mod state;
