@@ -92,6 +92,31 @@ fn example_in_every_synchronisation() {
     }
 }
 
+/// Phase synchronisation with a position-dependent load on one axis: the straight line
+/// through the path-constrained core, at least as slow as each axis alone.
+#[test]
+fn phase_with_a_position_dependent_load() {
+    let config = axis_toml(0.05, "").replace("torque_rate = 100.0, ", "")
+        + &axis_toml(0.03, "[axes.load]\nkind = \"reference\"\n")
+            .replace("torque_rate = 100.0, ", "");
+    let dir = common::scratch("otg_axes", "line", &[("c.toml", &config)]);
+    let v = json_of(&ferrocam(
+        &dir,
+        &[
+            "otg", "c.toml", "--axes", "--sync", "phase", "--json", "--out", "o",
+        ],
+    ));
+    assert_eq!(v["ok"], true, "{v}");
+    let t = v["duration_s"].as_f64().unwrap();
+    for own in v["axis_durations_s"].as_array().unwrap() {
+        assert!(own.as_f64().unwrap() <= t * (1.0 + 1e-9), "{v}");
+    }
+    assert!(v["max_line_deviation"].as_f64().unwrap() < 1e-12, "{v}");
+    assert!(v["max_violation"].as_f64().unwrap() < 1e-9, "{v}");
+    assert!(v["final_error"].as_f64().unwrap() < 1e-9, "{v}");
+    assert!(dir.join("o/otg_axes.csv").exists());
+}
+
 #[test]
 fn sampled_mode_ends_on_one_sample() {
     let dir = common::scratch("otg_axes", "sampled", &[]);
@@ -153,8 +178,8 @@ fn bad_axes_are_named() {
         ),
         (
             axis_toml(0.05, "") + &axis_toml(0.05, "[axes.load]\nkind = \"reference\"\n"),
-            "phase",
-            "phase synchronisation with a position-dependent load is not supported",
+            "time",
+            "time synchronisation with a position-dependent load is not supported",
         ),
         (
             String::from("[axis]\nsample_time = 0.001\n"),

@@ -53,7 +53,7 @@ fn synchronised_planning_does_not_allocate() {
     let rest: Vec<[Input<ConstantLoad>; 3]> = set
         .iter()
         .map(|axes| {
-            axes.clone().map(|mut a| {
+            (*axes).map(|mut a| {
                 a.start.speed = 0.0;
                 a.start.torque = 0.0;
                 a.target.speed = 0.0;

@@ -4,6 +4,8 @@
 use super::constant::continuous::ContinuousTrajectory;
 #[cfg(feature = "alloc")]
 use super::constant::sampled::SampledTrajectory;
+#[cfg(feature = "alloc")]
+use super::multi::LineProfile;
 use super::multi::SyncedProfile;
 use super::varying::jerk::VaryingJerkTrajectory;
 #[cfg(feature = "alloc")]
@@ -30,6 +32,11 @@ pub enum Planner {
     /// Constant dynamics with a torque-rate limit, one axis of a synchronised multi-axis
     /// move ([`plan_multi`](crate::otg::plan_multi)): a profile of the common duration.
     Synchronised,
+    /// One axis of a straight line in joint space ([`Sync::Phase`](crate::otg::Sync::Phase)
+    /// with position-dependent dynamics or without a torque-rate limit): the path-constrained
+    /// core's parameterisation of the line ([`plan_path`](crate::otg::path::plan_path)).
+    #[cfg(feature = "alloc")]
+    JointLine,
 }
 
 impl Planner {
@@ -43,6 +50,8 @@ impl Planner {
             Self::VaryingJerk => "varying dynamics, continuous, torque-rate limit",
             Self::VaryingSampled => "varying dynamics, sampled",
             Self::Synchronised => "constant dynamics, synchronised to the common duration",
+            #[cfg(feature = "alloc")]
+            Self::JointLine => "straight line in joint space, path-constrained",
         }
     }
 }
@@ -58,6 +67,10 @@ pub enum Control {
     /// A cruise at speed ω [rad/s]: the torque is what holds that speed at each position,
     /// (T_l + ½ J' ω²)/G.
     Cruise(f64),
+    /// On a straight line in joint space: the limit of the line's axis that governs
+    /// (which axis, from 0, and which of its limits), `None` where none does.
+    #[cfg(feature = "alloc")]
+    Line(Option<crate::otg::path::Binding>),
 }
 
 /// One phase of a trajectory.
@@ -82,6 +95,8 @@ pub(crate) enum Kind<'a, L: Load> {
     #[cfg(feature = "alloc")]
     VaryingSampled(VaryingSampledTrajectory),
     Synced(SyncedProfile),
+    #[cfg(feature = "alloc")]
+    Line(LineProfile<'a, L>),
 }
 
 /// A planned time-optimal trajectory, whatever planned it: ask it for its duration, its
@@ -152,6 +167,8 @@ impl<'a, L: Load> Trajectory<'a, L> {
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(_) => Planner::VaryingSampled,
             Kind::Synced(_) => Planner::Synchronised,
+            #[cfg(feature = "alloc")]
+            Kind::Line(_) => Planner::JointLine,
         }
     }
 
@@ -173,6 +190,8 @@ impl<'a, L: Load> Trajectory<'a, L> {
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => v.duration(),
             Kind::Synced(p) => p.duration(),
+            #[cfg(feature = "alloc")]
+            Kind::Line(l) => l.duration(),
         }
     }
 
@@ -246,6 +265,11 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::VaryingSampled(v) => v.at(&self.input.load, &self.input.varying_limits()?, t),
             Kind::Synced(p) => {
                 let (s, u) = p.at(t);
+                Ok(sample(t, s, u))
+            }
+            #[cfg(feature = "alloc")]
+            Kind::Line(l) => {
+                let (s, u) = l.at(self.input, t)?;
                 Ok(sample(t, s, u))
             }
         }
@@ -451,6 +475,14 @@ impl<L: Load> Iterator for Phases<'_, '_, L> {
                 Kind::Sampled(s) => sample_run(s.samples(), i, &mut self.next)?,
                 #[cfg(feature = "alloc")]
                 Kind::VaryingSampled(v) => sample_run(v.samples(), i, &mut self.next)?,
+                #[cfg(feature = "alloc")]
+                Kind::Line(l) => {
+                    let stretch = *l.stretches().get(i)?;
+                    Phase {
+                        duration: stretch.t.1 - stretch.t.0,
+                        control: Control::Line(stretch.binding),
+                    }
+                }
             };
             if phase.duration > 0.0 {
                 return Some(phase);

@@ -28,8 +28,15 @@
 //! | `None` | any | [`plan`](crate::otg::plan), alone; the common duration is the longest |
 //! | `Time` | constant, torque-rate limit | a profile of the common duration ([`Planner::Synchronised`](crate::otg::Planner::Synchronised)) |
 //! | `Phase` | constant, torque-rate limit | the path parameter's time-optimal trajectory, scaled by the axis's distance |
-//! | `Phase` | position-dependent | not here: [`MultiError::Unsupported`] (it needs the path-constrained core, several torque limits as constraints on (s̈, ṡ²) along the path) |
+//! | `Phase` | position-dependent, or no torque-rate limit (feature `alloc`) | rest to rest in continuous mode: the path-constrained core on the line ([`joint_line`](crate::otg::path::joint_line), [`plan_path`](crate::otg::path::plan_path); with a torque-rate limit on every axis [`plan_path_rate_limited`](crate::otg::path::plan_path_rate_limited)), [`Planner::JointLine`](crate::otg::Planner::JointLine) |
 //! | `Time` | position-dependent, or no torque-rate limit | [`MultiError::Unsupported`] |
+//!
+//! With position-dependent dynamics every axis's torque limit bounds the path's
+//! acceleration s̈ and speed² ṡ² at every point of the line, and the slowest axis governs
+//! there (§1.2 of Bäckström 2014): without a torque-rate limit the result is the
+//! time-optimal parameterisation of the line, with one a jerk-limited trajectory that keeps
+//! every limit (not the time-optimal one under the rate limit). That path is planned from
+//! rest to rest only, in continuous mode; a moving start is refused naming its axis.
 //!
 //! In sampled mode every axis runs on the same controller grid: the common duration is the
 //! smallest whole number of samples every axis can meet (above ⌈T/h⌉ only where that lies
@@ -67,10 +74,14 @@
 //! ```
 
 mod change;
+#[cfg(feature = "alloc")]
+mod line;
 mod phase;
 mod profile;
 mod timed;
 
+#[cfg(feature = "alloc")]
+pub(crate) use line::LineProfile;
 pub(crate) use profile::SyncedProfile;
 
 use crate::load::Load;
@@ -150,6 +161,14 @@ pub enum MultiError {
         value: f64,
         /// The value on the line.
         expected: f64,
+    },
+    /// Phase synchronisation through the path-constrained core failed: the straight line
+    /// in joint space cannot be parameterised (its constraint k is axis k − 1).
+    #[cfg(feature = "alloc")]
+    #[error("the straight line in joint space (constraint k is axis k − 1): {error}")]
+    Line {
+        /// What the path planner reported.
+        error: crate::otg::path::PathError<OtgError>,
     },
     /// A combination not planned here.
     #[error("{what} is not supported")]
@@ -309,8 +328,9 @@ fn sample_time(mode: Mode) -> Option<f64> {
 
 /// Plans the move of every axis in `axes` with the synchronisation `sync`.
 ///
-/// Every axis is validated as [`plan`] validates it; with [`Sync::Time`] and
-/// [`Sync::Phase`] each axis needs constant dynamics and a torque-rate limit. The result is
+/// Every axis is validated as [`plan`] validates it; with [`Sync::Time`] each axis needs
+/// constant dynamics and a torque-rate limit; [`Sync::Phase`] takes position-dependent
+/// dynamics or no torque-rate limit rest to rest in continuous mode (module docs). The result is
 /// checked before it is returned: every axis ends on its target (to 1e-9 of its move's
 /// scale) at the common duration. [`plan_multi_into`] does the same into a result the
 /// caller keeps (as a control loop would: nothing of its size is moved).
@@ -318,7 +338,8 @@ fn sample_time(mode: Mode) -> Option<f64> {
 /// # Errors
 /// [`MultiError`]: no axes or too many, the axes in different modes, one axis's invalid
 /// input or infeasible start ([`MultiError::Axis`] with its index), a start or target off
-/// the straight line in phase mode, or an unsupported combination.
+/// the straight line in phase mode, the line's path failing ([`MultiError::Line`]), or an
+/// unsupported combination.
 pub fn plan_multi<L: Load>(
     axes: &[Input<L>],
     sync: Sync,
@@ -406,33 +427,50 @@ fn plan_axes<'a, L: Load>(
         return Ok(());
     }
     let constant = axes.iter().all(|a| a.load.is_constant());
-    match (sync, constant) {
-        // Phase synchronisation with position-dependent dynamics: the axes' torque limits
-        // along the straight line are constraints on (s̈, ṡ²), for the path-constrained
-        // core (not part of this module).
-        (Sync::Phase, false) => {
-            return Err(MultiError::Unsupported {
-                what: "phase synchronisation with a position-dependent load",
-            });
-        }
-        (_, false) => {
+    let rate_limited = axes.iter().all(|a| a.limits.torque_rate.is_some());
+    let h = sample_time(axes[0].mode);
+    match sync {
+        // The straight line as a path of the path-constrained core: each axis's torque
+        // limit a constraint on (s̈, ṡ²) along it.
+        Sync::Phase if !(constant && rate_limited) => return line_path(axes, h, out),
+        Sync::Time if !constant => {
             return Err(MultiError::Unsupported {
                 what: "time synchronisation with a position-dependent load",
             });
         }
-        _ => {}
-    }
-    for input in axes {
-        if input.limits.torque_rate.is_none() {
+        _ if !rate_limited => {
             return Err(MultiError::Unsupported {
-                what: "synchronisation without a torque-rate limit",
+                what: "time synchronisation without a torque-rate limit",
             });
         }
+        _ => {}
     }
-    let h = sample_time(axes[0].mode);
     match sync {
         Sync::Phase => phase::plan(axes, h, out),
         _ => time_profiles(axes, h, out),
+    }
+}
+
+/// Phase synchronisation through the path-constrained core (continuous mode, rest to
+/// rest), into `out`.
+fn line_path<'a, L: Load>(
+    axes: &'a [Input<L>],
+    h: Option<f64>,
+    out: &mut MultiTrajectory<'a, L>,
+) -> Result<(), MultiError> {
+    if h.is_some() {
+        return Err(MultiError::Unsupported {
+            what: "phase synchronisation in sampled mode with a position-dependent load or without a torque-rate limit",
+        });
+    }
+    #[cfg(feature = "alloc")]
+    return line::plan_line(axes, out);
+    #[cfg(not(feature = "alloc"))]
+    {
+        let _ = (axes, out);
+        Err(MultiError::Unsupported {
+            what: "phase synchronisation with a position-dependent load or without a torque-rate limit (it needs the feature `alloc`)",
+        })
     }
 }
 

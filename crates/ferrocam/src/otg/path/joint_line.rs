@@ -49,7 +49,13 @@ pub fn joint_line<L: Load, const N: usize>(
     Ok(JointLine { inputs })
 }
 
-impl<L: Load, const N: usize> JointLine<'_, L, N> {
+impl<'a, L: Load, const N: usize> JointLine<'a, L, N> {
+    /// The joint line of `inputs` that [`joint_line`] has accepted already (each alone or
+    /// together: its checks are per input).
+    pub(crate) fn checked(inputs: &'a [Input<L>; N]) -> Self {
+        Self { inputs }
+    }
+
     /// Axis positions q_i(s) \[rad\].
     #[must_use]
     pub fn positions(&self, s: f64) -> [f64; N] {
