@@ -1,6 +1,8 @@
 //! Multi-axis synchronisation: 3-DoF time synchronisation of constant-dynamics axes in
 //! continuous mode on the random set of the oracle test, and rsruckig on the same cases
-//! (`Synchronization::Time`), one case per iteration.
+//! (`Synchronization::Time`), one case per iteration; and phase synchronisation of three
+//! pendulum arms with position-dependent dynamics and no torque-rate limit (the straight
+//! line through the path-constrained core).
 //!
 //! `cargo bench -p ferrocam --bench multi`
 
@@ -13,6 +15,8 @@ use ferrocam::otg::{
 };
 use rsruckig::prelude::*;
 
+#[path = "../tests/common/arms.rs"]
+mod arms;
 #[path = "../tests/common/otg_cases.rs"]
 mod otg_cases;
 
@@ -125,4 +129,12 @@ fn rsruckig_time_sync_3dof(bencher: Bencher) {
         let _ = otg.calculate(black_box(input), &mut traj);
         traj.get_duration()
     });
+}
+
+/// `plan_multi` with `Sync::Phase` on the three arms of `tests/otg_multi_line.rs`
+/// (position-dependent inertia and load torque, no torque-rate limit).
+#[divan::bench(sample_count = 300, sample_size = 1)]
+fn phase_varying_3axes(bencher: Bencher) {
+    let axes = arms::axes(None);
+    bencher.bench_local(|| plan_multi(black_box(&axes), Sync::Phase).map(|m| m.duration()));
 }

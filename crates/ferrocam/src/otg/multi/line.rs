@@ -140,33 +140,38 @@ fn plan_n<'a, L: Load, const N: usize>(
         count: axes.len(),
         max: N,
     })?;
-    // Each axis checked alone, so that an error names it.
-    for (i, input) in inputs.iter().enumerate() {
-        joint_line(core::array::from_ref(input)).map_err(MultiError::axis(i))?;
-    }
     let limited = inputs
         .iter()
         .filter(|i| i.limits.torque_rate.is_some())
         .count();
+    if limited != 0 && limited != N {
+        return Err(MultiError::Unsupported {
+            what: "phase synchronisation with a torque-rate limit on some axes only",
+        });
+    }
+    // Each axis checked alone, so that an error names it: at rest at both ends, and its
+    // move on its load (by the one-axis plan of its own duration, or for an axis that
+    // stays, which that plan refuses, by the joint line's check).
+    for (i, input) in inputs.iter().enumerate() {
+        input.check_rest_to_rest().map_err(MultiError::axis(i))?;
+        out.own[i] = if input.target.position == input.start.position {
+            joint_line(core::array::from_ref(input)).map_err(MultiError::axis(i))?;
+            0.0
+        } else {
+            plan(input).map_err(MultiError::axis(i))?.duration()
+        };
+    }
     let line = JointLine::checked(inputs);
-    let path = match limited {
-        0 => plan_path(&line),
-        n if n == N => plan_path_rate_limited(&line),
-        _ => {
-            return Err(MultiError::Unsupported {
-                what: "phase synchronisation with a torque-rate limit on some axes only",
-            });
-        }
+    let path = if limited == 0 {
+        plan_path(&line)
+    } else {
+        plan_path_rate_limited(&line)
     }
     .map_err(|error| MultiError::Line { error })?;
     let path = Arc::new(path);
     out.duration = path.duration();
     out.continuous_duration = out.duration;
     for (i, input) in inputs.iter().enumerate() {
-        // An axis that stays takes no time alone (the one-axis planner refuses it).
-        if input.target.position != input.start.position {
-            out.own[i] = plan(input).map_err(MultiError::axis(i))?.duration();
-        }
         let traj = out.axes[i].insert(Trajectory {
             kind: Kind::Line(LineProfile {
                 path: Arc::clone(&path),
