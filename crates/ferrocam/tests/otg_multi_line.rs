@@ -205,8 +205,8 @@ fn bad_lines_are_typed_and_name_the_axis() {
     let mut weak = axes(None);
     weak[0].limits = Limits::symmetric(None, 1.4, 20.0);
     let err = failure(&weak);
-    assert!(matches!(err, MultiError::Line { .. }), "{err}");
-    assert!(err.to_string().contains("constraint 1 needs 1.4"), "{err}");
+    assert!(matches!(err, MultiError::Axis { axis: 0, .. }), "{err}");
+    assert!(err.to_string().contains("holding torque"), "{err}");
     // A torque-rate limit on some axes only; the sampled grid.
     let mut mixed = axes(None);
     mixed[0].limits.torque_rate = Some(Bounds::symmetric(100.0));
