@@ -138,3 +138,15 @@ fn phase_varying_3axes(bencher: Bencher) {
     let axes = arms::axes(None);
     bencher.bench_local(|| plan_multi(black_box(&axes), Sync::Phase).map(|m| m.duration()));
 }
+
+/// The line of `phase_varying_3axes` alone: `otg::path::plan_path` on its joint line,
+/// without the axes' own one-axis plans that `plan_multi` adds for `axis_durations`.
+#[divan::bench(sample_count = 300, sample_size = 1)]
+fn joint_line_varying_3axes(bencher: Bencher) {
+    use ferrocam::otg::path::{joint_line, plan_path};
+    let axes = arms::axes(None);
+    bencher.bench_local(|| {
+        let line = joint_line(black_box(&axes)).unwrap();
+        plan_path(&line).map(|p| p.duration())
+    });
+}
