@@ -1,7 +1,7 @@
-//! Speed of the on-line loop on the reference mechanism (SPEC §4, noise preset): the whole
+//! Speed of the on-line loop on the reference mechanism (`ferrocam::reference`, noise preset): the whole
 //! demo run (6 cycles with the payload change and the re-optimization, 2.66 s of machine
 //! time) and the on-line solve alone (both movements, cheb7, on a fitted Ĵ_l), which must
-//! fit into the rest time t_A = 75 ms (paper §4.5).
+//! fit into the rest time t_A = 75 ms (Vanbecelaere et al. 2022, §4.5).
 
 use ferrocam::estimate::{EstimatorConfig, FitConfig, RootSelection};
 use ferrocam::load::{PolynomialLoad, SliderCrank, SliderCrankGeometry};

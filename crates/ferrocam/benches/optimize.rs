@@ -1,5 +1,5 @@
 //! Speed of the torque objective, the optimizer and profile evaluation on the reference
-//! mechanism (SPEC §4). Run: `cargo bench -p ferrocam --bench optimize`.
+//! mechanism (`ferrocam::reference`). Run: `cargo bench -p ferrocam --bench optimize`.
 
 use divan::{Bencher, black_box};
 use ferrocam::load::{Load, TableLoad, TablePoint};
@@ -67,7 +67,7 @@ fn torque_problem_setup() -> TorqueProblem {
     forward_problem()
 }
 
-/// cheb7 forward optimization from cheb5, objective prepared (paper: 70 ms in MATLAB).
+/// cheb7 forward optimization from cheb5, objective prepared (Vanbecelaere et al. 2022: 70 ms in MATLAB).
 #[divan::bench]
 fn cheb7_forward_optimization(bencher: Bencher) {
     let problem = forward_problem();

@@ -1,5 +1,7 @@
 //! Time-optimal trajectories: continuous mode on the random 1-DoF set (and rsruckig on the
-//! same set), sampled mode on the SPEC §5 0.05 rad case.
+//! same set), sampled mode on the 0.05 rad case of A. Bäckström, "Time-Optimal
+//! Control by Iterating Forward and Backward in Time", MSc thesis, Lund University, 2014,
+//! §4.6, Fig. 4.31.
 //!
 //! `cargo bench -p ferrocam --bench otg`
 
@@ -56,7 +58,7 @@ fn rsruckig_random_case(bencher: Bencher) {
     });
 }
 
-/// The SPEC §5 0.05 rad rest-to-rest case in sampled mode (106 samples).
+/// The 0.05 rad rest-to-rest case of Bäckström (2014), Fig. 4.31, in sampled mode (106 samples).
 #[divan::bench]
 fn sampled_0_05_rad() -> SampledTrajectory {
     let axis = OtgAxis::reference();

@@ -1,4 +1,4 @@
-//! Speed of the closed-loop simulator: the reference axis (SPEC §4) with the cascade
+//! Speed of the closed-loop simulator: the reference axis (`ferrocam::reference`) with the cascade
 //! controller and feedforward, 3 cycles of 0.3 s at t_s = 0.25 ms (3600 samples, 0.9 s of
 //! machine time). Target: ≥ 500× real time, i.e. ≤ 1.8 ms for the two-mass plant.
 

@@ -1,5 +1,10 @@
 //! Quasi-Newton minimisation of the RMS motor torque over a Chebyshev profile's free
-//! coefficients p_6..p_n (on-line optimization paper §2.3; SPEC §2 and §4).
+//! coefficients p_6..p_n (Vanbecelaere et al. 2022, §2.3, eq. 11; the gradient of eq. 10–11).
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 //!
 //! BFGS on the inverse Hessian with a strong-Wolfe line search (Nocedal & Wright,
 //! "Numerical Optimization", 2nd ed., Alg. 6.1, 3.5 and 3.6), started from cheb5 (all free
@@ -23,7 +28,7 @@
 //!     &ferrocam::reference::cycle(), Direction::Forward, LoadTorque::Neglect)?;
 //! let best = optimize(&problem, Direction::Forward, 7, &OptimizeOptions::default())?;
 //! assert!(best.converged && best.reversal.is_none());
-//! // SPEC §4: −37.1 % RMS torque.
+//! // The reference mechanism (`ferrocam::reference`): −37.1 % RMS torque.
 //! assert!((best.rms_after / best.rms_before - 1.0 + 0.371).abs() < 1e-3);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

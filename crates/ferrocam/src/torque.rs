@@ -1,6 +1,11 @@
 //! Motor torque along a profile with the one-mass model, its RMS and peak, and the
 //! gradient of the RMS with respect to a Chebyshev profile's free coefficients
-//! (on-line optimization paper §2.3, eq. 9–11 and 38; SPEC §2).
+//! (Vanbecelaere et al. 2022, §2.3, eq. 9–11 and 38).
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 //!
 //! One-mass model (eq. 9): T = T_l(θ) + ½ dJ/dθ θ̇² + J(θ) θ̈ with J = J_r + J_l(θ). On the
 //! scaled axes of [`crate::profile`] (θ = (Δθ/2)(φ + 1), t = (T_m/2)(x + 1), T_m the
@@ -9,7 +14,7 @@
 //! T(x) = T_l(φ) + c (dJ/dφ φ'² + 2 J φ''),  c = Δθ / T_m²,  dJ/dφ = (Δθ/2) dJ/dθ,
 //!
 //! and T_RMS = sqrt(½ ∫₋₁¹ T² dx) (eq. 11), the RMS over the movement time. The backward
-//! movement uses t_BA for T_m (eq. 38). The paper neglects T_l; [`LoadTorque`] chooses.
+//! movement uses t_BA for T_m (eq. 38). Vanbecelaere et al. neglect T_l; [`LoadTorque`] chooses.
 //!
 //! Through a gear of ratio G (motor angle / load angle; [`TorqueProblem::with_drive`]) the
 //! load, its stroke and T_l stay on the load side and the torque is the motor's:
@@ -37,7 +42,7 @@ use crate::profile::{Chebyshev, Direction, Kinematics, MAX_DEGREE, MotionLaw, Mo
 /// Whether the load torque T_l(θ) enters the torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LoadTorque {
-    /// Leave T_l out, as the paper does (eq. 10): right when inertial forces dominate.
+    /// Leave T_l out, as Vanbecelaere et al. 2022 do (eq. 10): right when inertial forces dominate.
     Neglect,
     /// Include T_l from [`Load::torque`] (gravity, process forces).
     Include,
@@ -103,7 +108,7 @@ const MAX_PIECES: usize = 64;
 /// let problem = TorqueProblem::for_cycle(&load, axis.rotor_inertia, &cycle,
 ///     Direction::Forward, LoadTorque::Neglect)?;
 /// let figures = problem.figures(&Chebyshev::cheb5(Direction::Forward))?;
-/// // SPEC §4: cheb5 forward needs 21.299 N·m RMS and 38.099 N·m peak.
+/// // The reference mechanism (`ferrocam::reference`): cheb5 forward needs 21.299 N·m RMS and 38.099 N·m peak.
 /// assert!((figures.rms - 21.299).abs() < 0.01 && (figures.peak - 38.099).abs() < 0.01);
 /// # Ok::<(), ferrocam::torque::TorqueError>(())
 /// ```
@@ -141,7 +146,7 @@ impl TorqueProblem {
     /// 1e-13 of its scale (degree doubled up to 256), or to the floor a spline table's
     /// knots allow ([`crate::numerics::ChebyshevFit`]). Why: the [`Load`] trait gives J_l and
     /// dJ_l/dθ but not d²J_l/dθ², which the analytic gradient needs (the d²J/dφ² term of
-    /// SPEC §2); differentiating the series of dJ/dφ gives it consistently, so the gradient
+    /// ∂T/∂p_m, eq. 10 of Vanbecelaere et al. 2022 differentiated); differentiating the series of dJ/dφ gives it consistently, so the gradient
     /// is the exact gradient of the objective that is minimised. A smooth load (slider-crank,
     /// polynomial) needs a few dozen coefficients, and evaluating them is cheaper than the
     /// mechanism's trigonometry at every quadrature node. For a load of limited smoothness
@@ -352,7 +357,7 @@ impl TorqueProblem {
     ///
     /// With h_m = ∂φ/∂p_m = T_m + Σ_j c_j(m) T_j (the end conditions keep holding),
     /// ∂T/∂p_m = c (J_φφ h_m φ'² + 2 J_φ φ' h_m' + 2 J_φ h_m φ'' + 2 J h_m'') + T_l,φ h_m and
-    /// ∂T_RMS/∂p_m = ∫ T ∂T/∂p_m dx / (2 T_RMS) (SPEC §2). The sum over nodes is gathered
+    /// ∂T_RMS/∂p_m = ∫ T ∂T/∂p_m dx / (2 T_RMS) (eq. 10–11 differentiated). The sum over nodes is gathered
     /// per Chebyshev index first, so the cost is one pass over the nodes whatever n is.
     pub fn rms_and_gradient(&self, profile: &Chebyshev, gradient: &mut [f64]) -> f64 {
         let n = profile.degree();

@@ -1,14 +1,13 @@
 //! Time-optimal trajectories against the `rsruckig` oracle (kinematic case J = G = 1) on
-//! seeded random start states and target velocities.
+//! seeded random start states and target velocities, planned through the front door
+//! `otg::plan`.
 
-use ferrocam::otg::{
-    ContinuousTrajectory, OtgAxis, OtgError, SampledTrajectory, follow_deadbeat, limit_violation,
-};
+use ferrocam::otg::{Mode, OtgAxis, OtgError, Planner, follow_deadbeat, plan};
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
 use otg_cases::{
-    Rng, after_brake, brake_excursion, case, grid_crossing, must_cross, ruckig_duration,
+    Rng, after_brake, brake_excursion, case, grid_crossing, input, must_cross, ruckig_duration,
 };
 use rsruckig::prelude::*;
 
@@ -20,8 +19,10 @@ fn continuous_durations_equal_ruckig() {
     let (mut tested, mut braked, mut worst) = (0, 0, 0.0_f64);
     while tested < CASES {
         let c = case(&mut rng);
-        let traj = ContinuousTrajectory::new(&c.axis, &c.start, &c.target)
+        let planned = input(&c, Mode::Continuous);
+        let traj = plan(&planned)
             .unwrap_or_else(|e| panic!("{e}: {:?} {:?} {:?}", c.axis.limits(), c.start, c.target));
+        assert_eq!(traj.planner(), Planner::ConstantContinuous);
         // Starts that must cross a speed limit begin with the brake pre-phase (Ruckig's too).
         if must_cross(&c) {
             braked += 1;
@@ -49,7 +50,7 @@ fn continuous_durations_equal_ruckig() {
 /// The sampled construction on random cases of the same kind, with a sample time per case
 /// that gives 10 to 300 samples. Every trajectory is never faster than the continuous
 /// optimum T, at most 4095 samples longer than ceil(T/h)·h (the construction's length
-/// search; issue 6 asks for one — see the counts at the end), ends exactly on the
+/// search; the aim is one — see the counts at the end), ends exactly on the
 /// target, stays within the limits (beyond the speed limit only by the brake excursion of
 /// a start that must cross it, in continuous time or on the grid) and is followed by the
 /// deadbeat controller exactly.
@@ -64,7 +65,7 @@ fn sampled_durations_against_continuous() {
     let (mut braked, mut braked_extra) = (0, [0usize; 4]);
     // Cases beyond ceil(T/h) + 1 (or without patch) for which no trajectory of duration
     // ceil(T/h)·h to (ceil(T/h) + 1)·h exists even in continuous time (Ruckig's blocked
-    // intervals): for them the issue's bound is impossible.
+    // intervals): for them the bound ceil(T/h) + 1 is impossible.
     let mut blocked = 0;
     let mut worst_follow = 0.0_f64;
     // Cases beyond ceil(T/h) + 7: found by the probing length search.
@@ -73,17 +74,16 @@ fn sampled_durations_against_continuous() {
     let mut blocked_gap = 0;
     while tested < CASES {
         let c = case(&mut rng);
-        let cont = ContinuousTrajectory::new(&c.axis, &c.start, &c.target).unwrap();
-        let t = cont.duration();
+        let t = plan(&input(&c, Mode::Continuous)).unwrap().duration();
         let samples_wanted = rng.uniform(10.0, 300.0);
         if t < 1e-9 {
             continue;
         }
         tested += 1;
         let l = *c.axis.limits();
-        let axis = OtgAxis::new(1.0, 1.0, 0.0, l, t / samples_wanted).unwrap();
-        let h = axis.sample_time();
-        let traj = match SampledTrajectory::new(&axis, &c.start, &c.target) {
+        let h = t / samples_wanted;
+        let sampled = input(&c, Mode::Sampled { sample_time: h });
+        let traj = match plan(&sampled) {
             Ok(traj) => traj,
             Err(OtgError::NoSampledPatch) => {
                 no_patch += 1;
@@ -100,22 +100,22 @@ fn sampled_durations_against_continuous() {
             }
             Err(e) => panic!("{e}"),
         };
+        assert_eq!(traj.planner(), Planner::ConstantSampled);
+        let samples = traj.samples(h).unwrap();
         // A braked start is compared from where its sampled brake ends: the sampled and
         // the continuous brake leave the speed limit differently (the sampled one lands on
         // the torque limit at a sample), so only the rest is a like-for-like comparison.
-        let (m, rest) = after_brake(&c, traj.samples(), h);
+        let (m, rest) = after_brake(&c, &samples, h);
         let t = if m == 0 {
             t
         } else {
-            ContinuousTrajectory::new(&axis, &rest.start, &rest.target)
-                .unwrap()
-                .duration()
+            plan(&input(&rest, Mode::Continuous)).unwrap().duration()
         };
-        let n = traj.samples().len() - 1 - m;
+        let n = samples.len() - 1 - m;
         // The speed's extremes over the trajectory, at and between the samples (where the
         // torque, = acceleration for J = G = 1, crosses zero inside a sample).
         let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
-        for s in traj.samples() {
+        for s in &samples {
             let crossing = -s.torque / s.torque_rate;
             let inner =
                 (crossing > 0.0 && crossing < h).then(|| s.speed + s.torque * crossing / 2.0);
@@ -151,7 +151,7 @@ fn sampled_durations_against_continuous() {
                 (reached - lowest).abs() <= 1e-9 && excursion <= bound + 1e-9,
                 "grid crossing to {reached}, least {lowest}, bound {bound} beyond {limit}"
             );
-            let own = limit_violation(&axis, traj.samples());
+            let own = traj.limit_violation().unwrap();
             assert!(own >= excursion / limit.abs() * (1.0 - 1e-9), "{own}");
             println!(
                 "grid crossing ({reached} beyond {limit}, bound {bound}, +{} after {m} \
@@ -206,8 +206,8 @@ fn sampled_durations_against_continuous() {
                 c.target
             );
         }
-        // 1e-9: the brief's bound; the construction is exact up to rounding (~1e-15).
-        let last = traj.samples()[traj.samples().len() - 1];
+        // 1e-9: the required bound; the construction is exact up to rounding (~1e-15).
+        let last = samples[samples.len() - 1];
         let scale = 1.0 + c.target.position.abs();
         assert!(
             (last.position - c.target.position).abs() <= 1e-9 * scale,
@@ -220,7 +220,7 @@ fn sampled_durations_against_continuous() {
         assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
         // Between the samples: the speed's extremum inside a sample, where the torque
         // (= acceleration, J = G = 1) crosses zero, within the same bounds.
-        for s in traj.samples() {
+        for s in &samples {
             let crossing = -s.torque / s.torque_rate;
             if crossing > 0.0 && crossing < h {
                 let v = s.speed + s.torque * crossing / 2.0;
@@ -232,7 +232,7 @@ fn sampled_durations_against_continuous() {
                 );
             }
         }
-        for s in traj.samples() {
+        for s in &samples {
             assert!(
                 s.torque_rate <= l.torque_rate_max + 1e-9
                     && s.torque_rate >= l.torque_rate_min - 1e-9
@@ -254,8 +254,9 @@ fn sampled_durations_against_continuous() {
             );
         }
         // The plant follows exactly: no violation beyond the trajectory's own (the brake's).
-        let own = limit_violation(&axis, traj.samples());
-        let follow = follow_deadbeat(&axis, traj.samples());
+        let own = traj.limit_violation().unwrap();
+        let axis = OtgAxis::new(1.0, 1.0, 0.0, l, h).unwrap();
+        let follow = follow_deadbeat(&axis, &samples);
         worst_follow = worst_follow.max(follow.max_violation - own);
         assert!(
             follow.max_violation <= own + 1e-9
@@ -271,7 +272,7 @@ fn sampled_durations_against_continuous() {
          {blocked_gap} above their continuous bound); {braked} braked starts: \
          {braked_extra:?}; worst extra deadbeat violation {worst_follow:e}"
     );
-    // The issue's target (every case within ceil(T/h) + 1, no failure) is NOT met, and
+    // The target of every case within ceil(T/h) + 1, no failure, is NOT met, and
     // cannot be for every case: with a non-zero target speed the feasible durations need
     // not form an interval (a late arrival must give away distance v_f·δ), so
     // (ceil(T/h) + 1)·h can lie in a blocked interval — `blocked` counts the cases Ruckig
@@ -328,16 +329,18 @@ fn asymmetric_torque_rate_limits() {
             continue;
         };
         let c = otg_cases::Case { axis, ..c };
-        let cont = ContinuousTrajectory::new(&axis, &c.start, &c.target).unwrap();
+        let continuous = input(&c, Mode::Continuous);
+        let cont = plan(&continuous).unwrap();
         tested += 1;
         let excursion = brake_excursion(&c, 0.0);
         let t = cont.duration();
-        let end = cont.integrated_end();
-        // 1e-9: exactness of the construction, far above rounding.
-        assert!((end.position - c.target.position).abs() <= 1e-9 * (1.0 + c.target.position.abs()));
-        assert!((end.speed - c.target.speed).abs() <= 1e-9 && end.torque.abs() <= 1e-9);
+        // 1e-9: exactness of the construction, far above rounding (the end integrated
+        // through the phases).
+        let miss = cont.final_error().unwrap();
+        assert!(miss <= 1e-9 * (1.0 + c.target.position.abs()), "{miss}");
         for i in 0..=400 {
-            let (s, u) = cont.at(t * f64::from(i) / 400.0);
+            let s = cont.at(t * f64::from(i) / 400.0).unwrap();
+            let u = s.torque_rate;
             assert!(
                 u <= l.torque_rate_max * (1.0 + 1e-12) && u >= l.torque_rate_min * (1.0 + 1e-12)
             );
@@ -351,17 +354,16 @@ fn asymmetric_torque_rate_limits() {
         if t < 1e-9 {
             continue;
         }
-        let sampled_axis = OtgAxis::new(1.0, 1.0, 0.0, l, t / h_cases).unwrap();
-        if let Ok(traj) = SampledTrajectory::new(&sampled_axis, &c.start, &c.target) {
-            let (m, rest) = after_brake(&c, traj.samples(), sampled_axis.sample_time());
+        let h = t / h_cases;
+        let sampled = input(&c, Mode::Sampled { sample_time: h });
+        if let Ok(traj) = plan(&sampled) {
+            let (m, rest) = after_brake(&c, &traj.samples(h).unwrap(), h);
             let t = if m == 0 {
                 t
             } else {
-                ContinuousTrajectory::new(&axis, &rest.start, &rest.target)
-                    .unwrap()
-                    .duration()
+                plan(&input(&rest, Mode::Continuous)).unwrap().duration()
             };
-            let rest_duration = traj.duration() - m as f64 * sampled_axis.sample_time();
+            let rest_duration = traj.duration() - m as f64 * h;
             assert!(
                 rest_duration >= t * (1.0 - 1e-9),
                 "sampled {rest_duration} below T {t}"

@@ -129,21 +129,66 @@ fn each_input_reaches_its_planner() {
     assert!((traj.duration() - want).abs() < 1e-9 * want);
 }
 
-/// The reference durations of Bäckström (2014), §4.6, through the front door: continuous
-/// 42.12121 ms, sampled 106 samples of 0.4 ms for 0.05 rad.
+/// The four cases of Bäckström (2014), §4.6 (Fig. 4.27, 4.29, 4.31, 4.33), through the
+/// front door: continuous durations to 1e-9 relative against their closed forms (and
+/// those to 7 digits), and 12, 82, 106 and 119 samples of 0.4 ms, each ending on the
+/// target and keeping the limits at every sample.
 #[test]
 fn reference_figures_through_the_front_door() {
-    let (ci, si) = (
-        reference(0.05, Mode::Continuous),
-        reference(0.05, Mode::Sampled { sample_time: 4e-4 }),
-    );
-    let c = plan(&ci).unwrap();
-    assert!((c.duration() - 42.12121e-3).abs() < 1e-8);
-    let s = plan(&si).unwrap();
-    assert_eq!(s.samples(4e-4).unwrap().len(), 107);
-    assert!((s.continuous_duration().unwrap() - c.duration()).abs() < 1e-15);
-    // The constant trajectory's phases: up, hold, down, cruise, down, hold, up.
-    let rates: Vec<f64> = c
+    // j = G u / J = 33 000 rad/s³, a = G τ / J = 165 rad/s², v = 2 rad/s.
+    let (j, a, v) = (33_000.0_f64, 165.0_f64, 2.0_f64);
+    // 0.0001 rad: no limit reached, T = 4 (d / (2 j))^(1/3).
+    let t1 = 4.0 * (1e-4 / (2.0 * j)).cbrt();
+    // 0.03 rad: acceleration limit reached, speed not: with ramps of a/j and plateaus t_p,
+    // d = a (a/j + t_p)(2a/j + t_p), so T = a/j + √((a/j)² + 4 d/a).
+    let t2 = a / j + ((a / j) * (a / j) + 4.0 * 0.03 / a).sqrt();
+    // 0.05 rad: all limits, T = d/v + v/a + a/j.
+    let t3 = 0.05 / v + v / a + a / j;
+    // 1 rad with |u| ≤ 2000 N·m/s, |τ| ≤ 10 N·m, |ω| ≤ 30 rad/s: all limits again.
+    let big = Limits::symmetric(Some(2000.0), 10.0, 30.0);
+    let t4 = 1.0 / 30.0 + 30.0 / (33.0 * 10.0 / 0.1) + (33.0 * 10.0 / 0.1) / (33.0 * 2000.0 / 0.1);
+    let sampled = Mode::Sampled { sample_time: 4e-4 };
+    for (d, limits, want, rounded, samples) in [
+        (1e-4, None, t1, 4.59422e-3, 12),
+        (0.03, None, t2, 32.42759e-3, 82),
+        (0.05, None, t3, 42.12121e-3, 106),
+        (1.0, Some(big), t4, 47.42424e-3, 119),
+    ] {
+        let with = |mode| {
+            let mut input = reference(d, mode);
+            if let Some(l) = limits {
+                input.limits = l;
+            }
+            input
+        };
+        let (ci, si) = (with(Mode::Continuous), with(sampled));
+        let c = plan(&ci).unwrap();
+        assert!(
+            (c.duration() - want).abs() <= 1e-9 * want,
+            "{d} rad: {} vs {want}",
+            c.duration()
+        );
+        assert!((want - rounded).abs() < 1e-8, "{want} vs {rounded}");
+        let s = plan(&si).unwrap();
+        let grid = s.samples(4e-4).unwrap();
+        assert_eq!(grid.len() - 1, samples, "{d} rad");
+        assert!((s.continuous_duration().unwrap() - c.duration()).abs() < 1e-15);
+        let last = grid.last().unwrap();
+        assert!((last.position - d).abs() < 1e-9 * d.max(1e-3), "{last:?}");
+        assert!(last.speed.abs() < 1e-9 && last.torque.abs() < 1e-9, "{last:?}");
+        let l = si.limits;
+        for g in &grid {
+            let u = l.torque_rate.unwrap();
+            assert!(g.torque_rate.abs() <= u.max * (1.0 + 1e-9), "{g:?}");
+            assert!(g.torque.abs() <= l.torque.max * (1.0 + 1e-9), "{g:?}");
+            assert!(g.speed.abs() <= l.speed.max * (1.0 + 1e-9), "{g:?}");
+        }
+        assert!(s.limit_violation().unwrap() <= 1e-9 && c.limit_violation().unwrap() <= 1e-9);
+    }
+    // The constant trajectory's phases for 0.05 rad: up, hold, down, cruise, down, hold, up.
+    let input = reference(0.05, Mode::Continuous);
+    let rates: Vec<f64> = plan(&input)
+        .unwrap()
         .phases()
         .map(|p| match p.control {
             Control::TorqueRate(u) => u,

@@ -1,5 +1,5 @@
-//! Where the continuous time-optimal duration differs from Ruckig's (`rsruckig`, the Rust
-//! port of Ruckig), which one is optimal.
+//! Where the continuous time-optimal duration (planned through the front door `otg::plan`)
+//! differs from Ruckig's (`rsruckig`, the Rust port of Ruckig), which one is optimal.
 //!
 //! The oracle for such a case is Ruckig itself with all limits scaled by 1 ± 1e-9: looser
 //! limits can only allow faster trajectories and tighter ones only slower, so the optimum
@@ -17,12 +17,16 @@
 //! with `OTG_CAMPAIGN_CASES=N` for another count than 10⁶ and `OTG_CAMPAIGN_SEED=S` (an
 //! integer) for another set of cases.
 
-use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget};
+use ferrocam::load::ConstantLoad;
+use ferrocam::otg::{AxisState, Control, Mode, OtgAxis, OtgLimits, OtgTarget, plan};
 use rsruckig::prelude::*;
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
-use otg_cases::{Case, Rng, brake_excursion, case, ruckig_input};
+use otg_cases::{Case, Rng, brake_excursion, case, input, ruckig_input};
+
+/// The planned trajectory of `c` (continuous time).
+type Planned<'a> = ferrocam::otg::Trajectory<'a, ConstantLoad>;
 
 /// What the exact replay of a trajectory found: the largest excursion beyond a limit
 /// (speed beyond the brake's own excursion, acceleration, jerk) and the miss at the end.
@@ -35,7 +39,7 @@ struct Replay {
 /// Integrates the phases of `traj` from the start of `c` (J = G = 1: torque rate = jerk,
 /// torque = acceleration) with the closed-form cubic of each phase, and checks the limits
 /// at every phase end and at the speed's extremum inside a phase.
-fn replay(c: &Case, traj: &ContinuousTrajectory) -> Replay {
+fn replay(c: &Case, traj: &Planned<'_>) -> Replay {
     let l = c.axis.limits();
     let over = brake_excursion(c, 0.0);
     let (mut p, mut v, mut a) = (c.start.position, c.start.speed, c.start.torque);
@@ -45,7 +49,11 @@ fn replay(c: &Case, traj: &ContinuousTrajectory) -> Replay {
             .max(v - l.speed_max - over)
             .max(l.speed_min - over - v);
     };
-    for (j, t) in traj.phases() {
+    for phase in traj.phases() {
+        let Control::TorqueRate(j) = phase.control else {
+            panic!("{phase:?}: a constant-dynamics phase holds a torque rate");
+        };
+        let t = phase.duration;
         violation = violation
             .max(j - l.torque_rate_max)
             .max(l.torque_rate_min - j);
@@ -108,7 +116,8 @@ fn tolerance(t: f64) -> f64 {
 }
 
 fn judge(c: &Case) -> (Verdict, f64, f64) {
-    let ours = ContinuousTrajectory::new(&c.axis, &c.start, &c.target)
+    let planned = input(c, Mode::Continuous);
+    let ours = plan(&planned)
         .unwrap_or_else(|e| panic!("{e}: {:?} {:?} {:?}", c.axis.limits(), c.start, c.target));
     let t = ours.duration();
     let theirs = ruckig_scaled(c, 1.0).unwrap_or(f64::NAN);
@@ -190,7 +199,8 @@ fn start_peak_on_the_speed_limit() {
     assert!((peak - l.speed_min).abs() < 1e-15, "{peak}");
     let flipped = mirrored(&c);
     for c in [c, flipped] {
-        let traj = ContinuousTrajectory::new(&c.axis, &c.start, &c.target).unwrap();
+        let planned = input(&c, Mode::Continuous);
+        let traj = plan(&planned).unwrap();
         let t = traj.duration();
         // 5.179 s: Ruckig 0.19.4 (C++) with v_max × (1 ± 1e-9).
         assert!((t - 5.179).abs() < 5e-4, "{t}");
@@ -293,10 +303,7 @@ fn up_down_up_with_the_acceleration_of_one_sign() {
         };
         let (verdict, ours, theirs) = judge(&c);
         assert_eq!(verdict, Verdict::Agree, "ours {ours} ruckig {theirs}");
-        let r = replay(
-            &c,
-            &ContinuousTrajectory::new(&c.axis, &c.start, &c.target).unwrap(),
-        );
+        let r = replay(&c, &plan(&input(&c, Mode::Continuous)).unwrap());
         assert!(r.violation <= 1e-12 && r.end_miss <= 1e-12, "{r:?}");
     }
 }

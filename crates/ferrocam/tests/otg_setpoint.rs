@@ -4,7 +4,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget, SetpointGenerator};
+use ferrocam::load::ConstantLoad;
+use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgAxis, OtgTarget, SetpointGenerator, plan};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -52,8 +53,19 @@ fn replans_on_a_new_target_without_allocating() {
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert_eq!(after, before, "the control loop allocated");
     assert!(moving.speed > 1.0, "{moving:?}");
-    // The replanned trajectory is the time-optimal one from the moving state.
-    let direct = ContinuousTrajectory::new(&axis, &moving, &second).unwrap();
+    // The replanned trajectory is the time-optimal one from the moving state, as the front
+    // door plans it for the same axis (J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s,
+    // |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s).
+    let input = Input {
+        load: ConstantLoad::new(0.1).unwrap(),
+        inertia: 0.0,
+        gear: 33.0,
+        start: moving,
+        target: second,
+        limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+        mode: Mode::Continuous,
+    };
+    let direct = plan(&input).unwrap();
     assert_eq!(
         cycles,
         (direct.duration() / axis.sample_time()).ceil() as usize

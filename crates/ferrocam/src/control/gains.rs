@@ -1,6 +1,7 @@
 use crate::error::{InvalidValue, check_non_negative, check_positive};
 
-/// Gains of the cascade controller of eq. (17) of the on-line optimization paper:
+/// Gains of the cascade controller of eq. (17) of Vanbecelaere et al. 2022 (reference in
+/// [`crate::control`]):
 /// C_p = K_pp (position), C_s = K_ps (1 + K_is / s) (speed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerGains {

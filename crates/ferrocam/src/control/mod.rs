@@ -1,4 +1,4 @@
-//! The cascade servo controller of the on-line optimization paper (§3.2, Fig. 10, eq. 17):
+//! The cascade servo controller of Vanbecelaere et al. 2022 (§3.2, Fig. 10, eq. 17):
 //! a P position loop around a PI speed loop with anti-windup, speed and torque feedforward
 //! from the reference profile and a one-mass load model (eq. 9,
 //! [`crate::torque::one_mass_torque`]), and the sinusoidal torque injection
@@ -6,6 +6,11 @@
 //!
 //! Everything here is a real-time block: fixed-size state, `&mut self` per sample, no
 //! allocation, no `std`.
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 
 mod gains;
 

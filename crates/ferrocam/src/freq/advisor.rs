@@ -8,7 +8,7 @@ use crate::error::{InvalidValue, check_positive};
 use crate::machine::Axis;
 use core::f64::consts::PI;
 
-/// The paper's guideline for the SDFT window: N ≥ 50 samples (§3.2, f ≤ 100 Hz at 0.25 ms).
+/// The guideline of Vanbecelaere et al. 2022 for the SDFT window: N ≥ 50 samples (§3.2, f ≤ 100 Hz at 0.25 ms).
 pub const MIN_WINDOW: u32 = 50;
 
 /// One tracking frequency the advisor considered.
@@ -23,9 +23,9 @@ pub struct Candidate {
     /// The injection amplitude A [N·m] for DPR = 0.05 at the slowed estimation movement.
     pub amplitude_for_dpr: f64,
     /// True if the load inertia crosses the switching inertia J_ls(f) on the stroke, so the
-    /// estimator must switch between the two roots (paper §5.1).
+    /// estimator must switch between the two roots (Vanbecelaere et al. 2022, §5.1).
     pub crosses_switching: bool,
-    /// True if N ≥ 50, the paper's guideline against noise (§3.2).
+    /// True if N ≥ 50, the guideline against noise of Vanbecelaere et al. 2022, §3.2.
     pub meets_window_guideline: bool,
 }
 
@@ -109,7 +109,7 @@ mod tests {
     use crate::freq::test_support::{J_L_MAX, reference_loop};
     use crate::reference;
 
-    /// SPEC §4: at 80 Hz the stroke stays below J_ls, at 160 Hz it crosses it.
+    /// The reference mechanism: at 80 Hz the stroke stays below J_ls, at 160 Hz it crosses it.
     #[test]
     fn advisor_flags_switching_and_window() {
         let input = AdvisorInput {

@@ -1,15 +1,21 @@
-//! Frequency analysis of the two-mass axis under the cascade controller (§2.1 and §3.2 of
-//! the on-line optimization paper): the plant H(jω) (eq. 2), the closed-loop responses
-//! G1, G2, G3 (eq. 18), the −3 dB bandwidth of G1, the disturbance-to-position ratio (DPR,
-//! eq. 20), the modulus M(J_l) (eq. 15), the switching inertia J_ls (SPEC §3) and an advisor
-//! for the tracking frequency of the inertia estimator.
+//! Frequency analysis of the two-mass axis under the cascade controller (Vanbecelaere et al.
+//! 2022, §2.1 and §3.2): the plant H(jω) (eq. 2), the closed-loop responses G1, G2, G3
+//! (eq. 18), the −3 dB bandwidth of G1, the disturbance-to-position ratio (DPR, eq. 20), the
+//! modulus M(J_l) (eq. 15), the switching inertia J_ls (eq. 23, corrected: as printed it
+//! repeats D and loses A) and an advisor for the tracking frequency of the inertia
+//! estimator.
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 //!
 //! Frequencies are in Hz at the API (`f`), angular frequencies ω = 2πf in rad/s inside.
 //!
 //! ```
 //! use ferrocam::freq::ClosedLoop;
 //! use ferrocam::reference;
-//! // The reference axis at its largest load inertia (SPEC §4).
+//! // The reference axis at its largest load inertia (`ferrocam::reference`).
 //! let cl = ClosedLoop::new(&reference::axis(), 0.008867, reference::controller())?;
 //! cl.check_stable()?;
 //! assert!((cl.bandwidth()? - 3.71).abs() < 0.05);
@@ -181,7 +187,7 @@ impl ClosedLoop {
     /// The disturbance-to-position ratio of eq. (20): A |G3(f)| / ((Δθ/2) |G2(f_PTP)|) with
     /// f_PTP = 1/(2 t_PTP) (eq. 19). `amplitude` A [N·m] and `frequency` f \[Hz\] of the
     /// injected torque, `stroke` Δθ \[rad\], `movement_time` t_PTP \[s\] (already slowed down if
-    /// the estimation movement is). The paper asks for DPR ≥ 0.05 ([`MIN_DPR`]).
+    /// the estimation movement is). Vanbecelaere et al. 2022 ask for DPR ≥ 0.05 ([`MIN_DPR`]).
     #[must_use]
     pub fn dpr(&self, amplitude: f64, frequency: f64, stroke: f64, movement_time: f64) -> f64 {
         amplitude * self.responses(frequency).2.abs()
@@ -206,7 +212,7 @@ impl ClosedLoop {
     }
 }
 
-/// The paper's minimum disturbance-to-position ratio (eq. 20).
+/// The minimum disturbance-to-position ratio of Vanbecelaere et al. 2022 (eq. 20).
 pub const MIN_DPR: f64 = 0.05;
 
 /// Gain in dB: 20 log10 |z|.
@@ -242,7 +248,7 @@ mod tests {
         let bw = cl.bandwidth().unwrap();
         let g3 = cl.responses(80.0).2.abs();
         let dpr = cl.dpr(5.0, 80.0, reference::STROKE, 10.0 * reference::cycle().t_ba);
-        // SPEC §4 figures and their tolerances from the task brief.
+        // The reference mechanism's closed-loop figures, with their tolerances.
         assert!((bw - 3.71).abs() <= 0.05, "f_BW = {bw} Hz");
         assert!((g3 - 0.091).abs() <= 0.003, "|G3(80 Hz)| = {g3}");
         assert!((dpr - 0.057).abs() <= 0.003, "DPR = {dpr}");

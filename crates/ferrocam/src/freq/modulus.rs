@@ -4,7 +4,7 @@
 use crate::math::sqrt;
 
 /// The modulus M = |H(jω)| [(rad/s)/(N·m)] of the two-mass plant at angular frequency
-/// `omega` [rad/s] as a function of the load inertia `load_inertia` (eq. 15 of the paper).
+/// `omega` [rad/s] as a function of the load inertia `load_inertia` (Vanbecelaere et al. 2022, eq. 15).
 #[must_use]
 pub fn modulus(
     rotor_inertia: f64,
@@ -21,7 +21,8 @@ pub fn modulus(
 }
 
 /// The switching inertia J_ls [kg·m²] at angular frequency `omega` [rad/s], where
-/// dM/dJ_l = 0 (SPEC §3, the corrected eq. 23): below it the estimator must take the root
+/// dM/dJ_l = 0 (Vanbecelaere et al. 2022, eq. 23 corrected: as printed it repeats D and
+/// loses A): below it the estimator must take the root
 /// J_l1 of the inverted eq. (15), above it J_l2. Also returns M_s = M(J_ls).
 #[must_use]
 pub fn switching_inertia(
@@ -68,7 +69,8 @@ mod tests {
         }
     }
 
-    /// SPEC §3 values (printed to 6 decimals, so ±5e-7, half a unit of the last digit) and
+    /// The switching inertias at 80 and 160 Hz of the reference axis, re-derived from the
+    /// corrected eq. (23) (to 6 decimals, so ±5e-7, half a unit of the last digit) and
     /// dM/dJ_l = 0 there by central differences.
     #[test]
     fn switching_inertia_matches_spec_and_is_stationary() {

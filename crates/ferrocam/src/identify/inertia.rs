@@ -96,7 +96,7 @@ pub struct OscillationTest {
     /// Frequency f \[Hz\] (ω = 2πf).
     pub frequency: f64,
     /// Selection threshold α of eq. (2.27): only samples with |sin ωt| ≥ α count; 0 ≤ α < 1
-    /// (α = 0 keeps every sample except those with sin ωt = 0 exactly). The thesis uses 0.3.
+    /// (α = 0 keeps every sample except those with sin ωt = 0 exactly). Bäckström (2014) uses 0.3.
     pub alpha: f64,
 }
 
@@ -174,9 +174,9 @@ pub fn oscillation_inertia(
 mod tests {
     use super::*;
 
-    /// The three arms of §4.1–4.2 (SPEC reference figures, copied from Bäckström (2014),
-    /// eq. 4.3, 4.6, 4.9): within 1 % of the printed inertias about the centre of mass. The
-    /// thesis rounds ω_e before squaring (e.g. 3.81 for 3.818 rad/s), which moves its
+    /// The three arms of Bäckström (2014), §4.1–4.2 (its figures with eq. 4.3, 4.6, 4.9):
+    /// within 1 % of the printed inertias about the centre of mass. The work rounds ω_e
+    /// before squaring (e.g. 3.81 for 3.818 rad/s), which moves its
     /// figures by up to 0.4 %; 1 % covers that.
     #[test]
     fn the_three_arms_of_the_thesis() {

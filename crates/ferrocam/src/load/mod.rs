@@ -7,7 +7,11 @@
 //!
 //! Angles are **motor angles in rad measured from position A** of the stroke; inertias are
 //! reflected to the motor (kg·m²); torques are N·m at the motor. T_l is the torque the motor
-//! must supply to hold the load (SPEC §6, the paper's eq. 9 convention).
+//! must supply to hold the load, the convention of eq. (9) of F. Vanbecelaere,
+//! N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte, K. Stockman, "On-line motion
+//! profile optimization for reciprocating mechanisms", Mechanism and Machine Theory, 2022
+//! ("Vanbecelaere et al. 2022"; its eq. 1 writes T_l on the other side of the load
+//! equation).
 
 mod constant;
 mod polynomial;
@@ -28,8 +32,8 @@ use crate::error::{InvalidValue, Readable};
 /// A mechanism seen from the motor shaft.
 pub trait Load {
     /// Load inertia J_l and its slope dJ_l/dθ at motor angle `theta` \[rad\]:
-    /// (kg·m², kg·m²/rad). The ½ dJ_l/dθ θ̇² term of eq. (9) of the on-line optimization
-    /// paper comes from the slope.
+    /// (kg·m², kg·m²/rad). The ½ dJ_l/dθ θ̇² term of eq. (9) of Vanbecelaere et al. 2022
+    /// comes from the slope.
     fn inertia(&self, theta: f64) -> (f64, f64);
 
     /// Load torque T_l at `theta` [N·m] (gravity, process forces): the torque the motor must

@@ -6,7 +6,8 @@ pub const MAX_POLYNOMIAL_DEGREE: usize = 15;
 
 /// Load inertia as a power series in the scaled position φ ∈ [−1, 1] over a stroke,
 /// J_l(φ) = Σ a_i φ^i with φ = 2θ/Δθ − 1: the form the on-line estimator fits
-/// (eq. 24–25 of the on-line optimization paper; the printed regressor lacks φ³).
+/// (eq. 24–25 of Vanbecelaere et al. 2022, reference in [`crate::load`]; the printed
+/// regressor lacks φ³).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PolynomialLoad {
     coefficients: [f64; MAX_POLYNOMIAL_DEGREE + 1],

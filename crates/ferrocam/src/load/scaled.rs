@@ -2,7 +2,7 @@ use super::Load;
 use crate::error::InvalidValue;
 
 /// A load whose inertia and load torque are `factor` times another's: a payload change
-/// of relative size `factor − 1` spread evenly over the mechanism (paper §5.2 changes one
+/// of relative size `factor − 1` spread evenly over the mechanism (Vanbecelaere et al. 2022, §5.2, changes one
 /// mass; where the load has no masses to change, e.g. a table, this is the stand-in).
 ///
 /// ```

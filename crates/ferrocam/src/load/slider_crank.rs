@@ -3,7 +3,8 @@ use crate::error::{InvalidValue, check_finite, check_non_negative, check_positiv
 use crate::math::{asin, cos, sin, sqrt};
 use core::f64::consts::PI;
 
-/// Dimensions and masses of an offset slider-crank (SPEC §4).
+/// Dimensions and masses of an offset slider-crank (the reference mechanism:
+/// [`crate::reference::geometry`]).
 ///
 /// The crank turns about the origin; the sledge is guided on the line y = `offset`. The
 /// connecting rod has its centre of mass `rod_com` from the crank pin.
@@ -73,7 +74,8 @@ impl SliderCrankGeometry {
 }
 
 /// An offset slider-crank seen from the motor on the crank (direct drive), over its stroke
-/// from the folded dead centre A to the extended dead centre B (SPEC §4).
+/// from the folded dead centre A to the extended dead centre B (the reference mechanism:
+/// [`crate::reference::load`]).
 ///
 /// J_l(θ) = I_k + m_s x_s'² + m_c |G'|² + I_c β'² with ' = d/dq and θ = q − q_A; dJ_l/dθ is
 /// analytic. With a gravity vector in the mechanism plane (mounted vertically), T_l(θ) is the

@@ -1,4 +1,5 @@
-//! Optimizer tests against SPEC §4 and the optimizer's own invariants.
+//! Optimizer tests against the reference mechanism's figures (`crate::reference`) and the
+//! optimizer's own invariants.
 
 use super::*;
 use crate::profile::MotionLaw;
@@ -37,10 +38,10 @@ fn reproduces_the_spec_cheb7_forward_optimum() {
         best.evaluations
     );
     assert!(best.converged && best.is_monotonic());
-    // SPEC §4 gives p6, p7 to 8 decimals; the brief's tolerance is ±1e-6.
+    // The reference optimum's p6, p7 are known to 8 decimals; checked to ±1e-6.
     assert!((p[0] - -0.00136028).abs() < 1e-6, "p6 = {}", p[0]);
     assert!((p[1] - 0.01042414).abs() < 1e-6, "p7 = {}", p[1]);
-    // SPEC §4: 13.398 and 21.113 N·m (printed to 3 decimals), −37.1 % and −44.6 % (to
+    // The reference optimum: 13.398 and 21.113 N·m (printed to 3 decimals), −37.1 % and −44.6 % (to
     // 0.1 %): tolerances are half the last printed digit.
     assert!((best.rms_after - 13.398).abs() < 5e-4, "{}", best.rms_after);
     assert!(
@@ -63,7 +64,7 @@ fn the_backward_optimum_is_the_mirrored_forward_one() {
         &options,
     )
     .unwrap();
-    // Backward over the same time: SPEC §1, φ_bwd(x; p) = φ_fwd(−x; (−1)^m p_m).
+    // Backward over the same time (Vanbecelaere et al. 2022, App. B): φ_bwd(x; p) = φ_fwd(−x; (−1)^m p_m).
     let cycle = reference::cycle();
     let same_time = TorqueProblem::new(
         &reference::load(),
@@ -85,7 +86,7 @@ fn the_backward_optimum_is_the_mirrored_forward_one() {
     }
     assert!((fwd.rms_change() - bwd.rms_change()).abs() < 1e-9);
     assert!((fwd.peak_change() - bwd.peak_change()).abs() < 1e-7);
-    // In t_BA the cheb7 p6 is unchanged and p7 negated (SPEC §1 and §2).
+    // In t_BA the cheb7 p6 is unchanged and p7 negated (App. B and eq. 38 of Vanbecelaere et al. 2022).
     let short = optimize(
         &reference_problem(Direction::Backward),
         Direction::Backward,
@@ -144,7 +145,8 @@ fn the_whole_cycle_uses_t_ab_and_t_ba() {
     )
     .unwrap();
     // Without load torque the backward optimum is the mirrored forward optimum for its own
-    // time; the reductions are the same in both directions (SPEC §2).
+    // time; the reductions are the same in both directions (eq. 10 and 38 of
+    // Vanbecelaere et al. 2022 mirror each other without T_l).
     assert!((both.forward.rms_change() - both.backward.rms_change()).abs() < 1e-3);
     // Shorter time: more torque (T ∝ 1/t² for the same shape).
     let ratio = both.backward.rms_before / both.forward.rms_before;

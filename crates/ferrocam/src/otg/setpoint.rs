@@ -103,7 +103,7 @@ impl SetpointGenerator {
 mod tests {
     use super::*;
     /// A measured state that must cross the speed limit (1.99 rad/s with full torque on the
-    /// SPEC §5 axis) is no error: the generator brakes back inside the limit, as Ruckig does,
+    /// reference axis of Bäckström (2014), §4.6) is no error: the generator brakes back inside the limit, as Ruckig does,
     /// and reaches the target. The speed exceeds 2 rad/s only during the brake, and never the
     /// brake's peak 1.99 + a²/(2 j) = 2.4025 rad/s.
     #[test]

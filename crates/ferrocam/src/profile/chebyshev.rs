@@ -125,7 +125,7 @@ impl Chebyshev {
 
     /// The same movement run backwards in time, φ(−x), which moves the other way: its
     /// coefficients are (−1)^i p_i. For cheb7, φ_bwd(x; p6, p7) = φ_fwd(−x; p6, −p7)
-    /// (SPEC §1).
+    /// (the backward profile of Vanbecelaere et al. 2022, App. B).
     #[must_use]
     pub fn reversed(&self) -> Self {
         let mut coefficients = self.coefficients;
@@ -257,7 +257,8 @@ fn solve_end_conditions(end: f64, coefficients: &[f64]) -> [f64; 6] {
 }
 
 /// The change of p_0..p_5 per unit of the free coefficient p_m (m ≥ 6): with it,
-/// ∂φ/∂p_m = T_m + Σ_j c_j(m) T_j (the homogeneous basis of SPEC §2).
+/// ∂φ/∂p_m = T_m + Σ_j c_j(m) T_j (eq. 8 and App. A of Vanbecelaere et al. 2022, for any degree: the
+/// end conditions keep holding).
 pub(crate) fn constraint_correction(m: usize) -> [f64; 6] {
     let mut unit = [0.0; MAX_DEGREE + 1];
     unit[m.min(MAX_DEGREE)] = 1.0;

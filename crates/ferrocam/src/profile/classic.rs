@@ -6,7 +6,7 @@ use core::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ClassicShape {
     /// Trapezoidal velocity with equal thirds of acceleration, constant velocity and
-    /// deceleration: the paper's "1/3-profile". Acceleration jumps, so the jerk is
+    /// deceleration: the "1/3-profile" of Vanbecelaere et al. 2022. Acceleration jumps, so the jerk is
     /// unbounded (impulses at the joins, reported as 0 between them).
     Trapezoidal,
     /// Cycloidal: s = u − sin(2πu)/(2π); acceleration continuous, jerk jumps at the ends.

@@ -1,6 +1,11 @@
-//! Rest-to-rest point-to-point profiles: Chebyshev profiles of any degree (paper §2.2,
-//! App. A/B), the classic motion laws as baselines, the mapping to physical time and angle
-//! (eq. 4–5) and the whole point-to-point cycle.
+//! Rest-to-rest point-to-point profiles: Chebyshev profiles of any degree (Vanbecelaere et
+//! al. 2022, §2.2, App. A/B), the classic motion laws as baselines, the mapping to physical
+//! time and angle (eq. 4–5) and the whole point-to-point cycle.
+//!
+//! Reference: F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere, A. Cuyt, M. Monte,
+//! K. Stockman, "On-line motion profile optimization for reciprocating mechanisms",
+//! Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! ("Vanbecelaere et al. 2022"; equation, section and figure numbers are theirs).
 //!
 //! A profile is described on scaled axes: scaled time x ∈ [−1, 1] and scaled position
 //! φ ∈ [−1, 1], with θ = (Δθ/2)(φ + 1) measured from position A (eq. 5 and 35) for both
@@ -11,7 +16,7 @@
 //!
 //! ```
 //! use ferrocam::profile::{Chebyshev, Direction, MotionLaw, Movement};
-//! // The paper's cheb7 forward optimum on the 173.8° stroke in 73.75 ms.
+//! // The cheb7 forward optimum of the reference mechanism: the 173.8° stroke in 73.75 ms.
 //! let cheb7 = Chebyshev::new(Direction::Forward, &[-0.00136028, 0.01042414])?;
 //! let movement = Movement::new(cheb7, ferrocam::reference::STROKE, 0.07375)?;
 //! let halfway = movement.at(0.07375 / 2.0);

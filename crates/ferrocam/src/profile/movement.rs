@@ -70,7 +70,7 @@ impl<L: MotionLaw> Movement<L> {
 }
 
 /// Which part of the point-to-point cycle a time falls in (the booleans x_AB, x_B, x_BA,
-/// x_A of the paper's §4.2).
+/// x_A of Vanbecelaere et al. 2022, §4.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Phase {
     /// Moving A → B.

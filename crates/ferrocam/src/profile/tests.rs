@@ -1,4 +1,5 @@
-//! Profile tests against closed forms, the paper's eq. (8) and (37), SPEC §1 and brute force.
+//! Profile tests against closed forms, eq. (8) and (37) of Vanbecelaere et al. 2022, the
+//! backward profile of its App. B and brute force.
 
 use super::chebyshev::constraint_correction;
 use super::*;
@@ -154,7 +155,7 @@ fn cheb5_is_the_3_4_5_polynomial_in_both_directions() {
 fn backward_is_the_forward_run_backwards_in_time() {
     let (p6, p7) = (-0.00136028, 0.01042414);
     let fwd = Chebyshev::new(Direction::Forward, &[p6, p7]).unwrap();
-    // SPEC §1: φ_bwd(x; p6, p7) = φ_fwd(−x; p6, −p7).
+    // Vanbecelaere et al. 2022, App. B: φ_bwd(x; p6, p7) = φ_fwd(−x; p6, −p7).
     let bwd = Chebyshev::new(Direction::Backward, &[p6, -p7]).unwrap();
     assert_eq!(fwd.reversed().direction(), Direction::Backward);
     for (a, b) in fwd.reversed().coefficients().iter().zip(bwd.coefficients()) {

@@ -1,4 +1,5 @@
-//! Torque objective tests against SPEC §4, brute force and central differences.
+//! Torque objective tests against the reference mechanism's figures (`crate::reference`),
+//! brute force and central differences.
 
 use super::*;
 use crate::load::{ConstantLoad, PolynomialLoad, SliderCrank};
@@ -98,7 +99,7 @@ fn reproduces_the_spec_cheb5_forward_figures() {
         problem.slope.coefficients().len(),
         problem.model_error()
     );
-    // SPEC §4 gives 21.299 and 38.099 N·m; the brief's tolerance is ±0.1 %.
+    // The reference mechanism's cheb5 figures, 21.299 and 38.099 N·m, to ±0.1 %.
     assert!((f.rms - 21.299).abs() < 1e-3 * 21.299, "{}", f.rms);
     assert!((f.peak - 38.099).abs() < 1e-3 * 38.099, "{}", f.peak);
     assert!(problem.model_error() < 1e-12);
@@ -125,7 +126,7 @@ fn series_model_agrees_with_the_direct_evaluation_and_brute_force() {
         assert!((series.rms - direct.rms).abs() < 1e-9 * direct.rms);
         assert!((series.peak - direct.peak).abs() < 1e-9 * direct.peak);
         assert!((series.peak_time - direct.peak_time).abs() < 1e-6 * problem.duration());
-        // The brief's 1e-7 against 10⁶ points.
+        // 1e-7 against 10⁶ points.
         assert!(
             (direct.rms - rms_bf).abs() < 1e-7 * rms_bf,
             "{} vs {rms_bf}",
@@ -341,7 +342,7 @@ fn a_spline_table_load_reports_its_model_error() {
     // no more than the reported relative error of J and dJ/dφ (T is linear in them).
     assert!(error > 1e-13);
     assert!((series.rms - direct.rms).abs() <= error * direct.rms);
-    // The table is close to the mechanism it samples (SPEC §4 cheb5 figure to 0.1 %).
+    // The table is close to the mechanism it samples (the cheb5 figure to 0.1 %).
     assert!((direct.rms - 21.299).abs() < 0.02);
 }
 

@@ -2,7 +2,8 @@
 //! shared by the oracle tests and the benchmarks.
 #![allow(dead_code)]
 
-use ferrocam::otg::{AxisState, OtgAxis, OtgLimits, OtgTarget};
+use ferrocam::load::ConstantLoad;
+use ferrocam::otg::{AxisState, Bounds, Input, Limits, Mode, OtgAxis, OtgLimits, OtgTarget};
 use rsruckig::prelude::*;
 
 /// xorshift64*: reproducible cases without an extra dependency.
@@ -57,6 +58,34 @@ pub fn case(rng: &mut Rng) -> Case {
         axis,
         start,
         target,
+    }
+}
+
+/// The front door's input for case `c` in `mode`: a constant load of J = 1 kg·m² without
+/// load torque, G = 1, the limits of `c.axis`.
+pub fn input(c: &Case, mode: Mode) -> Input<ConstantLoad> {
+    let l = c.axis.limits();
+    Input {
+        load: ConstantLoad::new(1.0).unwrap(),
+        inertia: 0.0,
+        gear: 1.0,
+        start: c.start,
+        target: c.target,
+        limits: Limits {
+            torque_rate: Some(Bounds {
+                min: l.torque_rate_min,
+                max: l.torque_rate_max,
+            }),
+            torque: Bounds {
+                min: l.torque_min,
+                max: l.torque_max,
+            },
+            speed: Bounds {
+                min: l.speed_min,
+                max: l.speed_max,
+            },
+        },
+        mode,
     }
 }
 

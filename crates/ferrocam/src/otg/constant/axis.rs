@@ -1,11 +1,11 @@
-//! The axis model of the thesis's §2.6 and §3.2 (SPEC §5): state (τ, θ, ω), input u = τ̇,
+//! The axis model of Bäckström (2014), §2.6 and §3.2: state (τ, θ, ω), input u = τ̇,
 //! ω̇ = (G τ − T_l)/J, with limits on u, τ and ω, and its validation (eq. 2.34).
 
 use super::kinematics::{Kin, Kstate};
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::otg::{AxisState, OtgError, OtgTarget};
 
-/// Limits of one axis, each with its own minimum and maximum (SPEC §5, eq. 2.33).
+/// Limits of one axis, each with its own minimum and maximum (Bäckström 2014, eq. 2.33).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OtgLimits {
     /// Smallest torque rate u_min [N·m/s], < 0.
@@ -38,7 +38,7 @@ impl OtgLimits {
 }
 
 /// One servo axis for time-optimal trajectories: a triple integrator from torque rate to
-/// position with inertia J, gear factor G and a constant load torque T_l (SPEC §5–§6):
+/// position with inertia J, gear factor G and a constant load torque T_l (Bäckström 2014, §2.6, with T_l = −G τ_grav):
 /// τ̇ = u, θ̇ = ω, ω̇ = (G τ − T_l)/J.
 ///
 /// With J = G = 1 and T_l = 0 the torque is the acceleration and the torque rate the jerk:
@@ -58,7 +58,7 @@ fn rule(name: &'static str, rule: &'static str, value: f64) -> InvalidValue {
 
 impl OtgAxis {
     /// An axis of load inertia `inertia` J [kg·m²], gear factor `gear` G, constant load
-    /// torque `load_torque` T_l [N·m] (SPEC §6 sign: the torque the load needs to be held),
+    /// torque `load_torque` T_l [N·m] (the torque the load needs to be held, as in [`crate::load`]),
     /// `limits` and `sample_time` h \[s\].
     ///
     /// # Errors
@@ -145,7 +145,7 @@ impl OtgAxis {
         )
     }
 
-    /// The SPEC §5 reference axis: I = 0.1 kg·m², G = 33, h = 0.4 ms, u = 100 N·m/s,
+    /// The reference axis of Bäckström (2014), §4.6: I = 0.1 kg·m², G = 33, h = 0.4 ms, u = 100 N·m/s,
     /// τ = 0.5 N·m, ω = 2 rad/s, no load torque.
     #[must_use]
     pub const fn reference() -> Self {

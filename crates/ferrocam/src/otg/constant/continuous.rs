@@ -1,5 +1,5 @@
-//! Continuous mode: the forward/backward construction of the thesis (§2.6) in continuous
-//! time, with the switching instants solved from closed-form phase equations.
+//! Continuous mode: the forward/backward construction of Bäckström (2014), §2.6, in
+//! continuous time, with the switching instants solved from closed-form phase equations.
 //!
 //! Forward from the start the axis follows the maximal path u_pmax (eq. 2.37–2.52): full
 //! torque rate until the torque limit, hold, then the least torque rate just in time to
@@ -667,20 +667,33 @@ pub struct ContinuousTrajectory {
 }
 
 impl ContinuousTrajectory {
-    /// The time-optimal trajectory of `axis` from `start` to `target`.
+    /// The time-optimal trajectory of `axis` from `start` to `target`. The front door
+    /// [`plan`](crate::otg::plan) calls it for a constant load with a torque-rate limit in
+    /// continuous mode, and checks its result:
+    ///
+    /// ```
+    /// use ferrocam::load::ConstantLoad;
+    /// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgTarget, Planner, plan};
+    /// // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, 0 → 0.05 rad.
+    /// let input = Input {
+    ///     load: ConstantLoad::new(0.1)?,
+    ///     inertia: 0.0,
+    ///     gear: 33.0,
+    ///     start: AxisState::default(),
+    ///     target: OtgTarget { position: 0.05, speed: 0.0 },
+    ///     limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+    ///     mode: Mode::Continuous,
+    /// };
+    /// let traj = plan(&input)?;
+    /// assert_eq!(traj.planner(), Planner::ConstantContinuous);
+    /// // d/v + v/a + a/j = 42.12121 ms (the case of Bäckström (2014), Fig. 4.31).
+    /// assert!((traj.duration() - 0.042_121_21).abs() < 1e-8);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     ///
     /// # Errors
     /// [`OtgError`] if the start state lies outside the limits or the target speed
     /// outside the speed limits.
-    ///
-    /// ```
-    /// use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgTarget};
-    /// let axis = OtgAxis::reference();
-    /// let target = OtgTarget { position: 0.05, speed: 0.0 };
-    /// let traj = ContinuousTrajectory::new(&axis, &AxisState::default(), &target)?;
-    /// assert!((traj.duration() - 0.04212121).abs() < 1e-8); // SPEC §5
-    /// # Ok::<(), ferrocam::otg::OtgError>(())
-    /// ```
     pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
         let (x0, goal) = axis.check(start, target)?;
         let k = axis.kin();
@@ -856,43 +869,6 @@ mod tests {
         ContinuousTrajectory::new(axis, &AxisState::default(), &target).unwrap()
     }
 
-    /// SPEC §5 continuous durations, to 1e-9 relative (SPEC gives 7 significant digits;
-    /// the closed forms below are the exact values they were rounded from).
-    #[test]
-    fn spec_5_durations() {
-        let axis = OtgAxis::reference();
-        // j = G u / I = 33000 rad/s³, a = G τ / I = 165 rad/s², v = 2 rad/s.
-        let (j, a, v) = (33_000.0_f64, 165.0_f64, 2.0_f64);
-        // 0.0001 rad: no limit reached, T = 4 (d / (2 j))^(1/3).
-        let t1 = 4.0 * crate::math::cbrt(1e-4 / (2.0 * j));
-        // 0.03 rad: acceleration limit reached, speed not: with ramps of a/j and plateaus t_p,
-        // d = a (a/j + t_p)(2a/j + t_p), so T = a/j + √((a/j)² + 4 d/a).
-        let t2 = a / j + crate::math::sqrt((a / j) * (a / j) + 4.0 * 0.03 / a);
-        // 0.05 rad and the 1 rad case: all limits, T = d/v + v/a + a/j.
-        let t3 = 0.05 / v + v / a + a / j;
-        let axis1 = axis
-            .with_limits(OtgLimits::symmetric(2000.0, 10.0, 30.0))
-            .unwrap();
-        let t4 =
-            1.0 / 30.0 + 30.0 / (33.0 * 10.0 / 0.1) + (33.0 * 10.0 / 0.1) / (33.0 * 2000.0 / 0.1);
-        for (traj, want, spec) in [
-            (rest_to(&axis, 1e-4), t1, 4.59422e-3),
-            (rest_to(&axis, 0.03), t2, 32.42759e-3),
-            (rest_to(&axis, 0.05), t3, 42.12121e-3),
-            (rest_to(&axis1, 1.0), t4, 47.42424e-3),
-        ] {
-            assert!(
-                (traj.duration() - want).abs() <= 1e-9 * want,
-                "{} vs {want}",
-                traj.duration()
-            );
-            assert!(
-                (want - spec).abs() < 1e-8,
-                "closed form {want} vs SPEC {spec}"
-            );
-        }
-    }
-
     #[test]
     fn ends_exactly_at_the_target() {
         let axis = OtgAxis::reference();
@@ -907,7 +883,7 @@ mod tests {
         }
     }
 
-    /// A start at 1.99 rad/s with 0.5 N·m on the SPEC §5 axis (a = 165 rad/s², jerk
+    /// A start at 1.99 rad/s with 0.5 N·m on the reference axis of Bäckström (2014), §4.6 (a = 165 rad/s², jerk
     /// 33 000 rad/s³) must cross the 2 rad/s limit: the brake runs full negative torque
     /// rate until the speed is back at 2 rad/s, t = a/j + √(a² − 2 j (2 − 1.99))/j (before
     /// the torque limit at 2a/j = 10 ms), and the speed peaks at 1.99 + a²/(2 j).

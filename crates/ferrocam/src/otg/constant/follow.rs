@@ -1,4 +1,5 @@
-//! The deadbeat follow check (thesis §2.9–§2.10, §3.7): a plant starting in the first
+//! The deadbeat follow check (Bäckström 2014, §2.9–§2.10, §3.7; reference in
+//! [`crate::otg`]): a plant starting in the first
 //! sample's state follows the trajectory under deadbeat state feedback (all closed-loop
 //! poles at zero) with the trajectory's torque rate as feed-forward. A trajectory that is
 //! exact on the sampled dynamics is followed without error; a jump between samples shows
@@ -71,13 +72,23 @@ fn deadbeat_gain(h: f64) -> [f64; 3] {
 /// the largest limit violation and tracking errors. Allocation-free.
 ///
 /// ```
-/// use ferrocam::otg::{follow_deadbeat, AxisState, OtgAxis, OtgTarget, SampledTrajectory};
-/// let axis = OtgAxis::reference();
-/// let target = OtgTarget { position: 0.03, speed: 0.0 };
-/// let traj = SampledTrajectory::new(&axis, &AxisState::default(), &target)?;
-/// let report = follow_deadbeat(&axis, traj.samples());
+/// use ferrocam::load::ConstantLoad;
+/// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgAxis, OtgTarget, follow_deadbeat, plan};
+/// // The axis of `OtgAxis::reference`: J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s,
+/// // |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, h = 0.4 ms.
+/// let input = Input {
+///     load: ConstantLoad::new(0.1)?,
+///     inertia: 0.0,
+///     gear: 33.0,
+///     start: AxisState::default(),
+///     target: OtgTarget { position: 0.03, speed: 0.0 },
+///     limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+///     mode: Mode::Sampled { sample_time: 4e-4 },
+/// };
+/// let samples = plan(&input)?.samples(4e-4)?;
+/// let report = follow_deadbeat(&OtgAxis::reference(), &samples);
 /// assert!(report.max_violation < 1e-9 && report.max_position_error < 1e-12);
-/// # Ok::<(), ferrocam::otg::OtgError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[must_use]
 pub fn follow_deadbeat(axis: &OtgAxis, samples: &[Sample]) -> FollowReport {

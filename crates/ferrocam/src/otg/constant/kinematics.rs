@@ -1,6 +1,6 @@
 //! The axis in kinematic variables: acceleration a = (G τ − T_l)/J, jerk j = G u/J.
 //!
-//! With constant dynamics the axis of SPEC §5 is a pure triple integrator in these variables,
+//! With constant dynamics the axis of Bäckström (2014), §2.6, is a pure triple integrator in these variables,
 //! so both modes work on [`Kstate`] and [`Kin`] and convert at the edges.
 
 /// Kinematic limits: a_lo < 0 < a_hi, v_lo < 0 < v_hi, jerk in [−j_dn, j_up].
@@ -17,7 +17,7 @@ pub(crate) struct Kin {
 
 impl Kin {
     /// The limits seen in the mirrored frame (p, v, a) → (−p, −v, −a): the "down" direction
-    /// of the thesis (u_pmin, Appendix 7.2) becomes the "up" direction (u_pmax, §2.6).
+    /// of Bäckström (2014) (u_pmin, Appendix 7.2) becomes the "up" direction (u_pmax, §2.6).
     pub fn mirrored(&self) -> Self {
         Self {
             a_hi: -self.a_lo,

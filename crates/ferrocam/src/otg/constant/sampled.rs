@@ -1,4 +1,5 @@
-//! Sampled mode: the thesis's construction on the zero-order-hold axis (§3.2–§3.3, §3.7).
+//! Sampled mode: the construction of Bäckström (2014) on the zero-order-hold axis (§3.2–§3.3,
+//! §3.7).
 //!
 //! 1. Forward from the start the maximal sampled path (u_pmax, [`step_forward`] with u_max).
 //! 2. From each forward sample, the braking search: the synchronisation u_min (eq. 2.73)
@@ -812,13 +813,27 @@ impl SampledTrajectory {
     /// documentation for both excursions); the count ceil(T/h) then applies to the rest,
     /// from where the brake ends.
     ///
+    /// The front door [`plan`](crate::otg::plan) calls it for a constant load with a
+    /// torque-rate limit in sampled mode:
+    ///
     /// ```
-    /// use ferrocam::otg::{AxisState, OtgAxis, OtgTarget, SampledTrajectory};
-    /// let axis = OtgAxis::reference();
-    /// let target = OtgTarget { position: 0.05, speed: 0.0 };
-    /// let traj = SampledTrajectory::new(&axis, &AxisState::default(), &target)?;
-    /// assert_eq!(traj.samples().len() - 1, 106); // 42.4 ms, thesis Fig. 4.31
-    /// # Ok::<(), ferrocam::otg::OtgError>(())
+    /// use ferrocam::load::ConstantLoad;
+    /// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgTarget, Planner, plan};
+    /// // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, 0 → 0.05 rad.
+    /// let input = Input {
+    ///     load: ConstantLoad::new(0.1)?,
+    ///     inertia: 0.0,
+    ///     gear: 33.0,
+    ///     start: AxisState::default(),
+    ///     target: OtgTarget { position: 0.05, speed: 0.0 },
+    ///     limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+    ///     mode: Mode::Sampled { sample_time: 4e-4 },
+    /// };
+    /// let traj = plan(&input)?;
+    /// assert_eq!(traj.planner(), Planner::ConstantSampled);
+    /// // 106 samples of 0.4 ms = 42.4 ms: Bäckström (2014), §4.6, Fig. 4.31.
+    /// assert_eq!(traj.samples(4e-4)?.len() - 1, 106);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn new(axis: &OtgAxis, start: &AxisState, target: &OtgTarget) -> Result<Self, OtgError> {
         let (start, goal) = axis.check(start, target)?;
@@ -1012,36 +1027,4 @@ mod tests {
         assert!(limit_violation(&axis(0.1), fine.samples()) < 1e-9);
     }
 
-    /// SPEC §5 / thesis Fig. 4.27, 4.29, 4.31, 4.33: 12, 82, 106 and 119 samples.
-    #[test]
-    fn spec_5_sample_counts() {
-        let axis = OtgAxis::reference();
-        let big = axis
-            .with_limits(OtgLimits::symmetric(2000.0, 10.0, 30.0))
-            .unwrap();
-        for (axis, d, samples) in [
-            (axis, 1e-4, 12),
-            (axis, 0.03, 82),
-            (axis, 0.05, 106),
-            (big, 1.0, 119),
-        ] {
-            let traj = rest_to(&axis, d);
-            assert_eq!(traj.samples().len() - 1, samples, "{d} rad");
-            let last = traj.samples().last().unwrap();
-            assert!((last.position - d).abs() < 1e-9 * d.max(1e-3), "{last:?}");
-            assert!(
-                last.speed.abs() < 1e-9 && last.torque.abs() < 1e-9,
-                "{last:?}"
-            );
-            let l = axis.limits();
-            for s in traj.samples() {
-                assert!(
-                    s.torque_rate.abs() <= l.torque_rate_max * (1.0 + 1e-9),
-                    "{s:?}"
-                );
-                assert!(s.torque.abs() <= l.torque_max * (1.0 + 1e-9), "{s:?}");
-                assert!(s.speed.abs() <= l.speed_max * (1.0 + 1e-9), "{s:?}");
-            }
-        }
-    }
 }

@@ -1,4 +1,5 @@
-//! Exact discrete step functions of the sampled axis (thesis §3.2, §3.7, Appendix 7.1).
+//! Exact discrete step functions of the sampled axis (Bäckström 2014,
+//! §3.2, §3.7, Appendix 7.1; reference in [`crate::otg`]).
 //!
 //! The torque rate is held over each sample (zero-order hold, §2.8), so the state after one
 //! sample is exact (`Kstate::advance`). A requested torque rate is limited so that the next
