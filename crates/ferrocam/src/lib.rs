@@ -74,6 +74,11 @@ pub use error::InvalidValue;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 struct ReadmeExamples;
+
+/// The Rust examples of the time-optimal guide, compiled and run by `cargo test`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/time-optimal.md")]
+struct TimeOptimalGuideExamples;
 pub mod machine;
 pub mod reference;
 pub mod robot;

@@ -175,7 +175,10 @@ fn reference_figures_through_the_front_door() {
         assert!((s.continuous_duration().unwrap() - c.duration()).abs() < 1e-15);
         let last = grid.last().unwrap();
         assert!((last.position - d).abs() < 1e-9 * d.max(1e-3), "{last:?}");
-        assert!(last.speed.abs() < 1e-9 && last.torque.abs() < 1e-9, "{last:?}");
+        assert!(
+            last.speed.abs() < 1e-9 && last.torque.abs() < 1e-9,
+            "{last:?}"
+        );
         let l = si.limits;
         for g in &grid {
             let u = l.torque_rate.unwrap();

@@ -9,7 +9,6 @@ pub mod demo;
 pub mod estimate;
 pub mod identify;
 pub mod online;
-mod online_report;
 pub mod optimize;
 pub mod otg;
 pub mod simulate;

@@ -551,37 +551,7 @@ fn run_experiment(
     let centre = e
         .centre_deg
         .map_or(0.5 * machine.cycle.stroke, f64::to_radians);
-    let (excitation, reach, label) = match choice {
-        ExcitationChoice::Prbs => (
-            Excitation::Prbs {
-                amplitude: e.torque_amplitude,
-                sequence: Prbs::new(e.register_bits, e.hold, e.prbs_seed)
-                    .context("--register-bits, --hold")?,
-                position_gain: e.position_gain,
-                speed_gain: e.speed_gain,
-                test_position: centre,
-            },
-            (centre, centre),
-            "prbs",
-        ),
-        ExcitationChoice::Sine => (
-            Excitation::Sine {
-                amplitude: e.amplitude,
-                frequency: e.frequency,
-                centre,
-            },
-            (centre - e.amplitude, centre + e.amplitude),
-            "sine",
-        ),
-        ExcitationChoice::ConstantSpeed => (
-            Excitation::ConstantSpeed {
-                speed: e.speed,
-                start: centre,
-            },
-            (centre, centre + e.speed * e.duration),
-            "constant-speed",
-        ),
-    };
+    let (excitation, reach, label) = excitation(e, centre, choice)?;
     excitation.validate().context("the --excitation settings")?;
     let load: &dyn Load = &*machine.load;
     ferrocam::load::check_motion(load, axis.rotor_inertia, reach.0, reach.1)
@@ -620,36 +590,7 @@ fn run_experiment(
     if let Some(bad) = trace.iter().find(|s| !s.true_position.is_finite()) {
         anyhow::bail!("the experiment diverged at t = {} s", bad.time);
     }
-    let out = OutDir::create(&args.common.out)?;
-    out.write_csv(
-        "trace.csv",
-        &EXPERIMENT_COLUMNS,
-        trace.iter().map(|s| {
-            [
-                s.time,
-                s.position_ref,
-                s.position,
-                s.speed,
-                s.torque_ref,
-                s.torque,
-            ]
-        }),
-    )?;
-    let series = |f: fn(&ExperimentSample) -> f64| trace.iter().map(move |s| (s.time, f(s)));
-    Figure::new(format!("Identification experiment: {label}"), "time t [s]")
-        .panel(
-            Panel::new("position [rad]")
-                .line("θ* reference", series(|s| s.position_ref))
-                .line("θ measured", series(|s| s.position)),
-        )
-        .panel(Panel::new("speed θ̇ [rad/s]").line("measured", series(|s| s.speed)))
-        .panel(
-            Panel::new("torque [N·m]")
-                .line("applied", series(|s| s.torque_ref))
-                .line("measured", series(|s| s.torque)),
-        )
-        .save(&out, "trace")?;
-    out.commit()?;
+    write_experiment(&args.common.out, &trace, label)?;
     let rms = |f: fn(&ExperimentSample) -> f64| {
         (trace.iter().map(|s| f(s) * f(s)).sum::<f64>() / trace.len() as f64).sqrt()
     };
@@ -689,4 +630,79 @@ fn run_experiment(
         report.torque_rms,
         args.common.out.display()
     ))
+}
+
+/// The excitation `choice` with the settings of `e` around `centre` \[rad\], the positions
+/// it reaches (lowest, highest) \[rad\] and its name.
+fn excitation(
+    e: &ExperimentArgs,
+    centre: f64,
+    choice: ExcitationChoice,
+) -> Result<(Excitation, (f64, f64), &'static str)> {
+    Ok(match choice {
+        ExcitationChoice::Prbs => (
+            Excitation::Prbs {
+                amplitude: e.torque_amplitude,
+                sequence: Prbs::new(e.register_bits, e.hold, e.prbs_seed)
+                    .context("--register-bits, --hold")?,
+                position_gain: e.position_gain,
+                speed_gain: e.speed_gain,
+                test_position: centre,
+            },
+            (centre, centre),
+            "prbs",
+        ),
+        ExcitationChoice::Sine => (
+            Excitation::Sine {
+                amplitude: e.amplitude,
+                frequency: e.frequency,
+                centre,
+            },
+            (centre - e.amplitude, centre + e.amplitude),
+            "sine",
+        ),
+        ExcitationChoice::ConstantSpeed => (
+            Excitation::ConstantSpeed {
+                speed: e.speed,
+                start: centre,
+            },
+            (centre, centre + e.speed * e.duration),
+            "constant-speed",
+        ),
+    })
+}
+
+/// Writes `trace.csv` and the trace figure of an experiment to `dir`, all together.
+fn write_experiment(dir: &std::path::Path, trace: &[ExperimentSample], label: &str) -> Result<()> {
+    let out = OutDir::create(dir)?;
+    out.write_csv(
+        "trace.csv",
+        &EXPERIMENT_COLUMNS,
+        trace.iter().map(|s| {
+            [
+                s.time,
+                s.position_ref,
+                s.position,
+                s.speed,
+                s.torque_ref,
+                s.torque,
+            ]
+        }),
+    )?;
+    let series = |f: fn(&ExperimentSample) -> f64| trace.iter().map(move |s| (s.time, f(s)));
+    Figure::new(format!("Identification experiment: {label}"), "time t [s]")
+        .panel(
+            Panel::new("position [rad]")
+                .line("θ* reference", series(|s| s.position_ref))
+                .line("θ measured", series(|s| s.position)),
+        )
+        .panel(Panel::new("speed θ̇ [rad/s]").line("measured", series(|s| s.speed)))
+        .panel(
+            Panel::new("torque [N·m]")
+                .line("applied", series(|s| s.torque_ref))
+                .line("measured", series(|s| s.torque)),
+        )
+        .save(&out, "trace")?;
+    out.commit()?;
+    Ok(())
 }

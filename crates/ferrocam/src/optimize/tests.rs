@@ -262,3 +262,40 @@ fn a_too_coarse_working_rule_is_refined() {
     }
     assert!((refined.rms_after - reference.rms_after).abs() < 1e-10 * reference.rms_after);
 }
+
+/// The reference mechanism as a 1° table (like `examples/reference-table.csv`): the
+/// not-a-knot spline is within 2e-8 of J and 8e-6 of dJ/dθ (relative), the series stop at
+/// the spline's floor (`ChebyshevFit`'s plateau rule, measured 1.4e-6) instead of running
+/// to degree 256, and the optimum's T_RMS and T_max are the formula's within that reported
+/// model error (T is linear in J and dJ/dφ).
+#[test]
+fn a_one_degree_table_gives_the_formulas_optimum() {
+    use crate::load::{TableLoad, TablePoint};
+    let crank = reference::load();
+    let degrees = reference::STROKE.to_degrees();
+    let rows: Vec<TablePoint> = (0..=174)
+        .map(|d| f64::from(d).min(degrees).to_radians())
+        .map(|theta| TablePoint {
+            theta,
+            inertia: crank.inertia(theta).0,
+            torque: None,
+        })
+        .collect();
+    let table = TableLoad::new(&rows).unwrap();
+    let (jr, cycle) = (reference::axis().rotor_inertia, reference::cycle());
+    let solve = |load: &dyn Load| {
+        let problem =
+            TorqueProblem::for_cycle(load, jr, &cycle, Direction::Forward, LoadTorque::Neglect)
+                .unwrap();
+        let best = optimize(&problem, Direction::Forward, 7, &OptimizeOptions::default()).unwrap();
+        (problem.model_error(), best.rms_after, best.peak_after)
+    };
+    let (error, rms, peak) = solve(&table);
+    let (_, rms_formula, peak_formula) = solve(&crank);
+    eprintln!(
+        "1° table: model error {error:e}, T_RMS {rms} vs {rms_formula}, T_max {peak} vs {peak_formula}"
+    );
+    assert!(error < 1e-5, "{error:e}");
+    assert!((rms - rms_formula).abs() <= error * rms_formula);
+    assert!((peak - peak_formula).abs() <= error * peak_formula);
+}

@@ -62,9 +62,9 @@ pub use error::OtgError;
 pub use input::{Bounds, Input, Limits, MAX_MAGNITUDE, MIN_MAGNITUDE, Mode};
 pub use plan::{WorstCase, plan, worst_case};
 pub use setpoint::{Setpoint, SetpointGenerator};
-pub use state::{AxisState, OtgTarget, Sample};
 #[cfg(feature = "alloc")]
-pub use trajectory::MAX_SAMPLES;
+pub use state::MAX_SAMPLES;
+pub use state::{AxisState, OtgTarget, Sample};
 pub use trajectory::{CHECK_POINTS_PER_PHASE, Control, Phase, Phases, Planner, Trajectory};
 pub use varying::jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,

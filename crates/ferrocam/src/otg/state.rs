@@ -36,3 +36,27 @@ pub struct Sample {
     /// Speed ω [rad/s].
     pub speed: f64,
 }
+
+/// The most samples [`Trajectory::samples`](crate::otg::Trajectory::samples) returns (40 bytes each).
+#[cfg(feature = "alloc")]
+pub const MAX_SAMPLES: usize = 2_000_000;
+
+/// ⌈`duration`/`sample_time`⌉, the sample intervals of a trajectory on a grid, if the
+/// samples (one more) stay within [`MAX_SAMPLES`]: every sampled planner and
+/// [`Trajectory::samples`](crate::otg::Trajectory::samples) check this before allocating.
+#[cfg(feature = "alloc")]
+pub(crate) fn sample_intervals(
+    duration: f64,
+    sample_time: f64,
+) -> Result<usize, crate::otg::OtgError> {
+    let intervals = crate::math::ceil(duration / sample_time);
+    if intervals.is_nan() || intervals >= MAX_SAMPLES as f64 {
+        return Err(crate::otg::OtgError::TooManySamples {
+            duration,
+            sample_time,
+            samples: intervals + 1.0,
+            limit: MAX_SAMPLES,
+        });
+    }
+    Ok(intervals as usize)
+}

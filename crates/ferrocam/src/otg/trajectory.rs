@@ -108,26 +108,8 @@ pub struct Trajectory<'a, L: Load> {
     pub(crate) input: &'a Input<L>,
 }
 
-/// The most samples [`Trajectory::samples`] returns (40 bytes each).
 #[cfg(feature = "alloc")]
-pub const MAX_SAMPLES: usize = 2_000_000;
-
-/// ⌈`duration`/`sample_time`⌉, the sample intervals of a trajectory on a grid, if the
-/// samples (one more) stay within [`MAX_SAMPLES`]: every sampled planner and
-/// [`Trajectory::samples`] check this before allocating.
-#[cfg(feature = "alloc")]
-pub(crate) fn sample_intervals(duration: f64, sample_time: f64) -> Result<usize, OtgError> {
-    let intervals = crate::math::ceil(duration / sample_time);
-    if intervals.is_nan() || intervals >= MAX_SAMPLES as f64 {
-        return Err(OtgError::TooManySamples {
-            duration,
-            sample_time,
-            samples: intervals + 1.0,
-            limit: MAX_SAMPLES,
-        });
-    }
-    Ok(intervals as usize)
-}
+pub(crate) use super::state::sample_intervals;
 
 /// Points per phase at which [`Trajectory::limit_violation`] evaluates a trajectory of
 /// position-dependent dynamics (besides the phase ends).
@@ -244,7 +226,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
     ///
     /// # Errors
     /// [`OtgError::Invalid`] if h is not > 0; [`OtgError::TooManySamples`] beyond
-    /// [`MAX_SAMPLES`] (checked before allocating); as [`Self::at`].
+    /// [`MAX_SAMPLES`](crate::otg::MAX_SAMPLES) (checked before allocating); as [`Self::at`].
     #[cfg(feature = "alloc")]
     pub fn samples(&self, sample_time: f64) -> Result<alloc::vec::Vec<Sample>, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;

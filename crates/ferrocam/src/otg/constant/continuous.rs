@@ -859,7 +859,6 @@ impl ContinuousTrajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::otg::OtgLimits;
 
     fn rest_to(axis: &OtgAxis, position: f64) -> ContinuousTrajectory {
         let target = OtgTarget {

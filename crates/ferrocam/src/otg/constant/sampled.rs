@@ -841,7 +841,7 @@ impl SampledTrajectory {
         let h = axis.sample_time();
         let (brake_jerks, x0) = sampled_brake(start, &k, h);
         let p = plan(x0, goal, &k).ok_or(OtgError::NoPlan)?;
-        crate::otg::trajectory::sample_intervals(p.duration(), h)?;
+        crate::otg::state::sample_intervals(p.duration(), h)?;
         let first = ceil(p.duration() / h - 1e-9).max(1.0) as usize;
         let mut search = Search::new(&p, k, h, x0, goal);
         let solved = search.solve(first);
@@ -934,14 +934,6 @@ mod tests {
     use super::*;
     use crate::otg::OtgLimits;
 
-    fn rest_to(axis: &OtgAxis, position: f64) -> SampledTrajectory {
-        let target = OtgTarget {
-            position,
-            speed: 0.0,
-        };
-        SampledTrajectory::new(axis, &AxisState::default(), &target).unwrap()
-    }
-
     /// The limit check of a patch: hand-computed triple-integrator samples (h = 1 s).
     #[test]
     fn limit_check_at_and_between_samples() {
@@ -1026,5 +1018,4 @@ mod tests {
         let fine = SampledTrajectory::new(&axis(0.1), &start, &target).unwrap();
         assert!(limit_violation(&axis(0.1), fine.samples()) < 1e-9);
     }
-
 }

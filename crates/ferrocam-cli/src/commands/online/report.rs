@@ -7,7 +7,7 @@ use ferrocam::sim::{Sample, phase_name};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::report::Report;
 
-use super::online::{Job, METRICS, Outcome, PAPER_TABLE1, cause_text, outcome_text, percent};
+use super::{Job, METRICS, Outcome, PAPER_TABLE1, cause_text, outcome_text, percent};
 
 /// Points along the stroke for the inertia figure.
 const STROKE_POINTS: u32 = 400;
@@ -33,6 +33,26 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
          Off-line: the same degree optimized on the true load and run in the same closed loop.",
     );
 
+    table1_section(&mut r, job, outcome);
+    change_section(&mut r, job, outcome);
+    cycles_section(&mut r, outcome);
+    updates_table(&mut r, outcome);
+    r.heading("Estimated and true inertia (Fig. 18, 25 of Vanbecelaere et al., 2022)");
+    r.figure(&inertia_figure(job, outcome))?;
+    r.heading(
+        "Position setpoint and motor torque per cycle (Fig. 19 of Vanbecelaere et al., 2022)",
+    );
+    r.figure(&per_cycle_figure(outcome))?;
+    r.heading("The whole run");
+    r.figure(&run_figure(outcome))?;
+    r.heading("Free coefficients per cycle (Fig. 25 of Vanbecelaere et al., 2022)");
+    r.figure(&coefficient_figure(outcome))?;
+    Ok(r)
+}
+
+/// Table 1 of Vanbecelaere et al. (2022) as computed in this run, beside the published
+/// one on the reference mechanism.
+fn table1_section(r: &mut Report, job: &Job, outcome: &Outcome) {
     r.heading("Table 1 — optimized cycle vs cycle 1");
     match outcome.table1() {
         Some(t) => {
@@ -76,7 +96,10 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
         }
         None => r.paragraph("No optimized cycle on the unchanged load in this run."),
     }
+}
 
+/// The mass change and the comparison on the changed load.
+fn change_section(r: &mut Report, job: &Job, outcome: &Outcome) {
     if let Some(change) = &job.change {
         r.heading("Mass change (§5.2 of Vanbecelaere et al. (2022))");
         r.paragraph(&format!(
@@ -120,7 +143,10 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
             ),
         }
     }
+}
 
+/// One row per cycle: torques, the change against cycle 1, coefficients, events.
+fn cycles_section(r: &mut Report, outcome: &Outcome) {
     r.heading("Cycles");
     let rows: Vec<Vec<String>> = outcome
         .run
@@ -180,6 +206,10 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
         ],
         &rows,
     );
+}
+
+/// One row per estimation and what became of it.
+fn updates_table(r: &mut Report, outcome: &Outcome) {
     let updates: Vec<Vec<String>> = outcome
         .run
         .updates
@@ -210,18 +240,6 @@ pub fn build(job: &Job, outcome: &Outcome, text: &str) -> Result<Report> {
         ],
         &updates,
     );
-
-    r.heading("Estimated and true inertia (Fig. 18, 25 of Vanbecelaere et al., 2022)");
-    r.figure(&inertia_figure(job, outcome))?;
-    r.heading(
-        "Position setpoint and motor torque per cycle (Fig. 19 of Vanbecelaere et al., 2022)",
-    );
-    r.figure(&per_cycle_figure(outcome))?;
-    r.heading("The whole run");
-    r.figure(&run_figure(outcome))?;
-    r.heading("Free coefficients per cycle (Fig. 25 of Vanbecelaere et al., 2022)");
-    r.figure(&coefficient_figure(outcome))?;
-    Ok(r)
 }
 
 fn curve(load: &dyn Load, stroke: f64) -> Vec<(f64, f64)> {

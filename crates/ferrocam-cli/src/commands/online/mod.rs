@@ -12,9 +12,9 @@ use ferrocam::estimate::EstimatorConfig;
 use ferrocam::load::Load;
 use ferrocam::profile::Phase;
 use ferrocam::sim::{
-    AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, EventTime, MovementSummary, OfflineRun,
-    OneMass, Payload, Plant, Reduction, Rejection, SimError, Simulation, SimulationConfig, TwoMass,
-    Update, offline_comparison, phase_name, run_adaptive,
+    AdaptiveRun, AdaptiveSettings, Cause, CycleRecord, EstimationSettings, EventTime,
+    MovementSummary, OfflineRun, OneMass, Payload, Plant, Reduction, Rejection, SimError,
+    Simulation, SimulationConfig, TwoMass, Update, offline_comparison, phase_name, run_adaptive,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::simulation::PlantKind;
@@ -23,7 +23,7 @@ use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
-use super::online_report;
+mod report;
 
 /// A payload change given on the command line: `F@CYCLE`, e.g. `0.2@4`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -503,7 +503,8 @@ pub fn outcome_text(u: &Update) -> String {
     }
 }
 
-/// The human-readable tables.
+/// The human-readable tables: the run's header, the cycle table, the estimations, Table 1
+/// and the mass change.
 #[must_use]
 pub fn text(job: &Job, outcome: &Outcome) -> String {
     let mut s = String::new();
@@ -511,6 +512,20 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         .simulation
         .estimation
         .unwrap_or_else(ferrocam::reference::estimation);
+    header_text(&mut s, job, &est);
+    cycles_text(&mut s, job, outcome, &est);
+    updates_text(&mut s, outcome);
+    table1_text(&mut s, job, outcome);
+    change_text(&mut s, job, outcome);
+    // No trailing blanks where a row has no event.
+    s.lines()
+        .map(str::trim_end)
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// The title, the plant, the noise and the estimation settings.
+fn header_text(s: &mut String, job: &Job, est: &EstimationSettings) {
     let noise = job.simulation.measurement;
     let _ = writeln!(
         s,
@@ -533,6 +548,11 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         est.slowdown
     );
     let _ = writeln!(s);
+}
+
+/// One row per cycle: the RMS and peak torques, the change against cycle 1, the profile's
+/// free coefficients and the events.
+fn cycles_text(s: &mut String, job: &Job, outcome: &Outcome, est: &EstimationSettings) {
     let _ = writeln!(
         s,
         "  cycle  profile  A→B T_RMS  T_max [N·m]  B→A T_RMS  T_max [N·m]  δRMS A→B  δRMS B→A           p6           p7  event"
@@ -589,6 +609,10 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         );
     }
     let _ = writeln!(s);
+}
+
+/// One line per estimation and what became of it.
+fn updates_text(s: &mut String, outcome: &Outcome) {
     for u in &outcome.run.updates {
         let _ = writeln!(
             s,
@@ -611,6 +635,11 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         );
     }
     let _ = writeln!(s);
+}
+
+/// Table 1 of Vanbecelaere et al. (2022) as computed in this run, beside the published one
+/// on the reference mechanism.
+fn table1_text(s: &mut String, job: &Job, outcome: &Outcome) {
     match outcome.table1() {
         Some(t) => {
             let _ = writeln!(
@@ -664,6 +693,10 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             );
         }
     }
+}
+
+/// The mass change and the comparison on the changed load.
+fn change_text(s: &mut String, job: &Job, outcome: &Outcome) {
     if let Some(change) = &job.change {
         let _ = writeln!(s);
         let _ = writeln!(
@@ -702,11 +735,6 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             }
         }
     }
-    // No trailing blanks where a row has no event.
-    s.lines()
-        .map(str::trim_end)
-        .map(|l| format!("{l}\n"))
-        .collect()
 }
 
 #[derive(Serialize)]
@@ -891,7 +919,7 @@ pub fn execute(job: &Job, out: &std::path::Path, as_json: bool) -> Result<()> {
     warnings.extend(update_warnings(&outcome.run));
     let text = text(job, &outcome);
     let dir = OutDir::create(out)?;
-    online_report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
+    report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
     dir.commit()?;
     warnings.emit();
     if as_json {
