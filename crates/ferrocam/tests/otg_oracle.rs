@@ -2,12 +2,13 @@
 //! seeded random start states and target velocities, planned through the front door
 //! `otg::plan`.
 
-use ferrocam::otg::{Mode, OtgAxis, OtgError, Planner, follow_deadbeat, plan};
+use ferrocam::otg::{Mode, OtgAxis, OtgError, Planner, Sample, follow_deadbeat, plan};
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
 use otg_cases::{
-    Rng, after_brake, brake_excursion, case, grid_crossing, input, must_cross, ruckig_duration,
+    Case, Rng, after_brake, brake_excursion, case, grid_crossing, input, must_cross,
+    ruckig_duration,
 };
 use rsruckig::prelude::*;
 
@@ -53,7 +54,8 @@ fn continuous_durations_equal_ruckig() {
 /// search; the aim is one — see the counts at the end), ends exactly on the
 /// target, stays within the limits (beyond the speed limit only by the brake excursion of
 /// a start that must cross it, in continuous time or on the grid) and is followed by the
-/// deadbeat controller exactly.
+/// deadbeat controller exactly. (About 150 lines: one loop that keeps the counts; the
+/// checks of each case are the helpers below it.)
 #[test]
 fn sampled_durations_against_continuous() {
     let mut rng = Rng(0x005E_ED0F_0076);
@@ -112,18 +114,7 @@ fn sampled_durations_against_continuous() {
             plan(&input(&rest, Mode::Continuous)).unwrap().duration()
         };
         let n = samples.len() - 1 - m;
-        // The speed's extremes over the trajectory, at and between the samples (where the
-        // torque, = acceleration for J = G = 1, crosses zero inside a sample).
-        let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
-        for s in &samples {
-            let crossing = -s.torque / s.torque_rate;
-            let inner =
-                (crossing > 0.0 && crossing < h).then(|| s.speed + s.torque * crossing / 2.0);
-            for v in [Some(s.speed), inner].into_iter().flatten() {
-                v_min = v_min.min(v);
-                v_max = v_max.max(v);
-            }
-        }
+        let (v_min, v_max) = speed_extremes(&samples, h);
         // A grid crossing passes the limit by the least any sampled trajectory must
         // (`grid_crossing`'s speed, to 1e-9 rad/s: the construction is exact to rounding),
         // within the documented bound v_lim − (v₀ − a₀²/(2 j)) + h·|a₀|/2 ≤ h·|a₀|/2, and
@@ -131,26 +122,8 @@ fn sampled_durations_against_continuous() {
         let mut excursion = brake_excursion(&c, h);
         if let Some(lowest) = grid_crossing(&c, h) {
             grid_crossings += 1;
-            let (v, a) = (c.start.speed, c.start.torque);
-            let (reached, limit, over) = if a < 0.0 {
-                (
-                    v_min,
-                    l.speed_min,
-                    l.speed_min - (v - a * a / (2.0 * l.torque_rate_max)),
-                )
-            } else {
-                (
-                    v_max,
-                    l.speed_max,
-                    v + a * a / (2.0 * -l.torque_rate_min) - l.speed_max,
-                )
-            };
-            let bound = over + h * a.abs() / 2.0;
+            let (reached, limit, bound) = grid_crossing_reached(&c, h, (v_min, v_max), lowest);
             excursion = (reached - limit).abs();
-            assert!(
-                (reached - lowest).abs() <= 1e-9 && excursion <= bound + 1e-9,
-                "grid crossing to {reached}, least {lowest}, bound {bound} beyond {limit}"
-            );
             let own = traj.limit_violation().unwrap();
             assert!(own >= excursion / limit.abs() * (1.0 - 1e-9), "{own}");
             println!(
@@ -206,64 +179,10 @@ fn sampled_durations_against_continuous() {
                 c.target
             );
         }
-        // 1e-9: the required bound; the construction is exact up to rounding (~1e-15).
-        let last = samples[samples.len() - 1];
-        let scale = 1.0 + c.target.position.abs();
-        assert!(
-            (last.position - c.target.position).abs() <= 1e-9 * scale,
-            "{last:?} {:?} {:?} {:?} h={h:e} braked {}",
-            l,
-            c.start,
-            c.target,
-            must_cross(&c)
-        );
-        assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
-        // Between the samples: the speed's extremum inside a sample, where the torque
-        // (= acceleration, J = G = 1) crosses zero, within the same bounds.
-        for s in &samples {
-            let crossing = -s.torque / s.torque_rate;
-            if crossing > 0.0 && crossing < h {
-                let v = s.speed + s.torque * crossing / 2.0;
-                assert!(
-                    v <= l.speed_max + excursion + 1e-9 && v >= l.speed_min - excursion - 1e-9,
-                    "{v} inside {s:?} {l:?} {:?} {:?} h={h:e}",
-                    c.start,
-                    c.target
-                );
-            }
-        }
-        for s in &samples {
-            assert!(
-                s.torque_rate <= l.torque_rate_max + 1e-9
-                    && s.torque_rate >= l.torque_rate_min - 1e-9
-            );
-            assert!(
-                s.torque <= l.torque_max + 1e-9 && s.torque >= l.torque_min - 1e-9,
-                "{s:?} {:?} {:?} {:?} h={h:e}",
-                l,
-                c.start,
-                c.target
-            );
-            assert!(
-                s.speed <= l.speed_max + excursion + 1e-9
-                    && s.speed >= l.speed_min - excursion - 1e-9,
-                "{s:?} {excursion} {:?} {:?} {:?} h={h:e}",
-                l,
-                c.start,
-                c.target
-            );
-        }
+        assert_ends_within_limits(&c, &samples, h, excursion);
         // The plant follows exactly: no violation beyond the trajectory's own (the brake's).
         let own = traj.limit_violation().unwrap();
-        let axis = OtgAxis::new(1.0, 1.0, 0.0, l, h).unwrap();
-        let follow = follow_deadbeat(&axis, &samples);
-        worst_follow = worst_follow.max(follow.max_violation - own);
-        assert!(
-            follow.max_violation <= own + 1e-9
-                && follow.max_position_error <= 1e-9
-                && follow.final_error <= 1e-9,
-            "{follow:?}"
-        );
+        worst_follow = worst_follow.max(follow_excess(&c, &samples, h, own));
     }
     println!(
         "{tested} cases: n - ceil(T/h) = 0, 1, 2, more: {extra:?} ({far} beyond + 7), \
@@ -294,6 +213,120 @@ fn sampled_durations_against_continuous() {
             && blocked_gap == 0,
         "worse than measured"
     );
+}
+
+/// The speed's extremes over a sampled trajectory, at and between the samples (where the
+/// torque, = acceleration for J = G = 1, crosses zero inside a sample of `h` \[s\]).
+fn speed_extremes(samples: &[Sample], h: f64) -> (f64, f64) {
+    let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in samples {
+        let crossing = -s.torque / s.torque_rate;
+        let inner = (crossing > 0.0 && crossing < h).then(|| s.speed + s.torque * crossing / 2.0);
+        for v in [Some(s.speed), inner].into_iter().flatten() {
+            v_min = v_min.min(v);
+            v_max = v_max.max(v);
+        }
+    }
+    (v_min, v_max)
+}
+
+/// For a grid crossing of `c` on the grid of `h` with the speed extremes `(v_min, v_max)`:
+/// the speed reached, the limit passed and the documented bound on the excursion,
+/// v_lim − (v₀ − a₀²/(2 j)) + h·|a₀|/2; asserts that the speed reached is `lowest` (the
+/// least any sampled trajectory must reach, to 1e-9 rad/s) and within the bound.
+fn grid_crossing_reached(
+    c: &Case,
+    h: f64,
+    (v_min, v_max): (f64, f64),
+    lowest: f64,
+) -> (f64, f64, f64) {
+    let l = c.axis.limits();
+    let (v, a) = (c.start.speed, c.start.torque);
+    let (reached, limit, over) = if a < 0.0 {
+        (
+            v_min,
+            l.speed_min,
+            l.speed_min - (v - a * a / (2.0 * l.torque_rate_max)),
+        )
+    } else {
+        (
+            v_max,
+            l.speed_max,
+            v + a * a / (2.0 * -l.torque_rate_min) - l.speed_max,
+        )
+    };
+    let bound = over + h * a.abs() / 2.0;
+    let excursion = (reached - limit).abs();
+    assert!(
+        (reached - lowest).abs() <= 1e-9 && excursion <= bound + 1e-9,
+        "grid crossing to {reached}, least {lowest}, bound {bound} beyond {limit}"
+    );
+    (reached, limit, bound)
+}
+
+/// The end of a sampled trajectory of `c` on the target (to 1e-9: the construction is
+/// exact up to rounding, ~1e-15), and its torque rate, torque and speed at and between the
+/// samples within the limits (the speed beyond them by `excursion` at most).
+fn assert_ends_within_limits(c: &Case, samples: &[Sample], h: f64, excursion: f64) {
+    let l = c.axis.limits();
+    let last = samples[samples.len() - 1];
+    let scale = 1.0 + c.target.position.abs();
+    assert!(
+        (last.position - c.target.position).abs() <= 1e-9 * scale,
+        "{last:?} {:?} {:?} {:?} h={h:e} braked {}",
+        l,
+        c.start,
+        c.target,
+        must_cross(c)
+    );
+    assert!((last.speed - c.target.speed).abs() <= 1e-9 && last.torque.abs() <= 1e-9);
+    // Between the samples: the speed's extremum inside a sample, where the torque
+    // (= acceleration, J = G = 1) crosses zero, within the same bounds.
+    for s in samples {
+        let crossing = -s.torque / s.torque_rate;
+        if crossing > 0.0 && crossing < h {
+            let v = s.speed + s.torque * crossing / 2.0;
+            assert!(
+                v <= l.speed_max + excursion + 1e-9 && v >= l.speed_min - excursion - 1e-9,
+                "{v} inside {s:?} {l:?} {:?} {:?} h={h:e}",
+                c.start,
+                c.target
+            );
+        }
+    }
+    for s in samples {
+        assert!(
+            s.torque_rate <= l.torque_rate_max + 1e-9 && s.torque_rate >= l.torque_rate_min - 1e-9
+        );
+        assert!(
+            s.torque <= l.torque_max + 1e-9 && s.torque >= l.torque_min - 1e-9,
+            "{s:?} {:?} {:?} {:?} h={h:e}",
+            l,
+            c.start,
+            c.target
+        );
+        assert!(
+            s.speed <= l.speed_max + excursion + 1e-9 && s.speed >= l.speed_min - excursion - 1e-9,
+            "{s:?} {excursion} {:?} {:?} {:?} h={h:e}",
+            l,
+            c.start,
+            c.target
+        );
+    }
+}
+
+/// How far the deadbeat follower's largest violation exceeds the trajectory's own `own`;
+/// asserts that it follows exactly (to 1e-9).
+fn follow_excess(c: &Case, samples: &[Sample], h: f64, own: f64) -> f64 {
+    let axis = OtgAxis::new(1.0, 1.0, 0.0, *c.axis.limits(), h).unwrap();
+    let follow = follow_deadbeat(&axis, samples);
+    assert!(
+        follow.max_violation <= own + 1e-9
+            && follow.max_position_error <= 1e-9
+            && follow.final_error <= 1e-9,
+        "{follow:?}"
+    );
+    follow.max_violation - own
 }
 
 /// The smallest sample count n ≥ `whole` that continuous time allows for case `c` with
