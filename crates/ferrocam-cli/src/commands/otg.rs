@@ -17,7 +17,7 @@ use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::{Deserialize, Serialize};
 
-/// Sampled (the thesis's construction on the sample grid) or continuous (exact switching).
+/// Sampled (whole samples on the zero-order-hold dynamics) or continuous (exact switching).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeArg {
