@@ -21,7 +21,9 @@ pub struct Setpoint {
 /// Fixed-size, allocation-free, `no_std`.
 ///
 /// ```
-/// use ferrocam::otg::{AxisState, SetpointGenerator, OtgAxis, OtgTarget};
+/// use ferrocam::load::ConstantLoad;
+/// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgAxis, OtgTarget, SetpointGenerator, plan};
+/// // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, h = 0.4 ms.
 /// let axis = OtgAxis::reference();
 /// let mut otg = SetpointGenerator::new(&axis, AxisState::default());
 /// let target = OtgTarget { position: 0.05, speed: 0.0 };
@@ -29,8 +31,21 @@ pub struct Setpoint {
 /// while !otg.update(&target)?.finished {
 ///     cycles += 1;
 /// }
-/// assert_eq!(cycles, 105); // 42.12 ms at 0.4 ms: the 106th sample is on the target
-/// # Ok::<(), ferrocam::otg::OtgError>(())
+/// // The samples of the trajectory `plan` gives for the same move: 42.12 ms at 0.4 ms, the
+/// // 106th sample on the target.
+/// let input = Input {
+///     load: ConstantLoad::new(0.1)?,
+///     inertia: 0.0,
+///     gear: 33.0,
+///     start: AxisState::default(),
+///     target,
+///     limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+///     mode: Mode::Continuous,
+/// };
+/// let duration = plan(&input)?.duration();
+/// assert_eq!(cycles + 1, (duration / 4e-4).ceil() as usize);
+/// assert_eq!(cycles, 105);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct SetpointGenerator {
