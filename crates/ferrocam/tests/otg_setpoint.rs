@@ -26,12 +26,25 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn replans_on_a_new_target_without_allocating() {
-    let axis = OtgAxis::reference();
-    let mut otg = SetpointGenerator::new(&axis, AxisState::default());
+    // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, h = 0.4 ms.
     let first = OtgTarget {
         position: 0.05,
         speed: 0.0,
     };
+    let input = Input {
+        load: ConstantLoad::new(0.1).unwrap(),
+        inertia: 0.0,
+        gear: 33.0,
+        start: AxisState::default(),
+        target: first,
+        limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
+        mode: Mode::Continuous,
+    };
+    let h = 4e-4;
+    let mut otg = SetpointGenerator::from_input(&input, h).unwrap();
+    // The same generator as from the reference axis.
+    let reference = SetpointGenerator::new(&OtgAxis::reference(), AxisState::default());
+    assert_eq!(format!("{otg:?}"), format!("{reference:?}"));
     let second = OtgTarget {
         position: -0.02,
         speed: 0.5,
@@ -54,22 +67,14 @@ fn replans_on_a_new_target_without_allocating() {
     assert_eq!(after, before, "the control loop allocated");
     assert!(moving.speed > 1.0, "{moving:?}");
     // The replanned trajectory is the time-optimal one from the moving state, as the front
-    // door plans it for the same axis (J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s,
-    // |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s).
+    // door plans it.
     let input = Input {
-        load: ConstantLoad::new(0.1).unwrap(),
-        inertia: 0.0,
-        gear: 33.0,
         start: moving,
         target: second,
-        limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
-        mode: Mode::Continuous,
+        ..input
     };
     let direct = plan(&input).unwrap();
-    assert_eq!(
-        cycles,
-        (direct.duration() / axis.sample_time()).ceil() as usize
-    );
+    assert_eq!(cycles, (direct.duration() / h).ceil() as usize);
     assert!(
         (last.state.position - second.position - 0.5 * (cycles as f64 * 4e-4 - direct.duration()))
             .abs()

@@ -230,6 +230,16 @@ impl<L: Load> Input<L> {
     /// The constant-dynamics axis of a constant load: J = `inertia` + J_l, T_l, the limits,
     /// and the sample time (1 s in continuous mode, where it is not used).
     pub(crate) fn constant_axis(&self) -> Result<OtgAxis, OtgError> {
+        let h = match self.mode {
+            #[cfg(feature = "alloc")]
+            Mode::Sampled { sample_time } => sample_time,
+            Mode::Continuous => 1.0,
+        };
+        self.constant_axis_sampled(h)
+    }
+
+    /// [`Self::constant_axis`] with sample time `sample_time` h \[s\].
+    pub(crate) fn constant_axis_sampled(&self, sample_time: f64) -> Result<OtgAxis, OtgError> {
         let (jl, _) = self.load.inertia(self.start.position);
         let l = &self.limits;
         let rate = l.torque_rate.ok_or(OtgError::Invalid(InvalidValue::new(
@@ -245,17 +255,12 @@ impl<L: Load> Input<L> {
             speed_min: l.speed.min,
             speed_max: l.speed.max,
         };
-        let h = match self.mode {
-            #[cfg(feature = "alloc")]
-            Mode::Sampled { sample_time } => sample_time,
-            Mode::Continuous => 1.0,
-        };
         OtgAxis::new(
             self.inertia + jl,
             self.gear,
             self.load.torque(self.start.position),
             limits,
-            h,
+            sample_time,
         )
     }
 

@@ -2,7 +2,8 @@
 
 use super::constant::axis::OtgAxis;
 use super::constant::continuous::ContinuousTrajectory;
-use crate::otg::{AxisState, OtgError, OtgTarget};
+use crate::load::ConstantLoad;
+use crate::otg::{AxisState, Input, OtgError, OtgTarget};
 
 /// One output of [`SetpointGenerator::update`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,26 +23,25 @@ pub struct Setpoint {
 ///
 /// ```
 /// use ferrocam::load::ConstantLoad;
-/// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgAxis, OtgTarget, SetpointGenerator, plan};
-/// // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, h = 0.4 ms.
-/// let axis = OtgAxis::reference();
-/// let mut otg = SetpointGenerator::new(&axis, AxisState::default());
-/// let target = OtgTarget { position: 0.05, speed: 0.0 };
-/// let mut cycles = 0;
-/// while !otg.update(&target)?.finished {
-///     cycles += 1;
-/// }
-/// // The samples of the trajectory `plan` gives for the same move: 42.12 ms at 0.4 ms, the
-/// // 106th sample on the target.
+/// use ferrocam::otg::{AxisState, Input, Limits, Mode, OtgTarget, SetpointGenerator, plan};
+/// // J = 0.1 kg·m², G = 33, |u| ≤ 100 N·m/s, |τ| ≤ 0.5 N·m, |ω| ≤ 2 rad/s, 0 → 0.05 rad.
 /// let input = Input {
 ///     load: ConstantLoad::new(0.1)?,
 ///     inertia: 0.0,
 ///     gear: 33.0,
 ///     start: AxisState::default(),
-///     target,
+///     target: OtgTarget { position: 0.05, speed: 0.0 },
 ///     limits: Limits::symmetric(Some(100.0), 0.5, 2.0),
 ///     mode: Mode::Continuous,
 /// };
+/// // One update every 0.4 ms.
+/// let mut otg = SetpointGenerator::from_input(&input, 4e-4)?;
+/// let mut cycles = 0;
+/// while !otg.update(&input.target)?.finished {
+///     cycles += 1;
+/// }
+/// // The samples of the trajectory `plan` gives for the same move: 42.12 ms at 0.4 ms, the
+/// // 106th sample on the target.
 /// let duration = plan(&input)?.duration();
 /// assert_eq!(cycles + 1, (duration / 4e-4).ceil() as usize);
 /// assert_eq!(cycles, 105);
@@ -67,6 +67,21 @@ impl SetpointGenerator {
             trajectory: None,
             time: 0.0,
         }
+    }
+
+    /// A generator for the axis and limits of `input` (a constant load with a torque-rate
+    /// limit; its mode and target are not used: each [`update`](Self::update) gives the
+    /// target), one update every `sample_time` h \[s\], whose current setpoint is
+    /// `input.start`. The trajectories are those [`plan`](crate::otg::plan) gives in
+    /// continuous mode.
+    ///
+    /// # Errors
+    /// As [`Input::validate`]; [`OtgError::Invalid`] without a torque-rate limit or if h is
+    /// not > 0, and if the torque limits do not hold the load.
+    pub fn from_input(input: &Input<ConstantLoad>, sample_time: f64) -> Result<Self, OtgError> {
+        input.validate()?;
+        let axis = input.constant_axis_sampled(sample_time)?;
+        Ok(Self::new(&axis, input.start))
     }
 
     /// Sets the current state (e.g. a measured one); the next update plans from it.
