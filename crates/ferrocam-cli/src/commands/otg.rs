@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::otg_axes::{self, MultiOutcome, SyncArg};
 
-/// Sampled (the thesis's construction on the sample grid) or continuous (exact switching).
+/// Sampled (whole samples on the zero-order-hold dynamics) or continuous (exact switching).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeArg {

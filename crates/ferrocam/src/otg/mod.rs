@@ -64,9 +64,9 @@ pub use input::{Bounds, Input, Limits, MAX_MAGNITUDE, MIN_MAGNITUDE, Mode};
 pub use multi::{MAX_AXES, MultiError, MultiTrajectory, Sync, plan_multi, plan_multi_into};
 pub use plan::{WorstCase, plan, worst_case};
 pub use setpoint::{Setpoint, SetpointGenerator};
-pub use state::{AxisState, OtgTarget, Sample};
 #[cfg(feature = "alloc")]
-pub use trajectory::MAX_SAMPLES;
+pub use state::MAX_SAMPLES;
+pub use state::{AxisState, OtgTarget, Sample};
 pub use trajectory::{CHECK_POINTS_PER_PHASE, Control, Phase, Phases, Planner, Trajectory};
 pub use varying::jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
