@@ -4,9 +4,9 @@
 
 use ferrocam::otg::path::{PathDynamics, PathRow};
 use ferrocam::robot::delta::{
-    BlendedPath, DeltaParameters, DeltaRobot, Gate, JointLinePath, LinePath, MotorConstraints,
-    MoveOptions, PlanError, PlateMotion, PlatePath, max_payload, plan_cycle, plan_move,
-    worst_case_move,
+    BlendedPath, DeltaError, DeltaParameters, DeltaRobot, Gate, JointLinePath, LinePath,
+    MotorConstraints, MoveOptions, PlanError, PlateMotion, PlatePath, Reach, max_payload,
+    plan_cycle, plan_move, worst_case_move,
 };
 use proptest::prelude::*;
 
@@ -261,6 +261,60 @@ fn bad_moves_name_the_point_and_the_arm() {
         BlendedPath::new(&[FROM, [0.0, -0.7, 0.0], TO], 0.5).is_err(),
         "blend too long"
     );
+}
+
+/// A line whose ends are well inside the workspace but whose middle passes above it, where
+/// arm 2 would have to fold (its attachment nearer its axis than |r1 − l2|): the plan and
+/// the worst-case plan stop with `OffWorkspace` at the first checked point past the edge,
+/// naming s, the plate position there, the arm and why.
+#[test]
+fn a_path_that_leaves_the_workspace_mid_way_is_named_where() {
+    let robot = DeltaRobot::reference();
+    let (from, to) = ([-0.4, -0.44, 0.0], [0.2, -0.44, 0.35]);
+    for end in [from, to] {
+        robot.check_workspace(end, 1e-3).unwrap();
+    }
+    let line = LinePath::new(from, to).unwrap();
+    for rate in [false, true] {
+        let options = MoveOptions {
+            torque_rate: rate,
+            ..MoveOptions::default()
+        };
+        let err = plan_move(&robot, &line, &options).unwrap_err();
+        let text = err.to_string();
+        println!("{text}");
+        let PlanError::OffWorkspace { s, length, error } = err else {
+            panic!("expected OffWorkspace, got {text}");
+        };
+        assert_eq!(length, line.length());
+        // The reach fails from about 35 % of the line (0.695 m) to 65 %; the
+        // first of the 65 check points past that edge is named.
+        assert!(s > 0.3 * length && s < 0.4 * length, "{s} of {length}");
+        let DeltaError::Unreachable {
+            arm,
+            position,
+            reach: Reach::TooNear { distance, limit },
+        } = error
+        else {
+            panic!("expected arm 2 too near its axis, got {error}");
+        };
+        assert_eq!(arm, 2);
+        assert!(distance < limit, "{distance} {limit}");
+        let on_line = line.point(s).unwrap().position;
+        for k in 0..3 {
+            assert!(
+                (position[k] - on_line[k]).abs() < 1e-15,
+                "{position:?} {on_line:?}"
+            );
+        }
+        assert!(
+            text.starts_with("the path leaves the workspace at s = ")
+                && text.contains("arm 2 cannot reach the plate position (x, y, z) = ("),
+            "{text}"
+        );
+        let worst = worst_case_move(&robot, &line, &options).unwrap_err();
+        assert_eq!(worst.to_string(), text);
+    }
 }
 
 proptest! {
