@@ -320,13 +320,14 @@ pub(super) fn ceiling_of<const K: usize>(
 pub const MAX_EVALUATIONS: usize = 1_000_000;
 
 /// The dynamics with the check of every evaluation (finite, holdable at rest), a cache of
-/// the last point, a count bounded by [`MAX_EVALUATIONS`] and the first fault met (the
+/// the last point (its rows, and its maximum-velocity curve once asked for), a count bounded by [`MAX_EVALUATIONS`] and the first fault met (the
 /// integrators see NaN after it and stop).
 pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
     dynamics: &'a D,
     pub(super) limits: [PathLimit; K],
     pub(super) length: f64,
     cache: Cell<Option<(f64, [PathRow; K])>>,
+    ceiling_cache: Cell<Option<(f64, f64, CeilingBy)>>,
     fault: Cell<Option<PathError<D::Error>>>,
     count: Cell<usize>,
 }
@@ -346,6 +347,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             limits,
             length,
             cache: Cell::new(None),
+            ceiling_cache: Cell::new(None),
             fault: Cell::new(None),
             count: Cell::new(0),
         })
@@ -439,8 +441,18 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
 
     /// The maximum-velocity curve at `s` (NaN after a fault).
     pub(super) fn ceiling(&self, s: f64) -> (f64, CeilingBy) {
+        let at = s.clamp(0.0, self.length);
+        if let Some((cached, x, by)) = self.ceiling_cache.get()
+            && cached == at
+        {
+            return (x, by);
+        }
         match self.rows(s) {
-            Some(rows) => ceiling(&rows, &self.limits),
+            Some(rows) => {
+                let (x, by) = ceiling(&rows, &self.limits);
+                self.ceiling_cache.set(Some((at, x, by)));
+                (x, by)
+            }
             None => (f64::NAN, CeilingBy::None),
         }
     }

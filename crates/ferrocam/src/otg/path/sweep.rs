@@ -678,13 +678,20 @@ fn refine<D: PathDynamics<K>, const K: usize>(
         return Ok(());
     }
     let mid = 0.5 * (left.s + right.s);
-    let x = slide_node(ev, mid, by).x;
     let (guess, _) = hermite(left, right, mid);
-    if depth >= SLIDE_DEPTH || (guess - x).abs() <= SLIDE_RTOL * x.abs().max(left.x).max(right.x) {
+    let close = |x: f64| (guess - x).abs() <= SLIDE_RTOL * x.abs().max(left.x).max(right.x);
+    // The limit's value at the middle decides; its slope (two more evaluations) is needed
+    // only for a middle that becomes a node.
+    let x = ev.ceiling_of(mid, by);
+    if depth >= SLIDE_DEPTH || (x.is_finite() && close(x)) {
         out.push(*left);
         return Ok(());
     }
     let middle = slide_node(ev, mid, by);
+    if close(middle.x) {
+        out.push(*left);
+        return Ok(());
+    }
     refine(ev, left, &middle, by, depth + 1, out)?;
     refine(ev, &middle, right, by, depth + 1, out)
 }

@@ -102,6 +102,19 @@ impl PathCoefficients {
     }
 }
 
+/// The coefficients of [`PathCoefficients`] without the joint angles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PathTerms {
+    /// a_i \[N·m per unit of s/s²\].
+    pub a: Vec3,
+    /// b_i \[N·m per unit of (s/s)²\].
+    pub b: Vec3,
+    /// c_i \[N·m\].
+    pub c: Vec3,
+    /// d_i, arm side \[rad per unit of s\].
+    pub d: Vec3,
+}
+
 /// Joint speeds, accelerations and arm-side torques of one evaluation.
 struct Evaluation {
     omega: Vec3,
@@ -122,9 +135,9 @@ impl DeltaRobot {
         let velocity = check_finite3(["vx", "vy", "vz"], motion.velocity)?;
         let acceleration = check_finite3(["ax", "ay", "az"], motion.acceleration)?;
         let pose = self.regular(self.pose(motion.position)?)?;
-        let e = self.evaluate(&pose, velocity, acceleration, GRAVITY);
+        let e = self.evaluate(&pose, Some(velocity), acceleration, GRAVITY);
         let dynamics = JointDynamics {
-            theta: pose.theta,
+            theta: self.joint_angles(&pose),
             omega: e.omega,
             alpha: e.alpha,
             torque: e.torque,
@@ -166,30 +179,39 @@ impl DeltaRobot {
     /// # Errors
     /// As [`Self::inverse_dynamics`], the derivatives named `dx_ds`… and `d2x_ds2`….
     pub fn path_coefficients(&self, point: &PathPoint) -> Result<PathCoefficients, DeltaError> {
+        let (pose, terms) = self.path_terms(point)?;
+        Ok(PathCoefficients {
+            theta: self.joint_angles(&pose),
+            a: terms.a,
+            b: terms.b,
+            c: terms.c,
+            d: terms.d,
+            gear: self.parameters().gear,
+        })
+    }
+
+    /// The pose at `point` and the coefficients a, b, c, d of [`Self::path_coefficients`]
+    /// (the joint angles are left to the caller that needs them).
+    pub(crate) fn path_terms(&self, point: &PathPoint) -> Result<(Pose, PathTerms), DeltaError> {
         let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
         let second = check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
         let pose = self.regular(self.pose(point.position)?)?;
         let gear = self.parameters().gear;
         let motor = |torque: Vec3| scale(1.0 / gear, torque);
-        let at_rest = self.evaluate(&pose, [0.0; 3], [0.0; 3], GRAVITY);
-        let per_acceleration = self.evaluate(&pose, [0.0; 3], first, 0.0);
-        let per_speed_squared = self.evaluate(&pose, first, second, 0.0);
-        let coefficients = PathCoefficients {
-            theta: pose.theta,
+        let per_acceleration = self.evaluate(&pose, None, first, 0.0);
+        let per_speed_squared = self.evaluate(&pose, Some(first), second, 0.0);
+        let terms = PathTerms {
             a: motor(per_acceleration.torque),
             b: motor(per_speed_squared.torque),
-            c: motor(at_rest.torque),
+            c: self.holding_torques(&pose),
             d: per_speed_squared.omega,
-            gear,
         };
-        let values = [
-            coefficients.a,
-            coefficients.b,
-            coefficients.c,
-            coefficients.d,
-        ];
-        if values.iter().flatten().all(|x| x.is_finite()) {
-            Ok(coefficients)
+        if [terms.a, terms.b, terms.c, terms.d]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite())
+        {
+            Ok((pose, terms))
         } else {
             Err(DeltaError::Overflow {
                 position: pose.position,
@@ -197,12 +219,21 @@ impl DeltaRobot {
         }
     }
 
+    /// The motor torques that hold the plate and payload at rest at `pose` \[N·m\] (c of
+    /// [`PathCoefficients`]).
+    pub(crate) fn holding_torques(&self, pose: &Pose) -> Vec3 {
+        let at_rest = self.evaluate(pose, None, [0.0; 3], GRAVITY);
+        scale(1.0 / self.parameters().gear, at_rest.torque)
+    }
+
     /// The dynamics at `pose` for plate velocity and acceleration, with gravity `gravity`
     /// along −y (0 for the velocity and acceleration parts of the path coefficients).
+    /// `None` for the velocity is the plate at rest, its velocity terms left out (the
+    /// same figures as a zero velocity, without the work).
     fn evaluate(
         &self,
         pose: &Pose,
-        velocity: Vec3,
+        velocity: Option<Vec3>,
         acceleration: Vec3,
         gravity: f64,
     ) -> Evaluation {
@@ -227,11 +258,21 @@ impl DeltaRobot {
         for i in 0..3 {
             let (v, b, tangent, crank) =
                 (pose.link[i], pose.lever[i], pose.tangent[i], pose.crank[i]);
-            let w = dot(v, velocity) / b;
-            let link_rate = sub(velocity, scale(w, tangent));
             // d²E/dθ² = −(E − O).
-            let a = (dot(v, acceleration) + w * w * dot(v, crank) + dot(link_rate, link_rate)) / b;
-            let elbow_acceleration = sub(scale(a, tangent), scale(w * w, crank));
+            let (w, a, elbow_acceleration) = match velocity {
+                Some(velocity) => {
+                    let w = dot(v, velocity) / b;
+                    let link_rate = sub(velocity, scale(w, tangent));
+                    let a =
+                        (dot(v, acceleration) + w * w * dot(v, crank) + dot(link_rate, link_rate))
+                            / b;
+                    (w, a, sub(scale(a, tangent), scale(w * w, crank)))
+                }
+                None => {
+                    let a = dot(v, acceleration) / b;
+                    (0.0, a, scale(a, tangent))
+                }
+            };
             let link_acceleration = sub(acceleration, elbow_acceleration);
             let centre = scale(0.5, add(elbow_acceleration, acceleration));
             let translation = scale(0.5 * lower_mass, sub(centre, g));

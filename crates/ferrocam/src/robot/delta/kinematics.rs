@@ -65,9 +65,10 @@ pub struct DeltaRobot {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Pose {
     pub position: Vec3,
-    pub theta: Vec3,
     /// cos q_i of the axis–elbow line.
     pub cos_q: Vec3,
+    /// sin q_i of the axis–elbow line (q_i = θ_i + β, up negative).
+    pub sin_q: Vec3,
     /// E_i − O_i, from the axis to the elbow (also −d²E_i/dθ_i²).
     pub crank: [Vec3; 3],
     /// dE_i/dθ_i.
@@ -143,23 +144,22 @@ impl DeltaRobot {
     /// A component not finite, or [`DeltaError::Unreachable`] naming the first arm that
     /// cannot reach `position` and why.
     pub fn inverse_kinematics(&self, position: Vec3) -> Result<Vec3, DeltaError> {
-        self.pose(position).map(|pose| pose.theta)
+        self.pose(position).map(|pose| self.joint_angles(&pose))
+    }
+
+    /// The joint angles θ_i \[rad\] of `pose` (the one arctangent per arm that the
+    /// Jacobian and the dynamics do not need).
+    pub(crate) fn joint_angles(&self, pose: &Pose) -> Vec3 {
+        core::array::from_fn(|i| wrap(atan2(pose.sin_q[i], pose.cos_q[i]) - self.params.beta))
     }
 
     /// The pose at `position`: inverse kinematics plus what the Jacobian and the dynamics
     /// need.
     pub(crate) fn pose(&self, position: Vec3) -> Result<Pose, DeltaError> {
         let p = check_finite3(["x", "y", "z"], position)?;
-        let DeltaParameters {
-            r0,
-            r1,
-            r2,
-            r3,
-            beta,
-            ..
-        } = self.params;
-        let mut theta = [0.0; 3];
+        let DeltaParameters { r0, r1, r2, r3, .. } = self.params;
         let mut cos_q = [0.0; 3];
+        let mut sin_q = [0.0; 3];
         let mut crank = [[0.0; 3]; 3];
         let mut tangent = [[0.0; 3]; 3];
         let mut link = [[0.0; 3]; 3];
@@ -210,8 +210,8 @@ impl DeltaRobot {
             let elbow_radial = along * dr - height * du;
             let elbow_up = along * du + height * dr;
             let (c, s) = (elbow_radial / r1, -elbow_up / r1);
-            theta[i] = wrap(atan2(s, c) - beta);
             cos_q[i] = c;
+            sin_q[i] = s;
             crank[i] = [elbow_radial * u[0], elbow_up, elbow_radial * u[2]];
             tangent[i] = [elbow_up * u[0], -elbow_radial, elbow_up * u[2]];
             let elbow = add(scale(r0, u), crank[i]);
@@ -225,8 +225,8 @@ impl DeltaRobot {
         ];
         Ok(Pose {
             position: p,
-            theta,
             cos_q,
+            sin_q,
             crank,
             tangent,
             link,
@@ -311,11 +311,20 @@ impl DeltaRobot {
         position: Vec3,
         min_conditioning: f64,
     ) -> Result<Conditioning, DeltaError> {
-        let conditioning = self.conditioning(position)?;
+        self.check_pose(&self.pose(position)?, min_conditioning)
+    }
+
+    /// [`Self::check_workspace`] of a pose already computed.
+    pub(crate) fn check_pose(
+        &self,
+        pose: &Pose,
+        min_conditioning: f64,
+    ) -> Result<Conditioning, DeltaError> {
+        let conditioning = self.conditioning_of(pose);
         let (singularity, worst) = conditioning.worst();
         if worst < min_conditioning {
             return Err(DeltaError::Singular {
-                position,
+                position: pose.position,
                 singularity,
                 conditioning: worst,
                 limit: min_conditioning,

@@ -123,12 +123,13 @@ impl<P: PlatePath> PathDynamics<3> for MotorConstraints<'_, P> {
         }; 3]
     }
     fn rows(&self, s: f64) -> Result<[PathRow; 3], DeltaError> {
-        let (_, k) = self.coefficients(s)?;
+        let (_, k) = self.robot.path_terms(&self.path.point(s)?)?;
+        let gear = self.robot.parameters().gear;
         Ok(core::array::from_fn(|i| PathRow {
             a: k.a[i],
             b: k.b[i],
             c: k.c[i],
-            d: k.gear * k.d[i],
+            d: gear * k.d[i],
         }))
     }
 }
@@ -170,12 +171,11 @@ pub(super) fn check_path_at<P: PlatePath>(
         let s = length * i as f64 / points as f64;
         let off = |error| PlanError::OffWorkspace { s, length, error };
         let point = path.point(s).map_err(off)?;
-        robot
-            .check_workspace(point.position, min_conditioning)
-            .map_err(off)?;
-        let k = robot.path_coefficients(&point).map_err(off)?;
-        for (arm, &torque) in k.c.iter().enumerate() {
-            if torque.abs() >= limit {
+        let pose = robot.pose(point.position).map_err(off)?;
+        robot.check_pose(&pose, min_conditioning).map_err(off)?;
+        let pose = robot.regular(pose).map_err(off)?;
+        for (arm, torque) in robot.holding_torques(&pose).into_iter().enumerate() {
+            if !(torque.abs() < limit) {
                 return Err(PlanError::NotHoldable {
                     s,
                     length,
