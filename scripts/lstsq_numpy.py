@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """numpy.linalg.lstsq on the regression of crates/ferrocam/benches/identify.rs
 (least_squares_order_30): the same data (same 64-bit LCG), the same order-30 ARX
-regression of 19 970 x 60. Prints the median time in ms of the solve alone."""
+regression of 19 970 x 60. Prints the median time in ms of the solve alone, wall clock
+and CPU time of this process (the latter less disturbed by other jobs on a shared machine)."""
 import sys
 import time
 
@@ -44,14 +45,15 @@ def main():
     u, y = data(1)
     phi, target = regression(u, y, ORDER)
     theta = np.linalg.lstsq(phi, target, rcond=None)[0]
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         np.linalg.lstsq(phi, target, rcond=None)
         times.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
     print(f"numpy {np.__version__} lstsq {phi.shape[0]}x{phi.shape[1]}: "
-          f"median {1e3 * float(np.median(times)):.3f} ms over {repeats} runs; "
-          f"a_1 = {theta[0]:.6f}")
+          f"median {1e3 * float(np.median(times)):.3f} ms over {repeats} runs "
+          f"(CPU time {1e3 * float(np.median(cpu)):.3f} ms); a_1 = {theta[0]:.6f}")
 
 
 if __name__ == "__main__":

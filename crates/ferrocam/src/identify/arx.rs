@@ -163,9 +163,25 @@ impl ArxModel {
     pub fn residuals(&self, data: &IoData<'_>) -> Vec<f64> {
         let n = self.order();
         let (u, y) = (data.input, data.output);
-        (n.saturating_sub(1)..y.len().saturating_sub(1))
-            .map(|k| y[k + 1] - self.predict(y, u, k))
-            .collect()
+        let (first, end) = (n - 1, y.len().saturating_sub(1));
+        if end <= first {
+            return Vec::new();
+        }
+        // The predictions of every row at once, term i after term i (the sum in the order
+        // of `predict`, from −0 as `Iterator::sum`): n passes that vectorise instead of one
+        // chain of n additions per row.
+        let mut out = alloc::vec![-0.0; end - first];
+        for i in 0..n {
+            let (a, b) = (self.a[i], self.b[i]);
+            let past = y[first - i..end - i].iter().zip(&u[first - i..end - i]);
+            for (p, (yv, uv)) in out.iter_mut().zip(past) {
+                *p += a * yv + b * uv;
+            }
+        }
+        for (e, next) in out.iter_mut().zip(&y[first + 1..=end]) {
+            *e = next - *e;
+        }
+        out
     }
 
     /// The model simulated on `input`: ŷ_k = `initial`\[k\] for k < n (the first n values,

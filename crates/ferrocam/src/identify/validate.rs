@@ -105,20 +105,32 @@ pub fn chi_square_quantile(dof: usize, z: f64) -> f64 {
 /// One-sided normal quantile of 95 %.
 const Z_ONE_SIDED_95: f64 = 1.644_853_626_951_472;
 
+/// Σ_t a_t b_{t+τ} for τ = 0 … `lags` (t from 0 while t + τ < len), each sum in
+/// increasing t. Computed a row of lags at a time, so the additions of one lag do not wait
+/// on each other and the loop vectorises; every sum is the same as term by term.
+fn lagged_products(a: &[f64], b: &[f64], lags: usize) -> Vec<f64> {
+    let len = a.len().min(b.len());
+    let mut out = alloc::vec![-0.0; lags + 1];
+    for (t, at) in a[..len].iter().enumerate() {
+        let width = (len - t).min(lags + 1);
+        for (acc, bv) in out[..width].iter_mut().zip(&b[t..t + width]) {
+            *acc += at * bv;
+        }
+    }
+    out
+}
+
 /// Normalized autocorrelation of `x` (mean already removed) at lags 0 … `lags`.
 fn autocorrelation(x: &[f64], lags: usize) -> Vec<f64> {
-    let r0: f64 = x.iter().map(|v| v * v).sum();
-    (0..=lags)
-        .map(|tau| {
+    let sums = lagged_products(x, x, lags);
+    let r0 = sums[0];
+    sums.iter()
+        .enumerate()
+        .map(|(tau, s)| {
             if r0 == 0.0 || tau >= x.len() {
                 return f64::from(u8::from(tau == 0 && r0 != 0.0));
             }
-            x[..x.len() - tau]
-                .iter()
-                .zip(&x[tau..])
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                / r0
+            s / r0
         })
         .collect()
 }
@@ -156,18 +168,10 @@ pub fn validate(model: &ArxModel, data: &IoData<'_>) -> Result<Validation, Ident
         u.iter().map(|v| v * v).sum::<f64>(),
     );
     let norm = sqrt(e0 * u0);
-    let cross: Vec<f64> = (0..=LAGS)
-        .map(|tau| {
-            if norm == 0.0 {
-                return 0.0;
-            }
-            eps[tau..]
-                .iter()
-                .zip(&u[..m - tau])
-                .map(|(e, v)| e * v)
-                .sum::<f64>()
-                / norm
-        })
+    // Σ_t ε_{t+τ} u_t.
+    let cross: Vec<f64> = lagged_products(&u, &eps, LAGS)
+        .into_iter()
+        .map(|s| if norm == 0.0 { 0.0 } else { s / norm })
         .collect();
     // P(d) = Σ_{k=−L}^{L} r_ε(k) r_u(k + d), with r(−k) = r(k).
     let lag = |r: &[f64], k: isize| r[k.unsigned_abs()];
@@ -222,6 +226,20 @@ pub fn validate(model: &ArxModel, data: &IoData<'_>) -> Result<Validation, Ident
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lag-by-lag sums are the term-by-term sums, bit for bit.
+    #[test]
+    fn lagged_products_are_the_plain_sums() {
+        let a: Vec<f64> = (0..300).map(|k| (f64::from(k) * 0.37).sin()).collect();
+        let b: Vec<f64> = (0..300)
+            .map(|k| (f64::from(k) * 0.11).cos() - 0.2)
+            .collect();
+        let sums = lagged_products(&a, &b, 40);
+        for (tau, s) in sums.iter().enumerate() {
+            let plain: f64 = a.iter().zip(&b[tau..]).map(|(x, y)| x * y).sum();
+            assert_eq!(s.to_bits(), plain.to_bits(), "lag {tau}");
+        }
+    }
 
     /// Wilson–Hilferty against tabulated χ² quantiles (26 degrees of freedom: 38.885 at
     /// 95 %, 45.642 at 99 %; 10: 18.307 and 23.209).
