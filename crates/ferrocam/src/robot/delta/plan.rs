@@ -175,7 +175,7 @@ pub(super) fn check_path_at<P: PlatePath>(
         robot.check_pose(&pose, min_conditioning).map_err(off)?;
         let pose = robot.regular(pose).map_err(off)?;
         for (arm, torque) in robot.holding_torques(&pose).into_iter().enumerate() {
-            if !(torque.abs() < limit) {
+            if torque.is_nan() || torque.abs() >= limit {
                 return Err(PlanError::NotHoldable {
                     s,
                     length,
