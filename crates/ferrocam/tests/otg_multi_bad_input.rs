@@ -99,7 +99,12 @@ proptest! {
             Err(MultiError::NotCollinear { axis, name, value, expected }) => {
                 prop_assert!(axis < axes.len());
                 prop_assert_eq!(name, "start speed");
-                prop_assert!((value - expected).abs() > 1e-3);
+                // Off by `off` on the victim, or, where the victim is the longest axis
+                // that sets the path speed, by off·|Δ_i|/|Δ_victim| on another.
+                let lengths = ends.iter().map(|&(_, d)| d);
+                let ratio = lengths.clone().fold(f64::INFINITY, f64::min)
+                    / lengths.fold(0.0, f64::max);
+                prop_assert!((value - expected).abs() > 0.5 * off * ratio);
             }
             other => prop_assert!(false, "{other:?}"),
         }
