@@ -1,6 +1,6 @@
 //! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
 //! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, a bracketed 1-D
-//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 5(4)),
+//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 8(5,3)),
 //! small dense linear algebra (products, Cholesky inverse, matrix exponential) and complex
 //! numbers. All fixed-size, no allocation, `no_std`.
 
@@ -17,5 +17,5 @@ pub use extremum::maximize;
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
 pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
 pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, integrate, rk4_step};
-pub use roots::{illinois, newton_bracketed};
+pub use roots::{illinois, newton_bracketed, newton_from};
 pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

@@ -1,5 +1,5 @@
 //! Integrators of ordinary differential equations on fixed-size states: the classic
-//! fourth-order Runge–Kutta step and adaptive Dormand–Prince 5(4) steps with error control.
+//! fourth-order Runge–Kutta step and adaptive Dormand–Prince 8(5,3) steps with error control.
 
 /// One classic RK4 step of the autonomous dx/dt = f(x) with step `h`.
 ///
@@ -32,56 +32,230 @@ pub fn rk4_step<const N: usize>(
     out
 }
 
-/// Dormand–Prince 5(4) coefficients (Dormand and Prince, "A family of embedded Runge–Kutta
-/// formulae", J. Comput. Appl. Math. 6, 1980).
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+// Coefficients of the explicit Runge–Kutta pair of order 8 with embedded error estimates
+// of orders 5 and 3 ("DOP853"): P. J. Prince and J. R. Dormand, "High order embedded
+// Runge–Kutta formulae", J. Comput. Appl. Math. 7 (1981), as used by E. Hairer, S. P. Nørsett
+// and G. Wanner, "Solving Ordinary Differential Equations I", 2nd ed., Springer 1993, §II.10.
+
+/// Stages of a step (the thirteenth evaluation, at the step's end, is the next step's first).
+const STAGES: usize = 12;
+
+/// Nodes c_i of the stages.
+#[allow(clippy::excessive_precision)] // as published, rounded to f64 here
+const C: [f64; STAGES] = [
+    0.0,
+    0.526_001_519_587_677_318_785_587_544_488e-1,
+    0.789_002_279_381_515_978_178_381_316_732e-1,
+    0.118_350_341_907_227_396_726_757_197_510,
+    0.281_649_658_092_772_603_273_242_802_490,
+    0.333_333_333_333_333_333_333_333_333_333,
+    0.25,
+    0.307_692_307_692_307_692_307_692_307_692,
+    0.651_282_051_282_051_282_051_282_051_282,
+    0.6,
+    0.857_142_857_142_857_142_857_142_857_142,
+    1.0,
+];
+
+/// Stage coefficients a_ij (row i, the stages j < i it combines).
+#[allow(clippy::excessive_precision)] // as published, rounded to f64 here
+const A: [[f64; STAGES - 1]; STAGES] = [
+    [0.0; STAGES - 1],
     [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
+        5.260_015_195_876_773_187_855_875_444_88e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
         0.0,
         0.0,
     ],
     [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
+        1.972_505_698_453_789_945_445_953_291_83e-2,
+        5.917_517_095_361_369_836_337_859_875_49e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
         0.0,
     ],
     [
-        35.0 / 384.0,
+        2.958_758_547_680_684_918_168_929_937_75e-2,
         0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
+        8.876_275_643_042_054_754_506_789_813_24e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        2.413_651_341_592_666_855_023_697_986_65e-1,
+        0.0,
+        -8.845_494_793_282_860_853_448_649_627_17e-1,
+        9.248_340_032_617_920_031_157_379_665_43e-1,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        3.703_703_703_703_703_703_703_703_703_7e-2,
+        0.0,
+        0.0,
+        1.708_286_087_294_738_712_796_044_821_73e-1,
+        1.254_676_875_668_224_250_166_918_141_23e-1,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        3.710_937_5e-2,
+        0.0,
+        0.0,
+        1.702_522_110_195_440_393_149_780_602_72e-1,
+        6.021_653_898_045_596_068_502_193_972_83e-2,
+        -1.757_812_5e-2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        3.709_200_011_850_479_271_087_793_198_36e-2,
+        0.0,
+        0.0,
+        1.703_839_257_122_399_938_102_140_547_05e-1,
+        1.072_620_304_463_732_846_518_091_991_68e-1,
+        -1.531_943_774_862_440_175_279_361_582_36e-2,
+        8.273_789_163_814_022_887_584_737_660_02e-3,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        6.241_109_587_160_757_171_144_295_778_12e-1,
+        0.0,
+        0.0,
+        -3.360_892_629_446_941_294_068_571_098_25,
+        -8.682_193_468_417_260_068_181_898_914_53e-1,
+        2.759_209_969_944_670_830_494_156_007_97e1,
+        2.015_406_755_047_789_340_861_867_889_79e1,
+        -4.348_988_418_106_995_884_773_662_551_44e1,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        4.776_625_364_382_643_658_904_339_085_27e-1,
+        0.0,
+        0.0,
+        -2.488_114_619_971_667_641_926_425_864_68,
+        -5.902_908_268_368_429_963_714_464_757_43e-1,
+        2.123_005_144_818_119_423_472_889_498_97e1,
+        1.527_923_363_288_242_358_325_969_229_38e1,
+        -3.328_821_096_898_486_291_944_532_655_87e1,
+        -2.033_120_170_850_862_613_582_229_285_93e-2,
+        0.0,
+        0.0,
+    ],
+    [
+        -9.371_424_300_859_873_257_170_402_165_8e-1,
+        0.0,
+        0.0,
+        5.186_372_428_844_063_708_300_238_532_09,
+        1.091_437_348_996_729_578_185_002_546_54,
+        -8.149_787_010_746_926_125_139_972_673_57,
+        -1.852_006_565_999_695_986_415_661_807_01e1,
+        2.273_948_709_935_050_428_189_700_567_34e1,
+        2.493_605_552_679_652_389_870_893_967_62,
+        -3.046_764_471_898_219_500_382_366_902_2,
+        0.0,
+    ],
+    [
+        2.273_310_147_516_538_207_923_597_684_49,
+        0.0,
+        0.0,
+        -1.053_449_546_673_725_019_840_666_898_79e1,
+        -2.000_872_058_224_862_499_096_757_184_44,
+        -1.795_893_186_311_879_891_727_659_505_34e1,
+        2.794_888_452_941_996_005_084_998_088_37e1,
+        -2.858_998_277_135_023_694_740_655_086_74,
+        -8.872_856_933_530_629_544_335_492_892_58,
+        1.236_056_717_579_430_306_472_662_015_28e1,
+        6.433_927_460_157_635_303_559_704_840_46e-1,
     ],
 ];
-const B5: [f64; 7] = [
-    35.0 / 384.0,
+
+/// Weights b_i of the eighth-order result.
+#[allow(clippy::excessive_precision)] // as published, rounded to f64 here
+const B: [f64; STAGES] = [
+    5.429_373_411_656_876_223_805_357_663_63e-2,
     0.0,
-    500.0 / 1113.0,
-    125.0 / 192.0,
-    -2187.0 / 6784.0,
-    11.0 / 84.0,
     0.0,
+    0.0,
+    0.0,
+    4.450_312_892_752_408_881_441_139_505_66,
+    1.891_517_899_314_500_383_042_815_990_44,
+    -5.801_203_960_010_584_781_467_211_422_7,
+    3.111_643_669_578_198_944_089_160_623_7e-1,
+    -1.521_609_496_625_160_785_561_788_068_05e-1,
+    2.013_654_008_040_303_483_747_765_375_01e-1,
+    4.471_061_572_777_259_051_768_855_690_43e-2,
 ];
-const B4: [f64; 7] = [
-    5179.0 / 57600.0,
+
+/// Differences of the weights from those of the third-order result (b_i − b̂_i: the
+/// third-order error estimate).
+#[allow(clippy::excessive_precision)] // as published, rounded to f64 here
+const E3: [f64; STAGES] = [
+    B[0] - 0.244_094_488_188_976_377_952_755_905_512,
     0.0,
-    7571.0 / 16695.0,
-    393.0 / 640.0,
-    -92097.0 / 339200.0,
-    187.0 / 2100.0,
-    1.0 / 40.0,
+    0.0,
+    0.0,
+    0.0,
+    B[5],
+    B[6],
+    B[7],
+    B[8] - 0.733_846_688_281_611_857_341_361_741_547,
+    B[9],
+    B[10],
+    B[11] - 0.220_588_235_294_117_647_058_823_529_412e-1,
+];
+
+/// Weights of the fifth-order error estimate.
+#[allow(clippy::excessive_precision)] // as published, rounded to f64 here
+const E5: [f64; STAGES] = [
+    0.131_200_449_941_948_807_325_010_299_6e-1,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -0.122_515_644_637_620_444_072_056_975_3e1,
+    -0.495_758_949_657_250_191_521_407_995_2,
+    0.166_437_718_245_498_653_696_153_041_5e1,
+    -0.350_328_848_749_973_681_688_648_729_0,
+    0.334_179_118_713_017_479_029_731_884_1,
+    0.819_232_064_851_157_124_657_074_261_3e-1,
+    -0.223_553_078_638_862_952_588_442_784_5e-1,
 ];
 
 /// A point of an integration: (s, y, f(s, y)).
@@ -99,10 +273,12 @@ pub struct StepCollapsed {
     pub step: f64,
 }
 
-/// One Dormand–Prince step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y) given:
-/// the fifth-order result, the error estimate relative to `rtol` (≤ 1 accepts) and the
-/// slope at the result (the last stage, reused as the next step's first: "first same as
-/// last"). A NaN in the result makes the error estimate NaN, which no caller accepts.
+/// One Dormand–Prince 8(5,3) step of size `h` from (`s`, `y`) with the slope `k1` = f(s, y)
+/// given (twelve new evaluations of `f`): the eighth-order result, its error estimate
+/// relative to `rtol` (per component; ≤ 1 accepts; the fifth-order estimate damped by the third-order one,
+/// in the root-mean-square norm over the components, as in Hairer, Nørsett and Wanner
+/// (1993), §II.10) and the slope at the result (reused as the next step's first: "first
+/// same as last"). A NaN in the result makes the error estimate NaN, which no caller accepts.
 #[must_use]
 pub fn dormand_prince_step<const N: usize>(
     f: &impl Fn(f64, [f64; N]) -> [f64; N],
@@ -110,40 +286,52 @@ pub fn dormand_prince_step<const N: usize>(
     y: [f64; N],
     h: f64,
     k1: [f64; N],
-    rtol: f64,
+    rtol: [f64; N],
 ) -> ([f64; N], f64, [f64; N]) {
-    let mut k = [[0.0; N]; 7];
+    let mut k = [[0.0; N]; STAGES];
     k[0] = k1;
-    for i in 1..7 {
+    for i in 1..STAGES {
         let mut yi = y;
         for (j, kj) in k.iter().enumerate().take(i) {
-            for d in 0..N {
-                yi[d] += h * A[i][j] * kj[d];
+            let a = h * A[i][j];
+            if a != 0.0 {
+                for d in 0..N {
+                    yi[d] += a * kj[d];
+                }
             }
         }
         k[i] = f(s + C[i] * h, yi);
     }
-    let mut y5 = y;
-    let mut err = 0.0_f64;
+    let mut y8 = y;
+    let (mut sum5, mut sum3) = (0.0_f64, 0.0_f64);
+    let mut nan = false;
     for d in 0..N {
-        let (mut d5, mut d4) = (0.0, 0.0);
-        for i in 0..7 {
-            d5 += B5[i] * k[i][d];
-            d4 += B4[i] * k[i][d];
+        let (mut d8, mut e5, mut e3) = (0.0, 0.0, 0.0);
+        for i in 0..STAGES {
+            d8 += B[i] * k[i][d];
+            e5 += E5[i] * k[i][d];
+            e3 += E3[i] * k[i][d];
         }
-        y5[d] += h * d5;
-        let scale = rtol * (y[d].abs().max(y5[d].abs()) + 1e-300) + 1e-300;
-        let e = (h * (d5 - d4)).abs() / scale;
-        // A NaN anywhere rejects the step (`f64::max` would drop it).
-        if e.is_nan() || y5[d].is_nan() || e > err {
-            err = if y5[d].is_nan() { f64::NAN } else { e };
-        }
+        y8[d] += h * d8;
+        let scale = rtol[d] * (y[d].abs().max(y8[d].abs()) + 1e-300) + 1e-300;
+        let (q5, q3) = (h * e5 / scale, h * e3 / scale);
+        sum5 += q5 * q5;
+        sum3 += q3 * q3;
+        nan |= y8[d].is_nan();
     }
-    (y5, err, k[6])
+    let denominator = sum5 + 0.01 * sum3;
+    let err = if nan {
+        f64::NAN
+    } else if denominator > 0.0 {
+        sum5 / crate::math::sqrt(denominator * N as f64)
+    } else {
+        0.0
+    };
+    (y8, err, f(s + h, y8))
 }
 
-/// Adaptive Dormand–Prince 5(4) integration of y' = f(s, y) over [s₀, s₀ + span] at relative
-/// tolerance `rtol`, one accepted step at a time.
+/// Adaptive Dormand–Prince 8(5,3) integration of y' = f(s, y) over [s₀, s₀ + span] at
+/// relative tolerance `rtol`, one accepted step at a time.
 ///
 /// Its work is bounded: every rejected step shrinks the step by at least 0.9, and a step
 /// below 1e-14 of the span (or NaN) stops it with [`StepCollapsed`].
@@ -161,7 +349,7 @@ pub fn dormand_prince_step<const N: usize>(
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct DormandPrince<const N: usize> {
-    rtol: f64,
+    rtol: [f64; N],
     s: f64,
     y: [f64; N],
     /// f(s, y).
@@ -172,8 +360,8 @@ pub struct DormandPrince<const N: usize> {
 }
 
 impl<const N: usize> DormandPrince<N> {
-    /// Starts at (`s0`, `y0`) to integrate over `span` (> 0) at relative tolerance `rtol`;
-    /// the first trial step is span/16.
+    /// Starts at (`s0`, `y0`) to integrate over `span` (> 0) at relative tolerance `rtol`
+    /// (every component); the first trial step is span/16.
     pub fn new(
         f: &impl Fn(f64, [f64; N]) -> [f64; N],
         s0: f64,
@@ -182,7 +370,7 @@ impl<const N: usize> DormandPrince<N> {
         rtol: f64,
     ) -> Self {
         Self {
-            rtol,
+            rtol: [rtol; N],
             s: s0,
             y: y0,
             k1: f(s0, y0),
@@ -190,6 +378,23 @@ impl<const N: usize> DormandPrince<N> {
             end: s0 + span,
             span,
         }
+    }
+
+    /// The same start with a relative tolerance for each component.
+    #[must_use]
+    pub fn tolerances(mut self, rtol: [f64; N]) -> Self {
+        self.rtol = rtol;
+        self
+    }
+
+    /// The same start with the first trial step `h` (instead of span/16; ignored unless
+    /// finite and > 0): the step a previous integration of the same model ended with.
+    #[must_use]
+    pub fn first_step(mut self, h: f64) -> Self {
+        if h.is_finite() && h > 0.0 {
+            self.h = h.min(self.span);
+        }
+        self
     }
 
     /// Whether the end of the span is reached.
@@ -216,14 +421,15 @@ impl<const N: usize> DormandPrince<N> {
         self.k1
     }
 
-    /// The relative tolerance.
+    /// The relative tolerance of each component.
     #[must_use]
-    pub fn rtol(&self) -> f64 {
+    pub fn rtol(&self) -> [f64; N] {
         self.rtol
     }
 
     /// One accepted step (after any rejected ones): the new (s, y, f(s, y)). The last step
-    /// ends exactly at the end of the span.
+    /// ends exactly at the end of the span. The next step is the accepted one times
+    /// 0.9 err^(−1/8), within [1/3, 6] (Hairer, Nørsett and Wanner (1993), §II.4).
     ///
     /// # Errors
     /// [`StepCollapsed`] if the step falls below 1e-14 of the span or becomes NaN.
@@ -242,17 +448,17 @@ impl<const N: usize> DormandPrince<N> {
                     step: self.h,
                 });
             }
-            let (y5, err, k7) = dormand_prince_step(f, self.s, self.y, self.h, self.k1, self.rtol);
+            let (y8, err, k13) = dormand_prince_step(f, self.s, self.y, self.h, self.k1, self.rtol);
             let accepted = err <= 1.0;
             if accepted {
                 self.s = if last { self.end } else { self.s + self.h };
-                self.y = y5;
-                self.k1 = k7;
+                self.y = y8;
+                self.k1 = k13;
             }
             self.h *= if err == 0.0 {
-                5.0
+                6.0
             } else {
-                (0.9 * crate::math::powf(err, -0.2)).clamp(0.2, 5.0)
+                (0.9 * crate::math::powf(err, -0.125)).clamp(1.0 / 3.0, 6.0)
             };
             if accepted {
                 return Ok((self.s, self.y, self.k1));
@@ -325,6 +531,27 @@ mod tests {
             dp.step(&f).unwrap();
         }
         assert_eq!(dp.s(), 3.0);
+    }
+
+    /// The step is of order 8: on y' = y cos s (y = e^(sin s)) the local error of one step
+    /// falls by 2⁹ = 512 when the step is halved, and its error estimate by at least 2⁶
+    /// (the fifth-order estimate, damped by the third-order one).
+    #[test]
+    fn dormand_prince_step_is_of_order_eight() {
+        let f = |s: f64, y: [f64; 1]| [y[0] * s.cos()];
+        let step = |h: f64| {
+            let y0 = [0.3f64.sin().exp()];
+            let (y, err, k) = dormand_prince_step(&f, 0.3, y0, h, f(0.3, y0), [1.0]);
+            let exact = (0.3 + h).sin().exp();
+            assert!((k[0] - exact * (0.3 + h).cos()).abs() < 1e-6, "{k:?}");
+            ((y[0] - exact).abs(), err)
+        };
+        let (e1, est1) = step(0.4);
+        let (e2, est2) = step(0.2);
+        let order = (e1 / e2).log2();
+        println!("local error {e1:e} -> {e2:e}: 2^{order}, estimate {est1:e} -> {est2:e}");
+        assert!((8.3..9.7).contains(&order), "local error ratio 2^{order}");
+        assert!(est1 / est2 > 64.0, "{est1} {est2}");
     }
 
     /// A NaN model stops the integration with an error instead of looping.

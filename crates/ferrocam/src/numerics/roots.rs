@@ -14,13 +14,39 @@
 /// ```
 pub fn newton_bracketed(
     f: impl Fn(f64) -> (f64, f64),
-    mut lo: f64,
-    mut hi: f64,
+    lo: f64,
+    hi: f64,
     f_lo: f64,
     f_hi: f64,
 ) -> f64 {
+    newton_from(f, (lo, hi), (f_lo, f_hi), f64::NAN, 0.0)
+}
+
+/// [`newton_bracketed`] from the first guess `start` (the secant point of the bracket if
+/// `start` is not inside it), stopping once a step moves less than `tolerance` (or to
+/// machine precision): for a good guess, such as an interpolant's root, usually three or
+/// four evaluations. Returns the point after the last step, within `tolerance` of the
+/// last point evaluated.
+///
+/// ```
+/// use ferrocam::numerics::newton_from;
+/// let f = |x: f64| (x * x - 2.0, 2.0 * x);
+/// let r = newton_from(f, (0.0, 2.0), (-2.0, 2.0), 1.4, 1e-12);
+/// assert!((r - 2f64.sqrt()).abs() < 1e-12);
+/// ```
+pub fn newton_from(
+    f: impl Fn(f64) -> (f64, f64),
+    (mut lo, mut hi): (f64, f64),
+    (f_lo, f_hi): (f64, f64),
+    start: f64,
+    tolerance: f64,
+) -> f64 {
     let rising = f_hi > f_lo;
-    let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    let mut x = if start > lo && start < hi {
+        start
+    } else {
+        (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+    };
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
@@ -36,7 +62,7 @@ pub fn newton_bracketed(
         }
         let step = fx / slope;
         let next = x - step;
-        if step.abs() <= 2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE {
+        if step.abs() <= tolerance.max(2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE) {
             return next.clamp(lo, hi);
         }
         if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
@@ -122,5 +148,20 @@ mod tests {
         assert!((r - 0.3).abs() < 1e-15, "{r}");
         // A root at an end.
         assert!(newton_bracketed(|x| (x, 1.0), 0.0, 1.0, 0.0, 1.0).abs() < 1e-15);
+        // From a good guess Newton stops after few evaluations once its step is below
+        // the tolerance; from a guess outside the bracket it starts at the secant point.
+        let calls = Cell::new(0);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            (x.exp() - 2.0, x.exp())
+        };
+        let r = newton_from(f, (0.0, 1.0), (-1.0, 0.718), 0.69, 1e-13);
+        assert!(
+            (r - 2f64.ln()).abs() < 1e-13 && calls.get() <= 4,
+            "{r} {}",
+            calls.get()
+        );
+        let r = newton_from(f, (0.0, 1.0), (-1.0, 0.718), 7.0, 1e-13);
+        assert!((r - 2f64.ln()).abs() < 1e-13, "{r}");
     }
 }

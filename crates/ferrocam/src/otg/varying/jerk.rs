@@ -34,13 +34,16 @@
 //! in t₁: loads whose torque and inertia vary within the move so much that the speed
 //! has several humps (tests/otg_varying.rs: nine lobes per radian).
 
+use core::cell::RefCell;
+
+use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase};
 use super::phase_plane::{
-    CRUISE_CHECKS, Mirrored, PHASE_RTOL, ROOT_TOLERANCE, VaryingLimits, adaptive, cruise_torque,
-    rest_to_rest_duration, unmirror,
+    CRUISE_CHECKS, Mirrored, ROOT_TOLERANCE, VaryingLimits, cruise_torque, rest_to_rest_duration,
+    unmirror,
 };
 use crate::error::InvalidValue;
 use crate::load::Load;
-use crate::numerics::{dormand_prince_step, illinois};
+use crate::numerics::{illinois, newton_bracketed};
 use crate::otg::{AxisState, OtgError};
 
 /// Limits of a varying-dynamics axis with a torque-rate limit.
@@ -58,40 +61,7 @@ pub struct VaryingJerkLimits {
 /// to the integration's relative tolerance (1e-10).
 const SPEED_SLACK: f64 = 1e-9;
 
-/// The states [θ, ω] of a motion where its speed is largest and smallest (forward and
-/// backward extremes).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct SpeedRange {
-    /// The state with the largest ω.
-    pub(super) max: [f64; 2],
-    /// The state with the smallest ω (most backward).
-    pub(super) min: [f64; 2],
-}
-
 impl SpeedRange {
-    fn new(y: [f64; 2]) -> Self {
-        Self { max: y, min: y }
-    }
-
-    fn include(&mut self, y: [f64; 2]) {
-        if y[1] > self.max[1] {
-            self.max = y;
-        }
-        if y[1] < self.min[1] {
-            self.min = y;
-        }
-    }
-
-    fn merge(&mut self, other: &Self) {
-        self.include(other.max);
-        self.include(other.min);
-    }
-
-    /// Largest speed magnitude [rad/s].
-    pub(super) fn magnitude(&self) -> f64 {
-        self.max[1].max(-self.min[1])
-    }
-
     /// [`OtgError::SpeedLimitBroken`] at the extreme beyond ±`limit` [rad/s] (relative
     /// slack [`SPEED_SLACK`]), forward first.
     fn check(&self, limit: f64) -> Result<(), OtgError> {
@@ -109,70 +79,6 @@ impl SpeedRange {
     }
 }
 
-/// [θ, ω] of the true model after `dur` \[s\] from `y` with the torque τ(t) = `tau` + `u` t,
-/// by the adaptive Dormand–Prince integration in time (relative tolerance 1e-10), and the
-/// extremes of the speed on the way: at the accepted steps, and within a step where the
-/// acceleration changes sign the speed at the extreme of the cubic Hermite interpolant of
-/// ω ([`step_peak`]), integrated there by a partial step. With `u` = 0 and `y` at rest
-/// this is also the time-reversed motion (the model is even in θ̇): from rest at the goal
-/// it runs the braking phase backwards, with the speed's sign flipped.
-pub(super) fn integrate_phase<L: Load>(
-    load: &L,
-    l: &VaryingLimits,
-    y: [f64; 2],
-    tau: f64,
-    u: f64,
-    dur: f64,
-) -> Result<([f64; 2], SpeedRange), OtgError> {
-    let mut range = SpeedRange::new(y);
-    if dur <= 0.0 {
-        return Ok((y, range));
-    }
-    let (g, jr) = (l.gear, l.constant_inertia);
-    let rhs = |t: f64, y: [f64; 2]| {
-        let (jl, djl) = load.inertia(y[0]);
-        let acc = (g * (tau + u * t) - load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (jr + jl);
-        [y[1], acc]
-    };
-    let end = adaptive(&rhs, 0.0, y, dur, |a, b| {
-        range.include(b.1);
-        // A maximum (s = 1) or minimum (s = −1) of ω inside the step: the state at the
-        // extreme of the interpolant, by a partial step from `a`.
-        let s = if a.2[1] > 0.0 && b.2[1] <= 0.0 {
-            1.0
-        } else if a.2[1] < 0.0 && b.2[1] >= 0.0 {
-            -1.0
-        } else {
-            return Ok(());
-        };
-        let dt = b.0 - a.0;
-        let x = step_peak(dt, [s * a.1[1], s * b.1[1]], [s * a.2[1], s * b.2[1]]);
-        range.include(dormand_prince_step(&rhs, a.0, a.1, x * dt, a.2, PHASE_RTOL).0);
-        Ok(())
-    })?;
-    Ok((end, range))
-}
-
-/// Where within a step of length `dt` [s] with end speeds `w` and end accelerations `acc`
-/// (the first > 0 ≥ the second) the speed peaks, as a fraction x ∈ (0, 1] of the step: the
-/// maximum of the cubic Hermite interpolant ω(x) = c₀ + c₁ x + c₂ x² + c₃ x³, the root of
-/// ω'(x) = c₁ + 2 c₂ x + 3 c₃ x² there. Near its maximum ω is flat, so the speed taken
-/// there is within ½ ω̈ (δx dt)² of the maximum for an error δx of the interpolant's peak.
-fn step_peak(dt: f64, w: [f64; 2], acc: [f64; 2]) -> f64 {
-    let (m0, m1) = (dt * acc[0], dt * acc[1]);
-    let c1 = m0;
-    let c2 = -3.0 * w[0] - 2.0 * m0 + 3.0 * w[1] - m1;
-    let c3 = 2.0 * w[0] + m0 - 2.0 * w[1] + m1;
-    // ω'(0) = m0 > 0 ≥ ω'(1) = m1: one root in (0, 1]; the stable quadratic formula.
-    let disc = (c2 * c2 - 3.0 * c1 * c3).max(0.0);
-    let q = -(c2 + crate::math::sqrt(disc).copysign(c2));
-    let roots = [if c3 != 0.0 { q / (3.0 * c3) } else { f64::NAN }, c1 / q];
-    roots
-        .into_iter()
-        .find(|x| (0.0..=1.0).contains(x))
-        .unwrap_or(1.0)
-}
-
 /// The axis in the frame where the move goes to larger θ (the mirrored frame q = −θ for
 /// moves to smaller θ: torque and torque rate change sign).
 struct Frame<'a, L: Load> {
@@ -183,16 +89,15 @@ struct Frame<'a, L: Load> {
 }
 
 impl<L: Load> Frame<'_, L> {
-    /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the extremes of
+    /// [θ, ω] after `dur` [s] of torque rate `u` from torque `tau`, and the `extremes` of
     /// the speed on the way.
     fn phase(
         &self,
-        y: [f64; 2],
-        tau: f64,
-        u: f64,
-        dur: f64,
+        start: ([f64; 2], f64),
+        (u, dur): (f64, f64),
+        extremes: Extremes,
     ) -> Result<([f64; 2], SpeedRange), OtgError> {
-        integrate_phase(self.load, &self.l, y, tau, u, dur)
+        integrate_phase(self.load, &self.l, start, (u, dur), extremes)
     }
 
     /// The forward phases for switch `t1`: u_max until τ_max, then hold.
@@ -201,10 +106,15 @@ impl<L: Load> Frame<'_, L> {
         [(self.u_max, t1.min(rise)), (0.0, (t1 - rise).max(0.0))]
     }
 
+    /// The time [s] the torque needs to fall from `tau1` to τ_min at u_min.
+    fn fall(&self, tau1: f64) -> f64 {
+        (tau1 - self.l.torque_min) / -self.u_min
+    }
+
     /// The braking phases from torque `tau1` for brake length `s`: u_min until τ_min,
     /// hold, then u_max up to `tau_goal`.
     fn brake(&self, tau1: f64, tau_goal: f64, s: f64) -> [(f64, f64); 3] {
-        let fall = (tau1 - self.l.torque_min) / -self.u_min;
+        let fall = self.fall(tau1);
         let tau2 = tau1 + self.u_min * s.min(fall);
         [
             (self.u_min, s.min(fall)),
@@ -219,20 +129,43 @@ impl<L: Load> Frame<'_, L> {
     /// moving forward, ≤ 0 once it stops or reverses on the way), so a landing never
     /// reverses. Where the speed reaches zero only inside the braking (the axis stalls
     /// there: on lobed loads, the load torque helping the braking), that is the result.
-    fn land(&self, y1: [f64; 2], tau1: f64, tau_goal: f64) -> Result<[(f64, f64); 3], OtgError> {
-        let slowest = |s: f64| -> f64 {
-            self.phase_chain(y1, tau1, &self.brake(tau1, tau_goal, s))
-                .map_or(f64::NAN, |(_, r)| r.min[1])
+    /// Returns the phases and the end state and speed extremes (minima) of the braking.
+    /// The fall and hold of the braking are integrated once, kept as a [`Motion`] over
+    /// `horizon` [s] (beyond it each trial is integrated from `y1`); each trial length
+    /// integrates only its final phase.
+    fn land(
+        &self,
+        (y1, tau1): ([f64; 2], f64),
+        tau_goal: f64,
+        horizon: f64,
+    ) -> Result<(Brake, [f64; 2], SpeedRange), OtgError> {
+        let fall = self.fall(tau1);
+        let kept = RefCell::new(Motion::new(
+            self.load,
+            &self.l,
+            (y1, tau1),
+            &[(self.u_min, fall), (0.0, horizon)],
+            Extremes::Minima,
+        ));
+        let chain = |s: f64| -> Result<([f64; 2], SpeedRange), OtgError> {
+            let b = self.brake(tau1, tau_goal, s);
+            let mut motion = kept.borrow_mut();
+            if s > motion.duration() {
+                return self.phase_chain((y1, tau1), &b, Extremes::Minima);
+            }
+            let p = motion.at(self.load, s)?;
+            let (end, last) = self.phase((p.y, p.torque), b[2], Extremes::Minima)?;
+            let mut range = p.range;
+            range.merge(&last);
+            Ok((end, range))
         };
+        let slowest = |s: f64| chain(s).map_or(f64::NAN, |(_, r)| r.min[1]);
         // No braking leaves the axis moving; from the full torque reversal on, widen until
         // the axis stops on the way.
-        let (lo, hi) = bracket(
-            &slowest,
-            0.0,
-            (tau1 - self.l.torque_min) / -self.u_min,
-            false,
-        )?;
-        Ok(self.brake(tau1, tau_goal, illinois(slowest, lo, hi, ROOT_TOLERANCE)))
+        let (lo, hi) = bracket(&slowest, 0.0, fall, false)?;
+        let s = illinois(slowest, lo, hi, ROOT_TOLERANCE);
+        let (end, range) = chain(s)?;
+        Ok((self.brake(tau1, tau_goal, s), end, range))
     }
 
     /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G [N·m].
@@ -240,16 +173,17 @@ impl<L: Load> Frame<'_, L> {
         cruise_torque(self.load, &self.l, theta)
     }
 
-    /// Integrates `phases` from the moving state `y` with torque `tau`.
+    /// Integrates `phases` from the moving state `y` with torque `tau`, tracking
+    /// `extremes` of the speed.
     fn phase_chain(
         &self,
-        mut y: [f64; 2],
-        mut tau: f64,
+        (mut y, mut tau): ([f64; 2], f64),
         phases: &[(f64, f64)],
+        extremes: Extremes,
     ) -> Result<([f64; 2], SpeedRange), OtgError> {
         let mut range = SpeedRange::new(y);
         for &(u, dur) in phases {
-            let (next, r) = self.phase(y, tau, u, dur)?;
+            let (next, r) = self.phase((y, tau), (u, dur), extremes)?;
             y = next;
             tau += u * dur;
             range.merge(&r);
@@ -278,7 +212,7 @@ impl<L: Load> Frame<'_, L> {
                     tau = self.cruise_torque(y[0]);
                 }
             } else {
-                let (next, r) = self.phase(y, tau, u, dt)?;
+                let (next, r) = self.phase((y, tau), (u, dt), Extremes::Both)?;
                 y = next;
                 range.merge(&r);
                 tau += u * dt;
@@ -503,43 +437,125 @@ const SWITCH_GRID: usize = 12;
 /// Relative tolerance of [`Frame::verify`]'s goal check.
 const GOAL_GUARD: f64 = 1e-7;
 
-/// The rest-to-rest move in the planning frame: start and goal [rad] and their holding
-/// torques [N·m].
+/// The rest-to-rest move in the planning frame: start and goal [rad], their holding
+/// torques [N·m], and the horizon [s] over which its motions are kept (four times the
+/// duration without torque-rate limit, a lower bound of the plan's).
 struct Move {
     from: f64,
     to: f64,
     tau0: f64,
     tau_goal: f64,
+    horizon: f64,
+}
+
+/// The two motions every switch of a move shares, kept as [`Motion`]s: the forward one
+/// from rest at the start (u_max up to τ_max, then held), on which the switch state is one
+/// partial step from a node, and the goal's one: from rest at the goal backwards in time
+/// (the model is even in θ̇, so a motion into the goal run backwards is a forward run from
+/// rest there with the speed's sign flipped): the final phase (u_max from τ_min up to
+/// the goal's holding torque) reversed, then τ_min held.
+struct Paths {
+    forward: RefCell<Motion>,
+    goal: RefCell<Motion>,
 }
 
 impl<L: Load> Frame<'_, L> {
-    /// The state at the switch `t1` [s] and the torque there.
-    fn switch(&self, m: &Move, t1: f64) -> Result<([f64; 2], f64), OtgError> {
+    fn paths(&self, m: &Move) -> Paths {
+        let rise = self.rise(m.tau0, m.horizon);
+        let forward = Motion::new(
+            self.load,
+            &self.l,
+            ([m.from, 0.0], m.tau0),
+            &rise,
+            Extremes::Nodes,
+        );
+        let final_ramp = (m.tau_goal - self.l.torque_min) / self.u_max;
+        let goal = Motion::new(
+            self.load,
+            &self.l,
+            ([m.to, 0.0], m.tau_goal),
+            &[(-self.u_max, final_ramp), (0.0, m.horizon)],
+            Extremes::Nodes,
+        );
+        Paths {
+            forward: RefCell::new(forward),
+            goal: RefCell::new(goal),
+        }
+    }
+
+    /// The state at the switch `t1` [s] and the torque there: on the kept forward motion,
+    /// or integrated from the start beyond its horizon.
+    fn switch(&self, m: &Move, paths: &Paths, t1: f64) -> Result<([f64; 2], f64), OtgError> {
         let r = self.rise(m.tau0, t1);
-        let (y1, _) = self.phase_chain([m.from, 0.0], m.tau0, &r)?;
-        Ok((y1, m.tau0 + r[0].0 * r[0].1))
+        let tau1 = m.tau0 + r[0].0 * r[0].1;
+        let mut forward = paths.forward.borrow_mut();
+        if t1 <= forward.duration() {
+            return Ok((forward.at(self.load, t1)?.y, tau1));
+        }
+        let (y1, _) = self.phase_chain(([m.from, 0.0], m.tau0), &r, Extremes::Nodes)?;
+        Ok((y1, tau1))
     }
 
     /// The stopping position minus the goal for the switch `t1`: where the landing
     /// ([`Self::land`]) is slowest, its end, or where it stalls (NaN where it leaves the
     /// load's domain or is not found).
-    fn stop(&self, m: &Move, t1: f64) -> f64 {
+    fn stop(&self, m: &Move, paths: &Paths, t1: f64) -> f64 {
         if t1 <= 0.0 {
             return m.from - m.to;
         }
-        self.switch(m, t1)
-            .and_then(|(y1, tau1)| {
-                let b = self.land(y1, tau1, m.tau_goal)?;
-                self.phase_chain(y1, tau1, &b)
-            })
-            .map_or(f64::NAN, |(_, r)| r.min[0] - m.to)
+        self.switch(m, paths, t1)
+            .and_then(|start| self.land(start, m.tau_goal, m.horizon))
+            .map_or(f64::NAN, |(_, _, r)| r.min[0] - m.to)
+    }
+
+    /// A function of the switch `t1` with the signs and roots of [`Self::stop`], cheaper:
+    /// [`Self::leaf_gap`] where it applies, [`Self::stop`] elsewhere.
+    fn stop_sign(&self, m: &Move, paths: &Paths, t1: f64) -> f64 {
+        if t1 <= 0.0 {
+            return m.from - m.to;
+        }
+        self.switch(m, paths, t1)
+            .ok()
+            .and_then(|start| self.leaf_gap(m, paths, start))
+            .unwrap_or_else(|| self.stop(m, paths, t1))
+    }
+
+    /// Whether a braking from the moving state `start` ([θ, ω], torque) lands beyond the goal
+    /// (> 0) or short of it (< 0), without searching its length, where the landing
+    /// lies on its torque hold: the torque falls at u_min to τ_min (reaching P), is held,
+    /// and the final phase rises at u_max to the goal's holding torque. Held torques give
+    /// an autonomous motion whose paths in the (θ, ω) plane do not cross; the goal's motion
+    /// ([`Paths`]) lies on the one that lands exactly, so the braking lands beyond the goal
+    /// if P lies above that path (faster at the same position) and short of it below: the
+    /// result is ω_P − ω_goal(θ_P) [rad/s]. `None` where that does not apply: the speed
+    /// reaches zero in the fall, or the final phase right after it already stops the axis
+    /// (then the landing does not hold τ_min: [`Self::land`]'s first trial), or the goal's
+    /// path does not reach θ_P moving (P beyond the start of its final phase, or that path
+    /// stalls first).
+    fn leaf_gap(&self, m: &Move, paths: &Paths, start: ([f64; 2], f64)) -> Option<f64> {
+        let fall = self.fall(start.1);
+        let (p, ramp) = self
+            .phase(start, (self.u_min, fall), Extremes::Minima)
+            .ok()?;
+        let final_ramp = (m.tau_goal - self.l.torque_min) / self.u_max;
+        let (_, last) = self
+            .phase(
+                (p, self.l.torque_min),
+                (self.u_max, final_ramp),
+                Extremes::Minima,
+            )
+            .ok()?;
+        if !(ramp.min[1].min(last.min[1]) >= 0.0 && p[1] > 0.0) {
+            return None;
+        }
+        Some(p[1] - goal_speed(self.load, &paths.goal, p[0])?)
     }
 
     /// The plan switched at the root `t1` of [`Self::stop`]: as is if it keeps the speed
     /// limit in both directions, with a cruise ([`Self::cruise`]) if it passes it forward.
-    fn candidate(&self, m: &Move, t1: f64) -> Result<Plan, OtgError> {
-        let (y1, tau1) = self.switch(m, t1)?;
-        let b = self.land(y1, tau1, m.tau_goal)?;
+    fn candidate(&self, m: &Move, paths: &Paths, t1: f64) -> Result<Plan, OtgError> {
+        let start = self.switch(m, paths, t1)?;
+        let (b, _, _) = self.land(start, m.tau_goal, m.horizon)?;
         let r = self.rise(m.tau0, t1);
         let plan = [r[0], r[1], (self.u_min, 0.0), (0.0, 0.0), b[0], b[1], b[2]];
         let range = self.verify(m.from, m.to, &plan)?;
@@ -548,37 +564,63 @@ impl<L: Load> Frame<'_, L> {
             range.check(w)?;
             return Ok((plan, range.magnitude()));
         }
-        let plan = self.cruise(m, t1, range.max[1])?;
+        let plan = self.cruise(m, paths, t1, range.max[1])?;
         let range = self.verify(m.from, m.to, &plan)?;
         range.check(w)?;
         Ok((plan, range.magnitude()))
     }
 
+    /// The sync phase from the switch state `start` ([θ, ω], torque): u_min until the
+    /// acceleration first reaches zero (the speed peaks), within the fall to τ_min. Returns
+    /// its length [s] and the state there. The fall is kept as a [`Motion`], its first node
+    /// where θ̈ ≤ 0 bounds the root, refined by the Illinois method on partial steps; an
+    /// axis still accelerating at the end of the fall gives the Illinois result on the
+    /// whole fall (as without the kept motion).
+    fn sync_peak(&self, (y1, tau1): ([f64; 2], f64)) -> Result<(f64, [f64; 2]), OtgError> {
+        if acceleration(self.load, &self.l, y1, tau1) <= 0.0 {
+            return Ok((0.0, y1));
+        }
+        let fall = self.fall(tau1);
+        let mut motion = Motion::new(
+            self.load,
+            &self.l,
+            (y1, tau1),
+            &[(self.u_min, fall)],
+            Extremes::Nodes,
+        );
+        let mut bracket = None;
+        while bracket.is_none() && motion.grow(self.load)? {
+            let mut previous = 0.0;
+            for (t, _, f) in motion.phase_nodes(0) {
+                if f[1] <= 0.0 {
+                    bracket = Some((previous, t));
+                    break;
+                }
+                previous = t;
+            }
+        }
+        let accel = |d: f64| {
+            motion
+                .at_kept(self.load, d)
+                .map_or(f64::NAN, |p| p.slope[1])
+        };
+        let (lo, hi) = bracket.unwrap_or((0.0, fall));
+        let d = illinois(accel, lo, hi, ROOT_TOLERANCE);
+        Ok((d, motion.at_kept(self.load, d)?.y))
+    }
+
     /// The plan that cruises at ω_max, for a plan switched at `t1` whose forward speed
     /// peaks at `peak` > ω_max: the switch t₁c ∈ [0, t1] whose sync phase peaks (ω̇ = 0)
     /// exactly at ω_max, the cruise, and the braking whose landing stops at the goal.
-    fn cruise(&self, m: &Move, t1: f64, peak: f64) -> Result<[(f64, f64); 7], OtgError> {
+    fn cruise(
+        &self,
+        m: &Move,
+        paths: &Paths,
+        t1: f64,
+        peak: f64,
+    ) -> Result<[(f64, f64); 7], OtgError> {
         let w = self.l.speed_max;
-        let sync_peak = |t1c: f64| -> Result<(f64, [f64; 2]), OtgError> {
-            let (y1, tau1) = self.switch(m, t1c)?;
-            let fall = (tau1 - self.l.torque_min) / -self.u_min;
-            let accel = |d: f64| -> f64 {
-                self.phase(y1, tau1, self.u_min, d)
-                    .map_or(f64::NAN, |(y, _)| {
-                        let tau = tau1 + self.u_min * d;
-                        let (jl, djl) = self.load.inertia(y[0]);
-                        (self.l.gear * tau - self.load.torque(y[0]) - 0.5 * djl * y[1] * y[1])
-                            / (self.l.constant_inertia + jl)
-                    })
-            };
-            let d = if accel(0.0) <= 0.0 {
-                0.0
-            } else {
-                illinois(accel, 0.0, fall, ROOT_TOLERANCE)
-            };
-            let (y, _) = self.phase(y1, tau1, self.u_min, d)?;
-            Ok((d, y))
-        };
+        let sync_peak = |t1c: f64| self.sync_peak(self.switch(m, paths, t1c)?);
         let t1c = illinois(
             |t: f64| sync_peak(t).map_or(f64::NAN, |(_, y)| y[1] - w),
             0.0,
@@ -589,9 +631,12 @@ impl<L: Load> Frame<'_, L> {
         let theta_c1 = yc[0];
         // The braking from the cruise at θ_c2 whose landing stops at the goal.
         let land_from = |theta: f64| -> Result<(Brake, [f64; 2]), OtgError> {
-            let (y, tau) = ([theta, w], self.cruise_torque(theta));
-            let b = self.land(y, tau, m.tau_goal)?;
-            Ok((b, self.phase_chain(y, tau, &b)?.0))
+            let (b, end, _) = self.land(
+                ([theta, w], self.cruise_torque(theta)),
+                m.tau_goal,
+                m.horizon,
+            )?;
+            Ok((b, end))
         };
         let over = |theta: f64| land_from(theta).map_or(f64::NAN, |(_, y)| y[0] - m.to);
         let short = over(theta_c1);
@@ -601,7 +646,12 @@ impl<L: Load> Frame<'_, L> {
                 limit: w,
             });
         }
-        let theta_c2 = illinois(over, theta_c1, m.to, ROOT_TOLERANCE);
+        // The root by the cheaper function of the same signs where it applies.
+        let over_sign = |theta: f64| {
+            self.leaf_gap(m, paths, ([theta, w], self.cruise_torque(theta)))
+                .unwrap_or_else(|| over(theta))
+        };
+        let theta_c2 = illinois(over_sign, theta_c1, m.to, ROOT_TOLERANCE);
         let (b, _) = land_from(theta_c2)?;
         self.check_cruise(theta_c1, theta_c2)?;
         let cruise = (theta_c2 - theta_c1) / w;
@@ -652,6 +702,46 @@ impl<L: Load> Frame<'_, L> {
     }
 }
 
+/// The speed [rad/s] of the goal's motion ([`Paths`]) where its held part passes `theta`
+/// moving (backwards in time, so at ω < 0; its magnitude is returned), integrated on as
+/// far as needed: `None` if that part does not reach `theta` moving (it starts below it,
+/// or stalls, ends or fails first). The instant is the root of θ(t) − `theta` between two
+/// nodes, by Newton's method on partial steps (its slope is ω).
+fn goal_speed<L: Load>(load: &L, goal: &RefCell<Motion>, theta: f64) -> Option<f64> {
+    let mut motion = goal.borrow_mut();
+    let bracket = loop {
+        let mut previous: Option<(f64, f64)> = None;
+        let mut found = None;
+        for (t, y, _) in motion.phase_nodes(1) {
+            if y[1] >= 0.0 {
+                return None;
+            }
+            if y[0] <= theta {
+                found = previous.map(|(t0, th0)| (t0, t, th0 - theta, y[0] - theta));
+                break;
+            }
+            previous = Some((t, y[0]));
+        }
+        if let Some(b) = found {
+            break b;
+        }
+        if previous.is_some_and(|(_, th)| th <= theta) || !motion.grow(load).ok()? {
+            return None;
+        }
+    };
+    let (lo, hi, g_lo, g_hi) = bracket;
+    if g_hi == 0.0 {
+        return motion.at_kept(load, hi).ok().map(|p| -p.y[1]);
+    }
+    let crossing = |t: f64| {
+        motion
+            .at_kept(load, t)
+            .map_or((f64::NAN, f64::NAN), |p| (p.y[0] - theta, p.y[1]))
+    };
+    let t = newton_bracketed(crossing, lo, hi, g_lo, g_hi);
+    motion.at_kept(load, t).ok().map(|p| -p.y[1])
+}
+
 /// The shortest plan of the thesis's single-switch structure that stops at `to` and keeps
 /// all limits, and its largest speed magnitude. The stopping position need not be
 /// monotone in t₁ (lobed loads), so it is scanned on [`SWITCH_GRID`] equal intervals of
@@ -663,15 +753,18 @@ impl<L: Load> Frame<'_, L> {
 /// every candidate is replayed and checked. A sign change across a jump of the stop
 /// (the landing stalls on the way for the earlier switches) is no root
 /// ([`OtgError::StopJumps`]). With no admissible candidate the error of the first sign
-/// change is returned.
+/// change is returned. The scan and the roots use [`Frame::stop_sign`], which has the
+/// stop's signs and roots but needs no search of the braking where it applies.
 fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Result<Plan, OtgError> {
     let m = Move {
         from,
         to,
         tau0: frame.load.torque(from) / frame.l.gear,
         tau_goal: frame.load.torque(to) / frame.l.gear,
+        horizon: 4.0 * lower,
     };
-    let stop = |t1: f64| frame.stop(&m, t1);
+    let paths = frame.paths(&m);
+    let stop = |t1: f64| frame.stop_sign(&m, &paths, t1);
     let (_, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
     let mut best: Option<Plan> = None;
     let mut refused = None;
@@ -684,19 +777,24 @@ fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Resul
         }
         if (s > 0.0) != (s_prev > 0.0) {
             let root = illinois(stop, t_prev, t, ROOT_TOLERANCE);
-            match frame.candidate(&m, root) {
+            match frame.candidate(&m, &paths, root) {
                 Ok(plan) => {
                     let duration = |p: &Plan| p.0.iter().map(|q| q.1).sum::<f64>();
                     if best.as_ref().is_none_or(|b| duration(&plan) < duration(b)) {
                         best = Some(plan);
                     }
                 }
-                Err(OtgError::NoPlan) if stop(root).abs() > GOAL_GUARD * (to - from) => {
-                    // A sign change across a jump of the stop, not a root.
-                    refused.get_or_insert(OtgError::StopJumps {
-                        switch: root,
-                        stop: stop(root) + to,
-                    });
+                Err(OtgError::NoPlan) => {
+                    let at_root = frame.stop(&m, &paths, root);
+                    if at_root.abs() > GOAL_GUARD * (to - from) {
+                        // A sign change across a jump of the stop, not a root.
+                        refused.get_or_insert(OtgError::StopJumps {
+                            switch: root,
+                            stop: at_root + to,
+                        });
+                    } else {
+                        refused.get_or_insert(OtgError::NoPlan);
+                    }
                 }
                 Err(e) => {
                     refused.get_or_insert(e);

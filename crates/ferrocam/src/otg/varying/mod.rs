@@ -3,6 +3,7 @@
 //! the sample grid.
 
 pub(crate) mod jerk;
+mod motion;
 pub(crate) mod phase_plane;
 #[cfg(feature = "alloc")]
 pub(crate) mod sampled;

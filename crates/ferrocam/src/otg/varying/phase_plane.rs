@@ -18,7 +18,7 @@
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::load::Load;
 use crate::math::sqrt;
-use crate::numerics::{DormandPrince, dormand_prince_step, illinois};
+use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from};
 use crate::otg::OtgError;
 
 /// Limits and constant part of a varying-dynamics axis without torque-rate limit.
@@ -45,28 +45,12 @@ pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 /// and 66 µs).
 const PATH_RTOL: f64 = 1e-9;
 
+/// Relative tolerance of the time along the phase-plane paths.
+const PATH_TIME_RTOL: f64 = 1e-10;
+
 /// Relative tolerance of the time integration of the jerk-limited phases, whose end
 /// state must meet the goal to 1e-9.
 pub(super) const PHASE_RTOL: f64 = 1e-10;
-
-/// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
-/// Dormand–Prince 5(4) steps at relative tolerance [`PHASE_RTOL`], calling `accept` with every
-/// accepted step as (start, end) of (s, y, f(s, y)); returns y(s0 + span).
-///
-/// # Errors
-/// Whatever `accept` returns, or [`OtgError::Integration`] if the step size collapses.
-pub(super) fn adaptive(
-    f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
-    s0: f64,
-    y0: [f64; 2],
-    span: f64,
-    accept: impl FnMut(Node, Node) -> Result<(), OtgError>,
-) -> Result<[f64; 2], OtgError> {
-    crate::numerics::integrate(f, s0, y0, span, PHASE_RTOL, accept)
-}
-
-/// A point of an integration: (s, y, f(s, y)).
-pub(super) type Node = crate::numerics::Node<2>;
 
 /// Most accepted steps a path may take (fixed size, no allocation).
 const NODES: usize = 1024;
@@ -85,7 +69,8 @@ struct Curve {
 
 impl Curve {
     fn new(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], end: f64) -> Self {
-        let stepper = DormandPrince::new(f, 0.0, [0.0, 0.0], end, PATH_RTOL);
+        let stepper = DormandPrince::new(f, 0.0, [0.0, 0.0], end, PATH_RTOL)
+            .tolerances([PATH_RTOL, PATH_TIME_RTOL]);
         let mut slope = [[0.0; 2]; NODES];
         slope[0] = stepper.slope();
         Self {
@@ -110,23 +95,47 @@ impl Curve {
         Ok(())
     }
 
-    fn at(&self, f: &impl Fn(f64, [f64; 2]) -> [f64; 2], sigma: f64) -> [f64; 2] {
-        let i = self.sigma[..self.len]
+    /// The node interval [σ_i, σ_i+1) holding `sigma` (the last one beyond the nodes).
+    fn interval(&self, sigma: f64) -> usize {
+        self.sigma[..self.len]
             .partition_point(|&s| s <= sigma)
             .max(1)
-            - 1;
+            - 1
+    }
+
+    /// y = [E, t] at `sigma` and dy/dσ there, by a partial step from the node before it.
+    fn at(&self, f: &impl Fn(f64, [f64; 2]) -> [f64; 2], sigma: f64) -> ([f64; 2], [f64; 2]) {
+        let i = self.interval(sigma);
         if sigma == self.sigma[i] {
-            return self.y[i];
+            return (self.y[i], self.slope[i]);
         }
-        dormand_prince_step(
+        let (y, _, slope) = dormand_prince_step(
             f,
             self.sigma[i],
             self.y[i],
             sigma - self.sigma[i],
             self.slope[i],
             self.stepper.rtol(),
-        )
-        .0
+        );
+        (y, slope)
+    }
+
+    /// The cubic Hermite interpolant of E at `sigma` from the nodes around it (no evaluation
+    /// of the model: a first guess for the roots refined on partial steps).
+    fn energy_estimate(&self, sigma: f64) -> f64 {
+        let i = self.interval(sigma).min(self.len.saturating_sub(2));
+        let Some(&s1) = self.sigma.get(i + 1).filter(|_| i + 1 < self.len) else {
+            return self.y[i][0];
+        };
+        let h = s1 - self.sigma[i];
+        let x = (sigma - self.sigma[i]) / h;
+        let (e0, e1) = (self.y[i][0], self.y[i + 1][0]);
+        let (m0, m1) = (h * self.slope[i][0], h * self.slope[i + 1][0]);
+        let (x2, x3) = (x * x, x * x * x);
+        (2.0 * x3 - 3.0 * x2 + 1.0) * e0
+            + (x3 - 2.0 * x2 + x) * m0
+            + (-2.0 * x3 + 3.0 * x2) * e1
+            + (x3 - x2) * m1
     }
 }
 
@@ -142,6 +151,16 @@ struct PhaseModel<'a, L: Load> {
     /// The first position where the load cannot be held (θ, T_l/G, true) or the inertia is
     /// not positive (θ, J, false).
     fault: core::cell::Cell<Option<(f64, f64, bool)>>,
+}
+
+/// A point of a phase path: position [rad], E = ω²/2 [rad²/s²], time from the path's
+/// origin [s] and dE/dθ.
+#[derive(Debug, Clone, Copy)]
+struct PathPoint {
+    theta: f64,
+    energy: f64,
+    time: f64,
+    slope: f64,
 }
 
 /// A phase path: its model and the part integrated so far.
@@ -249,14 +268,42 @@ impl<'a, L: Load> PhasePath<'a, L> {
         self.model.origin + self.model.direction * sigma * sigma
     }
 
-    /// The position where the path first reaches the energy `e` on its integrated part
-    /// (its energy need not grow monotonically on lobed loads): refined by the Illinois
-    /// method within the step to the first node at or above `e`.
-    fn first_reach(&self, e: f64) -> Option<f64> {
+    /// Where the path first reaches the energy `e` on its integrated part (its energy need
+    /// not grow monotonically on lobed loads): within the step to the first node at or
+    /// above `e`, by Newton's method in σ on partial steps from the Hermite interpolant's
+    /// root.
+    fn first_reach(&self, e: f64) -> Option<PathPoint> {
         let c = &self.curve;
         let k = c.y[..c.len].iter().position(|y| y[0] >= e)?;
-        let (a, b) = (self.node(k.saturating_sub(1)), self.node(k));
-        Some(illinois(|th| self.at(th)[0] - e, a, b, ROOT_TOLERANCE))
+        let a = k.saturating_sub(1);
+        let (lo, hi) = (c.sigma[a], c.sigma[k]);
+        let (g_lo, g_hi) = (c.y[a][0] - e, c.y[k][0] - e);
+        if g_hi == 0.0 || hi <= lo {
+            return Some(self.point(hi, (c.y[k], c.slope[k])));
+        }
+        let guess = illinois(|s| c.energy_estimate(s) - e, lo, hi, 0.1 * ROOT_TOLERANCE);
+        let rhs = |s, y| self.model.rhs(s, y);
+        let last = core::cell::Cell::new((hi, (c.y[k], c.slope[k])));
+        let reach = |s: f64| {
+            let (y, slope) = c.at(&rhs, s);
+            last.set((s, (y, slope)));
+            (y[0] - e, slope[0])
+        };
+        newton_from(reach, (lo, hi), (g_lo, g_hi), guess, 0.1 * ROOT_TOLERANCE);
+        let (sigma, state) = last.get();
+        Some(self.point(sigma, state))
+    }
+
+    /// The point of the path at `sigma` with [E, t] and their slopes in σ.
+    fn point(&self, sigma: f64, (y, slope): ([f64; 2], [f64; 2])) -> PathPoint {
+        let m = &self.model;
+        PathPoint {
+            theta: m.origin + m.direction * sigma * sigma,
+            energy: y[0],
+            time: y[1],
+            // dE/dθ = (dE/dσ)/(dθ/dσ), dθ/dσ = 2σ·direction.
+            slope: slope[0] / (2.0 * sigma * m.direction),
+        }
     }
 
     /// The node of largest energy between the positions `a` and `b` (either order):
@@ -269,10 +316,16 @@ impl<'a, L: Load> PhasePath<'a, L> {
             .fold((a, 0.0), |best, n| if n.1 > best.1 { n } else { best })
     }
 
-    /// [E, t] at position `theta` (within the integrated part).
-    fn at(&self, theta: f64) -> [f64; 2] {
+    /// The point at position `theta` (within the integrated part).
+    fn at(&self, theta: f64) -> PathPoint {
         let sigma = sqrt((theta - self.model.origin).abs());
-        self.curve.at(&|s, y| self.model.rhs(s, y), sigma)
+        self.point(sigma, self.curve.at(&|s, y| self.model.rhs(s, y), sigma))
+    }
+
+    /// The Hermite estimate of E at `theta` (no evaluation).
+    fn energy_estimate(&self, theta: f64) -> f64 {
+        self.curve
+            .energy_estimate(sqrt((theta - self.model.origin).abs()))
     }
 }
 
@@ -436,11 +489,10 @@ const SPEED_SLACK: f64 = 1e-9;
 fn check_meeting<L: Load>(
     forward: &PhasePath<'_, L>,
     backward: &PhasePath<'_, L>,
-    switch: f64,
+    (switch, ef, eb): (f64, f64, f64),
     speed_max: f64,
 ) -> Result<(), OtgError> {
     let (pf, pb) = (forward.last().0, backward.last().0);
-    let (ef, eb) = (forward.at(switch)[0], backward.at(switch)[0]);
     if !(pb..=pf).contains(&switch) || (ef - eb).abs() > MEET_GUARD * ef.max(eb) {
         return Err(OtgError::NoPlan);
     }
@@ -562,14 +614,14 @@ fn increasing<L: Load>(
     // Integrate both paths in turn, the one that covers less first, until their covered
     // parts overlap on [pb, pf] with the gap E_f − E_b changing sign there; a gap of one
     // sign over the overlap says which path must go on.
-    let (pb, pf) = loop {
+    let ((pb, g_pb), (pf, g_pf)) = loop {
         let ((pf, ef), (pb, eb)) = (forward.last(), backward.last());
         let (mut need_f, mut need_b) = (false, false);
         if pf >= pb {
-            let g_hi = ef[0] - backward.at(pf)[0];
-            let g_lo = forward.at(pb)[0] - eb[0];
+            let g_hi = ef[0] - backward.at(pf).energy;
+            let g_lo = forward.at(pb).energy - eb[0];
             if g_lo <= 0.0 && g_hi >= 0.0 {
-                break (pb, pf);
+                break ((pb, g_lo), (pf, g_hi));
             }
             need_f = g_hi < 0.0;
             need_b = g_lo > 0.0;
@@ -595,8 +647,9 @@ fn increasing<L: Load>(
     let f_limit = forward.first_reach(e_max);
     let b_limit = backward.first_reach(e_max);
     if let (Some(fc), Some(bc)) = (f_limit, b_limit)
-        && fc <= bc
+        && fc.theta <= bc.theta
     {
+        let (fc, bc) = (fc.theta, bc.theta);
         // Without torque-rate limit only the cruise torque itself is limited.
         for i in 0..=CRUISE_CHECKS {
             let theta = fc + (bc - fc) * i as f64 / CRUISE_CHECKS as f64;
@@ -610,23 +663,56 @@ fn increasing<L: Load>(
             }
         }
         return Ok(BangPlan {
-            accel: forward.at(fc)[1],
+            accel: f_limit.map_or(f64::NAN, |p| p.time),
             accel_end: fc,
             cruise: (bc - fc) / limits.speed_max,
-            brake: backward.at(bc)[1],
+            brake: b_limit.map_or(f64::NAN, |p| p.time),
         });
     }
     // Otherwise the paths meet below the speed limit: between the backward path's limit
-    // point (or the overlap's start) and the forward path's (or the overlap's end).
-    let lo = b_limit.unwrap_or(pb);
-    let hi = f_limit.unwrap_or(pf);
-    let gap = |th: f64| forward.at(th)[0] - backward.at(th)[0];
-    let switch = illinois(gap, lo, hi, ROOT_TOLERANCE);
-    check_meeting(&forward, &backward, switch, limits.speed_max)?;
+    // point (or the overlap's start) and the forward path's (or the overlap's end), where
+    // the gap E_f − E_b changes sign; if it does not change sign there (a limit point off
+    // the overlap: the path passes the limit before the meeting, which the check below
+    // names), on the overlap, where it does. Newton's method on partial steps of both
+    // paths (the gap's slope is the difference of theirs) from the root of the Hermite
+    // interpolants.
+    let gap_at = |limit: Option<PathPoint>, end: (f64, f64)| match limit {
+        Some(p) => (
+            p.theta,
+            forward.at(p.theta).energy - backward.at(p.theta).energy,
+        ),
+        None => end,
+    };
+    let (mut lo, mut hi) = (gap_at(b_limit, (pb, g_pb)), gap_at(f_limit, (pf, g_pf)));
+    if (lo.1 > 0.0) == (hi.1 > 0.0) {
+        (lo, hi) = ((pb, g_pb), (pf, g_pf));
+    }
+    if lo.0 > hi.0 {
+        core::mem::swap(&mut lo, &mut hi);
+    }
+    let ((lo, g_lo), (hi, g_hi)) = (lo, hi);
+    let estimate = |th: f64| forward.energy_estimate(th) - backward.energy_estimate(th);
+    let guess = illinois(estimate, lo, hi, ROOT_TOLERANCE);
+    let last = core::cell::Cell::new(None);
+    let gap = |th: f64| {
+        let (f, b) = (forward.at(th), backward.at(th));
+        last.set(Some((f, b)));
+        (f.energy - b.energy, f.slope - b.slope)
+    };
+    let root = newton_from(gap, (lo, hi), (g_lo, g_hi), guess, ROOT_TOLERANCE);
+    let (f, b) = last
+        .get()
+        .unwrap_or_else(|| (forward.at(root), backward.at(root)));
+    check_meeting(
+        &forward,
+        &backward,
+        (f.theta, f.energy, b.energy),
+        limits.speed_max,
+    )?;
     Ok(BangPlan {
-        accel: forward.at(switch)[1],
-        accel_end: switch,
+        accel: f.time,
+        accel_end: f.theta,
         cruise: 0.0,
-        brake: backward.at(switch)[1],
+        brake: b.time,
     })
 }

@@ -44,7 +44,8 @@
 
 use alloc::vec::Vec;
 
-use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory, integrate_phase};
+use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
+use super::motion::{Extremes, integrate_phase};
 use super::phase_plane::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
 use crate::load::Load;
 use crate::otg::OtgError;
@@ -241,7 +242,7 @@ fn run<L: Load>(
             position: y[0],
             speed: y[1],
         });
-        let (end, pk) = integrate_phase(load, l, y, tau, u, h)?;
+        let (end, pk) = integrate_phase(load, l, (y, tau), (u, h), Extremes::Both)?;
         peak = peak.max(pk.magnitude()).max(end[1].abs());
         y = end;
         tau = next;

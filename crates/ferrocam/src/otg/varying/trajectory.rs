@@ -2,14 +2,16 @@
 //! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) without torque-rate limit, queryable at
 //! any time: τ_max up to the switch (or the speed limit), the cruise at ω_max held by
 //! τ_c(θ) = (T_l + ½ J' ω_max²)/G, then τ_min into the goal. The phase durations come from
-//! the phase-plane paths of [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration); a
-//! query integrates the true model in time (adaptive Dormand–Prince, relative tolerance
-//! 1e-10): forward from the start in the acceleration, in closed form along the cruise, and
-//! backward from the goal in the braking (the model is even in θ̇, so the braking run
-//! backwards is a forward run from rest at the goal). The state is therefore exact at both
-//! ends and continuous to the integration tolerance at the switch.
+//! the phase-plane paths of [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration); the
+//! true model is integrated in time once when the move is planned (adaptive Dormand–Prince
+//! 8(5,3), relative tolerance 1e-10): forward from the start over the acceleration and
+//! backward from the goal over the braking (the model is even in θ̇, so the braking run
+//! backwards is a forward run from rest at the goal), keeping the accepted steps in the
+//! trajectory (no allocation). A query is one partial step from the step before it (as
+//! accurate as an accepted step), in closed form along the cruise. The state is therefore
+//! exact at both ends and continuous to the integration tolerance at the switch.
 
-use super::jerk::integrate_phase;
+use super::motion::{Extremes, Motion};
 use super::phase_plane::{
     BangPlan, Mirrored, VaryingLimits, cruise_torque, mirror_limits, rest_to_rest_plan,
 };
@@ -24,9 +26,12 @@ pub struct VaryingTrajectory<'a, L: Load> {
     limits: VaryingLimits,
     /// −1 if planned in the mirrored frame q = −θ.
     sign: f64,
-    from: f64,
     to: f64,
     plan: BangPlan,
+    /// The acceleration from the start and the braking backwards from the goal, integrated
+    /// in the planning frame.
+    accel: Motion,
+    brake: Motion,
 }
 
 impl<'a, L: Load> VaryingTrajectory<'a, L> {
@@ -53,18 +58,48 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     /// limits somewhere on the cruise.
     pub fn new(load: &'a L, limits: &VaryingLimits, from: f64, to: f64) -> Result<Self, OtgError> {
         let plan = rest_to_rest_plan(load, limits, from, to)?;
-        let (sign, limits) = if to < from {
-            (-1.0, mirror_limits(limits))
+        if to < from {
+            let l = mirror_limits(limits);
+            Self::integrated(load, &Mirrored(load), l, -1.0, (from, to), plan)
         } else {
-            (1.0, *limits)
-        };
+            Self::integrated(load, load, *limits, 1.0, (from, to), plan)
+        }
+    }
+
+    /// The trajectory with its two phases integrated on `frame` (the load, or its mirror).
+    fn integrated<M: Load>(
+        load: &'a L,
+        frame: &M,
+        limits: VaryingLimits,
+        sign: f64,
+        (from, to): (f64, f64),
+        plan: BangPlan,
+    ) -> Result<Self, OtgError> {
+        let l = &limits;
+        let mut accel = Motion::new(
+            frame,
+            l,
+            ([sign * from, 0.0], l.torque_max),
+            &[(0.0, plan.accel)],
+            Extremes::Nodes,
+        );
+        accel.extend_to(frame, plan.accel)?;
+        let mut brake = Motion::new(
+            frame,
+            l,
+            ([sign * to, 0.0], l.torque_min),
+            &[(0.0, plan.brake)],
+            Extremes::Nodes,
+        );
+        brake.extend_to(frame, plan.brake)?;
         Ok(Self {
             load,
             limits,
             sign,
-            from,
             to,
             plan,
+            accel,
+            brake,
         })
     }
 
@@ -82,10 +117,12 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     }
 
     /// The axis state at time `t` \[s\] (clamped to [0, duration]); its torque is the one
-    /// applied from `t` on (the holding torque T_l(θ_f)/G at the end).
+    /// applied from `t` on (the holding torque T_l(θ_f)/G at the end). Twelve evaluations of
+    /// the load; nothing is allocated.
     ///
     /// # Errors
-    /// [`OtgError::NoPlan`] if the integration fails (it did not while planning).
+    /// [`OtgError::Integration`] if the integration fails (only possible beyond the kept
+    /// steps of a very long phase, which are integrated on from the last kept one).
     pub fn at(&self, t: f64) -> Result<AxisState, OtgError> {
         if self.sign > 0.0 {
             self.at_in(self.load, t)
@@ -98,14 +135,13 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
         let (s, l, p) = (self.sign, &self.limits, &self.plan);
         let t = t.clamp(0.0, p.duration());
         let (q, w, tau) = if t < p.accel {
-            let (y, _) = integrate_phase(load, l, [s * self.from, 0.0], l.torque_max, 0.0, t)?;
+            let y = self.accel.at_kept(load, t)?.y;
             (y[0], y[1], l.torque_max)
         } else if t < p.accel + p.cruise {
             let q = p.accel_end + l.speed_max * (t - p.accel);
             (q, l.speed_max, cruise_torque(load, l, q))
         } else if t < p.duration() {
-            let back = p.duration() - t;
-            let (y, _) = integrate_phase(load, l, [s * self.to, 0.0], l.torque_min, 0.0, back)?;
+            let y = self.brake.at_kept(load, p.duration() - t)?.y;
             (y[0], -y[1], l.torque_min)
         } else {
             let q = s * self.to;
