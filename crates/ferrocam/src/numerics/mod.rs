@@ -1,6 +1,6 @@
 //! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
 //! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, a bracketed 1-D
-//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 8(5,3)),
+//! maximizer, bracketed root finders, ODE integrators (RK4, adaptive Dormand–Prince 8(5)),
 //! small dense linear algebra (products, Cholesky inverse, matrix exponential) and complex
 //! numbers. All fixed-size, no allocation, `no_std`.
 

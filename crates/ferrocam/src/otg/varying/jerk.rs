@@ -571,42 +571,30 @@ impl<L: Load> Frame<'_, L> {
     }
 
     /// The sync phase from the switch state `start` ([θ, ω], torque): u_min until the
-    /// acceleration first reaches zero (the speed peaks), within the fall to τ_min. Returns
-    /// its length [s] and the state there. The fall is kept as a [`Motion`], its first node
-    /// where θ̈ ≤ 0 bounds the root, refined by the Illinois method on partial steps; an
-    /// axis still accelerating at the end of the fall gives the Illinois result on the
-    /// whole fall (as without the kept motion).
+    /// acceleration reaches zero (the speed peaks) within the fall to τ_min, the root by the
+    /// Illinois method on the whole fall (on lobed loads the acceleration may change sign
+    /// more than once there). Returns its length [s] and the state there. The fall is kept
+    /// as a [`Motion`]: each trial is one partial step.
     fn sync_peak(&self, (y1, tau1): ([f64; 2], f64)) -> Result<(f64, [f64; 2]), OtgError> {
         if acceleration(self.load, &self.l, y1, tau1) <= 0.0 {
             return Ok((0.0, y1));
         }
         let fall = self.fall(tau1);
-        let mut motion = Motion::new(
+        let motion = RefCell::new(Motion::new(
             self.load,
             &self.l,
             (y1, tau1),
             &[(self.u_min, fall)],
             Extremes::Nodes,
-        );
-        let mut bracket = None;
-        while bracket.is_none() && motion.grow(self.load)? {
-            let mut previous = 0.0;
-            for (t, _, f) in motion.phase_nodes(0) {
-                if f[1] <= 0.0 {
-                    bracket = Some((previous, t));
-                    break;
-                }
-                previous = t;
-            }
-        }
+        ));
         let accel = |d: f64| {
             motion
-                .at_kept(self.load, d)
+                .borrow_mut()
+                .at(self.load, d)
                 .map_or(f64::NAN, |p| p.slope[1])
         };
-        let (lo, hi) = bracket.unwrap_or((0.0, fall));
-        let d = illinois(accel, lo, hi, ROOT_TOLERANCE);
-        Ok((d, motion.at_kept(self.load, d)?.y))
+        let d = illinois(accel, 0.0, fall, ROOT_TOLERANCE);
+        Ok((d, motion.borrow_mut().at(self.load, d)?.y))
     }
 
     /// The plan that cruises at ω_max, for a plan switched at `t1` whose forward speed
@@ -646,12 +634,9 @@ impl<L: Load> Frame<'_, L> {
                 limit: w,
             });
         }
-        // The root by the cheaper function of the same signs where it applies.
-        let over_sign = |theta: f64| {
-            self.leaf_gap(m, paths, ([theta, w], self.cruise_torque(theta)))
-                .unwrap_or_else(|| over(theta))
-        };
-        let theta_c2 = illinois(over_sign, theta_c1, m.to, ROOT_TOLERANCE);
+        // The root by the landing itself: on lobed loads `over` may have several roots in
+        // the bracket, and the Illinois method's choice among them follows its values.
+        let theta_c2 = illinois(over, theta_c1, m.to, ROOT_TOLERANCE);
         let (b, _) = land_from(theta_c2)?;
         self.check_cruise(theta_c1, theta_c2)?;
         let cruise = (theta_c2 - theta_c1) / w;

@@ -43,17 +43,22 @@ pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 /// Relative tolerance of the phase-plane paths (no torque-rate limit): 1e-9 puts the
 /// duration within 3e-10 of the reference and the reference stroke at 44 µs (1e-10: 1.3e-10
 /// and 66 µs).
-const PATH_RTOL: f64 = 1e-9;
+const PATH_RTOL: f64 = 1e-7;
 
 /// Relative tolerance of the time along the phase-plane paths.
-const PATH_TIME_RTOL: f64 = 1e-10;
+const PATH_TIME_RTOL: f64 = 1e-8;
 
 /// Relative tolerance of the time integration of the jerk-limited phases, whose end
 /// state must meet the goal to 1e-9.
-pub(super) const PHASE_RTOL: f64 = 1e-10;
+pub(super) const PHASE_RTOL: f64 = 1e-9;
 
-/// Most accepted steps a path may take (fixed size, no allocation).
-const NODES: usize = 1024;
+/// Most accepted steps a path may take (fixed size, no allocation; the 2000 random lobed
+/// moves of the tests need at most 100).
+const NODES: usize = 256;
+
+/// Relative size (to the energy) above which the sign of a gap between the paths estimated
+/// from their Hermite interpolants is taken as is (their error is ~1e-6 relative).
+const ESTIMATE_MARGIN: f64 = 1e-3;
 
 /// A path integrated step by step from σ = 0 towards its end, keeping the accepted steps,
 /// so that any covered point is one partial step from a node (as accurate as the accepted
@@ -618,8 +623,17 @@ fn increasing<L: Load>(
         let ((pf, ef), (pb, eb)) = (forward.last(), backward.last());
         let (mut need_f, mut need_b) = (false, false);
         if pf >= pb {
-            let g_hi = ef[0] - backward.at(pf).energy;
-            let g_lo = forward.at(pb).energy - eb[0];
+            // The gaps at the overlap's ends: the Hermite estimates where their sign is
+            // clear, partial steps otherwise and to confirm a bracket.
+            let clear = |g: f64| g.abs() > ESTIMATE_MARGIN * ef[0].max(eb[0]);
+            let (mut g_lo, mut g_hi) = (
+                forward.energy_estimate(pb) - eb[0],
+                ef[0] - backward.energy_estimate(pf),
+            );
+            if !(clear(g_lo) && clear(g_hi)) || (g_lo <= 0.0 && g_hi >= 0.0) {
+                g_lo = forward.at(pb).energy - eb[0];
+                g_hi = ef[0] - backward.at(pf).energy;
+            }
             if g_lo <= 0.0 && g_hi >= 0.0 {
                 break ((pb, g_lo), (pf, g_hi));
             }
