@@ -16,6 +16,6 @@ pub use complex::Complex;
 pub use extremum::maximize;
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
 pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
-pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, integrate, rk4_step};
+pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, rk4_step};
 pub use roots::{illinois, newton_bracketed, newton_from};
 pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

@@ -412,6 +412,25 @@ impl<const N: usize> DormandPrince<N> {
         self.rtol
     }
 
+    /// Integrates to the end of the span, calling `accept` with every accepted step as its
+    /// (start, end) nodes; returns y at the end.
+    ///
+    /// # Errors
+    /// Whatever `accept` returns, or [`StepCollapsed`] (converted into `E`).
+    pub fn run<E: From<StepCollapsed>>(
+        mut self,
+        f: &impl Fn(f64, [f64; N]) -> [f64; N],
+        mut accept: impl FnMut(Node<N>, Node<N>) -> Result<(), E>,
+    ) -> Result<[f64; N], E> {
+        let mut prev = (self.s, self.y, self.k1);
+        while !self.done() {
+            let next = self.step(f)?;
+            accept(prev, next)?;
+            prev = next;
+        }
+        Ok(self.y)
+    }
+
     /// One accepted step (after any rejected ones): the new (s, y, f(s, y)). The last step
     /// ends exactly at the end of the span. The next step is the accepted one times
     /// 0.9 err^(−1/8), within [1/3, 6], and not larger right after a rejection (Hairer,
@@ -459,30 +478,6 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
-/// Integrates y' = f(s, y) from (`s0`, `y0`) over `span` (> 0) with adaptive
-/// [`DormandPrince`] steps at relative tolerance `rtol`, calling `accept` with every accepted
-/// step as its (start, end) nodes; returns y(s0 + span).
-///
-/// # Errors
-/// Whatever `accept` returns, or [`StepCollapsed`] (converted into `E`).
-pub fn integrate<const N: usize, E: From<StepCollapsed>>(
-    f: &impl Fn(f64, [f64; N]) -> [f64; N],
-    s0: f64,
-    y0: [f64; N],
-    span: f64,
-    rtol: f64,
-    mut accept: impl FnMut(Node<N>, Node<N>) -> Result<(), E>,
-) -> Result<[f64; N], E> {
-    let mut stepper = DormandPrince::new(f, s0, y0, span, rtol);
-    let mut prev = (s0, y0, stepper.slope());
-    while !stepper.done() {
-        let next = stepper.step(f)?;
-        accept(prev, next)?;
-        prev = next;
-    }
-    Ok(stepper.y())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -510,12 +505,13 @@ mod tests {
     fn dormand_prince_meets_tolerance() {
         let f = |s: f64, y: [f64; 1]| [-2.0 * s * y[0] * y[0]];
         let mut steps = 0;
-        let end = integrate::<1, StepCollapsed>(&f, 0.0, [1.0], 3.0, 1e-10, |a, b| {
-            assert!(b.0 > a.0);
-            steps += 1;
-            Ok(())
-        })
-        .unwrap();
+        let end = DormandPrince::new(&f, 0.0, [1.0], 3.0, 1e-10)
+            .run::<StepCollapsed>(&f, |a, b| {
+                assert!(b.0 > a.0);
+                steps += 1;
+                Ok(())
+            })
+            .unwrap();
         assert!((end[0] - 0.1).abs() < 1e-9, "{end:?}");
         assert!(steps > 5 && steps < 200, "{steps}");
         let mut dp = DormandPrince::new(&f, 0.0, [1.0], 3.0, 1e-10);

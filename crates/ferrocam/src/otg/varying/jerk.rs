@@ -97,7 +97,7 @@ impl<L: Load> Frame<'_, L> {
         (u, dur): (f64, f64),
         extremes: Extremes,
     ) -> Result<([f64; 2], SpeedRange), OtgError> {
-        integrate_phase(self.load, &self.l, start, (u, dur), extremes)
+        integrate_phase(self.load, &self.l, start, (u, dur, f64::NAN), extremes)
     }
 
     /// The forward phases for switch `t1`: u_max until τ_max, then hold.

@@ -8,7 +8,7 @@
 
 use super::phase_plane::{PHASE_RTOL, VaryingLimits};
 use crate::load::Load;
-use crate::numerics::{DormandPrince, Node, dormand_prince_step, integrate};
+use crate::numerics::{DormandPrince, Node, dormand_prince_step};
 use crate::otg::OtgError;
 
 /// θ̈ [rad/s²] of the true model at the state `y` = [θ, ω] with the motor torque `tau`.
@@ -80,12 +80,14 @@ fn phase_rhs<L: Load>(
 /// and the extremes of the speed on the way: at the accepted steps, and within a step where
 /// the acceleration changes sign ([`step_extreme`]) as `extremes` asks. With `u` = 0 and `y` at rest this is
 /// also the time-reversed motion (the model is even in θ̇): from rest at the goal it runs
-/// the braking phase backwards, with the speed's sign flipped.
+/// the braking phase backwards, with the speed's sign flipped. The first trial step is
+/// `first_step` \[s\] if it is finite and > 0 (a sample time: one step), else a sixteenth
+/// of the phase.
 pub(super) fn integrate_phase<L: Load>(
     load: &L,
     l: &VaryingLimits,
     (y, tau): ([f64; 2], f64),
-    (u, dur): (f64, f64),
+    (u, dur, first_step): (f64, f64, f64),
     extremes: Extremes,
 ) -> Result<([f64; 2], SpeedRange), OtgError> {
     let mut range = SpeedRange::new(y);
@@ -93,7 +95,8 @@ pub(super) fn integrate_phase<L: Load>(
         return Ok((y, range));
     }
     let rhs = phase_rhs(load, *l, tau, u);
-    let end = integrate(&rhs, 0.0, y, dur, PHASE_RTOL, |a, b| {
+    let stepper = DormandPrince::new(&rhs, 0.0, y, dur, PHASE_RTOL).first_step(first_step);
+    let end = stepper.run(&rhs, |a, b| {
         range.include(b.1);
         if let Some(extreme) = step_extreme(&rhs, &a, &b, extremes) {
             range.include(extreme);

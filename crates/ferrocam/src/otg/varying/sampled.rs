@@ -242,7 +242,7 @@ fn run<L: Load>(
             position: y[0],
             speed: y[1],
         });
-        let (end, pk) = integrate_phase(load, l, (y, tau), (u, h), Extremes::Both)?;
+        let (end, pk) = integrate_phase(load, l, (y, tau), (u, h, h), Extremes::Both)?;
         peak = peak.max(pk.magnitude()).max(end[1].abs());
         y = end;
         tau = next;
