@@ -117,17 +117,17 @@ pub const SPEED_LIMIT: f64 = 100.0 * core::f64::consts::PI;
 pub const TORQUE_RATE_LIMIT: f64 = 21_000.0;
 
 /// The reference axis as time-optimal limits without a torque-rate limit: direct drive
-/// (G = 1), J_r as the constant inertia, ± the peak torque, [`SPEED_LIMIT`].
+/// (G = 1), J_r as the constant inertia, ± the peak torque, ± [`SPEED_LIMIT`].
 #[must_use]
 pub fn varying_limits() -> VaryingLimits {
     let axis = axis();
-    VaryingLimits {
-        constant_inertia: axis.rotor_inertia,
-        gear: 1.0,
-        torque_min: -axis.peak_torque,
-        torque_max: axis.peak_torque,
-        speed_max: SPEED_LIMIT,
-    }
+    VaryingLimits::symmetric(
+        axis.rotor_inertia,
+        1.0,
+        -axis.peak_torque,
+        axis.peak_torque,
+        SPEED_LIMIT,
+    )
 }
 
 /// [`varying_limits`] with the torque-rate limit ± [`TORQUE_RATE_LIMIT`].

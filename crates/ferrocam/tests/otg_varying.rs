@@ -12,17 +12,25 @@ use ferrocam::otg::{
 mod true_model;
 use true_model::{JERK, LIMITS, Pendulum, rk4_step};
 
-/// Fine-grid phase plane: E = ω²/2 on a uniform grid of `n` intervals, forward with
-/// τ_max from 0 and backward with τ_min from q_f (classical RK4 in q), both clamped at
-/// the speed limit; the profile is their minimum, and the time of each interval is
-/// 2Δq/(ω_i + ω_{i+1}), exact for constant acceleration within the interval.
-fn fine_grid(q_f: f64, n: usize) -> f64 {
-    let e_max = 0.5 * LIMITS.speed_max * LIMITS.speed_max;
+/// Fine-grid phase plane of the pendulum with `limits`, from rest at `from` to rest at `to`
+/// (either direction): E = ω²/2 on a uniform grid of `n` intervals, forward from `from`
+/// with the torque towards the goal and backward from `to` with the braking one (classical
+/// RK4 in θ, dE/dθ = (G τ − T_l − J' E)/J for steps of either sign), both clamped at the
+/// speed limit of the move's direction (`speed_max` towards larger θ, −`speed_min`
+/// towards smaller); the profile is their minimum, and the time of each interval is
+/// 2|Δθ|/(ω_i + ω_{i+1}), exact for constant acceleration within the interval.
+fn fine_grid(limits: &VaryingLimits, (from, to): (f64, f64), n: usize) -> f64 {
+    let (push, brake, w) = if to > from {
+        (limits.torque_max, limits.torque_min, limits.speed_max)
+    } else {
+        (limits.torque_min, limits.torque_max, -limits.speed_min)
+    };
+    let e_max = 0.5 * w * w;
     let slope = |q: f64, e: f64, tau: f64| {
         let (j, dj) = Pendulum.inertia(q);
-        (tau - Pendulum.torque(q) - dj * e) / j
+        (limits.gear * tau - Pendulum.torque(q) - dj * e) / (limits.constant_inertia + j)
     };
-    let dq = q_f / n as f64;
+    let dq = (to - from) / n as f64;
     let rk4 = |q: f64, e: f64, h: f64, tau: f64| {
         let k1 = slope(q, e, tau);
         let k2 = slope(q + h / 2.0, e + h / 2.0 * k1, tau);
@@ -30,29 +38,101 @@ fn fine_grid(q_f: f64, n: usize) -> f64 {
         let k4 = slope(q + h, e + h * k3, tau);
         (e + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)).min(e_max)
     };
+    let at = |i: usize| from + i as f64 * dq;
     let mut fwd = vec![0.0; n + 1];
     for i in 0..n {
-        fwd[i + 1] = rk4(i as f64 * dq, fwd[i], dq, LIMITS.torque_max);
+        fwd[i + 1] = rk4(at(i), fwd[i], dq, push);
     }
     let mut bwd = vec![0.0; n + 1];
     for i in (0..n).rev() {
-        bwd[i] = rk4((i + 1) as f64 * dq, bwd[i + 1], -dq, LIMITS.torque_min);
+        bwd[i] = rk4(at(i + 1), bwd[i + 1], -dq, brake);
     }
     let speed = |i: usize| (2.0 * fwd[i].min(bwd[i])).sqrt();
-    (0..n).map(|i| 2.0 * dq / (speed(i) + speed(i + 1))).sum()
+    (0..n)
+        .map(|i| 2.0 * dq.abs() / (speed(i) + speed(i + 1)))
+        .sum()
+}
+
+/// The fine grid's Richardson extrapolation on its O(Δθ²) error: 400 000 and 800 000
+/// intervals.
+fn fine_grid_reference(limits: &VaryingLimits, the_move: (f64, f64)) -> f64 {
+    let (coarse, fine) = (
+        fine_grid(limits, the_move, 400_000),
+        fine_grid(limits, the_move, 800_000),
+    );
+    fine + (fine - coarse) / 3.0
 }
 
 #[test]
 fn durations_match_the_fine_grid_phase_plane() {
     for q_f in [1.0, 2.5] {
         let ours = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, q_f).unwrap();
-        // Richardson on the O(Δq²) grid: 400 000 and 800 000 intervals.
-        let (coarse, fine) = (fine_grid(q_f, 400_000), fine_grid(q_f, 800_000));
-        let reference = fine + (fine - coarse) / 3.0;
+        let reference = fine_grid_reference(&LIMITS, (0.0, q_f));
         let rel = (ours - reference).abs() / reference;
         println!("q_f = {q_f}: {ours:.12} s, fine grid {reference:.12} s, relative {rel:e}");
         // 1e-5: the bound; the grid itself is good to ~1e-8 after extrapolation.
         assert!(rel < 1e-5, "{q_f}: {ours} vs {reference}");
+    }
+}
+
+/// An asymmetric speed range, −12 ≤ ω ≤ 20 rad/s: moves to larger θ cruise at 20 rad/s,
+/// moves to smaller θ at 12 rad/s, against the fine grid of the same range; the move to
+/// larger θ takes as long as with the symmetric ±20 rad/s, the mirrored one (0 → −2.5 rad,
+/// J even and T_l odd) as long as 0 → 2.5 rad with ±12 rad/s. The trajectory replays on the
+/// independent RK4 within the range, and so does the jerk-limited plan; a speed range that
+/// does not hold zero is refused naming the bound.
+#[test]
+fn asymmetric_speed_range_against_the_fine_grid() {
+    let range = VaryingLimits {
+        speed_min: -12.0,
+        ..LIMITS
+    };
+    let slow = VaryingLimits {
+        speed_min: -12.0,
+        speed_max: 12.0,
+        ..LIMITS
+    };
+    for (from, to) in [(0.0, 2.5), (0.0, -2.5), (2.5, 0.0), (-0.5, 1.4)] {
+        let ours = rest_to_rest_duration(&Pendulum, &range, from, to).unwrap();
+        let reference = fine_grid_reference(&range, (from, to));
+        let rel = (ours - reference).abs() / reference;
+        let traj = VaryingTrajectory::new(&Pendulum, &range, from, to).unwrap();
+        println!(
+            "{from} → {to} in [-12, 20] rad/s: {ours:.12} s, fine grid {reference:.12} s, relative {rel:.1e}, phases {:?}",
+            traj.phases()
+        );
+        // Measured ≤ 3e-10 (as the symmetric cases): 1e-8 is the fine grid's own accuracy.
+        assert!(rel < 1e-8, "{from} → {to}: {ours} vs {reference}");
+        // All four moves cruise, at the limit of their direction.
+        assert!(traj.phases()[1] > 0.0, "{from} → {to}");
+        let (end, _, peak, excess) = replay(&Pendulum, &range, &traj, from, to, 20_000);
+        let w = if to > from { 20.0 } else { 12.0 };
+        assert!((end[0] - to).abs() < 1e-8 * (to - from).abs(), "{end:?}");
+        assert!(
+            peak <= w * (1.0 + 1e-9) && peak > w * (1.0 - 1e-9),
+            "{peak}"
+        );
+        assert!(excess <= 0.0, "{excess}");
+        let jerk = VaryingJerkLimits {
+            base: range,
+            ..JERK
+        };
+        let plan = VaryingJerkTrajectory::new(&Pendulum, &jerk, from, to).unwrap();
+        let peak = assert_replays(&Pendulum, &jerk, (from, to), &plan, 20_000, 1e-9);
+        assert!(peak <= w * (1.0 + 1e-9), "{from} → {to}: {peak}");
+    }
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a;
+    let duration =
+        |l: &VaryingLimits, to: f64| rest_to_rest_duration(&Pendulum, l, 0.0, to).unwrap();
+    assert!(same(duration(&range, 2.5), duration(&LIMITS, 2.5)));
+    assert!(same(duration(&range, -2.5), duration(&slow, 2.5)));
+    for (bad, name) in [(0.0, "speed_min"), (f64::NAN, "speed_min")] {
+        let l = VaryingLimits {
+            speed_min: bad,
+            ..LIMITS
+        };
+        let err = rest_to_rest_duration(&Pendulum, &l, 0.0, 1.0).unwrap_err();
+        assert!(err.to_string().contains(name), "{err}");
     }
 }
 
@@ -122,8 +202,8 @@ fn backward_move_and_worst_case() {
 
 /// Simulates the seven phases (torque rate, duration) of a plan on the true model from rest
 /// at `from` with an independent fixed-step RK4 (`n` steps per phase): torque linear in time,
-/// except in the cruise (index 3), where it is the torque that holds the speed limit,
-/// τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G. Returns the end [θ, ω], the largest |ω| and the
+/// except in the cruise (index 3), where it is the torque that holds the speed limit of the
+/// move's direction, τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G. Returns the end [θ, ω], the largest |ω| and the
 /// largest relative excess of the cruise torque and of its rate over their limits.
 fn simulate(
     load: &impl Load,
@@ -133,7 +213,13 @@ fn simulate(
     n: usize,
 ) -> ([f64; 2], f64, f64) {
     let base = &limits.base;
-    let w = base.speed_max;
+    // The cruise runs at the speed limit of the move's direction (the first phase raises
+    // the torque towards the goal).
+    let w = if phases[0].0 > 0.0 {
+        base.speed_max
+    } else {
+        -base.speed_min
+    };
     let hold = |q: f64| (load.torque(q) + 0.5 * load.inertia(q).1 * w * w) / base.gear;
     let mut y = [from, 0.0];
     let mut tau = load.torque(from) / base.gear;
@@ -253,6 +339,7 @@ fn peak_speed_is_the_true_maximum() {
 fn peak_case(load: &impl Load, limits: &VaryingJerkLimits, from: f64, to: f64) {
     let with_speed = |w: f64| VaryingJerkLimits {
         base: VaryingLimits {
+            speed_min: -w,
             speed_max: w,
             ..limits.base
         },
@@ -309,6 +396,7 @@ impl Load for Lobed {
 fn lobed_overspeed_is_refused_naming_position_and_speed() {
     let limits = VaryingJerkLimits {
         base: VaryingLimits {
+            speed_min: -1e4,
             speed_max: 1e4,
             ..LIMITS
         },
@@ -330,6 +418,7 @@ fn lobed_overspeed_is_refused_naming_position_and_speed() {
     assert!(humps >= 2, "{speeds:?}");
     let capped = VaryingJerkLimits {
         base: VaryingLimits {
+            speed_min: -38.5,
             speed_max: 38.5,
             ..LIMITS
         },
@@ -417,6 +506,7 @@ fn lobed_duration_is_monotone_in_the_speed_limit() {
         for &w in speeds {
             let l = VaryingJerkLimits {
                 base: VaryingLimits {
+                    speed_min: -w,
                     speed_max: w,
                     ..LIMITS
                 },
@@ -484,6 +574,7 @@ fn jerk_limited_constant_load_matches_the_closed_form() {
                 gear: 2.0,
                 torque_min: -8.0,
                 torque_max: 10.0,
+                speed_min: -speed,
                 speed_max: speed,
             },
             torque_rate_min: -300.0,
@@ -499,7 +590,7 @@ fn jerk_limited_constant_load_matches_the_closed_form() {
                 torque_rate_max: 500.0,
                 torque_min: -8.0,
                 torque_max: 10.0,
-                speed_min: -b.speed_max,
+                speed_min: b.speed_min,
                 speed_max: b.speed_max,
             },
             1e-3,
@@ -824,6 +915,7 @@ fn unlimited_rate_cruise_beyond_the_torque_limit_is_refused() {
     let limits = VaryingLimits {
         torque_min: -10.0,
         torque_max: 10.0,
+        speed_min: -5.0,
         speed_max: 5.0,
         ..LIMITS
     };
@@ -869,6 +961,7 @@ struct Outcomes {
     cruise_infeasible: usize,
     varying_cruise: usize,
     stop_jumps: usize,
+    cruise_entry_jumps: usize,
     other: usize,
     /// Largest relative end error or limit excess of a replayed plan.
     worst: f64,
@@ -882,6 +975,7 @@ impl Outcomes {
             E::CruiseInfeasible { .. } => self.cruise_infeasible += 1,
             E::VaryingCruise { .. } => self.varying_cruise += 1,
             E::StopJumps { .. } => self.stop_jumps += 1,
+            E::CruiseEntryJumps { .. } => self.cruise_entry_jumps += 1,
             _ => {
                 println!("other: {e}");
                 self.other += 1;
@@ -925,6 +1019,7 @@ fn lobed_sweep(cases: usize, mut seed: u64) -> (Outcomes, Outcomes) {
         let rate = 200.0 * 40f64.powf(uniform(0.0, 1.0));
         let with_speed = |speed_max: f64| VaryingJerkLimits {
             base: VaryingLimits {
+                speed_min: -speed_max,
                 speed_max,
                 ..LIMITS
             },
@@ -992,6 +1087,7 @@ fn stop_that_jumps_over_the_goal_is_refused() {
     let rate = 215.36416720957595;
     let limits = VaryingJerkLimits {
         base: VaryingLimits {
+            speed_min: -15.334162467459738,
             speed_max: 15.334162467459738,
             ..LIMITS
         },
@@ -1010,6 +1106,99 @@ fn stop_that_jumps_over_the_goal_is_refused() {
     );
     // Far from the goal: a jump, not a root missed by the root's accuracy.
     assert!(to - stop > 0.1, "{stop}");
+}
+
+/// The random sweep's lobed moves whose cruise the single-switch structure could not
+/// build, refused with an untyped `NoPlan` before (`lobed_sweep(2000, 11)` had six): the
+/// switch t₁c whose sync phase should peak at the speed limit is a root across a jump of
+/// that peak (the acceleration reaches zero on another hump for the switches on either
+/// side), named as such; and two cruises whose landing was searched up to the goal across
+/// positions whose holding torque is below τ_min (no braking can start there): one now
+/// finds its landing before them and fails the cruise check naming the position, the
+/// other is planned.
+#[test]
+fn cruise_refusals_name_their_cause() {
+    let case = |a: f64, b: f64, k: f64, phi: f64, rate: f64, w: f64| {
+        let load = RandomLobed { a, b, k, phi };
+        let limits = VaryingJerkLimits {
+            base: VaryingLimits {
+                speed_min: -w,
+                speed_max: w,
+                ..LIMITS
+            },
+            torque_rate_min: -rate,
+            torque_rate_max: rate,
+        };
+        (load, limits)
+    };
+    let (load, limits) = case(
+        0.21554949464900858,
+        6.5927018902054675,
+        7.545675272409188,
+        3.974679964740881,
+        251.2230036257003,
+        8.978809568799322,
+    );
+    let err = VaryingJerkTrajectory::new(&load, &limits, 0.9288528775266494, 0.3003411267108087)
+        .unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::CruiseEntryJumps {
+        switch,
+        speed,
+        limit,
+    } = err
+    else {
+        panic!("{err}");
+    };
+    // Moving to smaller θ: the peak is negative and well beyond the limit (a jump).
+    assert!(
+        switch > 0.0 && limit == limits.base.speed_max,
+        "{switch} {limit}"
+    );
+    assert!(-speed > limit * (1.0 + 1e-3), "{speed}");
+    let (load, limits) = case(
+        0.12044118408792547,
+        4.475548599929712,
+        10.050113692180055,
+        2.5651162397036034,
+        2525.0698011707123,
+        31.692158558625266,
+    );
+    let (from, to) = (0.7933756790796085, -0.23825303022966526);
+    let err = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap_err();
+    println!("{err}");
+    let ferrocam::otg::OtgError::CruiseInfeasible {
+        theta,
+        torque,
+        torque_rate,
+    } = err
+    else {
+        panic!("{err}");
+    };
+    // On the move, where the cruise torque (T_l + ½ J' ω²)/G or its rate leaves the limits
+    // (here the rate: the landing is found before the torque would leave them).
+    let hold = load.torque(theta) + 0.5 * load.inertia(theta).1 * limits.base.speed_max.powi(2);
+    assert!(
+        (to..from).contains(&theta) && (hold - torque).abs() < 1e-9,
+        "{theta} {torque}"
+    );
+    assert!(
+        !(LIMITS.torque_min..=LIMITS.torque_max).contains(&torque)
+            || !(limits.torque_rate_min..=limits.torque_rate_max).contains(&torque_rate),
+        "{torque} {torque_rate}"
+    );
+    let (load, limits) = case(
+        0.15908979161292497,
+        3.8361865997390474,
+        7.538701929752521,
+        3.01099028210463,
+        4681.333592348487,
+        35.8825354564077,
+    );
+    let (from, to) = (0.9603656845079078, -0.40207669210738683);
+    let traj = VaryingJerkTrajectory::new(&load, &limits, from, to).unwrap();
+    assert!(traj.phases()[3].1 > 0.0, "{:?}", traj.phases());
+    assert_replays(&load, &limits, (from, to), &traj, 20_000, 1e-9);
 }
 
 /// A few random lobed moves (a few seconds in debug); none returned breaks a limit.

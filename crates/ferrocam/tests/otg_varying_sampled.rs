@@ -119,17 +119,19 @@ fn check_traj(
         r.gap[1],
         r.peak
     );
-    // The goal: 1e-9 relative to the stroke and to the speed limit. The library's samples
-    // land within 1e-11; the rest is the two integrations' error (1e-10 relative
-    // tolerance, RK4 with n steps per sample).
+    // The goal: 1e-9 relative to the stroke and to the speed limit of the move's direction
+    // (speed_max towards larger θ, −speed_min towards smaller). The library's samples land
+    // within 1e-11; the rest is the two integrations' error (1e-9 relative tolerance, RK4
+    // with n steps per sample).
+    let w = b.speed_towards(from, to);
     assert!((r.end[0] - to).abs() < 1e-9 * stroke, "{:?}", r.end);
-    assert!(r.end[1].abs() < 1e-9 * b.speed_max, "{:?}", r.end);
+    assert!(r.end[1].abs() < 1e-9 * w, "{:?}", r.end);
     assert!((tau_end - load.torque(to) / b.gear).abs() < 1e-9);
-    assert!(r.gap[0] < 1e-9 * stroke && r.gap[1] < 1e-9 * b.speed_max);
+    assert!(r.gap[0] < 1e-9 * stroke && r.gap[1] < 1e-9 * w);
     // Limits (1e-9 relative), the speed between samples included.
     assert!(r.torque_excess <= 1e-9, "{}", r.torque_excess);
     assert!(r.rate_excess <= 1e-9, "{}", r.rate_excess);
-    assert!(r.peak <= b.speed_max * (1.0 + 1e-9), "{}", r.peak);
+    assert!(r.peak <= w * (1.0 + 1e-9), "{}", r.peak);
     // Never faster than the continuous optimum.
     assert!(traj.duration() >= traj.continuous_duration());
     let rel = traj.duration() / traj.continuous_duration() - 1.0;
@@ -223,6 +225,34 @@ fn sampled_cruise_at_the_speed_limit() {
             }
         }
     }
+}
+
+/// An asymmetric speed range, −12 ≤ ω ≤ 20 rad/s: the 2.5 rad moves cruise at the limit of
+/// their direction on the sample grid too (the move to smaller θ at 12 rad/s, in more
+/// samples), with and without torque-rate limit.
+#[test]
+fn sampled_asymmetric_speed_range() {
+    let jerk = VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_min: -12.0,
+            ..JERK.base
+        },
+        ..JERK
+    };
+    let mut samples = vec![];
+    for (from, to) in [(0.0, 2.5), (0.0, -2.5)] {
+        let (_, _, n) = check(&Pendulum, &jerk, from, to, 1e-3, 20);
+        let free = VaryingSampledTrajectory::without_torque_rate_limit(
+            &Pendulum, &jerk.base, from, to, 1e-3,
+        )
+        .unwrap();
+        check_traj(&Pendulum, &jerk.base, None, &free, (from, to), 20);
+        let w = jerk.base.speed_towards(from, to);
+        // Near the limit of its direction (the samples cut the corners: measured 0.99 w).
+        assert!(free.peak_speed() > 0.98 * w, "{}", free.peak_speed());
+        samples.push(n);
+    }
+    assert!(samples[1] > samples[0], "{samples:?}");
 }
 
 #[test]

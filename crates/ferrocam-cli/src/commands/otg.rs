@@ -326,6 +326,7 @@ pub fn run(args: &Args) -> Result<()> {
             gear: args.gear.unwrap_or(1.0),
             torque_min: -torque,
             torque_max: torque,
+            speed_min: -args.speed_limit.unwrap_or(MACHINE_SPEED),
             speed_max: args.speed_limit.unwrap_or(MACHINE_SPEED),
         };
         let rate = args.torque_rate_limit.map(|u| (-u, u));
@@ -484,6 +485,7 @@ fn batch_case(line: &str, base_dir: &std::path::Path) -> Result<Planned> {
             gear: c.gear,
             torque_min: l.torque_min.unwrap_or(-l.torque),
             torque_max: l.torque,
+            speed_min: -l.speed,
             speed_max: l.speed,
         };
         let rate = l.torque_rate.map(|u| (l.torque_rate_min.unwrap_or(-u), u));
@@ -626,6 +628,7 @@ fn run_stroke(args: &Args) -> Result<()> {
         gear: 1.0,
         torque_min: -peak,
         torque_max: peak,
+        speed_min: -speed,
         speed_max: speed,
     };
     let (load, d) = (machine.load.as_ref(), machine.cycle.stroke);

@@ -72,14 +72,15 @@ pub enum OtgError {
     /// The varying-dynamics plan would pass the speed limit in either direction (the
     /// fastest point found, forward or backward, and no admissible plan was found).
     #[error(
-        "at theta = {theta} rad the varying-dynamics plan would move at {speed} rad/s, beyond the speed limit ±{limit} rad/s"
+        "at theta = {theta} rad the varying-dynamics plan would move at {speed} rad/s, beyond the speed limit of {limit} rad/s in that direction"
     )]
     SpeedLimitBroken {
         /// Position \[rad\].
         theta: f64,
-        /// Speed there [rad/s] (negative: moving backwards).
+        /// Speed there [rad/s] (negative: moving towards smaller θ).
         speed: f64,
-        /// The speed limit [rad/s].
+        /// The magnitude of the limit broken [rad/s]: `speed_max` for a positive `speed`,
+        /// −`speed_min` for a negative one.
         limit: f64,
     },
     /// The jerk-limited plan under varying dynamics has no root of its switch: the
@@ -94,6 +95,24 @@ pub enum OtgError {
         switch: f64,
         /// Stopping position for that switch \[rad\].
         stop: f64,
+    },
+    /// The jerk-limited plan under varying dynamics cannot enter its cruise at the speed
+    /// limit: the peak speed of the sync phase (where the falling torque stops the
+    /// acceleration) jumps over the limit at the switch instant `switch` instead of
+    /// crossing it, because the acceleration of the sync phase reaches zero on different
+    /// humps of a lobed load for the switches on either side; no single-switch plan enters
+    /// the cruise there.
+    #[error(
+        "the jerk-limited plan under varying dynamics cannot enter the cruise at the speed limit {limit} rad/s: for the switch at {switch} s its sync phase peaks at {speed} rad/s, jumping over the limit there"
+    )]
+    CruiseEntryJumps {
+        /// Switch instant t₁ \[s\].
+        switch: f64,
+        /// Peak speed of the sync phase for that switch [rad/s] (negative for a move to
+        /// smaller θ).
+        speed: f64,
+        /// The magnitude of the speed limit of the move's direction [rad/s].
+        limit: f64,
     },
     /// Cruising at the speed limit would need a torque or torque rate beyond the limits.
     #[error(

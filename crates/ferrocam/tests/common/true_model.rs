@@ -20,13 +20,7 @@ impl Load for Pendulum {
 }
 
 /// The pendulum's torque and speed limits.
-pub const LIMITS: VaryingLimits = VaryingLimits {
-    constant_inertia: 0.0,
-    gear: 1.0,
-    torque_min: -10.0,
-    torque_max: 10.0,
-    speed_max: 20.0,
-};
+pub const LIMITS: VaryingLimits = VaryingLimits::symmetric(0.0, 1.0, -10.0, 10.0, 20.0);
 
 /// The same with the torque-rate limit ±1000 N·m/s.
 pub const JERK: VaryingJerkLimits = VaryingJerkLimits {

@@ -1,8 +1,10 @@
-//! Varying dynamics with a torque-rate limit (issue 7): the axis
-//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u (SPEC §5–§6), u_min ≤ u ≤ u_max,
-//! τ_min ≤ τ ≤ τ_max, |ω| ≤ ω_max, rest to rest (τ = T_l/G at both ends), continuous time.
+//! Varying dynamics with a torque-rate limit: the axis
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u, u_min ≤ u ≤ u_max, τ_min ≤ τ ≤ τ_max,
+//! speed_min ≤ ω ≤ speed_max, rest to rest (τ = T_l/G at both ends), continuous time.
 //!
-//! The thesis's construction (§2.6, eq. 2.68–2.73) with the exact model: the forward path
+//! The construction of §2.6 (eq. 2.68–2.73) of Bäckström (2014) with the exact model, in
+//! the frame where the move goes to larger θ (the mirror q = −θ for moves to smaller θ,
+//! which swaps and negates the torque, torque-rate and speed limits): the forward path
 //! raises the torque at u_max to τ_max and holds it; at the switching instant t₁ the sync
 //! phase lowers it at u_min to τ_min, which is held until the final phase raises it at
 //! u_max to the goal's holding torque T_l(θ_f)/G. For a given t₁ the start of the final
@@ -10,29 +12,43 @@
 //! arrives, the axis never stopping or reversing before), and t₁ is a root of the
 //! stopping position minus θ_f; roots are located by the Illinois method to 1e-13 s.
 //! On lobed loads the stopping position is not monotone in t₁: it is scanned on 12
-//! intervals and every root is a candidate, replayed and checked against the speed limit
+//! intervals and every root is a candidate, replayed and checked against the speed range
 //! in both directions ([`OtgError::SpeedLimitBroken`] names position and speed); the
 //! shortest admissible candidate is the plan. That is the time-optimal plan within the
-//! thesis's single-switch structure (as far as the scan finds its roots: a pair of roots
-//! within one scan interval is missed), not the time-optimal control of the lobed axis,
-//! which may need several switches (accelerating again after a lobe) that this structure
-//! cannot express; such moves may be refused. Every phase is integrated in time with the
-//! adaptive Dormand–Prince 5(4) integration of the varying module (relative tolerance
-//! 1e-10 on θ and ω); torque and torque rate are exact by construction (piecewise-linear
-//! torque).
+//! single-switch structure (as far as the scan finds its roots: a pair of roots within one
+//! scan interval is missed), not the time-optimal control of the lobed axis, which may
+//! need several switches (accelerating again after a lobe) that this structure cannot
+//! express; such moves may be refused. Every phase is integrated in time with the adaptive
+//! Dormand–Prince 8(5) integration of the varying module (relative tolerance 1e-9 on θ and
+//! ω: on 300 random lobed phases within 6.7e-11 of the converged result, against 4.5e-10
+//! for the 5(4) pair at 1e-10); torque and torque rate are exact by construction
+//! (piecewise-linear torque).
 //!
-//! If a candidate would pass the speed limit forward, a cruise at ω_max is inserted: t₁
-//! becomes the root in [0, t₁] of the sync phase's peak speed (where ω̇ = 0) minus ω_max
-//! (the plan with cruise is replayed too: a later hump above the limit refuses it), the
-//! cruise holds ω = ω_max with the torque that holds that speed,
-//! τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G, and the braking starts at the cruise position whose landing stops at θ_f. The cruise
-//! torque and its rate τ_c'(θ) ω_max are checked against the limits at 257 points
-//! ([`OtgError::CruiseInfeasible`] names the position); a plan whose braking would have to
-//! start before the cruise is reached is refused ([`OtgError::VaryingCruise`]). The landing
-//! from the sync peak is the plan without cruise switched at that t₁ (the same phases from
-//! the same state), so this happens exactly where the stopping position is not monotone
-//! in t₁: loads whose torque and inertia vary within the move so much that the speed
-//! has several humps (tests/otg_varying.rs: nine lobes per radian).
+//! The search keeps what its trials share: the forward path and the goal's path (from rest
+//! at the goal backwards in time) are integrated once as kept motions, a switch state is
+//! one partial step on the forward one; the scan and the root of t₁ use a cheap function
+//! with the stop's signs and roots where it applies (the leaf comparison of
+//! [`Frame::leaf_gap`]: where the braking lands on its torque hold, whether it passes
+//! above or below the goal's path), and each landing search keeps its fall and hold as a
+//! motion so that a trial length integrates only the final phase. The reference stroke
+//! evaluates the load about 9 000 times (120 000 before).
+//!
+//! If a candidate would pass the speed limit forward, a cruise at ω_max (`speed_max` of the
+//! planning frame) is inserted: t₁ becomes the root in [0, t₁] of the sync phase's peak
+//! speed (where ω̇ = 0) minus ω_max (the plan with cruise is replayed too: a later hump
+//! above the limit refuses it), the cruise holds ω = ω_max with the torque that holds that
+//! speed, τ_c(θ) = (T_l(θ) + ½ J'(θ) ω_max²)/G, and the braking starts at the cruise
+//! position whose landing stops at θ_f. The cruise torque and its rate τ_c'(θ) ω_max are
+//! checked against the limits at 257 points ([`OtgError::CruiseInfeasible`] names the
+//! position); a plan whose braking would have to start before the cruise is reached is
+//! refused ([`OtgError::VaryingCruise`]). The landing from the sync peak is the plan without
+//! cruise switched at that t₁ (the same phases from the same state), so this happens
+//! exactly where the stopping position is not monotone in t₁: loads whose torque and
+//! inertia vary within the move so much that the speed has several humps (nine lobes per
+//! radian in the tests).
+//!
+//! Reference: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward in Time", MSc thesis,
+//! Department of Automatic Control, Lund University, 2014 (ISRN LUTFD2/TFRT--5944--SE).
 
 use core::cell::RefCell;
 
@@ -58,24 +74,31 @@ pub struct VaryingJerkLimits {
 }
 
 /// Relative slack of the speed-limit check of a plan: the cruise's sync peak meets ω_max
-/// to the integration's relative tolerance (1e-10).
+/// to the integration's accuracy (≤ 1e-10 relative).
 const SPEED_SLACK: f64 = 1e-9;
 
 impl SpeedRange {
-    /// [`OtgError::SpeedLimitBroken`] at the extreme beyond ±`limit` [rad/s] (relative
-    /// slack [`SPEED_SLACK`]), forward first.
-    fn check(&self, limit: f64) -> Result<(), OtgError> {
-        match [self.max, self.min]
+    /// [`OtgError::SpeedLimitBroken`] at the extreme beyond the speed range of `l`
+    /// (relative slack [`SPEED_SLACK`]), forward first.
+    fn check(&self, l: &VaryingLimits) -> Result<(), OtgError> {
+        match [(self.max, l.speed_max), (self.min, -l.speed_min)]
             .into_iter()
-            .find(|y| y[1].abs() > limit * (1.0 + SPEED_SLACK))
+            .find(|(y, limit)| y[1].abs() > limit * (1.0 + SPEED_SLACK))
         {
-            Some([theta, speed]) => Err(OtgError::SpeedLimitBroken {
+            Some(([theta, speed], limit)) => Err(OtgError::SpeedLimitBroken {
                 theta,
                 speed,
                 limit,
             }),
             None => Ok(()),
         }
+    }
+
+    /// Largest speed magnitude [rad/s] of a plan that keeps the speed range of `l`, the
+    /// forward one taken no larger than `speed_max` (the cruise speed, which the integration
+    /// meets to its tolerance).
+    fn peak(&self, l: &VaryingLimits) -> f64 {
+        self.max[1].min(l.speed_max).max(-self.min[1])
     }
 }
 
@@ -140,6 +163,14 @@ impl<L: Load> Frame<'_, L> {
         horizon: f64,
     ) -> Result<(Brake, [f64; 2], SpeedRange), OtgError> {
         let fall = self.fall(tau1);
+        if fall.is_nan() || fall < 0.0 {
+            // Below τ_min already (a cruise torque beyond the limit): no braking starts.
+            return Err(OtgError::CruiseInfeasible {
+                theta: y1[0],
+                torque: tau1,
+                torque_rate: 0.0,
+            });
+        }
         let kept = RefCell::new(Motion::new(
             self.load,
             &self.l,
@@ -263,7 +294,8 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// use ferrocam::load::ConstantLoad;
     /// use ferrocam::otg::{VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits};
     /// let base = VaryingLimits {
-    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0,
+    ///     speed_min: -10.0, speed_max: 10.0,
     /// };
     /// let limits = VaryingJerkLimits { base, torque_rate_min: -1e3, torque_rate_max: 1e3 };
     /// let load = ConstantLoad::new(1.0)?;
@@ -277,9 +309,12 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     /// As [`rest_to_rest_duration`] (invalid limits, a load table not covering the move, a
     /// position where the load cannot be held or the inertia is not positive), invalid
     /// torque-rate limits, [`OtgError::CruiseInfeasible`] if the cruise at the speed limit
-    /// needs more torque or torque rate than allowed, [`OtgError::VaryingCruise`] if
-    /// the braking would have to start before the cruise is reached, or
-    /// [`OtgError::SpeedLimitBroken`] if the plan would pass the speed limit in either
+    /// needs more torque or torque rate than allowed (also where it would have to pass a
+    /// position whose cruise torque is below τ_min, from which no braking can start, before
+    /// its landing reaches the goal), [`OtgError::VaryingCruise`] if the braking would have
+    /// to start before the cruise is reached, [`OtgError::CruiseEntryJumps`] if the sync
+    /// phase's peak speed jumps over the speed limit instead of crossing it, or
+    /// [`OtgError::SpeedLimitBroken`] if the plan would pass the speed range in either
     /// direction (naming the position and speed), [`OtgError::StopJumps`] if the stopping
     /// position jumps over the goal instead of crossing it; with several sign changes of
     /// the stop, the error of the first one when none gives an admissible plan.
@@ -310,7 +345,6 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         // Validates limits, domain, holding torque and inertia over the move, and gives the
         // lower bound (no torque-rate limit) that seeds the bracket of t₁.
         let lower = rest_to_rest_duration(load, &limits.base, from, to)?;
-        let b = &limits.base;
         let (sign, (phases, peak)) = if to > from {
             (
                 1.0,
@@ -329,7 +363,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
             from,
             duration: phases.iter().map(|p| p.1).sum(),
             phases,
-            peak_speed: peak.min(b.speed_max),
+            peak_speed: peak,
         })
     }
 
@@ -346,11 +380,7 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         } else {
             Frame {
                 load,
-                l: VaryingLimits {
-                    torque_min: -b.torque_max,
-                    torque_max: -b.torque_min,
-                    ..*b
-                },
+                l: super::phase_plane::mirror_limits(b),
                 u_min: -limits.torque_rate_max,
                 u_max: -limits.torque_rate_min,
             }
@@ -428,8 +458,11 @@ fn bracket(
 /// The three braking phases (torque rate, duration).
 type Brake = [(f64, f64); 3];
 
-/// A plan: the seven phases (index 3 the cruise) and its largest speed magnitude [rad/s].
-type Plan = ([(f64, f64); 7], f64);
+/// The seven phases of a plan (torque rate [N·m/s], duration [s]; index 3 the cruise).
+type Phases = [(f64, f64); 7];
+
+/// A plan: its phases and its largest speed magnitude [rad/s].
+type Plan = (Phases, f64);
 
 /// Intervals of the scan of the stopping position over the switch t₁ ∈ [0, t_hi].
 const SWITCH_GRID: usize = 12;
@@ -559,15 +592,30 @@ impl<L: Load> Frame<'_, L> {
         let r = self.rise(m.tau0, t1);
         let plan = [r[0], r[1], (self.u_min, 0.0), (0.0, 0.0), b[0], b[1], b[2]];
         let range = self.verify(m.from, m.to, &plan)?;
-        let w = self.l.speed_max;
-        if range.max[1] <= w {
-            range.check(w)?;
-            return Ok((plan, range.magnitude()));
+        if range.max[1] <= self.l.speed_max {
+            range.check(&self.l)?;
+            return Ok((plan, range.peak(&self.l)));
         }
-        let plan = self.cruise(m, paths, t1, range.max[1])?;
-        let range = self.verify(m.from, m.to, &plan)?;
-        range.check(w)?;
-        Ok((plan, range.magnitude()))
+        let (plan, (t1c, sync_peak)) = self.cruise(m, paths, t1, range.max[1])?;
+        let w = self.l.speed_max;
+        let range = match self.verify(m.from, m.to, &plan) {
+            // The replay missed the goal because the sync phase does not peak at the
+            // limit: t₁c is a root across a jump of the peak (it reaches zero acceleration
+            // on another hump for the switches on either side), not a cruise entry.
+            Err(OtgError::NoPlan)
+                if (sync_peak - w).abs().partial_cmp(&(GOAL_GUARD * w))
+                    != Some(core::cmp::Ordering::Less) =>
+            {
+                return Err(OtgError::CruiseEntryJumps {
+                    switch: t1c,
+                    speed: sync_peak,
+                    limit: w,
+                });
+            }
+            verified => verified?,
+        };
+        range.check(&self.l)?;
+        Ok((plan, range.peak(&self.l)))
     }
 
     /// The sync phase from the switch state `start` ([θ, ω], torque): u_min until the
@@ -599,14 +647,16 @@ impl<L: Load> Frame<'_, L> {
 
     /// The plan that cruises at ω_max, for a plan switched at `t1` whose forward speed
     /// peaks at `peak` > ω_max: the switch t₁c ∈ [0, t1] whose sync phase peaks (ω̇ = 0)
-    /// exactly at ω_max, the cruise, and the braking whose landing stops at the goal.
+    /// exactly at ω_max, the cruise, and the braking whose landing stops at the goal; with
+    /// t₁c and the sync phase's peak speed there [rad/s] (ω_max unless t₁c is a root across
+    /// a jump of the peak).
     fn cruise(
         &self,
         m: &Move,
         paths: &Paths,
         t1: f64,
         peak: f64,
-    ) -> Result<[(f64, f64); 7], OtgError> {
+    ) -> Result<(Phases, (f64, f64)), OtgError> {
         let w = self.l.speed_max;
         let sync_peak = |t1c: f64| self.sync_peak(self.switch(m, paths, t1c)?);
         let t1c = illinois(
@@ -634,9 +684,19 @@ impl<L: Load> Frame<'_, L> {
                 limit: w,
             });
         }
+        // No braking can start where holding the speed limit needs less torque than τ_min:
+        // the landing is searched before the first such point, and if it still falls short
+        // of the goal there, the cruise would have to pass it.
+        let (end, beyond) = self.braking_reach(theta_c1, m.to);
+        let lands_before = over(end) > 0.0;
+        if let Some(infeasible) = beyond
+            && !lands_before
+        {
+            return Err(infeasible);
+        }
         // The root by the landing itself: on lobed loads `over` may have several roots in
         // the bracket, and the Illinois method's choice among them follows its values.
-        let theta_c2 = illinois(over, theta_c1, m.to, ROOT_TOLERANCE);
+        let theta_c2 = illinois(over, theta_c1, end, ROOT_TOLERANCE);
         let (b, _) = land_from(theta_c2)?;
         self.check_cruise(theta_c1, theta_c2)?;
         let cruise = (theta_c2 - theta_c1) / w;
@@ -646,7 +706,7 @@ impl<L: Load> Frame<'_, L> {
             0.0
         };
         let r = self.rise(m.tau0, t1c);
-        Ok([
+        let plan = [
             r[0],
             r[1],
             (self.u_min, d),
@@ -654,7 +714,32 @@ impl<L: Load> Frame<'_, L> {
             b[0],
             b[1],
             b[2],
-        ])
+        ];
+        Ok((plan, (t1c, yc[1])))
+    }
+
+    /// How far along [`CRUISE_CHECKS`] + 1 points from `theta_c1` to `to` a braking can
+    /// start from the cruise (its torque at least τ_min): the last such point and, if the
+    /// cruise torque falls below τ_min before `to`, the [`OtgError::CruiseInfeasible`] of the
+    /// first point where it does.
+    fn braking_reach(&self, theta_c1: f64, to: f64) -> (f64, Option<OtgError>) {
+        let w = self.l.speed_max;
+        let (mut prev_theta, mut prev_tau) = (theta_c1, self.cruise_torque(theta_c1));
+        for i in 1..=CRUISE_CHECKS {
+            let theta = theta_c1 + (to - theta_c1) * i as f64 / CRUISE_CHECKS as f64;
+            let tau = self.cruise_torque(theta);
+            if tau < self.l.torque_min {
+                let torque_rate = (tau - prev_tau) / (theta - prev_theta) * w;
+                let error = OtgError::CruiseInfeasible {
+                    theta,
+                    torque: tau,
+                    torque_rate,
+                };
+                return (prev_theta, Some(error));
+            }
+            (prev_theta, prev_tau) = (theta, tau);
+        }
+        (to, None)
     }
 
     /// The cruise from `theta_c1` to `theta_c2` must be feasible: its torque and torque
@@ -727,7 +812,7 @@ fn goal_speed<L: Load>(load: &L, goal: &RefCell<Motion>, theta: f64) -> Option<f
     motion.at_kept(load, t).ok().map(|p| -p.y[1])
 }
 
-/// The shortest plan of the thesis's single-switch structure that stops at `to` and keeps
+/// The shortest plan of the single-switch structure that stops at `to` and keeps
 /// all limits, and its largest speed magnitude. The stopping position need not be
 /// monotone in t₁ (lobed loads), so it is scanned on [`SWITCH_GRID`] equal intervals of
 /// [0, t_hi], t_hi the first point of the doubling bracket where the stop lies beyond the
@@ -836,7 +921,7 @@ pub fn worst_case_execution<L: Load>(
         torque_rate_max: b.gear * limits.torque_rate_max / j_max,
         torque_min: -down,
         torque_max: up,
-        speed_min: -b.speed_max,
+        speed_min: b.speed_min,
         speed_max: b.speed_max,
     };
     // The sample time is not used by the continuous planner.

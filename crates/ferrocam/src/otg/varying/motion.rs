@@ -1,5 +1,5 @@
 //! Motions of the true model J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ in time under a torque
-//! that is linear within each phase (τ̇ = u constant), by the adaptive Dormand–Prince 8(5,3)
+//! that is linear within each phase (τ̇ = u constant), by the adaptive Dormand–Prince 8(5)
 //! integration at the varying module's phase tolerance: one phase at a time
 //! ([`integrate_phase`]), or a recorded [`Motion`] of a few phases that keeps its accepted
 //! steps, so that the state anywhere on it is one partial step from a node (as accurate as

@@ -1,19 +1,26 @@
-//! Varying dynamics without a torque-rate limit (issue 7, first part): the axis
-//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) with τ_min ≤ τ ≤ τ_max and |ω| ≤ ω_max,
-//! rest to rest. The forward path accelerates with τ_max from the start, the backward path
-//! brakes with τ_min into the goal (thesis §2.6 with the jerk limit removed); where they meet
-//! is the switch, and the speed limit adds a cruise between them (its holding torque
-//! (T_l + ½ J' ω_max²)/G checked against the torque limits). [`crate::otg::VaryingTrajectory`]
-//! evaluates the move at any time.
+//! Varying dynamics without a torque-rate limit: the axis
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ with τ_min ≤ τ ≤ τ_max and
+//! speed_min ≤ ω ≤ speed_max, rest to rest. The forward path accelerates with τ_max from
+//! the start, the backward path brakes with τ_min into the goal (§2.6 of Bäckström (2014)
+//! with the jerk limit removed); where they meet is the switch, and the speed limit of the
+//! move's direction (`speed_max` towards larger θ; a move to smaller θ is planned in the
+//! mirrored frame q = −θ, where it is −`speed_min`) adds a cruise between them (its
+//! holding torque (T_l + ½ J' ω_max²)/G checked against the torque limits).
+//! [`crate::otg::VaryingTrajectory`] evaluates the move at any time.
 //!
 //! Both paths are integrated in the position with E = ω²/2, for which
 //! dE/dθ = (G τ − T_l(θ) − J'(θ) E)/J(θ) is regular at rest, and the time
 //! dt/dθ = 1/√(2E). With θ = θ_0 + σ² from the start (θ = θ_f − σ² from the goal) the time
-//! integrand is regular too, so an adaptive Dormand–Prince 5(4) integration with relative
-//! tolerance 1e-9 gives the duration to about 3e-10 (measured against the
-//! fine-grid phase-plane reference of the tests; issue 7 asks 1e-5). The two paths are
-//! integrated in turn, keeping their accepted steps (fixed size), only until they meet;
-//! switching points are located on them by regula falsi (Illinois) to about 1e-13 rad.
+//! integrand is regular too, so an adaptive Dormand–Prince 8(5) integration (relative
+//! tolerance 1e-7 on E, 1e-8 on the time) gives the duration to 1.5e-10 of the converged
+//! value on the test moves (the reference stroke to 5e-11; the 5(4) pair at 1e-9 gave
+//! 3.5e-10 with 30 % more evaluations of the load). The two paths are integrated in turn,
+//! keeping their accepted steps (fixed size), only until they meet; where they meet and
+//! where they reach the speed limit are found by Newton's method on partial steps from the
+//! steps' Hermite interpolants (two or three partial steps), to about 1e-13 rad.
+//!
+//! Reference: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward in Time", MSc thesis,
+//! Department of Automatic Control, Lund University, 2014 (ISRN LUTFD2/TFRT--5944--SE).
 
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::load::Load;
@@ -22,6 +29,13 @@ use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from}
 use crate::otg::OtgError;
 
 /// Limits and constant part of a varying-dynamics axis without torque-rate limit.
+///
+/// The speed range [`speed_min`, `speed_max`] need not be symmetric: a move to larger θ
+/// cruises at `speed_max` and may not run backwards faster than `speed_min` (the
+/// jerk-limited braking can reverse on lobed loads), a move to smaller θ the mirror.
+///
+/// [`speed_min`]: Self::speed_min
+/// [`speed_max`]: Self::speed_max
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VaryingLimits {
     /// Constant inertia at the motor added to the load's J_l(θ) [kg·m²] (rotor, ≥ 0).
@@ -32,24 +46,67 @@ pub struct VaryingLimits {
     pub torque_min: f64,
     /// Largest motor torque [N·m].
     pub torque_max: f64,
-    /// Speed limit |ω| [rad/s].
+    /// Smallest (most negative) speed [rad/s] (< 0).
+    pub speed_min: f64,
+    /// Largest speed [rad/s] (> 0).
     pub speed_max: f64,
+}
+
+impl VaryingLimits {
+    /// The limits with the symmetric speed range |ω| ≤ `speed` [rad/s].
+    ///
+    /// ```
+    /// use ferrocam::otg::VaryingLimits;
+    /// let l = VaryingLimits::symmetric(0.0, 1.0, -2.0, 2.0, 10.0);
+    /// assert_eq!((l.speed_min, l.speed_max), (-10.0, 10.0));
+    /// ```
+    #[must_use]
+    pub const fn symmetric(
+        constant_inertia: f64,
+        gear: f64,
+        torque_min: f64,
+        torque_max: f64,
+        speed: f64,
+    ) -> Self {
+        Self {
+            constant_inertia,
+            gear,
+            torque_min,
+            torque_max,
+            speed_min: -speed,
+            speed_max: speed,
+        }
+    }
+
+    /// The speed limit [rad/s] in the direction from `from` to `to`: `speed_max` towards
+    /// larger θ, −`speed_min` towards smaller.
+    #[must_use]
+    pub fn speed_towards(&self, from: f64, to: f64) -> f64 {
+        if to < from {
+            -self.speed_min
+        } else {
+            self.speed_max
+        }
+    }
 }
 
 /// Absolute tolerance of the roots located on the paths and phases (positions \[rad\],
 /// times \[s\]): about ten evaluations each.
 pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 
-/// Relative tolerance of the phase-plane paths (no torque-rate limit): 1e-9 puts the
-/// duration within 3e-10 of the reference and the reference stroke at 44 µs (1e-10: 1.3e-10
-/// and 66 µs).
+/// Relative tolerance of E along the phase-plane paths (no torque-rate limit). With
+/// [`PATH_TIME_RTOL`] it puts every test duration within 1.5e-10 of the converged value
+/// (the reference stroke within 5e-11) in 554 evaluations of the load for the reference
+/// stroke; ten times tighter: 1.4e-11 and 30 % more evaluations.
 const PATH_RTOL: f64 = 1e-7;
 
-/// Relative tolerance of the time along the phase-plane paths.
+/// Relative tolerance of the time along the phase-plane paths: its integrand 2σ/√(2E) is
+/// the less smooth component, which 1e-7 left at 1e-9 of the duration.
 const PATH_TIME_RTOL: f64 = 1e-8;
 
 /// Relative tolerance of the time integration of the jerk-limited phases, whose end
-/// state must meet the goal to 1e-9.
+/// state must meet the goal to 1e-9: the 8(5) pair's integrations are within 6.7e-11 of
+/// the converged state there (300 random lobed phases).
 pub(super) const PHASE_RTOL: f64 = 1e-9;
 
 /// Most accepted steps a path may take (fixed size, no allocation; the 2000 random lobed
@@ -355,7 +412,8 @@ impl<L: Load> Load for Mirrored<'_, L> {
 /// use ferrocam::load::ConstantLoad;
 /// use ferrocam::otg::{rest_to_rest_duration, VaryingLimits};
 /// let limits = VaryingLimits {
-///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0,
+///     speed_min: -10.0, speed_max: 10.0,
 /// };
 /// // Constant J = 1: bang-bang over 1 rad takes 2 s.
 /// let t = rest_to_rest_duration(&ConstantLoad::new(1.0)?, &limits, 0.0, 1.0)?;
@@ -408,6 +466,11 @@ pub(super) fn rest_to_rest_plan<L: Load>(
     to: f64,
 ) -> Result<BangPlan, OtgError> {
     check_domain(load, from, to)?;
+    if to == from {
+        return Err(InvalidValue::new("to", "different from `from`", to).into());
+    }
+    check_positive("gear", "> 0", limits.gear)?;
+    check_speed_range(limits)?;
     let planned = if to < from {
         increasing(&Mirrored(load), &mirror_limits(limits), -from, -to).map_err(unmirror)
     } else {
@@ -421,11 +484,23 @@ pub(super) fn rest_to_rest_plan<L: Load>(
     planned
 }
 
-/// The limits in the mirrored frame q = −θ: the torque limits swap and change sign.
+/// The speed range must hold zero inside: `speed_max` > 0 > `speed_min`, both finite.
+pub(super) fn check_speed_range(limits: &VaryingLimits) -> Result<(), OtgError> {
+    check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
+    if !(limits.speed_min.is_finite() && limits.speed_min < 0.0) {
+        return Err(InvalidValue::new("speed_min", "< 0 rad/s", limits.speed_min).into());
+    }
+    Ok(())
+}
+
+/// The limits in the mirrored frame q = −θ: the torque and speed limits swap and change
+/// sign.
 pub(super) fn mirror_limits(limits: &VaryingLimits) -> VaryingLimits {
     VaryingLimits {
         torque_min: -limits.torque_max,
         torque_max: -limits.torque_min,
+        speed_min: -limits.speed_max,
+        speed_max: -limits.speed_min,
         ..*limits
     }
 }
@@ -470,12 +545,21 @@ pub(super) fn unmirror(e: OtgError) -> OtgError {
             switch,
             stop: -stop,
         },
+        OtgError::CruiseEntryJumps {
+            switch,
+            speed,
+            limit,
+        } => OtgError::CruiseEntryJumps {
+            switch,
+            speed: -speed,
+            limit,
+        },
         other => other,
     }
 }
 
 /// The torque that holds the speed limit at θ: (T_l + ½ J' ω_max²)/G \[N·m\] (from the
-/// model with θ̈ = 0).
+/// model with θ̈ = 0; ω_max = `speed_max`, the cruise speed in the planning frame).
 pub(super) fn cruise_torque<L: Load>(load: &L, limits: &VaryingLimits, theta: f64) -> f64 {
     let w = limits.speed_max;
     (load.torque(theta) + 0.5 * load.inertia(theta).1 * w * w) / limits.gear
@@ -591,7 +675,7 @@ pub fn worst_case_duration<L: Load>(
         return Ok(None);
     }
     let d = (to - from).abs();
-    let v = limits.speed_max;
+    let v = limits.speed_towards(from, to);
     let ramps = v * v / (2.0 * acc) + v * v / (2.0 * dec);
     Ok(Some(if ramps <= d {
         v / acc + v / dec + (d - ramps) / v
@@ -612,8 +696,6 @@ fn increasing<L: Load>(
     if to <= from {
         return Err(InvalidValue::new("to", "different from `from`", to).into());
     }
-    check_positive("gear", "> 0", limits.gear)?;
-    check_positive("speed_max", "> 0 rad/s", limits.speed_max)?;
     let mut forward = PhasePath::new(load, limits, from, to, limits.torque_max)?;
     let mut backward = PhasePath::new(load, limits, to, from, limits.torque_min)?;
     // Integrate both paths in turn, the one that covers less first, until their covered

@@ -1,9 +1,11 @@
-//! The sampled mode under varying dynamics (issue 7): one sample per sample time h of the
-//! rest-to-rest move of J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u (SPEC §5–§6), with or
-//! without a torque-rate limit, u constant within each sample (the thesis's zero-order
-//! hold, §2.10: the torque is linear between samples) and the state advanced by
-//! integrating the true model over the sample (adaptive Dormand–Prince, relative
-//! tolerance 1e-10).
+//! The sampled mode under varying dynamics: one sample per sample time h of the
+//! rest-to-rest move of J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ, τ̇ = u, with or without a
+//! torque-rate limit, u constant within each sample (the zero-order hold of §2.10 of
+//! Bäckström (2014): the torque is linear between samples) and the state advanced by
+//! integrating the true model over the sample (adaptive Dormand–Prince 8(5), relative
+//! tolerance 1e-9, from one whole-sample trial step). Moves to smaller θ are planned in the
+//! mirrored frame q = −θ, where the speed range [speed_min, speed_max] becomes
+//! [−speed_max, −speed_min]; the samples keep both bounds, between samples too.
 //!
 //! The constant-dynamics closed forms of [`SampledTrajectory`](crate::otg::SampledTrajectory)
 //! (exact sample, eq. 3.12) do not carry over, so the construction starts from the
@@ -41,11 +43,14 @@
 //! torque and torque-rate limits. The braking starts at t₁ + d + c from the torque holding
 //! ω_c at the predicted position. The Newton unknowns are then the cruise length c and the
 //! brake length s; the replay's speed check (at and between samples) guards ω ≤ ω_max.
+//!
+//! Reference: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward in Time", MSc thesis,
+//! Department of Automatic Control, Lund University, 2014 (ISRN LUTFD2/TFRT--5944--SE).
 
 use alloc::vec::Vec;
 
 use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
-use super::motion::{Extremes, integrate_phase};
+use super::motion::{Extremes, SpeedRange, integrate_phase};
 use super::phase_plane::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
 use crate::load::Load;
 use crate::otg::OtgError;
@@ -97,8 +102,8 @@ struct Params {
     s: f64,
 }
 
-/// Samples and the largest speed magnitude met (forward or backward) [rad/s].
-type Run = Option<(Vec<Sample>, f64)>;
+/// Samples and the extremes of the speed met (forward and backward, within the samples too).
+type Run = Option<(Vec<Sample>, SpeedRange)>;
 
 impl Profile {
     /// Torque [N·m] `t` [s] into a ramp from `a` to `b` at the torque-rate magnitude `rate`
@@ -208,7 +213,7 @@ fn run<L: Load>(
     let mut samples = Vec::with_capacity(n + 1);
     let mut y = [from, 0.0];
     let mut tau = profile.tau0;
-    let mut peak = 0.0_f64;
+    let mut range = SpeedRange::new(y);
     for k in 0..n {
         let (t, t_next) = (k as f64 * h, (k + 1) as f64 * h);
         let next = if k + 1 == n {
@@ -243,7 +248,8 @@ fn run<L: Load>(
             speed: y[1],
         });
         let (end, pk) = integrate_phase(load, l, (y, tau), (u, h, h), Extremes::Both)?;
-        peak = peak.max(pk.magnitude()).max(end[1].abs());
+        range.merge(&pk);
+        range.include(end);
         y = end;
         tau = next;
     }
@@ -257,7 +263,7 @@ fn run<L: Load>(
         position: y[0],
         speed: y[1],
     });
-    Ok(Some((samples, peak)))
+    Ok(Some((samples, range)))
 }
 
 /// Solves the two unknowns (a, b) — (t₁, s) without cruise, (c, s) with one, mapped to
@@ -289,7 +295,7 @@ fn solve<L: Load>(
     };
     // Done when θ is within 1e-11 of the stroke (plus 1e-13 rad) and ω within 1e-11 of the
     // peak speed: two orders below the 1e-9 the replay checks, and above the noise of the
-    // 1e-10 relative integration tolerance once it averages over many samples.
+    // integration (≤ 1e-10 relative) once it averages over many samples.
     let tol = 1e-11 * (to - from).abs() + 1e-13;
     let delta = 1e-7 * profile.end;
     for _ in 0..NEWTON_ITERATIONS {
@@ -343,7 +349,8 @@ impl VaryingSampledTrajectory {
     /// use ferrocam::load::ConstantLoad;
     /// use ferrocam::otg::{VaryingJerkLimits, VaryingLimits, VaryingSampledTrajectory};
     /// let base = VaryingLimits {
-    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0,
+    ///     speed_min: -10.0, speed_max: 10.0,
     /// };
     /// let limits = VaryingJerkLimits { base, torque_rate_min: -1e3, torque_rate_max: 1e3 };
     /// let load = ConstantLoad::new(1.0)?;
@@ -378,7 +385,7 @@ impl VaryingSampledTrajectory {
     }
 
     /// The sampled rest-to-rest move without a torque-rate limit. The torque is still
-    /// linear between samples (the deadbeat follower applies it so, SPEC §5), so the
+    /// linear between samples (the deadbeat follower applies it so), so the
     /// sample-to-sample torque change is all that is limited, and only by the torque limits:
     /// it is at most τ_max − τ_min. The move is therefore [`Self::new`] with the torque-rate
     /// limit ±(τ_max − τ_min)/h, which constrains no sequence of sample torques within the
@@ -390,7 +397,8 @@ impl VaryingSampledTrajectory {
     /// use ferrocam::load::ConstantLoad;
     /// use ferrocam::otg::{VaryingLimits, VaryingSampledTrajectory};
     /// let limits = VaryingLimits {
-    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0,
+    ///     speed_min: -10.0, speed_max: 10.0,
     /// };
     /// let load = ConstantLoad::new(1.0)?;
     /// let traj =
@@ -524,9 +532,9 @@ fn grid_limits(limits: &VaryingJerkLimits, h: f64) -> VaryingJerkLimits {
     }
 }
 
-/// Residual (position error [rad], speed error times a time scale [rad]), samples and peak
-/// speed.
-type Landing = ([f64; 2], Vec<Sample>, f64);
+/// Residual (position error [rad], speed error times a time scale [rad]), samples and the
+/// extremes of the speed.
+type Landing = ([f64; 2], Vec<Sample>, SpeedRange);
 
 /// Tries N = ⌈T/h⌉ … ⌈T/h⌉ + [`EXTRA_SAMPLES`] in the planning frame, for the duration T
 /// of the continuous jerk-limited plan (a lower bound: the samples keep its limits), sample
@@ -564,11 +572,12 @@ fn build<L: Load>(
             end: n as f64 * h,
             cruise,
         };
-        if let Some((samples, peak)) =
+        if let Some((samples, range)) =
             solve(load, l, &profile, (from, to), &params, guess, speed_scale)?
-            && peak <= l.speed_max
+            && range.max[1] <= l.speed_max
+            && range.min[1] >= l.speed_min
         {
-            return Ok(Some((samples, peak)));
+            return Ok(Some((samples, range.magnitude())));
         }
     }
     Ok(None)

@@ -1,13 +1,14 @@
 //! The time-optimal rest-to-rest trajectory of the varying model
-//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ (SPEC §5–§6) without torque-rate limit, queryable at
-//! any time: τ_max up to the switch (or the speed limit), the cruise at ω_max held by
-//! τ_c(θ) = (T_l + ½ J' ω_max²)/G, then τ_min into the goal. The phase durations come from
-//! the phase-plane paths of [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration); the
-//! true model is integrated in time once when the move is planned (adaptive Dormand–Prince
-//! 8(5,3), relative tolerance 1e-10): forward from the start over the acceleration and
-//! backward from the goal over the braking (the model is even in θ̇, so the braking run
-//! backwards is a forward run from rest at the goal), keeping the accepted steps in the
-//! trajectory (no allocation). A query is one partial step from the step before it (as
+//! J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ without torque-rate limit, queryable at any time:
+//! full torque towards the goal up to the switch (or the speed limit), the cruise at the
+//! speed limit of the move's direction ω_max held by τ_c(θ) = (T_l + ½ J' ω_max²)/G, then
+//! full braking torque into the goal. The phase durations come from the phase-plane paths
+//! of [`rest_to_rest_duration`](crate::otg::rest_to_rest_duration); the true model is
+//! integrated in time once when the move is planned (adaptive Dormand–Prince 8(5), relative
+//! tolerance 1e-9): forward from the start over the acceleration and backward from the goal
+//! over the braking (the model is even in θ̇, so the braking run backwards is a forward run
+//! from rest at the goal), keeping the accepted steps in the trajectory (no allocation). A
+//! query is one partial step from the step before it (twelve evaluations of the load, as
 //! accurate as an accepted step), in closed form along the cruise. The state is therefore
 //! exact at both ends and continuous to the integration tolerance at the switch.
 
@@ -41,7 +42,8 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     /// use ferrocam::load::ConstantLoad;
     /// use ferrocam::otg::{VaryingLimits, VaryingTrajectory};
     /// let limits = VaryingLimits {
-    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0, speed_max: 10.0,
+    ///     constant_inertia: 0.0, gear: 1.0, torque_min: -1.0, torque_max: 1.0,
+    ///     speed_min: -10.0, speed_max: 10.0,
     /// };
     /// let load = ConstantLoad::new(1.0)?;
     /// let traj = VaryingTrajectory::new(&load, &limits, 0.0, 1.0)?;
