@@ -1,6 +1,9 @@
-//! The built-in reference pick-and-place unit (SPEC §4): an offset slider-crank, direct
-//! drive, that stands in for the on-line optimization paper's machine. With it, the cheb5
-//! forward movement needs 21.3 N·m RMS and 38.1 N·m peak, as the paper's unit did.
+//! The built-in reference pick-and-place unit: an offset slider-crank, direct drive, that
+//! stands in for the machine of F. Vanbecelaere, N. Van Oosterwyck, S. Derammelaere,
+//! A. Cuyt, M. Monte, K. Stockman, "On-line motion profile optimization for reciprocating
+//! mechanisms", Mechanism and Machine Theory, 2022, doi:10.1016/j.mechmachtheory.2022.104833
+//! (Vanbecelaere et al. 2022 below). With it, the cheb5 forward movement needs 21.3 N·m RMS
+//! and 38.1 N·m peak, as the unit of that work did.
 
 use crate::control::ControllerGains;
 use crate::load::{SliderCrank, SliderCrankGeometry};
@@ -83,7 +86,7 @@ pub fn cycle() -> CycleTimes {
     }
 }
 
-/// The reference controller (SPEC §4, paper §3.2): K_pp = 20 1/s, K_ps = 1.1 N·m·s/rad,
+/// The reference controller (Vanbecelaere et al. 2022, §3.2): K_pp = 20 1/s, K_ps = 1.1 N·m·s/rad,
 /// K_is = 50 1/s.
 #[must_use]
 pub fn controller() -> ControllerGains {
@@ -94,7 +97,7 @@ pub fn controller() -> ControllerGains {
     }
 }
 
-/// The reference estimation movement (SPEC §4, paper eq. 21): the backward movement of
+/// The reference estimation movement (Vanbecelaere et al. 2022, eq. 21): the backward movement of
 /// cycle 2 slowed down ×10 with A = 5 N·m injected at f = 80 Hz (N = 50 at 0.25 ms).
 /// x_est falls once the tracking error averaged over one injection period is within 3 mrad
 /// (0.1 % of the stroke), or 0.5 s after the movement at the latest.
@@ -145,7 +148,8 @@ mod tests {
     use super::*;
     use crate::load::Load;
 
-    /// SPEC §4 figures, given there to 4 significant digits (so ±1e-6 kg·m²).
+    /// The reference unit's inertia figures, specified to 4 significant digits (so ±1e-6
+    /// kg·m²).
     #[test]
     fn reproduces_the_spec_inertia_figures() {
         let crank = load();

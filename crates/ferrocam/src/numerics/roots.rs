@@ -6,6 +6,11 @@
 /// have opposite signs: Newton's method kept inside the bracket, bisection when a step would
 /// leave it; to machine precision, at most 100 evaluations (about 5 in practice).
 ///
+/// Near a simple root Newton's steps shrink quadratically, δₙ₊₁ ≈ K δₙ², so after a step δ
+/// that followed one of δ' the error left is about K δ² ≈ δ³/δ'². Once that is below a
+/// quarter ulp of x (and δ below √ε |x|) the step is taken without a further evaluation:
+/// it only confirmed the digits already there.
+///
 /// ```
 /// use ferrocam::numerics::newton_bracketed;
 /// let f = |x: f64| (x * x - 2.0, 2.0 * x);
@@ -24,8 +29,8 @@ pub fn newton_bracketed(
 
 /// [`newton_bracketed`] from the first guess `start` (the secant point of the bracket if
 /// `start` is not inside it), stopping once a step moves less than `tolerance` (or to
-/// machine precision): for a good guess, such as an interpolant's root, usually three or
-/// four evaluations. Returns the point after the last step, within `tolerance` of the
+/// machine precision; the quadratic estimate of [`newton_bracketed`] only with `tolerance`
+/// 0): for a good guess, such as an interpolant's root, usually three or four evaluations. Returns the point after the last step, within `tolerance` of the
 /// last point evaluated.
 ///
 /// ```
@@ -50,6 +55,9 @@ pub fn newton_from(
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
+    // The last Newton step's size; 0 before the first and after a bisection (then the
+    // quadratic estimate below does not apply).
+    let mut moved = 0.0_f64;
     for _ in 0..100 {
         let (fx, slope) = f(x);
         if fx == 0.0 {
@@ -62,16 +70,23 @@ pub fn newton_from(
         }
         let step = fx / slope;
         let next = x - step;
-        if step.abs() <= tolerance.max(2.0 * f64::EPSILON * x.abs() + f64::MIN_POSITIVE) {
+        let (size, scale) = (step.abs(), x.abs());
+        // The quadratic estimate only without a tolerance: with one, `f`'s slope may be
+        // an approximation (an interpolant's), whose steps do not shrink quadratically.
+        if size <= tolerance.max(2.0 * f64::EPSILON * scale + f64::MIN_POSITIVE)
+            || (tolerance == 0.0
+                && size <= 1.5e-8 * scale
+                && size * size * size <= 0.25 * f64::EPSILON * scale * moved * moved)
+        {
             return next.clamp(lo, hi);
         }
         if hi - lo <= 2.0 * f64::EPSILON * hi.abs().max(lo.abs()) + f64::MIN_POSITIVE {
             return x;
         }
-        x = if next > lo && next < hi {
-            next
+        (x, moved) = if next > lo && next < hi {
+            (next, size)
         } else {
-            0.5 * (lo + hi)
+            (0.5 * (lo + hi), 0.0)
         };
     }
     x
@@ -146,6 +161,16 @@ mod tests {
         // still converges inside it.
         let r = newton_bracketed(|x| (x - 0.3, -1.0), 0.0, 1.0, -0.3, 0.7);
         assert!((r - 0.3).abs() < 1e-15, "{r}");
+        // Quadratic convergence is confirmed by the step sizes, not by one more evaluation:
+        // √2 to the last ulp in 5 evaluations from this bracket (6 with the confirmation).
+        let calls = Cell::new(0);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            (x * x - 2.0, 2.0 * x)
+        };
+        let r = newton_bracketed(f, 0.0, 2.0, -2.0, 2.0);
+        assert!((r - 2f64.sqrt()).abs() <= f64::EPSILON, "{r}");
+        assert_eq!(calls.get(), 5);
         // A root at an end.
         assert!(newton_bracketed(|x| (x, 1.0), 0.0, 1.0, 0.0, 1.0).abs() < 1e-15);
         // From a good guess Newton stops after few evaluations once its step is below

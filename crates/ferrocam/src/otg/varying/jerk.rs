@@ -52,7 +52,7 @@
 
 use core::cell::RefCell;
 
-use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase};
+use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase_to};
 use super::phase_plane::{
     CRUISE_CHECKS, Mirrored, ROOT_TOLERANCE, VaryingLimits, cruise_torque, rest_to_rest_duration,
     unmirror,
@@ -120,7 +120,14 @@ impl<L: Load> Frame<'_, L> {
         (u, dur): (f64, f64),
         extremes: Extremes,
     ) -> Result<([f64; 2], SpeedRange), OtgError> {
-        integrate_phase(self.load, &self.l, start, (u, dur, f64::NAN), extremes)
+        integrate_phase_to(
+            self.load,
+            &self.l,
+            start,
+            (u, dur, f64::NAN),
+            extremes,
+            JERK_RTOL,
+        )
     }
 
     /// The forward phases for switch `t1`: u_max until τ_max, then hold.
@@ -176,7 +183,7 @@ impl<L: Load> Frame<'_, L> {
             &self.l,
             (y1, tau1),
             &[(self.u_min, fall), (0.0, horizon)],
-            Extremes::Minima,
+            (Extremes::Minima, JERK_RTOL),
         ));
         let chain = |s: f64| -> Result<([f64; 2], SpeedRange), OtgError> {
             let b = self.brake(tau1, tau_goal, s);
@@ -230,6 +237,7 @@ impl<L: Load> Frame<'_, L> {
         from: f64,
         plan: &[(f64, f64); 7],
         t: f64,
+        rtol: f64,
     ) -> Result<([f64; 2], f64, f64, SpeedRange), OtgError> {
         let (mut y, mut tau) = ([from, 0.0], self.load.torque(from) / self.l.gear);
         let mut range = SpeedRange::new(y);
@@ -243,7 +251,14 @@ impl<L: Load> Frame<'_, L> {
                     tau = self.cruise_torque(y[0]);
                 }
             } else {
-                let (next, r) = self.phase((y, tau), (u, dt), Extremes::Both)?;
+                let (next, r) = integrate_phase_to(
+                    self.load,
+                    &self.l,
+                    (y, tau),
+                    (u, dt, f64::NAN),
+                    Extremes::Both,
+                    rtol,
+                )?;
                 y = next;
                 range.merge(&r);
                 tau += u * dt;
@@ -260,7 +275,7 @@ impl<L: Load> Frame<'_, L> {
     /// rest at `to` (within [`GOAL_GUARD`] of the span and of its largest speed; the plan's
     /// own accuracy is ~1e-10): a guard against a root taken across a discontinuity.
     fn verify(&self, from: f64, to: f64, plan: &[(f64, f64); 7]) -> Result<SpeedRange, OtgError> {
-        let (end, _, _, range) = self.run(from, plan, f64::INFINITY)?;
+        let (end, _, _, range) = self.run(from, plan, f64::INFINITY, JERK_RTOL)?;
         let landed = (end[0] - to).abs() <= GOAL_GUARD * (to - from).abs()
             && end[1].abs() <= GOAL_GUARD * range.magnitude();
         if landed {
@@ -416,10 +431,15 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
     pub fn at(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
         let t = t.clamp(0.0, self.duration);
         let (y, tau, u, _) = if self.sign > 0.0 {
-            Self::frame(self.load, &self.limits, 1.0).run(self.from, &self.phases, t)?
+            Self::frame(self.load, &self.limits, 1.0).run(self.from, &self.phases, t, QUERY_RTOL)?
         } else {
             let mirrored = Mirrored(self.load);
-            Self::frame(&mirrored, &self.limits, -1.0).run(-self.from, &self.phases, t)?
+            Self::frame(&mirrored, &self.limits, -1.0).run(
+                -self.from,
+                &self.phases,
+                t,
+                QUERY_RTOL,
+            )?
         };
         let state = AxisState {
             position: self.sign * y[0],
@@ -467,6 +487,19 @@ type Plan = (Phases, f64);
 /// Intervals of the scan of the stopping position over the switch t₁ ∈ [0, t_hi].
 const SWITCH_GRID: usize = 12;
 
+/// Relative tolerance of the time integration of the jerk-limited phases. At 1e-9 (the
+/// tolerance of the sampled mode) a plan on a spline-interpolated load (C² only: the 8(5)
+/// pair loses its order at the knots) ended 1.2e-9 rad/s off rest in an independent RK4
+/// replay (4.8e-8 with a cruise, a 1° table of the pendulum); at 1e-11 the plan's end is
+/// within 5e-10 of rest there, and the analytic loads lose nothing.
+const JERK_RTOL: f64 = 1e-11;
+
+/// Relative tolerance of the integration of [`VaryingJerkTrajectory::at`], one integration
+/// of the phases from the start: tighter than [`JERK_RTOL`], so that a query reproduces
+/// the plan rather than adding its own error (at [`JERK_RTOL`] it ended up to 6e-8 rad/s
+/// off rest on the table load at 1e-9, where the RK4 replay of the same plan gave 1.2e-9).
+const QUERY_RTOL: f64 = 1e-12;
+
 /// Relative tolerance of [`Frame::verify`]'s goal check.
 const GOAL_GUARD: f64 = 1e-7;
 
@@ -500,7 +533,7 @@ impl<L: Load> Frame<'_, L> {
             &self.l,
             ([m.from, 0.0], m.tau0),
             &rise,
-            Extremes::Nodes,
+            (Extremes::Nodes, JERK_RTOL),
         );
         let final_ramp = (m.tau_goal - self.l.torque_min) / self.u_max;
         let goal = Motion::new(
@@ -508,7 +541,7 @@ impl<L: Load> Frame<'_, L> {
             &self.l,
             ([m.to, 0.0], m.tau_goal),
             &[(-self.u_max, final_ramp), (0.0, m.horizon)],
-            Extremes::Nodes,
+            (Extremes::Nodes, JERK_RTOL),
         );
         Paths {
             forward: RefCell::new(forward),
@@ -633,7 +666,7 @@ impl<L: Load> Frame<'_, L> {
             &self.l,
             (y1, tau1),
             &[(self.u_min, fall)],
-            Extremes::Nodes,
+            (Extremes::Nodes, JERK_RTOL),
         ));
         let accel = |d: f64| {
             motion

@@ -90,12 +90,31 @@ pub(super) fn integrate_phase<L: Load>(
     (u, dur, first_step): (f64, f64, f64),
     extremes: Extremes,
 ) -> Result<([f64; 2], SpeedRange), OtgError> {
+    integrate_phase_to(
+        load,
+        l,
+        (y, tau),
+        (u, dur, first_step),
+        extremes,
+        PHASE_RTOL,
+    )
+}
+
+/// [`integrate_phase`] at the relative tolerance `rtol`.
+pub(super) fn integrate_phase_to<L: Load>(
+    load: &L,
+    l: &VaryingLimits,
+    (y, tau): ([f64; 2], f64),
+    (u, dur, first_step): (f64, f64, f64),
+    extremes: Extremes,
+    rtol: f64,
+) -> Result<([f64; 2], SpeedRange), OtgError> {
     let mut range = SpeedRange::new(y);
     if dur <= 0.0 {
         return Ok((y, range));
     }
     let rhs = phase_rhs(load, *l, tau, u);
-    let stepper = DormandPrince::new(&rhs, 0.0, y, dur, PHASE_RTOL).first_step(first_step);
+    let stepper = DormandPrince::new(&rhs, 0.0, y, dur, rtol).first_step(first_step);
     let end = stepper.run(&rhs, |a, b| {
         range.include(b.1);
         if let Some(extreme) = step_extreme(&rhs, &a, &b, extremes) {
@@ -199,6 +218,8 @@ pub(super) struct MotionPoint {
 #[derive(Clone, Copy)]
 pub(super) struct Motion {
     limits: VaryingLimits,
+    /// Relative tolerance of the integration.
+    rtol: f64,
     /// (torque rate [N·m/s], duration \[s\]) of each phase.
     phases: [(f64, f64); MOTION_PHASES],
     /// Torque \[N·m\] and time \[s\] at the start of each phase.
@@ -227,13 +248,13 @@ impl core::fmt::Debug for Motion {
 impl Motion {
     /// The motion from `y` with torque `tau` \[N·m\] through `phases` (torque rate, duration;
     /// at most [`MOTION_PHASES`], zero-length ones skipped), tracking `extremes` of the
-    /// speed inside the steps.
+    /// speed inside the steps, integrated at the relative tolerance `rtol`.
     pub(super) fn new<L: Load>(
         load: &L,
         limits: &VaryingLimits,
         (y, tau): ([f64; 2], f64),
         phases: &[(f64, f64)],
-        extremes: Extremes,
+        (extremes, rtol): (Extremes, f64),
     ) -> Self {
         let mut own = [(0.0, 0.0); MOTION_PHASES];
         let mut starts = [(tau, 0.0); MOTION_PHASES];
@@ -256,6 +277,7 @@ impl Motion {
         };
         let mut motion = Self {
             limits: *limits,
+            rtol,
             phases: own,
             starts,
             count,
@@ -302,7 +324,7 @@ impl Motion {
                 0.0,
                 y,
                 self.phases[phase].1,
-                PHASE_RTOL,
+                self.rtol,
             )
             .first_step(self.step)
         })
@@ -415,7 +437,7 @@ impl Motion {
             });
         }
         let rhs = self.rhs(load, phase);
-        let (y, _, f) = dormand_prince_step(&rhs, node.t, node.y, h, node.f, [PHASE_RTOL; 2]);
+        let (y, _, f) = dormand_prince_step(&rhs, node.t, node.y, h, node.f, [self.rtol; 2]);
         let mut range = node.range;
         range.include(y);
         if let Some(extreme) = step_extreme(
@@ -445,7 +467,7 @@ impl Motion {
             let phase = node.phase;
             let rhs = self.rhs(load, phase);
             let span = self.phases[phase].1 - node.t;
-            let mut stepper = DormandPrince::new(&rhs, node.t, node.y, span, PHASE_RTOL);
+            let mut stepper = DormandPrince::new(&rhs, node.t, node.y, span, self.rtol);
             while !stepper.done() {
                 let (s, y, f) = stepper.step(&rhs)?;
                 if self.starts[phase].1 + s > t {

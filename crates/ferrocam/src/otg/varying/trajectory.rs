@@ -14,7 +14,7 @@
 
 use super::motion::{Extremes, Motion};
 use super::phase_plane::{
-    BangPlan, Mirrored, VaryingLimits, cruise_torque, mirror_limits, rest_to_rest_plan,
+    BangPlan, Mirrored, PHASE_RTOL, VaryingLimits, cruise_torque, mirror_limits, rest_to_rest_plan,
 };
 use crate::load::Load;
 use crate::otg::{AxisState, OtgError};
@@ -83,7 +83,7 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
             l,
             ([sign * from, 0.0], l.torque_max),
             &[(0.0, plan.accel)],
-            Extremes::Nodes,
+            (Extremes::Nodes, PHASE_RTOL),
         );
         accel.extend_to(frame, plan.accel)?;
         let mut brake = Motion::new(
@@ -91,7 +91,7 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
             l,
             ([sign * to, 0.0], l.torque_min),
             &[(0.0, plan.brake)],
-            Extremes::Nodes,
+            (Extremes::Nodes, PHASE_RTOL),
         );
         brake.extend_to(frame, plan.brake)?;
         Ok(Self {
@@ -126,6 +126,16 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
     /// [`OtgError::Integration`] if the integration fails (only possible beyond the kept
     /// steps of a very long phase, which are integrated on from the last kept one).
     pub fn at(&self, t: f64) -> Result<AxisState, OtgError> {
+        Ok(self.at_with_rate(t)?.0)
+    }
+
+    /// [`Self::at`] and the torque rate [N·m/s] there: 0 where the torque is held at a
+    /// limit (it jumps at the switches), along the cruise the rate of its holding torque,
+    /// dτ_c/dθ · ω by a central difference over 1e-6 rad.
+    ///
+    /// # Errors
+    /// As [`Self::at`].
+    pub fn at_with_rate(&self, t: f64) -> Result<(AxisState, f64), OtgError> {
         if self.sign > 0.0 {
             self.at_in(self.load, t)
         } else {
@@ -133,14 +143,19 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
         }
     }
 
-    fn at_in<M: Load>(&self, load: &M, t: f64) -> Result<AxisState, OtgError> {
+    fn at_in<M: Load>(&self, load: &M, t: f64) -> Result<(AxisState, f64), OtgError> {
         let (s, l, p) = (self.sign, &self.limits, &self.plan);
         let t = t.clamp(0.0, p.duration());
+        let mut rate = 0.0;
         let (q, w, tau) = if t < p.accel {
             let y = self.accel.at_kept(load, t)?.y;
             (y[0], y[1], l.torque_max)
         } else if t < p.accel + p.cruise {
             let q = p.accel_end + l.speed_max * (t - p.accel);
+            const DQ: f64 = 1e-6;
+            let slope =
+                (cruise_torque(load, l, q + DQ) - cruise_torque(load, l, q - DQ)) / (2.0 * DQ);
+            rate = slope * l.speed_max;
             (q, l.speed_max, cruise_torque(load, l, q))
         } else if t < p.duration() {
             let y = self.brake.at_kept(load, p.duration() - t)?.y;
@@ -149,10 +164,11 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
             let q = s * self.to;
             (q, 0.0, load.torque(q) / l.gear)
         };
-        Ok(AxisState {
+        let state = AxisState {
             position: s * q,
             speed: s * w,
             torque: s * tau,
-        })
+        };
+        Ok((state, s * rate))
     }
 }
