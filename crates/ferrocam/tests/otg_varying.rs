@@ -1,16 +1,19 @@
 //! Varying dynamics without torque-rate limit against an independent fine-grid phase-plane
-//! integration (the TOPP reference of issue 7): J(q) = 0.01·(2 + cos q) kg·m²,
-//! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |ω| ≤ 20 rad/s, G = 1, rest to rest from 0.
+//! integration (the time-optimal path-parametrisation reference): J(q) = 0.01·(2 + cos q)
+//! kg·m², T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |ω| ≤ 20 rad/s, G = 1, rest to rest from 0;
+//! and the jerk-limited planner replayed on an independent RK4. Durations and refusals go
+//! through the front door `otg::plan`; the phase records, trajectories and the internals
+//! of the jerk-limited search through the planners' own types.
 
 use ferrocam::load::Load;
 use ferrocam::otg::{
-    VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingTrajectory,
-    rest_to_rest_duration, worst_case_execution,
+    Mode, VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingTrajectory,
+    worst_case_execution,
 };
 
 #[path = "common/true_model.rs"]
 mod true_model;
-use true_model::{JERK, LIMITS, Pendulum, rk4_step};
+use true_model::{JERK, LIMITS, Pendulum, planned_duration, rk4_step};
 
 /// Fine-grid phase plane of the pendulum with `limits`, from rest at `from` to rest at `to`
 /// (either direction): E = ω²/2 on a uniform grid of `n` intervals, forward from `from`
@@ -66,7 +69,8 @@ fn fine_grid_reference(limits: &VaryingLimits, the_move: (f64, f64)) -> f64 {
 #[test]
 fn durations_match_the_fine_grid_phase_plane() {
     for q_f in [1.0, 2.5] {
-        let ours = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, q_f).unwrap();
+        let ours =
+            planned_duration(&Pendulum, &LIMITS, None, (0.0, q_f), Mode::Continuous).unwrap();
         let reference = fine_grid_reference(&LIMITS, (0.0, q_f));
         let rel = (ours - reference).abs() / reference;
         println!("q_f = {q_f}: {ours:.12} s, fine grid {reference:.12} s, relative {rel:e}");
@@ -93,7 +97,7 @@ fn asymmetric_speed_range_against_the_fine_grid() {
         ..LIMITS
     };
     for (from, to) in [(0.0, 2.5), (0.0, -2.5), (2.5, 0.0), (-0.5, 1.4)] {
-        let ours = rest_to_rest_duration(&Pendulum, &range, from, to).unwrap();
+        let ours = planned_duration(&Pendulum, &range, None, (from, to), Mode::Continuous).unwrap();
         let reference = fine_grid_reference(&range, (from, to));
         let rel = (ours - reference).abs() / reference;
         let traj = VaryingTrajectory::new(&Pendulum, &range, from, to).unwrap();
@@ -122,8 +126,9 @@ fn asymmetric_speed_range_against_the_fine_grid() {
         assert!(peak <= w * (1.0 + 1e-9), "{from} → {to}: {peak}");
     }
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a;
-    let duration =
-        |l: &VaryingLimits, to: f64| rest_to_rest_duration(&Pendulum, l, 0.0, to).unwrap();
+    let duration = |l: &VaryingLimits, to: f64| {
+        planned_duration(&Pendulum, l, None, (0.0, to), Mode::Continuous).unwrap()
+    };
     assert!(same(duration(&range, 2.5), duration(&LIMITS, 2.5)));
     assert!(same(duration(&range, -2.5), duration(&slow, 2.5)));
     for (bad, name) in [(0.0, "speed_min"), (f64::NAN, "speed_min")] {
@@ -131,7 +136,7 @@ fn asymmetric_speed_range_against_the_fine_grid() {
             speed_min: bad,
             ..LIMITS
         };
-        let err = rest_to_rest_duration(&Pendulum, &l, 0.0, 1.0).unwrap_err();
+        let err = planned_duration(&Pendulum, &l, None, (0.0, 1.0), Mode::Continuous).unwrap_err();
         assert!(err.to_string().contains(name), "{err}");
     }
 }
@@ -143,7 +148,7 @@ fn bad_limits_name_the_position() {
         torque_min: -1.0,
         ..LIMITS
     };
-    let err = rest_to_rest_duration(&Pendulum, &weak, 0.0, 2.5).unwrap_err();
+    let err = planned_duration(&Pendulum, &weak, None, (0.0, 2.5), Mode::Continuous).unwrap_err();
     // T_l = 1.5 sin q exceeds 1 N·m on (asin(2/3), π − asin(2/3)) = (0.7297, 2.4119) rad;
     // the error names the first point there that one of the two paths evaluated.
     assert!(err.to_string().starts_with("at theta = "), "{err}");
@@ -154,9 +159,9 @@ fn bad_limits_name_the_position() {
         1.5 * theta.sin() > 1.0 && (hold - 1.5 * theta.sin()).abs() < 1e-15,
         "{theta} {hold}"
     );
-    assert!(rest_to_rest_duration(&Pendulum, &LIMITS, 1.0, 1.0).is_err());
+    assert!(planned_duration(&Pendulum, &LIMITS, None, (1.0, 1.0), Mode::Continuous).is_err());
     // The move back is planned mirrored (q = −θ); its error is in the caller's frame.
-    let err = rest_to_rest_duration(&Pendulum, &weak, 2.5, 0.0).unwrap_err();
+    let err = planned_duration(&Pendulum, &weak, None, (2.5, 0.0), Mode::Continuous).unwrap_err();
     let ferrocam::otg::OtgError::NotHoldable { theta, hold, .. } = err else {
         panic!("{err}");
     };
@@ -182,12 +187,13 @@ fn bad_limits_name_the_position() {
 /// constant plan is slower than the exact one.
 #[test]
 fn backward_move_and_worst_case() {
-    let there = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 2.5).unwrap();
-    let back = rest_to_rest_duration(&Pendulum, &LIMITS, 2.5, 0.0).unwrap();
+    let there = planned_duration(&Pendulum, &LIMITS, None, (0.0, 2.5), Mode::Continuous).unwrap();
+    let back = planned_duration(&Pendulum, &LIMITS, None, (2.5, 0.0), Mode::Continuous).unwrap();
     // The model is invariant under time reversal (θ̈ and θ̇² keep their signs) and the torque
     // limits are symmetric, so the move back takes as long; and q → −q maps 0 → −2.5 onto
     // 0 → 2.5 (J even, T_l odd). 1e-9: integration tolerance.
-    let mirrored = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, -2.5).unwrap();
+    let mirrored =
+        planned_duration(&Pendulum, &LIMITS, None, (0.0, -2.5), Mode::Continuous).unwrap();
     assert!(
         (mirrored - there).abs() < 1e-9 * there,
         "{mirrored} {there}"
@@ -293,7 +299,8 @@ fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
         // 20 000 RK4 steps per phase (h ≤ 3 µs): global error ~h⁴ ≪ 1e-12.
         let (end, peak, cruise_excess) = simulate(&Pendulum, &JERK, from, &phases, 20_000);
         let tau_end = Pendulum.torque(from) + phases.iter().map(|p| p.0 * p.1).sum::<f64>();
-        let topp = rest_to_rest_duration(&Pendulum, &LIMITS, from, to).unwrap();
+        let topp =
+            planned_duration(&Pendulum, &LIMITS, None, (from, to), Mode::Continuous).unwrap();
         println!(
             "{from} → {to} rad: {:.9} s (no torque-rate limit {topp:.9} s), end θ error {:.1e}, ω {:.1e}, τ error {:.1e}, peak speed {peak:.3} rad/s, cruise {:.6} s",
             traj.duration(),
@@ -639,7 +646,7 @@ fn large_torque_rate_tends_to_the_topp_duration() {
         ..JERK
     };
     let traj = VaryingJerkTrajectory::new(&Pendulum, &fast, 0.0, 1.0).unwrap();
-    let topp = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 1.0).unwrap();
+    let topp = planned_duration(&Pendulum, &LIMITS, None, (0.0, 1.0), Mode::Continuous).unwrap();
     let extra = traj.duration() - topp;
     println!(
         "u = 1e6: {} s, TOPP {topp} s, extra {extra:e} s",
@@ -659,7 +666,7 @@ fn jerk_limited_cruise() {
         ..JERK
     };
     let traj = VaryingJerkTrajectory::new(&Pendulum, &fast, 0.0, 2.5).unwrap();
-    let topp = rest_to_rest_duration(&Pendulum, &LIMITS, 0.0, 2.5).unwrap();
+    let topp = planned_duration(&Pendulum, &LIMITS, None, (0.0, 2.5), Mode::Continuous).unwrap();
     let extra = traj.duration() - topp;
     println!(
         "2.5 rad, u = 1e6: {} s, TOPP {topp} s, extra {extra:e} s",
@@ -706,7 +713,7 @@ fn bad_loads_name_the_position() {
         })
         .collect();
     let table = TableLoad::new(&rows).unwrap();
-    let err = rest_to_rest_duration(&table, &LIMITS, 0.0, 1.5).unwrap_err();
+    let err = planned_duration(&table, &LIMITS, None, (0.0, 1.5), Mode::Continuous).unwrap_err();
     assert!(err.to_string().contains("1.5"), "{err}");
     let err = VaryingJerkTrajectory::new(&table, &JERK, 0.2, -0.1).unwrap_err();
     assert!(err.to_string().contains("-0.1"), "{err}");
@@ -717,7 +724,7 @@ fn bad_loads_name_the_position() {
             (0.01 - 0.02 * q, -0.02)
         }
     }
-    let err = rest_to_rest_duration(&Negative, &LIMITS, 0.0, 1.0).unwrap_err();
+    let err = planned_duration(&Negative, &LIMITS, None, (0.0, 1.0), Mode::Continuous).unwrap_err();
     println!("{err}");
     let theta = match err {
         ferrocam::otg::OtgError::NonPositiveInertia { theta, .. } => theta,
@@ -857,7 +864,8 @@ fn unlimited_rate_trajectory_replays_to_the_goal() {
     cases.push((&reference, stroke_limits, d, 0.0));
     for (load, limits, from, to) in cases {
         let traj = VaryingTrajectory::new(&load, &limits, from, to).unwrap();
-        let expected = rest_to_rest_duration(&load, &limits, from, to).unwrap();
+        let expected =
+            planned_duration(&load, &limits, None, (from, to), Mode::Continuous).unwrap();
         assert_eq!(traj.duration(), expected);
         let (end, gap, peak, excess) = replay(&load, &limits, &traj, from, to, 20_000);
         println!(
@@ -928,7 +936,7 @@ fn unlimited_rate_cruise_beyond_the_torque_limit_is_refused() {
         assert!((torque - 2.5 * (theta - 10.0)).abs() < 1e-12, "{err}");
         assert!(torque.abs() > 10.0, "{err}");
         assert!(err.to_string().starts_with("at theta = "), "{err}");
-        assert!(rest_to_rest_duration(&Bowl, &limits, from, to).is_err());
+        assert!(planned_duration(&Bowl, &limits, None, (from, to), Mode::Continuous).is_err());
     }
 }
 

@@ -1,12 +1,16 @@
-//! The varying-dynamics test axis of issue 7 — the pendulum J(q) = 0.01·(2 + cos q) kg·m²,
+//! The varying-dynamics test axis — the pendulum J(q) = 0.01·(2 + cos q) kg·m²,
 //! T_l(q) = 1.5 sin q N·m with |τ| ≤ 10 N·m, |ω| ≤ 20 rad/s, G = 1 (and |u| ≤ 1000 N·m/s
 //! where jerk-limited) — and the independent integrator the tests replay plans with: a
 //! classical fixed-step RK4 of the true model J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ
-//! (SPEC §5–§6), written apart from the library's adaptive Dormand–Prince.
+//! written apart from the library's adaptive Dormand–Prince; and the front door
+//! [`plan`] for the tests of planner results.
 #![allow(dead_code)]
 
 use ferrocam::load::Load;
-use ferrocam::otg::{VaryingJerkLimits, VaryingLimits};
+use ferrocam::otg::{
+    AxisState, Bounds, Input, Limits, Mode, OtgError, OtgTarget, VaryingJerkLimits, VaryingLimits,
+    plan,
+};
 
 #[derive(Debug)]
 pub struct Pendulum;
@@ -53,4 +57,43 @@ pub fn rk4_step(
     let k3 = f(t0 + h / 2.0, add(y, k2, h / 2.0));
     let k4 = f(t0 + h, add(y, k3, h));
     core::array::from_fn(|d| y[d] + h / 6.0 * (k1[d] + 2.0 * k2[d] + 2.0 * k3[d] + k4[d]))
+}
+
+/// The duration [s] of the rest-to-rest move `from` → `to` [rad] of `load` with `limits` and
+/// the torque-rate bounds `torque_rate` (min, max) [N·m/s] if any, planned through the front
+/// door [`plan`] in `mode`.
+pub fn planned_duration<L: Load>(
+    load: &L,
+    limits: &VaryingLimits,
+    torque_rate: Option<(f64, f64)>,
+    (from, to): (f64, f64),
+    mode: Mode,
+) -> Result<f64, OtgError> {
+    let input = Input {
+        load,
+        inertia: limits.constant_inertia,
+        gear: limits.gear,
+        start: AxisState {
+            position: from,
+            speed: 0.0,
+            torque: load.torque(from) / limits.gear,
+        },
+        target: OtgTarget {
+            position: to,
+            speed: 0.0,
+        },
+        limits: Limits {
+            torque_rate: torque_rate.map(|(min, max)| Bounds { min, max }),
+            torque: Bounds {
+                min: limits.torque_min,
+                max: limits.torque_max,
+            },
+            speed: Bounds {
+                min: limits.speed_min,
+                max: limits.speed_max,
+            },
+        },
+        mode,
+    };
+    Ok(plan(&input)?.duration())
 }
