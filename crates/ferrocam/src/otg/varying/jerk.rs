@@ -19,9 +19,9 @@
 //! scan interval is missed), not the time-optimal control of the lobed axis, which may
 //! need several switches (accelerating again after a lobe) that this structure cannot
 //! express; such moves may be refused. Every phase is integrated in time with the adaptive
-//! Dormand–Prince 8(5) integration of the varying module (relative tolerance 1e-9 on θ and
-//! ω: on 300 random lobed phases within 6.7e-11 of the converged result, against 4.5e-10
-//! for the 5(4) pair at 1e-10); torque and torque rate are exact by construction
+//! Dormand–Prince 8(5) integration of the varying module (relative tolerance 1e-11 on θ and
+//! ω, [`JERK_RTOL`]: the tolerance that keeps a plan's end within 1e-9 of rest on a
+//! spline-interpolated load too); torque and torque rate are exact by construction
 //! (piecewise-linear torque).
 //!
 //! The search keeps what its trials share: the forward path and the goal's path (from rest
