@@ -52,7 +52,7 @@
 
 use core::cell::RefCell;
 
-use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase_to};
+use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase};
 use super::phase_plane::{
     CRUISE_CHECKS, Mirrored, ROOT_TOLERANCE, VaryingLimits, cruise_torque, rest_to_rest_duration,
     unmirror,
@@ -120,7 +120,7 @@ impl<L: Load> Frame<'_, L> {
         (u, dur): (f64, f64),
         extremes: Extremes,
     ) -> Result<([f64; 2], SpeedRange), OtgError> {
-        integrate_phase_to(
+        integrate_phase(
             self.load,
             &self.l,
             start,
@@ -251,7 +251,7 @@ impl<L: Load> Frame<'_, L> {
                     tau = self.cruise_torque(y[0]);
                 }
             } else {
-                let (next, r) = integrate_phase_to(
+                let (next, r) = integrate_phase(
                     self.load,
                     &self.l,
                     (y, tau),

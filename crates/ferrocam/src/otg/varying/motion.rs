@@ -76,7 +76,7 @@ fn phase_rhs<L: Load>(
 }
 
 /// [θ, ω] of the true model after `dur` \[s\] from `y` with the torque τ(t) = `tau` + `u` t,
-/// by the adaptive Dormand–Prince integration in time (relative tolerance [`PHASE_RTOL`]),
+/// by the adaptive Dormand–Prince integration in time (relative tolerance `rtol`),
 /// and the extremes of the speed on the way: at the accepted steps, and within a step where
 /// the acceleration changes sign ([`step_extreme`]) as `extremes` asks. With `u` = 0 and `y` at rest this is
 /// also the time-reversed motion (the model is even in θ̇): from rest at the goal it runs
@@ -84,24 +84,6 @@ fn phase_rhs<L: Load>(
 /// `first_step` \[s\] if it is finite and > 0 (a sample time: one step), else a sixteenth
 /// of the phase.
 pub(super) fn integrate_phase<L: Load>(
-    load: &L,
-    l: &VaryingLimits,
-    (y, tau): ([f64; 2], f64),
-    (u, dur, first_step): (f64, f64, f64),
-    extremes: Extremes,
-) -> Result<([f64; 2], SpeedRange), OtgError> {
-    integrate_phase_to(
-        load,
-        l,
-        (y, tau),
-        (u, dur, first_step),
-        extremes,
-        PHASE_RTOL,
-    )
-}
-
-/// [`integrate_phase`] at the relative tolerance `rtol`.
-pub(super) fn integrate_phase_to<L: Load>(
     load: &L,
     l: &VaryingLimits,
     (y, tau): ([f64; 2], f64),

@@ -51,7 +51,9 @@ use alloc::vec::Vec;
 
 use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
 use super::motion::{Extremes, SpeedRange, integrate_phase};
-use super::phase_plane::{Mirrored, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror};
+use super::phase_plane::{
+    Mirrored, PHASE_RTOL, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror,
+};
 use crate::load::Load;
 use crate::otg::OtgError;
 use crate::otg::Sample;
@@ -247,7 +249,7 @@ fn run<L: Load>(
             position: y[0],
             speed: y[1],
         });
-        let (end, pk) = integrate_phase(load, l, (y, tau), (u, h, h), Extremes::Both)?;
+        let (end, pk) = integrate_phase(load, l, (y, tau), (u, h, h), Extremes::Both, PHASE_RTOL)?;
         range.merge(&pk);
         range.include(end);
         y = end;
@@ -539,6 +541,7 @@ impl VaryingSampledTrajectory {
             ([s.position, s.speed], s.torque),
             (s.torque_rate, dt, dt),
             Extremes::Nodes,
+            PHASE_RTOL,
         )?;
         Ok(Sample {
             time: s.time + dt,
