@@ -74,7 +74,7 @@ fn durations_match_the_fine_grid_phase_plane() {
         let reference = fine_grid_reference(&LIMITS, (0.0, q_f));
         let rel = (ours - reference).abs() / reference;
         println!("q_f = {q_f}: {ours:.12} s, fine grid {reference:.12} s, relative {rel:e}");
-        // 1e-5: the issue's bound; the grid itself is good to ~1e-8 after extrapolation.
+        // 1e-5: the bound the planner was specified to; the grid itself is good to ~1e-8 after extrapolation.
         assert!(rel < 1e-5, "{q_f}: {ours} vs {reference}");
     }
 }
@@ -309,7 +309,7 @@ fn jerk_limited_pendulum_reaches_the_goal_within_the_limits() {
             tau_end - Pendulum.torque(to),
             phases[3].1
         );
-        // 1e-9: the issue's bound; the integration tolerance is 1e-10 relative.
+        // 1e-9: the bound the planner was specified to; the integration tolerance is 1e-11 relative.
         assert!((end[0] - to).abs() < 1e-9, "{end:?}");
         assert!(end[1].abs() < 1e-9, "{end:?}");
         assert!((tau_end - Pendulum.torque(to)).abs() < 1e-9);
@@ -562,7 +562,7 @@ fn lobed_duration_is_monotone_in_the_speed_limit() {
 }
 
 /// With constant J and T_l the varying planner must reproduce the closed-form constant
-/// planner (issue 6), including asymmetric torque-rate limits.
+/// planner, including asymmetric torque-rate limits.
 #[test]
 fn jerk_limited_constant_load_matches_the_closed_form() {
     use ferrocam::otg::{AxisState, ContinuousTrajectory, OtgAxis, OtgLimits, OtgTarget};

@@ -1,18 +1,20 @@
-//! The sampled mode under varying dynamics (issue 7), replayed by an independent fixed-step
+//! The sampled mode under varying dynamics, replayed by an independent fixed-step
 //! RK4 on the true model J(θ) θ̈ + ½ J'(θ) θ̇² + T_l(θ) = G τ with the samples' torque rates
 //! held over each sample: within all limits (at and between samples) to 1e-9, at the goal,
 //! and no faster than the continuous plan. Pendulum: J(q) = 0.01·(2 + cos q) kg·m²,
-//! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |u| ≤ 1000 N·m/s, |ω| ≤ 20 rad/s, G = 1.
+//! T_l(q) = 1.5 sin q N·m, |τ| ≤ 10 N·m, |u| ≤ 1000 N·m/s, |ω| ≤ 20 rad/s, G = 1. Every
+//! move checked is also planned through the front door `otg::plan`, which must reach the
+//! same planner (the same duration); the samples are checked on the planner's own type.
 
 use ferrocam::load::Load;
 use ferrocam::otg::{
-    Sample, VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits, VaryingSampledTrajectory,
-    rest_to_rest_duration,
+    Mode, Sample, VaryingJerkLimits, VaryingJerkTrajectory, VaryingLimits,
+    VaryingSampledTrajectory, rest_to_rest_duration,
 };
 
 #[path = "common/true_model.rs"]
 mod true_model;
-use true_model::{JERK, Pendulum, rk4_step};
+use true_model::{JERK, Pendulum, planned_duration, rk4_step};
 
 /// Result of a replay: the end state and the worst relative limit excesses.
 struct Replay {
@@ -87,6 +89,11 @@ fn check(
 ) -> (usize, f64, usize) {
     let traj = VaryingSampledTrajectory::new(load, limits, from, to, h).unwrap();
     let rate = Some((limits.torque_rate_min, limits.torque_rate_max));
+    if !load.is_constant() {
+        let mode = Mode::Sampled { sample_time: h };
+        let front = planned_duration(load, &limits.base, rate, (from, to), mode).unwrap();
+        assert_eq!(front, traj.duration(), "{from} → {to}");
+    }
     check_traj(load, &limits.base, rate, &traj, (from, to), n)
 }
 
@@ -259,10 +266,14 @@ fn sampled_asymmetric_speed_range() {
 fn bad_sample_time_is_refused() {
     let err = VaryingSampledTrajectory::new(&Pendulum, &JERK, 0.0, 1.0, -1e-3).unwrap_err();
     assert!(err.to_string().contains("sample_time"), "{err}");
+    let rate = Some((JERK.torque_rate_min, JERK.torque_rate_max));
+    let mode = Mode::Sampled { sample_time: -1e-3 };
+    let err = planned_duration(&Pendulum, &JERK.base, rate, (0.0, 1.0), mode).unwrap_err();
+    assert!(err.to_string().contains("sample_time"), "{err}");
 }
 
 /// A constant load against the constant-dynamics sampled mode (`SampledTrajectory`, the
-/// thesis's exact sampled construction, time-optimal on the grid): the varying sampled mode
+/// exact sampled construction of Bäckström (2014), time-optimal on the grid): the varying sampled mode
 /// can never use fewer samples, and its samples are reported next to it. Also very coarse
 /// samples (a move of 4 samples).
 #[test]
@@ -291,6 +302,12 @@ fn constant_load_against_the_constant_sampled_mode() {
             "constant J, 0 → {to} rad, h = {h}: varying sampled {n}, constant sampled {m} samples"
         );
         assert!(n >= m, "{n} < {m}");
+        // The front door gives a constant load with a torque-rate limit the constant
+        // sampled mode.
+        let mode = Mode::Sampled { sample_time: h };
+        let rate = Some((limits.torque_rate_min, limits.torque_rate_max));
+        let front = planned_duration(&load, &limits.base, rate, (0.0, to), mode).unwrap();
+        assert_eq!(front, exact.duration());
         check(&load, &limits, 0.0, to, h, 40);
     }
 }
@@ -318,6 +335,9 @@ fn sampled(
         // plane in `otg_varying.rs`).
         let t0 = rest_to_rest_duration(load, base, from, to).unwrap();
         assert_eq!(traj.continuous_duration(), t0);
+        let mode = Mode::Sampled { sample_time: h };
+        let front = planned_duration(load, base, None, (from, to), mode).unwrap();
+        assert_eq!(front, traj.duration());
         check_traj(load, base, None, &traj, (from, to), 20)
     };
     println!("  torque-rate limit {rate:?} N·m/s: {n} samples, +{extra} beyond ⌈T/h⌉");
