@@ -1,7 +1,7 @@
 //! Generic numerical building blocks, each with its own tests: Chebyshev series (Clenshaw
 //! evaluation with derivatives, interpolation), Gauss–Legendre quadrature, bracketed 1-D
 //! extremum finders, bracketed root finders, ODE integrators (RK4, adaptive
-//! Dormand–Prince), small dense linear algebra (products, Cholesky inverse, matrix
+//! Dormand–Prince 8(5)), small dense linear algebra (products, Cholesky inverse, matrix
 //! exponential), complex numbers and three-vectors ([`vec3`]). All fixed-size, no
 //! allocation, `no_std`.
 
@@ -18,6 +18,6 @@ pub use complex::Complex;
 pub use extremum::{maximize, stationary_bracketed};
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
 pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
-pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, integrate, rk4_step};
-pub use roots::{illinois, illinois_from, newton_bracketed};
+pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, rk4_step};
+pub use roots::{illinois, illinois_from, newton_bracketed, newton_from};
 pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

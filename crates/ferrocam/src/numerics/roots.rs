@@ -19,13 +19,39 @@
 /// ```
 pub fn newton_bracketed(
     f: impl Fn(f64) -> (f64, f64),
-    mut lo: f64,
-    mut hi: f64,
+    lo: f64,
+    hi: f64,
     f_lo: f64,
     f_hi: f64,
 ) -> f64 {
+    newton_from(f, (lo, hi), (f_lo, f_hi), f64::NAN, 0.0)
+}
+
+/// [`newton_bracketed`] from the first guess `start` (the secant point of the bracket if
+/// `start` is not inside it), stopping once a step moves less than `tolerance` (or to
+/// machine precision; the quadratic estimate of [`newton_bracketed`] only with `tolerance`
+/// 0): for a good guess, such as an interpolant's root, usually three or four evaluations. Returns the point after the last step, within `tolerance` of the
+/// last point evaluated.
+///
+/// ```
+/// use ferrocam::numerics::newton_from;
+/// let f = |x: f64| (x * x - 2.0, 2.0 * x);
+/// let r = newton_from(f, (0.0, 2.0), (-2.0, 2.0), 1.4, 1e-12);
+/// assert!((r - 2f64.sqrt()).abs() < 1e-12);
+/// ```
+pub fn newton_from(
+    f: impl Fn(f64) -> (f64, f64),
+    (mut lo, mut hi): (f64, f64),
+    (f_lo, f_hi): (f64, f64),
+    start: f64,
+    tolerance: f64,
+) -> f64 {
     let rising = f_hi > f_lo;
-    let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    let mut x = if start > lo && start < hi {
+        start
+    } else {
+        (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+    };
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
@@ -45,8 +71,11 @@ pub fn newton_bracketed(
         let step = fx / slope;
         let next = x - step;
         let (size, scale) = (step.abs(), x.abs());
-        if size <= 2.0 * f64::EPSILON * scale + f64::MIN_POSITIVE
-            || (size <= 1.5e-8 * scale
+        // The quadratic estimate only without a tolerance: with one, `f`'s slope may be
+        // an approximation (an interpolant's), whose steps do not shrink quadratically.
+        if size <= tolerance.max(2.0 * f64::EPSILON * scale + f64::MIN_POSITIVE)
+            || (tolerance == 0.0
+                && size <= 1.5e-8 * scale
                 && size * size * size <= 0.25 * f64::EPSILON * scale * moved * moved)
         {
             return next.clamp(lo, hi);
@@ -162,5 +191,20 @@ mod tests {
         assert_eq!(calls.get(), 5);
         // A root at an end.
         assert!(newton_bracketed(|x| (x, 1.0), 0.0, 1.0, 0.0, 1.0).abs() < 1e-15);
+        // From a good guess Newton stops after few evaluations once its step is below
+        // the tolerance; from a guess outside the bracket it starts at the secant point.
+        let calls = Cell::new(0);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            (x.exp() - 2.0, x.exp())
+        };
+        let r = newton_from(f, (0.0, 1.0), (-1.0, 0.718), 0.69, 1e-13);
+        assert!(
+            (r - 2f64.ln()).abs() < 1e-13 && calls.get() <= 4,
+            "{r} {}",
+            calls.get()
+        );
+        let r = newton_from(f, (0.0, 1.0), (-1.0, 0.718), 7.0, 1e-13);
+        assert!((r - 2f64.ln()).abs() < 1e-13, "{r}");
     }
 }

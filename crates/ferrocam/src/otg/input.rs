@@ -264,24 +264,18 @@ impl<L: Load> Input<L> {
         )
     }
 
-    /// The limits of the varying-dynamics planners.
-    pub(crate) fn varying_limits(&self) -> Result<VaryingLimits, OtgError> {
+    /// The limits of the varying-dynamics planners (the speed range need not be symmetric:
+    /// a move cruises at the limit of its direction).
+    pub(crate) fn varying_limits(&self) -> VaryingLimits {
         let l = &self.limits;
-        if l.speed.min != -l.speed.max {
-            return Err(InvalidValue::new(
-                "speed_min",
-                "equal to -speed_max for a position-dependent load or without a torque-rate limit",
-                l.speed.min,
-            )
-            .into());
-        }
-        Ok(VaryingLimits {
+        VaryingLimits {
             constant_inertia: self.inertia,
             gear: self.gear,
             torque_min: l.torque.min,
             torque_max: l.torque.max,
+            speed_min: l.speed.min,
             speed_max: l.speed.max,
-        })
+        }
     }
 
     /// For a planner that moves from rest to rest: the start at rest holding the load, the

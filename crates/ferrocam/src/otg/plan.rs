@@ -53,7 +53,7 @@ pub fn plan<L: Load>(input: &Input<L>) -> Result<Trajectory<'_, L>, OtgError> {
         }
         (_, rate) => {
             input.check_rest_to_rest()?;
-            let base = input.varying_limits()?;
+            let base = input.varying_limits();
             let jerk = rate.map(|u| VaryingJerkLimits {
                 base,
                 torque_rate_min: u.min,
@@ -145,7 +145,7 @@ pub struct WorstCase {
 pub fn worst_case<L: Load>(input: &Input<L>) -> Result<Option<WorstCase>, OtgError> {
     input.validate()?;
     input.check_rest_to_rest()?;
-    let base = input.varying_limits()?;
+    let base = input.varying_limits();
     let (from, to) = (input.start.position, input.target.position);
     Ok(match input.limits.torque_rate {
         None => super::varying::phase_plane::worst_case_duration(&input.load, &base, from, to)?

@@ -244,7 +244,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
                 Ok(sample(t, s, u))
             }
             #[cfg(feature = "alloc")]
-            Kind::VaryingSampled(v) => v.at(&self.input.load, &self.input.varying_limits()?, t),
+            Kind::VaryingSampled(v) => v.at(&self.input.load, &self.input.varying_limits(), t),
             Kind::Synced(p) => {
                 let (s, u) = p.at(t);
                 Ok(sample(t, s, u))
