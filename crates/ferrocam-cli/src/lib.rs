@@ -1,7 +1,7 @@
 //! The infrastructure every `ferrocam` command shares: the TOML configuration
 //! ([`config`]), shared arguments ([`args`]), named CSV columns ([`columns`]), all-or-nothing output files and CSV ([`output`]),
-//! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]) and a progress bar
-//! ([`progress`]). The commands themselves live
+//! SVG/PNG plots ([`plot`]), self-contained HTML reports ([`report`]), a progress bar
+//! ([`progress`]) and the jobs that more than one front end runs ([`online`], [`simulate`]). The commands themselves live
 //! in the binary (`src/commands/<name>.rs`, each with `Args` and `run`).
 //!
 //! A command typically reads:
@@ -29,7 +29,9 @@
 pub mod args;
 pub mod columns;
 pub mod config;
+pub mod online;
 pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod simulate;

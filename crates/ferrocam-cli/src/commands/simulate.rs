@@ -7,30 +7,17 @@ use std::fmt::Write as _;
 
 use anyhow::{Context, Result};
 use ferrocam::load::Load;
-use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
-use ferrocam::profile::{Chebyshev, Direction};
 use ferrocam::sim::{
-    Excitation, Experiment, ExperimentSample, MovementSummary, OneMass, Plant, Prbs, Sample,
-    Simulation, SimulationConfig, TwoMass, phase_name, summarize,
+    Excitation, Experiment, ExperimentSample, MovementSummary, OneMass, Prbs, Sample, TwoMass,
+    phase_name, summarize,
 };
 use ferrocam_cli::args::CommonArgs;
-use ferrocam_cli::config::optimize::Directions;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
 use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::plot::{Figure, Panel};
-use ferrocam_cli::progress::Progress;
+use ferrocam_cli::simulate::{self, COLUMNS, MAX_TRACE_SAMPLES, ProfileChoice, row};
 use serde::Serialize;
-
-/// Which profiles the movements use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ProfileChoice {
-    /// The quintic cheb5 profile forward and backward (paper §2.2).
-    Cheb5,
-    /// The energy-optimal profiles of `[optimize]` (degree, direction) for the configured
-    /// load, load torque included; a direction not optimized keeps cheb5.
-    Optimized,
-}
 
 /// Arguments of `ferrocam simulate`.
 #[derive(clap::Args)]
@@ -111,25 +98,6 @@ struct ExperimentArgs {
     speed: f64,
 }
 
-/// Columns of `trace.csv` (SI units; speed and torque as measured).
-const COLUMNS: [&str; 12] = [
-    "t",
-    "theta_ref",
-    "theta",
-    "theta_load",
-    "speed",
-    "torque",
-    "torque_inj",
-    "x_ab",
-    "x_b",
-    "x_ba",
-    "x_a",
-    "x_est",
-];
-
-/// Samples between progress-bar updates.
-const PROGRESS_STEP: u64 = 4000;
-
 #[derive(Serialize)]
 struct MovementJson {
     cycle: u32,
@@ -178,33 +146,16 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let section = &config.simulation;
     let cycles = args.cycles.unwrap_or(section.cycles);
-    anyhow::ensure!(
-        cycles >= 1,
-        "{name}: the number of cycles must be >= 1, got {cycles}"
-    );
-    let sim_config = config.simulation_config(&machine, args.estimate, args.noise)?;
-    let load: &dyn Load = &*machine.load;
-    let stroke = machine.cycle.stroke;
-    let (forward, backward) =
-        profiles(&config, &machine, args.profile).with_context(|| format!("{name}: [optimize]"))?;
-    let context = || format!("{name}: [simulation], [controller], [estimation] and [cycle]");
-    let trace = match section.plant {
-        PlantKind::TwoMass => {
-            let mut plant = TwoMass::new(&machine.axis, load, stroke).with_context(context)?;
-            if let Some(f) = friction {
-                plant = plant.with_friction(f).with_context(context)?;
-            }
-            simulate(sim_config, plant, load, (forward, backward), cycles)
-        }
-        PlantKind::OneMass => {
-            let mut plant = OneMass::new(&machine.axis, load, stroke).with_context(context)?;
-            if let Some(f) = friction {
-                plant = plant.with_friction(f).with_context(context)?;
-            }
-            simulate(sim_config, plant, load, (forward, backward), cycles)
-        }
-    }
-    .with_context(context)?;
+    let trace = simulate::trace(
+        &config,
+        &machine,
+        &simulate::Run {
+            cycles,
+            profile: args.profile,
+            estimate: args.estimate,
+            noise: args.noise,
+        },
+    )?;
 
     let out = OutDir::create(&args.common.out)?;
     out.write_csv("trace.csv", &COLUMNS, trace.iter().map(row))?;
@@ -261,91 +212,6 @@ pub fn run(args: &Args) -> Result<()> {
         args.common.out.display()
     )?;
     print(&text)
-}
-
-/// The forward and backward profiles for `choice`.
-fn profiles(
-    config: &Config,
-    machine: &Machine,
-    choice: ProfileChoice,
-) -> Result<(Chebyshev, Chebyshev)> {
-    let cheb5 = (
-        Chebyshev::cheb5(Direction::Forward),
-        Chebyshev::cheb5(Direction::Backward),
-    );
-    if choice == ProfileChoice::Cheb5 {
-        return Ok(cheb5);
-    }
-    let best = optimize_cycle(
-        &*machine.load,
-        machine.axis.rotor_inertia,
-        &machine.cycle,
-        config.optimize.degree,
-        config.optimize.load_torque(),
-        &OptimizeOptions::default(),
-    )?;
-    let direction = config.optimize.direction;
-    let forward = if direction == Directions::Backward {
-        cheb5.0
-    } else {
-        best.forward.profile
-    };
-    let backward = if direction == Directions::Forward {
-        cheb5.1
-    } else {
-        best.backward.profile
-    };
-    Ok((forward, backward))
-}
-
-/// The most samples a trace may have (it is kept in memory and written to `trace.csv`):
-/// 4·10⁶ samples are 1000 s of machine time at 0.25 ms.
-const MAX_TRACE_SAMPLES: u64 = 4_000_000;
-
-/// Runs `cycles` cycles on `plant` with feedforward model `model`, with a progress bar.
-fn simulate<P: Plant>(
-    config: SimulationConfig,
-    plant: P,
-    model: &dyn Load,
-    (forward, backward): (Chebyshev, Chebyshev),
-    cycles: u32,
-) -> Result<Vec<Sample>> {
-    let mut sim = Simulation::new(config, plant, model, forward, backward)?;
-    let nominal: u64 = (1..=cycles)
-        .map(|c| sim.sequencer().nominal_cycle_samples(c))
-        .sum();
-    anyhow::ensure!(
-        nominal <= MAX_TRACE_SAMPLES,
-        "{cycles} cycles are {nominal} samples, more than the {MAX_TRACE_SAMPLES} a trace may have (use fewer --cycles)"
-    );
-    let progress = Progress::new(nominal, "simulating");
-    let mut trace = Vec::with_capacity(nominal as usize);
-    sim.run_cycles_with(cycles, |_, s| {
-        trace.push(*s);
-        if s.index % PROGRESS_STEP == PROGRESS_STEP - 1 {
-            progress.inc(PROGRESS_STEP);
-        }
-    });
-    progress.finish();
-    Ok(trace)
-}
-
-fn row(s: &Sample) -> [f64; 12] {
-    let flag = |b: bool| f64::from(u8::from(b));
-    [
-        s.time,
-        s.theta_ref,
-        s.theta,
-        s.theta_load,
-        s.speed_measured,
-        s.torque_measured,
-        s.torque_injection,
-        flag(s.flags.forward),
-        flag(s.flags.rest_b),
-        flag(s.flags.backward),
-        flag(s.flags.rest_a),
-        flag(s.flags.estimation),
-    ]
 }
 
 /// Position, speed, torque and x_est over time.

@@ -131,9 +131,21 @@ impl Config {
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read config file {}", path.display()))?;
-        let mut config: Self = toml::from_str(&text)
-            .with_context(|| format!("invalid config file {}", path.display()))?;
-        config.source = Some(path.to_path_buf());
+        Self::from_toml(&text, Some(path))
+    }
+
+    /// Parses the TOML `text`; `source` is the file it stands for (messages name it,
+    /// relative paths resolve against its directory), `None` for the built-in reference
+    /// with the sections of `text` over it.
+    ///
+    /// # Errors
+    /// If `text` does not match the schema; the message names the source, line and key.
+    pub fn from_toml(text: &str, source: Option<&Path>) -> Result<Self> {
+        let mut config: Self = toml::from_str(text).with_context(|| match source {
+            Some(path) => format!("invalid config file {}", path.display()),
+            None => "invalid config".to_owned(),
+        })?;
+        config.source = source.map(Path::to_path_buf);
         Ok(config)
     }
 
