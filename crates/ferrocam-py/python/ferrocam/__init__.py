@@ -1,0 +1,50 @@
+"""ferrocam: energy-optimal and time-optimal motion for servo axes whose dynamics change
+with position, with the Rust library doing the work and numpy arrays in and out.
+
+Submodules: ``ferrocam.load`` (load models), ``ferrocam.profile`` (Chebyshev and classic
+laws), ``ferrocam.sim`` (closed-loop simulation and the on-line experiment),
+``ferrocam.estimate`` (the inertia estimator), ``ferrocam.otg`` (time-optimal
+trajectories), ``ferrocam.identify``, ``ferrocam.robot`` (the delta robot) and
+``ferrocam.sizing``; ``ferrocam.optimize`` is the energy-optimal profile search.
+
+SI units throughout: rad, s, N·m, kg·m². Every error is a ``ferrocam.FerrocamError``
+(a ``ValueError``) with the library's message; see the per-area subclasses.
+"""
+
+from ._ferrocam import (
+    ArgumentError,
+    ConfigError,
+    EstimateError,
+    FerrocamError,
+    IdentifyError,
+    Load,
+    LoadError,
+    OptimizeError,
+    OtgError,
+    ProfileError,
+    RobotError,
+    SimulationError,
+    SizingError,
+    Trajectory,
+)
+from . import load, otg
+
+__all__ = [
+    "ArgumentError",
+    "ConfigError",
+    "EstimateError",
+    "FerrocamError",
+    "IdentifyError",
+    "Load",
+    "LoadError",
+    "OptimizeError",
+    "OtgError",
+    "ProfileError",
+    "RobotError",
+    "SimulationError",
+    "SizingError",
+    "Trajectory",
+    "load",
+    "otg",
+]
+__version__ = "0.1.0"
