@@ -115,7 +115,6 @@ macro_rules! area {
 }
 area!(load, LoadError);
 area!(profile, ProfileError);
-area!(optimize, OptimizeError);
 area!(otg, OtgError);
 area!(estimate, EstimateError);
 area!(identify, IdentifyError);

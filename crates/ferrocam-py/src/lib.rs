@@ -4,9 +4,17 @@
 //! arranges them in submodules with typed stubs.
 
 mod args;
+mod config;
 mod errors;
+mod estimate;
+mod identify;
 mod load;
+mod optimize;
 mod otg;
+mod profile;
+mod robot;
+mod sim;
+mod sizing;
 
 use pyo3::prelude::*;
 
@@ -16,5 +24,12 @@ fn _ferrocam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     load::register(m)?;
     otg::register(m)?;
+    profile::register(m)?;
+    optimize::register(m)?;
+    sim::register(m)?;
+    estimate::register(m)?;
+    identify::register(m)?;
+    robot::register(m)?;
+    sizing::register(m)?;
     Ok(())
 }

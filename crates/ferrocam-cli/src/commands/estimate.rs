@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use ferrocam::estimate::{EstimationRun, Measurement, estimate_trace};
 use ferrocam::load::{Load, PolynomialLoad};
-use ferrocam::sim::check_slowdown;
 use ferrocam_cli::config::Config;
 use ferrocam_cli::output::OutDir;
 use ferrocam_cli::plot::{Figure, Panel};
@@ -57,24 +56,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.config.as_deref())?;
     let machine = config.machine()?;
-    let movement = &config.estimation;
-    // The slow-down sets the fit's memory N_BA (eq. 26).
-    check_slowdown(movement.slowdown)
-        .with_context(|| format!("{}: [estimation]", config.name()))?;
-    let (frequency, source) = match args.frequency {
-        Some(f) => (f, format!("--frequency {f}")),
-        None => (movement.frequency, "[estimation] frequency".to_owned()),
-    };
-    let estimator = config
-        .estimator
-        .to_config(
-            &machine.axis,
-            &machine.cycle,
-            machine.load.as_ref(),
-            frequency,
-            movement.slowdown,
-        )
-        .with_context(|| format!("{}: {source}", config.name()))?;
+    let estimator = config.estimator_config(&machine, args.frequency)?;
+    let frequency = estimator.frequency;
     let trace = read_trace(&args.trace, args, machine.axis.sample_time)?;
     let run = estimate_trace(&estimator, &trace.measurements)?;
     let Some(last) = run.fits.last() else {

@@ -327,6 +327,36 @@ impl Config {
         Ok((changed, what))
     }
 
+    /// The inertia estimator for `machine` from `[estimator]`, at the tracking frequency
+    /// `frequency` [Hz] (None: `[estimation] frequency`) and with the fit's memory from
+    /// `[estimation] slowdown` (eq. 26).
+    ///
+    /// # Errors
+    /// A slow-down below 1, or an invalid `[estimator]` key or frequency, naming the config
+    /// and where the frequency came from.
+    pub fn estimator_config(
+        &self,
+        machine: &Machine,
+        frequency: Option<f64>,
+    ) -> Result<ferrocam::estimate::EstimatorConfig> {
+        let movement = &self.estimation;
+        ferrocam::sim::check_slowdown(movement.slowdown)
+            .with_context(|| format!("{}: [estimation]", self.name()))?;
+        let (frequency, source) = match frequency {
+            Some(f) => (f, format!("--frequency {f}")),
+            None => (movement.frequency, "[estimation] frequency".to_owned()),
+        };
+        self.estimator
+            .to_config(
+                &machine.axis,
+                &machine.cycle,
+                machine.load.as_ref(),
+                frequency,
+                movement.slowdown,
+            )
+            .with_context(|| format!("{}: {source}", self.name()))
+    }
+
     /// The closed loop's settings for `machine` from `[controller]`, `[simulation]` and, if
     /// `estimate`, the estimation movement of `[estimation]` in
     /// `[simulation] estimation_cycle`; measurement realism if `noise` or
