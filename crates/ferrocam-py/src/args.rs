@@ -139,7 +139,7 @@ pub fn floats_or_scalar<'py>(value: &Bound<'py, PyAny>, name: &str) -> PyResult<
             let one = numpy::PyArray1::from_vec(value.py(), flat);
             one_dimensional(one.as_any(), name, 1)
         }
-        1 => one_dimensional(array.as_any(), name, 1),
+        1 => one_dimensional(array.as_any(), name, 0),
         _ => Err(argument(format!(
             "{name} must be a number or a 1-D array, got shape {}",
             shape_text(array.shape())

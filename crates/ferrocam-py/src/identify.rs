@@ -17,7 +17,7 @@ use crate::errors::{self, argument};
 /// The longest step response `ArxEstimate.step_response` computes.
 const MAX_RESPONSE_SAMPLES: usize = 100_000_000;
 
-/// An estimated ARX model y(k) + a_1 y(k−1) + … + a_n y(k−n) = b_1 u(k−1) + … + b_n u(k−n).
+/// An estimated ARX model y_{k+1} = a_1 y_k + … + a_n y_{k−n+1} + b_1 u_k + … + b_n u_{k−n+1}.
 #[pyclass(module = "ferrocam", name = "ArxEstimate", frozen)]
 pub struct PyArx {
     estimate: ArxEstimate,
@@ -49,7 +49,7 @@ impl PyArx {
         self.estimate.model.sample_time()
     }
 
-    /// "LS" or "IV".
+    /// "ls" (least squares) or "iv" (instrumental variables).
     #[getter]
     fn method(&self) -> &'static str {
         self.estimate.method.short_name()

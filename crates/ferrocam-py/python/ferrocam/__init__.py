@@ -27,7 +27,9 @@ from ._ferrocam import (
     SizingError,
     Trajectory,
 )
-from . import load, otg
+from ._ferrocam import optimize_profile as optimize
+from ._ferrocam import Optimized
+from . import estimate, identify, load, otg, profile, robot, sim, sizing
 
 __all__ = [
     "ArgumentError",
@@ -44,7 +46,15 @@ __all__ = [
     "SimulationError",
     "SizingError",
     "Trajectory",
+    "Optimized",
+    "estimate",
+    "identify",
     "load",
+    "optimize",
     "otg",
+    "profile",
+    "robot",
+    "sim",
+    "sizing",
 ]
 __version__ = "0.1.0"
