@@ -14,7 +14,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The paper's on-line optimization experiment on the built-in reference mechanism.
+    /// The on-line optimization experiment of Vanbecelaere et al. (2022) on the built-in reference mechanism.
     Demo(commands::demo::Args),
     /// On-line optimization: cheb5, estimation, optimized cycles, payload change, report.
     Online(commands::online::Args),
@@ -41,8 +41,43 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version go to stdout with exit 0, as clap prints them.
+        Err(err) if !err.use_stderr() => err.exit(),
+        // A usage error is an error like any other: one line, exit 1.
+        Err(err) => {
+            let text = err.to_string();
+            let first = text.lines().next().unwrap_or("error: invalid arguments");
+            eprintln!("{first} (see `ferrocam --help`)");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    if let Err(err) = ferrocam_cli::output::remove_temporaries_on_signal() {
+        eprintln!("warning: {err:#}");
+    }
+    silence_stdout_panics();
+    // `println!` panics when stdout cannot be written (a full disk, a closed pipe); the
+    // unwinding removes the unfinished output files, and the run ends as any error does.
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli)));
+    let result = match result {
+        Ok(result) => result,
+        Err(payload) => match stdout_failure(panic_text(&*payload)) {
+            Some(reason) => Err(anyhow::anyhow!("cannot write to stdout: {reason}")),
+            None => std::panic::resume_unwind(payload),
+        },
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
         Command::Demo(args) => commands::demo::run(&args),
         Command::Online(args) => commands::online::run(&args),
         Command::Check(args) => commands::check::run(&args),
@@ -55,12 +90,29 @@ fn main() -> std::process::ExitCode {
         Command::Size(args) => commands::size::run(&args),
         Command::Cam(args) => commands::cam::run(&args),
         Command::Identify(args) => commands::identify::run(&args),
-    };
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("error: {err:#}");
-            std::process::ExitCode::FAILURE
-        }
     }
+}
+
+/// The text of a panic's payload, if it has one.
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> Option<&str> {
+    payload
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| payload.downcast_ref::<&str>().copied())
+}
+
+/// The reason of the standard library's "failed printing to stdout: REASON" panic.
+fn stdout_failure(text: Option<&str>) -> Option<&str> {
+    text?.strip_prefix("failed printing to stdout: ")
+}
+
+/// Keeps the default panic message for every panic but the stdout one, which `main`
+/// reports as an error.
+fn silence_stdout_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if stdout_failure(panic_text(info.payload())).is_none() {
+            default(info);
+        }
+    }));
 }

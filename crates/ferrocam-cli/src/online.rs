@@ -1,4 +1,4 @@
-//! The on-line optimization experiment as a job (paper §4–5): a config and the command-line
+//! The on-line optimization experiment as a job (§4–5 of Vanbecelaere et al. (2022)): a config and the command-line
 //! overrides become a validated [`Job`]; [`solve`] runs the on-line loop and the off-line
 //! comparisons on the true load; [`Outcome::table1`] and [`Outcome::change_table`] give the
 //! reductions of Table 1 and of the payload change. `ferrocam online`, `ferrocam demo` and
@@ -12,8 +12,8 @@ use ferrocam::load::Load;
 use ferrocam::profile::Phase;
 use ferrocam::sim::{
     AdaptiveRun, AdaptiveSettings, CycleRecord, EventTime, MovementSummary, OfflineRun, OneMass,
-    Payload, Plant, Reduction, SimError, SimulationConfig, TwoMass, offline_comparison,
-    run_adaptive,
+    Payload, Plant, Reduction, SimError, Simulation, SimulationConfig, TwoMass, offline_comparison,
+    phase_name, run_adaptive,
 };
 
 use crate::config::simulation::PlantKind;
@@ -53,6 +53,7 @@ pub fn parse_mass_change(text: &str) -> Result<MassChange, String> {
     Ok(MassChange { fraction, cycle })
 }
 
+/// Arguments of `ferrocam online`.
 /// The payload change of a job.
 pub struct Change {
     /// When.
@@ -69,7 +70,7 @@ pub struct Change {
 pub struct Job {
     /// Where the config came from.
     pub name: String,
-    /// Whether the config is the built-in reference (then the paper's figures are shown).
+    /// Whether the config is the built-in reference (then the published figures are shown).
     pub reference: bool,
     /// The mechanism.
     pub machine: Machine,
@@ -95,6 +96,7 @@ impl Job {
         reference: bool,
         cycles: Option<u32>,
         mass_change: Option<MassChange>,
+        degree: Option<usize>,
     ) -> Result<Self> {
         let name = config.name();
         let machine = config.machine()?;
@@ -120,14 +122,16 @@ impl Job {
             estimation.cycle + 1,
             estimation.cycle
         );
+        let (degree, degree_source) = match (degree, section.degree) {
+            (Some(d), _) => (d, "--degree".to_owned()),
+            (None, Some(d)) => (d, format!("{name}: [online] degree")),
+            (None, None) => (config.optimize.degree, format!("{name}: [optimize] degree")),
+        };
+        ferrocam::profile::Chebyshev::with_degree(ferrocam::profile::Direction::Forward, degree)
+            .context(degree_source)?;
         let settings = section
-            .settings(cycles, config.optimize.load_torque())
+            .settings(cycles, degree, config.optimize.load_torque())
             .with_context(|| format!("{name}: [online]"))?;
-        ferrocam::profile::Chebyshev::with_degree(
-            ferrocam::profile::Direction::Forward,
-            settings.degree,
-        )
-        .with_context(|| format!("{name}: [online] degree"))?;
         let estimator = config
             .estimator
             .to_config(
@@ -167,7 +171,7 @@ impl Job {
                 load,
             })
         };
-        Ok(Self {
+        let job = Self {
             name,
             reference,
             machine,
@@ -176,6 +180,30 @@ impl Job {
             settings,
             plant: config.simulation.plant,
             change,
+        };
+        job.check_size()?;
+        Ok(job)
+    }
+
+    /// Builds the closed loop of the run (plant, stability, estimation timing) and checks
+    /// its size against the simulator's budget, without running it.
+    fn check_size(&self) -> Result<()> {
+        let (axis, stroke) = (self.machine.axis, self.machine.cycle.stroke);
+        let load: &dyn Load = &*self.machine.load;
+        let cycles = self.settings.cycles;
+        let result = match self.plant {
+            PlantKind::TwoMass => TwoMass::new(&axis, load, stroke)
+                .and_then(|p| Simulation::cheb5(self.simulation, p, load))
+                .and_then(|sim| sim.check_run(cycles)),
+            PlantKind::OneMass => OneMass::new(&axis, load, stroke)
+                .and_then(|p| Simulation::cheb5(self.simulation, p, load))
+                .and_then(|sim| sim.check_run(cycles)),
+        };
+        result.map(|_| ()).with_context(|| {
+            format!(
+                "{}: [simulation], [controller], [estimation] and [cycle]",
+                self.name
+            )
         })
     }
 
@@ -201,13 +229,16 @@ pub struct Outcome {
 /// Runs the on-line loop and the off-line comparisons.
 ///
 /// # Errors
-/// If the simulation, the estimator or an optimization cannot run.
+/// If the simulation, the estimator or an optimization cannot run, or a movement's figures
+/// are not finite numbers.
 pub fn solve(job: &Job) -> Result<Outcome> {
     let (axis, stroke) = (job.machine.axis, job.machine.cycle.stroke);
-    match job.plant {
+    let outcome = match job.plant {
         PlantKind::TwoMass => solve_on(job, |load| TwoMass::new(&axis, load, stroke)),
         PlantKind::OneMass => solve_on(job, |load| OneMass::new(&axis, load, stroke)),
-    }
+    }?;
+    check_figures(&outcome).with_context(|| format!("{}: the on-line run", job.name))?;
+    Ok(outcome)
 }
 
 fn solve_on<'a, P, F>(job: &'a Job, make: F) -> Result<Outcome>
@@ -387,4 +418,65 @@ pub fn percent(change: f64) -> String {
 #[must_use]
 pub fn percent2(change: f64) -> String {
     format!("{:+.2} %", 100.0 * change).replace('-', "−")
+}
+
+/// Every movement's figures must be finite numbers before they are reported.
+fn check_figures(outcome: &Outcome) -> Result<()> {
+    let runs = [&outcome.offline.cheb5, &outcome.offline.optimized]
+        .into_iter()
+        .chain(outcome.run.cycles.iter())
+        .chain(
+            outcome
+                .offline_changed
+                .iter()
+                .flat_map(|o| [&o.cheb5, &o.optimized]),
+        );
+    for c in runs {
+        for m in [&c.forward, &c.backward] {
+            anyhow::ensure!(
+                m.rms_torque.is_finite() && m.max_torque.is_finite() && m.rms_torque > 0.0,
+                "the {} movement of cycle {} has T_RMS = {} N·m, T_max = {} N·m: not a usable figure",
+                phase_name(m.phase),
+                m.cycle,
+                m.rms_torque,
+                m.max_torque
+            );
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mass_change_syntax() {
+        assert_eq!(
+            parse_mass_change("0.2@4"),
+            Ok(MassChange {
+                fraction: 0.2,
+                cycle: 4
+            })
+        );
+        assert_eq!(parse_mass_change("-0.1@ 2").map(|m| m.cycle), Ok(2));
+        for (bad, says) in [
+            ("0.2", "expected F@CYCLE"),
+            ("x@4", "F in F@CYCLE must be a number"),
+            ("-1@4", "must be > -1"),
+            ("inf@4", "must be > -1"),
+            ("0.2@0", "must be >= 1, got 0"),
+            ("0.2@two", "whole number"),
+        ] {
+            let e = parse_mass_change(bad).unwrap_err();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn percentages_use_a_true_minus_and_no_negative_zero() {
+        assert_eq!(percent(-0.37004), "−37.0 %");
+        assert_eq!(percent(-0.00001), "+0.0 %");
+        assert_eq!(percent2(0.006), "+0.60 %");
+    }
 }

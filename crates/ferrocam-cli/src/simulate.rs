@@ -1,12 +1,15 @@
 //! The closed-loop simulation of whole point-to-point cycles as a job: the profiles a config
-//! asks for, the plant of `[simulation] plant` (with `[friction]`), the run, and the trace
-//! with the columns of `trace.csv`. `ferrocam simulate` and the Python bindings run it.
+//! asks for, the plant of `[simulation] plant` (with `[friction]`), the run checked against
+//! the simulator's budget, and the trace with the columns of `trace.csv`. `ferrocam
+//! simulate` and the Python bindings run it.
 
 use anyhow::{Context, Result};
 use ferrocam::load::Load;
 use ferrocam::optimize::{OptimizeOptions, optimize_cycle};
 use ferrocam::profile::{Chebyshev, Direction};
-use ferrocam::sim::{OneMass, Plant, Sample, Simulation, SimulationConfig, TwoMass};
+use ferrocam::sim::{
+    Friction, OneMass, Plant, Sample, SimError, Simulation, SimulationConfig, TwoMass,
+};
 
 use crate::config::optimize::Directions;
 use crate::config::simulation::PlantKind;
@@ -16,35 +19,22 @@ use crate::progress::Progress;
 /// Which profiles the movements use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ProfileChoice {
-    /// The quintic cheb5 profile forward and backward (paper §2.2).
+    /// The quintic cheb5 profile forward and backward (§2.2 of Vanbecelaere et al. (2022)).
     Cheb5,
     /// The energy-optimal profiles of `[optimize]` (degree, direction) for the configured
     /// load, load torque included; a direction not optimized keeps cheb5.
     Optimized,
 }
 
-/// What to run: the command-line choices over the config.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Run {
-    /// Number of cycles, >= 1.
-    pub cycles: u32,
-    /// Profiles of the movements.
-    pub profile: ProfileChoice,
-    /// Make the backward movement of `[simulation] estimation_cycle` the estimation movement.
-    pub estimate: bool,
-    /// Measurement realism (also `[simulation] noise`).
-    pub noise: bool,
-}
-
 /// Columns of `trace.csv` (SI units; speed and torque as measured).
 pub const COLUMNS: [&str; 12] = [
-    "t",
-    "theta_ref",
-    "theta",
-    "theta_load",
-    "speed",
-    "torque",
-    "torque_inj",
+    "t_s",
+    "theta_ref_rad",
+    "theta_rad",
+    "theta_load_rad",
+    "speed_rad_s",
+    "torque_nm",
+    "torque_inj_nm",
     "x_ab",
     "x_b",
     "x_ba",
@@ -55,64 +45,138 @@ pub const COLUMNS: [&str; 12] = [
 /// Samples between progress-bar updates.
 const PROGRESS_STEP: u64 = 4000;
 
-/// Runs `run` on the mechanism `machine` of `config`: the trace, one sample per controller
-/// period.
-///
-/// # Errors
-/// The first invalid value (naming the config and section), or a run longer than
-/// [`MAX_TRACE_SAMPLES`].
-pub fn trace(config: &Config, machine: &Machine, run: &Run) -> Result<Vec<Sample>> {
-    let name = config.name();
-    let friction = config
-        .friction
-        .to_friction()
-        .with_context(|| format!("{name}: [friction]"))?;
-    let section = &config.simulation;
-    let cycles = run.cycles;
-    anyhow::ensure!(
-        cycles >= 1,
-        "{name}: the number of cycles must be >= 1, got {cycles}"
-    );
-    let sim_config = config.simulation_config(machine, run.estimate, run.noise)?;
-    let load: &dyn Load = &*machine.load;
-    let stroke = machine.cycle.stroke;
-    let (forward, backward) =
-        profiles(config, machine, run.profile).with_context(|| format!("{name}: [optimize]"))?;
-    let context = || format!("{name}: [simulation], [controller], [estimation] and [cycle]");
-    match section.plant {
-        PlantKind::TwoMass => {
-            let mut plant = TwoMass::new(&machine.axis, load, stroke).with_context(context)?;
-            if let Some(f) = friction {
-                plant = plant.with_friction(f).with_context(context)?;
-            }
-            simulate(sim_config, plant, load, (forward, backward), cycles)
-        }
-        PlantKind::OneMass => {
-            let mut plant = OneMass::new(&machine.axis, load, stroke).with_context(context)?;
-            if let Some(f) = friction {
-                plant = plant.with_friction(f).with_context(context)?;
-            }
-            simulate(sim_config, plant, load, (forward, backward), cycles)
-        }
-    }
-    .with_context(context)
+/// What to simulate: the validated settings, checked against the run budget.
+pub struct Job {
+    /// Where the config came from.
+    pub name: String,
+    /// The mechanism.
+    pub machine: Machine,
+    /// The closed loop's settings.
+    pub simulation: SimulationConfig,
+    /// The plant model.
+    pub plant: PlantKind,
+    /// Friction on the motor shaft (`[friction]`), if any.
+    friction: Option<Friction>,
+    /// Number of cycles run, >= 1.
+    pub cycles: u32,
+    profiles: (Chebyshev, Chebyshev),
+    /// Warnings from preparing the run (the optimized profiles).
+    pub warnings: Vec<String>,
 }
 
-/// The forward and backward profiles for `choice`: cheb5, or the optimum of `[optimize]`.
-///
-/// # Errors
-/// If the optimization cannot be set up or fails.
-pub fn profiles(
+impl Job {
+    /// The run `config` describes with the command-line overrides; builds the plant and
+    /// the closed loop (stability, estimation timing) and checks the run's size, without
+    /// running it.
+    ///
+    /// # Errors
+    /// The first invalid value, naming the config, section and key or the option.
+    pub fn new(
+        config: &Config,
+        cycles: Option<u32>,
+        profile: ProfileChoice,
+        estimate: bool,
+        noise: bool,
+    ) -> Result<Self> {
+        let name = config.name();
+        let machine = config.machine()?;
+        let section = &config.simulation;
+        let cycles = cycles.unwrap_or(section.cycles);
+        anyhow::ensure!(
+            cycles >= 1,
+            "{name}: the number of cycles ([simulation] cycles or --cycles) must be >= 1, got {cycles}"
+        );
+        anyhow::ensure!(
+            !estimate || (1..=cycles).contains(&section.estimation_cycle),
+            "{name}: --estimate: [simulation] estimation_cycle = {} is not one of the {cycles} cycles simulated",
+            section.estimation_cycle
+        );
+        let simulation = config.simulation_config(&machine, estimate, noise)?;
+        let friction = config
+            .friction
+            .to_friction()
+            .with_context(|| format!("{name}: [friction]"))?;
+        let (profiles, warnings) =
+            profiles(config, &machine, profile).with_context(|| format!("{name}: [optimize]"))?;
+        let job = Self {
+            name,
+            machine,
+            simulation,
+            plant: section.plant,
+            friction,
+            cycles,
+            profiles,
+            warnings,
+        };
+        job.with_simulation(|sim| sim.check_run(job.cycles).map(|_| ()))?;
+        Ok(job)
+    }
+
+    /// Calls `f` with the closed loop at its start, on the configured plant.
+    fn with_simulation<T>(&self, f: impl FnOnce(&mut dyn Run) -> Result<T, SimError>) -> Result<T> {
+        let context = || {
+            format!(
+                "{}: [simulation], [controller], [estimation] and [cycle]",
+                self.name
+            )
+        };
+        let (axis, load, stroke) = (
+            &self.machine.axis,
+            &*self.machine.load,
+            self.machine.cycle.stroke,
+        );
+        let (forward, backward) = self.profiles;
+        let friction = self.friction;
+        let result = match self.plant {
+            PlantKind::TwoMass => TwoMass::new(axis, load, stroke)
+                .and_then(|p| match friction {
+                    Some(fr) => p.with_friction(fr),
+                    None => Ok(p),
+                })
+                .and_then(|p| Simulation::new(self.simulation, p, load, forward, backward))
+                .and_then(|mut sim| f(&mut sim)),
+            PlantKind::OneMass => OneMass::new(axis, load, stroke)
+                .and_then(|p| match friction {
+                    Some(fr) => p.with_friction(fr),
+                    None => Ok(p),
+                })
+                .and_then(|p| Simulation::new(self.simulation, p, load, forward, backward))
+                .and_then(|mut sim| f(&mut sim)),
+        };
+        result.with_context(context)
+    }
+}
+
+/// A closed loop of either plant, as the command drives it.
+trait Run {
+    /// Runs to the end of cycle `cycles`, calling `each` per sample.
+    fn run(&mut self, cycles: u32, each: &mut dyn FnMut(&Sample));
+    /// [`Simulation::check_run`].
+    fn check_run(&self, cycles: u32) -> Result<u64, SimError>;
+}
+
+impl<P: Plant, L: Load> Run for Simulation<P, L, Chebyshev> {
+    fn run(&mut self, cycles: u32, each: &mut dyn FnMut(&Sample)) {
+        self.run_cycles_with(cycles, |_, s| each(s));
+    }
+    fn check_run(&self, cycles: u32) -> Result<u64, SimError> {
+        Simulation::check_run(self, cycles)
+    }
+}
+
+/// The forward and backward profiles for `choice`, with warnings for an optimum that
+/// reverses inside the stroke or whose search did not converge.
+fn profiles(
     config: &Config,
     machine: &Machine,
     choice: ProfileChoice,
-) -> Result<(Chebyshev, Chebyshev)> {
+) -> Result<((Chebyshev, Chebyshev), Vec<String>)> {
     let cheb5 = (
         Chebyshev::cheb5(Direction::Forward),
         Chebyshev::cheb5(Direction::Backward),
     );
     if choice == ProfileChoice::Cheb5 {
-        return Ok(cheb5);
+        return Ok((cheb5, Vec::new()));
     }
     let best = optimize_cycle(
         &*machine.load,
@@ -133,39 +197,48 @@ pub fn profiles(
     } else {
         best.backward.profile
     };
-    Ok((forward, backward))
+    let mut warnings = Vec::new();
+    for (name, optimum, used) in [
+        ("forward", &best.forward, direction != Directions::Backward),
+        ("backward", &best.backward, direction != Directions::Forward),
+    ] {
+        if used && optimum.reversal.is_some() {
+            warnings.push(format!(
+                "the optimized {name} profile is not monotonic: the axis reverses inside the stroke ([optimize] degree)"
+            ));
+        }
+        if used && !optimum.converged {
+            warnings.push(format!(
+                "the {name} optimization stopped before converging; the profile is approximate"
+            ));
+        }
+    }
+    Ok(((forward, backward), warnings))
 }
 
-/// The most samples a trace may have (it is kept in memory and written to `trace.csv`):
-/// 4·10⁶ samples are 1000 s of machine time at 0.25 ms.
-pub const MAX_TRACE_SAMPLES: u64 = 4_000_000;
-
-/// Runs `cycles` cycles on `plant` with feedforward model `model`, with a progress bar.
-fn simulate<P: Plant>(
-    config: SimulationConfig,
-    plant: P,
-    model: &dyn Load,
-    (forward, backward): (Chebyshev, Chebyshev),
-    cycles: u32,
-) -> Result<Vec<Sample>> {
-    let mut sim = Simulation::new(config, plant, model, forward, backward)?;
-    let nominal: u64 = (1..=cycles)
-        .map(|c| sim.sequencer().nominal_cycle_samples(c))
-        .sum();
-    anyhow::ensure!(
-        nominal <= MAX_TRACE_SAMPLES,
-        "{cycles} cycles are {nominal} samples, more than the {MAX_TRACE_SAMPLES} a trace may have (use fewer --cycles)"
-    );
-    let progress = Progress::new(nominal, "simulating");
-    let mut trace = Vec::with_capacity(nominal as usize);
-    sim.run_cycles_with(cycles, |_, s| {
-        trace.push(*s);
-        if s.index % PROGRESS_STEP == PROGRESS_STEP - 1 {
-            progress.inc(PROGRESS_STEP);
-        }
-    });
-    progress.finish();
-    Ok(trace)
+/// Runs the job with a progress bar and records every sample; the run's size was checked
+/// by [`Job::new`]. A state that stops being finite ends the run with an error.
+///
+/// # Errors
+/// If the closed loop cannot be built or its state stops being finite.
+pub fn trace(job: &Job) -> Result<Vec<Sample>> {
+    job.with_simulation(|sim| {
+        let bound = sim.check_run(job.cycles)?;
+        let progress = Progress::new(bound, "simulating");
+        let mut trace = Vec::with_capacity(bound as usize);
+        let mut diverged = None;
+        sim.run(job.cycles, &mut |s| {
+            if diverged.is_none() {
+                diverged = ferrocam::sim::divergence(s);
+            }
+            trace.push(*s);
+            if s.index % PROGRESS_STEP == PROGRESS_STEP - 1 {
+                progress.inc(PROGRESS_STEP);
+            }
+        });
+        progress.finish();
+        diverged.map_or(Ok(trace), Err)
+    })
 }
 
 /// One trace row in the order of [`COLUMNS`].

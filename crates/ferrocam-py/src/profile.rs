@@ -14,8 +14,10 @@ use pyo3::types::PyDict;
 use crate::args::{direction, floats, floats_or_scalar};
 use crate::errors::{self, argument};
 
-/// A law the bindings hold.
+/// A law the bindings hold (one per Python profile object, copied by value into
+/// evaluations, so the size of the Chebyshev variant costs nothing worth a box).
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 pub enum Law {
     /// A Chebyshev profile.
     Chebyshev(Chebyshev),

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use ferrocam::sim::{CycleRecord, MovementSummary, Reduction, phase_name, summarize};
 use ferrocam_cli::online::{Comparison, Job, MassChange, Outcome, solve};
-use ferrocam_cli::simulate::{COLUMNS, ProfileChoice, Run, row, trace};
+use ferrocam_cli::simulate::{self, COLUMNS, ProfileChoice, row, trace};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -35,8 +35,8 @@ fn movement_dict<'py>(py: Python<'py>, m: &MovementSummary) -> PyResult<Bound<'p
 /// "cheb5" or "optimized" (the `[optimize]` optimum), `estimate` the slowed estimation
 /// movement with torque injection in `[simulation] estimation_cycle`, `noise` the
 /// measurement realism. Returns (columns, movements): the trace as a dict of arrays named
-/// as trace.csv's columns (t [s], theta_ref, theta, theta_load [rad], speed [rad/s],
-/// torque, torque_inj [N·m], the phase flags x_ab, x_b, x_ba, x_a, x_est as 0/1) and one
+/// as trace.csv's columns (t_s [s], theta_ref_rad, theta_rad, theta_load_rad [rad],
+/// speed_rad_s [rad/s], torque_nm, torque_inj_nm [N·m], the phase flags x_ab, x_b, x_ba, x_a, x_est as 0/1) and one
 /// dict of figures per movement.
 #[pyfunction]
 #[pyo3(signature = (config=None, *, cycles=None, profile="cheb5", estimate=false, noise=false, **sections))]
@@ -62,21 +62,15 @@ fn sim_simulate<'py>(
     let (columns, moves) = py
         .detach(|| -> anyhow::Result<_> {
             let config = source.read()?;
-            let machine = config.machine()?;
-            let run = Run {
-                cycles: cycles.unwrap_or(config.simulation.cycles),
-                profile,
-                estimate,
-                noise,
-            };
-            let samples = trace(&config, &machine, &run)?;
+            let job = simulate::Job::new(&config, cycles, profile, estimate, noise)?;
+            let samples = trace(&job)?;
             let mut columns = vec![Vec::with_capacity(samples.len()); COLUMNS.len()];
             for s in &samples {
                 for (column, value) in columns.iter_mut().zip(row(s)) {
                     column.push(value);
                 }
             }
-            Ok((columns, summarize(&samples, machine.axis.sample_time)))
+            Ok((columns, summarize(&samples, job.machine.axis.sample_time)))
         })
         .map_err(|e| errors::job(&e))?;
     let d = PyDict::new(py);
@@ -177,17 +171,20 @@ fn outcome<'py>(py: Python<'py>, o: &Outcome) -> PyResult<Bound<'py, PyDict>> {
 /// cheb5 in cycle 1, estimation, optimized profiles, a payload change and the
 /// re-optimization, against the off-line optimum on the true load. `config` a TOML path
 /// (None: the reference), `cycles` (None: `[online] cycles`), `mass_change` a pair
-/// (fraction, cycle) (None: `[online]`'s, 0.2 at cycle 4; (0, 1): none). Returns a dict:
+/// (fraction, cycle) (None: `[online]`'s, 0.2 at cycle 4; (0, 1): none), `degree` the
+/// Chebyshev degree of the optimized profiles, 5 to 31 (None: `[online] degree`, else
+/// `[optimize] degree`). Returns a dict:
 /// "cycles" (per-cycle figures and profiles), "table1" (reductions of the first optimized
 /// cycle against cycle 1, on-line and off-line, as negative fractions), "mass_change",
 /// "updates" and "epsilon" (ε of the first fit).
 #[pyfunction]
-#[pyo3(signature = (config=None, *, cycles=None, mass_change=None, **sections))]
+#[pyo3(signature = (config=None, *, cycles=None, mass_change=None, degree=None, **sections))]
 fn sim_online<'py>(
     py: Python<'py>,
     config: Option<PathBuf>,
     cycles: Option<u32>,
     mass_change: Option<(f64, u32)>,
+    degree: Option<usize>,
     sections: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let source = Source::new(config.clone(), sections)?;
@@ -196,7 +193,7 @@ fn sim_online<'py>(
         .detach(|| -> anyhow::Result<Outcome> {
             let config = source.read()?;
             let change = mass_change.map(|(fraction, cycle)| MassChange { fraction, cycle });
-            let job = Job::new(&config, reference, cycles, change)?;
+            let job = Job::new(&config, reference, cycles, change, degree)?;
             solve(&job)
         })
         .map_err(|e| errors::job(&e))?;

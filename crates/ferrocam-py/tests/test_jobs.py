@@ -23,7 +23,7 @@ def test_simulated_trace_equals_the_cli_trace(cli, tmp_path):
     assert list(py) == list(csv_trace)
     for name, column in csv_trace.items():
         assert np.array_equal(py[name], column), name
-    assert len(py["t"]) == rust["samples"]
+    assert len(py["t_s"]) == rust["samples"]
     for mine, theirs in zip(py.movements, rust["movements"]):
         assert mine["rms_torque"] == theirs["rms_torque"]
         assert mine["max_torque"] == theirs["max_torque"]
@@ -33,7 +33,7 @@ def test_estimator_epsilon_equals_the_cli(cli, tmp_path):
     cli("simulate", "--estimate", "--out", str(tmp_path), "--json")
     rust = cli("estimate", str(tmp_path / "trace.csv"), "--json", "--out", str(tmp_path))
     trace = ferrocam.sim.simulate(estimate=True)
-    run = ferrocam.estimate.run(trace["theta"], trace["speed"], trace["torque"], trace["x_est"])
+    run = ferrocam.estimate.run(trace["theta_rad"], trace["speed_rad_s"], trace["torque_nm"], trace["x_est"])
     assert run["epsilon"] == rust["rms_error_vs_reference"]
     assert list(run["fits"][-1]["coefficients"]) == rust["coefficients"]
     assert run["fits"][-1]["samples_used"] == rust["samples_used"]
@@ -44,10 +44,10 @@ def test_estimator_epsilon_equals_the_cli(cli, tmp_path):
 
 def test_streaming_estimator_equals_the_batch_run():
     trace = ferrocam.sim.simulate(estimate=True)
-    run = ferrocam.estimate.run(trace["theta"], trace["speed"], trace["torque"], trace["x_est"])
+    run = ferrocam.estimate.run(trace["theta_rad"], trace["speed_rad_s"], trace["torque_nm"], trace["x_est"])
     est = ferrocam.estimate.Estimator()
     inertia = []
-    for p, w, t, x in zip(trace["theta"], trace["speed"], trace["torque"], trace["x_est"]):
+    for p, w, t, x in zip(trace["theta_rad"], trace["speed_rad_s"], trace["torque_nm"], trace["x_est"]):
         inertia.append(est.step(p, w, t, bool(x))["inertia"])
     assert np.array_equal(np.array(inertia), run["estimates"]["inertia"], equal_nan=True)
     assert list(est.last_fit) == list(run["fits"][-1]["coefficients"])
@@ -101,4 +101,4 @@ def test_unknown_keys_and_bad_values_are_config_errors():
 def test_dataframe_when_pandas_is_installed():
     pd = pytest.importorskip("pandas")
     frame = ferrocam.sim.simulate(cycles=1).to_dataframe()
-    assert isinstance(frame, pd.DataFrame) and list(frame.columns)[0] == "t"
+    assert isinstance(frame, pd.DataFrame) and list(frame.columns)[0] == "t_s"

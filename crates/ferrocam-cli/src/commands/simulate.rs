@@ -14,9 +14,10 @@ use ferrocam::sim::{
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::simulation::PlantKind;
 use ferrocam_cli::config::{Config, Machine};
-use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::output::{OutDir, print, table_number};
 use ferrocam_cli::plot::{Figure, Panel};
-use ferrocam_cli::simulate::{self, COLUMNS, MAX_TRACE_SAMPLES, ProfileChoice, row};
+pub use ferrocam_cli::simulate::{self, COLUMNS, Job, ProfileChoice, row};
+use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
 /// Arguments of `ferrocam simulate`.
@@ -130,62 +131,87 @@ struct Report {
     samples: usize,
     duration_s: f64,
     movements: Vec<MovementJson>,
+    warnings: Warnings,
 }
-
 /// Runs the simulation, writes `trace.csv` and `trace.svg`/`.png`, prints the movements.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
-    let name = config.name();
-    let machine = config.machine()?;
-    let friction = config
-        .friction
-        .to_friction()
-        .with_context(|| format!("{name}: [friction]"))?;
     if let Some(excitation) = args.experiment.excitation {
+        let name = config.name();
+        let machine = config.machine()?;
+        let friction = config
+            .friction
+            .to_friction()
+            .with_context(|| format!("{name}: [friction]"))?;
+        config.note_unused(
+            "simulate --excitation",
+            &["cycle", "axis", "load", "friction"],
+            &[],
+        );
         return run_experiment(args, &config, &machine, friction, excitation);
     }
-    let section = &config.simulation;
-    let cycles = args.cycles.unwrap_or(section.cycles);
-    let trace = simulate::trace(
+    let mut used = vec![
+        "cycle",
+        "axis",
+        "load",
+        "controller",
+        "simulation",
+        "friction",
+    ];
+    if args.estimate {
+        used.push("estimation");
+    }
+    if args.profile == ProfileChoice::Optimized {
+        used.push("optimize");
+    }
+    config.note_unused("simulate", &used, &[]);
+    let job = Job::new(
         &config,
-        &machine,
-        &simulate::Run {
-            cycles,
-            profile: args.profile,
-            estimate: args.estimate,
-            noise: args.noise,
-        },
+        args.cycles,
+        args.profile,
+        args.estimate,
+        args.noise,
     )?;
-
+    let trace = simulate::trace(&job)?;
+    let sample_time = job.machine.axis.sample_time;
+    let moves = summarize(&trace, sample_time);
+    let mut warnings = Warnings::default();
+    warnings.extend(job.warnings.iter().cloned());
+    let peak = job.machine.axis.peak_torque;
+    for m in moves.iter().filter(|m| m.saturated_samples > 0) {
+        warnings.push(format!(
+            "the drive saturated at its peak torque of {peak} N·m in {} samples of the {} movement of cycle {} ([axis] peak_torque)",
+            m.saturated_samples,
+            phase_name(m.phase),
+            m.cycle
+        ));
+    }
     let out = OutDir::create(&args.common.out)?;
     out.write_csv("trace.csv", &COLUMNS, trace.iter().map(row))?;
     plot(&out, &trace)?;
     out.commit()?;
-    let moves = summarize(&trace, machine.axis.sample_time);
-    let duration = trace.len() as f64 * machine.axis.sample_time;
+    warnings.emit();
+    let duration = trace.len() as f64 * sample_time;
+    let name = &job.name;
     if args.common.json {
         let report = Report {
             samples: trace.len(),
             duration_s: duration,
             movements: moves.iter().map(MovementJson::from).collect(),
+            warnings,
         };
         return print(&format!("{}\n", serde_json::to_string(&report)?));
     }
     let mut text = String::new();
     writeln!(
         text,
-        "{name}: {cycles} cycles, {} samples ({duration:.4} s), {} plant{}{}",
+        "{name}: {} cycles, {} samples ({duration:.4} s), {} plant{}",
+        job.cycles,
         trace.len(),
-        section.plant.name(),
-        if args.estimate {
-            ", estimation movement in cycle "
-        } else {
-            ""
-        },
-        if args.estimate {
-            section.estimation_cycle.to_string()
-        } else {
-            String::new()
+        job.plant.name(),
+        match job.simulation.estimation {
+            Some(e) => format!(", estimation movement in cycle {}", e.cycle),
+            None => String::new(),
         },
     )?;
     writeln!(
@@ -195,14 +221,14 @@ pub fn run(args: &Args) -> Result<()> {
     for m in &moves {
         writeln!(
             text,
-            "  {:5}  {:14}  {:9.2}  {:11.3}  {:11.3}  {:16.3}  {:16.3}  {:9}",
+            "  {:5}  {:14}  {}  {}  {}  {}  {}  {:9}",
             m.cycle,
             phase_name(m.phase),
-            m.duration * 1e3,
-            m.rms_torque,
-            m.max_torque,
-            m.max_tracking_error * 1e3,
-            m.final_tracking_error * 1e3,
+            table_number(m.duration * 1e3, 2, 9),
+            table_number(m.rms_torque, 3, 11),
+            table_number(m.max_torque, 3, 11),
+            table_number(m.max_tracking_error * 1e3, 3, 16),
+            table_number(m.final_tracking_error * 1e3, 3, 16),
             m.saturated_samples,
         )?;
     }
@@ -213,7 +239,6 @@ pub fn run(args: &Args) -> Result<()> {
     )?;
     print(&text)
 }
-
 /// Position, speed, torque and x_est over time.
 fn plot(out: &OutDir, trace: &[Sample]) -> Result<()> {
     let series = |f: fn(&Sample) -> f64| trace.iter().map(move |s| (s.time, f(s)));
@@ -277,9 +302,10 @@ fn run_experiment(
     );
     let samples = (e.duration / h).round();
     anyhow::ensure!(
-        samples <= MAX_TRACE_SAMPLES as f64,
-        "--duration {} s is {samples} samples, more than the {MAX_TRACE_SAMPLES} a trace may have",
-        e.duration
+        samples < super::estimate::MAX_TRACE_ROWS as f64,
+        "--duration {} s is {samples} samples, more than the {} rows a trace may have",
+        e.duration,
+        super::estimate::MAX_TRACE_ROWS
     );
     let samples = samples.max(1.0) as usize;
     let centre = e

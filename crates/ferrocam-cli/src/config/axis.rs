@@ -6,8 +6,8 @@ use super::drive::MotorSection;
 use ferrocam::reference;
 use serde::Deserialize;
 
-/// `[axis]` keys; defaults are the reference axis (SPEC §4).
-#[derive(Debug, Clone, Deserialize)]
+/// `[axis]` keys; defaults are the reference axis (the built-in reference mechanism).
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AxisSection {
     /// Rotor inertia J_r [kg·m²]. Default 0.0032 (or `[motor] rotor_inertia`; giving both

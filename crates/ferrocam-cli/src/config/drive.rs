@@ -14,7 +14,7 @@ use serde::Deserialize;
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// `[motor]` keys (all required but the curve).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotorSection {
     /// Rotor inertia J_r [kg·m²].
@@ -78,7 +78,7 @@ pub fn reference_motor() -> MotorSection {
 }
 
 /// `[gear]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GearSection {
     /// Ratio G = motor angle / load angle, > 0.
@@ -103,7 +103,7 @@ impl GearSection {
 }
 
 /// The slave unit of cam tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum SlaveUnit {
     /// Degrees of the load axis.
@@ -127,7 +127,7 @@ impl SlaveUnit {
 }
 
 /// `[units]` keys: how cam tables express the slave.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct UnitsSection {
     /// `"deg"` (default), `"mm"` or `"counts"`.
@@ -188,13 +188,13 @@ impl UnitsSection {
 }
 
 /// A motor catalogue file: `[[motor]]` entries with `name` and the `[motor]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 struct CatalogueFile {
     motor: Vec<CatalogueEntry>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 struct CatalogueEntry {
     name: String,

@@ -1,11 +1,11 @@
-//! `[optimize]`: the energy-optimal profile search (paper §2.3).
+//! `[optimize]`: the energy-optimal profile search (§2.3 of Vanbecelaere et al. (2022)).
 
 use ferrocam::profile::Direction;
 use ferrocam::torque::LoadTorque;
 use serde::Deserialize;
 
 /// Which movements to optimize.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Directions {
     /// A → B only.
@@ -17,7 +17,7 @@ pub enum Directions {
 }
 
 /// `[optimize]` keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizeSection {
     /// Degree n of the Chebyshev profile, ≥ 5 (5 = cheb5, nothing free). Default 7.
@@ -25,7 +25,7 @@ pub struct OptimizeSection {
     /// `"forward"`, `"backward"` or `"both"`. Default `"both"`.
     pub direction: Directions,
     /// Whether the objective includes the load torque T_l(θ) of eq. (9). Default `true`;
-    /// `false` is the paper's eq. (10), which neglects it (no difference without T_l).
+    /// `false` is eq. (10) of Vanbecelaere et al. (2022), which neglects it (no difference without T_l).
     pub include_load_torque: bool,
 }
 

@@ -133,6 +133,7 @@ def sim_online(
     *,
     cycles: int | None = None,
     mass_change: tuple[float, int] | None = None,
+    degree: int | None = None,
     **sections: dict[str, Any],
 ) -> dict[str, Any]: ...
 

@@ -13,8 +13,8 @@ from ._ferrocam import sim_simulate as _simulate
 
 class Trace(dict):
     """The trace of a simulation: a dict of 1-D arrays named as the columns of
-    ``trace.csv`` (t [s], theta_ref, theta, theta_load [rad], speed [rad/s], torque,
-    torque_inj [N·m], x_ab, x_b, x_ba, x_a, x_est as 0/1), with the figures of every
+    ``trace.csv`` (t_s [s], theta_ref_rad, theta_rad, theta_load_rad [rad], speed_rad_s
+    [rad/s], torque_nm, torque_inj_nm [N·m], x_ab, x_b, x_ba, x_a, x_est as 0/1), with the figures of every
     movement in ``movements``."""
 
     movements: list[dict[str, Any]]

@@ -1,4 +1,4 @@
-//! On-line motion profile optimization end to end (paper §4.1 Fig. 12–13, §4.5, §5.2
+//! On-line motion profile optimization end to end (Vanbecelaere et al. 2022, §4.1 Fig. 12–13, §4.5, §5.2
 //! Fig. 24, §6).
 //!
 //! See [`run_adaptive`] and [`offline_comparison`].
@@ -9,7 +9,9 @@ use super::SimError;
 use super::payload::Payload;
 use super::plant::Plant;
 use super::sequencer::EventTime;
-use super::simulation::{MovementSummary, Sample, Simulation, SimulationConfig, summarize};
+use super::simulation::{
+    MovementSummary, Sample, Simulation, SimulationConfig, check_budget, divergence, summarize,
+};
 use crate::error::InvalidValue;
 use crate::estimate::{EstimateError, EstimatorConfig, InertiaEstimator, Measurement, fit_error};
 use crate::load::{Load, LoadError, PolynomialLoad, check_motion};
@@ -24,7 +26,7 @@ pub struct Trigger {
     pub every: Option<u32>,
     /// Estimate in the next cycle when the measured RMS torque of a full-speed movement
     /// exceeds (1 + `rms_rise`) times its value in the first cycle that ran the latest
-    /// optimized profiles (> 0; paper §6); `None`: no such trigger.
+    /// optimized profiles (> 0; Vanbecelaere et al. 2022, §6); `None`: no such trigger.
     pub rms_rise: Option<f64>,
 }
 
@@ -34,7 +36,7 @@ pub struct AdaptiveSettings {
     /// Cycles to run; more than the first estimation cycle, so that an optimized cycle
     /// follows it.
     pub cycles: u32,
-    /// Degree of the optimized Chebyshev profiles (paper: 7).
+    /// Degree of the optimized Chebyshev profiles (Vanbecelaere et al. 2022: 7).
     pub degree: usize,
     /// Whether the objective includes the load torque (the estimate carries none).
     pub load_torque: LoadTorque,
@@ -45,7 +47,7 @@ pub struct AdaptiveSettings {
 }
 
 impl AdaptiveSettings {
-    /// The paper's loop: degree 7, re-estimation when a movement's RMS torque rises 5 %.
+    /// The loop of Vanbecelaere et al. 2022: degree 7, re-estimation when a movement's RMS torque rises 5 %.
     /// On the reference mechanism a +20 % sledge mass raises the backward RMS torque of the
     /// optimized profile by 6.6 %, while an unchanged machine with the noise preset
     /// scatters by less than 0.1 % from cycle to cycle (`tests/online_loop.rs`).
@@ -97,7 +99,7 @@ impl<N: Load> Load for Feedforward<N> {
 /// Why an estimation took place.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Cause {
-    /// The first estimation (paper Fig. 13: cycle 2).
+    /// The first estimation (Vanbecelaere et al. 2022, Fig. 13: cycle 2).
     First,
     /// The fixed schedule ([`Trigger::every`]).
     Schedule,
@@ -421,7 +423,7 @@ impl Loop<'_> {
     {
         let cause = self.next.take().map_or(Cause::First, |(_, c)| c);
         if let Some(every) = self.settings.trigger.every {
-            self.next = Some((cycle + every, Cause::Schedule));
+            self.next = Some((cycle.saturating_add(every), Cause::Schedule));
         }
         let payload = sim.plant_mut().load_mut();
         let payload_changed = payload.is_changed();
@@ -503,8 +505,8 @@ impl Loop<'_> {
 
 /// Runs the on-line loop.
 ///
-/// It runs the closed loop cycle after cycle and does what the paper's
-/// controller does:
+/// It runs the closed loop cycle after cycle and does what the controller of
+/// Vanbecelaere et al. 2022 does:
 ///
 /// 1. cycle 1 at full speed with cheb5 both ways; the feedforward uses the nominal load
 ///    (what the machine builder knows);
@@ -645,20 +647,28 @@ where
         payload_changed_in: None,
         error: None,
     };
-    let nominal_samples: u64 = (1..=settings.cycles)
-        .map(|c| sim.sequencer().nominal_cycle_samples(c))
-        .sum();
-    let mut trace = Vec::with_capacity(nominal_samples as usize);
-    let mut each = |sim: &mut Simulation<P, Feedforward<N>, Chebyshev>, s: &Sample| {
-        trace.push(*s);
-        state.sample(sim, s);
-    };
-    match change {
-        None => sim.run_cycles_with(settings.cycles, &mut each),
-        Some(event) => sim.run_cycles_with_payload_change(settings.cycles, event, &mut each)?,
-    }
-    if let Some(e) = state.error {
-        return Err(e.into());
+    // The first estimation is known now; re-estimations are checked cycle by cycle.
+    let bound = sim.check_run(settings.cycles)?;
+    let mut trace = Vec::with_capacity(bound as usize);
+    let (per_sample, sample_time) = (sim.plant().substeps_per_sample(), config.axis.sample_time);
+    for cycle in 1..=settings.cycles {
+        let samples = trace.len() as f64 + sim.sequencer().run_samples_bound(cycle, cycle);
+        check_budget(samples, per_sample, sample_time)?;
+        let mut diverged = None;
+        let mut each = |sim: &mut Simulation<P, Feedforward<N>, Chebyshev>, s: &Sample| {
+            if diverged.is_none() {
+                diverged = divergence(s);
+            }
+            trace.push(*s);
+            state.sample(sim, s);
+        };
+        match change {
+            None => sim.run_cycles_with(cycle, &mut each),
+            Some(event) => sim.run_cycles_with_payload_change(cycle, event, &mut each)?,
+        }
+        if let Some(e) = diverged.or_else(|| state.error.take()) {
+            return Err(e.into());
+        }
     }
     let cycles = cycle_records(&trace, config.axis.sample_time, &state.profiles);
     Ok(AdaptiveRun {
@@ -749,7 +759,7 @@ pub fn offline_comparison<P: Plant, L: Load>(
     let mut sim = Simulation::new(config, plant, truth, cheb5.0, cheb5.1)?;
     let (forward, backward) = (optimum.forward.profile, optimum.backward.profile);
     sim.set_profiles(forward, backward);
-    let trace = sim.run_cycles(2);
+    let trace = sim.run_cycles(2)?;
     let records = cycle_records(
         &trace,
         config.axis.sample_time,
