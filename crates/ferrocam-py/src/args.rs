@@ -188,22 +188,23 @@ pub fn points3<'py>(value: &Bound<'py, PyAny>, name: &str) -> PyResult<(Vec<[f64
 }
 
 /// The common length of arrays given as (name, values): each has that length or one value
-/// (broadcast).
+/// (broadcast); 1 if every array has one value, 0 for no arrays.
 pub fn common_length(arrays: &[(&str, &Floats<'_>)]) -> PyResult<usize> {
-    let longest = arrays.iter().max_by_key(|(_, a)| a.len());
-    let Some(&(long_name, long)) = longest else {
-        return Ok(0);
-    };
-    let n = long.len();
-    for (name, a) in arrays {
-        if a.len() != n && a.len() != 1 {
-            return Err(argument(format!(
-                "{name} has {} values and {long_name} has {n}: the arrays must have the same length (or one value, broadcast)",
-                a.len()
-            )));
+    let mut common: Option<(&str, usize)> = None;
+    for &(name, a) in arrays {
+        match common {
+            _ if a.len() == 1 => {}
+            None => common = Some((name, a.len())),
+            Some((first, n)) if a.len() != n => {
+                return Err(argument(format!(
+                    "{name} has {} values and {first} has {n}: the arrays must have the same length (or one value, broadcast)",
+                    a.len()
+                )));
+            }
+            Some(_) => {}
         }
     }
-    Ok(n)
+    Ok(common.map_or(usize::from(!arrays.is_empty()), |(_, n)| n))
 }
 
 /// Two 1-D arrays of the same length.

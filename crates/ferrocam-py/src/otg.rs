@@ -394,10 +394,61 @@ fn otg_plan_batch<'py>(
     }
 }
 
+/// For the benchmark script: the mean wall time [s] of `repeats` calls of the library's
+/// `otg::plan` on one constant-dynamics continuous move, timed in Rust (what a Python call
+/// of `plan` is compared against).
+#[pyfunction]
+#[pyo3(signature = (repeats, start_position, start_velocity, start_torque, target_position, target_velocity, torque_rate, torque, speed, inertia=1.0, gear=1.0))]
+#[allow(clippy::too_many_arguments)]
+fn otg_plan_rust_seconds(
+    py: Python<'_>,
+    repeats: u32,
+    start_position: f64,
+    start_velocity: f64,
+    start_torque: f64,
+    target_position: f64,
+    target_velocity: f64,
+    torque_rate: f64,
+    torque: f64,
+    speed: f64,
+    inertia: f64,
+    gear: f64,
+) -> PyResult<f64> {
+    let input = Input {
+        load: ConstantLoad::new(inertia).map_err(errors::otg)?,
+        inertia: 0.0,
+        gear,
+        start: AxisState {
+            position: start_position,
+            speed: start_velocity,
+            torque: start_torque,
+        },
+        target: OtgTarget {
+            position: target_position,
+            speed: target_velocity,
+        },
+        limits: Limits::symmetric(Some(torque_rate), torque, speed),
+        mode: Mode::Continuous,
+    };
+    let repeats = repeats.max(1);
+    py.detach(|| {
+        let start = std::time::Instant::now();
+        let mut total = 0.0;
+        for _ in 0..repeats {
+            total += std::hint::black_box(otg::plan(std::hint::black_box(&input)))
+                .map_err(errors::otg)?
+                .duration();
+        }
+        std::hint::black_box(total);
+        Ok(start.elapsed().as_secs_f64() / f64::from(repeats))
+    })
+}
+
 /// Adds the planner functions and the trajectory class.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTrajectory>()?;
     m.add_function(wrap_pyfunction!(otg_plan, m)?)?;
     m.add_function(wrap_pyfunction!(otg_plan_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(otg_plan_rust_seconds, m)?)?;
     Ok(())
 }

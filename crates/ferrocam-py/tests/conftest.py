@@ -27,10 +27,16 @@ def _cli() -> Path:
 
 
 @pytest.fixture(scope="session")
-def cli():
+def cli_path() -> Path:
+    """The `ferrocam` binary of this checkout."""
+    return _cli()
+
+
+@pytest.fixture(scope="session")
+def cli(cli_path):
     """Runs `ferrocam ARGS... --json` (or a plain command) and returns its stdout parsed as
     JSON lines: one object, or a list for several lines."""
-    binary = _cli()
+    binary = cli_path
 
     def run(*args: str, cwd: Path | None = None):
         out = subprocess.run(

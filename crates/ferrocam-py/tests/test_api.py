@@ -3,10 +3,9 @@ round trips, the scalar path against the vectorised one."""
 
 import math
 
+import ferrocam
 import numpy as np
 import pytest
-
-import ferrocam
 from ferrocam import otg
 
 STROKE = 173.8 * math.pi / 180

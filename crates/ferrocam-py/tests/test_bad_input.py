@@ -3,13 +3,12 @@ a ValueError (ArgumentError) naming the argument, never a crash."""
 
 import math
 
+import ferrocam
 import numpy as np
 import pytest
+from ferrocam import otg
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import ferrocam
-from ferrocam import otg
 
 BATCH = ["start_position", "start_velocity", "start_torque", "target_position",
          "target_velocity", "torque_rate", "torque", "speed", "inertia", "gear"]

@@ -3,10 +3,9 @@ the same run, compared exactly) and as the published reference figures."""
 
 import math
 
+import ferrocam
 import numpy as np
 import pytest
-
-import ferrocam
 
 # Reference mechanism, cheb7 forward optimum (the on-line optimization paper's §4 case as
 # rebuilt for the reference slider-crank): p6, p7 to the 8 printed decimals, T_RMS and T_max

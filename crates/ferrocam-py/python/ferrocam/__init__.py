@@ -11,6 +11,7 @@ SI units throughout: rad, s, N·m, kg·m². Every error is a ``ferrocam.Ferrocam
 (a ``ValueError``) with the library's message; see the per-area subclasses.
 """
 
+from . import estimate, identify, load, otg, profile, robot, sim, sizing
 from ._ferrocam import (
     ArgumentError,
     ConfigError,
@@ -19,6 +20,7 @@ from ._ferrocam import (
     IdentifyError,
     Load,
     LoadError,
+    Optimized,
     OptimizeError,
     OtgError,
     ProfileError,
@@ -28,8 +30,6 @@ from ._ferrocam import (
     Trajectory,
 )
 from ._ferrocam import optimize_profile as optimize
-from ._ferrocam import Optimized
-from . import estimate, identify, load, otg, profile, robot, sim, sizing
 
 __all__ = [
     "ArgumentError",
@@ -40,13 +40,13 @@ __all__ = [
     "Load",
     "LoadError",
     "OptimizeError",
+    "Optimized",
     "OtgError",
     "ProfileError",
     "RobotError",
     "SimulationError",
     "SizingError",
     "Trajectory",
-    "Optimized",
     "estimate",
     "identify",
     "load",

@@ -1,14 +1,14 @@
 """Typed stubs of the native module. SI units: rad, s, N·m, kg·m² (see each docstring)."""
 
 from os import PathLike
-from typing import Any, Literal, overload
+from typing import Any, Literal, TypeAlias, overload
 
 import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
-FloatArray = npt.NDArray[np.float64]
-PathArg = str | PathLike[str]
+FloatArray: TypeAlias = npt.NDArray[np.float64]
+PathArg: TypeAlias = str | PathLike[str]
 
 class FerrocamError(ValueError): ...
 class ArgumentError(FerrocamError): ...
@@ -53,8 +53,8 @@ def load_polynomial(coefficients: ArrayLike, stroke: float) -> Load: ...
 def load_constant(inertia: float, torque: float = 0.0) -> Load: ...
 def load_reference() -> Load: ...
 
-Direction = Literal["forward", "backward"]
-Shape = Literal["trapezoidal", "cycloidal", "polynomial345", "modified_sine"]
+Direction: TypeAlias = Literal["forward", "backward"]
+Shape: TypeAlias = Literal["trapezoidal", "cycloidal", "polynomial345", "modified_sine"]
 
 class Law:
     """A rest-to-rest law on the scaled axes x, φ ∈ [−1, 1]."""

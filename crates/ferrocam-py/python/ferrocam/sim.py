@@ -6,7 +6,6 @@ from __future__ import annotations
 from os import PathLike
 from typing import Any
 
-
 from ._ferrocam import sim_online as online
 from ._ferrocam import sim_simulate as _simulate
 
