@@ -9,7 +9,8 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use ferrocam::profile::Phase;
 use ferrocam::sim::{
-    AdaptiveRun, Cause, MovementSummary, Reduction, Rejection, Update, phase_name,
+    AdaptiveRun, Cause, EstimationSettings, MovementSummary, Reduction, Rejection, Update,
+    phase_name,
 };
 use ferrocam_cli::args::CommonArgs;
 use ferrocam_cli::config::Config;
@@ -21,7 +22,7 @@ use ferrocam_cli::output::{OutDir, print};
 use ferrocam_cli::warnings::Warnings;
 use serde::Serialize;
 
-use super::online_report;
+mod report;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -103,7 +104,8 @@ pub fn outcome_text(u: &Update) -> String {
     }
 }
 
-/// The human-readable tables.
+/// The human-readable tables: the run's header, the cycle table, the estimations, Table 1
+/// and the mass change.
 #[must_use]
 pub fn text(job: &Job, outcome: &Outcome) -> String {
     let mut s = String::new();
@@ -111,6 +113,20 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         .simulation
         .estimation
         .unwrap_or_else(ferrocam::reference::estimation);
+    header_text(&mut s, job, &est);
+    cycles_text(&mut s, job, outcome, &est);
+    updates_text(&mut s, outcome);
+    table1_text(&mut s, job, outcome);
+    change_text(&mut s, job, outcome);
+    // No trailing blanks where a row has no event.
+    s.lines()
+        .map(str::trim_end)
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// The title, the plant, the noise and the estimation settings.
+fn header_text(s: &mut String, job: &Job, est: &EstimationSettings) {
     let noise = job.simulation.measurement;
     let _ = writeln!(
         s,
@@ -133,6 +149,11 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         est.slowdown
     );
     let _ = writeln!(s);
+}
+
+/// One row per cycle: the RMS and peak torques, the change against cycle 1, the profile's
+/// free coefficients and the events.
+fn cycles_text(s: &mut String, job: &Job, outcome: &Outcome, est: &EstimationSettings) {
     let _ = writeln!(
         s,
         "  cycle  profile  A→B T_RMS  T_max [N·m]  B→A T_RMS  T_max [N·m]  δRMS A→B  δRMS B→A           p6           p7  event"
@@ -189,6 +210,10 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         );
     }
     let _ = writeln!(s);
+}
+
+/// One line per estimation and what became of it.
+fn updates_text(s: &mut String, outcome: &Outcome) {
     for u in &outcome.run.updates {
         let _ = writeln!(
             s,
@@ -211,6 +236,11 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
         );
     }
     let _ = writeln!(s);
+}
+
+/// Table 1 of Vanbecelaere et al. (2022) as computed in this run, beside the published one
+/// on the reference mechanism.
+fn table1_text(s: &mut String, job: &Job, outcome: &Outcome) {
     match outcome.table1() {
         Some(t) => {
             let _ = writeln!(
@@ -264,6 +294,10 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             );
         }
     }
+}
+
+/// The mass change and the comparison on the changed load.
+fn change_text(s: &mut String, job: &Job, outcome: &Outcome) {
     if let Some(change) = &job.change {
         let _ = writeln!(s);
         let _ = writeln!(
@@ -302,11 +336,6 @@ pub fn text(job: &Job, outcome: &Outcome) -> String {
             }
         }
     }
-    // No trailing blanks where a row has no event.
-    s.lines()
-        .map(str::trim_end)
-        .map(|l| format!("{l}\n"))
-        .collect()
 }
 
 #[derive(Serialize)]
@@ -490,7 +519,7 @@ pub fn execute(job: &Job, out: &std::path::Path, as_json: bool) -> Result<()> {
     warnings.extend(update_warnings(&outcome.run));
     let text = text(job, &outcome);
     let dir = OutDir::create(out)?;
-    online_report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
+    report::build(job, &outcome, &text)?.save(&dir, "report.html")?;
     dir.commit()?;
     warnings.emit();
     if as_json {
