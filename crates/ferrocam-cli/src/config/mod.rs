@@ -432,8 +432,8 @@ impl Config {
     }
 
     /// The inertia estimator for `machine` from `[estimator]`, at the tracking frequency
-    /// `frequency` [Hz] (None: `[estimation] frequency`) and with the fit's memory from
-    /// `[estimation] slowdown` (eq. 26).
+    /// `frequency` \[Hz\] (None: `[estimation] frequency`) and with the fit's memory from
+    /// `[estimation] slowdown` (eq. 26 of Vanbecelaere et al., 2022).
     ///
     /// # Errors
     /// A slow-down below 1, or an invalid `[estimator]` key or frequency, naming the config
