@@ -11,5 +11,6 @@ pub mod identify;
 pub mod online;
 pub mod optimize;
 pub mod otg;
+mod otg_axes;
 pub mod simulate;
 pub mod size;
