@@ -121,7 +121,9 @@ impl PyTrajectory {
     }
 
     /// The phases in order: a list of (duration [s], kind, value) with kind "torque_rate"
-    /// (value in N·m/s), "torque" (N·m, held at a limit) or "cruise" (the speed, rad/s).
+    /// (value in N·m/s), "torque" (N·m, held at a limit), "cruise" (the speed, rad/s) or
+    /// "line" (a straight line in joint space, which one axis of this planner never makes;
+    /// value NaN).
     fn phases(&self) -> Vec<(f64, &'static str, f64)> {
         self.planned
             .borrow_dependent()
@@ -130,6 +132,7 @@ impl PyTrajectory {
                 Control::TorqueRate(u) => (p.duration, "torque_rate", u),
                 Control::Torque(t) => (p.duration, "torque", t),
                 Control::Cruise(w) => (p.duration, "cruise", w),
+                Control::Line(_) => (p.duration, "line", f64::NAN),
             })
             .collect()
     }
