@@ -155,10 +155,22 @@ impl Config {
     /// and, for schema errors, the line and key.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = crate::input::read_text(path, "config file", crate::input::MAX_CONFIG_BYTES)?;
-        let mut config: Self = toml::from_str(&text)
-            .with_context(|| format!("invalid config file {}", path.display()))?;
-        let table: toml::Table = toml::from_str(&text)
-            .with_context(|| format!("invalid config file {}", path.display()))?;
+        Self::from_toml(&text, Some(path))
+    }
+
+    /// Parses the TOML `text`; `source` is the file it stands for (messages name it,
+    /// relative paths resolve against its directory), `None` for the built-in reference
+    /// with the sections of `text` over it.
+    ///
+    /// # Errors
+    /// If `text` does not match the schema; the message names the source, line and key.
+    pub fn from_toml(text: &str, source: Option<&Path>) -> Result<Self> {
+        let context = || match source {
+            Some(path) => format!("invalid config file {}", path.display()),
+            None => "invalid config".to_owned(),
+        };
+        let mut config: Self = toml::from_str(text).with_context(context)?;
+        let table: toml::Table = toml::from_str(text).with_context(context)?;
         config.written = table
             .iter()
             .map(|(section, value)| {
@@ -169,7 +181,7 @@ impl Config {
                 (section.clone(), keys)
             })
             .collect();
-        config.source = Some(path.to_path_buf());
+        config.source = source.map(Path::to_path_buf);
         Ok(config)
     }
 
@@ -421,6 +433,36 @@ impl Config {
             .build(self.base_dir(), &machine.cycle, &machine.axis)
             .with_context(|| format!("{name}: [load] after the mass change"))?;
         Ok((changed, what))
+    }
+
+    /// The inertia estimator for `machine` from `[estimator]`, at the tracking frequency
+    /// `frequency` \[Hz\] (None: `[estimation] frequency`) and with the fit's memory from
+    /// `[estimation] slowdown` (eq. 26 of Vanbecelaere et al., 2022).
+    ///
+    /// # Errors
+    /// A slow-down below 1, or an invalid `[estimator]` key or frequency, naming the config
+    /// and where the frequency came from.
+    pub fn estimator_config(
+        &self,
+        machine: &Machine,
+        frequency: Option<f64>,
+    ) -> Result<ferrocam::estimate::EstimatorConfig> {
+        let movement = &self.estimation;
+        ferrocam::sim::check_slowdown(movement.slowdown)
+            .with_context(|| format!("{}: [estimation]", self.name()))?;
+        let (frequency, source) = match frequency {
+            Some(f) => (f, format!("--frequency {f}")),
+            None => (movement.frequency, "[estimation] frequency".to_owned()),
+        };
+        self.estimator
+            .to_config(
+                &machine.axis,
+                &machine.cycle,
+                machine.load.as_ref(),
+                frequency,
+                movement.slowdown,
+            )
+            .with_context(|| format!("{}: {source}", self.name()))
     }
 
     /// The closed loop's settings for `machine` from `[controller]`, `[simulation]` and, if
