@@ -72,17 +72,33 @@ fn campaign() {
             .and_then(|v| v.parse().ok())
             .unwrap_or(10),
     );
+    // A bound on the wall time of the campaign: it stops after this many minutes.
+    let minutes: f64 = std::env::var("FERROCAM_FUZZ_MINUTES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::INFINITY);
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness-campaign");
     let bin = binary();
-    let mut runner = TestRunner::new_with_rng(
-        Config::default(),
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
-    );
+    // Another seed draws other cases (the default is CI's fixed one).
+    let rng = match std::env::var("FERROCAM_FUZZ_SEED").ok().and_then(|v| v.parse::<u64>().ok()) {
+        Some(seed) => {
+            let mut bytes = [0_u8; 32];
+            bytes[..8].copy_from_slice(&seed.to_le_bytes());
+            TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
+        }
+        None => TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    };
+    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
     let strategy = case(all_commands());
     let mut counts: BTreeMap<(&str, &str), usize> = BTreeMap::new();
     let mut defects = Vec::new();
     let mut slowest = (0.0, Vec::new());
-    for _ in 0..cases {
+    let defect_dir = dir.with_file_name("robustness-defects");
+    let _ = std::fs::remove_dir_all(&defect_dir);
+    let campaign_start = std::time::Instant::now();
+    let mut run = 0;
+    while run < cases && campaign_start.elapsed().as_secs_f64() < 60.0 * minutes {
+        run += 1;
         let c = strategy.new_tree(&mut runner).unwrap().current();
         let start = std::time::Instant::now();
         let verdict = judge(&bin, &dir, &c, limit);
@@ -91,9 +107,16 @@ fn campaign() {
             slowest = (seconds, c.args.clone());
         }
         *counts
-            .entry((c.args[0].as_str().to_owned().leak(), verdict.class()))
+            .entry((command_label(&c.args).leak(), verdict.class()))
             .or_default() += 1;
         if verdict.is_defect() {
+            // Each defect's files and command line, to run it again by hand.
+            let keep = defect_dir.join(defects.len().to_string());
+            let _ = std::fs::create_dir_all(&keep);
+            for (name, content) in &c.files {
+                let _ = std::fs::write(keep.join(name), content);
+            }
+            let _ = std::fs::write(keep.join("args"), c.args.join(" ") + "\n");
             let config = String::from_utf8_lossy(&c.files[0].1).replace('\n', "; ");
             defects.push(format!(
                 "{verdict:?} for {:?} with c.toml: {config}",
@@ -101,15 +124,42 @@ fn campaign() {
             ));
         }
     }
-    println!("{cases} cases with {}:", bin.display());
+    println!(
+        "{run} cases in {:.0} s with {}:",
+        campaign_start.elapsed().as_secs_f64(),
+        bin.display()
+    );
     for ((command, class), n) in &counts {
-        println!("  {command:10} {class:20} {n}");
+        println!("  {command:20} {class:20} {n}");
     }
+    let mut classes: BTreeMap<&str, usize> = BTreeMap::new();
+    for ((_, class), n) in &counts {
+        *classes.entry(class).or_default() += n;
+    }
+    println!("per class: {classes:?}");
     println!("slowest run: {:.2} s for {:?}", slowest.0, slowest.1);
     for d in defects.iter().take(40) {
         println!("DEFECT {d}");
     }
     assert!(defects.is_empty(), "{} defects", defects.len());
+}
+
+/// The command a case runs, for the counts: `delta ik`, `otg --batch`, `simulate`.
+fn command_label(args: &[String]) -> String {
+    let mut label = args[0].clone();
+    if matches!(label.as_str(), "delta" | "identify") {
+        label = format!("{label} {}", args[1]);
+    } else if label == "otg" {
+        if let Some(mode) = args
+            .iter()
+            .find(|a| a.starts_with("--batch") || *a == "--stroke")
+        {
+            label = format!("otg {}", mode.split('=').next().unwrap_or(mode));
+        }
+    } else if label == "simulate" && args.iter().any(|a| a.starts_with("--excitation")) {
+        label = "simulate --excitation".into();
+    }
+    label
 }
 
 /// Runs `args` in a fresh directory holding `files` and returns (verdict, stderr, stdout,
@@ -251,6 +301,15 @@ fn a_fifo_is_refused_instead_of_read() {
     }
     let stderr = common::fails(&dir, &["check", "c.toml"]);
     assert!(stderr.contains("not a regular file"), "{stderr}");
+    // The other files a command reads: a batch file and a motor catalogue (both blocked
+    // on the FIFO before).
+    for args in [
+        &["otg", "--batch", "c.toml"][..],
+        &["size", "--catalog", "c.toml", "--out", "out"][..],
+    ] {
+        let stderr = common::fails(&dir, args);
+        assert!(stderr.contains("c.toml: not a regular file"), "{args:?}: {stderr}");
+    }
 }
 
 #[test]
@@ -407,4 +466,29 @@ fn bode_warns_below_the_dpr_guideline() {
     );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["warnings"].as_array().map(Vec::len), Some(1), "{json}");
+}
+
+/// A friction map without a fast run (or a bin the fast run misses) leaves the fast cells
+/// empty instead of writing NaN into `friction.csv`.
+#[test]
+fn a_friction_bin_without_fast_samples_has_empty_cells() {
+    let mut trace = "t,position_rad,speed_rad_s,torque_nm\n".to_owned();
+    for n in 0..2000 {
+        let t = n as f64 * 2.5e-4;
+        let p = 0.4 * t;
+        trace.push_str(&format!("{t},{p},0.4,{}\n", 0.3 + 0.1 * (10.0 * p).sin()));
+    }
+    let (out, _, dir) = run_case(
+        "friction_empty",
+        &[("slow.csv", &trace)],
+        &["identify", "friction", "slow.csv", "--out", "out"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("out/friction.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.ends_with(",,,0") && !csv.contains("NaN"), "{row}");
 }

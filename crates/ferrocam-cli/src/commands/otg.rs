@@ -439,8 +439,7 @@ fn case_from_line(line: &str, base_dir: &Path) -> Result<Case> {
 }
 
 fn run_batch(path: &PathBuf) -> Result<()> {
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let file = ferrocam_cli::input::open(path, "batch file", ferrocam_cli::input::MAX_CSV_BYTES)?;
     let base_dir = path.parent().unwrap_or_else(|| Path::new("."));
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

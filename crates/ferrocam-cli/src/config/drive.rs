@@ -211,8 +211,7 @@ pub const MAX_CATALOGUE: usize = 1000;
 /// An unreadable file, TOML that does not match (naming line and key), no motors or more
 /// than 1000, or a motor whose figures break a rule (naming its name and index).
 pub fn read_catalogue(path: &Path) -> Result<Vec<CatalogueMotor>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read motor catalogue {}", path.display()))?;
+    let text = crate::input::read_text(path, "motor catalogue", crate::input::MAX_CONFIG_BYTES)?;
     let file: CatalogueFile = toml::from_str(&text)
         .with_context(|| format!("invalid motor catalogue {}", path.display()))?;
     if file.motor.is_empty() || file.motor.len() > MAX_CATALOGUE {

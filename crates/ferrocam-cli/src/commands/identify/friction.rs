@@ -2,12 +2,13 @@
 //! [--json]`: the friction map of §4.4 of Bäckström (2014).
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use ferrocam::identify::friction::{ConstantSpeedRun, FrictionMap, FrictionSettings, friction_map};
 use ferrocam_cli::columns::{Column, Columns, read_columns};
-use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::output::{OutDir, csv_number, print};
 use ferrocam_cli::plot::{Figure, Panel};
 use serde::Serialize;
 
@@ -172,35 +173,29 @@ fn out_path(dir: &Path, name: &str) -> String {
 }
 
 fn write_files(out: &OutDir, map: &FrictionMap, inertia: Option<f64>) -> Result<()> {
-    let rows = map.bins.iter().map(|b| {
-        let (fm, fs, fc) = b.fast.map_or((f64::NAN, f64::NAN, 0.0), |f| {
-            (f.mean, f.std, f.count as f64)
-        });
-        [
-            b.theta.to_degrees(),
-            b.coulomb,
-            b.slow.mean,
-            b.slow.std,
-            b.slow.count as f64,
-            fm,
-            fs,
-            fc,
-        ]
-    });
-    out.write_csv(
-        "friction.csv",
-        &[
-            "theta_deg",
-            "coulomb_nm",
-            "slow_mean_nm",
-            "slow_std_nm",
-            "slow_samples",
-            "fast_mean_nm",
-            "fast_std_nm",
-            "fast_samples",
-        ],
-        rows,
-    )?;
+    // A bin the fast run (or no fast run) does not cover has empty fast cells.
+    out.write_with("friction.csv", |w| {
+        writeln!(
+            w,
+            "theta_deg,coulomb_nm,slow_mean_nm,slow_std_nm,slow_samples,fast_mean_nm,fast_std_nm,fast_samples"
+        )?;
+        for b in &map.bins {
+            let fast = b.fast.map_or_else(
+                || ",,0".to_owned(),
+                |f| format!("{},{},{}", csv_number(f.mean), csv_number(f.std), f.count),
+            );
+            writeln!(
+                w,
+                "{},{},{},{},{},{fast}",
+                csv_number(b.theta.to_degrees()),
+                csv_number(b.coulomb),
+                csv_number(b.slow.mean),
+                csv_number(b.slow.std),
+                b.slow.count
+            )?;
+        }
+        Ok(())
+    })?;
     if let Some(j) = inertia {
         out.write_csv(
             "friction-load.csv",
