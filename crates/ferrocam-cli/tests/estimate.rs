@@ -117,6 +117,13 @@ fn estimates_a_simulate_trace() {
     ] {
         assert!(dir.join("out").join(file).is_file(), "{file}");
     }
+    // Before the window is full there is no estimate: empty cells, not NaN.
+    let estimates = std::fs::read_to_string(dir.join("out/estimates.csv")).unwrap();
+    assert!(!estimates.contains("NaN"));
+    assert!(
+        estimates.lines().nth(1).unwrap().ends_with(",,,,,,0,0,0"),
+        "{estimates}"
+    );
     // The human table names the same figure.
     let out = ferrocam(&dir, &["estimate", "trace.csv", "--out", "out"]);
     let table = String::from_utf8(out.stdout).unwrap();

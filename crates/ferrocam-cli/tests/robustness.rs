@@ -77,10 +77,15 @@ fn campaign() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(f64::INFINITY);
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness-campaign");
+    // Per process, so that two campaigns (two binaries, two seeds) can run side by side.
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("robustness-campaign-{}", std::process::id()));
     let bin = binary();
     // Another seed draws other cases (the default is CI's fixed one).
-    let rng = match std::env::var("FERROCAM_FUZZ_SEED").ok().and_then(|v| v.parse::<u64>().ok()) {
+    let rng = match std::env::var("FERROCAM_FUZZ_SEED")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
         Some(seed) => {
             let mut bytes = [0_u8; 32];
             bytes[..8].copy_from_slice(&seed.to_le_bytes());
@@ -93,7 +98,7 @@ fn campaign() {
     let mut counts: BTreeMap<(&str, &str), usize> = BTreeMap::new();
     let mut defects = Vec::new();
     let mut slowest = (0.0, Vec::new());
-    let defect_dir = dir.with_file_name("robustness-defects");
+    let defect_dir = dir.with_file_name(format!("robustness-defects-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&defect_dir);
     let campaign_start = std::time::Instant::now();
     let mut run = 0;
@@ -137,6 +142,7 @@ fn campaign() {
         *classes.entry(class).or_default() += n;
     }
     println!("per class: {classes:?}");
+    println!("the defects' files: {}", defect_dir.display());
     println!("slowest run: {:.2} s for {:?}", slowest.0, slowest.1);
     for d in defects.iter().take(40) {
         println!("DEFECT {d}");
@@ -259,6 +265,13 @@ fn the_known_bad_inputs_end_in_a_clear_error() {
             "more than the 1000000 a run may have",
         ),
         (
+            // 2.7·10⁵ CSV rows took 17 s, 2·10⁶ (the old bound) minutes.
+            "delta_fine_samples",
+            "",
+            &["delta", "cycle", "--sample-time", "1e-7"],
+            "sample_time must be large enough for at most 100 000 samples of the move, got 1e-7",
+        ),
+        (
             "bad_flag",
             "",
             &["optimize", "--direction", "sideways"],
@@ -308,7 +321,10 @@ fn a_fifo_is_refused_instead_of_read() {
         &["size", "--catalog", "c.toml", "--out", "out"][..],
     ] {
         let stderr = common::fails(&dir, args);
-        assert!(stderr.contains("c.toml: not a regular file"), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("c.toml: not a regular file"),
+            "{args:?}: {stderr}"
+        );
     }
 }
 

@@ -13,7 +13,7 @@ use ferrocam::estimate::{EstimationRun, Measurement, estimate_trace};
 use ferrocam::load::{Load, PolynomialLoad};
 use ferrocam::sim::check_slowdown;
 use ferrocam_cli::config::Config;
-use ferrocam_cli::output::{OutDir, print};
+use ferrocam_cli::output::{OutDir, csv_number, print};
 use ferrocam_cli::plot::{Figure, Panel};
 use ferrocam_cli::warnings::Warnings;
 
@@ -229,37 +229,38 @@ fn write_outputs(
     reference: &dyn Load,
     stroke: f64,
 ) -> Result<()> {
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let rows = times.iter().zip(&run.estimates).map(|(&t, e)| {
-        [
-            t,
-            e.position,
-            e.modulus,
-            e.modulus_average,
-            e.roots.lower,
-            e.roots.upper,
-            e.inertia,
-            flag(e.threshold),
-            flag(e.upper),
-            flag(e.fitted),
-        ]
-    });
-    out.write_csv(
-        "estimates.csv",
-        &[
-            "t_s",
-            "theta_delayed_rad",
-            "modulus_rad_s_per_nm",
-            "modulus_avg_rad_s_per_nm",
-            "j_l1_kgm2",
-            "j_l2_kgm2",
-            "j_l_kgm2",
-            "x_th",
-            "x_sel",
-            "fitted",
-        ],
-        rows,
-    )?;
+    // The estimator has no figure before its window is full or while a NaN input heals
+    // (its NaN): an empty cell.
+    let cell = |v: f64| {
+        if v.is_finite() {
+            csv_number(v)
+        } else {
+            String::new()
+        }
+    };
+    out.write_with("estimates.csv", |w| {
+        writeln!(
+            w,
+            "t_s,theta_delayed_rad,modulus_rad_s_per_nm,modulus_avg_rad_s_per_nm,j_l1_kgm2,j_l2_kgm2,j_l_kgm2,x_th,x_sel,fitted"
+        )?;
+        for (&t, e) in times.iter().zip(&run.estimates) {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{}",
+                csv_number(t),
+                cell(e.position),
+                cell(e.modulus),
+                cell(e.modulus_average),
+                cell(e.roots.lower),
+                cell(e.roots.upper),
+                cell(e.inertia),
+                u8::from(e.threshold),
+                u8::from(e.upper),
+                u8::from(e.fitted)
+            )?;
+        }
+        Ok(())
+    })?;
     let grid: Vec<[f64; 3]> = stroke_grid(stroke)
         .map(|theta| [theta, fit.inertia(theta).0, reference.inertia(theta).0])
         .collect();

@@ -268,7 +268,10 @@ pub const COMMANDS: &[CommandSpec] = &[
         config: ConfigArg::Positional,
         positional: &[Kind::File("path.csv")],
         required: NO_FLAGS,
-        flags: &[("--min-conditioning", Kind::Float), ("--json", Kind::Switch)],
+        flags: &[
+            ("--min-conditioning", Kind::Float),
+            ("--json", Kind::Switch),
+        ],
         out: true,
     },
     CommandSpec {
@@ -940,13 +943,21 @@ fn batch_line() -> impl Strategy<Value = String> {
             "{\"kind\": \"slider-crank\", \"gravity\": [-9.81, 0]}",
             "{\"kind\": \"table\", \"path\": \"missing.csv\"}",
         ]),
-        select(vec!["", "", "", "", "", "garbage", "unknown", "truncated", "empty"]),
+        select(vec![
+            "",
+            "",
+            "",
+            "",
+            "",
+            "garbage",
+            "unknown",
+            "truncated",
+            "empty",
+        ]),
     )
         .prop_map(move |(set, mode, load, mutation)| {
-            let mut values: Vec<(&str, String)> = fields
-                .iter()
-                .map(|(k, v)| (*k, (*v).to_owned()))
-                .collect();
+            let mut values: Vec<(&str, String)> =
+                fields.iter().map(|(k, v)| (*k, (*v).to_owned())).collect();
             for (i, v) in set {
                 values[i].1 = v;
             }
@@ -1013,8 +1024,8 @@ fn delta_path() -> impl Strategy<Value = Vec<u8>> {
     (
         2..300_usize,
         select(vec![
-            "none", "none", "outside", "nan", "time", "one", "missing", "dup", "huge",
-            "comment", "garbage", "singular",
+            "none", "none", "outside", "nan", "time", "one", "missing", "dup", "huge", "comment",
+            "garbage", "singular",
         ]),
         any::<bool>(),
         any::<bool>(),
@@ -1071,8 +1082,8 @@ fn id_trace() -> impl Strategy<Value = Vec<u8>> {
         select(vec!["prbs", "sine", "constant-speed"]),
         10..3000_usize,
         select(vec![
-            "none", "none", "none", "nan", "huge", "dup", "missing", "uneven", "back",
-            "silent", "still", "reverse", "short", "garbage", "empty",
+            "none", "none", "none", "nan", "huge", "dup", "missing", "uneven", "back", "silent",
+            "still", "reverse", "short", "garbage", "empty",
         ]),
         any::<u64>(),
         any::<bool>(),
@@ -1111,7 +1122,11 @@ fn id_trace() -> impl Strategy<Value = Vec<u8>> {
                     "prbs" => (0.01 * y, y, u),
                     "sine" => {
                         let s = (w * t).sin();
-                        (amplitude * s, amplitude * w * (w * t).cos(), -inertia * amplitude * w * w * s)
+                        (
+                            amplitude * s,
+                            amplitude * w * (w * t).cos(),
+                            -inertia * amplitude * w * w * s,
+                        )
                     }
                     _ => {
                         let v = match mutation {
@@ -1247,7 +1262,11 @@ pub fn case(commands: Vec<usize>) -> impl Strategy<Value = Case> {
                 .map(|(flag, _)| value(*flag))
                 .collect();
             if !spec.flags.is_empty() {
-                flags.extend(picks.iter().map(|i| value(spec.flags[i.index(spec.flags.len())])));
+                flags.extend(
+                    picks
+                        .iter()
+                        .map(|i| value(spec.flags[i.index(spec.flags.len())])),
+                );
             }
             let positional: Vec<BoxedStrategy<Option<String>>> =
                 spec.positional.iter().map(|k| flag_value(*k)).collect();
@@ -1406,21 +1425,27 @@ fn result_defect(case: &Case, dir: &Path, stdout: &str) -> Option<Verdict> {
             last_lines(stdout)
         )));
     }
-    for entry in std::fs::read_dir(dir.join("out")).into_iter().flatten().flatten() {
+    for entry in std::fs::read_dir(dir.join("out"))
+        .into_iter()
+        .flatten()
+        .flatten()
+    {
         let name = entry.file_name().to_string_lossy().into_owned();
         if !name.ends_with(".csv") {
             continue;
         }
         let text = std::fs::read_to_string(entry.path()).unwrap_or_default();
-        if let Some(line) = text
-            .lines()
-            .skip(1)
-            .find(|l| l.split(',').any(|v| v.parse::<f64>().is_ok_and(|v| !v.is_finite())))
-        {
+        if let Some(line) = text.lines().skip(1).find(|l| {
+            l.split(',')
+                .any(|v| v.parse::<f64>().is_ok_and(|v| !v.is_finite()))
+        }) {
             return Some(Verdict::WrongResult(format!("{name}: {line}")));
         }
     }
-    let batch = case.args.iter().any(|a| a.starts_with("--batch"));
+    // The batch file (the generator attaches the value: `--batch=NAME`).
+    let file = case.args.iter().find_map(|a| a.strip_prefix("--batch="));
+    let batch = file.is_some();
+    let file = file.unwrap_or_default();
     if !(batch || case.args.iter().any(|a| a == "--json")) {
         return None;
     }
@@ -1435,7 +1460,10 @@ fn result_defect(case: &Case, dir: &Path, stdout: &str) -> Option<Verdict> {
             return Some(Verdict::WrongResult(format!("not JSON: {line}")));
         };
         if value["ok"] == false {
-            if !value["error"].as_str().is_some_and(|e| e.starts_with("b.jsonl:")) {
+            if !value["error"]
+                .as_str()
+                .is_some_and(|e| e.starts_with(&format!("{file}:")))
+            {
                 return Some(Verdict::WrongResult(format!(
                     "a batch error without its line: {line}"
                 )));
@@ -1455,7 +1483,7 @@ fn result_defect(case: &Case, dir: &Path, stdout: &str) -> Option<Verdict> {
         let cases: Vec<String> = case
             .files
             .iter()
-            .filter(|(name, _)| name == "b.jsonl")
+            .filter(|(name, _)| name == file)
             .flat_map(|(_, content)| {
                 String::from_utf8_lossy(content)
                     .lines()
@@ -1561,6 +1589,13 @@ const OPTIONAL_FIELDS: &[&str] = &[
     "cheb5",
     "modified_sine",
     "optimized",
+    // `identify friction` without `--inertia`; a batch line's fields of the other outcome.
+    "load_table",
+    "error",
+    "planner",
+    "duration_s",
+    "max_violation",
+    "final_error",
 ];
 
 /// The first key whose value is null without being optional.

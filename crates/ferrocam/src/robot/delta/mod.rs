@@ -73,7 +73,7 @@ pub use params::{DeltaParameters, GRAVITY};
 pub use path::{BlendedPath, JointLinePath, LinePath, MAX_WAYPOINTS, PlatePath};
 #[cfg(feature = "alloc")]
 pub use plan::{
-    DEFAULT_MIN_CONDITIONING, DeltaMove, EXECUTION_POINTS, MotorConstraints, MoveOptions,
-    MoveSample, PATH_CHECKS, PlanError, WORST_CASE_POINTS, WorstCaseMove, check_path, plan_move,
-    worst_case_move,
+    DEFAULT_MIN_CONDITIONING, DeltaMove, EXECUTION_POINTS, MAX_MOVE_SAMPLES, MotorConstraints,
+    MoveOptions, MoveSample, PATH_CHECKS, PlanError, WORST_CASE_POINTS, WorstCaseMove, check_path,
+    plan_move, worst_case_move,
 };

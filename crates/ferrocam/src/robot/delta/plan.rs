@@ -233,6 +233,11 @@ pub struct MoveSample {
     pub motor_torque: Vec3,
 }
 
+/// The most samples [`DeltaMove::samples`] returns: each is a pose, Jacobian and inverse
+/// dynamics of the robot, and a CSV row of 20 numbers (a move of 0.1 s at 1 µs, of 10 s at
+/// 0.1 ms).
+pub const MAX_MOVE_SAMPLES: usize = 100_000;
+
 /// A planned move of the plate.
 #[derive(Debug, Clone)]
 pub struct DeltaMove<P: PlatePath> {
@@ -311,16 +316,16 @@ impl<P: PlatePath> DeltaMove<P> {
     /// The move on the grid t = 0, h, 2h, … and its end.
     ///
     /// # Errors
-    /// [`InvalidValue`] if h is not > 0 or the samples would exceed
-    /// [`crate::otg::MAX_SAMPLES`]; as [`Self::at`].
+    /// [`InvalidValue`] if h is not > 0 or the samples would exceed [`MAX_MOVE_SAMPLES`];
+    /// as [`Self::at`].
     pub fn samples(&self, sample_time: f64) -> Result<Vec<MoveSample>, PlanError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let d = self.duration();
         let n = crate::math::ceil(d / sample_time);
-        if n.is_nan() || n >= crate::otg::MAX_SAMPLES as f64 {
+        if n.is_nan() || n >= MAX_MOVE_SAMPLES as f64 {
             return Err(InvalidValue::new(
                 "sample_time",
-                "large enough for at most 2 000 000 samples",
+                "large enough for at most 100 000 samples of the move",
                 sample_time,
             )
             .into());
