@@ -272,6 +272,13 @@ fn the_known_bad_inputs_end_in_a_clear_error() {
             "sample_time must be large enough for at most 100 000 samples of the move, got 1e-7",
         ),
         (
+            // Derivatives per master degree overflowed to inf in cam.csv.
+            "cam_master_range",
+            "",
+            &["cam", "--master-range", "1e-300"],
+            "--master-range must be in [0.001, 1000000]°, got 1e-300",
+        ),
+        (
             "bad_flag",
             "",
             &["optimize", "--direction", "sideways"],
@@ -507,4 +514,28 @@ fn a_friction_bin_without_fast_samples_has_empty_cells() {
     let csv = std::fs::read_to_string(dir.join("out/friction.csv")).unwrap();
     let row = csv.lines().nth(1).unwrap();
     assert!(row.ends_with(",,,0") && !csv.contains("NaN"), "{row}");
+}
+
+/// A delta motor of 13.5 rpm: the path integral split intervals of adjacent floats into
+/// themselves until the stack overflowed (an abort); now a result or one clear error.
+#[test]
+fn a_slow_delta_motor_does_not_overflow_the_stack() {
+    let robot = "[robot]\nr0 = 0.2\nr1 = 0.35\nr2 = 0.8\nr3 = 0.05\nbeta_deg = 0.0\nupper_inertia = 0.22\nupper_mass = 0.6\nupper_com = 0.15\nlower_mass = 0.17\nlower_inertia = 0.01922\nplate_mass = 0.4\npayload_mass = 0.5\ngear = 33.0\nmotor_peak_torque = 3.0\nmotor_torque_rate = 2000.0\nmotor_max_speed_rpm = 13.549799332664085\n";
+    let (out, _, _) = run_case(
+        "slow_delta",
+        &[("c.toml", robot)],
+        &["delta", "cycle", "c.toml", "--json", "--out", "out"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    match out.status.code() {
+        Some(0) => {
+            let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            assert!(json["cycle_time_s"].as_f64().unwrap() > 0.0, "{json}");
+        }
+        Some(1) => assert_eq!(
+            stderr.lines().filter(|l| l.starts_with("error: ")).count(),
+            1
+        ),
+        other => panic!("{other:?}: {stderr}"),
+    }
 }

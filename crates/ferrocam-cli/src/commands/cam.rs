@@ -31,18 +31,27 @@ pub struct Args {
     units: Option<SlaveUnit>,
 }
 
+/// The master ranges of one cycle that work [°].
+const MASTER_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e6;
+
 /// Runs `ferrocam cam`.
 ///
 /// # Errors
-/// An invalid config, `--points` below 2 or too large, a master range that is not > 0, a
-/// unit without its scale, or files that cannot be written.
+/// An invalid config, `--points` below 2 or too large, a master range outside
+/// [`MASTER_RANGE`], a unit without its scale, or files that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
     let config = Config::from_optional_file(args.common.config.as_deref())?;
     if args.points < 2 {
         bail!("--points must be at least 2, got {}", args.points);
     }
-    if !(args.master_range.is_finite() && args.master_range > 0.0) {
-        bail!("--master-range must be > 0°, got {}", args.master_range);
+    // A master range of 1e-300° makes the slave's derivatives per master degree overflow.
+    if !(MASTER_RANGE.contains(&args.master_range)) {
+        bail!(
+            "--master-range must be in [{}, {}]°, got {:e}",
+            MASTER_RANGE.start(),
+            MASTER_RANGE.end(),
+            args.master_range
+        );
     }
     let unit = args.units.unwrap_or(config.units.slave);
     let (scale, decimals) = config

@@ -381,18 +381,26 @@ fn integral(rule: &GaussLegendre, n0: &Node, n1: &Node, lo: f64, hi: f64) -> (f6
     }
     let at_rest_lo = n0.x <= 0.0 && lo == n0.s;
     let at_rest_hi = n1.x <= 0.0 && hi == n1.s;
-    if at_rest_lo && at_rest_hi {
-        let mid = 0.5 * (lo + hi);
+    // Split only where a number lies between the ends: [lo, hi] of adjacent floats would
+    // split into itself and recurse until the stack overflows.
+    let mid = 0.5 * (lo + hi);
+    let splittable = lo < mid && mid < hi;
+    if at_rest_lo && at_rest_hi && splittable {
         let (a, b) = integral(rule, n0, n1, lo, mid);
         let (c, d) = integral(rule, n0, n1, mid, hi);
         return (a + c, b + d);
     }
     // 1/√x is analytic with its nearest singularity where x = 0: split where x varies by
-    // more than a factor 2 so that it stays far from the interval (GL-8 then ~1e-14).
+    // more than a factor 2 so that it stays far from the interval (GL-8 then ~1e-14). An
+    // end where the interpolant is not positive is not split further: every part of it
+    // would be split again, 2⁴⁰ parts down to the 1e-12 width.
     if !(at_rest_lo || at_rest_hi) {
         let (x0, x1) = (hermite(n0, n1, lo).0, hermite(n0, n1, hi).0);
-        if x0.max(x1) > 2.0 * x0.min(x1) && hi - lo > 1e-12 * (n1.s - n0.s) {
-            let mid = 0.5 * (lo + hi);
+        if x0.min(x1) > 0.0
+            && x0.max(x1) > 2.0 * x0.min(x1)
+            && hi - lo > 1e-12 * (n1.s - n0.s)
+            && splittable
+        {
             let (a, b) = integral(rule, n0, n1, lo, mid);
             let (c, d) = integral(rule, n0, n1, mid, hi);
             return (a + c, b + d);
