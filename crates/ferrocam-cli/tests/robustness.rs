@@ -7,8 +7,8 @@
 //!
 //! ```sh
 //! cargo build --release -p ferrocam-cli
-//! FERROCAM_BIN=target/release/ferrocam FERROCAM_FUZZ_CASES=3000 \
-//!     cargo test --release -p ferrocam-cli --test robustness -- --ignored --nocapture
+//! FERROCAM_BIN=target/release/ferrocam FERROCAM_FUZZ_CASES=20000 FERROCAM_FUZZ_MINUTES=9 \
+//!     cargo test -p ferrocam-cli --test robustness campaign -- --ignored --nocapture
 //! ```
 
 mod common;

@@ -438,7 +438,7 @@ fn case_from_line(line: &str, base_dir: &Path) -> Result<Case> {
     })
 }
 
-fn run_batch(path: &PathBuf) -> Result<()> {
+fn run_batch(path: &Path) -> Result<()> {
     let file = ferrocam_cli::input::open(path, "batch file", ferrocam_cli::input::MAX_CSV_BYTES)?;
     let base_dir = path.parent().unwrap_or_else(|| Path::new("."));
     let stdout = std::io::stdout();

@@ -1539,12 +1539,12 @@ fn otg_defect(line: &str, scale: f64, at_rest: bool) -> Option<Verdict> {
     }
     let error = value["final_error"].as_f64().unwrap_or(f64::NAN);
     let violation = value["max_violation"].as_f64().unwrap_or(f64::NAN);
-    if !(error <= 1e-6 * scale) {
+    if error.is_nan() || error > 1e-6 * scale {
         return Some(Verdict::WrongResult(format!(
             "final error {error} (scale {scale}): {line}"
         )));
     }
-    if at_rest && !(violation <= 1e-6) {
+    if at_rest && (violation.is_nan() || violation > 1e-6) {
         return Some(Verdict::WrongResult(format!(
             "limit violation {violation}: {line}"
         )));
