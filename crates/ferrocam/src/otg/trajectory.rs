@@ -4,6 +4,9 @@
 use super::constant::continuous::ContinuousTrajectory;
 #[cfg(feature = "alloc")]
 use super::constant::sampled::SampledTrajectory;
+#[cfg(feature = "alloc")]
+use super::multi::LineProfile;
+use super::multi::SyncedProfile;
 use super::varying::jerk::VaryingJerkTrajectory;
 #[cfg(feature = "alloc")]
 use super::varying::sampled::VaryingSampledTrajectory;
@@ -26,6 +29,14 @@ pub enum Planner {
     VaryingJerk,
     /// Position-dependent dynamics (or no torque-rate limit) on the sample grid.
     VaryingSampled,
+    /// Constant dynamics with a torque-rate limit, one axis of a synchronised multi-axis
+    /// move ([`plan_multi`](crate::otg::plan_multi)): a profile of the common duration.
+    Synchronised,
+    /// One axis of a straight line in joint space ([`Sync::Phase`](crate::otg::Sync::Phase)
+    /// with position-dependent dynamics or without a torque-rate limit): the path-constrained
+    /// core's parameterisation of the line ([`plan_path`](crate::otg::path::plan_path)).
+    #[cfg(feature = "alloc")]
+    JointLine,
 }
 
 impl Planner {
@@ -38,6 +49,9 @@ impl Planner {
             Self::VaryingContinuous => "varying dynamics, continuous, no torque-rate limit",
             Self::VaryingJerk => "varying dynamics, continuous, torque-rate limit",
             Self::VaryingSampled => "varying dynamics, sampled",
+            Self::Synchronised => "constant dynamics, synchronised to the common duration",
+            #[cfg(feature = "alloc")]
+            Self::JointLine => "straight line in joint space, path-constrained",
         }
     }
 }
@@ -53,6 +67,10 @@ pub enum Control {
     /// A cruise at speed ω [rad/s]: the torque is what holds that speed at each position,
     /// (T_l + ½ J' ω²)/G.
     Cruise(f64),
+    /// On a straight line in joint space: the limit of the line's axis that governs
+    /// (which axis, from 0, and which of its limits), `None` where none does.
+    #[cfg(feature = "alloc")]
+    Line(Option<crate::otg::path::Binding>),
 }
 
 /// One phase of a trajectory.
@@ -76,6 +94,9 @@ pub(crate) enum Kind<'a, L: Load> {
     VaryingJerk(VaryingJerkTrajectory<'a, L>),
     #[cfg(feature = "alloc")]
     VaryingSampled(VaryingSampledTrajectory),
+    Synced(SyncedProfile),
+    #[cfg(feature = "alloc")]
+    Line(LineProfile<'a, L>),
 }
 
 /// A planned time-optimal trajectory, whatever planned it: ask it for its duration, its
@@ -127,6 +148,9 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::VaryingJerk(_) => Planner::VaryingJerk,
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(_) => Planner::VaryingSampled,
+            Kind::Synced(_) => Planner::Synchronised,
+            #[cfg(feature = "alloc")]
+            Kind::Line(_) => Planner::JointLine,
         }
     }
 
@@ -147,6 +171,9 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::VaryingJerk(v) => v.duration(),
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => v.duration(),
+            Kind::Synced(p) => p.duration(),
+            #[cfg(feature = "alloc")]
+            Kind::Line(l) => l.duration(),
         }
     }
 
@@ -218,6 +245,15 @@ impl<'a, L: Load> Trajectory<'a, L> {
             }
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => v.at(&self.input.load, &self.input.varying_limits()?, t),
+            Kind::Synced(p) => {
+                let (s, u) = p.at(t);
+                Ok(sample(t, s, u))
+            }
+            #[cfg(feature = "alloc")]
+            Kind::Line(l) => {
+                let (s, u) = l.at(self.input, t)?;
+                Ok(sample(t, s, u))
+            }
         }
     }
 
@@ -279,6 +315,7 @@ impl<'a, L: Load> Trajectory<'a, L> {
         };
         match &self.kind {
             Kind::Continuous(c) => Ok(c.limit_violation()),
+            Kind::Synced(p) => Ok(p.limit_violation()),
             #[cfg(feature = "alloc")]
             Kind::Sampled(s) => Ok(super::constant::follow::limit_violation(
                 s.axis(),
@@ -336,6 +373,16 @@ impl<'a, L: Load> Trajectory<'a, L> {
             Kind::Sampled(s) => *s.samples().last().ok_or(OtgError::NoPlan)?,
             #[cfg(feature = "alloc")]
             Kind::VaryingSampled(v) => *v.samples().last().ok_or(OtgError::NoPlan)?,
+            Kind::Synced(p) => {
+                let e = p.integrated_end();
+                Sample {
+                    time: p.duration(),
+                    torque_rate: 0.0,
+                    torque: e.torque,
+                    position: e.position,
+                    speed: e.speed,
+                }
+            }
             _ => self.at(self.duration())?,
         };
         Ok((end.position - target.position)
@@ -366,6 +413,10 @@ impl<L: Load> Iterator for Phases<'_, '_, L> {
             let phase = match &self.trajectory.kind {
                 Kind::Continuous(c) => {
                     let (u, d) = c.phases().nth(i)?;
+                    rate(u, d)
+                }
+                Kind::Synced(p) => {
+                    let (u, d) = p.phases().nth(i)?;
                     rate(u, d)
                 }
                 Kind::Varying(v) => {
@@ -406,6 +457,14 @@ impl<L: Load> Iterator for Phases<'_, '_, L> {
                 Kind::Sampled(s) => sample_run(s.samples(), i, &mut self.next)?,
                 #[cfg(feature = "alloc")]
                 Kind::VaryingSampled(v) => sample_run(v.samples(), i, &mut self.next)?,
+                #[cfg(feature = "alloc")]
+                Kind::Line(l) => {
+                    let stretch = *l.stretches().get(i)?;
+                    Phase {
+                        duration: stretch.t.1 - stretch.t.0,
+                        control: Control::Line(stretch.binding),
+                    }
+                }
             };
             if phase.duration > 0.0 {
                 return Some(phase);
