@@ -7,8 +7,8 @@
 //!
 //! ```sh
 //! cargo build --release -p ferrocam-cli
-//! FERROCAM_BIN=target/release/ferrocam FERROCAM_FUZZ_CASES=3000 \
-//!     cargo test --release -p ferrocam-cli --test robustness -- --ignored --nocapture
+//! FERROCAM_BIN=target/release/ferrocam FERROCAM_FUZZ_CASES=20000 FERROCAM_FUZZ_MINUTES=9 \
+//!     cargo test -p ferrocam-cli --test robustness campaign -- --ignored --nocapture
 //! ```
 
 mod common;
@@ -72,17 +72,38 @@ fn campaign() {
             .and_then(|v| v.parse().ok())
             .unwrap_or(10),
     );
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness-campaign");
+    // A bound on the wall time of the campaign: it stops after this many minutes.
+    let minutes: f64 = std::env::var("FERROCAM_FUZZ_MINUTES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::INFINITY);
+    // Per process, so that two campaigns (two binaries, two seeds) can run side by side.
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("robustness-campaign-{}", std::process::id()));
     let bin = binary();
-    let mut runner = TestRunner::new_with_rng(
-        Config::default(),
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
-    );
+    // Another seed draws other cases (the default is CI's fixed one).
+    let rng = match std::env::var("FERROCAM_FUZZ_SEED")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        Some(seed) => {
+            let mut bytes = [0_u8; 32];
+            bytes[..8].copy_from_slice(&seed.to_le_bytes());
+            TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
+        }
+        None => TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    };
+    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
     let strategy = case(all_commands());
     let mut counts: BTreeMap<(&str, &str), usize> = BTreeMap::new();
     let mut defects = Vec::new();
     let mut slowest = (0.0, Vec::new());
-    for _ in 0..cases {
+    let defect_dir = dir.with_file_name(format!("robustness-defects-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&defect_dir);
+    let campaign_start = std::time::Instant::now();
+    let mut run = 0;
+    while run < cases && campaign_start.elapsed().as_secs_f64() < 60.0 * minutes {
+        run += 1;
         let c = strategy.new_tree(&mut runner).unwrap().current();
         let start = std::time::Instant::now();
         let verdict = judge(&bin, &dir, &c, limit);
@@ -91,9 +112,16 @@ fn campaign() {
             slowest = (seconds, c.args.clone());
         }
         *counts
-            .entry((c.args[0].as_str().to_owned().leak(), verdict.class()))
+            .entry((command_label(&c.args).leak(), verdict.class()))
             .or_default() += 1;
         if verdict.is_defect() {
+            // Each defect's files and command line, to run it again by hand.
+            let keep = defect_dir.join(defects.len().to_string());
+            let _ = std::fs::create_dir_all(&keep);
+            for (name, content) in &c.files {
+                let _ = std::fs::write(keep.join(name), content);
+            }
+            let _ = std::fs::write(keep.join("args"), c.args.join(" ") + "\n");
             let config = String::from_utf8_lossy(&c.files[0].1).replace('\n', "; ");
             defects.push(format!(
                 "{verdict:?} for {:?} with c.toml: {config}",
@@ -101,15 +129,43 @@ fn campaign() {
             ));
         }
     }
-    println!("{cases} cases with {}:", bin.display());
+    println!(
+        "{run} cases in {:.0} s with {}:",
+        campaign_start.elapsed().as_secs_f64(),
+        bin.display()
+    );
     for ((command, class), n) in &counts {
-        println!("  {command:10} {class:20} {n}");
+        println!("  {command:20} {class:20} {n}");
     }
+    let mut classes: BTreeMap<&str, usize> = BTreeMap::new();
+    for ((_, class), n) in &counts {
+        *classes.entry(class).or_default() += n;
+    }
+    println!("per class: {classes:?}");
+    println!("the defects' files: {}", defect_dir.display());
     println!("slowest run: {:.2} s for {:?}", slowest.0, slowest.1);
     for d in defects.iter().take(40) {
         println!("DEFECT {d}");
     }
     assert!(defects.is_empty(), "{} defects", defects.len());
+}
+
+/// The command a case runs, for the counts: `delta ik`, `otg --batch`, `simulate`.
+fn command_label(args: &[String]) -> String {
+    let mut label = args[0].clone();
+    if matches!(label.as_str(), "delta" | "identify") {
+        label = format!("{label} {}", args[1]);
+    } else if label == "otg" {
+        if let Some(mode) = args
+            .iter()
+            .find(|a| a.starts_with("--batch") || *a == "--stroke")
+        {
+            label = format!("otg {}", mode.split('=').next().unwrap_or(mode));
+        }
+    } else if label == "simulate" && args.iter().any(|a| a.starts_with("--excitation")) {
+        label = "simulate --excitation".into();
+    }
+    label
 }
 
 /// Runs `args` in a fresh directory holding `files` and returns (verdict, stderr, stdout,
@@ -209,6 +265,20 @@ fn the_known_bad_inputs_end_in_a_clear_error() {
             "more than the 1000000 a run may have",
         ),
         (
+            // 2.7·10⁵ CSV rows took 17 s, 2·10⁶ (the old bound) minutes.
+            "delta_fine_samples",
+            "",
+            &["delta", "cycle", "--sample-time", "1e-7"],
+            "sample_time must be large enough for at most 100 000 samples of the move, got 1e-7",
+        ),
+        (
+            // Derivatives per master degree overflowed to inf in cam.csv.
+            "cam_master_range",
+            "",
+            &["cam", "--master-range", "1e-300"],
+            "--master-range must be in [0.001, 1000000]°, got 1e-300",
+        ),
+        (
             "bad_flag",
             "",
             &["optimize", "--direction", "sideways"],
@@ -251,6 +321,18 @@ fn a_fifo_is_refused_instead_of_read() {
     }
     let stderr = common::fails(&dir, &["check", "c.toml"]);
     assert!(stderr.contains("not a regular file"), "{stderr}");
+    // The other files a command reads: a batch file and a motor catalogue (both blocked
+    // on the FIFO before).
+    for args in [
+        &["otg", "--batch", "c.toml"][..],
+        &["size", "--catalog", "c.toml", "--out", "out"][..],
+    ] {
+        let stderr = common::fails(&dir, args);
+        assert!(
+            stderr.contains("c.toml: not a regular file"),
+            "{args:?}: {stderr}"
+        );
+    }
 }
 
 #[test]
@@ -407,4 +489,53 @@ fn bode_warns_below_the_dpr_guideline() {
     );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["warnings"].as_array().map(Vec::len), Some(1), "{json}");
+}
+
+/// A friction map without a fast run (or a bin the fast run misses) leaves the fast cells
+/// empty instead of writing NaN into `friction.csv`.
+#[test]
+fn a_friction_bin_without_fast_samples_has_empty_cells() {
+    let mut trace = "t,position_rad,speed_rad_s,torque_nm\n".to_owned();
+    for n in 0..2000 {
+        let t = n as f64 * 2.5e-4;
+        let p = 0.4 * t;
+        trace.push_str(&format!("{t},{p},0.4,{}\n", 0.3 + 0.1 * (10.0 * p).sin()));
+    }
+    let (out, _, dir) = run_case(
+        "friction_empty",
+        &[("slow.csv", &trace)],
+        &["identify", "friction", "slow.csv", "--out", "out"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("out/friction.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.ends_with(",,,0") && !csv.contains("NaN"), "{row}");
+}
+
+/// A delta motor of 13.5 rpm: the path integral split intervals of adjacent floats into
+/// themselves until the stack overflowed (an abort); now a result or one clear error.
+#[test]
+fn a_slow_delta_motor_does_not_overflow_the_stack() {
+    let robot = "[robot]\nr0 = 0.2\nr1 = 0.35\nr2 = 0.8\nr3 = 0.05\nbeta_deg = 0.0\nupper_inertia = 0.22\nupper_mass = 0.6\nupper_com = 0.15\nlower_mass = 0.17\nlower_inertia = 0.01922\nplate_mass = 0.4\npayload_mass = 0.5\ngear = 33.0\nmotor_peak_torque = 3.0\nmotor_torque_rate = 2000.0\nmotor_max_speed_rpm = 13.549799332664085\n";
+    let (out, _, _) = run_case(
+        "slow_delta",
+        &[("c.toml", robot)],
+        &["delta", "cycle", "c.toml", "--json", "--out", "out"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    match out.status.code() {
+        Some(0) => {
+            let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            assert!(json["cycle_time_s"].as_f64().unwrap() > 0.0, "{json}");
+        }
+        Some(1) => assert_eq!(
+            stderr.lines().filter(|l| l.starts_with("error: ")).count(),
+            1
+        ),
+        other => panic!("{other:?}: {stderr}"),
+    }
 }

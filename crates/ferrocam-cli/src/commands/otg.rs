@@ -479,9 +479,8 @@ fn answer_line(line: &str, base_dir: &Path, at: &str) -> Result<String> {
     })
 }
 
-fn run_batch(path: &PathBuf) -> Result<()> {
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+fn run_batch(path: &Path) -> Result<()> {
+    let file = ferrocam_cli::input::open(path, "batch file", ferrocam_cli::input::MAX_CSV_BYTES)?;
     let base_dir = path.parent().unwrap_or_else(|| Path::new("."));
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
