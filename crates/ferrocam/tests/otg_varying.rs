@@ -1223,3 +1223,36 @@ fn random_lobed_plans_keep_the_limits() {
 fn random_lobed_sweep() {
     lobed_sweep(2000, 11);
 }
+
+/// A long move with a small torque-rate limit against the slider-crank (100 N·m/s against
+/// 42 N·m, 1 rad, speed limit 2 rad/s), horizontal and vertical: every trial integrates a
+/// long, oscillating path, and the search used to take 10–100 s. It ends now within
+/// [`VARYING_WORK`] load evaluations, with a plan or with the typed error naming that bound
+/// (the sampled planner searches on the continuous one's plan).
+#[test]
+fn slow_torque_rate_on_the_slider_crank_ends_within_the_work_bound() {
+    use ferrocam::load::SliderCrank;
+    use ferrocam::otg::{OtgError, VARYING_WORK, VaryingSampledTrajectory};
+    for gravity in [[0.0, 0.0], [-9.81, 0.0]] {
+        let load = SliderCrank::new(ferrocam::reference::geometry(), gravity).unwrap();
+        let limits = VaryingJerkLimits {
+            base: VaryingLimits::symmetric(0.0032, 1.0, -42.0, 42.0, 2.0),
+            torque_rate_min: -100.0,
+            torque_rate_max: 100.0,
+        };
+        let outcome = if gravity[0] == 0.0 {
+            VaryingSampledTrajectory::new(&load, &limits, 0.0, 1.0, 4e-4).map(|_| ())
+        } else {
+            VaryingJerkTrajectory::new(&load, &limits, 0.0, 1.0).map(|_| ())
+        };
+        {
+            match outcome {
+                Err(OtgError::WorkExhausted { evaluations }) => {
+                    assert_eq!(evaluations, VARYING_WORK);
+                }
+                Ok(()) | Err(OtgError::VaryingCruise { .. }) => {}
+                Err(e) => panic!("{gravity:?}: unexpected {e}"),
+            }
+        }
+    }
+}

@@ -207,6 +207,16 @@ pub enum OtgError {
         /// Its work bound \[sample steps\].
         work: usize,
     },
+    /// A jerk-limited varying planner spent its budget of load evaluations without a plan
+    /// (a small torque-rate limit against a large, quickly varying load makes every trial
+    /// integration long).
+    #[error(
+        "the varying-dynamics planner stopped after {evaluations} load evaluations without a plan: raise the torque-rate limit, shorten the move, or plan without a torque-rate limit"
+    )]
+    WorkExhausted {
+        /// Its work bound \[load evaluations\].
+        evaluations: usize,
+    },
     /// The sampled construction found no crossing of the forward and braking paths in the
     /// lengths it searches (this does not prove that no sampled trajectory exists).
     #[error("the sampled forward/backward construction found no patch for this case")]

@@ -72,7 +72,9 @@ pub use varying::jerk::{
     EXECUTION_POINTS, VaryingJerkLimits, VaryingJerkTrajectory, WorstCaseExecution,
     worst_case_execution,
 };
-pub use varying::phase_plane::{VaryingLimits, rest_to_rest_duration, worst_case_duration};
+pub use varying::phase_plane::{
+    VARYING_WORK, VaryingLimits, rest_to_rest_duration, worst_case_duration,
+};
 #[cfg(feature = "alloc")]
 pub use varying::sampled::{EXTRA_SAMPLES, VaryingSampledTrajectory};
 pub use varying::trajectory::VaryingTrajectory;

@@ -54,8 +54,8 @@ use core::cell::RefCell;
 
 use super::motion::{Extremes, Motion, SpeedRange, acceleration, integrate_phase};
 use super::phase_plane::{
-    CRUISE_CHECKS, Mirrored, ROOT_TOLERANCE, VaryingLimits, cruise_torque, rest_to_rest_duration,
-    unmirror,
+    Budgeted, CRUISE_CHECKS, Mirrored, ROOT_TOLERANCE, VaryingLimits, cruise_torque,
+    rest_to_rest_duration, unmirror,
 };
 use crate::error::InvalidValue;
 use crate::load::Load;
@@ -360,15 +360,15 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
         // Validates limits, domain, holding torque and inertia over the move, and gives the
         // lower bound (no torque-rate limit) that seeds the bracket of t₁.
         let lower = rest_to_rest_duration(load, &limits.base, from, to)?;
+        let budget = Budgeted::new(load);
         let (sign, (phases, peak)) = if to > from {
-            (
-                1.0,
-                solve(&Self::frame(load, limits, 1.0), from, to, lower)?,
-            )
+            let frame = Self::frame(&budget, limits, 1.0);
+            (1.0, budget.finish(solve(&frame, from, to, lower))?)
         } else {
-            let mirrored = Mirrored(load);
+            let mirrored = Mirrored(&budget);
             let frame = Self::frame(&mirrored, limits, -1.0);
-            let (phases, peak) = solve(&frame, -from, -to, lower).map_err(unmirror)?;
+            let (phases, peak) =
+                budget.finish(solve(&frame, -from, -to, lower).map_err(unmirror))?;
             (-1.0, (phases, peak))
         };
         Ok(Self {

@@ -405,6 +405,79 @@ impl<L: Load> Load for Mirrored<'_, L> {
     }
 }
 
+/// The most load evaluations (inertia and torque calls together) one search of a
+/// jerk-limited varying planner may spend ([`VaryingJerkTrajectory::new`], and the sample
+/// search of [`VaryingSampledTrajectory::new`] on top of it, each with its own budget): the
+/// reference stroke takes about 9 000, the hardest continuous case of the tests 2.4·10⁶ and
+/// the hardest sample search 5.8·10⁵. A move whose integration needs far more (a small
+/// torque-rate limit against a large, quickly varying load: 100 N·m/s against the
+/// slider-crank with 42 N·m over 1 rad searched for 10–100 s) stops with
+/// [`OtgError::WorkExhausted`] instead, within about a second.
+///
+/// [`VaryingJerkTrajectory::new`]: crate::otg::VaryingJerkTrajectory::new
+/// [`VaryingSampledTrajectory::new`]: crate::otg::VaryingSampledTrajectory::new
+pub const VARYING_WORK: usize = 10_000_000;
+
+/// A load that counts its evaluations against [`VARYING_WORK`] and answers NaN once the
+/// budget is spent, so that every integration after it fails at once (a step on a
+/// non-finite model collapses) and the search ends; [`Budgeted::finish`] turns the outcome
+/// into [`OtgError::WorkExhausted`] then.
+pub(super) struct Budgeted<'a, L: Load> {
+    load: &'a L,
+    left: core::cell::Cell<usize>,
+}
+
+impl<'a, L: Load> Budgeted<'a, L> {
+    pub(super) fn new(load: &'a L) -> Self {
+        Self {
+            load,
+            left: core::cell::Cell::new(VARYING_WORK),
+        }
+    }
+
+    /// Takes one evaluation; false once none is left.
+    fn spend(&self) -> bool {
+        let left = self.left.get();
+        self.left.set(left.saturating_sub(1));
+        left > 0
+    }
+
+    /// `result`, or [`OtgError::WorkExhausted`] if the budget ran out on the way (whatever
+    /// the search made of the NaN answers after it).
+    pub(super) fn finish<T>(&self, result: Result<T, OtgError>) -> Result<T, OtgError> {
+        if self.left.get() == 0 {
+            Err(OtgError::WorkExhausted {
+                evaluations: VARYING_WORK,
+            })
+        } else {
+            result
+        }
+    }
+}
+
+impl<L: Load> Load for Budgeted<'_, L> {
+    fn inertia(&self, theta: f64) -> (f64, f64) {
+        if self.spend() {
+            self.load.inertia(theta)
+        } else {
+            (f64::NAN, f64::NAN)
+        }
+    }
+    fn torque(&self, theta: f64) -> f64 {
+        if self.spend() {
+            self.load.torque(theta)
+        } else {
+            f64::NAN
+        }
+    }
+    fn domain(&self) -> Option<(f64, f64)> {
+        self.load.domain()
+    }
+    fn is_constant(&self) -> bool {
+        self.load.is_constant()
+    }
+}
+
 /// The time-optimal duration \[s\] of the rest-to-rest move from `from` to `to` (motor
 /// angles, rad, either direction) without torque-rate limit, for the exact varying model.
 ///

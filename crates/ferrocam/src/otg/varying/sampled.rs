@@ -52,7 +52,7 @@ use alloc::vec::Vec;
 use super::jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
 use super::motion::{Extremes, SpeedRange, integrate_phase};
 use super::phase_plane::{
-    Mirrored, PHASE_RTOL, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror,
+    Budgeted, Mirrored, PHASE_RTOL, VaryingLimits, mirror_limits, rest_to_rest_duration, unmirror,
 };
 use crate::load::Load;
 use crate::otg::OtgError;
@@ -448,19 +448,27 @@ impl VaryingSampledTrajectory {
         let seed_duration = plan.duration();
         let speed_scale = plan.peak_speed().max(f64::MIN_POSITIVE);
         let b = &limits.base;
-        let found = if to >= from {
+        let budget = Budgeted::new(load);
+        let flip = |s: Sample| Sample {
+            time: s.time,
+            torque_rate: -s.torque_rate,
+            torque: -s.torque,
+            position: -s.position,
+            speed: -s.speed,
+        };
+        let found = budget.finish(if to >= from {
             build(
-                load,
+                &budget,
                 b,
                 (limits.torque_rate_min, limits.torque_rate_max),
                 (from, to),
                 (seed_duration, sample_time),
                 &phases,
                 speed_scale,
-            )?
+            )
         } else {
             build(
-                &Mirrored(load),
+                &Mirrored(&budget),
                 &mirror_limits(b),
                 (-limits.torque_rate_max, -limits.torque_rate_min),
                 (-from, -to),
@@ -468,18 +476,11 @@ impl VaryingSampledTrajectory {
                 &phases,
                 speed_scale,
             )
-            .map_err(unmirror)?
-            .map(|(samples, peak)| {
-                let flip = |s: Sample| Sample {
-                    time: s.time,
-                    torque_rate: -s.torque_rate,
-                    torque: -s.torque,
-                    position: -s.position,
-                    speed: -s.speed,
-                };
-                (samples.into_iter().map(flip).collect(), peak)
+            .map_err(unmirror)
+            .map(|found| {
+                found.map(|(samples, peak)| (samples.into_iter().map(flip).collect(), peak))
             })
-        };
+        })?;
         let (samples, peak_speed) = found.ok_or(OtgError::NoSampledPatch)?;
         Ok(Self {
             samples,
