@@ -396,6 +396,31 @@ fn batch_answers_a_long_continuous_move() {
     assert!(r["final_error"].as_f64().unwrap() < 1e-9);
 }
 
+/// A slow torque-rate limit against the vertical slider-crank (100 N·m/s, 42 N·m, 1 rad):
+/// the varying planner's search stops at its work bound, and the line is answered with
+/// ok = false and an error that names the bound and what to change, the next line planned.
+#[test]
+fn batch_answers_a_search_that_exhausts_its_work_bound() {
+    let dir = scratch("batch-work");
+    let slow = r#"{"start": {"position": 0, "velocity": 0}, "target": {"position": 1, "velocity": 0}, "limits": {"torque_rate": 100, "torque": 42, "speed": 2}, "inertia": 0.0032, "gear": 1, "sample_time": 0.0004, "mode": "sampled", "load": {"kind": "slider-crank", "gravity": [-9.81, 0]}}"#;
+    let fine = r#"{"start": {"position": 0}, "target": {"position": 0.05}, "limits": {"torque_rate": 1000, "torque": 0.5, "speed": 2}, "inertia": 0.1, "gear": 33, "sample_time": 0.0004}"#;
+    std::fs::write(dir.join("b.jsonl"), format!("{slow}\n{fine}\n")).unwrap();
+    let out = ferrocam(&dir, &["otg", "--batch", "b.jsonl"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    assert_eq!(lines[0]["ok"], false, "{}", lines[0]);
+    let error = lines[0]["error"].as_str().unwrap();
+    let bound = format!("{} load evaluations", ferrocam::otg::VARYING_WORK);
+    assert!(error.starts_with("b.jsonl:1: "), "{error}");
+    assert!(error.contains(&bound), "{error}");
+    assert!(error.contains("raise the torque-rate limit"), "{error}");
+    assert_eq!(lines[1]["ok"], true, "{}", lines[1]);
+}
+
 /// A load table may have zero inertia at points (a linkage at a dead centre); only the total
 /// with the constant inertia must stay > 0, and where it does not the position is named.
 #[test]
