@@ -3,7 +3,7 @@
 use super::constant::continuous::ContinuousTrajectory;
 #[cfg(feature = "alloc")]
 use super::constant::sampled::SampledTrajectory;
-use super::trajectory::{Kind, Trajectory};
+use super::trajectory::{Kind, Trajectory, hold};
 use super::varying::jerk::{VaryingJerkLimits, VaryingJerkTrajectory};
 #[cfg(feature = "alloc")]
 use super::varying::sampled::VaryingSampledTrajectory;
@@ -61,7 +61,7 @@ pub fn plan<L: Load>(input: &Input<L>) -> Result<Trajectory<'_, L>, OtgError> {
             });
             match (jerk, input.mode) {
                 (None, Mode::Continuous) => {
-                    Kind::Varying(VaryingTrajectory::new(&input.load, &base, from, to)?)
+                    Kind::Varying(hold(VaryingTrajectory::new(&input.load, &base, from, to)?))
                 }
                 (Some(jerk), Mode::Continuous) => {
                     Kind::VaryingJerk(VaryingJerkTrajectory::new(&input.load, &jerk, from, to)?)

@@ -82,15 +82,37 @@ pub struct Phase {
     pub control: Control,
 }
 
+/// The varying-dynamics continuous trajectory keeps its integrated steps (about 40 kB):
+/// with an allocator it lives on the heap so that a [`Trajectory`] (and a multi-axis one
+/// holding several) stays small enough to move on a thread's stack; without one it is
+/// inline.
+#[cfg(feature = "alloc")]
+pub(crate) type Held<T> = alloc::boxed::Box<T>;
+/// Without an allocator the varying trajectory is held inline.
+#[cfg(not(feature = "alloc"))]
+pub(crate) type Held<T> = T;
+
+/// Puts `value` where [`Held`] keeps it: on the heap.
+#[cfg(feature = "alloc")]
+pub(crate) fn hold<T>(value: T) -> Held<T> {
+    alloc::boxed::Box::new(value)
+}
+
+/// Puts `value` where [`Held`] keeps it: inline.
+#[cfg(not(feature = "alloc"))]
+pub(crate) fn hold<T>(value: T) -> Held<T> {
+    value
+}
+
 /// The planner-specific trajectory inside a [`Trajectory`]. The constant-dynamics
-/// continuous one is the largest and stays inline: that path must not allocate.
+/// continuous one stays inline: that path must not allocate.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub(crate) enum Kind<'a, L: Load> {
     Continuous(ContinuousTrajectory),
     #[cfg(feature = "alloc")]
     Sampled(SampledTrajectory),
-    Varying(VaryingTrajectory<'a, L>),
+    Varying(Held<VaryingTrajectory<'a, L>>),
     VaryingJerk(VaryingJerkTrajectory<'a, L>),
     #[cfg(feature = "alloc")]
     VaryingSampled(VaryingSampledTrajectory),
