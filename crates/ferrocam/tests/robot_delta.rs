@@ -143,16 +143,28 @@ fn derivative(f: impl Fn(f64) -> f64, t: f64, h: f64) -> f64 {
         / h
 }
 
+/// Step of the central differences of the energy and the joint angles and speeds [s] (see
+/// the power-balance property).
+const DIFFERENCE_STEP: f64 = 5e-4;
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
-    /// Σ τ_i θ̇_i = dE/dt to 1e-9 of the trajectory's peak power. The difference with
-    /// h = 1 ms: truncation ~(ω h)⁸ ≤ (0.03)⁸ ≈ 7e-13 relative; rounding ~1e-16 · E / h with
-    /// E ≈ 10 J (mostly potential) ≈ 1e-12 W against peak powers of 1–100 W. The joint
+    /// Σ τ_i θ̇_i = dE/dt to 1e-9 of the trajectory's peak power. The energy's difference
+    /// with h = 0.5 ms: the kinetic energy holds products of the harmonics (up to 30 rad/s
+    /// each, so combination frequencies to ~90 rad/s), truncation ~(ω h)⁸ ≤ (0.045)⁸ ≈
+    /// 2e-11 relative (at h = 1 ms a generated case was off by 4e-9); rounding ~1e-16 · E / h
+    /// with E ≈ 10 J (mostly potential) ≈ 2e-12 W against peak powers of 1–100 W, a bound of
+    /// its own for trajectories of small amplitude whose peak power is far less. The joint
     /// speeds and accelerations are checked the same way as derivatives of θ and θ̇.
     #[test]
     fn power_balance_holds_along_random_trajectories(traj in trajectory()) {
         for robot in robot_variants() {
+            // The smaller variant cannot reach every generated path: only paths inside its
+            // workspace (checked every 0.1 ms over the sampled span) are tested.
+            prop_assume!((-100..19_600).all(|k| robot
+                .inverse_dynamics(&traj.at(1e-4 * f64::from(k)))
+                .is_ok()));
             let p = robot.parameters();
             let dynamics = |t: f64| robot.inverse_dynamics(&traj.at(t)).unwrap();
             let e = |t: f64| energy(p, &traj.at(t), &dynamics(t));
@@ -166,12 +178,20 @@ proptest! {
                 .collect();
             let peak = power.iter().fold(0.0f64, |m, p| m.max(p.abs())).max(1e-3);
             for (&t, &pw) in samples.iter().zip(&power) {
-                let rate = derivative(e, t, 1e-3);
-                prop_assert!((pw - rate).abs() <= 1e-9 * peak, "t {t}: {pw} vs {rate} (peak {peak})");
+                let rate = derivative(e, t, DIFFERENCE_STEP);
+                // Rounding of the energy itself: E carries ~64 ε of relative error (a
+                // sum of many body terms), and the difference divides it by h, which
+                // dominates for trajectories of small amplitude and a peak power far
+                // below 1 W.
+                let rounding = 64.0 * f64::EPSILON * e(t).abs() / DIFFERENCE_STEP;
+                prop_assert!(
+                    (pw - rate).abs() <= 1e-9 * peak + rounding,
+                    "t {t}: {pw} vs {rate} (peak {peak}, rounding {rounding})"
+                );
                 let j = dynamics(t);
                 for i in 0..3 {
-                    let speed = derivative(|t| dynamics(t).theta[i], t, 1e-3);
-                    let acceleration = derivative(|t| dynamics(t).omega[i], t, 1e-3);
+                    let speed = derivative(|t| dynamics(t).theta[i], t, DIFFERENCE_STEP);
+                    let acceleration = derivative(|t| dynamics(t).omega[i], t, DIFFERENCE_STEP);
                     prop_assert!((speed - j.omega[i]).abs() <= 1e-9 * (1.0 + j.omega[i].abs()));
                     prop_assert!((acceleration - j.alpha[i]).abs() <= 1e-8 * (1.0 + j.alpha[i].abs()));
                 }
