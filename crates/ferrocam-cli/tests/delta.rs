@@ -112,6 +112,12 @@ fn unreachable_points_and_bad_values_are_named() {
     assert!(stderr.contains("expected three numbers"), "{stderr}");
     let stderr = fails(&dir, &["delta", "ik", "0,-0.8,0", "--jsn"]);
     assert!(stderr.contains("unknown option `--jsn`"), "{stderr}");
+    // Found by the robustness campaign: 1.8e308 rad made the motor angle inf and NaN.
+    let stderr = fails(&dir, &["delta", "fk", "0.1,1.7976931348623157e308,0"]);
+    assert!(
+        stderr.contains("joint angle T2 = 179769313486231570000") && stderr.contains("±2π"),
+        "{stderr}"
+    );
     let stderr = fails(&dir, &["delta", "fk", "nowhere.toml", "0,0,0"]);
     assert!(
         stderr.contains("cannot read config file nowhere.toml"),

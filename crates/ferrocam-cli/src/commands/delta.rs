@@ -247,6 +247,15 @@ fn inverse_kinematics(args: &PointArgs) -> Result<()> {
 
 fn forward_kinematics(args: &PointArgs) -> Result<()> {
     let (name, robot, theta) = point_inputs(args, "joint angles T1,T2,T3 [rad]")?;
+    // An arm's angle is one turn at most: beyond it the motor angle G·θ loses its meaning
+    // (and overflows for huge angles).
+    for (i, t) in theta.iter().enumerate() {
+        anyhow::ensure!(
+            t.abs() <= std::f64::consts::TAU,
+            "joint angle T{} = {t} rad is outside ±2π rad (one turn of the arm)",
+            i + 1
+        );
+    }
     let position = robot
         .forward_kinematics(theta)
         .with_context(|| format!("{name}: forward kinematics"))?;
