@@ -10,9 +10,7 @@ use std::cell::Cell;
 
 use divan::{Bencher, black_box};
 use ferrocam::load::ConstantLoad;
-use ferrocam::otg::{
-    Bounds, Input, Limits, Mode, MultiTrajectory, Sync, plan_multi, plan_multi_into,
-};
+use ferrocam::otg::{Input, Mode, MultiTrajectory, Sync, plan_multi, plan_multi_into};
 use rsruckig::prelude::*;
 
 #[path = "../tests/common/arms.rs"]
@@ -38,37 +36,13 @@ fn cases() -> Vec<[otg_cases::Case; 3]> {
         .collect()
 }
 
-fn input(c: &otg_cases::Case) -> Input<ConstantLoad> {
-    let l = c.axis.limits();
-    Input {
-        load: ConstantLoad::new(1.0).unwrap(),
-        inertia: 0.0,
-        gear: 1.0,
-        start: c.start,
-        target: c.target,
-        limits: Limits {
-            torque_rate: Some(Bounds {
-                min: l.torque_rate_min,
-                max: l.torque_rate_max,
-            }),
-            torque: Bounds {
-                min: l.torque_min,
-                max: l.torque_max,
-            },
-            speed: Bounds {
-                min: l.speed_min,
-                max: l.speed_max,
-            },
-        },
-        mode: Mode::Continuous,
-    }
-}
-
 /// `plan_multi` with `Sync::Time`, one 3-DoF case per iteration.
 #[divan::bench(sample_count = 3000, sample_size = 1)]
 fn time_sync_3dof(bencher: Bencher) {
-    let set: Vec<[Input<ConstantLoad>; 3]> =
-        cases().iter().map(|c| c.each_ref().map(input)).collect();
+    let set: Vec<[Input<ConstantLoad>; 3]> = cases()
+        .iter()
+        .map(|c| c.each_ref().map(|c| otg_cases::input(c, Mode::Continuous)))
+        .collect();
     let i = Cell::new(0usize);
     bencher.bench_local(|| {
         let axes = &set[i.get() % set.len()];
@@ -81,8 +55,10 @@ fn time_sync_3dof(bencher: Bencher) {
 /// rsruckig's `calculate` writes into one trajectory), one 3-DoF case per iteration.
 #[divan::bench(sample_count = 3000, sample_size = 1)]
 fn time_sync_3dof_into(bencher: Bencher) {
-    let set: Vec<[Input<ConstantLoad>; 3]> =
-        cases().iter().map(|c| c.each_ref().map(input)).collect();
+    let set: Vec<[Input<ConstantLoad>; 3]> = cases()
+        .iter()
+        .map(|c| c.each_ref().map(|c| otg_cases::input(c, Mode::Continuous)))
+        .collect();
     let mut out = MultiTrajectory::new();
     let mut i = 0usize;
     bencher.bench_local(|| {

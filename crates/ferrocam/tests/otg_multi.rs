@@ -9,38 +9,11 @@ use ferrocam::otg::{
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
-use otg_cases::{Case, Rng, brake_excursion, case};
+use otg_cases::{Case, Rng, brake_excursion, case, input};
 use rsruckig::prelude::*;
 
 /// Random 3-DoF cases of the time-synchronisation comparison.
 const TIME_CASES: usize = 10_000;
-
-/// One axis of a case as a front-door input.
-fn input(c: &Case, mode: Mode) -> Input<ConstantLoad> {
-    let l = c.axis.limits();
-    Input {
-        load: ConstantLoad::new(1.0).unwrap(),
-        inertia: 0.0,
-        gear: 1.0,
-        start: c.start,
-        target: c.target,
-        limits: Limits {
-            torque_rate: Some(Bounds {
-                min: l.torque_rate_min,
-                max: l.torque_rate_max,
-            }),
-            torque: Bounds {
-                min: l.torque_min,
-                max: l.torque_max,
-            },
-            speed: Bounds {
-                min: l.speed_min,
-                max: l.speed_max,
-            },
-        },
-        mode,
-    }
-}
 
 /// Ruckig's input for three cases as one 3-DoF move.
 fn ruckig_input(cases: &[Case; 3], sync: Synchronization) -> InputParameter<3> {

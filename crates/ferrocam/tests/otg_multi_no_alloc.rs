@@ -9,33 +9,7 @@ mod otg_cases;
 
 use counting_alloc::allocations_during;
 use ferrocam::load::ConstantLoad;
-use ferrocam::otg::{Bounds, Input, Limits, Mode, MultiTrajectory, Sync, plan_multi_into};
-
-fn input(c: &otg_cases::Case) -> Input<ConstantLoad> {
-    let l = c.axis.limits();
-    Input {
-        load: ConstantLoad::new(1.0).unwrap(),
-        inertia: 0.0,
-        gear: 1.0,
-        start: c.start,
-        target: c.target,
-        limits: Limits {
-            torque_rate: Some(Bounds {
-                min: l.torque_rate_min,
-                max: l.torque_rate_max,
-            }),
-            torque: Bounds {
-                min: l.torque_min,
-                max: l.torque_max,
-            },
-            speed: Bounds {
-                min: l.speed_min,
-                max: l.speed_max,
-            },
-        },
-        mode: Mode::Continuous,
-    }
-}
+use ferrocam::otg::{Input, Mode, MultiTrajectory, Sync, plan_multi_into};
 
 #[test]
 fn synchronised_planning_does_not_allocate() {
@@ -47,7 +21,9 @@ fn synchronised_planning_does_not_allocate() {
                 otg_cases::case(&mut rng),
                 otg_cases::case(&mut rng),
             ];
-            cases.each_ref().map(input)
+            cases
+                .each_ref()
+                .map(|c| otg_cases::input(c, Mode::Continuous))
         })
         .collect();
     let rest: Vec<[Input<ConstantLoad>; 3]> = set
