@@ -1418,7 +1418,16 @@ pub fn judge(binary: &Path, dir: &Path, case: &Case, limit: Duration) -> Verdict
 /// printed or written to a CSV file, invalid JSON, a null figure, an `otg` move that does
 /// not reach its target or breaks its limits, a batch line answered wrongly or not at all.
 fn result_defect(case: &Case, dir: &Path, stdout: &str) -> Option<Verdict> {
-    let bad_number = ["NaN", "inf "].iter().find(|w| stdout.contains(*w));
+    // A batch line answered with an error may quote the input it refuses ("got NaN"):
+    // only results are searched for non-finite numbers.
+    let refused = |line: &str| {
+        serde_json::from_str::<serde_json::Value>(line).is_ok_and(|v| v["ok"] == false)
+    };
+    let bad_number = ["NaN", "inf "].iter().find(|w| {
+        stdout
+            .lines()
+            .any(|line| line.contains(*w) && !refused(line))
+    });
     if let Some(w) = bad_number {
         return Some(Verdict::WrongResult(format!(
             "`{w}` in: {}",
