@@ -120,6 +120,41 @@ impl Change {
         (change, s.p, finite(d_duration), finite(d_position))
     }
 
+    /// How the change moves when the speed it must gain, target − v (the start
+    /// acceleration fixed), grows at the rate `rate`: (dτ, ∫ ∂v dt), the rate of its
+    /// duration and the integral over the change of the rate of its speed curve. A later
+    /// switch s_k between the jerks j_k and j_k+1 changes the speed after it by
+    /// (j_k − j_k+1)(t − s_k), so ∫ ∂v dt = Σ_k (j_k − j_k+1) ds_k (τ − s_k)²/2 over the
+    /// two inner switches. The phase lengths are the closed forms of [`Self::up`] (in the
+    /// mirrored frame where the peak acceleration is negative). Not finite where the peak
+    /// acceleration is zero.
+    pub fn sensitivity(&self, rate: f64, k: &Kin) -> (f64, f64) {
+        let [(j1, t1), (j2, t2), (j3, t3)] = self.phases;
+        // The mirrored frame of a negative peak: jerks −j_dn, +j_up, hold at a_lo.
+        let (lift, j_up, j_dn, a_hold) = if j3 > 0.0 {
+            (-rate, k.j_dn, k.j_up, -k.a_lo)
+        } else {
+            (rate, k.j_up, k.j_dn, k.a_hi)
+        };
+        let (d1, d2, d3) = if t2 > 0.0 {
+            (0.0, lift / a_hold, 0.0)
+        } else {
+            // a_p² C = target − v + a²/(2 j_up), C = 1/(2 j_up) + 1/(2 j_dn).
+            let peak = t3 * j_dn;
+            let d_peak = lift / ((1.0 / j_up + 1.0 / j_dn) * peak);
+            (
+                if t1 > 0.0 { d_peak / j_up } else { 0.0 },
+                0.0,
+                d_peak / j_dn,
+            )
+        };
+        let end = t1 + t2 + t3;
+        let (s1, s2) = (t1, t1 + t2);
+        let moved = (j1 - j2) * d1 * (end - s1) * (end - s1) / 2.0
+            + (j2 - j3) * (d1 + d2) * (end - s2) * (end - s2) / 2.0;
+        (d1 + d2 + d3, moved)
+    }
+
     /// Duration \[s\].
     pub fn duration(&self) -> f64 {
         self.phases[0].1 + self.phases[1].1 + self.phases[2].1

@@ -579,8 +579,7 @@ fn time_profiles<'a, L: Load>(
         out.duration = search(&timed, continuous, h, &mut phases)?;
     }
     for (i, (input, t)) in axes.iter().zip(timed.iter().flatten()).enumerate() {
-        let axis = input.constant_axis().map_err(MultiError::axis(i))?;
-        let profile = SyncedProfile::new(&axis, t.start(), &phases[i], t.goal());
+        let profile = SyncedProfile::new(t.axis(), t.start(), &phases[i], t.goal());
         place(out, i, input, profile)?;
     }
     Ok(())

@@ -42,16 +42,13 @@ pub(super) fn plan<'a, L: Load>(
         out.own[i] = t.min_duration();
     }
     let mut lines = [const { None }; MAX_AXES];
-    for (i, input) in axes.iter().enumerate() {
-        let axis = input.constant_axis().map_err(MultiError::axis(i))?;
-        let (start, goal) = axis
-            .check(&input.start, &input.target)
-            .map_err(MultiError::axis(i))?;
-        lines[i] = Some(Line {
+    for (line, t) in lines.iter_mut().zip(own.iter().flatten()) {
+        let axis = *t.axis();
+        *line = Some(Line {
             axis,
             k: axis.kin(),
-            start,
-            goal,
+            start: t.start(),
+            goal: t.goal(),
         });
     }
     let lines = &lines[..axes.len()];

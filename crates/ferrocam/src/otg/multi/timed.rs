@@ -23,8 +23,9 @@
 //! instant from which the fastest change into the goal speed takes exactly the rest of T.
 //! c = v_max gives P_max(T), c = v_min gives P_min(T); in between the end position moves
 //! continuously, and the profile of duration T is the member whose end is p_f (found by a
-//! bracketed root search in c). Every member has at most seven phases of constant jerk (a
-//! brake pre-phase of at most two before them, as in the one-axis planner).
+//! bracketed Newton search in c, the rate dP/dc in closed form where the member cruises).
+//! Every member has at most seven phases of constant jerk (a brake pre-phase of at most two
+//! before them, as in the one-axis planner).
 //!
 //! The blocked intervals are not listed in advance: a duration is checked where it is
 //! needed (the axis's own minimum, a candidate common duration) by P_min(T) ≤ p_f, and
@@ -34,7 +35,7 @@
 //! necessary, never infeasible: every profile returned is constructed and checked.
 
 use super::change::Change;
-use crate::numerics::{illinois_from, newton_bracketed};
+use crate::numerics::{newton_bracketed, newton_from};
 use crate::otg::constant::axis::OtgAxis;
 use crate::otg::constant::kinematics::{Kin, Kstate, brake};
 use crate::otg::{AxisState, OtgError, OtgTarget};
@@ -54,6 +55,8 @@ const JOIN_PRECISION: f64 = 1e-13;
 /// An axis analysed for prescribed durations.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct TimedAxis {
+    /// The axis.
+    axis: OtgAxis,
     /// Kinematic limits in the solved frame (mirrored if v_f < 0).
     k: Kin,
     /// +1, or −1 in the mirrored frame.
@@ -71,6 +74,19 @@ pub(crate) struct TimedAxis {
     /// that meets it: (cruise speed v_max or v_min, join instant after the brake).
     t_min: f64,
     min_join: (f64, f64),
+}
+
+/// A member of the family of cruise speed c and prescribed duration ([`TimedAxis::member`]).
+#[derive(Debug, Clone, Copy)]
+struct Member {
+    /// Seven phases (jerk [rad/s³], duration \[s\]), solved frame.
+    phases: [(f64, f64); 7],
+    /// End position \[rad\].
+    end: f64,
+    /// The join instant after the brake \[s\].
+    join: f64,
+    /// dP/dc \[s\], NaN where not worked out.
+    slope: f64,
 }
 
 /// A point of the family joined at time t: duration T, end position P and their rates
@@ -102,6 +118,7 @@ impl TimedAxis {
             (k.mirrored(), braked.neg(), goal.neg())
         };
         let mut axis = Self {
+            axis: *axis,
             k: ks,
             sign,
             start: x,
@@ -287,9 +304,15 @@ impl TimedAxis {
     }
 
     /// The family member of cruise speed `c` lasting `duration` after the brake, in the
-    /// solved frame: its seven phases, its end position and the join instant (the end of
-    /// the first change where it cruises).
-    fn member(&self, c: f64, duration: f64) -> ([(f64, f64); 7], f64, f64) {
+    /// solved frame: its seven phases, its end position, the join instant (the end of the
+    /// first change where it cruises) and the rate of the end position with `c`.
+    ///
+    /// With a cruise, the end is P = p₀ + D₁(c) + c (T − τ₁ − τ₂) + D₂(c) for the distances
+    /// D and durations τ of the two changes, so dP/dc = (T − τ₁ − τ₂) + ∫ ∂v₁ + ∫ ∂v₂ +
+    /// (v_f − c) dτ₂/dc ([`Change::sensitivity`]; the second change starts at c, which adds
+    /// τ₂ to ∫ ∂v₂). Without a cruise the rate is not worked out (NaN: the root search then
+    /// bisects).
+    fn member(&self, c: f64, duration: f64) -> Member {
         let first = Change::new(self.x0.v, self.x0.a, c, &self.k);
         let (t1, vf) = (first.duration(), self.goal.v);
         let second = Change::new(c, 0.0, vf, &self.k);
@@ -301,10 +324,23 @@ impl TimedAxis {
             let [f0, f1, f2] = first.phases;
             let [s0, s1, s2] = second.phases;
             let end = second.end(x, vf).p;
-            return ([f0, f1, f2, (0.0, cruise), s0, s1, s2], end, t1 + cruise);
+            let (_, moved_1) = first.sensitivity(1.0, &self.k);
+            let (d_t2, moved_2) = second.sensitivity(-1.0, &self.k);
+            let slope = cruise + moved_1 + t2 + moved_2 + (vf - c) * d_t2;
+            return Member {
+                phases: [f0, f1, f2, (0.0, cruise), s0, s1, s2],
+                end,
+                join: t1 + cruise,
+                slope: if slope.is_finite() { slope } else { f64::NAN },
+            };
         }
         let t = self.join_for(&first, c, duration);
-        (self.curve_profile(c, t), self.end_at(&first, c, t), t)
+        Member {
+            phases: self.curve_profile(c, t),
+            end: self.end_at(&first, c, t),
+            join: t,
+            slope: f64::NAN,
+        }
     }
 
     /// The profile of `duration` \[s\] (brake included, at least [`Self::min_duration`]),
@@ -321,16 +357,19 @@ impl TimedAxis {
         // A duration on the edge of what the axis can meet (the end of a blocked interval)
         // puts p_f on P_min up to rounding.
         let tolerance = 1e-12 * scale;
-        let gap = |c: f64| self.member(c, rest).1 - self.goal.p;
+        let gap = |c: f64| {
+            let m = self.member(c, rest);
+            (m.end - self.goal.p, m.slope)
+        };
         // The member cruising at the goal speed always fits (the fastest change into it
         // is the shortest duration of all): it splits [v_min, v_max] into the half that
         // brackets p_f, sparing the evaluation of the other end.
-        let (middle, g_middle) = (self.goal.v, gap(self.goal.v));
+        let (middle, (g_middle, _)) = (self.goal.v, gap(self.goal.v));
         let (a, b, g_a, g_b) = if g_middle <= 0.0 {
-            let (phases, end, _) = self.member(hi, rest);
-            let g_hi = end - self.goal.p;
+            let m = self.member(hi, rest);
+            let g_hi = m.end - self.goal.p;
             if g_hi.abs() <= tolerance {
-                return Ok(self.in_original_frame(phases));
+                return Ok(self.in_original_frame(m.phases));
             }
             if g_hi < 0.0 {
                 // Below the shortest duration P_max reaches p_f: only before the minimum.
@@ -338,22 +377,28 @@ impl TimedAxis {
             }
             (middle, hi, g_middle, g_hi)
         } else {
-            let (phases, end, join) = self.member(lo, rest);
-            let g_lo = end - self.goal.p;
+            let m = self.member(lo, rest);
+            let g_lo = m.end - self.goal.p;
             if g_lo.abs() <= tolerance {
-                return Ok(self.in_original_frame(phases));
+                return Ok(self.in_original_frame(m.phases));
             }
             if g_lo > 0.0 {
-                return Err(self.block_end(join, g_lo).0 + self.t_brake);
+                return Err(self.block_end(m.join, g_lo).0 + self.t_brake);
             }
             (lo, middle, g_lo, g_middle)
         };
-        let phases = if g_a == 0.0 {
-            self.member(a, rest).0
+        let c = if g_a == 0.0 {
+            a
         } else {
-            let c = illinois_from(gap, a, b, g_a, g_b, JOIN_PRECISION * (hi - lo));
-            self.member(c, rest).0
+            newton_from(
+                gap,
+                (a, b),
+                (g_a, g_b),
+                f64::NAN,
+                JOIN_PRECISION * (hi - lo),
+            )
         };
+        let phases = self.member(c, rest).phases;
         Ok(self.in_original_frame(phases))
     }
 
@@ -366,6 +411,11 @@ impl TimedAxis {
             *o = (j * self.sign, len);
         }
         out
+    }
+
+    /// The axis analysed.
+    pub fn axis(&self) -> &OtgAxis {
+        &self.axis
     }
 
     /// The start state (before the brake), original frame.
@@ -387,6 +437,54 @@ impl TimedAxis {
 mod tests {
     use super::*;
     use crate::otg::OtgLimits;
+
+    /// The rate dP/dc of the cruising members against central differences of their end
+    /// positions, on both sides of the goal speed, with and without the acceleration
+    /// holds, from a moving start with acceleration.
+    #[test]
+    fn member_slopes_match_central_differences() {
+        let limits = OtgLimits {
+            torque_rate_min: -3.0,
+            torque_rate_max: 5.0,
+            torque_min: -1.5,
+            torque_max: 2.0,
+            speed_min: -4.0,
+            speed_max: 3.0,
+        };
+        let axis = OtgAxis::new(1.0, 1.0, 0.0, limits, 1.0).unwrap();
+        for (speed, torque, to) in [(0.5, 0.8, -0.7), (-1.0, -1.2, 0.4), (0.0, 0.0, 1.5)] {
+            let start = AxisState {
+                position: 0.0,
+                speed,
+                torque,
+            };
+            let target = OtgTarget {
+                position: 5.0,
+                speed: to,
+            };
+            let t = TimedAxis::new(&axis, &start, &target).unwrap();
+            let duration = 12.0;
+            let h = 1e-6;
+            let mut seen = 0;
+            for i in 1..40 {
+                let c = t.k.v_lo + (t.k.v_hi - t.k.v_lo) * f64::from(i) / 40.0;
+                let m = t.member(c, duration);
+                if m.slope.is_nan() {
+                    continue;
+                }
+                seen += 1;
+                let diff =
+                    (t.member(c + h, duration).end - t.member(c - h, duration).end) / (2.0 * h);
+                // 1e-6: the central difference's error, h² times the third derivative.
+                assert!(
+                    (m.slope - diff).abs() < 1e-6,
+                    "{speed} {torque} {to} {c}: {} {diff}",
+                    m.slope
+                );
+            }
+            assert!(seen > 30, "{seen}");
+        }
+    }
 
     /// A start moving backwards with a large positive acceleration towards a goal ahead
     /// at 1.81 rad/s (one of the random oracle cases). The fastest change into the goal
