@@ -34,6 +34,8 @@
 //! (a short feasible stretch inside a blocked interval) makes the duration longer than
 //! necessary, never infeasible: every profile returned is constructed and checked.
 
+use core::cell::Cell;
+
 use super::change::Change;
 use crate::numerics::{newton_bracketed, newton_from};
 use crate::otg::constant::axis::OtgAxis;
@@ -74,6 +76,9 @@ pub(crate) struct TimedAxis {
     /// that meets it: (cruise speed v_max or v_min, join instant after the brake).
     t_min: f64,
     min_join: (f64, f64),
+    /// The fastest change into the goal speed after the brake: its duration \[s\] and end
+    /// position \[rad\], solved frame.
+    fastest: (f64, f64),
 }
 
 /// A member of the family of cruise speed c and prescribed duration ([`TimedAxis::member`]).
@@ -128,6 +133,7 @@ impl TimedAxis {
             goal: g,
             t_min: 0.0,
             min_join: (0.0, 0.0),
+            fastest: (0.0, 0.0),
         };
         let (up, join, t_v, p_v) = axis.max_root();
         // P_min − v_f T never rises from its value at the fastest change, P_v − v_f T_v:
@@ -149,6 +155,7 @@ impl TimedAxis {
         };
         axis.t_min = t + axis.t_brake;
         axis.min_join = at;
+        axis.fastest = (t_v, p_v);
         Ok(axis)
     }
 
@@ -351,54 +358,64 @@ impl TimedAxis {
             let (c, t) = self.min_join;
             return Ok(self.in_original_frame(self.curve_profile(c, t)));
         }
+        if duration < self.t_min {
+            return Err(self.t_min);
+        }
         let rest = duration - self.t_brake;
         let (lo, hi) = (self.k.v_lo, self.k.v_hi);
         let scale = (self.goal.p - self.x0.p).abs().max(hi - lo).max(1.0);
         // A duration on the edge of what the axis can meet (the end of a blocked interval)
         // puts p_f on P_min up to rounding.
         let tolerance = 1e-12 * scale;
+        // An end this close to p_f is the root (a few rounding errors of the end position):
+        // the search stops on the member it has just built.
+        let on_target = JOIN_PRECISION * scale;
+        let last = Cell::new((f64::NAN, [(0.0, 0.0); 7]));
         let gap = |c: f64| {
             let m = self.member(c, rest);
-            (m.end - self.goal.p, m.slope)
+            last.set((c, m.phases));
+            let g = m.end - self.goal.p;
+            (if g.abs() <= on_target { 0.0 } else { g }, m.slope)
         };
         // The member cruising at the goal speed always fits (the fastest change into it
         // is the shortest duration of all): it splits [v_min, v_max] into the half that
-        // brackets p_f, sparing the evaluation of the other end.
-        let (middle, (g_middle, _)) = (self.goal.v, gap(self.goal.v));
-        let (a, b, g_a, g_b) = if g_middle <= 0.0 {
-            let m = self.member(hi, rest);
-            let g_hi = m.end - self.goal.p;
-            if g_hi.abs() <= tolerance {
-                return Ok(self.in_original_frame(m.phases));
-            }
-            if g_hi < 0.0 {
-                // Below the shortest duration P_max reaches p_f: only before the minimum.
-                return Err(self.t_min);
-            }
-            (middle, hi, g_middle, g_hi)
+        // brackets p_f. The search starts from its Newton step.
+        let middle = self.goal.v;
+        let (g_middle, slope) = gap(middle);
+        if g_middle == 0.0 {
+            return Ok(self.in_original_frame(last.get().1));
+        }
+        let start = middle - g_middle / slope;
+        // Only the sign of the far end matters to the bracket: above the middle P_max(T)
+        // ≥ p_f for every T from the minimum on (P_max never falls with v_f ≥ 0, and it is
+        // at least p_f at the minimum), so it is not evaluated; below, P_min(T) ≤ p_f must
+        // be checked (else T lies in a blocked interval) unless the bound P_min(T) ≤ P_v +
+        // v_f (T − T_v) of the fastest change into the goal speed already shows it.
+        let (a, b, g_a, g_b) = if g_middle < 0.0 {
+            (middle, hi, g_middle, f64::INFINITY)
         } else {
-            let m = self.member(lo, rest);
-            let g_lo = m.end - self.goal.p;
-            if g_lo.abs() <= tolerance {
-                return Ok(self.in_original_frame(m.phases));
+            let (t_v, p_v) = self.fastest;
+            if p_v + self.goal.v * (rest - t_v) - self.goal.p <= 0.0 {
+                (lo, middle, f64::NEG_INFINITY, g_middle)
+            } else {
+                let m = self.member(lo, rest);
+                let g_lo = m.end - self.goal.p;
+                if g_lo.abs() <= tolerance {
+                    return Ok(self.in_original_frame(m.phases));
+                }
+                if g_lo > 0.0 {
+                    return Err(self.block_end(m.join, g_lo).0 + self.t_brake);
+                }
+                (lo, middle, g_lo, g_middle)
             }
-            if g_lo > 0.0 {
-                return Err(self.block_end(m.join, g_lo).0 + self.t_brake);
-            }
-            (lo, middle, g_lo, g_middle)
         };
-        let c = if g_a == 0.0 {
-            a
+        let c = newton_from(gap, (a, b), (g_a, g_b), start, JOIN_PRECISION * (hi - lo));
+        let (c_last, phases) = last.get();
+        let phases = if c == c_last {
+            phases
         } else {
-            newton_from(
-                gap,
-                (a, b),
-                (g_a, g_b),
-                f64::NAN,
-                JOIN_PRECISION * (hi - lo),
-            )
+            self.member(c, rest).phases
         };
-        let phases = self.member(c, rest).phases;
         Ok(self.in_original_frame(phases))
     }
 
