@@ -152,7 +152,7 @@ pub struct Trajectory<'a, L: Load> {
 }
 
 #[cfg(feature = "alloc")]
-pub(crate) use super::state::sample_intervals;
+use super::state::sample_intervals;
 
 /// Points per phase at which [`Trajectory::limit_violation`] evaluates a trajectory of
 /// position-dependent dynamics (besides the phase ends).

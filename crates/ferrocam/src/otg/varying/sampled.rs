@@ -57,6 +57,7 @@ use super::phase_plane::{
 use crate::load::Load;
 use crate::otg::OtgError;
 use crate::otg::Sample;
+use crate::otg::state::sample_intervals;
 
 /// How many samples beyond ⌈T/h⌉ are tried before giving up.
 pub const EXTRA_SAMPLES: usize = 4;
@@ -377,7 +378,7 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let plan = VaryingJerkTrajectory::new(load, limits, from, to)?;
-        crate::otg::trajectory::sample_intervals(plan.duration(), sample_time)?;
+        sample_intervals(plan.duration(), sample_time)?;
         let grid = grid_limits(limits, sample_time);
         if grid == *limits {
             Self::on_grid(load, &grid, &plan, plan.duration(), (from, to), sample_time)
@@ -423,7 +424,7 @@ impl VaryingSampledTrajectory {
     ) -> Result<Self, OtgError> {
         crate::error::check_positive("sample_time", "> 0 s", sample_time)?;
         let continuous = rest_to_rest_duration(load, limits, from, to)?;
-        crate::otg::trajectory::sample_intervals(continuous, sample_time)?;
+        sample_intervals(continuous, sample_time)?;
         let unlimited = VaryingJerkLimits {
             base: *limits,
             torque_rate_min: f64::NEG_INFINITY,
