@@ -206,6 +206,25 @@ const A: [[f64; STAGES - 1]; STAGES] = [
     ],
 ];
 
+/// The stages j < i with a_ij ≠ 0, for each stage i (a unit test checks them against [`A`]).
+const NONZERO: [&[usize]; STAGES] = [
+    &[],
+    &[0],
+    &[0, 1],
+    &[0, 2],
+    &[0, 2, 3],
+    &[0, 3, 4],
+    &[0, 3, 4, 5],
+    &[0, 3, 4, 5, 6],
+    &[0, 3, 4, 5, 6, 7],
+    &[0, 3, 4, 5, 6, 7, 8],
+    &[0, 3, 4, 5, 6, 7, 8, 9],
+    &[0, 3, 4, 5, 6, 7, 8, 9, 10],
+];
+
+/// A step below which h a_ij may underflow to zero for some a_ij ≠ 0.
+const TINY_STEP: f64 = 1e-300;
+
 /// Weights b_i of the eighth-order result.
 #[allow(clippy::excessive_precision)] // as published, rounded to f64 here
 const B: [f64; STAGES] = [
@@ -277,17 +296,31 @@ pub fn dormand_prince_step<const N: usize>(
 ) -> ([f64; N], f64, [f64; N]) {
     let mut k = [[0.0; N]; STAGES];
     k[0] = k1;
-    for i in 1..STAGES {
-        let mut yi = y;
-        for (j, kj) in k.iter().enumerate().take(i) {
-            let a = h * A[i][j];
-            if a != 0.0 {
+    // Stage i from the stages j of [`NONZERO`] (the others have a_ij = 0, and h a_ij = 0
+    // for finite h, which adds nothing), written out stage by stage so that every loop has
+    // a constant length and unrolls: the same operations in the same order as a loop over
+    // every j < i that skips the terms with h a_ij = 0. Those are only the underflows of a
+    // step below [`TINY_STEP`] (the smallest |a_ij| ≠ 0 is 8.3e-3), so a larger (or NaN)
+    // step adds every term without the test.
+    macro_rules! stages {
+        ($tested:literal: $($i:literal)*) => {$(
+            let mut yi = y;
+            for &j in NONZERO[$i] {
+                let a = h * A[$i][j];
+                if $tested && a == 0.0 {
+                    continue;
+                }
                 for d in 0..N {
-                    yi[d] += a * kj[d];
+                    yi[d] += a * k[j][d];
                 }
             }
-        }
-        k[i] = f(s + C[i] * h, yi);
+            k[$i] = f(s + C[$i] * h, yi);
+        )*};
+    }
+    if h.abs() < TINY_STEP {
+        stages!(true: 1 2 3 4 5 6 7 8 9 10 11);
+    } else {
+        stages!(false: 1 2 3 4 5 6 7 8 9 10 11);
     }
     let mut y8 = y;
     let mut sum = 0.0_f64;
@@ -459,12 +492,13 @@ impl<const N: usize> DormandPrince<N> {
                 self.s = if last { self.end } else { self.s + self.h };
                 self.y = y8;
                 self.k1 = k13;
+                if last {
+                    // The span is done: no next step to size.
+                    self.rejected = false;
+                    return Ok((self.s, self.y, self.k1));
+                }
             }
-            let mut factor = if err == 0.0 {
-                6.0
-            } else {
-                (0.9 * crate::math::powf(err, -0.125)).clamp(1.0 / 3.0, 6.0)
-            };
+            let mut factor = step_factor(err);
             if (self.rejected || !accepted) && factor > 1.0 {
                 // (a NaN factor stays NaN: the step collapses below)
                 factor = 1.0;
@@ -478,9 +512,78 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
+/// 0.9 err^(−1/8) within [1/3, 6], without the power where the bound decides it: below
+/// err = 2.5e-7 it is above 6.01, beyond err = 2900 below 0.3323 (the power is good to an
+/// ulp), so the clamp gives the bound either way.
+fn step_factor(err: f64) -> f64 {
+    if err < 2.5e-7 {
+        6.0
+    } else if err > 2900.0 {
+        1.0 / 3.0
+    } else {
+        (0.9 * crate::math::powf(err, -0.125)).clamp(1.0 / 3.0, 6.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The step factor's bounds are the clamped power's on either side of its thresholds.
+    #[test]
+    fn step_factor_matches_the_clamped_power() {
+        let clamped = |err: f64| {
+            if err == 0.0 {
+                6.0
+            } else {
+                (0.9 * crate::math::powf(err, -0.125)).clamp(1.0 / 3.0, 6.0)
+            }
+        };
+        let mut err = 1e-300_f64;
+        while err < 1e300 {
+            assert_eq!(
+                step_factor(err).to_bits(),
+                clamped(err).to_bits(),
+                "{err:e}"
+            );
+            err *= 1.01;
+        }
+        for threshold in [2.5e-7, 2900.0] {
+            for i in -2000..=2000 {
+                let err = threshold * (1.0 + f64::from(i) * 1e-5);
+                assert_eq!(
+                    step_factor(err).to_bits(),
+                    clamped(err).to_bits(),
+                    "{err:e}"
+                );
+            }
+        }
+        for err in [0.0, f64::MIN_POSITIVE, f64::MAX, f64::INFINITY] {
+            assert_eq!(
+                step_factor(err).to_bits(),
+                clamped(err).to_bits(),
+                "{err:e}"
+            );
+        }
+        assert!(step_factor(f64::NAN).is_nan());
+    }
+
+    /// The stages of a Dormand–Prince step combine exactly the nonzero coefficients, and
+    /// none of them underflows with a step of [`TINY_STEP`].
+    #[test]
+    fn nonzero_lists_every_stage_coefficient() {
+        for (i, row) in A.iter().enumerate() {
+            for (j, &a) in row.iter().enumerate() {
+                assert_eq!(a != 0.0, NONZERO[i].contains(&j), "a[{i}][{j}] = {a}");
+                if a != 0.0 {
+                    assert!(
+                        (TINY_STEP * a).abs() >= f64::MIN_POSITIVE,
+                        "a[{i}][{j}] = {a}"
+                    );
+                }
+            }
+        }
+    }
 
     /// RK4 is fourth order: halving h divides the error of a harmonic oscillator by ≈ 16
     /// per step count doubling (global error ∝ h⁴).
