@@ -43,6 +43,16 @@ pub trait Load {
         0.0
     }
 
+    /// J_l, dJ_l/dθ and T_l at `theta` in one call, (kg·m², kg·m²/rad, N·m): exactly
+    /// ([`Self::inertia`], [`Self::torque`]), which it calls by default; a model whose
+    /// inertia and torque share work (the slider-crank's kinematics, a table's interval)
+    /// does it once. The integrations of the time-optimal generator evaluate the model
+    /// through it.
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        let (j, dj) = self.inertia(theta);
+        (j, dj, self.torque(theta))
+    }
+
     /// The motor-angle interval \[rad\] on which the model is defined, `None` if everywhere.
     fn domain(&self) -> Option<(f64, f64)> {
         None
@@ -62,6 +72,9 @@ impl<L: Load + ?Sized> Load for &L {
     fn torque(&self, theta: f64) -> f64 {
         (**self).torque(theta)
     }
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        (**self).inertia_and_torque(theta)
+    }
     fn domain(&self) -> Option<(f64, f64)> {
         (**self).domain()
     }
@@ -77,6 +90,9 @@ impl<L: Load + ?Sized> Load for alloc::boxed::Box<L> {
     }
     fn torque(&self, theta: f64) -> f64 {
         (**self).torque(theta)
+    }
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        (**self).inertia_and_torque(theta)
     }
     fn domain(&self) -> Option<(f64, f64)> {
         (**self).domain()

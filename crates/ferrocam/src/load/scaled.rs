@@ -37,6 +37,10 @@ impl<L: Load> Load for Scaled<L> {
     fn torque(&self, theta: f64) -> f64 {
         self.factor * self.load.torque(theta)
     }
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        let (j, dj, t) = self.load.inertia_and_torque(theta);
+        (self.factor * j, self.factor * dj, self.factor * t)
+    }
     fn domain(&self) -> Option<(f64, f64)> {
         self.load.domain()
     }

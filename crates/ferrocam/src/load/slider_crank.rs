@@ -191,12 +191,10 @@ impl SliderCrank {
             com_2,
         }
     }
-}
 
-impl Load for SliderCrank {
-    fn inertia(&self, theta: f64) -> (f64, f64) {
+    /// J_l and dJ_l/dθ from the kinematics at a position.
+    fn inertia_from(&self, k: &Kinematics) -> (f64, f64) {
         let g = &self.geometry;
-        let k = self.kinematics(theta);
         let com_sq = k.com_1[0] * k.com_1[0] + k.com_1[1] * k.com_1[1];
         let com_dot = k.com_1[0] * k.com_2[0] + k.com_1[1] * k.com_2[1];
         let j = g.crank_inertia
@@ -210,15 +208,43 @@ impl Load for SliderCrank {
         (j, dj)
     }
 
-    fn torque(&self, theta: f64) -> f64 {
+    /// Whether gravity acts in the mechanism plane (else T_l = 0).
+    fn has_gravity(&self) -> bool {
         let [gx, gy] = self.gravity;
-        if gx == 0.0 && gy == 0.0 {
-            return 0.0;
-        }
+        gx != 0.0 || gy != 0.0
+    }
+
+    /// T_l from the kinematics at a position (with gravity).
+    fn torque_from(&self, k: &Kinematics) -> f64 {
+        let [gx, gy] = self.gravity;
         let g = &self.geometry;
-        let k = self.kinematics(theta);
         -(gx * (g.sledge_mass * k.sledge_1 + g.rod_mass * k.com_1[0])
             + gy * g.rod_mass * k.com_1[1])
+    }
+}
+
+impl Load for SliderCrank {
+    fn inertia(&self, theta: f64) -> (f64, f64) {
+        self.inertia_from(&self.kinematics(theta))
+    }
+
+    fn torque(&self, theta: f64) -> f64 {
+        if self.has_gravity() {
+            self.torque_from(&self.kinematics(theta))
+        } else {
+            0.0
+        }
+    }
+
+    /// One evaluation of the kinematics (one sine and cosine) for both.
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        if !self.has_gravity() {
+            let (j, dj) = self.inertia(theta);
+            return (j, dj, 0.0);
+        }
+        let k = self.kinematics(theta);
+        let (j, dj) = self.inertia_from(&k);
+        (j, dj, self.torque_from(&k))
     }
 
     fn domain(&self) -> Option<(f64, f64)> {
@@ -287,6 +313,25 @@ mod tests {
             assert!((vertical.torque(theta) - fd).abs() < 1e-7);
         }
         assert_eq!(reference::load().torque(1.0), 0.0);
+    }
+
+    /// The combined evaluation is the separate ones, horizontal and vertical.
+    #[test]
+    fn inertia_and_torque_is_inertia_then_torque() {
+        let horizontal = reference::load();
+        let vertical = SliderCrank::new(*horizontal.geometry(), [-9.81, 0.0]).unwrap();
+        for crank in [horizontal, vertical] {
+            for i in 0..=200 {
+                let theta = crank.stroke() * f64::from(i) / 200.0;
+                let (j, dj) = crank.inertia(theta);
+                let both = crank.inertia_and_torque(theta);
+                assert_eq!(
+                    [both.0, both.1, both.2].map(f64::to_bits),
+                    [j, dj, crank.torque(theta)].map(f64::to_bits),
+                    "{theta}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -107,6 +107,16 @@ impl Load for TableLoad {
             .as_ref()
             .map_or(0.0, |s| s.eval(&self.theta, self.interval(theta), theta).0)
     }
+    /// One search of the interval for both splines.
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        let k = self.interval(theta);
+        let (j, dj) = self.inertia.eval(&self.theta, k, theta);
+        let t = self
+            .torque
+            .as_ref()
+            .map_or(0.0, |s| s.eval(&self.theta, k, theta).0);
+        (j, dj, t)
+    }
     fn domain(&self) -> Option<(f64, f64)> {
         Some((self.theta[0], self.theta[self.theta.len() - 1]))
     }
@@ -247,6 +257,29 @@ mod tests {
                 // Rounding of the O(1) solve: a few ulp of the values.
                 assert!((j - f(t)).abs() < 1e-13, "value at {t} on {knots:?}");
                 assert!((dj - df(t)).abs() < 1e-12, "slope at {t} on {knots:?}");
+            }
+        }
+    }
+
+    /// The combined evaluation is the separate ones, with and without a torque column.
+    #[test]
+    fn inertia_and_torque_is_inertia_then_torque() {
+        let plain = TableLoad::new(&rows(|t| 2.0 + crate::math::sin(t), 40, 3.0)).unwrap();
+        let mut with_torque = rows(|t| 2.0 + crate::math::sin(t), 40, 3.0);
+        for p in &mut with_torque {
+            p.torque = Some(crate::math::cos(3.0 * p.theta));
+        }
+        let with_torque = TableLoad::new(&with_torque).unwrap();
+        for table in [&plain, &with_torque] {
+            for i in -10..=310 {
+                let t = f64::from(i) * 0.01;
+                let (j, dj) = table.inertia(t);
+                let both = table.inertia_and_torque(t);
+                assert_eq!(
+                    [both.0, both.1, both.2].map(f64::to_bits),
+                    [j, dj, table.torque(t)].map(f64::to_bits),
+                    "{t}"
+                );
             }
         }
     }

@@ -13,8 +13,8 @@ use crate::otg::OtgError;
 
 /// θ̈ [rad/s²] of the true model at the state `y` = [θ, ω] with the motor torque `tau`.
 pub(super) fn acceleration<L: Load>(load: &L, l: &VaryingLimits, y: [f64; 2], tau: f64) -> f64 {
-    let (jl, djl) = load.inertia(y[0]);
-    (l.gear * tau - load.torque(y[0]) - 0.5 * djl * y[1] * y[1]) / (l.constant_inertia + jl)
+    let (jl, djl, tl) = load.inertia_and_torque(y[0]);
+    (l.gear * tau - tl - 0.5 * djl * y[1] * y[1]) / (l.constant_inertia + jl)
 }
 
 /// The states [θ, ω] of a motion where its speed is largest and smallest (forward and

@@ -234,9 +234,8 @@ struct PhasePath<'a, L: Load> {
 impl<L: Load> PhaseModel<'_, L> {
     /// Acceleration along the direction of travel at θ with E = ω²/2.
     fn slope(&self, theta: f64, energy: f64) -> f64 {
-        let (jl, djl) = self.load.inertia(theta);
+        let (jl, djl, load_torque) = self.load.inertia_and_torque(theta);
         let j = self.limits.constant_inertia + jl;
-        let load_torque = self.load.torque(theta);
         // Checked wherever the integration looks: the load must be holdable at rest,
         // τ_min < T_l/G < τ_max, and the inertia positive.
         let hold = load_torque / self.limits.gear;
@@ -403,6 +402,10 @@ impl<L: Load> Load for Mirrored<'_, L> {
     fn torque(&self, q: f64) -> f64 {
         -self.0.torque(-q)
     }
+    fn inertia_and_torque(&self, q: f64) -> (f64, f64, f64) {
+        let (j, dj, t) = self.0.inertia_and_torque(-q);
+        (j, -dj, -t)
+    }
 }
 
 /// The most load evaluations (inertia and torque calls together) one search of a
@@ -468,6 +471,19 @@ impl<L: Load> Load for Budgeted<'_, L> {
             self.load.torque(theta)
         } else {
             f64::NAN
+        }
+    }
+    /// Two evaluations, as [`Self::inertia`] then [`Self::torque`].
+    fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
+        let left = self.left.get();
+        self.left.set(left.saturating_sub(2));
+        match (left > 0, left > 1) {
+            (true, true) => self.load.inertia_and_torque(theta),
+            (true, false) => {
+                let (j, dj) = self.load.inertia(theta);
+                (j, dj, f64::NAN)
+            }
+            _ => (f64::NAN, f64::NAN, f64::NAN),
         }
     }
     fn domain(&self) -> Option<(f64, f64)> {
@@ -635,7 +651,8 @@ pub(super) fn unmirror(e: OtgError) -> OtgError {
 /// model with θ̈ = 0; ω_max = `speed_max`, the cruise speed in the planning frame).
 pub(super) fn cruise_torque<L: Load>(load: &L, limits: &VaryingLimits, theta: f64) -> f64 {
     let w = limits.speed_max;
-    (load.torque(theta) + 0.5 * load.inertia(theta).1 * w * w) / limits.gear
+    let (_, dj, tl) = load.inertia_and_torque(theta);
+    (tl + 0.5 * dj * w * w) / limits.gear
 }
 
 /// Relative slack of the speed-limit check at the nodes of the phase-plane paths (their
@@ -884,4 +901,42 @@ fn increasing<L: Load>(
         cruise: 0.0,
         brake: b.time,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::load::SliderCrank;
+
+    fn bits((j, dj, t): (f64, f64, f64)) -> [u64; 3] {
+        [j, dj, t].map(f64::to_bits)
+    }
+
+    /// The mirror and the budget evaluate inertia and torque together as apart, and the
+    /// budget takes two evaluations for both: the torque alone fails with the last one.
+    #[test]
+    fn wrappers_evaluate_inertia_and_torque_as_apart() {
+        let crank = SliderCrank::new(*crate::reference::load().geometry(), [-9.81, 0.0]).unwrap();
+        let mirrored = Mirrored(&crank);
+        for q in [-0.3, -1.2, -2.9] {
+            let (j, dj) = mirrored.inertia(q);
+            assert_eq!(
+                bits(mirrored.inertia_and_torque(q)),
+                bits((j, dj, mirrored.torque(q)))
+            );
+        }
+        let budget = Budgeted::new(&crank);
+        budget.left.set(3);
+        let (j, dj) = crank.inertia(1.0);
+        let t = crank.torque(1.0);
+        assert_eq!(bits(budget.inertia_and_torque(1.0)), bits((j, dj, t)));
+        let (bj, bdj, bt) = budget.inertia_and_torque(1.0);
+        assert_eq!([bj, bdj].map(f64::to_bits), [j, dj].map(f64::to_bits));
+        assert!(bt.is_nan());
+        assert!(bits(budget.inertia_and_torque(1.0)) == bits((f64::NAN, f64::NAN, f64::NAN)));
+        assert!(matches!(
+            budget.finish(Ok(())),
+            Err(OtgError::WorkExhausted { .. })
+        ));
+    }
 }
