@@ -30,8 +30,12 @@
 //! with the stop's signs and roots where it applies (the leaf comparison of
 //! [`Frame::leaf_gap`]: where the braking lands on its torque hold, whether it passes
 //! above or below the goal's path), and each landing search keeps its fall and hold as a
-//! motion so that a trial length integrates only the final phase. The reference stroke
-//! evaluates the load about 9 000 times (120 000 before).
+//! motion so that a trial length integrates only the final phase; the root searches start
+//! from the values the scan and the brackets already have, and a trial that falls back
+//! from the leaf comparison to the landing search keeps its switch state. The reference
+//! stroke evaluates the load (inertia and torque at one position) 12 115 times, the 554 of
+//! the bound without torque-rate limit included (13 312 before the searches reused their
+//! ends, 120 000 before the motions were kept).
 //!
 //! If a candidate would pass the speed limit forward, a cruise at ω_max (`speed_max` of the
 //! planning frame) is inserted: t₁ becomes the root in [0, t₁] of the sync phase's peak
@@ -59,7 +63,7 @@ use super::phase_plane::{
 };
 use crate::error::InvalidValue;
 use crate::load::Load;
-use crate::numerics::{illinois, newton_bracketed};
+use crate::numerics::{illinois, illinois_from, newton_bracketed};
 use crate::otg::{AxisState, OtgError};
 
 /// Limits of a varying-dynamics axis with a torque-rate limit.
@@ -200,8 +204,9 @@ impl<L: Load> Frame<'_, L> {
         let slowest = |s: f64| chain(s).map_or(f64::NAN, |(_, r)| r.min[1]);
         // No braking leaves the axis moving; from the full torque reversal on, widen until
         // the axis stops on the way.
-        let (lo, hi) = bracket(&slowest, 0.0, fall, false)?;
-        let s = illinois(slowest, lo, hi, ROOT_TOLERANCE);
+        let ((lo, g_lo), (hi, g_hi)) = bracket(&slowest, 0.0, fall, false)?;
+        let g_lo = g_lo.unwrap_or_else(|| slowest(lo));
+        let s = illinois_from(slowest, lo, hi, g_lo, g_hi, ROOT_TOLERANCE);
         let (end, range) = chain(s)?;
         Ok((self.brake(tau1, tau_goal, s), end, range))
     }
@@ -453,27 +458,33 @@ impl<'a, L: Load> VaryingJerkTrajectory<'a, L> {
 /// A bracket [lo, hi] of a sign change of `g` (which is of the other sign at `lo`): `hi`
 /// moves away from `lo` in doubling steps until `g(hi)` is positive (`positive`) or
 /// negative; where `g` is undefined (NaN: the path left the load's domain, overshooting)
-/// `hi` is halved back towards `lo`.
+/// `hi` is halved back towards `lo`. Returns (lo, g(lo)) and (hi, g(hi)), g(lo) `None`
+/// where `lo` is still the start (not evaluated here), so that a root search on the
+/// bracket need not evaluate its ends again.
 fn bracket(
     g: &impl Fn(f64) -> f64,
     mut lo: f64,
     mut hi: f64,
     positive: bool,
-) -> Result<(f64, f64), OtgError> {
+) -> Result<Bracket, OtgError> {
+    let mut g_lo = None;
     for _ in 0..200 {
         let v = g(hi);
         if v.is_nan() {
             hi = 0.5 * (lo + hi);
         } else if v != 0.0 && (v > 0.0) == positive {
-            return Ok((lo, hi));
+            return Ok(((lo, g_lo), (hi, v)));
         } else {
             let step = hi - lo;
-            lo = hi;
+            (lo, g_lo) = (hi, Some(v));
             hi += 2.0 * step;
         }
     }
     Err(OtgError::NoPlan)
 }
+
+/// The ends of a [`bracket`] with the values there: (lo, g(lo) if evaluated), (hi, g(hi)).
+type Bracket = ((f64, Option<f64>), (f64, f64));
 
 /// The three braking phases (torque rate, duration).
 type Brake = [(f64, f64); 3];
@@ -570,7 +581,12 @@ impl<L: Load> Frame<'_, L> {
             return m.from - m.to;
         }
         self.switch(m, paths, t1)
-            .and_then(|start| self.land(start, m.tau_goal, m.horizon))
+            .map_or(f64::NAN, |start| self.stop_from(m, start))
+    }
+
+    /// [`Self::stop`] from the switch state `start` ([θ, ω], torque).
+    fn stop_from(&self, m: &Move, start: ([f64; 2], f64)) -> f64 {
+        self.land(start, m.tau_goal, m.horizon)
             .map_or(f64::NAN, |(_, _, r)| r.min[0] - m.to)
     }
 
@@ -580,10 +596,10 @@ impl<L: Load> Frame<'_, L> {
         if t1 <= 0.0 {
             return m.from - m.to;
         }
-        self.switch(m, paths, t1)
-            .ok()
-            .and_then(|start| self.leaf_gap(m, paths, start))
-            .unwrap_or_else(|| self.stop(m, paths, t1))
+        self.switch(m, paths, t1).map_or(f64::NAN, |start| {
+            self.leaf_gap(m, paths, start)
+                .unwrap_or_else(|| self.stop_from(m, start))
+        })
     }
 
     /// Whether a braking from the moving state `start` ([θ, ω], torque) lands beyond the goal
@@ -868,18 +884,19 @@ fn solve<L: Load>(frame: &Frame<'_, L>, from: f64, to: f64, lower: f64) -> Resul
     };
     let paths = frame.paths(&m);
     let stop = |t1: f64| frame.stop_sign(&m, &paths, t1);
-    let (_, hi) = bracket(&stop, 0.0, 0.5 * lower, true)?;
+    let (_, (hi, stop_hi)) = bracket(&stop, 0.0, 0.5 * lower, true)?;
     let mut best: Option<Plan> = None;
     let mut refused = None;
     let (mut t_prev, mut s_prev) = (0.0, from - to);
     for i in 1..=SWITCH_GRID {
         let t = hi * i as f64 / SWITCH_GRID as f64;
-        let s = stop(t);
+        // The bracket's end is already evaluated; the scan's ends start the root search.
+        let s = if t == hi { stop_hi } else { stop(t) };
         if s.is_nan() {
             continue;
         }
         if (s > 0.0) != (s_prev > 0.0) {
-            let root = illinois(stop, t_prev, t, ROOT_TOLERANCE);
+            let root = illinois_from(stop, t_prev, t, s_prev, s, ROOT_TOLERANCE);
             match frame.candidate(&m, &paths, root) {
                 Ok(plan) => {
                     let duration = |p: &Plan| p.0.iter().map(|q| q.1).sum::<f64>();

@@ -411,7 +411,7 @@ impl<L: Load> Load for Mirrored<'_, L> {
 /// The most load evaluations (inertia and torque calls together) one search of a
 /// jerk-limited varying planner may spend ([`VaryingJerkTrajectory::new`], and the sample
 /// search of [`VaryingSampledTrajectory::new`] on top of it, each with its own budget): the
-/// reference stroke takes about 9 000, the hardest continuous case of the tests 2.4·10⁶ and
+/// reference stroke takes 23 122, the hardest continuous case of the tests 2.4·10⁶ and
 /// the hardest sample search 5.8·10⁵. A move whose integration needs far more (a small
 /// torque-rate limit against a large, quickly varying load: 100 N·m/s against the
 /// slider-crank with 42 N·m over 1 rad searched for 10–100 s) stops with
