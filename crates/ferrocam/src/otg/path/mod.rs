@@ -64,8 +64,8 @@ pub use smooth::{
     MAX_SMOOTHING_ITERATIONS, RateCheck, SMOOTHING_CHECKS, check_rate_limited,
     plan_path_rate_limited,
 };
-pub use sweep::{MAX_NODES, MAX_PIECES};
-pub use trajectory::{Motion, PathSample, PathTrajectory, Stretch};
+pub use sweep::{MAX_NODES, MAX_PIECES, Motion};
+pub use trajectory::{PathSample, PathTrajectory, Stretch};
 
 use model::Evaluator;
 use sweep::Node;

@@ -2,7 +2,7 @@
 //! and the limits; the window of feasible path accelerations and the maximum-velocity
 //! curve at one point.
 
-use core::cell::Cell;
+use core::cell::{Cell, RefCell};
 
 use super::PathError;
 use crate::error::{InvalidValue, check_finite, check_positive};
@@ -179,19 +179,102 @@ impl CeilingBy {
     }
 }
 
-/// The accelerations one constraint allows at speed² x: s̈ ∈ [p_lo + q x, p_hi + q x]
-/// (a ≠ 0), with the limits they come from.
-fn row_bounds(row: &PathRow, limit: &PathLimit) -> ((f64, Binding), (f64, Binding), f64) {
-    let q = -row.b / row.a;
-    let (lo, hi) = (limit.torque.min - row.c, limit.torque.max - row.c);
-    let max = (Limit::TorqueMax, hi / row.a);
-    let min = (Limit::TorqueMin, lo / row.a);
-    let (lower, upper) = if row.a > 0.0 { (min, max) } else { (max, min) };
-    let bind = |limit| Binding {
-        constraint: 0,
-        limit,
+/// The accelerations the constraints allow at speed² x: constraint k with a_k ≠ 0 keeps
+/// s̈ ∈ [lo_k + q_k x, hi_k + q_k x]; a row with a = 0 does not bound s̈ (it bounds x, see
+/// [`ceiling`]).
+#[derive(Debug, Clone, Copy)]
+struct Accelerations<const K: usize> {
+    /// a_k ≠ 0.
+    bounded: [bool; K],
+    /// a_k > 0: the lower end comes from the torque minimum, the upper from the maximum.
+    rising: [bool; K],
+    lo: [f64; K],
+    hi: [f64; K],
+    q: [f64; K],
+}
+
+impl<const K: usize> Accelerations<K> {
+    const NONE: Self = Self {
+        bounded: [false; K],
+        rising: [false; K],
+        lo: [0.0; K],
+        hi: [0.0; K],
+        q: [0.0; K],
     };
-    ((lower.1, bind(lower.0)), (upper.1, bind(upper.0)), q)
+
+    /// The bounds at these rows.
+    fn new(rows: &[PathRow; K], limits: &[PathLimit; K]) -> Self {
+        let mut out = Self::NONE;
+        out.fill(rows, limits);
+        out
+    }
+
+    /// Sets the bounds of these rows.
+    fn fill(&mut self, rows: &[PathRow; K], limits: &[PathLimit; K]) {
+        for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
+            self.bounded[k] = row.a != 0.0;
+            if row.a == 0.0 {
+                continue;
+            }
+            let (lo, hi) = (limit.torque.min - row.c, limit.torque.max - row.c);
+            let (max, min) = (hi / row.a, lo / row.a);
+            self.rising[k] = row.a > 0.0;
+            (self.lo[k], self.hi[k]) = if row.a > 0.0 { (min, max) } else { (max, min) };
+            self.q[k] = -row.b / row.a;
+        }
+    }
+
+    /// The limit the lower end of constraint `k`'s bounds comes from.
+    fn lower(&self, k: usize) -> Binding {
+        let limit = if self.rising[k] {
+            Limit::TorqueMin
+        } else {
+            Limit::TorqueMax
+        };
+        Binding {
+            constraint: k,
+            limit,
+        }
+    }
+
+    /// The limit the upper end comes from.
+    fn upper(&self, k: usize) -> Binding {
+        let limit = if self.rising[k] {
+            Limit::TorqueMax
+        } else {
+            Limit::TorqueMin
+        };
+        Binding {
+            constraint: k,
+            limit,
+        }
+    }
+
+    /// [`window`] at speed² `x`.
+    fn window(&self, x: f64) -> (f64, f64, Option<Binding>, Option<Binding>) {
+        let (mut alpha, mut beta) = (f64::NEG_INFINITY, f64::INFINITY);
+        let (mut by_alpha, mut by_beta) = (None, None);
+        for (k, &bounded) in self.bounded.iter().enumerate() {
+            if !bounded {
+                continue;
+            }
+            let (lo, hi) = (self.lo[k] + self.q[k] * x, self.hi[k] + self.q[k] * x);
+            if lo > alpha {
+                alpha = lo;
+                by_alpha = Some(k);
+            }
+            if hi < beta {
+                beta = hi;
+                by_beta = Some(k);
+            }
+        }
+        (
+            alpha,
+            beta,
+            by_alpha.map(|k| self.lower(k)),
+            by_beta.map(|k| self.upper(k)),
+        )
+    }
 }
 
 /// The window of path accelerations [α, β] at speed² `x` and the limits that set its
@@ -202,26 +285,7 @@ pub(super) fn window<const K: usize>(
     limits: &[PathLimit; K],
     x: f64,
 ) -> (f64, f64, Option<Binding>, Option<Binding>) {
-    let (mut alpha, mut beta) = (f64::NEG_INFINITY, f64::INFINITY);
-    let (mut by_alpha, mut by_beta) = (None, None);
-    for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
-        if row.a == 0.0 {
-            continue;
-        }
-        let ((p_lo, mut b_lo), (p_hi, mut b_hi), q) = row_bounds(row, limit);
-        b_lo.constraint = k;
-        b_hi.constraint = k;
-        let (lo, hi) = (p_lo + q * x, p_hi + q * x);
-        if lo > alpha {
-            alpha = lo;
-            by_alpha = Some(b_lo);
-        }
-        if hi < beta {
-            beta = hi;
-            by_beta = Some(b_hi);
-        }
-    }
-    (alpha, beta, by_alpha, by_beta)
+    Accelerations::new(rows, limits).window(x)
 }
 
 /// The maximum-velocity curve at one point: the largest x = ṡ² at which some path
@@ -231,55 +295,61 @@ pub(super) fn ceiling<const K: usize>(
     rows: &[PathRow; K],
     limits: &[PathLimit; K],
 ) -> (f64, CeilingBy) {
+    ceiling_with(rows, limits, &Accelerations::new(rows, limits))
+}
+
+/// [`ceiling`] with the rows' acceleration bounds.
+fn ceiling_with<const K: usize>(
+    rows: &[PathRow; K],
+    limits: &[PathLimit; K],
+    acc: &Accelerations<K>,
+) -> (f64, CeilingBy) {
     let mut best = (f64::INFINITY, CeilingBy::None);
-    let mut offer = |x: f64, by: CeilingBy| {
-        if x < best.0 {
-            best = (x, by);
-        }
-    };
-    let mut bounds = [((0.0, None), (0.0, None), 0.0); K];
+    let bind = |constraint, limit| Binding { constraint, limit };
     for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
-        let bind = |limit| Binding {
-            constraint: k,
-            limit,
-        };
         if row.d > 0.0 {
             let v = limit.speed.max / row.d;
-            offer(v * v, CeilingBy::Speed(bind(Limit::SpeedMax)));
+            if v * v < best.0 {
+                best = (v * v, CeilingBy::Speed(bind(k, Limit::SpeedMax)));
+            }
         } else if row.d < 0.0 {
             let v = limit.speed.min / row.d;
-            offer(v * v, CeilingBy::Speed(bind(Limit::SpeedMin)));
+            if v * v < best.0 {
+                best = (v * v, CeilingBy::Speed(bind(k, Limit::SpeedMin)));
+            }
         }
         if row.a == 0.0 {
             if row.b > 0.0 {
-                offer(
-                    (limit.torque.max - row.c) / row.b,
-                    CeilingBy::Row(bind(Limit::TorqueMax)),
-                );
+                let x = (limit.torque.max - row.c) / row.b;
+                if x < best.0 {
+                    best = (x, CeilingBy::Row(bind(k, Limit::TorqueMax)));
+                }
             } else if row.b < 0.0 {
-                offer(
-                    (limit.torque.min - row.c) / row.b,
-                    CeilingBy::Row(bind(Limit::TorqueMin)),
-                );
+                let x = (limit.torque.min - row.c) / row.b;
+                if x < best.0 {
+                    best = (x, CeilingBy::Row(bind(k, Limit::TorqueMin)));
+                }
             }
+        }
+    }
+    for (i, &lower) in acc.bounded.iter().enumerate() {
+        if !lower {
             continue;
         }
-        let ((p_lo, mut b_lo), (p_hi, mut b_hi), q) = row_bounds(row, limit);
-        b_lo.constraint = k;
-        b_hi.constraint = k;
-        bounds[k] = ((p_lo, Some(b_lo)), (p_hi, Some(b_hi)), q);
-    }
-    for (i, &((p_lo, lower), _, q_i)) in bounds.iter().enumerate() {
-        let Some(lower) = lower else { continue };
-        for (j, &(_, (p_hi, upper), q_j)) in bounds.iter().enumerate() {
-            let Some(upper) = upper else { continue };
-            // p_lo + q_i x ≤ p_hi + q_j x.
-            let coefficient = q_i - q_j;
-            if i != j && coefficient > 0.0 {
-                offer(
-                    (p_hi - p_lo) / coefficient,
-                    CeilingBy::Pair { lower, upper },
-                );
+        for (j, &upper) in acc.bounded.iter().enumerate() {
+            // lo_i + q_i x ≤ hi_j + q_j x.
+            let coefficient = acc.q[i] - acc.q[j];
+            if upper && i != j && coefficient > 0.0 {
+                let x = (acc.hi[j] - acc.lo[i]) / coefficient;
+                if x < best.0 {
+                    best = (
+                        x,
+                        CeilingBy::Pair {
+                            lower: acc.lower(i),
+                            upper: acc.upper(j),
+                        },
+                    );
+                }
             }
         }
     }
@@ -319,16 +389,43 @@ pub(super) fn ceiling_of<const K: usize>(
 /// Most evaluations of the dynamics one plan may make.
 pub const MAX_EVALUATIONS: usize = 1_000_000;
 
+/// One evaluated point of the path: its rows, their acceleration bounds and, once asked
+/// for, the maximum-velocity curve there.
+#[derive(Debug, Clone, Copy)]
+struct Point<const K: usize> {
+    /// NaN for a slot not used yet.
+    s: f64,
+    rows: [PathRow; K],
+    acc: Accelerations<K>,
+    ceiling: Option<(f64, CeilingBy)>,
+}
+
+impl<const K: usize> Point<K> {
+    /// The maximum-velocity curve here, computed once.
+    fn ceiling(&mut self, limits: &[PathLimit; K]) -> (f64, CeilingBy) {
+        *self
+            .ceiling
+            .get_or_insert_with(|| ceiling_with(&self.rows, limits, &self.acc))
+    }
+}
+
+/// Points the evaluator keeps (the last ones evaluated: a slope's neighbours and the point
+/// of a root search that follows them).
+const CACHED_POINTS: usize = 4;
+
 /// The dynamics with the check of every evaluation (finite, holdable at rest), a cache of
-/// the last point (its rows, and its maximum-velocity curve once asked for), a count bounded by [`MAX_EVALUATIONS`] and the first fault met (the
-/// integrators see NaN after it and stop).
+/// the last points (rows, bounds, and the maximum-velocity curve once asked for: each is
+/// computed once per point), a count bounded by [`MAX_EVALUATIONS`] and the first fault
+/// met (the integrators see NaN after it and stop).
 pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
     dynamics: &'a D,
     pub(super) limits: [PathLimit; K],
     pub(super) length: f64,
-    cache: Cell<Option<(f64, [PathRow; K])>>,
-    ceiling_cache: Cell<Option<(f64, f64, CeilingBy)>>,
+    /// The cached points, replaced in turn from `next`.
+    points: RefCell<[Point<K>; CACHED_POINTS]>,
+    next: Cell<usize>,
     fault: Cell<Option<PathError<D::Error>>>,
+    faulted: Cell<bool>,
     count: Cell<usize>,
 }
 
@@ -342,13 +439,20 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
         for limit in &limits {
             limit.validate()?;
         }
+        let unused = Point {
+            s: f64::NAN,
+            rows: [PathRow::default(); K],
+            acc: Accelerations::NONE,
+            ceiling: None,
+        };
         Ok(Self {
             dynamics,
             limits,
             length,
-            cache: Cell::new(None),
-            ceiling_cache: Cell::new(None),
+            points: RefCell::new([unused; CACHED_POINTS]),
+            next: Cell::new(0),
             fault: Cell::new(None),
+            faulted: Cell::new(false),
             count: Cell::new(0),
         })
     }
@@ -359,21 +463,36 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
     }
 
     fn record(&self, e: PathError<D::Error>) {
-        let old = self.fault.take();
-        self.fault.set(Some(old.unwrap_or(e)));
+        if !self.faulted.get() {
+            self.fault.set(Some(e));
+            self.faulted.set(true);
+        }
     }
 
-    /// The checked rows at `s` (clamped to [0, S]); `None` once a fault is met.
-    pub(super) fn rows(&self, s: f64) -> Option<[PathRow; K]> {
+    /// `f` of the point at `s` (clamped to [0, S]), evaluated and checked if it is not
+    /// cached; `None` once a fault is met.
+    fn with_point<R>(&self, s: f64, f: impl FnOnce(&mut Point<K>) -> R) -> Option<R> {
         let s = s.clamp(0.0, self.length);
-        if let Some((at, rows)) = self.cache.get()
-            && at == s
-        {
-            return Some(rows);
+        let mut points = self.points.borrow_mut();
+        if let Some(p) = points.iter_mut().find(|p| p.s == s) {
+            return Some(f(p));
         }
-        if self.has_fault() {
+        if self.faulted.get() {
             return None;
         }
+        let rows = self.evaluate(s)?;
+        let i = self.next.get();
+        self.next.set((i + 1) % CACHED_POINTS);
+        let p = &mut points[i];
+        p.s = s;
+        p.rows = rows;
+        p.acc.fill(&rows, &self.limits);
+        p.ceiling = None;
+        Some(f(p))
+    }
+
+    /// The checked rows at `s`; `None` (the fault recorded) if they fail.
+    fn evaluate(&self, s: f64) -> Option<[PathRow; K]> {
         let n = self.count.get() + 1;
         self.count.set(n);
         if n > MAX_EVALUATIONS {
@@ -409,19 +528,19 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
                 return None;
             }
         }
-        self.cache.set(Some((s, rows)));
         Some(rows)
     }
 
-    fn has_fault(&self) -> bool {
-        let f = self.fault.take();
-        let has = f.is_some();
-        self.fault.set(f);
-        has
+    /// The checked rows at `s` (clamped to [0, S]); `None` once a fault is met.
+    pub(super) fn rows(&self, s: f64) -> Option<[PathRow; K]> {
+        self.with_point(s, |p| p.rows)
     }
 
     /// The first fault met, as an error.
     pub(super) fn check(&self) -> Result<(), PathError<D::Error>> {
+        if !self.faulted.get() {
+            return Ok(());
+        }
         match self.fault.take() {
             None => Ok(()),
             Some(e) => {
@@ -433,33 +552,35 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
 
     /// [α, β] at (s, x) and what sets them (NaN after a fault).
     pub(super) fn window(&self, s: f64, x: f64) -> (f64, f64, Option<Binding>, Option<Binding>) {
-        match self.rows(s) {
-            Some(rows) => window(&rows, &self.limits, x),
-            None => (f64::NAN, f64::NAN, None, None),
-        }
+        self.with_point(s, |p| p.acc.window(x))
+            .unwrap_or((f64::NAN, f64::NAN, None, None))
+    }
+
+    /// [α, β] and what sets them at s and x clamped to [0, MVC(s)] (NaN after a fault):
+    /// the window a curve takes its slope from.
+    pub(super) fn window_within(
+        &self,
+        s: f64,
+        x: f64,
+    ) -> (f64, f64, Option<Binding>, Option<Binding>) {
+        let limits = &self.limits;
+        self.with_point(s, |p| {
+            let x = x.max(0.0).min(p.ceiling(limits).0);
+            p.acc.window(x)
+        })
+        .unwrap_or((f64::NAN, f64::NAN, None, None))
     }
 
     /// The maximum-velocity curve at `s` (NaN after a fault).
     pub(super) fn ceiling(&self, s: f64) -> (f64, CeilingBy) {
-        let at = s.clamp(0.0, self.length);
-        if let Some((cached, x, by)) = self.ceiling_cache.get()
-            && cached == at
-        {
-            return (x, by);
-        }
-        match self.rows(s) {
-            Some(rows) => {
-                let (x, by) = ceiling(&rows, &self.limits);
-                self.ceiling_cache.set(Some((at, x, by)));
-                (x, by)
-            }
-            None => (f64::NAN, CeilingBy::None),
-        }
+        let limits = &self.limits;
+        self.with_point(s, |p| p.ceiling(limits))
+            .unwrap_or((f64::NAN, CeilingBy::None))
     }
 
     /// The ceiling `by` alone sets at `s`.
     pub(super) fn ceiling_of(&self, s: f64, by: CeilingBy) -> f64 {
-        self.rows(s)
-            .map_or(f64::NAN, |rows| ceiling_of(&rows, &self.limits, by))
+        self.with_point(s, |p| ceiling_of(&p.rows, &self.limits, by))
+            .unwrap_or(f64::NAN)
     }
 }

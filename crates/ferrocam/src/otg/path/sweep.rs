@@ -15,7 +15,7 @@
 //!
 //! F is the time-optimal profile: no feasible profile lies above it (the continuous form of
 //! the reachability argument of TOPP-RA). Curves are integrated by adaptive
-//! Dormand–Prince 5(4) steps; where a curve meets its bound is located on the cubic
+//! Dormand–Prince 8(5) steps; where a curve meets its bound is located on the cubic
 //! Hermite interpolant of its step by the Illinois method; the ends of slides are roots of
 //! the slide conditions, marched in steps of S/[`SLIDE_STEPS`] and refined the same way.
 
@@ -23,9 +23,19 @@ use alloc::vec::Vec;
 
 use super::PathError;
 use super::model::{Binding, CeilingBy, Evaluator, PathDynamics};
-use super::trajectory::Motion;
 use crate::math::sqrt;
 use crate::numerics::DormandPrince;
+
+/// How a stretch of the profile moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    /// The largest acceleration the limits allow.
+    Accelerate,
+    /// The largest braking the limits allow.
+    Brake,
+    /// Along the maximum-velocity curve (a speed limit, or a constraint with a = 0).
+    Slide,
+}
 
 /// A point of a profile: path parameter s, x = ṡ², the path acceleration u = s̈ applied
 /// from it (dx/ds = 2u) and the limit that sets u.
@@ -103,8 +113,23 @@ const EVENT_RTOL: f64 = 1e-12;
 /// finite there (a zero-inertia point) the method's answer may not be, and the middle of
 /// the bracket is taken instead.
 fn root(g: impl Fn(f64) -> f64, lo: f64, hi: f64, tolerance: f64) -> f64 {
-    let guarded = |x: f64| if x.is_finite() { g(x) } else { f64::NAN };
-    let r = crate::numerics::illinois(guarded, lo, hi, tolerance);
+    let (g_lo, g_hi) = (guarded(&g, lo), guarded(&g, hi));
+    root_from(g, (lo, g_lo), (hi, g_hi), tolerance)
+}
+
+/// `g` at `x`, NaN where `x` is not finite.
+fn guarded(g: &impl Fn(f64) -> f64, x: f64) -> f64 {
+    if x.is_finite() { g(x) } else { f64::NAN }
+}
+
+/// [`root`] with `g` at the ends of the bracket known (as `g` gives them).
+fn root_from(
+    g: impl Fn(f64) -> f64,
+    (lo, g_lo): (f64, f64),
+    (hi, g_hi): (f64, f64),
+    tolerance: f64,
+) -> f64 {
+    let r = crate::numerics::illinois_from(|x| guarded(&g, x), lo, hi, g_lo, g_hi, tolerance);
     if r.is_finite() && r >= lo.min(hi) && r <= lo.max(hi) {
         r
     } else {
@@ -200,108 +225,190 @@ fn binding_slope<D: PathDynamics<K>, const K: usize>(
     (ev.ceiling_of(b, by) - ev.ceiling_of(a, by)) / (b - a)
 }
 
+/// The parameter σ along a curve from (s0, x0) towards `end`: from rest σ = √|s − s0|, in
+/// which both x ≈ 2|u₀| σ² and dt/dσ = 2σ/√x are regular; otherwise σ = |s − s0|.
+#[derive(Debug, Clone, Copy)]
+struct Sigma {
+    s0: f64,
+    /// +1 towards larger s, −1 towards smaller.
+    dir: f64,
+    from_rest: bool,
+    length: f64,
+}
+
+impl Sigma {
+    fn new(s0: f64, x0: f64, end: f64, length: f64) -> Self {
+        Self {
+            s0,
+            dir: if end > s0 { 1.0 } else { -1.0 },
+            from_rest: x0 <= 0.0,
+            length,
+        }
+    }
+
+    /// σ at `end`.
+    fn span(&self, end: f64) -> f64 {
+        if self.from_rest {
+            sqrt((end - self.s0).abs())
+        } else {
+            (end - self.s0).abs()
+        }
+    }
+
+    /// s(σ), within [0, S].
+    fn s(&self, sigma: f64) -> f64 {
+        let d = if self.from_rest { sigma * sigma } else { sigma };
+        (self.s0 + self.dir * d).clamp(0.0, self.length)
+    }
+
+    /// |ds/dσ|.
+    fn stretch(&self, sigma: f64) -> f64 {
+        if self.from_rest { 2.0 * sigma } else { 1.0 }
+    }
+}
+
+/// The extreme acceleration at (s, x) and the limit that sets it. Above the MVC the
+/// window is empty and, near a zero-inertia point, its ends move steeply with x:
+/// evaluated at most on the MVC, the curve's slope stays regular there.
+fn extreme_at<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    extreme: Extreme,
+    s: f64,
+    x: f64,
+) -> (f64, Option<Binding>) {
+    let (alpha, beta, by_a, by_b) = ev.window_within(s, x);
+    match extreme {
+        Extreme::Accelerate => (beta, by_b),
+        Extreme::Brake => (alpha, by_a),
+    }
+}
+
+/// Appends `node`, within [`MAX_NODES`].
+fn push<E>(nodes: &mut Vec<Node>, node: Node) -> Result<(), PathError<E>> {
+    if nodes.len() >= MAX_NODES {
+        return Err(PathError::WorkLimit {
+            what: "profile nodes",
+            limit: MAX_NODES,
+        });
+    }
+    nodes.push(node);
+    Ok(())
+}
+
+/// The time of the interval just integrated, set on its node on the side of larger s.
+fn set_dt(nodes: &mut [Node], dir: f64, dt: f64) {
+    let n = nodes.len();
+    if dir > 0.0 {
+        nodes[n - 2].dt_next = dt;
+    } else {
+        nodes[n - 1].dt_next = dt;
+    }
+}
+
+/// A state of the curve's integration: σ, [x, t] and their slopes.
+type Step = (f64, [f64; 2], [f64; 2]);
+
+/// Where the curve passes above `bound` inside the step from `a` to `b` (σ of the whole
+/// curve up to `span`): the root of the gap on the cubic Hermite interpolant in σ of x
+/// (past a graze at the curve's start), and the time there on the interpolant of t.
+/// Returns σ and t of the meeting.
+fn meeting<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    sig: &Sigma,
+    span: f64,
+    (a, b): (Step, Step),
+    bound: &impl Fn(f64) -> f64,
+) -> Result<(f64, f64), PathError<D::Error>> {
+    let ((sa, ya, ka), (sigma, y, k)) = (a, b);
+    let h = sigma - sa;
+    let interpolant = |c: usize| {
+        let end = |x: f64, slope: f64, at: f64| Node {
+            s: at,
+            x,
+            u: 0.5 * slope * h,
+            by: None,
+            motion: Motion::Slide,
+            dt_next: 0.0,
+        };
+        (end(ya[c], ka[c], 0.0), end(y[c], k[c], 1.0))
+    };
+    let (xa, xb) = interpolant(0);
+    let gap = |sg: f64| hermite(&xa, &xb, (sg - sa) / h).0 - bound(sig.s(sg));
+    let lo = sa.max(GRAZE * span).min(sigma);
+    let hit = if gap(lo) > 0.0 {
+        lo
+    } else {
+        root(gap, lo, sigma, ROOT_TOLERANCE * span)
+    };
+    ev.check()?;
+    let (ta, tb) = interpolant(1);
+    Ok((hit, hermite(&ta, &tb, (hit - sa) / h).0))
+}
+
+/// The time offset the integration starts at: of the order of the curve's duration, so
+/// that the relative error control holds the time to an absolute tolerance.
+fn time_offset(sig: &Sigma, end: f64, x0: f64, u0: f64) -> f64 {
+    let offset = if sig.from_rest {
+        sqrt(2.0 * (end - sig.s0).abs() / u0.abs())
+    } else {
+        (end - sig.s0).abs() / sqrt(x0)
+    };
+    if offset.is_finite() && offset > 0.0 {
+        offset
+    } else {
+        1.0
+    }
+}
+
 /// Integrates the extreme curve from (`s0`, `x0`) towards `end`, appending its nodes in
 /// the order met (the first is the start), until it passes above `bound`: then the last
 /// node is the meeting point (x on the bound) and its s is returned.
 ///
-/// The state is [x, t] with t the time along the curve. From rest (x0 = 0) the curve is
-/// parameterised by σ = √|s − s0|, in which both x ≈ 2|u₀| σ² and dt/dσ = 2σ/√x are
-/// regular (otherwise by σ = |s − s0|); each node's `dt_next` is the time of the interval
-/// it bounds on the side of larger s.
+/// The state is [x, t] with t the time along the curve, in the parameter [`Sigma`]; each
+/// node's `dt_next` is the time of the interval it bounds on the side of larger s.
 fn curve<D: PathDynamics<K>, const K: usize>(
     ev: &Evaluator<'_, D, K>,
-    s0: f64,
-    x0: f64,
+    (s0, x0): (f64, f64),
     end: f64,
     extreme: Extreme,
     bound: &impl Fn(f64) -> f64,
     nodes: &mut Vec<Node>,
 ) -> Result<Option<f64>, PathError<D::Error>> {
-    let dir = if end > s0 { 1.0 } else { -1.0 };
-    let from_rest = x0 <= 0.0;
-    let span = if from_rest {
-        sqrt((end - s0).abs())
-    } else {
-        (end - s0).abs()
-    };
-    // s(σ) and ds/dσ (magnitude).
-    let at = move |sigma: f64| {
-        let d = if from_rest { sigma * sigma } else { sigma };
-        (s0 + dir * d).clamp(0.0, ev.length)
-    };
-    let stretch = move |sigma: f64| if from_rest { 2.0 * sigma } else { 1.0 };
-    // Above the MVC the window is empty and, near a zero-inertia point, its ends move
-    // steeply with x: evaluated at most on the MVC, the curve's slope stays regular there.
-    let accel = |s: f64, x: f64| {
-        let x = x.max(0.0).min(ev.ceiling(s).0);
-        let (alpha, beta, by_a, by_b) = ev.window(s, x);
-        match extreme {
-            Extreme::Accelerate => (beta, by_b),
-            Extreme::Brake => (alpha, by_a),
-        }
-    };
+    let sig = Sigma::new(s0, x0, end, ev.length);
+    let span = sig.span(end);
     let f = |sigma: f64, y: [f64; 2]| {
-        let u = accel(at(sigma), y[0]).0;
-        let ds = stretch(sigma);
+        let u = extreme_at(ev, extreme, sig.s(sigma), y[0]).0;
+        let ds = sig.stretch(sigma);
         // dx/dσ = 2u ds/dσ along the direction of travel; dt/dσ = |ds/dσ|/√x, at rest the
         // limit 2/√(2|u|) of 2σ/√x.
-        let dt = if y[0] > 0.0 && (sigma > 0.0 || !from_rest) {
+        let dt = if y[0] > 0.0 && (sigma > 0.0 || !sig.from_rest) {
             ds / sqrt(y[0])
         } else {
             2.0 / sqrt(2.0 * u.abs())
         };
-        [dir * 2.0 * u * ds, dt]
-    };
-    let push = |nodes: &mut Vec<Node>, node: Node| {
-        if nodes.len() >= MAX_NODES {
-            return Err(PathError::WorkLimit {
-                what: "profile nodes",
-                limit: MAX_NODES,
-            });
-        }
-        nodes.push(node);
-        Ok(())
+        [sig.dir * 2.0 * u * ds, dt]
     };
     let motion = match extreme {
         Extreme::Accelerate => Motion::Accelerate,
         Extreme::Brake => Motion::Brake,
     };
-    // The time of the interval just integrated, on the side of larger s.
-    let set_dt = |nodes: &mut Vec<Node>, dt: f64| {
-        let n = nodes.len();
-        if dir > 0.0 {
-            nodes[n - 2].dt_next = dt;
-        } else {
-            nodes[n - 1].dt_next = dt;
-        }
-    };
-    let (u0, by0) = accel(s0, x0);
-    push(
-        nodes,
+    let node = |s: f64, x: f64| {
+        let (u, by) = extreme_at(ev, extreme, s, x);
         Node {
-            s: s0,
-            x: x0,
-            u: u0,
-            by: by0,
+            s,
+            x,
+            u,
+            by,
             motion,
             dt_next: f64::NAN,
-        },
-    )?;
+        }
+    };
+    let start = node(s0, x0);
+    push(nodes, start)?;
     if span == 0.0 {
         return Ok(None);
     }
-    // The time starts at an offset of the order of the curve's duration, so that the
-    // relative error control holds it to an absolute tolerance (subtracted again below).
-    let offset = if from_rest {
-        sqrt(2.0 * (end - s0).abs() / u0.abs())
-    } else {
-        (end - s0).abs() / sqrt(x0)
-    };
-    let offset = if offset.is_finite() && offset > 0.0 {
-        offset
-    } else {
-        1.0
-    };
+    let offset = time_offset(&sig, end, x0, start.u);
     let mut stepper = DormandPrince::new(&f, 0.0, [x0, offset], span, CURVE_RTOL);
     let mut prev = (0.0, [x0, offset], stepper.slope());
     while !stepper.done() {
@@ -310,81 +417,25 @@ fn curve<D: PathDynamics<K>, const K: usize>(
             Err(e) => {
                 ev.check()?;
                 return Err(PathError::Stalled {
-                    s: at(e.at),
+                    s: sig.s(e.at),
                     step: e.step,
                 });
             }
         };
         ev.check()?;
-        let (s, x) = (at(sigma), y[0]);
+        let (s, x) = (sig.s(sigma), y[0]);
         let limit = bound(s);
         ev.check()?;
         if x > limit * (1.0 + EVENT_RTOL) && sigma > GRAZE * span {
-            // Meeting inside the step: on the cubic Hermite interpolants in σ.
-            let (sa, ya, ka) = prev;
-            let h = sigma - sa;
-            let interpolant = |c: usize| {
-                (
-                    Node {
-                        s: 0.0,
-                        x: ya[c],
-                        u: 0.5 * ka[c] * h,
-                        by: None,
-                        motion,
-                        dt_next: 0.0,
-                    },
-                    Node {
-                        s: 1.0,
-                        x: y[c],
-                        u: 0.5 * k[c] * h,
-                        by: None,
-                        motion,
-                        dt_next: 0.0,
-                    },
-                )
-            };
-            let (xa, xb) = interpolant(0);
-            let gap = |sg: f64| hermite(&xa, &xb, (sg - sa) / h).0 - bound(at(sg));
-            let lo = sa.max(GRAZE * span).min(sigma);
-            let root = if gap(lo) > 0.0 {
-                lo
-            } else {
-                root(gap, lo, sigma, ROOT_TOLERANCE * span)
-            };
-            ev.check()?;
-            let (ta, tb) = interpolant(1);
-            let t_hit = hermite(&ta, &tb, (root - sa) / h).0;
-            let s_hit = at(root);
-            let x_hit = bound(s_hit);
-            let (u, by) = accel(s_hit, x_hit);
-            push(
-                nodes,
-                Node {
-                    s: s_hit,
-                    x: x_hit,
-                    u,
-                    by,
-                    motion,
-                    dt_next: f64::NAN,
-                },
-            )?;
-            set_dt(nodes, t_hit - ya[1]);
+            let (hit, t_hit) = meeting(ev, &sig, span, (prev, (sigma, y, k)), bound)?;
+            let s_hit = sig.s(hit);
+            push(nodes, node(s_hit, bound(s_hit)))?;
+            set_dt(nodes, sig.dir, t_hit - prev.1[1]);
             ev.check()?;
             return Ok(Some(s_hit));
         }
-        let (u, by) = accel(s, x);
-        push(
-            nodes,
-            Node {
-                s,
-                x: x.max(0.0),
-                u,
-                by,
-                motion,
-                dt_next: f64::NAN,
-            },
-        )?;
-        set_dt(nodes, y[1] - prev.1[1]);
+        push(nodes, node(s, x.max(0.0)))?;
+        set_dt(nodes, sig.dir, y[1] - prev.1[1]);
         prev = (sigma, y, k);
     }
     Ok(None)
@@ -399,27 +450,35 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
     keeps: &impl Fn(f64) -> f64,
 ) -> Result<f64, PathError<D::Error>> {
     let fails = |v: f64| v.is_nan() || v < 0.0;
-    if fails(keeps(from)) {
+    let first = keeps(from);
+    if fails(first) {
         ev.check()?;
         return Ok(from);
     }
     let step = ev.length / SLIDE_STEPS;
     let dir = if to > from { 1.0 } else { -1.0 };
-    let mut prev = from;
+    let mut prev = (from, first);
     loop {
-        let next = if (to - prev).abs() <= step {
+        let next = if (to - prev.0).abs() <= step {
             to
         } else {
-            prev + dir * step
+            prev.0 + dir * step
         };
-        if fails(keeps(next)) {
+        let value = keeps(next);
+        if fails(value) {
             ev.check()?;
-            return Ok(root(keeps, prev, next, ROOT_TOLERANCE * ev.length));
+            // The bracket's ends are known: the root search starts from them.
+            return Ok(root_from(
+                keeps,
+                prev,
+                (next, value),
+                ROOT_TOLERANCE * ev.length,
+            ));
         }
         if next == to {
             return Ok(to);
         }
-        prev = next;
+        prev = (next, value);
     }
 }
 
@@ -440,7 +499,7 @@ pub(super) fn backward<D: PathDynamics<K>, const K: usize>(
     let (mut s, mut x) = (length, 0.0);
     for _ in 0..MAX_PIECES {
         let mut nodes = Vec::new();
-        let mut hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+        let mut hit = curve(ev, (s, x), 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
         // A curve leaving the MVC that meets it again at once left on the wrong side of a
         // zero-inertia point (where α on the MVC jumps): start it a little further on.
         let mut nudge = NUDGE * length;
@@ -456,7 +515,7 @@ pub(super) fn backward<D: PathDynamics<K>, const K: usize>(
             (s, x) = (from, ceiling(from));
             ev.check()?;
             nodes.clear();
-            hit = curve(ev, s, x, 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
+            hit = curve(ev, (s, x), 0.0, Extreme::Brake, &ceiling, &mut nodes)?;
             nudge *= 10.0;
         }
         nodes.reverse();
@@ -495,7 +554,7 @@ pub(super) fn forward<D: PathDynamics<K>, const K: usize>(
     let below = |s: f64| bound.at(ev, s);
     for _ in 0..MAX_PIECES {
         let mark = out.len();
-        let mut hit = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)?;
+        let mut hit = curve(ev, (s, x), length, Extreme::Accelerate, &below, &mut out)?;
         // As in the backward sweep: a curve that meets B at once is nudged on along it.
         let mut nudge = NUDGE * length;
         while let Some(s_hit) = hit
@@ -510,7 +569,7 @@ pub(super) fn forward<D: PathDynamics<K>, const K: usize>(
             sample_slide(ev, s, to, &mut out)?;
             (s, x) = (to, ev.ceiling(to).0);
             ev.check()?;
-            hit = curve(ev, s, x, length, Extreme::Accelerate, &below, &mut out)?;
+            hit = curve(ev, (s, x), length, Extreme::Accelerate, &below, &mut out)?;
             nudge *= 10.0;
         }
         let Some(s_hit) = hit else {

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 
 use super::PathError;
 use super::model::{Binding, PathDynamics};
-use super::sweep::{Node, hermite};
+use super::sweep::{Motion, Node, hermite};
 use crate::math::sqrt;
 use crate::numerics::{GaussLegendre, newton_bracketed};
 
@@ -36,17 +36,6 @@ pub struct Stretch {
     pub binding: Option<Binding>,
     /// How the profile moves there.
     pub motion: Motion,
-}
-
-/// How a stretch of the profile moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Motion {
-    /// The largest acceleration the limits allow.
-    Accelerate,
-    /// The largest braking the limits allow.
-    Brake,
-    /// Along the maximum-velocity curve (a speed limit, or a constraint with a = 0).
-    Slide,
 }
 
 /// Gauss–Legendre points per interval of the time integral.
