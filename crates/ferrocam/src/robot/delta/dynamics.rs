@@ -120,6 +120,8 @@ struct Evaluation {
     omega: Vec3,
     alpha: Vec3,
     torque: Vec3,
+    /// Q, what the plate side needs: Σ_i λ_i v_i = Q.
+    plate_side: Vec3,
 }
 
 impl DeltaRobot {
@@ -134,7 +136,8 @@ impl DeltaRobot {
     pub fn inverse_dynamics(&self, motion: &PlateMotion) -> Result<JointDynamics, DeltaError> {
         let velocity = check_finite3(["vx", "vy", "vz"], motion.velocity)?;
         let acceleration = check_finite3(["ax", "ay", "az"], motion.acceleration)?;
-        let pose = self.regular(self.pose(motion.position)?)?;
+        let pose = self.pose(motion.position)?;
+        self.regular(&pose)?;
         let e = self.evaluate(&pose, Some(velocity), acceleration, GRAVITY);
         let dynamics = JointDynamics {
             theta: self.joint_angles(&pose),
@@ -179,9 +182,8 @@ impl DeltaRobot {
     /// # Errors
     /// As [`Self::inverse_dynamics`], the derivatives named `dx_ds`… and `d2x_ds2`….
     pub fn path_coefficients(&self, point: &PathPoint) -> Result<PathCoefficients, DeltaError> {
-        let (pose, terms) = self.path_terms(point)?;
-        Ok(PathCoefficients {
-            theta: self.joint_angles(&pose),
+        self.path_terms_with(point, |pose, terms| PathCoefficients {
+            theta: self.joint_angles(pose),
             a: terms.a,
             b: terms.b,
             c: terms.c,
@@ -190,20 +192,42 @@ impl DeltaRobot {
         })
     }
 
-    /// The pose at `point` and the coefficients a, b, c, d of [`Self::path_coefficients`]
-    /// (the joint angles are left to the caller that needs them).
-    pub(crate) fn path_terms(&self, point: &PathPoint) -> Result<(Pose, PathTerms), DeltaError> {
+    /// The coefficients a, b, c, d of [`Self::path_coefficients`] (without the joint
+    /// angles).
+    pub(crate) fn path_terms(&self, point: &PathPoint) -> Result<PathTerms, DeltaError> {
+        self.path_terms_with(point, |_, terms| terms)
+    }
+
+    /// `f` of the pose at `point` and the coefficients there.
+    fn path_terms_with<R>(
+        &self,
+        point: &PathPoint,
+        f: impl FnOnce(&Pose, PathTerms) -> R,
+    ) -> Result<R, DeltaError> {
         let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
         let second = check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
-        let pose = self.regular(self.pose(point.position)?)?;
+        // Borrowed where `pose` put it (a pose is 49 numbers: moving it out costs a copy
+        // per evaluation of the path).
+        let posed = self.pose(point.position);
+        let pose = match &posed {
+            Ok(pose) => pose,
+            Err(e) => return Err(e.clone()),
+        };
+        self.regular(pose)?;
         let gear = self.parameters().gear;
         let motor = |torque: Vec3| scale(1.0 / gear, torque);
-        let per_acceleration = self.evaluate(&pose, None, first, 0.0);
-        let per_speed_squared = self.evaluate(&pose, Some(first), second, 0.0);
+        let [per_acceleration, per_speed_squared, at_rest] = self.evaluate_all(
+            pose,
+            [
+                (None, first, 0.0),
+                (Some(first), second, 0.0),
+                (None, [0.0; 3], GRAVITY),
+            ],
+        );
         let terms = PathTerms {
             a: motor(per_acceleration.torque),
             b: motor(per_speed_squared.torque),
-            c: self.holding_torques(&pose),
+            c: motor(at_rest.torque),
             d: per_speed_squared.omega,
         };
         if [terms.a, terms.b, terms.c, terms.d]
@@ -211,7 +235,7 @@ impl DeltaRobot {
             .flatten()
             .all(|x| x.is_finite())
         {
-            Ok((pose, terms))
+            Ok(f(pose, terms))
         } else {
             Err(DeltaError::Overflow {
                 position: pose.position,
@@ -237,6 +261,18 @@ impl DeltaRobot {
         acceleration: Vec3,
         gravity: f64,
     ) -> Evaluation {
+        let [e] = self.evaluate_all(pose, [(velocity, acceleration, gravity)]);
+        e
+    }
+
+    /// [`Self::evaluate`] of `M` plate motions (velocity, acceleration, gravity) at one
+    /// pose, in one pass over the arms (inlined: its results are then not copied out).
+    #[inline(always)]
+    fn evaluate_all<const M: usize>(
+        &self,
+        pose: &Pose,
+        motions: [(Option<Vec3>, Vec3, f64); M],
+    ) -> [Evaluation; M] {
         let DeltaParameters {
             r2,
             upper_inertia,
@@ -248,49 +284,54 @@ impl DeltaRobot {
             payload_mass,
             ..
         } = *self.parameters();
-        let g = [0.0, -gravity, 0.0];
         let rod = lower_inertia / (r2 * r2);
-        let mut omega = [0.0; 3];
-        let mut alpha = [0.0; 3];
-        let mut torque = [0.0; 3];
-        // Q: what the plate side needs, Σ_i λ_i v_i = Q.
-        let mut plate_side = scale(plate_mass + payload_mass, sub(acceleration, g));
+        let mut out = motions.map(|(_, acceleration, gravity)| Evaluation {
+            omega: [0.0; 3],
+            alpha: [0.0; 3],
+            torque: [0.0; 3],
+            plate_side: scale(
+                plate_mass + payload_mass,
+                sub(acceleration, [0.0, -gravity, 0.0]),
+            ),
+        });
         for i in 0..3 {
             let (v, b, tangent, crank) =
                 (pose.link[i], pose.lever[i], pose.tangent[i], pose.crank[i]);
-            // d²E/dθ² = −(E − O).
-            let (w, a, elbow_acceleration) = match velocity {
-                Some(velocity) => {
-                    let w = dot(v, velocity) / b;
-                    let link_rate = sub(velocity, scale(w, tangent));
-                    let a =
-                        (dot(v, acceleration) + w * w * dot(v, crank) + dot(link_rate, link_rate))
+            for (e, &(velocity, acceleration, gravity)) in out.iter_mut().zip(&motions) {
+                let g = [0.0, -gravity, 0.0];
+                // d²E/dθ² = −(E − O).
+                let (w, a, elbow_acceleration) = match velocity {
+                    Some(velocity) => {
+                        let w = dot(v, velocity) / b;
+                        let link_rate = sub(velocity, scale(w, tangent));
+                        let a = (dot(v, acceleration)
+                            + w * w * dot(v, crank)
+                            + dot(link_rate, link_rate))
                             / b;
-                    (w, a, sub(scale(a, tangent), scale(w * w, crank)))
-                }
-                None => {
-                    let a = dot(v, acceleration) / b;
-                    (0.0, a, scale(a, tangent))
-                }
-            };
-            let link_acceleration = sub(acceleration, elbow_acceleration);
-            let centre = scale(0.5, add(elbow_acceleration, acceleration));
-            let translation = scale(0.5 * lower_mass, sub(centre, g));
-            let rotation = scale(rod, link_acceleration);
-            plate_side = add(plate_side, add(translation, rotation));
-            let elbow_side = sub(translation, rotation);
-            omega[i] = w;
-            alpha[i] = a;
-            torque[i] = upper_inertia * a - upper_mass * gravity * upper_com * pose.cos_q[i]
-                + dot(elbow_side, tangent);
+                        (w, a, sub(scale(a, tangent), scale(w * w, crank)))
+                    }
+                    None => {
+                        let a = dot(v, acceleration) / b;
+                        (0.0, a, scale(a, tangent))
+                    }
+                };
+                let link_acceleration = sub(acceleration, elbow_acceleration);
+                let centre = scale(0.5, add(elbow_acceleration, acceleration));
+                let translation = scale(0.5 * lower_mass, sub(centre, g));
+                let rotation = scale(rod, link_acceleration);
+                e.plate_side = add(e.plate_side, add(translation, rotation));
+                let elbow_side = sub(translation, rotation);
+                e.omega[i] = w;
+                e.alpha[i] = a;
+                e.torque[i] = upper_inertia * a - upper_mass * gravity * upper_com * pose.cos_q[i]
+                    + dot(elbow_side, tangent);
+            }
         }
-        for ((t, cofactor), lever) in torque.iter_mut().zip(&pose.cofactor).zip(pose.lever) {
-            *t += dot(plate_side, *cofactor) / pose.det * lever;
+        for e in &mut out {
+            for ((t, cofactor), lever) in e.torque.iter_mut().zip(&pose.cofactor).zip(pose.lever) {
+                *t += dot(e.plate_side, *cofactor) / pose.det * lever;
+            }
         }
-        Evaluation {
-            omega,
-            alpha,
-            torque,
-        }
+        out
     }
 }

@@ -346,10 +346,10 @@ impl DeltaRobot {
         }
     }
 
-    /// `pose`, if it is at least [`MIN_CONDITIONING`] from every singularity (in either
-    /// assembly mode).
-    pub(crate) fn regular(&self, pose: Pose) -> Result<Pose, DeltaError> {
-        let conditioning = self.conditioning_of(&pose);
+    /// Checks that `pose` is at least [`MIN_CONDITIONING`] from every singularity (in
+    /// either assembly mode).
+    pub(crate) fn regular(&self, pose: &Pose) -> Result<(), DeltaError> {
+        let conditioning = self.conditioning_of(pose);
         let (singularity, worst) = Conditioning {
             parallel: conditioning.parallel.abs(),
             ..conditioning
@@ -363,7 +363,7 @@ impl DeltaRobot {
                 limit: MIN_CONDITIONING,
             });
         }
-        Ok(pose)
+        Ok(())
     }
 
     /// The Jacobian at `position`: plate velocity ↔ joint speeds. From the closure
@@ -374,7 +374,8 @@ impl DeltaRobot {
     /// As [`Self::inverse_kinematics`], or [`DeltaError::Singular`] closer than
     /// [`MIN_CONDITIONING`] to a singularity.
     pub fn jacobian(&self, position: Vec3) -> Result<Jacobian, DeltaError> {
-        let pose = self.regular(self.pose(position)?)?;
+        let pose = self.pose(position)?;
+        self.regular(&pose)?;
         let mut joint_from_plate = [[0.0; 3]; 3];
         let mut plate_from_joint = [[0.0; 3]; 3];
         for i in 0..3 {

@@ -123,7 +123,7 @@ impl<P: PlatePath> PathDynamics<3> for MotorConstraints<'_, P> {
         }; 3]
     }
     fn rows(&self, s: f64) -> Result<[PathRow; 3], DeltaError> {
-        let (_, k) = self.robot.path_terms(&self.path.point(s)?)?;
+        let k = self.robot.path_terms(&self.path.point(s)?)?;
         let gear = self.robot.parameters().gear;
         Ok(core::array::from_fn(|i| PathRow {
             a: k.a[i],
@@ -173,7 +173,7 @@ pub(super) fn check_path_at<P: PlatePath>(
         let point = path.point(s).map_err(off)?;
         let pose = robot.pose(point.position).map_err(off)?;
         robot.check_pose(&pose, min_conditioning).map_err(off)?;
-        let pose = robot.regular(pose).map_err(off)?;
+        robot.regular(&pose).map_err(off)?;
         for (arm, torque) in robot.holding_torques(&pose).into_iter().enumerate() {
             if torque.is_nan() || torque.abs() >= limit {
                 return Err(PlanError::NotHoldable {
