@@ -17,7 +17,7 @@ use crate::otg::path::{
     plan_path_rate_limited,
 };
 use crate::otg::trajectory::Kind;
-use crate::otg::{AxisState, Input, OtgError, Trajectory, plan};
+use crate::otg::{AxisState, Input, OtgError, Trajectory, plan, rest_to_rest_duration};
 
 /// The path state of a line's trajectory at a time, on the line's own dynamics.
 type SampleFn<L> = fn(&[Input<L>], &PathTrajectory, f64) -> Result<PathSample, PathError<OtgError>>;
@@ -151,14 +151,21 @@ fn plan_n<'a, L: Load, const N: usize>(
     }
     // Each axis checked alone, so that an error names it: at rest at both ends, and its
     // move on its load (by the one-axis plan of its own duration, or for an axis that
-    // stays, which that plan refuses, by the joint line's check).
+    // stays, which that plan refuses, by the joint line's check). Without a torque-rate
+    // limit the duration is that of the one-axis phase-plane plan, whose trajectory
+    // (which the line does not use) is not integrated.
     for (i, input) in inputs.iter().enumerate() {
-        input.check_rest_to_rest().map_err(MultiError::axis(i))?;
-        out.own[i] = if input.target.position == input.start.position {
-            joint_line(core::array::from_ref(input)).map_err(MultiError::axis(i))?;
+        let axis = MultiError::axis(i);
+        input.check_rest_to_rest().map_err(&axis)?;
+        let (from, to) = (input.start.position, input.target.position);
+        out.own[i] = if to == from {
+            joint_line(core::array::from_ref(input)).map_err(&axis)?;
             0.0
+        } else if limited == 0 {
+            input.validate().map_err(&axis)?;
+            rest_to_rest_duration(&input.load, &input.varying_limits(), from, to).map_err(&axis)?
         } else {
-            plan(input).map_err(MultiError::axis(i))?.duration()
+            plan(input).map_err(&axis)?.duration()
         };
     }
     let line = JointLine::checked(inputs);
