@@ -216,18 +216,12 @@ impl DeltaRobot {
         self.regular(pose)?;
         let gear = self.parameters().gear;
         let motor = |torque: Vec3| scale(1.0 / gear, torque);
-        let [per_acceleration, per_speed_squared, at_rest] = self.evaluate_all(
-            pose,
-            [
-                (None, first, 0.0),
-                (Some(first), second, 0.0),
-                (None, [0.0; 3], GRAVITY),
-            ],
-        );
+        let [per_acceleration, per_speed_squared] =
+            self.evaluate_all(pose, [(None, first, 0.0), (Some(first), second, 0.0)]);
         let terms = PathTerms {
             a: motor(per_acceleration.torque),
             b: motor(per_speed_squared.torque),
-            c: motor(at_rest.torque),
+            c: self.holding_torques(pose),
             d: per_speed_squared.omega,
         };
         if [terms.a, terms.b, terms.c, terms.d]
@@ -244,10 +238,31 @@ impl DeltaRobot {
     }
 
     /// The motor torques that hold the plate and payload at rest at `pose` \[N·m\] (c of
-    /// [`PathCoefficients`]).
+    /// [`PathCoefficients`]): [`Self::evaluate`] without velocity and acceleration, where
+    /// only the weights act — each rod's half weight at its elbow and, with the plate's and
+    /// the payload's, in the vertical need Q of the plate side (the same figures without the
+    /// terms that vanish).
     pub(crate) fn holding_torques(&self, pose: &Pose) -> Vec3 {
-        let at_rest = self.evaluate(pose, None, [0.0; 3], GRAVITY);
-        scale(1.0 / self.parameters().gear, at_rest.torque)
+        let DeltaParameters {
+            upper_mass,
+            upper_com,
+            lower_mass,
+            plate_mass,
+            payload_mass,
+            gear,
+            ..
+        } = *self.parameters();
+        let half_rod = 0.5 * lower_mass * GRAVITY;
+        let mut plate_side = (plate_mass + payload_mass) * GRAVITY;
+        let mut torque = [0.0; 3];
+        for (t, (cos_q, tangent)) in torque.iter_mut().zip(pose.cos_q.iter().zip(&pose.tangent)) {
+            plate_side += half_rod;
+            *t = -(upper_mass * GRAVITY * upper_com * cos_q) + half_rod * tangent[1];
+        }
+        for ((t, cofactor), lever) in torque.iter_mut().zip(&pose.cofactor).zip(pose.lever) {
+            *t += plate_side * cofactor[1] / pose.det * lever;
+        }
+        scale(1.0 / gear, torque)
     }
 
     /// The dynamics at `pose` for plate velocity and acceleration, with gravity `gravity`
