@@ -2,6 +2,7 @@
 checkout, compared exactly (the CSV the CLI writes holds shortest round-trip floats)."""
 
 import csv
+import sys
 
 import ferrocam
 import numpy as np
@@ -105,7 +106,25 @@ def test_unknown_keys_and_bad_values_are_config_errors():
         ferrocam.sim.simulate(controller=1.3)
 
 
-def test_dataframe_when_pandas_is_installed():
-    pd = pytest.importorskip("pandas")
-    frame = ferrocam.sim.simulate(cycles=1).to_dataframe()
-    assert isinstance(frame, pd.DataFrame) and next(iter(frame.columns)) == "t_s"
+def test_the_trace_as_a_dataframe_with_pandas():
+    # pandas is pinned in requirements-test.txt: this runs wherever the suite runs.
+    import pandas as pd
+
+    trace = ferrocam.sim.simulate(cycles=1)
+    frame = trace.to_dataframe()
+    assert isinstance(frame, pd.DataFrame)
+    assert list(frame.columns) == list(trace.keys())
+    assert frame.columns[0] == "t_s" and len(frame) == len(trace["t_s"]) > 100
+    for name in trace:
+        assert frame[name].dtype == trace[name].dtype, name
+        assert np.array_equal(frame[name].to_numpy(), trace[name]), name
+
+
+def test_the_trace_is_a_dict_of_arrays_without_pandas(monkeypatch):
+    # A None entry in sys.modules makes `import pandas` raise ImportError.
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    trace = ferrocam.sim.simulate(cycles=1)
+    assert isinstance(trace, dict) and trace.movements
+    assert all(isinstance(v, np.ndarray) and v.ndim == 1 for v in trace.values())
+    with pytest.raises(ImportError, match="pip install pandas"):
+        trace.to_dataframe()

@@ -19,8 +19,15 @@ class Trace(dict):
     movements: list[dict[str, Any]]
 
     def to_dataframe(self):
-        """The trace as a pandas DataFrame (pandas is optional: ImportError without it)."""
-        import pandas as pd
+        """The trace as a pandas DataFrame, one column per array in the order of
+        ``trace.csv`` (pandas is optional: ImportError without it)."""
+        try:
+            import pandas as pd
+        except ImportError as e:
+            raise ImportError(
+                "Trace.to_dataframe needs pandas (pip install pandas, or the [pandas] extra); "
+                "the trace itself is a dict of numpy arrays"
+            ) from e
 
         return pd.DataFrame(dict(self))
 
