@@ -11,6 +11,7 @@ mod identify;
 mod load;
 mod optimize;
 mod otg;
+mod otg_multi;
 mod profile;
 mod robot;
 mod sim;
@@ -24,6 +25,7 @@ fn _ferrocam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     load::register(m)?;
     otg::register(m)?;
+    otg_multi::register(m)?;
     profile::register(m)?;
     optimize::register(m)?;
     sim::register(m)?;

@@ -4,12 +4,13 @@
 //! `otg::plan`, and a batch call over arrays of moves, planned in parallel.
 
 use std::num::NonZeroUsize;
+use std::sync::Mutex;
 
 use ferrocam::load::ConstantLoad;
 use ferrocam::otg::{
     self, AxisState, Bounds, Control, Input, Limits, Mode, OtgError, OtgTarget, Sample, Trajectory,
 };
-use numpy::IntoPyArray;
+use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyList};
 
@@ -36,19 +37,55 @@ pub struct PyTrajectory {
     planned: Move,
 }
 
-fn samples_dict<'py>(py: Python<'py>, samples: &[Sample]) -> PyResult<Bound<'py, PyDict>> {
-    let column = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
+/// States as a dict of arrays: "time" from `times`, and "position", "speed", "torque" and
+/// "torque_rate" from `samples` — 1-D for one axis (`axes` None), else of shape
+/// (len(times), axes) with the axes of one time in a row.
+pub(crate) fn samples_dict<'py>(
+    py: Python<'py>,
+    times: &[f64],
+    samples: &[Sample],
+    axes: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let column = |f: fn(&Sample) -> f64| -> PyResult<Bound<'py, PyAny>> {
+        let values = samples.iter().map(f).collect::<Vec<f64>>().into_pyarray(py);
+        Ok(match axes {
+            None => values.into_any(),
+            Some(n) => values.reshape([times.len(), n])?.into_any(),
+        })
+    };
     let d = PyDict::new(py);
-    d.set_item("time", column(|s| s.time).into_pyarray(py))?;
-    d.set_item("position", column(|s| s.position).into_pyarray(py))?;
-    d.set_item("speed", column(|s| s.speed).into_pyarray(py))?;
-    d.set_item("torque", column(|s| s.torque).into_pyarray(py))?;
-    d.set_item("torque_rate", column(|s| s.torque_rate).into_pyarray(py))?;
+    d.set_item("time", times.to_vec().into_pyarray(py))?;
+    d.set_item("position", column(|s| s.position)?)?;
+    d.set_item("speed", column(|s| s.speed)?)?;
+    d.set_item("torque", column(|s| s.torque)?)?;
+    d.set_item("torque_rate", column(|s| s.torque_rate)?)?;
     Ok(d)
 }
 
+/// The times of one axis's samples.
+fn times_of(samples: &[Sample]) -> Vec<f64> {
+    samples.iter().map(|s| s.time).collect()
+}
+
+/// Whether `t` is a Python number (not an array): `at` then answers with numbers.
+pub(crate) fn is_number(t: &Bound<'_, PyAny>) -> bool {
+    t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>()
+}
+
+/// The phases of `traj` as `Trajectory.phases` lists them.
+pub(crate) fn phase_list(traj: &Trajectory<'_, LoadModel>) -> Vec<(f64, &'static str, f64)> {
+    traj.phases()
+        .map(|p| match p.control {
+            Control::TorqueRate(u) => (p.duration, "torque_rate", u),
+            Control::Torque(t) => (p.duration, "torque", t),
+            Control::Cruise(w) => (p.duration, "cruise", w),
+            Control::Line(_) => (p.duration, "line", f64::NAN),
+        })
+        .collect()
+}
+
 /// Arrays longer than this are evaluated with the GIL released.
-const DETACH_FROM: usize = 256;
+pub(crate) const DETACH_FROM: usize = 256;
 
 #[pymethods]
 impl PyTrajectory {
@@ -85,7 +122,7 @@ impl PyTrajectory {
     /// array. Before 0 the start, after the end the target.
     fn at<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let traj = self.planned.borrow_dependent();
-        if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
+        if is_number(t) {
             let s = traj.at(t.extract()?).map_err(errors::otg)?;
             let d = PyDict::new(py);
             d.set_item("time", s.time)?;
@@ -109,7 +146,7 @@ impl PyTrajectory {
             run()
         }
         .map_err(errors::otg)?;
-        samples_dict(py, &samples)
+        samples_dict(py, &times_of(&samples), &samples, None)
     }
 
     /// The trajectory on the grid t = 0, h, 2h, … and its end at t = duration, as a dict of
@@ -117,7 +154,7 @@ impl PyTrajectory {
     fn samples<'py>(&self, py: Python<'py>, h: f64) -> PyResult<Bound<'py, PyDict>> {
         let traj = self.planned.borrow_dependent();
         let samples = py.detach(|| traj.samples(h)).map_err(errors::otg)?;
-        samples_dict(py, &samples)
+        samples_dict(py, &times_of(&samples), &samples, None)
     }
 
     /// The phases in order: a list of (duration [s], kind, value) with kind "torque_rate"
@@ -125,16 +162,7 @@ impl PyTrajectory {
     /// "line" (a straight line in joint space, which one axis of this planner never makes;
     /// value NaN).
     fn phases(&self) -> Vec<(f64, &'static str, f64)> {
-        self.planned
-            .borrow_dependent()
-            .phases()
-            .map(|p| match p.control {
-                Control::TorqueRate(u) => (p.duration, "torque_rate", u),
-                Control::Torque(t) => (p.duration, "torque", t),
-                Control::Cruise(w) => (p.duration, "cruise", w),
-                Control::Line(_) => (p.duration, "line", f64::NAN),
-            })
-            .collect()
+        phase_list(self.planned.borrow_dependent())
     }
 
     /// The largest violation of the limits along the trajectory, relative to the limit it
@@ -161,8 +189,32 @@ impl PyTrajectory {
     }
 }
 
+/// The mode of `mode` ("continuous" or "sampled") and `sample_time` [s] (for "sampled"
+/// only).
+pub(crate) fn parse_mode(mode: &str, sample_time: Option<f64>) -> PyResult<Mode> {
+    match (mode, sample_time) {
+        ("continuous", None) => Ok(Mode::Continuous),
+        ("sampled", Some(h)) => Ok(Mode::Sampled { sample_time: h }),
+        ("sampled", None) => Err(argument("mode \"sampled\" needs sample_time [s]")),
+        ("continuous", Some(_)) => Err(argument(
+            "sample_time is for mode=\"sampled\"; mode \"continuous\" has none",
+        )),
+        (other, _) => Err(argument(format!(
+            "mode must be \"continuous\" or \"sampled\", got {other:?}"
+        ))),
+    }
+}
+
+/// The load of an axis: `load`, or none (J is the axis's own inertia).
+pub(crate) fn axis_load(load: Option<&PyLoad>) -> PyResult<LoadModel> {
+    Ok(match load {
+        Some(l) => l.model.clone(),
+        None => LoadModel::Constant(ConstantLoad::new(0.0).map_err(errors::otg)?),
+    })
+}
+
 /// Bounds [min, max] from a symmetric limit and an optional separate minimum.
-fn bounds(limit: f64, min: Option<f64>) -> Bounds {
+pub(crate) fn bounds(limit: f64, min: Option<f64>) -> Bounds {
     Bounds {
         min: min.unwrap_or(-limit),
         max: limit,
@@ -202,25 +254,8 @@ fn otg_plan(
     torque_min: Option<f64>,
     speed_min: Option<f64>,
 ) -> PyResult<PyTrajectory> {
-    let mode = match (mode, sample_time) {
-        ("continuous", None) => Mode::Continuous,
-        ("sampled", Some(h)) => Mode::Sampled { sample_time: h },
-        ("sampled", None) => return Err(argument("mode \"sampled\" needs sample_time [s]")),
-        ("continuous", Some(_)) => {
-            return Err(argument(
-                "sample_time is for mode=\"sampled\"; mode \"continuous\" has none",
-            ));
-        }
-        (other, _) => {
-            return Err(argument(format!(
-                "mode must be \"continuous\" or \"sampled\", got {other:?}"
-            )));
-        }
-    };
-    let load = match load {
-        Some(l) => l.model.clone(),
-        None => LoadModel::Constant(ConstantLoad::new(0.0).map_err(errors::otg)?),
-    };
+    let mode = parse_mode(mode, sample_time)?;
+    let load = axis_load(load.as_deref())?;
     let fast = load.is_constant_model() && mode == Mode::Continuous;
     let input = Input {
         load,
@@ -249,35 +284,51 @@ fn otg_plan(
     Ok(PyTrajectory { planned })
 }
 
-/// The arguments of one batch case, broadcast.
+/// The arguments of the batch cases: each column holds one value per case, or one value
+/// for every case (its stride is then 0).
 struct Batch<'a> {
-    columns: [&'a [f64]; 10],
+    columns: [(&'a [f64], usize); 10],
 }
 
-impl Batch<'_> {
-    /// The continuous duration of case `i` [s].
-    fn duration(&self, i: usize) -> Result<f64, OtgError> {
-        let [p0, v0, t0, pf, vf, u, tau, w, j, g] =
-            self.columns.map(|c| if c.len() == 1 { c[0] } else { c[i] });
-        let input = Input {
-            load: ConstantLoad::new(j)?,
-            inertia: 0.0,
-            gear: g,
-            start: AxisState {
-                position: p0,
-                speed: v0,
-                torque: t0,
-            },
-            target: OtgTarget {
-                position: pf,
-                speed: vf,
-            },
-            limits: Limits::symmetric(Some(u), tau, w),
-            mode: Mode::Continuous,
-        };
-        Ok(otg::plan(&input)?.duration())
+impl<'a> Batch<'a> {
+    fn new(columns: [&'a [f64]; 10]) -> Self {
+        Self {
+            columns: columns.map(|c| (c, usize::from(c.len() != 1))),
+        }
     }
 
+    /// The continuous duration of case `i` [s].
+    fn duration(&self, i: usize) -> Result<f64, OtgError> {
+        let v = |k: usize| {
+            let (c, stride) = self.columns[k];
+            c[i * stride]
+        };
+        let input = Input {
+            load: ConstantLoad::new(v(8))?,
+            inertia: 0.0,
+            gear: v(9),
+            start: AxisState {
+                position: v(0),
+                speed: v(1),
+                torque: v(2),
+            },
+            target: OtgTarget {
+                position: v(3),
+                speed: v(4),
+            },
+            limits: Limits::symmetric(Some(v(5)), v(6), v(7)),
+            mode: Mode::Continuous,
+        };
+        // Read the duration where the plan lies (moving the trajectory out of the result
+        // would copy its ~500 bytes once more per case).
+        match &otg::plan(&input) {
+            Ok(trajectory) => Ok(trajectory.duration()),
+            Err(e) => Err(e.clone()),
+        }
+    }
+
+    /// Cases `from..from + durations.len()`: their durations, NaN and (with `reasons`)
+    /// the library's message where a case has no plan.
     fn run(&self, from: usize, durations: &mut [f64], reasons: Option<&mut [Option<String>]>) {
         match reasons {
             Some(reasons) => {
@@ -298,7 +349,44 @@ impl Batch<'_> {
             }
         }
     }
+
+    /// All cases on `workers` threads (the calling one among them), which take blocks of
+    /// [`BLOCK`] cases in turn until none is left: a thread that the machine's other work
+    /// slows down takes fewer blocks instead of holding up the end.
+    fn run_parallel(
+        &self,
+        workers: usize,
+        durations: &mut [f64],
+        reasons: Option<&mut [Option<String>]>,
+    ) {
+        type Block<'d> = (usize, (&'d mut [f64], Option<&'d mut [Option<String>]>));
+        let reason_blocks = reasons
+            .into_iter()
+            .flat_map(|r| r.chunks_mut(BLOCK))
+            .map(Some)
+            .chain(std::iter::repeat_with(|| None));
+        let blocks = Mutex::new(durations.chunks_mut(BLOCK).zip(reason_blocks).enumerate());
+        let work = || {
+            loop {
+                let next: Option<Block<'_>> = blocks
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .next();
+                let Some((k, (d, r))) = next else { break };
+                self.run(k * BLOCK, d, r);
+            }
+        };
+        std::thread::scope(|scope| {
+            for _ in 1..workers {
+                scope.spawn(work);
+            }
+            work();
+        });
+    }
 }
+
+/// Cases a thread takes at a time (about a millisecond of planning).
+const BLOCK: usize = 1024;
 
 /// Cases per thread below which the batch stays on one thread.
 const CASES_PER_THREAD: usize = 2048;
@@ -354,9 +442,7 @@ fn otg_plan_batch<'py>(
     if threads == Some(0) {
         return Err(argument("threads must be >= 1, got 0"));
     }
-    let batch = Batch {
-        columns: std::array::from_fn(|k| arrays[k].values()),
-    };
+    let batch = Batch::new(std::array::from_fn(|k| arrays[k].values()));
     let mut durations = vec![f64::NAN; n];
     let mut reasons: Vec<Option<String>> = if return_reasons {
         vec![None; n]
@@ -369,24 +455,12 @@ fn otg_plan_batch<'py>(
         .min(n.div_ceil(CASES_PER_THREAD))
         .max(1);
     py.detach(|| {
-        let chunk = n.div_ceil(workers).max(1);
+        let r = return_reasons.then_some(&mut reasons[..]);
         if workers == 1 {
-            let r = return_reasons.then_some(&mut reasons[..]);
             batch.run(0, &mut durations, r);
-            return;
+        } else {
+            batch.run_parallel(workers, &mut durations, r);
         }
-        std::thread::scope(|scope| {
-            let mut reason_chunks = reasons.chunks_mut(chunk);
-            for (k, d) in durations.chunks_mut(chunk).enumerate() {
-                let r = if return_reasons {
-                    reason_chunks.next()
-                } else {
-                    None
-                };
-                let batch = &batch;
-                scope.spawn(move || batch.run(k * chunk, d, r));
-            }
-        });
     });
     let durations = durations.into_pyarray(py).into_any();
     if return_reasons {

@@ -1,5 +1,6 @@
 """Typed stubs of the native module. SI units: rad, s, N·m, kg·m² (see each docstring)."""
 
+from collections.abc import Sequence
 from os import PathLike
 from typing import Any, Literal, TypeAlias, overload
 
@@ -232,6 +233,58 @@ def otg_plan_batch(
     return_reasons: Literal[True],
     threads: int | None = None,
 ) -> tuple[FloatArray, list[str | None]]: ...
+
+class MultiTrajectory:
+    """Several axes planned together; s, rad, rad/s, N·m, N·m/s; state arrays (times, axes)."""
+    @property
+    def duration(self) -> float: ...
+    @property
+    def continuous_duration(self) -> float: ...
+    @property
+    def axis_durations(self) -> FloatArray: ...
+    @property
+    def sync(self) -> Literal["time", "phase", "none"]: ...
+    @property
+    def n_axes(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def sample_time(self) -> float | None: ...
+    @property
+    def planners(self) -> list[str]: ...
+    @overload
+    def at(self, t: float) -> dict[str, Any]: ...
+    @overload
+    def at(self, t: ArrayLike) -> dict[str, FloatArray]: ...
+    def samples(self, h: float) -> dict[str, FloatArray]: ...
+    def phases(self, axis: int) -> list[tuple[float, Literal["torque_rate", "torque", "cruise", "line"], float]]: ...
+    def limit_violation(self) -> float: ...
+    def final_error(self) -> float: ...
+    @overload
+    def line_deviation(self, t: float) -> float: ...
+    @overload
+    def line_deviation(self, t: ArrayLike) -> FloatArray: ...
+    def max_line_deviation(self) -> float: ...
+
+def otg_plan_multi(
+    start_position: ArrayLike,
+    start_velocity: ArrayLike,
+    start_torque: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    torque_rate: ArrayLike | None,
+    torque: ArrayLike,
+    speed: ArrayLike,
+    inertia: ArrayLike | None = 1.0,
+    gear: ArrayLike | None = 1.0,
+    *,
+    loads: Load | Sequence[Load | None] | None = None,
+    sync: Literal["time", "phase", "none"] = "time",
+    mode: Literal["continuous", "sampled"] = "continuous",
+    sample_time: float | None = None,
+    torque_rate_min: ArrayLike | None = None,
+    torque_min: ArrayLike | None = None,
+    speed_min: ArrayLike | None = None,
+) -> MultiTrajectory: ...
 
 class ArxEstimate:
     """y_{k+1} = Σ a_i y_{k+1−i} + Σ b_i u_{k+1−i}, i = 1…n."""
