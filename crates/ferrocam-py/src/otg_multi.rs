@@ -280,6 +280,11 @@ fn axis_loads(
         ))
     })?;
     let count = seq.len()?;
+    if count == 0 {
+        return Err(argument(format!(
+            "loads has no entries: one load (or None) per axis, 1 to {MAX_AXES} axes"
+        )));
+    }
     let broadcast = arrays.iter().all(|(_, a)| a.len() == 1);
     if count != n && !broadcast {
         return Err(argument(format!(
@@ -355,29 +360,41 @@ fn otg_plan_multi<'py>(
         ));
     }
     let one = pyo3::types::PyFloat::new(py, 1.0).into_any();
-    let given = [
-        ("start_position", Some(start_position)),
-        ("start_velocity", Some(start_velocity)),
-        ("start_torque", Some(start_torque)),
-        ("target_position", Some(target_position)),
-        ("target_velocity", Some(target_velocity)),
-        ("torque", Some(torque)),
-        ("speed", Some(speed)),
-        ("inertia", Some(inertia.unwrap_or(&one))),
-        ("gear", Some(gear.unwrap_or(&one))),
+    let required = [
+        ("start_position", start_position),
+        ("start_velocity", start_velocity),
+        ("start_torque", start_torque),
+        ("target_position", target_position),
+        ("target_velocity", target_velocity),
+        ("torque", torque),
+        ("speed", speed),
+        ("inertia", inertia.unwrap_or(&one)),
+        ("gear", gear.unwrap_or(&one)),
+    ];
+    let optional = [
         ("torque_rate", torque_rate),
         ("torque_rate_min", torque_rate_min),
         ("torque_min", torque_min),
         ("speed_min", speed_min),
     ];
-    let arrays = given
+    let values = required
+        .iter()
+        .map(|(name, v)| floats_or_scalar(v, name))
+        .collect::<PyResult<Vec<_>>>()?;
+    let limits = optional
         .iter()
         .map(|(name, v)| v.map(|v| floats_or_scalar(v, name)).transpose())
         .collect::<PyResult<Vec<_>>>()?;
-    let pairs: Vec<(&str, &Floats<'_>)> = given
+    let pairs: Vec<(&str, &Floats<'_>)> = required
         .iter()
-        .zip(&arrays)
-        .filter_map(|((name, _), a)| a.as_ref().map(|a| (*name, a)))
+        .map(|(name, _)| *name)
+        .zip(&values)
+        .chain(
+            optional
+                .iter()
+                .zip(&limits)
+                .filter_map(|((name, _), a)| a.as_ref().map(|a| (*name, a))),
+        )
         .collect();
     let n = common_length(&pairs)?;
     let (loads, n) = axis_loads(loads, n, &pairs)?;
@@ -387,13 +404,12 @@ fn otg_plan_multi<'py>(
             setting(&pairs)
         )));
     }
-    let value = |k: usize, i: usize| arrays[k].as_ref().map(|a| a.at(i));
     let inputs: Vec<Input<LoadModel>> = loads
         .into_iter()
         .enumerate()
         .map(|(i, load)| {
-            let [p0, v0, t0, pf, vf, tau, w, j, g] =
-                std::array::from_fn(|k| value(k, i).unwrap_or(f64::NAN));
+            let [p0, v0, t0, pf, vf, tau, w, j, g] = std::array::from_fn(|k| values[k].at(i));
+            let limit = |k: usize| limits[k].as_ref().map(|a| a.at(i));
             Input {
                 load,
                 inertia: j,
@@ -408,9 +424,9 @@ fn otg_plan_multi<'py>(
                     speed: vf,
                 },
                 limits: Limits {
-                    torque_rate: value(9, i).map(|u| bounds(u, value(10, i))),
-                    torque: bounds(tau, value(11, i)),
-                    speed: bounds(w, value(12, i)),
+                    torque_rate: limit(0).map(|u| bounds(u, limit(1))),
+                    torque: bounds(tau, limit(2)),
+                    speed: bounds(w, limit(3)),
                 },
                 mode,
             }

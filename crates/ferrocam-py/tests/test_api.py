@@ -2,6 +2,8 @@
 round trips, the scalar path against the vectorised one."""
 
 import math
+import threading
+import time
 
 import ferrocam
 import numpy as np
@@ -46,6 +48,31 @@ def test_batch_equals_one_call_per_move_and_threads_do_not_matter():
             assert math.isnan(batch[i]) and reasons[i] == str(e)
         else:
             assert d == batch[i] and reasons[i] is None
+
+
+def test_the_batch_releases_the_interpreter_lock():
+    # While plan_batch runs in one Python thread, another must go on running Python: the
+    # middle of the batch's interval holds many of its ticks (none if the lock were held).
+    rng = np.random.default_rng(3)
+    n = 100_000
+    args = (rng.uniform(-1, 1, n), 0.0, 0.0, rng.uniform(-1, 1, n), 0.0, 10.0, 2.0, 1.0)
+    span = {}
+
+    def run():
+        span["start"] = time.perf_counter()
+        span["durations"] = otg.plan_batch(*args)
+        span["end"] = time.perf_counter()
+
+    worker = threading.Thread(target=run)
+    ticks = []
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    start, end = span["start"], span["end"]
+    middle = [t for t in ticks if start + 0.2 * (end - start) < t < end - 0.2 * (end - start)]
+    assert len(middle) > 1000, (len(middle), end - start)
+    assert np.all(np.isfinite(span["durations"]))
 
 
 def test_batch_reasons_name_what_has_no_plan():

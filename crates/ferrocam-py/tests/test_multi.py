@@ -178,6 +178,17 @@ def test_phase_stays_on_the_line_and_none_is_each_axis_alone():
     assert [p for p in alone.planners] == ["constant dynamics, continuous"] * 3
 
 
+def test_numbers_broadcast_to_the_axes_the_loads_give():
+    heavy = ferrocam.load.constant(1.0)
+    multi = otg.plan_multi(0.0, 0.0, 0.0, 1.0, 0.0, 10.0, 2.0, 1.0, loads=[None, heavy, None])
+    assert multi.n_axes == 3
+    # The heavy axis (J = 1 + 1 kg·m²) alone takes longest, and sets the common duration.
+    assert multi.axis_durations[1] == max(multi.axis_durations) == multi.duration
+    assert multi.axis_durations[0] == multi.axis_durations[2] < multi.duration
+    one = otg.plan_multi(0.0, 0.0, 0.0, 1.0, 0.0, 10.0, 2.0, 1.0)
+    assert one.n_axes == 1 and one.duration == multi.axis_durations[0]
+
+
 def test_a_position_dependent_load_on_the_line():
     # No torque-rate limit: the time-optimal parameterisation of the straight line.
     multi = otg.plan_multi([0.0, 0.0], 0.0, 0.0, [0.05, 0.03], 0.0, None, 0.5, 2.0,
@@ -217,6 +228,8 @@ def test_bad_counts_loads_and_options_are_named():
         otg.plan_multi(**GOOD, loads=[None, None])
     with pytest.raises(ferrocam.ArgumentError, match=r"loads\[1\] must be a ferrocam.Load"):
         otg.plan_multi(**GOOD, loads=[None, "heavy", None])
+    with pytest.raises(ferrocam.ArgumentError, match="loads has no entries"):
+        otg.plan_multi(**GOOD, loads=[])
     with pytest.raises(ferrocam.ArgumentError, match="loads must be"):
         otg.plan_multi(**GOOD, loads=3.0)
     with pytest.raises(ferrocam.ArgumentError, match="start_position has 9 values.*1 to 8"):
