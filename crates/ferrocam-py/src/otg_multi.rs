@@ -317,14 +317,14 @@ fn axis_loads(
 /// `otg.plan`: start position [rad], speed [rad/s] and motor torque [N·m], target position
 /// and speed, the limits |u| ≤ `torque_rate` [N·m/s] (None: no torque-rate limit on any
 /// axis), |τ| ≤ `torque` [N·m] and |ω| ≤ `speed` [rad/s] (`*_min` for separate lower
-/// limits), `inertia` J [kg·m²] and `gear` G; `loads` is None, one Load for every axis or a
-/// sequence of one Load (or None) per axis, its J_l(θ) added to `inertia`. `sync` is
-/// "time" (all axes arrive at the same instant, each on its own profile), "phase" (all stay
-/// on the straight line in joint space) or "none" (each alone; the duration is the
-/// longest). `mode` is "continuous" or "sampled" (one common grid of `sample_time` [s]).
-/// Returns a MultiTrajectory; raises ArgumentError naming the argument for arrays of
-/// different lengths, NaN or a wrong shape, and OtgError naming the axis (from 0) for a
-/// move the planner refuses.
+/// limits), `inertia` J [kg·m²] and `gear` G (both 1 by default); `loads` is None, one
+/// Load for every axis or a sequence of one Load (or None) per axis, its J_l(θ) added to
+/// `inertia`. `sync` is "time" (all axes arrive at the same instant, each on its own
+/// profile), "phase" (all stay on the straight line in joint space) or "none" (each alone;
+/// the duration is the longest). `mode` is "continuous" or "sampled" (one common grid of
+/// `sample_time` [s]). Returns a MultiTrajectory; raises ArgumentError naming the argument
+/// for arrays of different lengths, NaN or a wrong shape, and OtgError naming the axis
+/// (from 0) for a move the planner refuses.
 #[pyfunction]
 #[pyo3(signature = (
     start_position, start_velocity, start_torque, target_position, target_velocity,
