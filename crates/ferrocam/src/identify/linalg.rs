@@ -21,18 +21,80 @@ pub fn scale_columns(m: &mut Mat<f64>, columns: core::ops::Range<usize>) -> Vec<
         .collect()
 }
 
-/// Rows per block of [`triangular_factor`]: enough that faer's blocked QR spends its time
-/// in matrix products rather than per-block overhead (on the order-30 regression of 20 000
+/// Rows per block of [`stacked_factor`]: enough that faer's blocked QR spends its time in
+/// matrix products rather than per-block overhead (on the order-30 regression of 20 000
 /// rows about 15 % less time than blocks of 512), few enough that the work matrix of an
-/// order-30 model stays at 4 MB however long the recording.
+/// order-30 model stays at 4 MB per thread however long the recording.
 const BLOCK_ROWS: usize = 8192;
 
+/// The least rows × columns² for which [`triangular_factor`] splits the rows over two
+/// threads. Starting and joining a thread took 54–90 µs (fastest and median of 2000, the
+/// machine loaded) on a 2-core AMD EPYC VM, a third to a half of the whole one-thread fit
+/// of an order-1 model on 20 000 samples there (3 columns, 180 000; 0.16 ms), which stays
+/// on one thread; order 2 (5 columns, 500 000; 0.57 ms) is split.
+#[cfg(feature = "std")]
+const SPLIT_WORK: usize = 250_000;
+
 /// The R factor (cols × cols, upper triangular) of the `rows` × cols matrix whose column
-/// c holds `columns[c].0[columns[c].1 + r]` in row r, by QR of one block of rows at a time
-/// stacked under the R so far (R of [R; B] is the R of all rows so far): the tall matrix is
-/// never formed, and the memory stays bounded.
+/// c holds `columns[c].0[columns[c].1 + r]` in row r.
+///
+/// With the `std` feature, on two or more cores and for at least [`SPLIT_WORK`], a
+/// tall-skinny QR: each half of the rows gets its R in its own thread ([`stacked_factor`]),
+/// and the R of the two stacked, [R₁; R₂], is the R of all rows (up to the signs of its
+/// rows) — Householder reflections throughout, as stable as one QR of the whole matrix.
+/// Otherwise, and if the thread cannot be started, [`stacked_factor`] of all rows.
 pub fn triangular_factor(rows: usize, columns: &[(&[f64], usize)]) -> Mat<f64> {
+    #[cfg(feature = "std")]
+    if rows.saturating_mul(columns.len() * columns.len()) >= SPLIT_WORK
+        && cores() >= 2
+        && let Some(r) = two_halves(rows, columns)
+    {
+        return r;
+    }
+    stacked_factor(0..rows, columns)
+}
+
+/// The cores this process may use, asked once: the question reads the scheduler's and the
+/// control group's limits, which took as long as starting a thread.
+#[cfg(feature = "std")]
+fn cores() -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, usize::from))
+}
+
+/// The two-thread branch of [`triangular_factor`]; `None` if the thread cannot be started.
+#[cfg(feature = "std")]
+fn two_halves(rows: usize, columns: &[(&[f64], usize)]) -> Option<Mat<f64>> {
     let cols = columns.len();
+    let half = rows / 2;
+    let (first, second) = std::thread::scope(|scope| {
+        let other = std::thread::Builder::new()
+            .spawn_scoped(scope, || stacked_factor(0..half, columns))
+            .ok()?;
+        let second = stacked_factor(half..rows, columns);
+        // `stacked_factor` does not panic; were it to, the panic is passed on, not hidden.
+        let first = other
+            .join()
+            .unwrap_or_else(|payload| std::panic::resume_unwind(payload));
+        Some((first, second))
+    })?;
+    let mut stacked = Mat::<f64>::from_fn(2 * cols, cols, |i, j| {
+        if i < cols {
+            first[(i, j)]
+        } else {
+            second[(i - cols, j)]
+        }
+    });
+    qr_in_place(&mut stacked);
+    Some(upper_triangle(&stacked, cols))
+}
+
+/// The R factor of the rows `range` of the matrix of [`triangular_factor`], by QR of one
+/// block of rows at a time stacked under the R so far (R of [R; B] is the R of all rows so
+/// far): the tall matrix is never formed, and the memory stays bounded.
+fn stacked_factor(range: core::ops::Range<usize>, columns: &[(&[f64], usize)]) -> Mat<f64> {
+    let cols = columns.len();
+    let rows = range.len();
     let height = cols + BLOCK_ROWS.min(rows);
     let mut work = Mat::<f64>::zeros(height, cols);
     let block = factor::recommended_block_size::<f64>(height, cols);
@@ -44,9 +106,9 @@ pub fn triangular_factor(rows: usize, columns: &[(&[f64], usize)]) -> Mat<f64> {
         Par::Seq,
         Default::default(),
     ));
-    let mut start = 0;
-    while start < rows {
-        let len = BLOCK_ROWS.min(rows - start);
+    let mut start = range.start;
+    while start < range.end {
+        let len = BLOCK_ROWS.min(range.end - start);
         for (c, &(signal, offset)) in columns.iter().enumerate() {
             let col = work.col_as_slice_mut(c);
             // Below R: the block; the Householder vectors the last step left are cleared.
@@ -64,7 +126,12 @@ pub fn triangular_factor(rows: usize, columns: &[(&[f64], usize)]) -> Mat<f64> {
         );
         start += len;
     }
-    Mat::<f64>::from_fn(cols, cols, |i, j| if i <= j { work[(i, j)] } else { 0.0 })
+    upper_triangle(&work, cols)
+}
+
+/// The upper triangle of the leading `n`×`n` block of `m`, zeros below.
+fn upper_triangle(m: &Mat<f64>, n: usize) -> Mat<f64> {
+    Mat::<f64>::from_fn(n, n, |i, j| if i <= j { m[(i, j)] } else { 0.0 })
 }
 
 /// Householder QR of `m` in place (blocked, sequential): afterwards the upper triangle of
@@ -174,6 +241,46 @@ mod tests {
             for j in 0..3 {
                 let ata: f64 = (0..1200).map(|k| col(i, k) * col(j, k)).sum();
                 let rtr: f64 = (0..3).map(|k| r[(k, i)] * r[(k, j)]).sum();
+                assert!((ata - rtr).abs() < 1e-10 * ata.abs().max(1.0), "{i} {j}");
+            }
+        }
+    }
+
+    /// The two-thread QR (halves of 9000 rows, each two blocks) gives the RᵀR of all rows,
+    /// and the R of the one-thread QR up to the signs of its rows.
+    #[cfg(feature = "std")]
+    #[test]
+    fn two_halves_give_the_r_of_all_rows() {
+        let rows = 18_000;
+        // A sine and a little of an irregular sequence, so that no shift of y is a
+        // combination of the others (three shifts of a pure sine would be).
+        let y: Vec<f64> = (0..rows + 3)
+            .map(|k| (k as f64 * 0.37).sin() + 0.1 * ((k * k) as f64 * 0.618_034).fract())
+            .collect();
+        let u: Vec<f64> = (0..rows + 3)
+            .map(|k| (k as f64 * 0.11).cos() + 0.5)
+            .collect();
+        let columns = [
+            (&y[..], 2),
+            (&y[..], 1),
+            (&u[..], 1),
+            (&u[..], 0),
+            (&y[..], 3),
+        ];
+        let r = two_halves(rows, &columns).expect("a second thread");
+        let one = stacked_factor(0..rows, &columns);
+        let n = columns.len();
+        let col = |c: usize, i: usize| columns[c].0[columns[c].1 + i];
+        for i in 0..n {
+            assert!(r[(i, i)].abs() > 1.0, "rank-deficient R at {i}");
+            let sign = (r[(i, i)] * one[(i, i)]).signum();
+            for j in 0..n {
+                if j < i {
+                    assert!(r[(i, j)] == 0.0, "{i} {j} below the diagonal");
+                }
+                assert!((r[(i, j)] - sign * one[(i, j)]).abs() < 1e-10 * one[(i, i)].abs());
+                let ata: f64 = (0..rows).map(|k| col(i, k) * col(j, k)).sum();
+                let rtr: f64 = (0..n).map(|k| r[(k, i)] * r[(k, j)]).sum();
                 assert!((ata - rtr).abs() < 1e-10 * ata.abs().max(1.0), "{i} {j}");
             }
         }
