@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ARX least squares of order 30 on 20 000 samples: ferrocam (faer QR, whole estimate with
 # covariance) against numpy.linalg.lstsq (LAPACK gelsd, the solve alone) on the same
-# regression, measured back to back in one run. numpy is pinned to one thread, as faer
-# runs here (`pip install numpy` first).
+# regression, measured back to back in one run. numpy is pinned to one thread; ferrocam
+# splits this regression over two threads on a machine of two or more cores
+# (`pip install numpy` first).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1

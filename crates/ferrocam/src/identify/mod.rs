@@ -39,7 +39,10 @@
 //! because its QR is blocked and vectorised, which a tall 20 000 × 61 factorisation needs
 //! for the target of one order-30 fit in ≤ 10 ms (the `identify` benchmark measures it).
 //! No normal equations are formed: least squares comes from the QR factor R of the
-//! column-scaled regression, and so does the covariance σ̂² (ΦᵀΦ)⁻¹ = σ̂² R⁻¹ R⁻ᵀ.
+//! column-scaled regression, and so does the covariance σ̂² (ΦᵀΦ)⁻¹ = σ̂² R⁻¹ R⁻ᵀ. With
+//! `std` on a machine of two or more cores, a large regression is factored as a tall-skinny
+//! QR: the R of each half of the rows in its own thread, then the R of the two stacked —
+//! Householder reflections throughout, as stable as one QR of the whole matrix.
 //!
 //! ## Further reading
 //!
