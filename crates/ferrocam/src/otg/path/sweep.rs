@@ -667,7 +667,7 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
         return Ok(());
     }
     let node = |s: f64, by: CeilingBy| slide_node(ev, s, by);
-    let n = ((b - a) / (ev.length / 8.0)).ceil().max(1.0) as usize;
+    let n = crate::math::ceil((b - a) / (ev.length / 8.0)).max(1.0) as usize;
     let mut prev_s = a;
     let mut prev_by = ev.ceiling(a).1;
     let mut left = node(a, prev_by);
