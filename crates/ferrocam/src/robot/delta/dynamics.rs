@@ -193,7 +193,8 @@ impl DeltaRobot {
     }
 
     /// The coefficients a, b, c, d of [`Self::path_coefficients`] (without the joint
-    /// angles).
+    /// angles). Used by the path planner, which needs `alloc`.
+    #[cfg(feature = "alloc")]
     pub(crate) fn path_terms(&self, point: &PathPoint) -> Result<PathTerms, DeltaError> {
         self.path_terms_with(point, |_, terms| terms)
     }
