@@ -183,6 +183,41 @@ fn run_case(
 
 /// The inputs that panicked, aborted, hung or printed NaN before: each ends now in one
 /// clear error, quickly, naming the figure and the limit.
+/// The judge itself: a batch line refused with an error that quotes a non-finite figure
+/// (here the `-inf` of an overflowing acceleration) is a clear answer, not a NaN reported
+/// as a result, and the other line's result is still checked (it plans and ends at rest).
+#[test]
+fn a_refused_batch_line_may_quote_a_non_finite_figure() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness-judge");
+    let lines = [
+        r#"{"start": {"position": 0}, "target": {"position": 0.1}, "limits": {"torque_rate": 100, "torque": 0.5, "speed": 2}, "inertia": 1e300, "gear": 1e300, "sample_time": 0.001}"#,
+        r#"{"start": {"position": 0}, "target": {"position": 0.1}, "limits": {"torque_rate": 1e308, "torque": 1e308, "speed": 2}, "inertia": 1e-300, "gear": 1e300, "sample_time": 0.001}"#,
+    ];
+    let case = common::fuzz::Case {
+        args: vec!["otg".into(), "--batch=b.jsonl".into()],
+        files: vec![("b.jsonl".into(), lines.join("\n").into_bytes())],
+    };
+    let verdict = judge(&binary(), &dir, &case, LIMIT);
+    assert!(!verdict.is_defect(), "{verdict:?}");
+    // The same run by hand (the judge leaves its files): what the judge had to accept.
+    let out = std::process::Command::new(binary())
+        .args(["otg", "--batch", "b.jsonl"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let out = String::from_utf8(out.stdout).unwrap();
+    let answers: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(answers[0]["ok"], true, "{out}");
+    assert_eq!(answers[1]["ok"], false, "{out}");
+    assert!(
+        answers[1]["error"].as_str().unwrap().contains("-inf "),
+        "{out}"
+    );
+}
+
 #[test]
 fn the_known_bad_inputs_end_in_a_clear_error() {
     let cases: &[(&str, &str, &[&str], &str)] = &[
