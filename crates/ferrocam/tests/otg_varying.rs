@@ -13,7 +13,7 @@ use ferrocam::otg::{
 
 #[path = "common/true_model.rs"]
 mod true_model;
-use true_model::{JERK, LIMITS, Pendulum, planned_duration, rk4_step};
+use true_model::{JERK, LIMITS, Pendulum, planned_duration, rk4_step, symmetric_jerk_limits};
 
 /// Fine-grid phase plane of the pendulum with `limits`, from rest at `from` to rest at `to`
 /// (either direction): E = ω²/2 on a uniform grid of `n` intervals, forward from `from`
@@ -511,15 +511,7 @@ fn lobed_duration_is_monotone_in_the_speed_limit() {
         let mut last: Option<(f64, f64)> = None;
         let mut planned = 0;
         for &w in speeds {
-            let l = VaryingJerkLimits {
-                base: VaryingLimits {
-                    speed_min: -w,
-                    speed_max: w,
-                    ..LIMITS
-                },
-                torque_rate_min: -rate,
-                torque_rate_max: rate,
-            };
+            let l = symmetric_jerk_limits(w, rate);
             match VaryingJerkTrajectory::new(&load, &l, from, to) {
                 Ok(traj) => {
                     // 20 000 steps per phase (h ≤ 5 µs): the replay is good to ≪ 1e-9.
@@ -1025,15 +1017,7 @@ fn lobed_sweep(cases: usize, mut seed: u64) -> (Outcomes, Outcomes) {
             from - d
         };
         let rate = 200.0 * 40f64.powf(uniform(0.0, 1.0));
-        let with_speed = |speed_max: f64| VaryingJerkLimits {
-            base: VaryingLimits {
-                speed_min: -speed_max,
-                speed_max,
-                ..LIMITS
-            },
-            torque_rate_min: -rate,
-            torque_rate_max: rate,
-        };
+        let with_speed = |speed_max: f64| symmetric_jerk_limits(speed_max, rate);
         // Half the cases just below the peak of the plan without speed limit (where the
         // humps of the speed matter), if there is one.
         let (w_lo, w_hi) = (uniform(8.0, 45.0), uniform(0.9, 0.999));
@@ -1128,16 +1112,7 @@ fn stop_that_jumps_over_the_goal_is_refused() {
 fn cruise_refusals_name_their_cause() {
     let case = |a: f64, b: f64, k: f64, phi: f64, rate: f64, w: f64| {
         let load = RandomLobed { a, b, k, phi };
-        let limits = VaryingJerkLimits {
-            base: VaryingLimits {
-                speed_min: -w,
-                speed_max: w,
-                ..LIMITS
-            },
-            torque_rate_min: -rate,
-            torque_rate_max: rate,
-        };
-        (load, limits)
+        (load, symmetric_jerk_limits(w, rate))
     };
     let (load, limits) = case(
         0.21554949464900858,

@@ -258,6 +258,19 @@ pub fn inertia_range<L: Load + ?Sized>(load: &L, stroke: f64, samples: usize) ->
         })
 }
 
+/// Asserts that [`Load::inertia_and_torque`] of `load` at `theta` is bit for bit
+/// ([`Load::inertia`], [`Load::torque`]): the check of every model that overrides it.
+#[cfg(test)]
+pub(crate) fn assert_combined_is_separate(load: &impl Load, theta: f64) {
+    let (j, dj) = load.inertia(theta);
+    let both = load.inertia_and_torque(theta);
+    assert_eq!(
+        [both.0, both.1, both.2].map(f64::to_bits),
+        [j, dj, load.torque(theta)].map(f64::to_bits),
+        "{theta}"
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -322,13 +322,9 @@ mod tests {
         let vertical = SliderCrank::new(*horizontal.geometry(), [-9.81, 0.0]).unwrap();
         for crank in [horizontal, vertical] {
             for i in 0..=200 {
-                let theta = crank.stroke() * f64::from(i) / 200.0;
-                let (j, dj) = crank.inertia(theta);
-                let both = crank.inertia_and_torque(theta);
-                assert_eq!(
-                    [both.0, both.1, both.2].map(f64::to_bits),
-                    [j, dj, crank.torque(theta)].map(f64::to_bits),
-                    "{theta}"
+                crate::load::assert_combined_is_separate(
+                    &crank,
+                    crank.stroke() * f64::from(i) / 200.0,
                 );
             }
         }

@@ -272,14 +272,7 @@ mod tests {
         let with_torque = TableLoad::new(&with_torque).unwrap();
         for table in [&plain, &with_torque] {
             for i in -10..=310 {
-                let t = f64::from(i) * 0.01;
-                let (j, dj) = table.inertia(t);
-                let both = table.inertia_and_torque(t);
-                assert_eq!(
-                    [both.0, both.1, both.2].map(f64::to_bits),
-                    [j, dj, table.torque(t)].map(f64::to_bits),
-                    "{t}"
-                );
+                crate::load::assert_combined_is_separate(table, f64::from(i) * 0.01);
             }
         }
     }

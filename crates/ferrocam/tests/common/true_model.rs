@@ -33,6 +33,20 @@ pub const JERK: VaryingJerkLimits = VaryingJerkLimits {
     torque_rate_max: 1000.0,
 };
 
+/// [`LIMITS`] with the speed limited to ±`speed` [rad/s] and the torque rate to ±`rate`
+/// [N·m/s].
+pub fn symmetric_jerk_limits(speed: f64, rate: f64) -> VaryingJerkLimits {
+    VaryingJerkLimits {
+        base: VaryingLimits {
+            speed_min: -speed,
+            speed_max: speed,
+            ..LIMITS
+        },
+        torque_rate_min: -rate,
+        torque_rate_max: rate,
+    }
+}
+
 /// One classical RK4 step of `h` [s] of the true model of `load` on the axis `limits`
 /// (gear and constant inertia) from `y` = [θ, ω] at time `t0` [s], with the motor torque
 /// `torque(t, θ)` [N·m] (called at the four stages in order).

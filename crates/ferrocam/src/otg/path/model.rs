@@ -226,20 +226,19 @@ impl<const K: usize> Accelerations<K> {
 
     /// The limit the lower end of constraint `k`'s bounds comes from.
     fn lower(&self, k: usize) -> Binding {
-        let limit = if self.rising[k] {
-            Limit::TorqueMin
-        } else {
-            Limit::TorqueMax
-        };
-        Binding {
-            constraint: k,
-            limit,
-        }
+        self.end(k, false)
     }
 
     /// The limit the upper end comes from.
     fn upper(&self, k: usize) -> Binding {
-        let limit = if self.rising[k] {
+        self.end(k, true)
+    }
+
+    /// The limit the `upper` (else the lower) end of constraint `k`'s bounds comes from: the
+    /// torque maximum for the upper end of a constraint whose acceleration coefficient is
+    /// positive, the minimum for the lower end, and the other way round when it is negative.
+    fn end(&self, k: usize, upper: bool) -> Binding {
+        let limit = if self.rising[k] == upper {
             Limit::TorqueMax
         } else {
             Limit::TorqueMin

@@ -78,22 +78,19 @@ impl<'a, L: Load> VaryingTrajectory<'a, L> {
         plan: BangPlan,
     ) -> Result<Self, OtgError> {
         let l = &limits;
-        let mut accel = Motion::new(
-            frame,
-            l,
-            ([sign * from, 0.0], l.torque_max),
-            &[(0.0, plan.accel)],
-            (Extremes::Nodes, PHASE_RTOL),
-        );
-        accel.extend_to(frame, plan.accel)?;
-        let mut brake = Motion::new(
-            frame,
-            l,
-            ([sign * to, 0.0], l.torque_min),
-            &[(0.0, plan.brake)],
-            (Extremes::Nodes, PHASE_RTOL),
-        );
-        brake.extend_to(frame, plan.brake)?;
+        // One full-torque motion from rest at `at` [rad] for `duration` [s].
+        let bang = |at: f64, torque: f64, duration: f64| {
+            let mut motion = Motion::new(
+                frame,
+                l,
+                ([sign * at, 0.0], torque),
+                &[(0.0, duration)],
+                (Extremes::Nodes, PHASE_RTOL),
+            );
+            motion.extend_to(frame, duration).map(|()| motion)
+        };
+        let accel = bang(from, l.torque_max, plan.accel)?;
+        let brake = bang(to, l.torque_min, plan.brake)?;
         Ok(Self {
             load,
             limits,
