@@ -81,10 +81,13 @@ impl PyMultiTrajectory {
     }
 
     /// Each axis's own time-optimal duration [s], alone and in continuous time (with
-    /// sync="none" in the mode planned): an array of one value per axis.
+    /// sync="none" in the mode planned): an array of one value per axis. For a line of the
+    /// path-constrained core each axis is planned alone when this is read.
     #[getter]
-    fn axis_durations<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
-        self.multi().axis_durations().to_vec().into_pyarray(py)
+    fn axis_durations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let multi = self.multi();
+        let own = py.detach(|| multi.axis_durations()).map_err(errors::otg)?;
+        Ok(own.to_vec().into_pyarray(py))
     }
 
     /// How the axes were synchronised: "time", "phase" or "none".

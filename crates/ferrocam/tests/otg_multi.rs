@@ -120,7 +120,12 @@ fn time_sync_durations_equal_ruckig() {
                 multi.duration()
             );
         }
-        let slowest = multi.axis_durations().iter().copied().fold(0.0, f64::max);
+        let slowest = multi
+            .axis_durations()
+            .unwrap()
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
         if multi.duration() > slowest * (1.0 + 1e-9) {
             blocked += 1;
         }
@@ -128,7 +133,7 @@ fn time_sync_durations_equal_ruckig() {
             let alone = ContinuousTrajectory::new(&c.axis, &c.start, &c.target)
                 .unwrap()
                 .duration();
-            let own = multi.axis_durations()[a];
+            let own = multi.axis_durations().unwrap()[a];
             assert!(
                 own <= alone + 1e-9 * alone.max(1e-3),
                 "case {i} axis {a}: own minimum {own} above the one-axis planner's {alone}"

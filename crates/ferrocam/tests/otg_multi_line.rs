@@ -50,17 +50,18 @@ fn phase_without_a_rate_limit_is_the_fine_grid_phase_plane_of_the_line() {
     let deviation = multi.max_line_deviation().unwrap();
     let violation = multi.limit_violation().unwrap();
     let end = multi.final_error().unwrap();
+    let own_durations = multi.axis_durations().unwrap();
     println!(
         "3 arms on the line: {d} s, fine grid {reference} s (±{spread:e}), relative {rel:e}; \
          own durations {:?} s; line deviation {deviation:e}, limit violation {violation:e}, \
          end error {end:e}",
-        multi.axis_durations()
+        &own_durations[..]
     );
     assert!(rel < 1e-6, "{rel:e}");
     assert!(deviation <= 1e-12, "{deviation:e}");
     assert!(violation < 1e-9, "{violation:e}");
     assert!(end < 1e-9, "{end:e}");
-    for (traj, own) in multi.axes().zip(multi.axis_durations()) {
+    for (traj, own) in multi.axes().zip(own_durations.iter()) {
         assert_eq!(traj.planner(), Planner::JointLine);
         assert_eq!(traj.duration(), d);
         assert!(*own <= d * (1.0 + 1e-9));
@@ -72,10 +73,7 @@ fn phase_without_a_rate_limit_is_the_fine_grid_phase_plane_of_the_line() {
         assert!(governed >= 2);
     }
     // The line is as slow as its slowest axis alone, or slower.
-    let slowest = multi
-        .axis_durations()
-        .iter()
-        .fold(0.0_f64, |m, &t| m.max(t));
+    let slowest = own_durations.iter().fold(0.0_f64, |m, &t| m.max(t));
     assert!(d >= slowest);
 }
 
@@ -207,6 +205,13 @@ fn bad_lines_are_typed_and_name_the_axis() {
     let err = failure(&weak);
     assert!(matches!(err, MultiError::Axis { axis: 0, .. }), "{err}");
     assert!(err.to_string().contains("holding torque"), "{err}");
+    // An arm whose inertia turns negative before its target (J = 0.02 + 0.06 cos q < 0
+    // beyond q = 1.91 rad; it moves from 0 to 2 rad): refused, naming the axis.
+    let mut unphysical = axes(None);
+    unphysical[0].load.swing = 0.06;
+    let err = failure(&unphysical);
+    assert!(matches!(err, MultiError::Axis { axis: 0, .. }), "{err}");
+    assert!(err.to_string().contains("inertia"), "{err}");
     // A torque-rate limit on some axes only; the sampled grid.
     let mut mixed = axes(None);
     mixed[0].limits.torque_rate = Some(Bounds::symmetric(100.0));

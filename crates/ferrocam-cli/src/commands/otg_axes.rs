@@ -78,7 +78,7 @@ impl MultiOutcome {
             sync: Some(multi.sync().name()),
             duration_s: Some(multi.duration()),
             samples: (intervals < 1e15).then_some(intervals as u64),
-            axis_durations_s: Some(multi.axis_durations().to_vec()),
+            axis_durations_s: Some(multi.axis_durations()?.to_vec()),
             max_violation: Some(multi.limit_violation()?),
             final_error: Some(multi.final_error()?),
             max_line_deviation: Some(multi.max_line_deviation()?),
@@ -222,7 +222,8 @@ pub fn run(
             multi.continuous_duration() * 1e3
         )?;
     }
-    for (i, (traj, own)) in multi.axes().zip(multi.axis_durations()).enumerate() {
+    let own_durations = outcome.axis_durations_s.as_deref().unwrap_or_default();
+    for (i, (traj, own)) in multi.axes().zip(own_durations).enumerate() {
         writeln!(
             text,
             "axis {i}          alone {:.6} ms, {}",

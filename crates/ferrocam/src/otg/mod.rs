@@ -61,7 +61,9 @@ pub use constant::sampled::{SAMPLED_WORK, SampledTrajectory};
 pub use constant::step::{step_backward, step_forward};
 pub use error::OtgError;
 pub use input::{Bounds, Input, Limits, MAX_MAGNITUDE, MIN_MAGNITUDE, Mode};
-pub use multi::{MAX_AXES, MultiError, MultiTrajectory, Sync, plan_multi, plan_multi_into};
+pub use multi::{
+    AxisDurations, MAX_AXES, MultiError, MultiTrajectory, Sync, plan_multi, plan_multi_into,
+};
 pub use plan::{WorstCase, plan, worst_case};
 pub use setpoint::{Setpoint, SetpointGenerator};
 #[cfg(feature = "alloc")]

@@ -10,14 +10,14 @@
 
 use alloc::sync::Arc;
 
-use super::{MultiError, MultiTrajectory, verify};
+use super::{MultiError, MultiTrajectory, own_duration, verify};
 use crate::load::Load;
 use crate::otg::path::{
-    JointLine, PathError, PathSample, PathTrajectory, Stretch, joint_line, plan_path,
-    plan_path_rate_limited,
+    JointLine, PathError, PathSample, PathTrajectory, Stretch, plan_path, plan_path_rate_limited,
 };
 use crate::otg::trajectory::Kind;
-use crate::otg::{AxisState, Input, OtgError, Trajectory, plan, rest_to_rest_duration};
+use crate::otg::varying::phase_plane::check_domain;
+use crate::otg::{AxisState, Input, OtgError, Trajectory};
 
 /// The path state of a line's trajectory at a time, on the line's own dynamics.
 type SampleFn<L> = fn(&[Input<L>], &PathTrajectory, f64) -> Result<PathSample, PathError<OtgError>>;
@@ -97,6 +97,16 @@ impl<L: Load> LineProfile<'_, L> {
     }
 }
 
+/// The error of a line that failed: the first axis that cannot make its own move alone
+/// ([`own_duration`]), named, or else the line's own error.
+fn diagnose<L: Load>(inputs: &[Input<L>], error: PathError<OtgError>) -> MultiError {
+    inputs
+        .iter()
+        .enumerate()
+        .find_map(|(i, input)| own_duration(input).err().map(MultiError::axis(i)))
+        .unwrap_or(MultiError::Line { error })
+}
+
 /// [`PathTrajectory::at_on`] on the joint line of `axes`, which hold `N` inputs.
 fn sample<L: Load, const N: usize>(
     axes: &[Input<L>],
@@ -149,24 +159,15 @@ fn plan_n<'a, L: Load, const N: usize>(
             what: "phase synchronisation with a torque-rate limit on some axes only",
         });
     }
-    // Each axis checked alone, so that an error names it: at rest at both ends, and its
-    // move on its load (by the one-axis plan of its own duration, or for an axis that
-    // stays, which that plan refuses, by the joint line's check). Without a torque-rate
-    // limit the duration is that of the one-axis phase-plane plan, whose trajectory
-    // (which the line does not use) is not integrated.
+    // Each axis checked alone, so that an error names it: at rest at both ends, its move
+    // within its load's domain. Whether each can make its move on its load is what the line
+    // finds out: should the line fail, each axis's own plan names the one that cannot
+    // ([`diagnose`]). The axes' own durations are planned only when asked for
+    // ([`MultiTrajectory::axis_durations`]).
     for (i, input) in inputs.iter().enumerate() {
         let axis = MultiError::axis(i);
         input.check_rest_to_rest().map_err(&axis)?;
-        let (from, to) = (input.start.position, input.target.position);
-        out.own[i] = if to == from {
-            joint_line(core::array::from_ref(input)).map_err(&axis)?;
-            0.0
-        } else if limited == 0 {
-            input.validate().map_err(&axis)?;
-            rest_to_rest_duration(&input.load, &input.varying_limits(), from, to).map_err(&axis)?
-        } else {
-            plan(input).map_err(&axis)?.duration()
-        };
+        check_domain(&input.load, input.start.position, input.target.position).map_err(&axis)?;
     }
     let line = JointLine::checked(inputs);
     let path = if limited == 0 {
@@ -174,8 +175,9 @@ fn plan_n<'a, L: Load, const N: usize>(
     } else {
         plan_path_rate_limited(&line)
     }
-    .map_err(|error| MultiError::Line { error })?;
+    .map_err(|error| diagnose(inputs, error))?;
     let path = Arc::new(path);
+    out.own = None;
     out.duration = path.duration();
     out.continuous_duration = out.duration;
     for (i, input) in inputs.iter().enumerate() {

@@ -192,7 +192,24 @@ pub struct MultiTrajectory<'a, L: Load> {
     sync: Sync,
     duration: f64,
     continuous_duration: f64,
-    own: [f64; MAX_AXES],
+    /// The axes' own durations, if the synchronisation found them on its way (else they
+    /// are planned when asked for).
+    own: Option<[f64; MAX_AXES]>,
+}
+
+/// Each axis's own time-optimal duration \[s\], axis 0 first: a slice of one value per
+/// axis ([`MultiTrajectory::axis_durations`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisDurations {
+    values: [f64; MAX_AXES],
+    count: usize,
+}
+
+impl core::ops::Deref for AxisDurations {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.values[..self.count]
+    }
 }
 
 impl<'a, L: Load> MultiTrajectory<'a, L> {
@@ -241,10 +258,26 @@ impl<'a, L: Load> MultiTrajectory<'a, L> {
     }
 
     /// Each axis's own time-optimal duration \[s\] (what it would take alone, in
-    /// continuous time; with [`Sync::None`] in the mode planned).
-    #[must_use]
-    pub fn axis_durations(&self) -> &[f64] {
-        &self.own[..self.count]
+    /// continuous time; with [`Sync::None`] in the mode planned). Time synchronisation and
+    /// [`Sync::None`] find them while planning; for a line of the path-constrained core
+    /// ([`Planner::JointLine`](crate::otg::Planner::JointLine)) each axis is planned alone
+    /// here, when asked (a plan of the line does not need them).
+    ///
+    /// # Errors
+    /// [`MultiError::Axis`] if an axis alone cannot be planned (never for an axis of a
+    /// line that was planned: its own move needs no more than the line).
+    pub fn axis_durations(&self) -> Result<AxisDurations, MultiError> {
+        let mut values = [0.0; MAX_AXES];
+        for (i, (v, traj)) in values.iter_mut().zip(self.axes()).enumerate() {
+            *v = match &self.own {
+                Some(own) => own[i],
+                None => own_duration(traj.input()).map_err(MultiError::axis(i))?,
+            };
+        }
+        Ok(AxisDurations {
+            values,
+            count: self.count,
+        })
     }
 
     /// Largest limit violation over the axes ([`Trajectory::limit_violation`]).
@@ -359,7 +392,7 @@ impl<L: Load> MultiTrajectory<'_, L> {
             sync: Sync::Time,
             duration: 0.0,
             continuous_duration: 0.0,
-            own: [0.0; MAX_AXES],
+            own: None,
         }
     }
 }
@@ -400,7 +433,7 @@ pub fn plan_multi_into<'a, L: Load>(
     out.sync = sync;
     out.duration = 0.0;
     out.continuous_duration = 0.0;
-    out.own = [0.0; MAX_AXES];
+    out.own = Some([0.0; MAX_AXES]);
     let result = plan_axes(axes, sync, out);
     if result.is_ok() {
         out.count = axes.len();
@@ -419,7 +452,8 @@ fn plan_axes<'a, L: Load>(
     if sync == Sync::None {
         for (i, input) in axes.iter().enumerate() {
             let traj = out.axes[i].insert(plan(input).map_err(MultiError::axis(i))?);
-            out.own[i] = traj.duration();
+            let own = traj.duration();
+            out.own.get_or_insert_default()[i] = own;
             out.duration = out.duration.max(traj.duration());
             let continuous = traj.continuous_duration().map_err(MultiError::axis(i))?;
             out.continuous_duration = out.continuous_duration.max(continuous);
@@ -568,7 +602,7 @@ fn time_profiles<'a, L: Load>(
     timed_axes(axes, &mut timed)?;
     let mut slowest = 0.0_f64;
     for (i, t) in timed.iter().flatten().enumerate() {
-        out.own[i] = t.min_duration();
+        out.own.get_or_insert_default()[i] = t.min_duration();
         slowest = slowest.max(t.min_duration());
     }
     let mut phases = [[(0.0, 0.0); TIMED_PHASES]; MAX_AXES];
@@ -583,6 +617,21 @@ fn time_profiles<'a, L: Load>(
         place(out, i, input, profile)?;
     }
     Ok(())
+}
+
+/// The time-optimal duration \[s\] of the move of the validated `input` alone in
+/// continuous time (0 for an axis that stays): without a torque-rate limit (a line's axis,
+/// rest to rest) of the phase-plane plan, whose trajectory is not integrated; else of
+/// [`plan`].
+fn own_duration<L: Load>(input: &Input<L>) -> Result<f64, OtgError> {
+    let (from, to) = (input.start.position, input.target.position);
+    if to == from {
+        Ok(0.0)
+    } else if input.limits.torque_rate.is_none() {
+        crate::otg::rest_to_rest_duration(&input.load, &input.varying_limits(), from, to)
+    } else {
+        Ok(plan(input)?.duration())
+    }
 }
 
 /// The checks of [`plan_multi`] on one axis of a synchronised result: a finite duration

@@ -39,7 +39,7 @@ pub(super) fn plan<'a, L: Load>(
     let mut own = [None; MAX_AXES];
     timed_axes(axes, &mut own)?;
     for (i, t) in own.iter().flatten().enumerate() {
-        out.own[i] = t.min_duration();
+        out.own.get_or_insert_default()[i] = t.min_duration();
     }
     let mut lines = [const { None }; MAX_AXES];
     for (line, t) in lines.iter_mut().zip(own.iter().flatten()) {

@@ -50,8 +50,32 @@ pub fn joint_line<L: Load, const N: usize>(
 }
 
 impl<'a, L: Load, const N: usize> JointLine<'a, L, N> {
-    /// The joint line of `inputs` that [`joint_line`] has accepted already (each alone or
-    /// together: its checks are per input).
+    /// The error of the first axis whose load inertia is negative or whose total inertia
+    /// is not positive at `s` (out of [`PathDynamics::rows`]: it is rare).
+    #[cold]
+    fn non_positive(&self, s: f64) -> OtgError {
+        let (theta, jl, total) = self
+            .inputs
+            .iter()
+            .map(|i| {
+                let q = i.start.position + s * (i.target.position - i.start.position);
+                let jl = i.load.inertia(q).0;
+                (q, jl, i.inertia + jl)
+            })
+            .find(|&(_, jl, total)| jl < 0.0 || total <= 0.0)
+            .unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+        crate::load::LoadError::NonPositiveInertia {
+            theta,
+            load_inertia: jl,
+            total_inertia: total,
+        }
+        .into()
+    }
+
+    /// The joint line of `inputs` already validated as [`joint_line`] validates them, but
+    /// for its sampled scan of each load along its move: instead, the rows refuse a load
+    /// inertia that is negative or a total that is not positive wherever the core evaluates
+    /// them.
     pub(crate) fn checked(inputs: &'a [Input<L>; N]) -> Self {
         Self { inputs }
     }
@@ -87,17 +111,29 @@ impl<L: Load, const N: usize> PathDynamics<N> for JointLine<'_, L, N> {
             torque_rate: i.limits.torque_rate,
         })
     }
+    /// # Errors
+    /// [`LoadError::NonPositiveInertia`](crate::load::LoadError::NonPositiveInertia) where an
+    /// axis's load inertia is negative or its total inertia not positive.
     fn rows(&self, s: f64) -> Result<[PathRow; N], OtgError> {
-        Ok(self.inputs.map_ref(|i| {
+        let mut physical = true;
+        let rows = self.inputs.map_ref(|i| {
             let delta = i.target.position - i.start.position;
             let q = i.start.position + s * delta;
             let (jl, djl) = i.load.inertia(q);
+            let total = i.inertia + jl;
+            // (NaN passes here: the core names a coefficient that is not finite.)
+            physical &= !(jl < 0.0 || total <= 0.0);
             PathRow {
-                a: (i.inertia + jl) * delta / i.gear,
+                a: total * delta / i.gear,
                 b: 0.5 * djl * delta * delta / i.gear,
                 c: i.load.torque(q) / i.gear,
                 d: delta,
             }
-        }))
+        });
+        if physical {
+            Ok(rows)
+        } else {
+            Err(self.non_positive(s))
+        }
     }
 }

@@ -700,7 +700,7 @@ pub(super) const CRUISE_CHECKS: usize = 256;
 
 /// Checks that the load's domain, if it has one, covers the motion (cheap: the bounds only;
 /// inertia and holding torque are checked where the integration evaluates them).
-pub(super) fn check_domain<L: Load>(load: &L, from: f64, to: f64) -> Result<(), OtgError> {
+pub(crate) fn check_domain<L: Load>(load: &L, from: f64, to: f64) -> Result<(), OtgError> {
     check_finite("from", from)?;
     check_finite("to", to)?;
     if let Some((d0, d1)) = load.domain() {
