@@ -3,8 +3,8 @@
 
 use alloc::vec::Vec;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::qr::no_pivoting::factor;
-use faer::{Mat, Par};
+use faer::linalg::qr::no_pivoting::factor::{self, QrParams};
+use faer::{Mat, MatMut, Par, Spec};
 
 /// Scales every column of `m` in `columns` to unit 2-norm in place and returns the factors
 /// s_j = 1/‖col_j‖ (0 for a zero column, which stays zero). Applied to R of a QR, this is
@@ -22,13 +22,22 @@ pub fn scale_columns(m: &mut Mat<f64>, columns: core::ops::Range<usize>) -> Vec<
 }
 
 /// The most rows per block of [`stacked_factor`], which cuts its rows into the fewest
-/// blocks of equal length within it (for half of the order-30 regression, two blocks of
-/// 4993 rows executed 2.4 % fewer instructions than 8192 rows and a rest of 1793): enough
-/// that faer's blocked QR spends its time in matrix products rather than per-block
-/// overhead (on the order-30 regression of 20 000 rows about 15 % less time than blocks
-/// of 512), few enough that the work matrix of an order-30 model stays within 4 MB per
-/// thread however long the recording.
-const BLOCK_ROWS: usize = 8192;
+/// blocks of equal length within it: the block under its R (at most 829 × 61 for an order-30
+/// model, 404 KB) stays within a core's 512 KB L2 cache through every pass of the
+/// factorization. For the whole order-30 regression of 20 000 samples on one thread, with
+/// [`PANEL`] (callgrind, its cache simulated as 512 KB): 103.4 M instructions and 0.18 M
+/// cache misses at 768 rows, 100.5 M and 0.56 M at 1024, 105.2 M and 1.80 M at 8192.
+const BLOCK_ROWS: usize = 768;
+
+/// The columns per panel of faer's blocked Householder QR: each panel is factored column
+/// by column (faer's unblocked kernel, asked for by a blocking threshold above any size),
+/// and the columns right of it are updated with one block reflector of the panel (matrix
+/// products). Faer's default instead splits every panel in halves down to single columns
+/// and forms the block reflector's triangular factor at each level. On the order-30
+/// regression (61 columns, two threads, blocks of 8192 rows) panels of 12 executed 108.4 M
+/// instructions against 131.0 M with faer's defaults; panels of 8: 109.4 M, 16: 116.2 M,
+/// 32: 144.0 M, all 61 columns: 211.6 M.
+const PANEL: usize = 12;
 
 /// The least rows × columns² for which [`triangular_factor`] splits the rows over two
 /// threads. Starting and joining a thread took 54–90 µs (fastest and median of 2000, the
@@ -101,15 +110,7 @@ fn stacked_factor(range: core::ops::Range<usize>, columns: &[(&[f64], usize)]) -
     let block_rows = rows.div_ceil(rows.div_ceil(BLOCK_ROWS).max(1));
     let height = cols + block_rows;
     let mut work = Mat::<f64>::zeros(height, cols);
-    let block = factor::recommended_block_size::<f64>(height, cols);
-    let mut q_coeff = Mat::<f64>::zeros(block, cols);
-    let mut buffer = MemBuffer::new(factor::qr_in_place_scratch::<f64>(
-        height,
-        cols,
-        block,
-        Par::Seq,
-        Default::default(),
-    ));
+    let mut qr = Householder::new(height, cols);
     let mut start = range.start;
     while start < range.end {
         let len = block_rows.min(range.end - start);
@@ -119,15 +120,7 @@ fn stacked_factor(range: core::ops::Range<usize>, columns: &[(&[f64], usize)]) -
             col[c + 1..cols].fill(0.0);
             col[cols..cols + len].copy_from_slice(&signal[offset + start..offset + start + len]);
         }
-        let mut top = work.as_mut().subrows_mut(0, cols + len);
-        let q = q_coeff.as_mut().subcols_mut(0, cols.min(cols + len));
-        factor::qr_in_place(
-            top.as_mut(),
-            q,
-            Par::Seq,
-            MemStack::new(&mut buffer),
-            Default::default(),
-        );
+        qr.factor(work.as_mut().subrows_mut(0, cols + len));
         start += len;
     }
     upper_triangle(&work, cols)
@@ -142,22 +135,50 @@ fn upper_triangle(m: &Mat<f64>, n: usize) -> Mat<f64> {
 /// its first min(rows, cols) rows holds R; Q is not kept. For small matrices.
 pub fn qr_in_place(m: &mut Mat<f64>) {
     let (rows, cols) = m.shape();
-    let block = factor::recommended_block_size::<f64>(rows, cols);
-    let mut q_coeff = Mat::<f64>::zeros(block, rows.min(cols));
-    let mut buffer = MemBuffer::new(factor::qr_in_place_scratch::<f64>(
-        rows,
-        cols,
-        block,
-        Par::Seq,
-        Default::default(),
-    ));
-    factor::qr_in_place(
-        m.as_mut(),
-        q_coeff.as_mut(),
-        Par::Seq,
-        MemStack::new(&mut buffer),
-        Default::default(),
-    );
+    Householder::new(rows, cols).factor(m.as_mut());
+}
+
+/// faer's blocked Householder QR (panels of [`PANEL`] columns, sequential) for matrices of
+/// at most `rows` × `cols`, its coefficient and scratch memory kept between factorizations.
+struct Householder {
+    q_coeff: Mat<f64>,
+    buffer: MemBuffer,
+}
+
+impl Householder {
+    fn new(rows: usize, cols: usize) -> Self {
+        let block = PANEL.min(rows.min(cols)).max(1);
+        Self {
+            q_coeff: Mat::zeros(block, rows.min(cols)),
+            buffer: MemBuffer::new(factor::qr_in_place_scratch::<f64>(
+                rows,
+                cols,
+                block,
+                Par::Seq,
+                Self::params(),
+            )),
+        }
+    }
+
+    /// Every panel factored column by column, whatever its size (see [`PANEL`]).
+    fn params() -> Spec<QrParams, f64> {
+        let mut params = Spec::<QrParams, f64>::default();
+        params.blocking_threshold = usize::MAX;
+        params
+    }
+
+    /// Householder QR of `m` (at most the shape given to [`Householder::new`]) in place:
+    /// afterwards the upper triangle of its first min(rows, cols) rows holds R.
+    fn factor(&mut self, m: MatMut<'_, f64>) {
+        let size = m.nrows().min(m.ncols());
+        factor::qr_in_place(
+            m,
+            self.q_coeff.as_mut().subcols_mut(0, size),
+            Par::Seq,
+            MemStack::new(&mut self.buffer),
+            Self::params(),
+        );
+    }
 }
 
 /// The reciprocal condition estimate min|R_ii| / max|R_ii| of the leading `n`×`n` upper
@@ -236,7 +257,7 @@ mod tests {
         }
         let (rcond, _) = diagonal_rcond(&m, 3);
         assert!(rcond > 0.0 && rcond <= 1.0);
-        // From the shifted signals (1200 rows: one block, one thread): the same RᵀR.
+        // From the shifted signals (1200 rows: two blocks of 600, one thread): the same RᵀR.
         let y: Vec<f64> = (0..1203).map(|k| (k as f64 * 0.37).sin()).collect();
         let u: Vec<f64> = (0..1203).map(|k| (k as f64 * 0.11).cos()).collect();
         let r = triangular_factor(1200, &[(&y, 2), (&y, 1), (&u, 0)]);
@@ -250,7 +271,7 @@ mod tests {
         }
     }
 
-    /// The two-thread QR (halves of 9000 rows, each two blocks) gives the RᵀR of all rows,
+    /// The two-thread QR (halves of 9000 rows, each 12 blocks) gives the RᵀR of all rows,
     /// and the R of the one-thread QR up to the signs of its rows.
     #[cfg(feature = "std")]
     #[test]
