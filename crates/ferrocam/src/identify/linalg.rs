@@ -42,8 +42,9 @@ const PANEL: usize = 12;
 /// The least rows × columns² for which [`triangular_factor`] splits the rows over two
 /// threads. Starting and joining a thread took 54–90 µs (fastest and median of 2000, the
 /// machine loaded) on a 2-core AMD EPYC VM, a third to a half of the whole one-thread fit
-/// of an order-1 model on 20 000 samples there (3 columns, 180 000; 0.16 ms), which stays
-/// on one thread; order 2 (5 columns, 500 000; 0.57 ms) is split.
+/// of an order-1 model on 20 000 samples there (3 columns, 180 000; 0.16 ms, 1.3 M
+/// instructions), which stays on one thread; order 2 (5 columns, 500 000; 2.6 M
+/// instructions over the two threads) is split.
 #[cfg(feature = "std")]
 const SPLIT_WORK: usize = 250_000;
 
