@@ -1,6 +1,6 @@
 use super::Load;
 use crate::error::{InvalidValue, check_finite, check_non_negative, check_positive};
-use crate::math::{asin, cos, sin, sqrt};
+use crate::math::{asin, sin_cos, sqrt};
 use core::f64::consts::PI;
 
 /// Dimensions and masses of an offset slider-crank (the reference mechanism:
@@ -85,6 +85,8 @@ pub struct SliderCrank {
     geometry: SliderCrankGeometry,
     gravity: [f64; 2],
     crank_angle_a: f64,
+    /// 1/l [1/m].
+    inv_rod_length: f64,
 }
 
 /// Positions and their first and second derivatives by the crank angle q.
@@ -135,6 +137,7 @@ impl SliderCrank {
             geometry,
             gravity,
             crank_angle_a,
+            inv_rod_length: 1.0 / g.rod_length,
         })
     }
 
@@ -160,27 +163,32 @@ impl SliderCrank {
     #[must_use]
     pub fn sledge_position(&self, theta: f64) -> f64 {
         let g = &self.geometry;
-        let q = theta + self.crank_angle_a;
-        let sin_beta = (g.offset - g.crank_radius * sin(q)) / g.rod_length;
-        g.crank_radius * cos(q) + g.rod_length * sqrt(1.0 - sin_beta * sin_beta)
+        let (sq, cq) = sin_cos(theta + self.crank_angle_a);
+        let sin_beta = (g.offset - g.crank_radius * sq) * self.inv_rod_length;
+        g.crank_radius * cq + g.rod_length * sqrt(1.0 - sin_beta * sin_beta)
     }
 
+    #[inline(always)]
     fn kinematics(&self, theta: f64) -> Kinematics {
         let g = &self.geometry;
-        let (r, l, a) = (g.crank_radius, g.rod_length, g.rod_com);
-        let q = theta + self.crank_angle_a;
-        let (sq, cq) = (sin(q), cos(q));
+        let (l, a) = (g.rod_length, g.rod_com);
+        let (sq, cq) = sin_cos(theta + self.crank_angle_a);
+        let (rs, rc) = (g.crank_radius * sq, g.crank_radius * cq);
         // l sin β = e − r sin q; the rod never passes vertical, so cos β > 0.
-        let sb = (g.offset - r * sq) / l;
+        let sb = (g.offset - rs) * self.inv_rod_length;
         let cb = sqrt(1.0 - sb * sb);
-        let beta_1 = -r * cq / (l * cb);
-        let beta_2 = (r * sq + l * sb * beta_1 * beta_1) / (l * cb);
-        let sledge_1 = -r * sq - l * sb * beta_1;
-        let sledge_2 = -r * cq - l * cb * beta_1 * beta_1 - l * sb * beta_2;
-        let com_1 = [-r * sq - a * sb * beta_1, r * cq + a * cb * beta_1];
+        let (lsb, lcb, asb, acb) = (l * sb, l * cb, a * sb, a * cb);
+        // β' = −r cos q/(l cos β), β'' = (r sin q + l sin β β'²)/(l cos β).
+        let inv_lcb = 1.0 / lcb;
+        let beta_1 = -rc * inv_lcb;
+        let beta_1_sq = beta_1 * beta_1;
+        let beta_2 = (rs + lsb * beta_1_sq) * inv_lcb;
+        let sledge_1 = -rs - lsb * beta_1;
+        let sledge_2 = -rc - lcb * beta_1_sq - lsb * beta_2;
+        let com_1 = [-rs - asb * beta_1, rc + acb * beta_1];
         let com_2 = [
-            -r * cq - a * cb * beta_1 * beta_1 - a * sb * beta_2,
-            -r * sq - a * sb * beta_1 * beta_1 + a * cb * beta_2,
+            -rc - acb * beta_1_sq - asb * beta_2,
+            -rs - asb * beta_1_sq + acb * beta_2,
         ];
         Kinematics {
             beta_1,
@@ -238,13 +246,14 @@ impl Load for SliderCrank {
 
     /// One evaluation of the kinematics (one sine and cosine) for both.
     fn inertia_and_torque(&self, theta: f64) -> (f64, f64, f64) {
-        if !self.has_gravity() {
-            let (j, dj) = self.inertia(theta);
-            return (j, dj, 0.0);
-        }
         let k = self.kinematics(theta);
         let (j, dj) = self.inertia_from(&k);
-        (j, dj, self.torque_from(&k))
+        let torque = if self.has_gravity() {
+            self.torque_from(&k)
+        } else {
+            0.0
+        };
+        (j, dj, torque)
     }
 
     fn domain(&self) -> Option<(f64, f64)> {
@@ -255,6 +264,7 @@ impl Load for SliderCrank {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::{cos, sin};
     use crate::reference;
 
     #[test]

@@ -3,7 +3,7 @@
 use super::error::{DeltaError, Reach, Singularity};
 use super::params::DeltaParameters;
 use crate::error::{InvalidValue, check_finite};
-use crate::math::{atan2, cos, sin, sqrt};
+use crate::math::{atan2, sin_cos, sqrt};
 use crate::numerics::vec3::{Vec3, add, cross, dot, scale, sub};
 
 /// √3/2 = sin 120°.
@@ -258,8 +258,9 @@ impl DeltaRobot {
         let centre = |i: usize| {
             let u = ARM_DIRECTIONS[i];
             let q = theta[i] + beta;
-            let radial = r0 - r3 + r1 * cos(q);
-            [radial * u[0], -r1 * sin(q), radial * u[2]]
+            let (sq, cq) = sin_cos(q);
+            let radial = r0 - r3 + r1 * cq;
+            [radial * u[0], -r1 * sq, radial * u[2]]
         };
         let c1 = centre(0);
         let d2 = sub(centre(1), c1);
