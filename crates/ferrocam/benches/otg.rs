@@ -70,38 +70,44 @@ fn sampled_0_05_rad() -> SampledTrajectory {
 }
 
 /// The reference mechanism's forward stroke with its varying inertia (no torque-rate limit,
-/// ±42 N·m, 314 rad/s).
+/// ±42 N·m, 314 rad/s): the plan alone, the mechanism built once outside the timing.
 #[divan::bench]
-fn varying_reference_stroke() -> f64 {
+fn varying_reference_stroke(bencher: Bencher) {
     let limits = ferrocam::reference::varying_limits();
     let load = ferrocam::reference::load();
-    ferrocam::otg::rest_to_rest_duration(&load, black_box(&limits), 0.0, load.stroke()).unwrap()
+    bencher.bench_local(|| {
+        ferrocam::otg::rest_to_rest_duration(&load, black_box(&limits), 0.0, load.stroke()).unwrap()
+    });
 }
 
 /// The same stroke with a torque-rate limit of 21 000 N·m/s (42 N·m in 2 ms).
 #[divan::bench]
-fn varying_reference_stroke_jerk_limited() -> f64 {
+fn varying_reference_stroke_jerk_limited(bencher: Bencher) {
     let limits = ferrocam::reference::varying_jerk_limits();
     let load = ferrocam::reference::load();
-    ferrocam::otg::VaryingJerkTrajectory::new(&load, black_box(&limits), 0.0, load.stroke())
-        .unwrap()
-        .duration()
+    bencher.bench_local(|| {
+        ferrocam::otg::VaryingJerkTrajectory::new(&load, black_box(&limits), 0.0, load.stroke())
+            .unwrap()
+            .duration()
+    });
 }
 
 /// The jerk-limited stroke in the sampled mode, h = 0.25 ms (183 samples).
 #[divan::bench]
-fn varying_reference_stroke_sampled() -> f64 {
+fn varying_reference_stroke_sampled(bencher: Bencher) {
     let limits = ferrocam::reference::varying_jerk_limits();
     let load = ferrocam::reference::load();
-    ferrocam::otg::VaryingSampledTrajectory::new(
-        &load,
-        black_box(&limits),
-        0.0,
-        load.stroke(),
-        2.5e-4,
-    )
-    .unwrap()
-    .duration()
+    bencher.bench_local(|| {
+        ferrocam::otg::VaryingSampledTrajectory::new(
+            &load,
+            black_box(&limits),
+            0.0,
+            load.stroke(),
+            2.5e-4,
+        )
+        .unwrap()
+        .duration()
+    });
 }
 
 /// The same stroke without torque-rate limit as a trajectory: planned once, then the
