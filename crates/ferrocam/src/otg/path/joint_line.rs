@@ -100,4 +100,9 @@ impl<L: Load, const N: usize> PathDynamics<N> for JointLine<'_, L, N> {
             }
         }))
     }
+    fn speeds(&self, _s: f64) -> Result<[f64; N], OtgError> {
+        Ok(self
+            .inputs
+            .map_ref(|i| i.target.position - i.start.position))
+    }
 }

@@ -89,6 +89,16 @@ pub trait PathDynamics<const K: usize> {
     /// # Errors
     /// Where the model cannot be evaluated (the planner reports `s` with it).
     fn rows(&self, s: f64) -> Result<[PathRow; K], Self::Error>;
+    /// The speed coefficients d_k at `s` ∈ [0, S] alone, bit for bit those of
+    /// [`Self::rows`]: all the planner needs where a speed limit sets the maximum-velocity
+    /// curve (the samples of a slide along it and their slopes). The default takes them
+    /// from [`Self::rows`]; a model that gets them with less work overrides it.
+    ///
+    /// # Errors
+    /// As [`Self::rows`].
+    fn speeds(&self, s: f64) -> Result<[f64; K], Self::Error> {
+        self.rows(s).map(|rows| rows.map(|row| row.d))
+    }
 }
 
 /// A [`PathDynamics`] from a closure: `rows(s)` gives the coefficients.
@@ -366,16 +376,12 @@ pub(super) fn ceiling_of<const K: usize>(
         match b.limit {
             Limit::TorqueMax => limit.torque.max - row.c,
             Limit::TorqueMin => limit.torque.min - row.c,
-            Limit::SpeedMax => limit.speed.max,
-            Limit::SpeedMin => limit.speed.min,
+            Limit::SpeedMax | Limit::SpeedMin => speed_bound(limit, b.limit),
         }
     };
     match by {
         CeilingBy::None => f64::INFINITY,
-        CeilingBy::Speed(b) => {
-            let v = bound(b) / rows[b.constraint].d;
-            v * v
-        }
+        CeilingBy::Speed(b) => speed_ceiling(limits, b, rows[b.constraint].d),
         CeilingBy::Row(b) => bound(b) / rows[b.constraint].b,
         CeilingBy::Pair { lower, upper } => {
             let (ri, rj) = (&rows[lower.constraint], &rows[upper.constraint]);
@@ -383,6 +389,23 @@ pub(super) fn ceiling_of<const K: usize>(
             (bound(upper) / rj.a - bound(lower) / ri.a) / coefficient
         }
     }
+}
+
+/// The end of `limit`'s speed bounds that `which` names (the maximum unless
+/// [`Limit::SpeedMin`]).
+fn speed_bound(limit: &PathLimit, which: Limit) -> f64 {
+    if which == Limit::SpeedMin {
+        limit.speed.min
+    } else {
+        limit.speed.max
+    }
+}
+
+/// The ceiling x = (v / d)² that the speed limit `b` sets where its constraint's speed
+/// coefficient is `d`.
+fn speed_ceiling<const K: usize>(limits: &[PathLimit; K], b: Binding, d: f64) -> f64 {
+    let v = speed_bound(&limits[b.constraint], b.limit) / d;
+    v * v
 }
 
 /// Most evaluations of the dynamics one plan may make.
@@ -414,8 +437,10 @@ const CACHED_POINTS: usize = 4;
 
 /// The dynamics with the check of every evaluation (finite, holdable at rest), a cache of
 /// the last points (rows, bounds, and the maximum-velocity curve once asked for: each is
-/// computed once per point), a count bounded by [`MAX_EVALUATIONS`] and the first fault
-/// met (the integrators see NaN after it and stop).
+/// computed once per point) and of the last speeds-only evaluation
+/// ([`PathDynamics::speeds`], where a speed limit alone is asked for), a count of both
+/// kinds bounded by [`MAX_EVALUATIONS`] and the first fault met (the integrators see NaN
+/// after it and stop).
 pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
     dynamics: &'a D,
     pub(super) limits: [PathLimit; K],
@@ -423,6 +448,9 @@ pub(super) struct Evaluator<'a, D: PathDynamics<K>, const K: usize> {
     /// The cached points, replaced in turn from `next`.
     points: RefCell<[Point<K>; CACHED_POINTS]>,
     next: Cell<usize>,
+    /// s (NaN before the first) and the speed coefficients of the last speeds-only
+    /// evaluation.
+    speeds: Cell<(f64, [f64; K])>,
     fault: Cell<Option<PathError<D::Error>>>,
     faulted: Cell<bool>,
     count: Cell<usize>,
@@ -450,6 +478,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             length,
             points: RefCell::new([unused; CACHED_POINTS]),
             next: Cell::new(0),
+            speeds: Cell::new((f64::NAN, [0.0; K])),
             fault: Cell::new(None),
             faulted: Cell::new(false),
             count: Cell::new(0),
@@ -490,8 +519,8 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
         Some(f(p))
     }
 
-    /// The checked rows at `s`; `None` (the fault recorded) if they fail.
-    fn evaluate(&self, s: f64) -> Option<[PathRow; K]> {
+    /// Counts one evaluation; `false` (the fault recorded) past [`MAX_EVALUATIONS`].
+    fn count_one(&self) -> bool {
         let n = self.count.get() + 1;
         self.count.set(n);
         if n > MAX_EVALUATIONS {
@@ -499,6 +528,14 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
                 what: "evaluations of the dynamics",
                 limit: MAX_EVALUATIONS,
             });
+            return false;
+        }
+        true
+    }
+
+    /// The checked rows at `s`; `None` (the fault recorded) if they fail.
+    fn evaluate(&self, s: f64) -> Option<[PathRow; K]> {
+        if !self.count_one() {
             return None;
         }
         let rows = match self.dynamics.rows(s) {
@@ -577,9 +614,48 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             .unwrap_or((f64::NAN, CeilingBy::None))
     }
 
-    /// The ceiling `by` alone sets at `s`.
+    /// The ceiling `by` alone sets at `s`: for a speed limit from the speed coefficients
+    /// alone where `s` is not a cached point.
     pub(super) fn ceiling_of(&self, s: f64, by: CeilingBy) -> f64 {
+        if let CeilingBy::Speed(b) = by {
+            return self
+                .speed(s, b.constraint)
+                .map_or(f64::NAN, |d| speed_ceiling(&self.limits, b, d));
+        }
         self.with_point(s, |p| ceiling_of(&p.rows, &self.limits, by))
             .unwrap_or(f64::NAN)
+    }
+
+    /// The speed coefficient of constraint `k` at `s` (clamped to [0, S]): from a cached
+    /// point, else from the last speeds-only evaluation, else a new one, checked finite;
+    /// `None` once a fault is met.
+    fn speed(&self, s: f64, k: usize) -> Option<f64> {
+        let s = s.clamp(0.0, self.length);
+        if let Some(p) = self.points.borrow().iter().find(|p| p.s == s) {
+            return Some(p.rows[k].d);
+        }
+        let (at, last) = self.speeds.get();
+        if at == s {
+            return Some(last[k]);
+        }
+        if self.faulted.get() || !self.count_one() {
+            return None;
+        }
+        let speeds = match self.dynamics.speeds(s) {
+            Ok(speeds) => speeds,
+            Err(error) => {
+                self.record(PathError::Dynamics { s, error });
+                return None;
+            }
+        };
+        if let Some(j) = speeds.iter().position(|d| !d.is_finite()) {
+            self.record(PathError::NotFinite {
+                s,
+                constraint: j + 1,
+            });
+            return None;
+        }
+        self.speeds.set((s, speeds));
+        Some(speeds[k])
     }
 }

@@ -115,6 +115,12 @@ pub(crate) struct PathTerms {
     pub d: Vec3,
 }
 
+/// The speed θ̇_i \[rad/s\] of joint `i` at `pose` for the plate velocity `velocity`
+/// \[m/s\]: v_i · ṗ / b_i, from the closure of arm i.
+fn joint_speed(pose: &Pose, i: usize, velocity: Vec3) -> f64 {
+    dot(pose.link[i], velocity) / pose.lever[i]
+}
+
 /// Joint speeds, accelerations and arm-side torques of one evaluation.
 struct Evaluation {
     omega: Vec3,
@@ -238,6 +244,27 @@ impl DeltaRobot {
         }
     }
 
+    /// d of [`Self::path_coefficients`] alone, the arm-side joint speeds per unit ṡ (the
+    /// same figures, without the dynamics): what the planner needs along a speed limit.
+    ///
+    /// # Errors
+    /// As [`Self::path_coefficients`].
+    #[cfg(feature = "alloc")]
+    pub(crate) fn path_speeds(&self, point: &PathPoint) -> Result<Vec3, DeltaError> {
+        let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
+        check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
+        let pose = self.pose(point.position)?;
+        self.regular(&pose)?;
+        let d = core::array::from_fn(|i| joint_speed(&pose, i, first));
+        if d.iter().all(|x: &f64| x.is_finite()) {
+            Ok(d)
+        } else {
+            Err(DeltaError::Overflow {
+                position: pose.position,
+            })
+        }
+    }
+
     /// The motor torques that hold the plate and payload at rest at `pose` \[N·m\] (c of
     /// [`PathCoefficients`]): [`Self::evaluate`] without velocity and acceleration, where
     /// only the weights act — each rod's half weight at its elbow and, with the plate's and
@@ -318,7 +345,7 @@ impl DeltaRobot {
                 // d²E/dθ² = −(E − O).
                 let (w, a, elbow_acceleration) = match velocity {
                     Some(velocity) => {
-                        let w = dot(v, velocity) / b;
+                        let w = joint_speed(pose, i, velocity);
                         let link_rate = sub(velocity, scale(w, tangent));
                         let a = (dot(v, acceleration)
                             + w * w * dot(v, crank)

@@ -132,6 +132,11 @@ impl<P: PlatePath> PathDynamics<3> for MotorConstraints<'_, P> {
             d: gear * k.d[i],
         }))
     }
+    fn speeds(&self, s: f64) -> Result<[f64; 3], DeltaError> {
+        let d = self.robot.path_speeds(&self.path.point(s)?)?;
+        let gear = self.robot.parameters().gear;
+        Ok(d.map(|d| gear * d))
+    }
 }
 
 /// Checks `path` at [`PATH_CHECKS`] + 1 evenly spaced points: the end points reachable
