@@ -121,6 +121,17 @@ fn joint_speed(pose: &Pose, i: usize, velocity: Vec3) -> f64 {
     dot(pose.link[i], velocity) / pose.lever[i]
 }
 
+/// `Ok` if every component of `values` is finite, else [`DeltaError::Overflow`] at `pose`.
+fn finite<const N: usize>(pose: &Pose, values: [Vec3; N]) -> Result<(), DeltaError> {
+    if values.iter().flatten().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(DeltaError::Overflow {
+            position: pose.position,
+        })
+    }
+}
+
 /// Joint speeds, accelerations and arm-side torques of one evaluation.
 struct Evaluation {
     omega: Vec3,
@@ -211,6 +222,40 @@ impl DeltaRobot {
         point: &PathPoint,
         f: impl FnOnce(&Pose, PathTerms) -> R,
     ) -> Result<R, DeltaError> {
+        self.path_pose(point, |pose, first, second| {
+            let gear = self.parameters().gear;
+            let motor = |torque: Vec3| scale(1.0 / gear, torque);
+            let [per_acceleration, per_speed_squared] =
+                self.evaluate_all(pose, [(None, first, 0.0), (Some(first), second, 0.0)]);
+            let terms = PathTerms {
+                a: motor(per_acceleration.torque),
+                b: motor(per_speed_squared.torque),
+                c: self.holding_torques(pose),
+                d: per_speed_squared.omega,
+            };
+            finite(pose, [terms.a, terms.b, terms.c, terms.d]).map(|()| f(pose, terms))
+        })
+    }
+
+    /// d of [`Self::path_coefficients`] alone, the arm-side joint speeds per unit ṡ (the
+    /// same figures, without the dynamics): what the planner needs along a speed limit.
+    ///
+    /// # Errors
+    /// As [`Self::path_coefficients`].
+    #[cfg(feature = "alloc")]
+    pub(crate) fn path_speeds(&self, point: &PathPoint) -> Result<Vec3, DeltaError> {
+        self.path_pose(point, |pose, first, _| {
+            let d = core::array::from_fn(|i| joint_speed(pose, i, first));
+            finite(pose, [d]).map(|()| d)
+        })
+    }
+
+    /// `f` of the regular pose at `point` and its checked derivatives p', p''.
+    fn path_pose<R>(
+        &self,
+        point: &PathPoint,
+        f: impl FnOnce(&Pose, Vec3, Vec3) -> Result<R, DeltaError>,
+    ) -> Result<R, DeltaError> {
         let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
         let second = check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
         // Borrowed where `pose` put it (a pose is 49 numbers: moving it out costs a copy
@@ -221,48 +266,7 @@ impl DeltaRobot {
             Err(e) => return Err(e.clone()),
         };
         self.regular(pose)?;
-        let gear = self.parameters().gear;
-        let motor = |torque: Vec3| scale(1.0 / gear, torque);
-        let [per_acceleration, per_speed_squared] =
-            self.evaluate_all(pose, [(None, first, 0.0), (Some(first), second, 0.0)]);
-        let terms = PathTerms {
-            a: motor(per_acceleration.torque),
-            b: motor(per_speed_squared.torque),
-            c: self.holding_torques(pose),
-            d: per_speed_squared.omega,
-        };
-        if [terms.a, terms.b, terms.c, terms.d]
-            .iter()
-            .flatten()
-            .all(|x| x.is_finite())
-        {
-            Ok(f(pose, terms))
-        } else {
-            Err(DeltaError::Overflow {
-                position: pose.position,
-            })
-        }
-    }
-
-    /// d of [`Self::path_coefficients`] alone, the arm-side joint speeds per unit ṡ (the
-    /// same figures, without the dynamics): what the planner needs along a speed limit.
-    ///
-    /// # Errors
-    /// As [`Self::path_coefficients`].
-    #[cfg(feature = "alloc")]
-    pub(crate) fn path_speeds(&self, point: &PathPoint) -> Result<Vec3, DeltaError> {
-        let first = check_finite3(["dx_ds", "dy_ds", "dz_ds"], point.dp_ds)?;
-        check_finite3(["d2x_ds2", "d2y_ds2", "d2z_ds2"], point.d2p_ds2)?;
-        let pose = self.pose(point.position)?;
-        self.regular(&pose)?;
-        let d = core::array::from_fn(|i| joint_speed(&pose, i, first));
-        if d.iter().all(|x: &f64| x.is_finite()) {
-            Ok(d)
-        } else {
-            Err(DeltaError::Overflow {
-                position: pose.position,
-            })
-        }
+        f(pose, first, second)
     }
 
     /// The motor torques that hold the plate and payload at rest at `pose` \[N·m\] (c of
