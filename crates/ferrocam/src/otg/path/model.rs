@@ -533,7 +533,9 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
         true
     }
 
-    /// The checked rows at `s`; `None` (the fault recorded) if they fail.
+    /// The checked rows at `s`; `None` (the fault recorded) if they fail (inlined into
+    /// its one caller, where the rows are kept).
+    #[inline(always)]
     fn evaluate(&self, s: f64) -> Option<[PathRow; K]> {
         if !self.count_one() {
             return None;

@@ -157,7 +157,8 @@ impl DeltaRobot {
     }
 
     /// The pose at `position`: inverse kinematics plus what the Jacobian and the dynamics
-    /// need.
+    /// need (inlined: the pose is then built where its caller keeps it, not copied there).
+    #[inline(always)]
     pub(crate) fn pose(&self, position: Vec3) -> Result<Pose, DeltaError> {
         let p = check_finite3(["x", "y", "z"], position)?;
         let DeltaParameters { r0, r1, r2, r3, .. } = self.params;
