@@ -118,6 +118,14 @@ impl InvalidValue {
     }
 }
 
+/// Whether every one of `values` is finite, in one sum: x − x is 0 for a finite x and NaN
+/// for ±∞ and NaN, so the sum of the differences is 0 exactly when all are finite.
+#[inline]
+#[allow(clippy::eq_op, reason = "x − x is the test: 0 or NaN")]
+pub(crate) fn all_finite(values: impl IntoIterator<Item = f64>) -> bool {
+    values.into_iter().fold(0.0, |sum, x| sum + (x - x)) == 0.0
+}
+
 /// `value` must be finite.
 ///
 /// # Errors

@@ -123,7 +123,7 @@ fn joint_speed(pose: &Pose, i: usize, velocity: Vec3) -> f64 {
 
 /// `Ok` if every component of `values` is finite, else [`DeltaError::Overflow`] at `pose`.
 fn finite<const N: usize>(pose: &Pose, values: [Vec3; N]) -> Result<(), DeltaError> {
-    if values.iter().flatten().all(|x| x.is_finite()) {
+    if crate::error::all_finite(values.into_iter().flatten()) {
         Ok(())
     } else {
         Err(DeltaError::Overflow {
@@ -164,7 +164,7 @@ impl DeltaRobot {
             motor_torque: scale(1.0 / self.parameters().gear, e.torque),
         };
         let values = [dynamics.omega, dynamics.alpha, dynamics.motor_torque];
-        if values.iter().flatten().all(|x| x.is_finite()) {
+        if crate::error::all_finite(values.into_iter().flatten()) {
             Ok(dynamics)
         } else {
             Err(DeltaError::Overflow {

@@ -85,7 +85,7 @@ pub(crate) struct Pose {
 
 /// Checks that the three components of `v` are finite, naming them `names`.
 pub(crate) fn check_finite3(names: [&'static str; 3], v: Vec3) -> Result<Vec3, InvalidValue> {
-    if v.iter().all(|x| x.is_finite()) {
+    if crate::error::all_finite(v) {
         return Ok(v);
     }
     for (name, x) in names.into_iter().zip(v) {
