@@ -85,6 +85,9 @@ pub(crate) struct Pose {
 
 /// Checks that the three components of `v` are finite, naming them `names`.
 pub(crate) fn check_finite3(names: [&'static str; 3], v: Vec3) -> Result<Vec3, InvalidValue> {
+    if crate::error::all_finite(v) {
+        return Ok(v);
+    }
     for (name, x) in names.into_iter().zip(v) {
         check_finite(name, x)?;
     }
@@ -154,7 +157,8 @@ impl DeltaRobot {
     }
 
     /// The pose at `position`: inverse kinematics plus what the Jacobian and the dynamics
-    /// need.
+    /// need (inlined: the pose is then built where its caller keeps it, not copied there).
+    #[inline(always)]
     pub(crate) fn pose(&self, position: Vec3) -> Result<Pose, DeltaError> {
         let p = check_finite3(["x", "y", "z"], position)?;
         let DeltaParameters { r0, r1, r2, r3, .. } = self.params;
