@@ -467,7 +467,8 @@ impl<const N: usize> DormandPrince<N> {
     /// One accepted step (after any rejected ones): the new (s, y, f(s, y)). The last step
     /// ends exactly at the end of the span. The next step is the accepted one times
     /// 0.9 err^(−1/8), within [1/3, 6], and not larger right after a rejection (Hairer,
-    /// Nørsett and Wanner (1993), §II.4).
+    /// Nørsett and Wanner (1993), §II.4); a rejected step is retried shorter by
+    /// [`retrial_factor`].
     ///
     /// # Errors
     /// [`StepCollapsed`] if the step falls below 1e-14 of the span or becomes NaN.
@@ -498,7 +499,11 @@ impl<const N: usize> DormandPrince<N> {
                     return Ok((self.s, self.y, self.k1));
                 }
             }
-            let mut factor = step_factor(err);
+            let mut factor = if accepted {
+                step_factor(err)
+            } else {
+                retrial_factor(err)
+            };
             if (self.rejected || !accepted) && factor > 1.0 {
                 // (a NaN factor stays NaN: the step collapses below)
                 factor = 1.0;
@@ -509,6 +514,24 @@ impl<const N: usize> DormandPrince<N> {
                 return Ok((self.s, self.y, self.k1));
             }
         }
+    }
+}
+
+/// The factor of a rejected step of error `err` (> 1): the smaller of [`step_factor`] and
+/// (0.9/err)^(1/4) (no smaller than 1/3). The error estimate of the 8(5,3) pair grows like
+/// h⁸ only where the solution is smooth at the scale of the step; a large miss says it is
+/// not, and there it grows more like h⁴ (the first trial steps from rest of the
+/// phase-plane paths: errors 14.3, 2.47, 1.03 for steps in ratios 1.55 and 1.24), so that
+/// 0.9 err^(−1/8) retried three times where (0.9/err)^(1/4) retries once. The fourth
+/// root is the smaller of the two from err = 0.9⁻⁶ ≈ 1.88 on; a NaN error stays NaN.
+fn retrial_factor(err: f64) -> f64 {
+    let classic = step_factor(err);
+    if err > 1.0 / (0.9 * 0.9 * 0.9 * 0.9 * 0.9 * 0.9) {
+        crate::math::sqrt(crate::math::sqrt(0.9 / err))
+            .max(1.0 / 3.0)
+            .min(classic)
+    } else {
+        classic
     }
 }
 
@@ -528,6 +551,25 @@ fn step_factor(err: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A rejected step shrinks at least as much as the accepted rule would shrink it, never
+    /// by more than 3, and where the error grows like h⁴ one retrial meets the tolerance
+    /// (as long as the 1/3 bound allows); a NaN error stays NaN.
+    #[test]
+    fn retrial_factor_shrinks_to_the_fourth_root() {
+        let mut err = 1.0_f64 + 1e-12;
+        while err < 1e300 {
+            let f = retrial_factor(err);
+            assert!(f <= step_factor(err) && f >= 1.0 / 3.0, "{err:e}: {f}");
+            if err <= 0.9 * 81.0 {
+                assert!(err * f.powi(4) <= 0.9 * (1.0 + 1e-12), "{err:e}: {f}");
+            }
+            err *= 1.01;
+        }
+        assert_eq!(retrial_factor(1.5), step_factor(1.5));
+        assert!(retrial_factor(f64::NAN).is_nan());
+        assert_eq!(retrial_factor(f64::INFINITY), 1.0 / 3.0);
+    }
 
     /// The step factor's bounds are the clamped power's on either side of its thresholds.
     #[test]

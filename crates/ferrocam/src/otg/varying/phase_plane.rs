@@ -13,7 +13,7 @@
 //! dt/dθ = 1/√(2E). With θ = θ_0 + σ² from the start (θ = θ_f − σ² from the goal) the time
 //! integrand is regular too, so an adaptive Dormand–Prince 8(5) integration (relative
 //! tolerance 1e-7 on E, 1e-8 on the time) gives the duration to 1.5e-10 of the converged
-//! value on the test moves (the reference stroke to 5e-11; the 5(4) pair at 1e-9 gave
+//! value on the test moves (the reference stroke to 7e-11; the 5(4) pair at 1e-9 gave
 //! 3.5e-10 with 30 % more evaluations of the load). The two paths are integrated in turn,
 //! keeping their accepted steps (fixed size), only until they meet; where they meet and
 //! where they reach the speed limit are found by Newton's method on partial steps from the
@@ -96,8 +96,9 @@ pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 
 /// Relative tolerance of E along the phase-plane paths (no torque-rate limit). With
 /// [`PATH_TIME_RTOL`] it puts every test duration within 1.5e-10 of the converged value
-/// (the reference stroke within 5e-11) in 554 evaluations of the load for the reference
-/// stroke; ten times tighter: 1.4e-11 and 30 % more evaluations.
+/// (the reference stroke within 7e-11 of its value at 1e-11 and 1e-12) in 518 evaluations
+/// of the load for the reference stroke; ten times tighter: 1.4e-11 and 30 % more
+/// evaluations.
 const PATH_RTOL: f64 = 1e-7;
 
 /// Relative tolerance of the time along the phase-plane paths: its integrand 2σ/√(2E) is
