@@ -467,8 +467,9 @@ impl<const N: usize> DormandPrince<N> {
     /// One accepted step (after any rejected ones): the new (s, y, f(s, y)). The last step
     /// ends exactly at the end of the span. The next step is the accepted one times
     /// 0.9 err^(−1/8), within [1/3, 6], and not larger right after a rejection (Hairer,
-    /// Nørsett and Wanner (1993), §II.4); a rejected step is retried shorter by
-    /// [`retrial_factor`].
+    /// Nørsett and Wanner (1993), §II.4); a rejected step is retried at the smaller of
+    /// 0.9 err^(−1/8) and (0.9/err)^(1/4) times its length (no less than a third), as a
+    /// large miss means the error grows more like h⁴ than h⁸ there.
     ///
     /// # Errors
     /// [`StepCollapsed`] if the step falls below 1e-14 of the span or becomes NaN.
