@@ -17,7 +17,9 @@
 //! 3.5e-10 with 30 % more evaluations of the load). The two paths are integrated in turn,
 //! keeping their accepted steps (fixed size), only until they meet; where they meet and
 //! where they reach the speed limit are found by Newton's method on partial steps from the
-//! steps' Hermite interpolants (two or three partial steps), to about 1e-13 rad.
+//! steps' Hermite interpolants (two or three iterates: the first a partial step from a node,
+//! the next ones, 10⁻⁵ rad or less apart, one RK4 step from the iterate before), to about
+//! 1e-13 rad.
 //!
 //! Reference: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward in Time", MSc thesis,
 //! Department of Automatic Control, Lund University, 2014 (ISRN LUTFD2/TFRT--5944--SE).
@@ -25,7 +27,7 @@
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::load::Load;
 use crate::math::sqrt;
-use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from};
+use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from, rk4_step};
 use crate::otg::OtgError;
 
 /// Limits and constant part of a varying-dynamics axis without torque-rate limit.
@@ -96,7 +98,7 @@ pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 
 /// Relative tolerance of E along the phase-plane paths (no torque-rate limit). With
 /// [`PATH_TIME_RTOL`] it puts every test duration within 1.5e-10 of the converged value
-/// (the reference stroke within 7e-11 of its value at 1e-11 and 1e-12) in 518 evaluations
+/// (the reference stroke within 7e-11 of its value at 1e-11 and 1e-12) in 490 evaluations
 /// of the load for the reference stroke; ten times tighter: 1.4e-11 and 30 % more
 /// evaluations.
 const PATH_RTOL: f64 = 1e-7;
@@ -113,6 +115,14 @@ pub(super) const PHASE_RTOL: f64 = 1e-9;
 /// Most accepted steps a path may take (fixed size, no allocation; the 2000 random lobed
 /// moves of the tests need at most 100).
 const NODES: usize = 256;
+
+/// The distance in σ, relative to the path's last node, within which a point of a path is
+/// reached from a point evaluated before it by one RK4 step ([`Curve::at_from`]): the
+/// last iterates of a root search, 10⁻⁵ apart or less.
+const NEAR: f64 = 1e-4;
+
+/// A point of a phase path in its own variable: σ, y = [E, t] and dy/dσ.
+type PathLocal = (f64, [f64; 2], [f64; 2]);
 
 /// Relative size (to the energy) above which the sign of a gap between the paths estimated
 /// from their Hermite interpolants is taken as is (their error is ~1e-6 relative).
@@ -164,6 +174,31 @@ impl Curve {
             .partition_point(|&s| s <= sigma)
             .max(1)
             - 1
+    }
+
+    /// y = [E, t] at `sigma` and dy/dσ there, by a partial step from the node before it;
+    /// or, if `near` (σ, y, dy/dσ of a point of this path evaluated before, as a root
+    /// search's last iterate) lies within [`NEAR`] of the last node's σ from `sigma`, by
+    /// one classic RK4 step from there: five evaluations of the model instead of eleven,
+    /// with a local error of order (Δσ)⁵ ≤ 10⁻²⁵ of the path's scale.
+    fn at_from(
+        &self,
+        f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
+        sigma: f64,
+        near: Option<PathLocal>,
+    ) -> ([f64; 2], [f64; 2]) {
+        let scale = self.sigma[self.len.saturating_sub(1)];
+        match near {
+            Some((s0, y0, _)) if (sigma - s0).abs() <= NEAR * scale => {
+                let x = rk4_step(&[s0, y0[0], y0[1]], sigma - s0, |x| {
+                    let d = f(x[0], [x[1], x[2]]);
+                    [1.0, d[0], d[1]]
+                });
+                let y = [x[1], x[2]];
+                (y, f(sigma, y))
+            }
+            _ => self.at(f, sigma),
+        }
     }
 
     /// y = [E, t] at `sigma` and dy/dσ there, by a partial step from the node before it.
@@ -346,8 +381,10 @@ impl<'a, L: Load> PhasePath<'a, L> {
         let guess = illinois(|s| c.energy_estimate(s) - e, lo, hi, 0.1 * ROOT_TOLERANCE);
         let rhs = |s, y| self.model.rhs(s, y);
         let last = core::cell::Cell::new((hi, (c.y[k], c.slope[k])));
+        let near = core::cell::Cell::new(None);
         let reach = |s: f64| {
-            let (y, slope) = c.at(&rhs, s);
+            let (y, slope) = c.at_from(&rhs, s, near.get());
+            near.set(Some((s, y, slope)));
             last.set((s, (y, slope)));
             (y[0] - e, slope[0])
         };
@@ -380,8 +417,16 @@ impl<'a, L: Load> PhasePath<'a, L> {
 
     /// The point at position `theta` (within the integrated part).
     fn at(&self, theta: f64) -> PathPoint {
+        self.at_near(theta, None).0
+    }
+
+    /// [`Self::at`], from `near` if it is near ([`Curve::at_from`]), and the point in σ.
+    fn at_near(&self, theta: f64, near: Option<PathLocal>) -> (PathPoint, PathLocal) {
         let sigma = sqrt((theta - self.model.origin).abs());
-        self.point(sigma, self.curve.at(&|s, y| self.model.rhs(s, y), sigma))
+        let (y, slope) = self
+            .curve
+            .at_from(&|s, y| self.model.rhs(s, y), sigma, near);
+        (self.point(sigma, (y, slope)), (sigma, y, slope))
     }
 
     /// The Hermite estimate of E at `theta` (no evaluation).
@@ -881,8 +926,13 @@ fn increasing<L: Load>(
     let estimate = |th: f64| forward.energy_estimate(th) - backward.energy_estimate(th);
     let guess = illinois(estimate, lo, hi, ROOT_TOLERANCE);
     let last = core::cell::Cell::new(None);
+    // Each iterate's points in σ, from which the next, close one is reached.
+    let near = core::cell::Cell::new(None::<(PathLocal, PathLocal)>);
     let gap = |th: f64| {
-        let (f, b) = (forward.at(th), backward.at(th));
+        let from = near.get();
+        let (f, f_local) = forward.at_near(th, from.map(|n| n.0));
+        let (b, b_local) = backward.at_near(th, from.map(|n| n.1));
+        near.set(Some((f_local, b_local)));
         last.set(Some((f, b)));
         (f.energy - b.energy, f.slope - b.slope)
     };
