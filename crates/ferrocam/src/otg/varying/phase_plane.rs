@@ -963,6 +963,40 @@ mod tests {
         [j, dj, t].map(f64::to_bits)
     }
 
+    /// A point reached by one RK4 step from a close point of the path agrees with the
+    /// partial step from the node to rounding; a far one is taken from the node.
+    #[test]
+    fn a_close_point_from_the_last_agrees_with_the_partial_step() {
+        let crank = crate::reference::load();
+        let limits = crate::reference::varying_limits();
+        let mut path = PhasePath::new(&crank, &limits, 0.0, crank.stroke(), limits.torque_max)
+            .expect("a path");
+        for _ in 0..5 {
+            path.advance().expect("a step");
+        }
+        let c = &path.curve;
+        let f = |s: f64, y: [f64; 2]| path.model.rhs(s, y);
+        let s0 = 0.5 * (c.sigma[2] + c.sigma[3]);
+        let (y0, k0) = c.at(&f, s0);
+        for ds in [1e-5, -3e-6, 2e-8] {
+            let (near, near_slope) = c.at_from(&f, s0 + ds, Some((s0, y0, k0)));
+            let (node, node_slope) = c.at(&f, s0 + ds);
+            for (a, b) in near
+                .iter()
+                .chain(&near_slope)
+                .zip(node.iter().chain(&node_slope))
+            {
+                assert!(
+                    (a - b).abs() <= 1e-13 * b.abs().max(1e-3),
+                    "{ds:e}: {a} {b}"
+                );
+            }
+        }
+        // Beyond NEAR of the last node's σ: the partial step from the node, bit for bit.
+        let far = s0 + 0.1 * c.sigma[c.len - 1];
+        assert_eq!(c.at_from(&f, far, Some((s0, y0, k0))), c.at(&f, far));
+    }
+
     /// The mirror and the budget evaluate inertia and torque together as apart, and the
     /// budget takes two evaluations for both: the torque alone fails with the last one.
     #[test]
