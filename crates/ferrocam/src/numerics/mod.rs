@@ -18,6 +18,6 @@ pub use complex::Complex;
 pub use extremum::{maximize, stationary_bracketed};
 pub use gauss::{GaussLegendre, MAX_GAUSS_POINTS};
 pub use linalg::{cholesky_inverse, expm, identity, mat_mul};
-pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, rk4_step};
+pub use ode::{DormandPrince, Node, StepCollapsed, dormand_prince_step, rk4_step, rk4_step_from};
 pub use roots::{illinois, illinois_from, newton_bracketed, newton_from};
 pub use series::{ChebyshevFit, LANES, MAX_FIT_LEN, clenshaw, clenshaw_lanes, lobatto_points};

@@ -14,6 +14,25 @@ pub fn rk4_step<const N: usize>(
     h: f64,
     f: impl Fn(&[f64; N]) -> [f64; N],
 ) -> [f64; N] {
+    rk4_step_from(x, &f(x), h, f)
+}
+
+/// [`rk4_step`] from `x` whose slope f(x) is known already (`k1`): three evaluations of
+/// `f` instead of four.
+///
+/// ```
+/// let f = |x: &[f64; 1]| [-x[0]];
+/// let x = [1.0];
+/// let from = ferrocam::numerics::rk4_step_from(&x, &f(&x), 0.1, f);
+/// assert_eq!(from, ferrocam::numerics::rk4_step(&x, 0.1, f));
+/// ```
+#[must_use]
+pub fn rk4_step_from<const N: usize>(
+    x: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+    f: impl Fn(&[f64; N]) -> [f64; N],
+) -> [f64; N] {
     let shifted = |base: &[f64; N], k: &[f64; N], a: f64| {
         let mut out = *base;
         for (o, ki) in out.iter_mut().zip(k) {
@@ -21,8 +40,7 @@ pub fn rk4_step<const N: usize>(
         }
         out
     };
-    let k1 = f(x);
-    let k2 = f(&shifted(x, &k1, 0.5 * h));
+    let k2 = f(&shifted(x, k1, 0.5 * h));
     let k3 = f(&shifted(x, &k2, 0.5 * h));
     let k4 = f(&shifted(x, &k3, h));
     let mut out = *x;

@@ -177,7 +177,6 @@ fn plan_n<'a, L: Load, const N: usize>(
     }
     .map_err(|error| diagnose(inputs, error))?;
     let path = Arc::new(path);
-    out.own = None;
     out.duration = path.duration();
     out.continuous_duration = out.duration;
     for (i, input) in inputs.iter().enumerate() {

@@ -264,8 +264,8 @@ impl<'a, L: Load> MultiTrajectory<'a, L> {
     /// here, when asked (a plan of the line does not need them).
     ///
     /// # Errors
-    /// [`MultiError::Axis`] if an axis alone cannot be planned (never for an axis of a
-    /// line that was planned: its own move needs no more than the line).
+    /// [`MultiError::Axis`] if an axis alone cannot be planned (its one-axis planner
+    /// refuses the move, or runs out of its bounded work).
     pub fn axis_durations(&self) -> Result<AxisDurations, MultiError> {
         let mut values = [0.0; MAX_AXES];
         for (i, (v, traj)) in values.iter_mut().zip(self.axes()).enumerate() {
@@ -433,7 +433,7 @@ pub fn plan_multi_into<'a, L: Load>(
     out.sync = sync;
     out.duration = 0.0;
     out.continuous_duration = 0.0;
-    out.own = Some([0.0; MAX_AXES]);
+    out.own = None;
     let result = plan_axes(axes, sync, out);
     if result.is_ok() {
         out.count = axes.len();
@@ -452,8 +452,7 @@ fn plan_axes<'a, L: Load>(
     if sync == Sync::None {
         for (i, input) in axes.iter().enumerate() {
             let traj = out.axes[i].insert(plan(input).map_err(MultiError::axis(i))?);
-            let own = traj.duration();
-            out.own.get_or_insert_default()[i] = own;
+            out.own.get_or_insert_default()[i] = traj.duration();
             out.duration = out.duration.max(traj.duration());
             let continuous = traj.continuous_duration().map_err(MultiError::axis(i))?;
             out.continuous_duration = out.continuous_duration.max(continuous);

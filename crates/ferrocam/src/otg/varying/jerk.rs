@@ -33,7 +33,7 @@
 //! motion so that a trial length integrates only the final phase; the root searches start
 //! from the values the scan and the brackets already have, and a trial that falls back
 //! from the leaf comparison to the landing search keeps its switch state. The reference
-//! stroke evaluates the load (inertia and torque at one position) 12 308 times, the 490 of
+//! stroke evaluates the load (inertia and torque at one position) 12 304 times, the 486 of
 //! the bound without torque-rate limit included (13 312 before the searches reused their
 //! ends, 120 000 before the motions were kept).
 //!

@@ -27,7 +27,7 @@
 use crate::error::{InvalidValue, check_finite, check_positive};
 use crate::load::Load;
 use crate::math::sqrt;
-use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from, rk4_step};
+use crate::numerics::{DormandPrince, dormand_prince_step, illinois, newton_from, rk4_step_from};
 use crate::otg::OtgError;
 
 /// Limits and constant part of a varying-dynamics axis without torque-rate limit.
@@ -98,7 +98,7 @@ pub(super) const ROOT_TOLERANCE: f64 = 1e-13;
 
 /// Relative tolerance of E along the phase-plane paths (no torque-rate limit). With
 /// [`PATH_TIME_RTOL`] it puts every test duration within 1.5e-10 of the converged value
-/// (the reference stroke within 7e-11 of its value at 1e-11 and 1e-12) in 490 evaluations
+/// (the reference stroke within 7e-11 of its value at 1e-11 and 1e-12) in 486 evaluations
 /// of the load for the reference stroke; ten times tighter: 1.4e-11 and 30 % more
 /// evaluations.
 const PATH_RTOL: f64 = 1e-7;
@@ -179,7 +179,7 @@ impl Curve {
     /// y = [E, t] at `sigma` and dy/dσ there, by a partial step from the node before it;
     /// or, if `near` (σ, y, dy/dσ of a point of this path evaluated before, as a root
     /// search's last iterate) lies within [`NEAR`] of the last node's σ from `sigma`, by
-    /// one classic RK4 step from there: five evaluations of the model instead of eleven,
+    /// one classic RK4 step from there: four evaluations of the model instead of eleven,
     /// with a local error of order (Δσ)⁵ ≤ 10⁻²⁵ of the path's scale.
     fn at_from(
         &self,
@@ -189,8 +189,9 @@ impl Curve {
     ) -> ([f64; 2], [f64; 2]) {
         let scale = self.sigma[self.len.saturating_sub(1)];
         match near {
-            Some((s0, y0, _)) if (sigma - s0).abs() <= NEAR * scale => {
-                let x = rk4_step(&[s0, y0[0], y0[1]], sigma - s0, |x| {
+            Some((s0, y0, k0)) if (sigma - s0).abs() <= NEAR * scale => {
+                let from = [s0, y0[0], y0[1]];
+                let x = rk4_step_from(&from, &[1.0, k0[0], k0[1]], sigma - s0, |x| {
                     let d = f(x[0], [x[1], x[2]]);
                     [1.0, d[0], d[1]]
                 });
