@@ -18,7 +18,7 @@
 //! keeping their accepted steps (fixed size), only until they meet; where they meet and
 //! where they reach the speed limit are found by Newton's method on partial steps from the
 //! steps' Hermite interpolants (two or three iterates: the first a partial step from a node,
-//! the next ones, 10⁻⁵ rad or less apart, one RK4 step from the iterate before), to about
+//! the next ones, close to it, one RK4 step from the iterate before), to about
 //! 1e-13 rad.
 //!
 //! Reference: A. Bäckström, "Time-Optimal Control by Iterating Forward and Backward in Time", MSc thesis,
@@ -180,7 +180,8 @@ impl Curve {
     /// or, if `near` (σ, y, dy/dσ of a point of this path evaluated before, as a root
     /// search's last iterate) lies within [`NEAR`] of the last node's σ from `sigma`, by
     /// one classic RK4 step from there: four evaluations of the model instead of eleven,
-    /// with a local error of order (Δσ)⁵ ≤ 10⁻²⁵ of the path's scale.
+    /// with a local error of order (Δσ)⁵, ≤ 10⁻²⁰ of the path's scale (the iterates of a root
+    /// search are 10⁻⁵ of it apart or less).
     fn at_from(
         &self,
         f: &impl Fn(f64, [f64; 2]) -> [f64; 2],

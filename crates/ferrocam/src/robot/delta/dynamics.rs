@@ -164,13 +164,7 @@ impl DeltaRobot {
             motor_torque: scale(1.0 / self.parameters().gear, e.torque),
         };
         let values = [dynamics.omega, dynamics.alpha, dynamics.motor_torque];
-        if crate::error::all_finite(values.into_iter().flatten()) {
-            Ok(dynamics)
-        } else {
-            Err(DeltaError::Overflow {
-                position: pose.position,
-            })
-        }
+        finite(&pose, values).map(|()| dynamics)
     }
 
     /// The path coefficients at one point of a Cartesian path: motor torques
