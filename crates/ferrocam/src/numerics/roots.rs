@@ -128,7 +128,17 @@ pub fn illinois_from(
         if (hi - lo).abs() <= tolerance || g_lo == g_hi {
             break;
         }
+        // The secant point, kept in the bracket: with one end's value near zero it may
+        // round an ulp past that end.
         let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        let x = if x < a {
+            a
+        } else if x > b {
+            b
+        } else {
+            x
+        };
         let gx = g(x);
         if gx == 0.0 {
             return x;
@@ -160,6 +170,20 @@ pub fn illinois_from(
 
 #[cfg(test)]
 mod tests {
+    /// A secant step that rounds an ulp outside the bracket (one end's value 2e-13 against
+    /// 5000 at the other: measured on a phase-plane meeting) is kept inside it.
+    #[test]
+    fn illinois_stays_in_its_bracket() {
+        let (lo, hi) = (0.492_365_963_917_330_95, 1.0);
+        let (g_lo, g_hi) = (-2.273_736_754_432_320_6e-13, 4_999.999_999_999_998);
+        assert!((lo * g_hi - hi * g_lo) / (g_hi - g_lo) < lo);
+        let g = |x: f64| g_lo + (g_hi - g_lo) * (x - lo) / (hi - lo);
+        for (a, b, ga, gb) in [(lo, hi, g_lo, g_hi), (hi, lo, g_hi, g_lo)] {
+            let r = super::illinois_from(g, a, b, ga, gb, 1e-13);
+            assert!((lo..=hi).contains(&r) && r - lo < 1e-13, "{r}");
+        }
+    }
+
     use super::*;
     use core::cell::Cell;
 
