@@ -99,8 +99,23 @@ fn plan_with<D: PathDynamics<K>, const K: usize>(
             value: duration,
         });
     }
+    let (s, ratio) = trajectory.worst_time_ratio();
+    if (ratio - 1.0).abs() > TIME_RATIO_TOLERANCE || ratio.is_nan() {
+        return Err(PathError::Unverified {
+            s,
+            what: "the ratio of an interval's integrated time to its interpolant's",
+            value: ratio,
+        });
+    }
     Ok(trajectory)
 }
+
+/// How far the time of an interval, integrated along its curve, may differ from the
+/// quadrature of the interpolant between its nodes, relatively: a larger difference says
+/// the nodes and their times disagree (the profile would not keep the speeds it shows).
+/// On 1087 plans of the delta robot (lines, joint-space lines, blended paths and the
+/// pick-and-place gate at four payloads) the largest was 5.7e-6.
+const TIME_RATIO_TOLERANCE: f64 = 1e-4;
 
 /// The profile's nodes, checked: s from 0 to S in order, x finite and ≥ 0, at rest at
 /// both ends.

@@ -104,6 +104,22 @@ impl PathTrajectory {
         }
     }
 
+    /// The interval whose time, integrated along its curve, differs most from its
+    /// interpolant's: its start s and the ratio of the two (1 where they agree or where
+    /// the interpolant gave the time).
+    pub(super) fn worst_time_ratio(&self) -> (f64, f64) {
+        self.scale
+            .iter()
+            .zip(&self.nodes)
+            .fold((0.0, 1.0), |worst, (&r, n)| {
+                if (r - 1.0).abs() > (worst.1 - 1.0).abs() || r.is_nan() {
+                    (n.s, r)
+                } else {
+                    worst
+                }
+            })
+    }
+
     /// With the moving average over `window` \[s\].
     pub(super) fn smoothed(mut self, window: f64) -> Self {
         self.window = window;
@@ -420,4 +436,43 @@ fn integral(rule: &GaussLegendre, n0: &Node, n1: &Node, lo: f64, hi: f64) -> (f6
         }
     }
     (t, m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// x = 2s (constant path acceleration 1 from rest), s(t) = t²/2: the times of the two
+    /// intervals [0, ½] and [½, 1] are 1 and √2 − 1.
+    fn nodes(dt: [f64; 2]) -> Vec<Node> {
+        let node = |s: f64, dt_next: f64| Node {
+            s,
+            x: 2.0 * s,
+            u: 1.0,
+            by: None,
+            motion: Motion::Accelerate,
+            dt_next,
+        };
+        alloc::vec![node(0.0, dt[0]), node(0.5, dt[1]), node(1.0, f64::NAN)]
+    }
+
+    /// Integrated times that agree with the interpolant give a ratio of 1; one that does
+    /// not is found with the interval it belongs to.
+    #[test]
+    fn worst_time_ratio_finds_the_interval_that_disagrees() {
+        let exact = [1.0, core::f64::consts::SQRT_2 - 1.0];
+        let (_, r) = PathTrajectory::new(nodes(exact), 1.0, 0).worst_time_ratio();
+        assert!((r - 1.0).abs() < 1e-12, "{r}");
+        let off = [exact[0], 1.3 * exact[1]];
+        let (s, r) = PathTrajectory::new(nodes(off), 1.0, 0).worst_time_ratio();
+        assert_eq!(s, 0.5);
+        assert!((r - 1.3).abs() < 1e-9, "{r}");
+        let unknown = [f64::NAN, f64::NAN];
+        assert_eq!(
+            PathTrajectory::new(nodes(unknown), 1.0, 0)
+                .worst_time_ratio()
+                .1,
+            1.0
+        );
+    }
 }
