@@ -304,11 +304,41 @@ pub(super) fn ceiling<const K: usize>(
     rows: &[PathRow; K],
     limits: &[PathLimit; K],
 ) -> (f64, CeilingBy) {
-    ceiling_with(rows, limits, &Accelerations::new(rows, limits))
+    ceiling_with(rows, limits, &Accelerations::new(rows, limits))[0]
 }
 
-/// [`ceiling`] with the rows' acceleration bounds.
+/// [`ceiling`] with the rows' acceleration bounds: the lower of the speed limits' and
+/// [`window_ceiling`].
 fn ceiling_with<const K: usize>(
+    rows: &[PathRow; K],
+    limits: &[PathLimit; K],
+    acc: &Accelerations<K>,
+) -> [(f64, CeilingBy); 2] {
+    let mut speed = (f64::INFINITY, CeilingBy::None);
+    let bind = |constraint, limit| Binding { constraint, limit };
+    for (k, row) in rows.iter().enumerate() {
+        let limit = if row.d > 0.0 {
+            Limit::SpeedMax
+        } else if row.d < 0.0 {
+            Limit::SpeedMin
+        } else {
+            continue;
+        };
+        let b = bind(k, limit);
+        let x = speed_ceiling(limits, b, row.d);
+        if x < speed.0 {
+            speed = (x, CeilingBy::Speed(b));
+        }
+    }
+    let window = window_ceiling(rows, limits, acc);
+    [if speed.0 <= window.0 { speed } else { window }, window]
+}
+
+/// The largest x = ṡ² at which the window of path accelerations is not empty, with what
+/// sets it: where a row without acceleration term (a = 0) reaches a torque limit, or
+/// where a lower acceleration bound meets an upper one. Below it the window's ends are
+/// smooth in x wherever their binding limits stay; the speed limits do not close it.
+fn window_ceiling<const K: usize>(
     rows: &[PathRow; K],
     limits: &[PathLimit; K],
     acc: &Accelerations<K>,
@@ -316,17 +346,6 @@ fn ceiling_with<const K: usize>(
     let mut best = (f64::INFINITY, CeilingBy::None);
     let bind = |constraint, limit| Binding { constraint, limit };
     for (k, (row, limit)) in rows.iter().zip(limits).enumerate() {
-        if row.d > 0.0 {
-            let v = limit.speed.max / row.d;
-            if v * v < best.0 {
-                best = (v * v, CeilingBy::Speed(bind(k, Limit::SpeedMax)));
-            }
-        } else if row.d < 0.0 {
-            let v = limit.speed.min / row.d;
-            if v * v < best.0 {
-                best = (v * v, CeilingBy::Speed(bind(k, Limit::SpeedMin)));
-            }
-        }
         if row.a == 0.0 {
             if row.b > 0.0 {
                 let x = (limit.torque.max - row.c) / row.b;
@@ -412,21 +431,31 @@ fn speed_ceiling<const K: usize>(limits: &[PathLimit; K], b: Binding, d: f64) ->
 pub const MAX_EVALUATIONS: usize = 1_000_000;
 
 /// One evaluated point of the path: its rows, their acceleration bounds and, once asked
-/// for, the maximum-velocity curve there.
+/// for, the maximum-velocity curve and the window's ceiling there.
 #[derive(Debug, Clone, Copy)]
 struct Point<const K: usize> {
     /// NaN for a slot not used yet.
     s: f64,
     rows: [PathRow; K],
     acc: Accelerations<K>,
-    ceiling: Option<(f64, CeilingBy)>,
+    /// The maximum-velocity curve and [`window_ceiling`], computed together.
+    ceilings: Option<[(f64, CeilingBy); 2]>,
 }
 
 impl<const K: usize> Point<K> {
     /// The maximum-velocity curve here, computed once.
     fn ceiling(&mut self, limits: &[PathLimit; K]) -> (f64, CeilingBy) {
+        self.ceilings(limits)[0]
+    }
+
+    /// Where the window of path accelerations closes here ([`window_ceiling`]).
+    fn window_ceiling(&mut self, limits: &[PathLimit; K]) -> f64 {
+        self.ceilings(limits)[1].0
+    }
+
+    fn ceilings(&mut self, limits: &[PathLimit; K]) -> [(f64, CeilingBy); 2] {
         *self
-            .ceiling
+            .ceilings
             .get_or_insert_with(|| ceiling_with(&self.rows, limits, &self.acc))
     }
 }
@@ -470,7 +499,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             s: f64::NAN,
             rows: [PathRow::default(); K],
             acc: Accelerations::NONE,
-            ceiling: None,
+            ceilings: None,
         };
         Ok(Self {
             dynamics,
@@ -515,7 +544,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
         p.s = s;
         p.rows = rows;
         p.acc.fill(&rows, &self.limits);
-        p.ceiling = None;
+        p.ceilings = None;
         Some(f(p))
     }
 
@@ -594,8 +623,11 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
             .unwrap_or((f64::NAN, f64::NAN, None, None))
     }
 
-    /// [α, β] and what sets them at s and x clamped to [0, MVC(s)] (NaN after a fault):
-    /// the window a curve takes its slope from.
+    /// [α, β] and what sets them at s and x clamped to [0, X(s)], X the
+    /// [`window_ceiling`] (NaN after a fault): the window a curve takes its slope from.
+    /// Above X the window is empty and, near a zero-inertia point, its ends move steeply
+    /// with x; a speed limit does not close it, and a curve's slope stays smooth where it
+    /// crosses one (its step across is not cut short by a kink there).
     pub(super) fn window_within(
         &self,
         s: f64,
@@ -603,7 +635,7 @@ impl<'a, D: PathDynamics<K>, const K: usize> Evaluator<'a, D, K> {
     ) -> (f64, f64, Option<Binding>, Option<Binding>) {
         let limits = &self.limits;
         self.with_point(s, |p| {
-            let x = x.max(0.0).min(p.ceiling(limits).0);
+            let x = x.max(0.0).min(p.window_ceiling(limits));
             p.acc.window(x)
         })
         .unwrap_or((f64::NAN, f64::NAN, None, None))

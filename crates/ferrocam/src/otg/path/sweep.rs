@@ -24,7 +24,7 @@ use alloc::vec::Vec;
 use super::PathError;
 use super::model::{Binding, CeilingBy, Evaluator, PathDynamics};
 use crate::math::sqrt;
-use crate::numerics::DormandPrince;
+use crate::numerics::{DormandPrince, dormand_prince_step};
 
 /// How a stretch of the profile moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -309,40 +309,59 @@ fn set_dt(nodes: &mut [Node], dir: f64, dt: f64) {
 type Step = (f64, [f64; 2], [f64; 2]);
 
 /// Where the curve passes above `bound` inside the step from `a` to `b` (σ of the whole
-/// curve up to `span`): the root of the gap on the cubic Hermite interpolant in σ of x
-/// (past a graze at the curve's start), and the time there on the interpolant of t.
-/// Returns σ and t of the meeting.
+/// curve up to `span`; `f` the curve's right-hand side): the root of the gap on the cubic
+/// Hermite interpolant in σ of x (past a graze at the curve's start), refined once by
+/// integrating from `a` to that root and taking the root again on the interpolant of
+/// the part that holds it, whose end is then close to it (the interpolant's error
+/// vanishes at its ends like the square of the distance; a long step's interpolant
+/// alone missed the meeting with the speed limit by 8e-6 of the delta robot's reference
+/// line); the time there on the same interpolant of t. Returns σ and t of the meeting.
 fn meeting<D: PathDynamics<K>, const K: usize>(
     ev: &Evaluator<'_, D, K>,
     sig: &Sigma,
     span: f64,
+    f: &impl Fn(f64, [f64; 2]) -> [f64; 2],
     (a, b): (Step, Step),
     bound: &impl Fn(f64) -> f64,
 ) -> Result<(f64, f64), PathError<D::Error>> {
-    let ((sa, ya, ka), (sigma, y, k)) = (a, b);
-    let h = sigma - sa;
-    let interpolant = |c: usize| {
+    let lo = a.0.max(GRAZE * span).min(b.0);
+    let on = |(sa, ya, ka): Step, (sb, yb, kb): Step, c: usize| {
         let end = |x: f64, slope: f64, at: f64| Node {
             s: at,
             x,
-            u: 0.5 * slope * h,
+            u: 0.5 * slope * (sb - sa),
             by: None,
             motion: Motion::Slide,
             dt_next: 0.0,
         };
-        (end(ya[c], ka[c], 0.0), end(y[c], k[c], 1.0))
+        let (na, nb) = (end(ya[c], ka[c], 0.0), end(yb[c], kb[c], 1.0));
+        move |sg: f64| hermite(&na, &nb, (sg - sa) / (sb - sa)).0
     };
-    let (xa, xb) = interpolant(0);
-    let gap = |sg: f64| hermite(&xa, &xb, (sg - sa) / h).0 - bound(sig.s(sg));
-    let lo = sa.max(GRAZE * span).min(sigma);
-    let hit = if gap(lo) > 0.0 {
-        lo
+    let first_root = |a: Step, b: Step| {
+        let x = on(a, b, 0);
+        let gap = |sg: f64| x(sg) - bound(sig.s(sg));
+        let lo = lo.max(a.0);
+        if gap(lo) > 0.0 {
+            lo
+        } else {
+            root(gap, lo, b.0, ROOT_TOLERANCE * span)
+        }
+    };
+    let hit = first_root(a, b);
+    let (a, b, hit) = if hit > lo && hit < b.0 {
+        let (y, _, k) = dormand_prince_step(f, a.0, a.1, hit - a.0, a.2, [CURVE_RTOL; 2]);
+        let m = (hit, y, k);
+        ev.check()?;
+        if y[0] > bound(sig.s(hit)) {
+            (a, m, first_root(a, m))
+        } else {
+            (m, b, first_root(m, b))
+        }
     } else {
-        root(gap, lo, sigma, ROOT_TOLERANCE * span)
+        (a, b, hit)
     };
     ev.check()?;
-    let (ta, tb) = interpolant(1);
-    Ok((hit, hermite(&ta, &tb, (hit - sa) / h).0))
+    Ok((hit, on(a, b, 1)(hit)))
 }
 
 /// The time offset the integration starts at: of the order of the curve's duration, so
@@ -427,7 +446,7 @@ fn curve<D: PathDynamics<K>, const K: usize>(
         let limit = bound(s);
         ev.check()?;
         if x > limit * (1.0 + EVENT_RTOL) && sigma > GRAZE * span {
-            let (hit, t_hit) = meeting(ev, &sig, span, (prev, (sigma, y, k)), bound)?;
+            let (hit, t_hit) = meeting(ev, &sig, span, &f, (prev, (sigma, y, k)), bound)?;
             let s_hit = sig.s(hit);
             push(nodes, node(s_hit, bound(s_hit)))?;
             set_dt(nodes, sig.dir, t_hit - prev.1[1]);
@@ -614,7 +633,10 @@ fn follow<D: PathDynamics<K>, const K: usize>(
         let start = from.max(a);
         match piece {
             Piece::Curve(nodes) => {
-                if start < b {
+                if start <= nodes[0].s {
+                    // The whole curve: its nodes keep their integrated times.
+                    out.extend(nodes.iter());
+                } else if start < b {
                     let (x, _) = on_nodes(nodes, start);
                     let (alpha, _, by, _) = ev.window(start, x);
                     out.push(Node {
