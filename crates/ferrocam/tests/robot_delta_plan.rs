@@ -73,6 +73,174 @@ fn the_gate_through_its_zero_inertia_points_matches_the_fine_grid() {
     }
 }
 
+/// Blended three-point paths (waypoints, blend radius \[m\], payload \[kg\]) from a random
+/// set, where the MVC changes from a pair of torque limits whose ceiling passes through a
+/// pole to a speed limit between two samples of a slide: the first five were refused
+/// ("the speed² is −0.0052"), the last two planned 1.9 % and 1.8 % too fast, when that
+/// change was taken at the pole.
+const BLENDED: [([[f64; 3]; 3], f64, f64); 7] = [
+    (
+        [
+            [
+                0.17372927330282045,
+                -0.8175016078495501,
+                -0.08548674773470194,
+            ],
+            [
+                -0.08005263889413011,
+                -0.6622524313900238,
+                0.07854823007007428,
+            ],
+            [
+                0.10094995666549511,
+                -0.7705093428739274,
+                -0.05159720714758004,
+            ],
+        ],
+        0.029482453669403018,
+        0.0,
+    ),
+    (
+        [
+            [
+                -0.15313090645057664,
+                -0.877132700590276,
+                -0.03583783961431025,
+            ],
+            [
+                0.21597702749939968,
+                -0.6848742833331032,
+                0.14087563845274065,
+            ],
+            [
+                0.15664207043307177,
+                -0.7362177705897468,
+                -0.22391863893030817,
+            ],
+        ],
+        0.023372788281678377,
+        0.0,
+    ),
+    (
+        [
+            [
+                0.23788075130536834,
+                -0.7987500421976707,
+                0.05969717921107748,
+            ],
+            [
+                -0.2260703678837317,
+                -0.8990897179486177,
+                -0.01960952747921757,
+            ],
+            [0.12616791097732233, -0.8420342664458333, 0.2434106257206436],
+        ],
+        0.041059219965688794,
+        0.0,
+    ),
+    (
+        [
+            [
+                -0.19590957037672618,
+                -0.8343105848747182,
+                -0.22131700825650202,
+            ],
+            [
+                0.13664391179344115,
+                -0.6569273320939968,
+                -0.00585964902481817,
+            ],
+            [
+                -0.08707624758616261,
+                -0.9447738241398194,
+                -0.11067404899307137,
+            ],
+        ],
+        0.03490699437796027,
+        0.5,
+    ),
+    (
+        [
+            [
+                -0.04010566013278177,
+                -0.7015070336217042,
+                -0.10552570978624887,
+            ],
+            [
+                0.19848686566854146,
+                -0.9179176149732531,
+                0.09998738833414061,
+            ],
+            [
+                -0.1273442423626584,
+                -0.9193402669406849,
+                -0.12138350624376981,
+            ],
+        ],
+        0.025074058120804432,
+        3.0,
+    ),
+    (
+        [
+            [0.16904023258852385, -0.762262409082717, -0.0648528501051941],
+            [
+                -0.07064901851301597,
+                -0.8080815995467128,
+                0.14391357991669823,
+            ],
+            [
+                -0.0864482036793523,
+                -0.6550604141390348,
+                -0.06933530301726348,
+            ],
+        ],
+        0.025605250204977077,
+        0.5,
+    ),
+    (
+        [
+            [
+                0.13241429844910557,
+                -0.6706272499501514,
+                0.20852323663904104,
+            ],
+            [0.2420352506698455, -0.8006822733518195, 0.08637174168442335],
+            [
+                -0.2474532645508144,
+                -0.789889473037683,
+                -0.19415559779188857,
+            ],
+        ],
+        0.025816053872746412,
+        0.5,
+    ),
+];
+
+/// Against the fine grid of 64 000 intervals alone: on these paths the grid converges
+/// unevenly where the MVC turns sharply (on the first, 0.217251415 s at 16 000 intervals,
+/// 0.217251717 s at 64 000, 0.217251748 s at 256 000), so that the extrapolation from
+/// 8000 and 16 000 overshoots by 4.6e-6; the 64 000 grid is within 3e-8 of the finest.
+#[test]
+fn blended_paths_whose_mvc_changes_limit_near_a_pole_match_the_fine_grid() {
+    for (waypoints, blend, payload) in BLENDED {
+        let robot = DeltaRobot::new(DeltaParameters {
+            payload_mass: payload,
+            ..DeltaParameters::reference()
+        })
+        .unwrap();
+        let path = BlendedPath::new(&waypoints, blend).unwrap();
+        let d = plan_move(&robot, &path, &MoveOptions::default())
+            .unwrap()
+            .duration();
+        let c = MotorConstraints::new(&robot, &path, false);
+        let rows = |s: f64| -> [PathRow; 3] { c.rows(s).unwrap() };
+        let reference = path_reference::duration(&rows, &c.limits(), c.length(), 64_000);
+        let rel = (d - reference).abs() / reference;
+        println!("{d} s, fine grid {reference} s, relative {rel:e}");
+        assert!(rel < 1e-6, "{rel}");
+    }
+}
+
 /// Replays a plan on the true inverse dynamics at `n` instants: the largest motor torque,
 /// speed and torque rate (difference quotient) over their limits.
 fn replay<P: PlatePath + Clone>(

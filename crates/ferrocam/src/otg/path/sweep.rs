@@ -267,9 +267,10 @@ impl Sigma {
     }
 }
 
-/// The extreme acceleration at (s, x) and the limit that sets it. Above the MVC the
-/// window is empty and, near a zero-inertia point, its ends move steeply with x:
-/// evaluated at most on the MVC, the curve's slope stays regular there.
+/// The extreme acceleration at (s, x) and the limit that sets it. Above the ceiling where
+/// the window closes the window is empty and, near a zero-inertia point, its ends move
+/// steeply with x: evaluated at most on that ceiling, the curve's slope stays regular
+/// there.
 fn extreme_at<D: PathDynamics<K>, const K: usize>(
     ev: &Evaluator<'_, D, K>,
     extreme: Extreme,
@@ -477,6 +478,7 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
     let step = ev.length / SLIDE_STEPS;
     let dir = if to > from { 1.0 } else { -1.0 };
     let mut prev = (from, first);
+    let mut prev_by = ev.ceiling(from).1;
     loop {
         let next = if (to - prev.0).abs() <= step {
             to
@@ -484,20 +486,46 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
             prev.0 + dir * step
         };
         let value = keeps(next);
+        // Between two samples the limit that sets the MVC may change, and the MVC turn too
+        // steeply for the slide on either side of such a change (a corner of two pairs of
+        // torque limits, a speed limit rising steeply where a joint reverses just before
+        // one): each change is checked in order, on the side the slide comes from (where
+        // the difference stencil lies before it) and at the change itself, and the slide
+        // ends at the first failure (the root on the stretch of one limit before it).
+        let by = ev.ceiling(next).1;
+        let (mut at, mut stretch) = ((prev.0, prev_by), prev);
+        let before = 3.0 * SLOPE_STEP * ev.length;
+        let tolerance = ROOT_TOLERANCE * ev.length;
+        for _ in 0..MAX_KINKS {
+            if at.1 == by {
+                break;
+            }
+            at = kink(ev, at, (next, by));
+            let approach = at.0 - dir * before;
+            if (approach - stretch.0) * dir > 0.0 {
+                let v = keeps(approach);
+                if fails(v) {
+                    ev.check()?;
+                    return Ok(root_from(keeps, stretch, (approach, v), tolerance));
+                }
+            }
+            let v = keeps(at.0);
+            if fails(v) {
+                ev.check()?;
+                return Ok(at.0);
+            }
+            stretch = (at.0, v);
+        }
         if fails(value) {
             ev.check()?;
             // The bracket's ends are known: the root search starts from them.
-            return Ok(root_from(
-                keeps,
-                prev,
-                (next, value),
-                ROOT_TOLERANCE * ev.length,
-            ));
+            return Ok(root_from(keeps, stretch, (next, value), tolerance));
         }
         if next == to {
             return Ok(to);
         }
         prev = (next, value);
+        prev_by = by;
     }
 }
 
@@ -701,12 +729,26 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
         };
         let by = ev.ceiling(s).1;
         ev.check()?;
-        if by != prev_by {
-            let gap = |t: f64| ev.ceiling_of(t, prev_by) - ev.ceiling_of(t, by);
-            let kink = root(gap, prev_s, s, ROOT_TOLERANCE * ev.length);
+        // Every change of the limit that sets the MVC between the samples, in order.
+        for _ in 0..MAX_KINKS {
+            if prev_by == by {
+                break;
+            }
+            let (kink, next) = kink(ev, (prev_s, prev_by), (s, by));
+            ev.check()?;
+            // The corner as two nodes at one s, each with its own limit's slope (the
+            // interpolant up to it must take the slope of the limit it follows).
             let right = node(kink, prev_by);
             refine(ev, &left, &right, prev_by, 0, out)?;
-            left = node(kink, by);
+            push(out, right)?;
+            left = node(kink, next);
+            (prev_s, prev_by) = (kink, next);
+        }
+        if prev_by != by {
+            return Err(PathError::WorkLimit {
+                what: "changes of the limit that sets the MVC between two samples of a slide",
+                limit: MAX_KINKS,
+            });
         }
         let right = node(s, by);
         refine(ev, &left, &right, by, 0, out)?;
@@ -715,6 +757,49 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
     }
     out.push(left);
     ev.check()
+}
+
+/// Most changes of the limit that sets the MVC between two samples of a slide.
+const MAX_KINKS: usize = 16;
+
+/// Where the limit `from.1` that sets the MVC at `from.0` stops setting it on the way
+/// to `to.0` (set by `to.1` there), and the limit that sets it after that point. First
+/// the root of the difference of the two limits' ceilings, taken if the MVC is set by
+/// both there (to 1e-6) and by `from.1` just before it; else — a third limit lower than
+/// both on the way, or a pair of rows whose ceiling passes through a pole, where the
+/// difference changes sign without a root — bisection on which limit sets the MVC, to
+/// [`ROOT_TOLERANCE`].
+fn kink<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    from: (f64, CeilingBy),
+    to: (f64, CeilingBy),
+) -> (f64, CeilingBy) {
+    let tolerance = ROOT_TOLERANCE * ev.length;
+    let gap = |t: f64| ev.ceiling_of(t, from.1) - ev.ceiling_of(t, to.1);
+    let at = root(gap, from.0, to.0, tolerance);
+    let (mvc, _) = ev.ceiling(at);
+    let agrees = |x: f64| (x - mvc).abs() <= 1e-6 * mvc.abs();
+    let just_before = at - (to.0 - from.0).signum() * 16.0 * tolerance;
+    if agrees(ev.ceiling_of(at, from.1))
+        && agrees(ev.ceiling_of(at, to.1))
+        && ev.ceiling(just_before).1 == from.1
+    {
+        return (at, to.1);
+    }
+    let (mut lo, mut hi) = (from.0, to.0);
+    // At most ~60 halvings from a bracket of the path's length to the tolerance.
+    while (hi - lo).abs() > tolerance {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if ev.ceiling(mid).1 == from.1 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (hi, ev.ceiling(hi).1)
 }
 
 /// A node on the MVC at `s` from the limit `by`, its slope by central difference; where
