@@ -22,18 +22,9 @@ fn main() {
     divan::main();
 }
 
-/// The first 1000 3-DoF cases of the oracle test's set (seed of `tests/otg_multi.rs`).
+/// The first 1000 3-DoF cases of the oracle test's set.
 fn cases() -> Vec<[otg_cases::Case; 3]> {
-    let mut rng = otg_cases::Rng(0x3D0F_5EED_0001);
-    (0..1000)
-        .map(|_| {
-            [
-                otg_cases::case(&mut rng),
-                otg_cases::case(&mut rng),
-                otg_cases::case(&mut rng),
-            ]
-        })
-        .collect()
+    otg_cases::time_sync_cases(1000)
 }
 
 /// `plan_multi` with `Sync::Time`, one 3-DoF case per iteration.
@@ -74,27 +65,7 @@ fn time_sync_3dof_into(bencher: Bencher) {
 fn rsruckig_time_sync_3dof(bencher: Bencher) {
     let inputs: Vec<InputParameter<3>> = cases()
         .iter()
-        .map(|cases| {
-            let mut input = InputParameter::new(None);
-            let mut vmin = [0.0; 3];
-            let mut amin = [0.0; 3];
-            for (i, c) in cases.iter().enumerate() {
-                let l = c.axis.limits();
-                input.current_position[i] = c.start.position;
-                input.current_velocity[i] = c.start.speed;
-                input.current_acceleration[i] = c.start.torque;
-                input.target_position[i] = c.target.position;
-                input.target_velocity[i] = c.target.speed;
-                input.max_velocity[i] = l.speed_max;
-                input.max_acceleration[i] = l.torque_max;
-                input.max_jerk[i] = l.torque_rate_max;
-                vmin[i] = l.speed_min;
-                amin[i] = l.torque_min;
-            }
-            input.min_velocity = Some(daov_stack![vmin[0], vmin[1], vmin[2]]);
-            input.min_acceleration = Some(daov_stack![amin[0], amin[1], amin[2]]);
-            input
-        })
+        .map(|c| otg_cases::ruckig_input_dofs(c.each_ref(), Synchronization::Time))
         .collect();
     let mut otg = Ruckig::<3, ThrowErrorHandler>::new(None, 1e-3);
     let mut traj = Trajectory::new(None);

@@ -9,41 +9,16 @@ use ferrocam::otg::{
 
 #[path = "common/otg_cases.rs"]
 mod otg_cases;
-use otg_cases::{Case, Rng, brake_excursion, case, input};
+use otg_cases::{Case, Rng, brake_excursion, case, input, ruckig_input_dofs, time_sync_cases};
 use rsruckig::prelude::*;
 
 /// Random 3-DoF cases of the time-synchronisation comparison.
 const TIME_CASES: usize = 10_000;
 
-/// Ruckig's input for three cases as one 3-DoF move.
-fn ruckig_input(cases: &[Case; 3], sync: Synchronization) -> InputParameter<3> {
-    let mut input = InputParameter::new(None);
-    input.synchronization = sync;
-    let mut vmin = [0.0; 3];
-    let mut amin = [0.0; 3];
-    for (i, c) in cases.iter().enumerate() {
-        let l = c.axis.limits();
-        input.current_position[i] = c.start.position;
-        input.current_velocity[i] = c.start.speed;
-        input.current_acceleration[i] = c.start.torque;
-        input.target_position[i] = c.target.position;
-        input.target_velocity[i] = c.target.speed;
-        input.target_acceleration[i] = 0.0;
-        input.max_velocity[i] = l.speed_max;
-        input.max_acceleration[i] = l.torque_max;
-        input.max_jerk[i] = l.torque_rate_max;
-        vmin[i] = l.speed_min;
-        amin[i] = l.torque_min;
-    }
-    input.min_velocity = Some(daov_stack![vmin[0], vmin[1], vmin[2]]);
-    input.min_acceleration = Some(daov_stack![amin[0], amin[1], amin[2]]);
-    input
-}
-
 fn ruckig(cases: &[Case; 3], sync: Synchronization) -> Trajectory<3> {
     let mut otg = Ruckig::<3, ThrowErrorHandler>::new(None, 1e-3);
     let mut traj = Trajectory::new(None);
-    otg.calculate(&ruckig_input(cases, sync), &mut traj)
+    otg.calculate(&ruckig_input_dofs(cases.each_ref(), sync), &mut traj)
         .expect("ruckig rejects the case");
     traj
 }
@@ -88,14 +63,12 @@ fn replays(traj: &ferrocam::otg::Trajectory<'_, ConstantLoad>, c: &Case, allowed
 /// must cross a speed limit).
 #[test]
 fn time_sync_durations_equal_ruckig() {
-    let mut rng = Rng(0x3D0F_5EED_0001);
     let (mut worst, mut shorter, mut blocked, mut braked) = (0.0_f64, 0, 0, 0);
     let mut own_shorter = 0;
-    for i in 0..TIME_CASES {
-        let cases = [case(&mut rng), case(&mut rng), case(&mut rng)];
+    for (i, cases) in time_sync_cases(TIME_CASES).iter().enumerate() {
         let axes = cases.each_ref().map(|c| input(c, Mode::Continuous));
         let multi = plan_multi(&axes, Sync::Time).unwrap_or_else(|e| panic!("case {i}: {e}"));
-        let want = ruckig(&cases, Synchronization::Time).get_duration();
+        let want = ruckig(cases, Synchronization::Time).get_duration();
         let allowed = cases.each_ref().map(|c| brake_excursion(c, 0.0));
         // 1e-9 relative: both solve switching equations to ~1e-12; min 1 ms for the moves
         // that are nearly at their target already.
@@ -103,7 +76,7 @@ fn time_sync_durations_equal_ruckig() {
         if rel < -1e-9 {
             let valid = multi
                 .axes()
-                .zip(&cases)
+                .zip(cases)
                 .zip(allowed)
                 .all(|((t, c), e)| replays(t, c, e));
             assert!(
@@ -129,7 +102,7 @@ fn time_sync_durations_equal_ruckig() {
         if multi.duration() > slowest * (1.0 + 1e-9) {
             blocked += 1;
         }
-        for (a, (traj, c)) in multi.axes().zip(&cases).enumerate() {
+        for (a, (traj, c)) in multi.axes().zip(cases).enumerate() {
             let alone = ContinuousTrajectory::new(&c.axis, &c.start, &c.target)
                 .unwrap()
                 .duration();

@@ -177,23 +177,47 @@ pub fn after_brake(c: &Case, samples: &[ferrocam::otg::Sample], h: f64) -> (usiz
     panic!("the sampled trajectory never returns within the speed limits")
 }
 
+/// Ruckig's input for the cases `cases` as one move of `N` DoF (axis `i` the case
+/// `cases[i]`) with synchronisation `sync`.
+pub fn ruckig_input_dofs<const N: usize>(
+    cases: [&Case; N],
+    sync: Synchronization,
+) -> InputParameter<N> {
+    let mut input = InputParameter::new(None);
+    input.synchronization = sync;
+    let (mut vmin, mut amin) = ([0.0; N], [0.0; N]);
+    for (i, c) in cases.iter().enumerate() {
+        let l = c.axis.limits();
+        input.current_position[i] = c.start.position;
+        input.current_velocity[i] = c.start.speed;
+        // Ruckig's acceleration is G τ / J = τ here.
+        input.current_acceleration[i] = c.start.torque;
+        input.target_position[i] = c.target.position;
+        input.target_velocity[i] = c.target.speed;
+        input.target_acceleration[i] = 0.0;
+        input.max_velocity[i] = l.speed_max;
+        input.max_acceleration[i] = l.torque_max;
+        input.max_jerk[i] = l.torque_rate_max;
+        vmin[i] = l.speed_min;
+        amin[i] = l.torque_min;
+    }
+    input.min_velocity = Some(DataArrayOrVec::Stack(vmin));
+    input.min_acceleration = Some(DataArrayOrVec::Stack(amin));
+    input
+}
+
 /// Ruckig's input for case `c`.
 pub fn ruckig_input(c: &Case) -> InputParameter<1> {
-    let l = c.axis.limits();
-    let mut input = InputParameter::new(None);
-    input.current_position[0] = c.start.position;
-    input.current_velocity[0] = c.start.speed;
-    // Ruckig's acceleration is G τ / J = τ here.
-    input.current_acceleration[0] = c.start.torque;
-    input.target_position[0] = c.target.position;
-    input.target_velocity[0] = c.target.speed;
-    input.target_acceleration[0] = 0.0;
-    input.max_velocity[0] = l.speed_max;
-    input.min_velocity = Some(daov_stack![l.speed_min]);
-    input.max_acceleration[0] = l.torque_max;
-    input.min_acceleration = Some(daov_stack![l.torque_min]);
-    input.max_jerk[0] = l.torque_rate_max;
-    input
+    ruckig_input_dofs([c], Synchronization::Time)
+}
+
+/// The first `n` 3-DoF cases of the time-synchronisation oracle test's seeded set
+/// (`tests/otg_multi.rs`): three consecutive cases of the generator each.
+pub fn time_sync_cases(n: usize) -> Vec<[Case; 3]> {
+    let mut rng = Rng(0x3D0F_5EED_0001);
+    (0..n)
+        .map(|_| [case(&mut rng), case(&mut rng), case(&mut rng)])
+        .collect()
 }
 
 /// Ruckig's time-optimal duration for case `c`.
