@@ -514,3 +514,75 @@ proptest! {
         }
     }
 }
+
+/// The worst excess of the profile's own interpolant over the path constraints at `n` + 1
+/// instants, as fractions of the limits: [torque, speed]. The interpolant's s̈, not the
+/// window's that `PlannedMove::at` takes where the profile accelerates or brakes.
+fn interpolant_excess<P: PlatePath + Clone>(robot: &DeltaRobot, path: &P, n: usize) -> [f64; 2] {
+    let planned = plan_move(robot, path, &MoveOptions::default()).unwrap();
+    let c = MotorConstraints::new(robot, path, false);
+    let limits = c.limits();
+    let mut worst = [f64::NEG_INFINITY; 2];
+    for i in 0..=n {
+        let p = planned
+            .trajectory()
+            .at(planned.duration() * i as f64 / n as f64);
+        let rows = c.rows(p.s).unwrap();
+        for (r, l) in rows.iter().zip(&limits) {
+            let torque = r.a * p.s_ddot + r.b * p.s_dot * p.s_dot + r.c;
+            let span = l.torque.max - l.torque.min;
+            worst[0] = worst[0].max((torque - l.torque.max).max(l.torque.min - torque) / span);
+            let speed = r.d * p.s_dot;
+            worst[1] = worst[1].max((speed - l.speed.max).max(l.speed.min - speed) / l.speed.max);
+        }
+    }
+    worst
+}
+
+/// The profile's own interpolant keeps every motor's speed to 1e-9 and its torque to 1e-3
+/// of the torque range (the interpolant's slope between nodes; the trajectory's samples
+/// take s̈ from the window there). A slide that followed the wrong limit's slope up to a
+/// corner had put a motor's speed 8.9e-4 over its limit on the second line; a curve that
+/// left the maximum-velocity curve unseen, a torque 14 times the range on the first blended
+/// path.
+#[test]
+fn the_profiles_own_interpolant_keeps_the_limits() {
+    let reference = DeltaRobot::reference();
+    let unloaded = DeltaRobot::new(DeltaParameters {
+        payload_mass: 0.0,
+        ..DeltaParameters::reference()
+    })
+    .unwrap();
+    let lines = [
+        (&reference, FROM, TO),
+        (
+            &unloaded,
+            [
+                0.115_744_730_775_451_5,
+                -0.702_709_701_383_197_8,
+                -0.216_004_056_692_424_17,
+            ],
+            [
+                0.105_748_012_222_374_95,
+                -0.739_110_882_684_026_1,
+                0.079_070_050_833_939_75,
+            ],
+        ),
+    ];
+    for (robot, from, to) in lines {
+        let excess = interpolant_excess(robot, &LinePath::new(from, to).unwrap(), 100_000);
+        println!("line {from:?} → {to:?}: {excess:?}");
+        assert!(excess[0] <= 1e-3 && excess[1] <= 1e-9, "{excess:?}");
+    }
+    for (waypoints, blend, payload) in BLENDED {
+        let robot = DeltaRobot::new(DeltaParameters {
+            payload_mass: payload,
+            ..DeltaParameters::reference()
+        })
+        .unwrap();
+        let path = BlendedPath::new(&waypoints, blend).unwrap();
+        let excess = interpolant_excess(&robot, &path, 100_000);
+        println!("blended {waypoints:?}: {excess:?}");
+        assert!(excess[0] <= 1e-3 && excess[1] <= 1e-9, "{excess:?}");
+    }
+}
