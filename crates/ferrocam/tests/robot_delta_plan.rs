@@ -216,19 +216,25 @@ const BLENDED: [([[f64; 3]; 3], f64, f64); 7] = [
     ),
 ];
 
+/// The robot at each of [`BLENDED`]'s payloads and its path.
+fn blended() -> impl Iterator<Item = (DeltaRobot, BlendedPath)> {
+    BLENDED.into_iter().map(|(waypoints, blend, payload)| {
+        let robot = DeltaRobot::new(DeltaParameters {
+            payload_mass: payload,
+            ..DeltaParameters::reference()
+        })
+        .unwrap();
+        (robot, BlendedPath::new(&waypoints, blend).unwrap())
+    })
+}
+
 /// Against the fine grid of 64 000 intervals alone: on these paths the grid converges
 /// unevenly where the MVC turns sharply (on the first, 0.217251415 s at 16 000 intervals,
 /// 0.217251717 s at 64 000, 0.217251748 s at 256 000), so that the extrapolation from
 /// 8000 and 16 000 overshoots by 4.6e-6; the 64 000 grid is within 3e-8 of the finest.
 #[test]
 fn blended_paths_whose_mvc_changes_limit_near_a_pole_match_the_fine_grid() {
-    for (waypoints, blend, payload) in BLENDED {
-        let robot = DeltaRobot::new(DeltaParameters {
-            payload_mass: payload,
-            ..DeltaParameters::reference()
-        })
-        .unwrap();
-        let path = BlendedPath::new(&waypoints, blend).unwrap();
+    for (robot, path) in blended() {
         let d = plan_move(&robot, &path, &MoveOptions::default())
             .unwrap()
             .duration();
@@ -574,15 +580,9 @@ fn the_profiles_own_interpolant_keeps_the_limits() {
         println!("line {from:?} → {to:?}: {excess:?}");
         assert!(excess[0] <= 1e-3 && excess[1] <= 1e-9, "{excess:?}");
     }
-    for (waypoints, blend, payload) in BLENDED {
-        let robot = DeltaRobot::new(DeltaParameters {
-            payload_mass: payload,
-            ..DeltaParameters::reference()
-        })
-        .unwrap();
-        let path = BlendedPath::new(&waypoints, blend).unwrap();
+    for (robot, path) in blended() {
         let excess = interpolant_excess(&robot, &path, 100_000);
-        println!("blended {waypoints:?}: {excess:?}");
+        println!("blended: {excess:?}");
         assert!(excess[0] <= 1e-3 && excess[1] <= 1e-9, "{excess:?}");
     }
 }
