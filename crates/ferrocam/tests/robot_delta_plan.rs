@@ -75,9 +75,9 @@ fn the_gate_through_its_zero_inertia_points_matches_the_fine_grid() {
 
 /// Blended three-point paths (waypoints, blend radius \[m\], payload \[kg\]) from a random
 /// set, where the MVC changes from a pair of torque limits whose ceiling passes through a
-/// pole to a speed limit between two samples of a slide: the first five were refused
-/// ("the speed² is −0.0052"), the last two planned 1.9 % and 1.8 % too fast, when that
-/// change was taken at the pole.
+/// pole to a speed limit between two samples of a slide. While that change was taken at
+/// the pole, all but the sixth were refused ("the speed² is −0.0052") and the sixth
+/// planned 6.7 % too fast (0.19287 s against 0.20679 s).
 const BLENDED: [([[f64; 3]; 3], f64, f64); 7] = [
     (
         [
@@ -547,10 +547,9 @@ fn interpolant_excess<P: PlatePath + Clone>(robot: &DeltaRobot, path: &P, n: usi
 
 /// The profile's own interpolant keeps every motor's speed to 1e-9 and its torque to 1e-3
 /// of the torque range (the interpolant's slope between nodes; the trajectory's samples
-/// take s̈ from the window there). A slide that followed the wrong limit's slope up to a
-/// corner had put a motor's speed 8.9e-4 over its limit on the second line; a curve that
-/// left the maximum-velocity curve unseen, a torque 14 times the range on the first blended
-/// path.
+/// take s̈ from the window there). Before the changes of limit along a slide were located
+/// and a corner kept its two slopes, the second line had a motor's speed 8.9e-4 over its
+/// limit and the sixth blended path a torque 4945 times the torque range over it.
 #[test]
 fn the_profiles_own_interpolant_keeps_the_limits() {
     let reference = DeltaRobot::reference();

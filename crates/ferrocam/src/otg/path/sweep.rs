@@ -479,6 +479,8 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
     let dir = if to > from { 1.0 } else { -1.0 };
     let mut prev = (from, first);
     let mut prev_by = ev.ceiling(from).1;
+    let before = 3.0 * SLOPE_STEP * ev.length;
+    let tolerance = ROOT_TOLERANCE * ev.length;
     loop {
         let next = if (to - prev.0).abs() <= step {
             to
@@ -493,15 +495,10 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
         // the difference stencil lies before it) and at the change itself, and the slide
         // ends at the first failure (the root on the stretch of one limit before it).
         let by = ev.ceiling(next).1;
-        let (mut at, mut stretch) = ((prev.0, prev_by), prev);
-        let before = 3.0 * SLOPE_STEP * ev.length;
-        let tolerance = ROOT_TOLERANCE * ev.length;
-        for _ in 0..MAX_KINKS {
-            if at.1 == by {
-                break;
-            }
-            at = kink(ev, at, (next, by));
-            let approach = at.0 - dir * before;
+        let (changes, count) = kinks(ev, (prev.0, prev_by), (next, by))?;
+        let mut stretch = prev;
+        for &(at, _) in &changes[..count] {
+            let approach = at - dir * before;
             if (approach - stretch.0) * dir > 0.0 {
                 let v = keeps(approach);
                 if fails(v) {
@@ -509,12 +506,12 @@ fn slide_end<D: PathDynamics<K>, const K: usize>(
                     return Ok(root_from(keeps, stretch, (approach, v), tolerance));
                 }
             }
-            let v = keeps(at.0);
+            let v = keeps(at);
             if fails(v) {
                 ev.check()?;
-                return Ok(at.0);
+                return Ok(at);
             }
-            stretch = (at.0, v);
+            stretch = (at, v);
         }
         if fails(value) {
             ev.check()?;
@@ -729,26 +726,15 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
         };
         let by = ev.ceiling(s).1;
         ev.check()?;
-        // Every change of the limit that sets the MVC between the samples, in order.
-        for _ in 0..MAX_KINKS {
-            if prev_by == by {
-                break;
-            }
-            let (kink, next) = kink(ev, (prev_s, prev_by), (s, by));
-            ev.check()?;
+        let (changes, count) = kinks(ev, (prev_s, prev_by), (s, by))?;
+        for &(kink, next) in &changes[..count] {
             // The corner as two nodes at one s, each with its own limit's slope (the
             // interpolant up to it must take the slope of the limit it follows).
             let right = node(kink, prev_by);
             refine(ev, &left, &right, prev_by, 0, out)?;
             push(out, right)?;
             left = node(kink, next);
-            (prev_s, prev_by) = (kink, next);
-        }
-        if prev_by != by {
-            return Err(PathError::WorkLimit {
-                what: "changes of the limit that sets the MVC between two samples of a slide",
-                limit: MAX_KINKS,
-            });
+            prev_by = next;
         }
         let right = node(s, by);
         refine(ev, &left, &right, by, 0, out)?;
@@ -761,6 +747,39 @@ fn sample_slide<D: PathDynamics<K>, const K: usize>(
 
 /// Most changes of the limit that sets the MVC between two samples of a slide.
 const MAX_KINKS: usize = 16;
+
+/// The changes [`kinks`] finds: where each is and the limit after it, and how many.
+type Kinks = ([(f64, CeilingBy); MAX_KINKS], usize);
+
+/// Every change of the limit that sets the MVC from `from` (s and that limit) to `to`, in
+/// order of travel: where each is and the limit after it (the first `count` entries), the
+/// last being `to.1`.
+///
+/// # Errors
+/// [`PathError::WorkLimit`] past [`MAX_KINKS`] changes; the dynamics' fault if one is met.
+fn kinks<D: PathDynamics<K>, const K: usize>(
+    ev: &Evaluator<'_, D, K>,
+    from: (f64, CeilingBy),
+    to: (f64, CeilingBy),
+) -> Result<Kinks, PathError<D::Error>> {
+    let mut changes = [(0.0, CeilingBy::None); MAX_KINKS];
+    let mut at = from;
+    for (count, slot) in changes.iter_mut().enumerate() {
+        if at.1 == to.1 {
+            return Ok((changes, count));
+        }
+        at = kink(ev, at, to);
+        ev.check()?;
+        *slot = at;
+    }
+    if at.1 == to.1 {
+        return Ok((changes, MAX_KINKS));
+    }
+    Err(PathError::WorkLimit {
+        what: "changes of the limit that sets the MVC between two samples of a slide",
+        limit: MAX_KINKS,
+    })
+}
 
 /// Where the limit `from.1` that sets the MVC at `from.0` stops setting it on the way
 /// to `to.0` (set by `to.1` there), and the limit that sets it after that point. First
